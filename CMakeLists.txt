@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.22)
+project(catchsim VERSION 0.1.0 LANGUAGES CXX)
+
+option(CATCHSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(CATCHSIM_BUILD_BENCHMARKS "Build the Google Benchmark binary" ON)
+option(CATCHSIM_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+set(CATCHSIM_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+include(cmake/CatchsimOptions.cmake)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(NLopt REQUIRED)
+find_package(CLI11 REQUIRED)
+
+add_subdirectory(robot)
+add_subdirectory(planners)
+add_subdirectory(engine)
+
+if(CATCHSIM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(CATCHSIM_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,30 @@
+#pragma once
+/// Ball trajectory prediction (Eqn 2): b(t) = a0 t^2 + a1 t + a2 per axis, t measured from the
+/// planning instant.
+
+#include <Eigen/Core>
+
+namespace catchsim {
+
+inline constexpr double kGravity = 9.81;
+
+struct BallParabola {
+  Eigen::Vector3d a0 = Eigen::Vector3d(0.0, 0.0, -0.5 * kGravity);
+  Eigen::Vector3d a1 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d a2 = Eigen::Vector3d::Zero();
+
+  /// Drag-free flight from position p and velocity v (Eqn 1).
+  static BallParabola ballistic(const Eigen::Vector3d& p, const Eigen::Vector3d& v,
+                                double g = kGravity);
+
+  Eigen::Vector3d position(double t) const { return (a0 * t + a1) * t + a2; }
+  Eigen::Vector3d velocity(double t) const { return 2.0 * a0 * t + a1; }
+  Eigen::Vector3d acceleration() const { return 2.0 * a0; }
+
+  /// Earliest t > 0 with b_z(t) = z (Eqn 10 for z = 0); +infinity when the ball never gets there.
+  double time_to_height(double z) const;
+
+  bool all_finite() const { return a0.allFinite() && a1.allFinite() && a2.allFinite(); }
+};
+
+}  // namespace catchsim

@@ -1,0 +1,54 @@
+#pragma once
+/// The paper's discrete search (Algorithm 1): a grid over base x, y and catch time, the analytic
+/// IK for the arm, and the cheapest feasible sample. The search is exact over its grid; it visits
+/// base offsets in order of their cost and bounds each IK branch by its partial cost, so most
+/// samples are rejected at their first joint.
+
+#include "catchsim/planners/planner.hpp"
+#include "catchsim/robot/ur_ik_core.hpp"
+
+#include <vector>
+
+namespace catchsim {
+
+struct DiscreteSearchParams {
+  double dx = 0.05;       ///< base x step, m
+  double dy = 0.05;       ///< base y step, m
+  double dt = 0.05;       ///< catch-time step, s
+  double range_x = 0.35;  ///< half-width of the base x window around the current base, m
+  double range_y = 0.35;
+  double t_cap = 1.0;     ///< cap on T_max (Eqn 10), s
+  double q6 = 1.5707963267948966;  ///< the fixed sixth joint, rad
+
+  /// Throws InputError naming a step <= 0, a negative range, a cap <= 0 or an oversized grid.
+  void validate() const;
+};
+
+class DiscreteSearchPlanner final : public Planner {
+ public:
+  DiscreteSearchPlanner(const RobotModel& model, const DiscreteSearchParams& params);
+  std::string name() const override;
+  PlanResult plan(const CatchProblem& problem) override;
+  const DiscreteSearchParams& params() const { return params_; }
+
+ private:
+  struct BaseOffset {
+    double dx, dy, dist_sq;
+  };
+  struct TimeSlice {
+    double t;
+    Eigen::Vector3d c_D0;  ///< ball position relative to the base-independent part of X_WD0
+    Eigen::Vector3d n_D0;  ///< approach normal in DH frame 0
+    Eigen::Vector3d p_W;   ///< ball position in the world
+    std::array<ReachInterval, kDof> reach;
+  };
+
+  RobotModel model_;
+  DiscreteSearchParams params_;
+  detail::UrIkGeometry geometry_;
+  Eigen::Matrix3d R_D0W_;
+  std::vector<BaseOffset> offsets_;  ///< sorted by distance, built once
+  std::vector<TimeSlice> slices_;    ///< scratch, sized once for the largest horizon
+};
+
+}  // namespace catchsim

@@ -1,0 +1,137 @@
+#include "catchsim/planners/catch_problem.hpp"
+
+#include "catchsim/robot/kinematics.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace catchsim {
+namespace {
+
+void require_finite(const Eigen::Vector3d& v, const char* what) {
+  for (int i = 0; i < 3; ++i)
+    if (!std::isfinite(v[i]))
+      throw InputError(std::string("catch problem: ") + what + "[" + std::to_string(i) +
+                       "] must be finite, got " + format_value(v[i]));
+}
+
+}  // namespace
+
+void validate_problem(const CatchProblem& p) {
+  require_finite(p.ball.a0, "ball.a0");
+  require_finite(p.ball.a1, "ball.a1");
+  require_finite(p.ball.a2, "ball.a2");
+  for (int i = 0; i < kDof; ++i) {
+    if (!std::isfinite(p.q0[i]))
+      throw InputError("catch problem: q0[" + std::to_string(i) + "] must be finite, got " +
+                       format_value(p.q0[i]));
+    if (!std::isfinite(p.qd0[i]))
+      throw InputError("catch problem: qd0[" + std::to_string(i) + "] must be finite, got " +
+                       format_value(p.qd0[i]));
+  }
+  if (!std::isfinite(p.weights.arm) || p.weights.arm < 0.0)
+    throw InputError("catch problem: weights.arm must be finite and >= 0, got " +
+                     format_value(p.weights.arm));
+  if (!std::isfinite(p.weights.base) || p.weights.base < 0.0)
+    throw InputError("catch problem: weights.base must be finite and >= 0, got " +
+                     format_value(p.weights.base));
+  if (!std::isfinite(p.floor_z))
+    throw InputError("catch problem: floor_z must be finite, got " + format_value(p.floor_z));
+}
+
+double catch_cost(const CatchProblem& problem, const JointVector& q_f) {
+  const JointVector d = q_f - problem.q0;
+  return problem.weights.arm * d.head<kArmDof>().squaredNorm() +
+         problem.weights.base * d.tail<2>().squaredNorm();
+}
+
+double catch_horizon(const CatchProblem& problem, double t_cap) {
+  return std::min(t_cap, problem.ball.time_to_height(problem.floor_z));
+}
+
+const char* to_string(Violation v) {
+  switch (v) {
+    case Violation::None: return "none";
+    case Violation::Time: return "time";
+    case Violation::PositionLimit: return "position_limit";
+    case Violation::Ramp: return "ramp";
+    case Violation::CatchSpace: return "catch_space";
+  }
+  return "unknown";
+}
+
+Feasibility check_feasibility(const RobotModel& model, const CatchProblem& problem,
+                              const JointVector& q_f, double t_f) {
+  Feasibility f;
+  if (!std::isfinite(t_f) || !(t_f > 0.0)) {
+    f.violation = Violation::Time;
+    return f;
+  }
+  for (int i = 0; i < kDof; ++i) {
+    const JointLimits& lim = model.limits(i);
+    if (!(q_f[i] >= lim.q_min && q_f[i] <= lim.q_max)) {
+      f.violation = Violation::PositionLimit;
+      f.joint = i;
+      return f;
+    }
+    if (!reach_interval(problem.q0[i], problem.qd0[i], t_f, lim).contains(q_f[i])) {
+      f.violation = Violation::Ramp;
+      f.joint = i;
+      return f;
+    }
+  }
+  const EndEffector ee = forward_kinematics(model, q_f);
+  if (!in_catch_space(model, ee.p_WE, q_f[kBaseX], q_f[kBaseY])) f.violation = Violation::CatchSpace;
+  return f;
+}
+
+CatchVerification verify_catch(const RobotModel& model, const CatchProblem& problem,
+                               const JointVector& q_f, double t_f, double position_tol,
+                               double normal_tol) {
+  CatchVerification v;
+  if (!q_f.allFinite() || !std::isfinite(t_f) || !(t_f > 0.0)) {
+    v.failure = "non-finite configuration or t_f <= 0";
+    return v;
+  }
+  const EndEffector ee = forward_kinematics(model, q_f);
+  const Eigen::Vector3d b_p = problem.ball.position(t_f);
+  const Eigen::Vector3d b_v = problem.ball.velocity(t_f);
+  v.position_error = (ee.p_WE - b_p).norm();
+  const double speed = b_v.norm();
+  v.normal_error = speed > 0.0 ? std::acos(std::clamp(-ee.n_W.dot(b_v) / speed, -1.0, 1.0)) : kPi;
+  if (!(v.position_error <= position_tol)) {
+    v.failure = "catch point misses the ball by " + format_value(v.position_error) + " m";
+    return v;
+  }
+  if (!(v.normal_error <= normal_tol)) {
+    v.failure = "normal misses -b_v by " + format_value(v.normal_error) + " rad";
+    return v;
+  }
+  const CatchTrajectoryResult traj = plan_catch_trajectory(model, problem.q0, problem.qd0, q_f, t_f);
+  if (traj.status != RampStatus::Ok) {
+    v.failure = "joint " + model.joints[static_cast<std::size_t>(traj.failed_joint)].name +
+                " trapezoid: " + to_string(traj.status);
+    return v;
+  }
+  for (int i = 0; i < kDof; ++i) {
+    const JointLimits& lim = model.limits(i);
+    const Ramp& r = traj.trajectory.ramps[static_cast<std::size_t>(i)];
+    if (q_f[i] < lim.q_min || q_f[i] > lim.q_max) {
+      v.failure = "joint " + model.joints[static_cast<std::size_t>(i)].name + " position " +
+                  format_value(q_f[i]) + " outside its limits";
+      return v;
+    }
+    if (std::abs(r.v_cruise) > lim.qd_max * (1.0 + 1e-9) || std::abs(r.accel) > lim.qdd_max * (1.0 + 1e-12)) {
+      v.failure = "joint " + model.joints[static_cast<std::size_t>(i)].name + " ramp exceeds its limits";
+      return v;
+    }
+  }
+  if (!in_catch_space(model, ee.p_WE, q_f[kBaseX], q_f[kBaseY])) {
+    v.failure = "catch point outside the catch space (Eqn 7)";
+    return v;
+  }
+  v.ok = true;
+  return v;
+}
+
+}  // namespace catchsim

@@ -1,0 +1,202 @@
+#include "catchsim/planners/discrete_search.hpp"
+
+#include "catchsim/robot/kinematics.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+namespace catchsim {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr long kMaxGridSamples = 50'000'000;
+// A bound must exceed the incumbent by this relative margin before it prunes, so that rounding in
+// the partial sums can never discard the grid's true optimum.
+constexpr double kPruneSlack = 1e-12;
+
+/// Number of grid points k*step in (0, limit] (or [-limit, limit] per side), robust to rounding.
+long steps_within(double limit, double step) {
+  return static_cast<long>(std::floor(limit / step + 1e-9));
+}
+
+}  // namespace
+
+void DiscreteSearchParams::validate() const {
+  auto positive = [](const char* name, double v) {
+    if (!std::isfinite(v) || !(v > 0.0))
+      throw InputError(std::string("ds: ") + name + " must be finite and > 0, got " + format_value(v));
+  };
+  positive("dx", dx);
+  positive("dy", dy);
+  positive("dt", dt);
+  positive("t_cap", t_cap);
+  for (auto [name, v] : {std::pair{"range_x", range_x}, std::pair{"range_y", range_y}})
+    if (!std::isfinite(v) || v < 0.0)
+      throw InputError(std::string("ds: ") + name + " must be finite and >= 0, got " + format_value(v));
+  if (!std::isfinite(q6)) throw InputError("ds: q6 must be finite, got " + format_value(q6));
+  if (steps_within(t_cap, dt) < 1)
+    throw InputError("ds: empty sample space: no catch time k*dt in (0, t_cap] with dt=" +
+                     format_value(dt) + ", t_cap=" + format_value(t_cap));
+  const double nx = 2.0 * std::floor(range_x / dx + 1e-9) + 1.0;
+  const double ny = 2.0 * std::floor(range_y / dy + 1e-9) + 1.0;
+  const double nt = std::floor(t_cap / dt + 1e-9);
+  if (nx * ny * nt > static_cast<double>(kMaxGridSamples))
+    throw InputError("ds: grid of " + format_value(nx * ny * nt) + " samples exceeds the cap of " +
+                     std::to_string(kMaxGridSamples) + " (steps too small for the ranges)");
+}
+
+DiscreteSearchPlanner::DiscreteSearchPlanner(const RobotModel& model,
+                                             const DiscreteSearchParams& params)
+    : model_(model), params_(params), geometry_(detail::make_ik_geometry(model)) {
+  params_.validate();
+  double q6 = params_.q6;
+  if (!wrap_into_limits(q6, model_.limits(5)))
+    throw InputError("ds: q6 = " + format_value(params_.q6) + " rad is outside joint 6's limits");
+  params_.q6 = q6;
+  R_D0W_ = dh0_in_world(model_, 0.0, 0.0).linear().transpose();
+  const long nx = steps_within(params_.range_x, params_.dx);
+  const long ny = steps_within(params_.range_y, params_.dy);
+  for (long ix = -nx; ix <= nx; ++ix)
+    for (long iy = -ny; iy <= ny; ++iy) {
+      const double ox = static_cast<double>(ix) * params_.dx;
+      const double oy = static_cast<double>(iy) * params_.dy;
+      offsets_.push_back({ox, oy, ox * ox + oy * oy});
+    }
+  // Stable: equal distances keep the grid order, so the visiting order is fully determined.
+  std::stable_sort(offsets_.begin(), offsets_.end(),
+                   [](const BaseOffset& a, const BaseOffset& b) { return a.dist_sq < b.dist_sq; });
+  slices_.resize(static_cast<std::size_t>(steps_within(params_.t_cap, params_.dt)));
+}
+
+std::string DiscreteSearchPlanner::name() const {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "DS(%.2f,%.2f,%.2f)", params_.dx, params_.dy, params_.dt);
+  return buf;
+}
+
+namespace {
+
+/// IK visitor for one sample: rejects a branch at its first joint that breaks a limit or its ramp
+/// reach, or whose partial cost already exceeds the incumbent; a complete branch is re-checked with
+/// the shared cost and feasibility and kept when strictly cheaper.
+struct BoundedVisitor {
+  BoundedVisitor(const RobotModel& m, const CatchProblem& p) : model(m), problem(p) {}
+  const RobotModel& model;
+  const CatchProblem& problem;
+  const std::array<ReachInterval, kDof>* reach = nullptr;
+  double bound = 0.0;  ///< cost of the parts fixed before the IK: base and q6
+  double t = 0.0;
+  JointVector candidate;  ///< the branch being built, angles wrapped into the limits
+  double partial[kArmDof + 1] = {};
+  double best = kInf;
+  JointVector q_best = JointVector::Zero();
+  double t_best = 0.0;
+  int ik_solutions = 0;
+  bool sample_feasible = false;
+
+  static constexpr int kDepth[kArmDof] = {0, 3, 2, 4, 1, 0};  // visiting order q1, q5, q3, q2, q4
+
+  bool joint(int i, double angle) {
+    const JointLimits& lim = model.limits(i);
+    if (!wrap_into_limits(angle, lim)) return false;
+    if (!joint_end_feasible((*reach)[static_cast<std::size_t>(i)], lim, angle)) return false;
+    const int depth = kDepth[i];
+    const double d = angle - problem.q0[i];
+    partial[depth + 1] = partial[depth] + problem.weights.arm * d * d;
+    candidate[i] = angle;
+    return bound + partial[depth + 1] <= best * (1.0 + kPruneSlack);
+  }
+
+  void solution(const ArmVector&) {
+    ++ik_solutions;
+    sample_feasible = true;
+    const double c = catch_cost(problem, candidate);
+    if (!(c < best) || !check_feasibility(model, problem, candidate, t).ok()) return;
+    best = c;
+    q_best = candidate;
+    t_best = t;
+  }
+};
+
+}  // namespace
+
+PlanResult DiscreteSearchPlanner::plan(const CatchProblem& problem) {
+  const auto start = std::chrono::steady_clock::now();
+  validate_problem(problem);
+  PlanResult result;
+  result.status = PlanStatus::NoSolution;
+
+  const JointVector& q0 = problem.q0;
+  const double horizon = catch_horizon(problem, params_.t_cap);
+  const long nt = std::isfinite(horizon) && horizon > 0.0
+                      ? std::min<long>(steps_within(horizon, params_.dt), static_cast<long>(slices_.size()))
+                      : 0;
+  result.stats.grid_samples = static_cast<int>(offsets_.size() * static_cast<std::size_t>(nt));
+  // Per catch time: ball, normal and every joint's reach; times at which q6 cannot be held drop out.
+  std::size_t used = 0;
+  for (long k = 1; k <= nt; ++k) {
+    TimeSlice& s = slices_[used];
+    s.t = static_cast<double>(k) * params_.dt;
+    const Eigen::Vector3d v = problem.ball.velocity(s.t);
+    const double speed = v.norm();
+    if (!(speed > 0.0)) continue;
+    for (int i = 0; i < kDof; ++i)
+      s.reach[static_cast<std::size_t>(i)] = reach_interval(q0[i], problem.qd0[i], s.t, model_.limits(i));
+    if (!joint_end_feasible(s.reach[5], model_.limits(5), params_.q6)) continue;
+    s.p_W = problem.ball.position(s.t);
+    s.c_D0 = R_D0W_ * (s.p_W - model_.p_BA);
+    s.n_D0 = R_D0W_ * (-v / speed);
+    ++used;
+  }
+
+  const double d6 = params_.q6 - q0[5];
+  const double q6_cost = problem.weights.arm * d6 * d6;
+  const CatchSpace& space = model_.catch_space;
+  const double r_sq = space.radius * space.radius;
+  BoundedVisitor visitor(model_, problem);
+  visitor.candidate = q0;
+  visitor.candidate[5] = params_.q6;
+  for (const BaseOffset& off : offsets_) {
+    const double base_cost = problem.weights.base * off.dist_sq + q6_cost;
+    // Offsets come sorted by distance: once the fixed part alone is worse, every later one is too.
+    if (base_cost > visitor.best * (1.0 + kPruneSlack)) break;
+    const double x_b = q0[kBaseX] + off.dx;
+    const double y_b = q0[kBaseY] + off.dy;
+    const Eigen::Vector3d d_D0 = R_D0W_ * Eigen::Vector3d(x_b, y_b, 0.0);
+    visitor.candidate[kBaseX] = x_b;
+    visitor.candidate[kBaseY] = y_b;
+    visitor.bound = base_cost;
+    for (std::size_t k = 0; k < used; ++k) {
+      const TimeSlice& s = slices_[k];
+      if (!joint_end_feasible(s.reach[kBaseX], model_.limits(kBaseX), x_b) ||
+          !joint_end_feasible(s.reach[kBaseY], model_.limits(kBaseY), y_b))
+        continue;
+      // Eqn 7 before the IK: the catch point must be the ball position, so test that directly.
+      const Eigen::Vector3d p_D0 = s.c_D0 - d_D0;
+      if (p_D0.x() * p_D0.x() + p_D0.y() * p_D0.y() > r_sq || p_D0.z() < 0.0 ||
+          p_D0.z() > space.height)
+        continue;
+      ++result.stats.evaluated_samples;
+      visitor.reach = &s.reach;
+      visitor.t = s.t;
+      visitor.sample_feasible = false;
+      detail::enumerate_ik(geometry_, p_D0, s.n_D0, params_.q6, visitor);
+      if (visitor.sample_feasible) ++result.stats.feasible_samples;
+    }
+  }
+  result.stats.ik_solutions = visitor.ik_solutions;
+  if (std::isfinite(visitor.best)) {
+    result.status = PlanStatus::Success;
+    result.q_f = visitor.q_best;
+    result.t_f = visitor.t_best;
+    result.cost = visitor.best;
+  }
+  result.stats.compute_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace catchsim

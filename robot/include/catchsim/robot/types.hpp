@@ -1,0 +1,30 @@
+#pragma once
+/// Joint-space types and the error type shared by every catchsim area.
+
+#include <Eigen/Core>
+
+#include <stdexcept>
+#include <string>
+
+namespace catchsim {
+
+/// Number of degrees of freedom: UR10 joints 1-6, then base x and y (the paper's q = [q_a, q_b]).
+inline constexpr int kDof = 8;
+inline constexpr int kArmDof = 6;
+inline constexpr int kBaseX = 6;
+inline constexpr int kBaseY = 7;
+inline constexpr double kPi = 3.14159265358979323846;
+
+using JointVector = Eigen::Matrix<double, kDof, 1>;
+using ArmVector = Eigen::Matrix<double, kArmDof, 1>;
+
+/// Bad input from a file, a flag or a caller: the message names the source, field and value.
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Formats a double with enough digits to round-trip, for error messages.
+std::string format_value(double v);
+
+}  // namespace catchsim

@@ -1,0 +1,103 @@
+#pragma once
+/// The branch enumeration behind solve_ik, shared with the discrete-search planner so that both use
+/// one IK. A visitor sees each joint angle as soon as it is known, in the order q1, q5, q3, q2, q4,
+/// and can cut the branch there; this is what lets the planner reject a sample at its first failing
+/// joint without a second copy of the kinematics.
+
+#include "catchsim/robot/ik.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace catchsim::detail {
+
+/// Geometry the enumeration needs, derived once from a RobotModel.
+struct UrIkGeometry {
+  double d1, a2, a3, d4, d5;
+  double d6_tool;        ///< d6 plus the tool offset: the catch point's distance from the wrist centre
+  double reach_sq;       ///< bound on |p05 - o1|^2 (a necessary condition, cheap to test first)
+};
+
+UrIkGeometry make_ik_geometry(const RobotModel& model);
+
+inline constexpr double kSingularSin = 1e-8;
+inline constexpr double kTwoPi = 6.283185307179586476925;
+
+/// What the geometry allowed, before the visitor's own decisions.
+struct IkEnumeration {
+  bool wrist_reachable = false;  ///< q1 has real roots
+  bool regular = false;          ///< some q1 root has sin q5 away from 0
+};
+
+/// Enumerates the arm solutions for a catch point p and unit normal n, both in DH frame 0.
+/// Angles come wrapped into [-pi, pi]; joint limits are the visitor's business.
+/// Visitor: bool joint(int index, double q) -> false cuts the branch; void solution(const ArmVector&).
+template <class Visitor>
+IkEnumeration enumerate_ik(const UrIkGeometry& g, const Eigen::Vector3d& p, const Eigen::Vector3d& n,
+                           double q6, Visitor& visitor) {
+  IkEnumeration out;
+  const Eigen::Vector3d p05 = p - g.d6_tool * n;
+  const double dz = p05.z() - g.d1;
+  const double r_sq = p05.x() * p05.x() + p05.y() * p05.y();
+  if (r_sq + dz * dz > g.reach_sq) return out;
+  const double d4_sq = g.d4 * g.d4;
+  if (r_sq <= d4_sq) return out;
+
+  // q1: the wrist centre lies at distance d4 along z1 = (s1, -c1, 0).
+  const double k = std::sqrt(r_sq - d4_sq);
+  ArmVector q;
+  q[5] = q6;
+  for (int i1 = 0; i1 < 2; ++i1) {
+    const double sk = i1 == 0 ? k : -k;
+    const double s1 = (g.d4 * p05.x() + sk * p05.y()) / r_sq;
+    const double c1 = (-g.d4 * p05.y() + sk * p05.x()) / r_sq;
+    const double q1 = std::atan2(s1, c1);
+    // q5: z1 . n = cos q5, because the tool axis is z5 = -s5 x4 + c5 y4 and y4 = z1.
+    const double c5 = std::clamp(s1 * n.x() - c1 * n.y(), -1.0, 1.0);
+    const double s5_abs = std::sqrt(1.0 - c5 * c5);
+    const bool singular = s5_abs < kSingularSin;
+    out.wrist_reachable = true;
+    if (singular) continue;
+    out.regular = true;
+    if (!visitor.joint(0, q1)) continue;
+    q[0] = q1;
+    const double q5_abs = std::atan2(s5_abs, c5);
+    for (int i5 = 0; i5 < 2; ++i5) {
+      const double s5 = i5 == 0 ? s5_abs : -s5_abs;
+      const double q5 = i5 == 0 ? q5_abs : -q5_abs;
+      if (!visitor.joint(4, q5)) continue;
+      q[4] = q5;
+      // x4 from n = -s5 x4 + c5 z1; q234 is its angle in the (x1, y1) plane, y1 = world z of D0.
+      const double x4x = (c5 * s1 - n.x()) / s5;
+      const double x4y = (-c5 * c1 - n.y()) / s5;
+      const double x4z = -n.z() / s5;
+      const double c234 = c1 * x4x + s1 * x4y;
+      const double s234 = x4z;
+      const double q234 = std::atan2(s234, c234);
+      // Frame 4 origin: p05 - d5 z4 with z4 = s234 x1 - c234 y1; planar 2R problem in (x1, y1).
+      const double u = c1 * p05.x() + s1 * p05.y() - g.d5 * s234;
+      const double v = dz + g.d5 * c234;
+      const double c3_raw = (u * u + v * v - g.a2 * g.a2 - g.a3 * g.a3) / (2.0 * g.a2 * g.a3);
+      if (std::abs(c3_raw) > 1.0 + 1e-12) continue;
+      const double c3 = std::clamp(c3_raw, -1.0, 1.0);
+      const double s3_abs = std::sqrt(1.0 - c3 * c3);
+      const double phi = std::atan2(v, u);
+      for (int i3 = 0; i3 < 2; ++i3) {
+        const double s3 = i3 == 0 ? s3_abs : -s3_abs;
+        const double q3 = std::atan2(s3, c3);
+        const double q2 = std::remainder(phi - std::atan2(g.a3 * s3, g.a2 + g.a3 * c3), kTwoPi);
+        const double q4 = std::remainder(q234 - q2 - q3, kTwoPi);
+        if (!visitor.joint(2, q3) || !visitor.joint(1, q2) || !visitor.joint(3, q4)) continue;
+        q[2] = q3;
+        q[1] = q2;
+        q[3] = q4;
+        visitor.solution(q);
+        // sin q3 = 0 gives one elbow solution, not two.
+        if (s3_abs == 0.0) break;
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace catchsim::detail

@@ -1,0 +1,78 @@
+#include "catchsim/robot/kinematics.hpp"
+
+#include <cmath>
+
+namespace catchsim {
+namespace {
+
+constexpr double kAlpha[6] = {kPi / 2, 0.0, 0.0, kPi / 2, -kPi / 2, 0.0};
+
+/// Standard DH link transform Rz(theta) Tz(d) Tx(a) Rx(alpha).
+Eigen::Isometry3d dh_link(double theta, double d, double a, double alpha) {
+  const double ct = std::cos(theta), st = std::sin(theta);
+  const double ca = std::cos(alpha), sa = std::sin(alpha);
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() << ct, -st * ca, st * sa,
+                st, ct * ca, -ct * sa,
+                0.0, sa, ca;
+  X.translation() << a * ct, a * st, d;
+  return X;
+}
+
+}  // namespace
+
+Eigen::Isometry3d arm_in_world(const RobotModel& model, double x_b, double y_b) {
+  Eigen::Isometry3d X_WA = Eigen::Isometry3d::Identity();
+  X_WA.translation() = Eigen::Vector3d(x_b, y_b, 0.0) + model.p_BA;
+  X_WA.linear() = Eigen::AngleAxisd(model.yaw_BA, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return X_WA;
+}
+
+Eigen::Isometry3d dh0_in_world(const RobotModel& model, double x_b, double y_b) {
+  Eigen::Isometry3d X_WD0 = arm_in_world(model, x_b, y_b);
+  X_WD0.linear() = X_WD0.linear() * Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return X_WD0;
+}
+
+std::array<Eigen::Isometry3d, 7> dh_frames_in_world(const RobotModel& model, const JointVector& q) {
+  const double d[6] = {model.dh.d1, 0.0, 0.0, model.dh.d4, model.dh.d5, model.dh.d6};
+  const double a[6] = {0.0, model.dh.a2, model.dh.a3, 0.0, 0.0, 0.0};
+  std::array<Eigen::Isometry3d, 7> X;
+  X[0] = dh0_in_world(model, q[kBaseX], q[kBaseY]);
+  for (int i = 0; i < 6; ++i) X[i + 1] = X[i] * dh_link(q[i], d[i], a[i], kAlpha[i]);
+  return X;
+}
+
+EndEffector forward_kinematics(const RobotModel& model, const JointVector& q,
+                               EndEffectorJacobian* J) {
+  const auto X = dh_frames_in_world(model, q);
+  EndEffector ee;
+  ee.n_W = X[6].linear().col(2);
+  ee.p_WE = X[6].translation() + model.tool_offset * ee.n_W;
+  if (J != nullptr) {
+    for (int i = 0; i < kArmDof; ++i) {
+      const Eigen::Vector3d z = X[i].linear().col(2);
+      J->J_p.col(i) = z.cross(ee.p_WE - X[i].translation());
+      J->J_n.col(i) = z.cross(ee.n_W);
+    }
+    J->J_p.col(kBaseX) = Eigen::Vector3d::UnitX();
+    J->J_p.col(kBaseY) = Eigen::Vector3d::UnitY();
+    J->J_n.col(kBaseX).setZero();
+    J->J_n.col(kBaseY).setZero();
+  }
+  return ee;
+}
+
+Eigen::Vector3d catch_point_in_arm(const RobotModel& model, const Eigen::Vector3d& p_WE, double x_b,
+                                   double y_b) {
+  return arm_in_world(model, x_b, y_b).inverse() * p_WE;
+}
+
+bool in_catch_space(const RobotModel& model, const Eigen::Vector3d& p_WE, double x_b, double y_b) {
+  const Eigen::Vector3d p_AE = catch_point_in_arm(model, p_WE, x_b, y_b);
+  const CatchSpace& c = model.catch_space;
+  return p_AE.x() * p_AE.x() + p_AE.y() * p_AE.y() <= c.radius * c.radius && p_AE.z() >= 0.0 &&
+         p_AE.z() <= c.height;
+}
+
+}  // namespace catchsim

@@ -1,0 +1,166 @@
+#include "catchsim/robot/trapezoid.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace catchsim {
+namespace {
+
+// Relative slack on the discriminant and on the cruise-speed bound, so that a q_f produced by
+// reach_interval at an end point is accepted by plan_ramp despite rounding.
+constexpr double kRelTol = 1e-12;
+
+/// Displacement of a ramp from v0 to v over duration t (Eqn 5 solved for q_f - q0).
+double ramp_displacement(double v0, double v, double t, double a_max) {
+  const double t_a = std::abs(v - v0) / a_max;
+  return 0.5 * (v + v0) * t_a + v * (t - t_a);
+}
+
+}  // namespace
+
+const char* to_string(RampStatus status) {
+  switch (status) {
+    case RampStatus::Ok: return "ok";
+    case RampStatus::NoRealSolution: return "no_real_solution";
+    case RampStatus::CruiseTooFast: return "cruise_too_fast";
+    case RampStatus::InvalidInput: return "invalid_input";
+  }
+  return "unknown";
+}
+
+double Ramp::position(double t) const {
+  if (t <= 0.0) return q0;
+  if (t <= t_accel) return q0 + v0 * t + 0.5 * accel * t * t;
+  const double q_a = q0 + v0 * t_accel + 0.5 * accel * t_accel * t_accel;
+  return q_a + v_cruise * (t - t_accel);
+}
+
+double Ramp::velocity(double t) const {
+  if (t <= 0.0) return v0;
+  if (t <= t_accel) return v0 + accel * t;
+  return v_cruise;
+}
+
+double Ramp::acceleration(double t) const { return t > 0.0 && t < t_accel ? accel : 0.0; }
+
+RampResult plan_ramp(double q0, double v0, double q_f, double t_f, const JointLimits& limits) {
+  RampResult out;
+  if (!std::isfinite(q0) || !std::isfinite(v0) || !std::isfinite(q_f) || !std::isfinite(t_f) ||
+      !(t_f > 0.0))
+    return out;
+  const double a = limits.qdd_max;
+  const double delta = q_f - q0;
+  // Accelerate when the target lies beyond where the current velocity would carry the joint.
+  const double excess = delta - v0 * t_f;
+  const double sign = excess >= 0.0 ? 1.0 : -1.0;
+  const double aT = a * t_f;
+  double disc = aT * aT - 2.0 * a * std::abs(excess);
+  if (disc < 0.0) {
+    if (disc < -kRelTol * aT * aT) {
+      out.status = RampStatus::NoRealSolution;
+      return out;
+    }
+    disc = 0.0;
+  }
+  // The smaller root keeps 0 <= t_a <= t_f; the larger one would need t_a > t_f.
+  const double dv = aT - std::sqrt(disc);
+  double v_f = v0 + sign * dv;
+  if (std::abs(v_f) > limits.qd_max) {
+    if (std::abs(v_f) > limits.qd_max * (1.0 + kRelTol)) {
+      out.status = RampStatus::CruiseTooFast;
+      return out;
+    }
+    v_f = std::copysign(limits.qd_max, v_f);
+  }
+  out.status = RampStatus::Ok;
+  out.ramp.q0 = q0;
+  out.ramp.v0 = v0;
+  out.ramp.t_final = t_f;
+  out.ramp.v_cruise = v_f;
+  out.ramp.accel = dv > 0.0 ? sign * a : 0.0;
+  out.ramp.t_accel = std::min(dv / a, t_f);
+  // Cruise so that q(t_f) = q_f exactly, absorbing rounding in the root; not when the cruise is so
+  // short that the division would amplify the rounding instead.
+  if (t_f - out.ramp.t_accel > 1e-6 * t_f) {
+    const double q_a = q0 + v0 * out.ramp.t_accel + 0.5 * out.ramp.accel * out.ramp.t_accel * out.ramp.t_accel;
+    out.ramp.v_cruise = (q_f - q_a) / (t_f - out.ramp.t_accel);
+  }
+  return out;
+}
+
+ReachInterval reach_interval(double q0, double v0, double t_f, const JointLimits& limits) {
+  const double a = limits.qdd_max;
+  const double v_hi = std::min(limits.qd_max, v0 + a * t_f);
+  const double v_lo = std::max(-limits.qd_max, v0 - a * t_f);
+  ReachInterval r;
+  if (v_lo > v_hi) return r;
+  r.lo = q0 + ramp_displacement(v0, v_lo, t_f, a);
+  r.hi = q0 + ramp_displacement(v0, v_hi, t_f, a);
+  return r;
+}
+
+double StopRamp::position(double t) const {
+  const double s = std::clamp(t, 0.0, t_stop);
+  return q0 + v0 * s + 0.5 * decel * s * s;
+}
+
+double StopRamp::velocity(double t) const {
+  if (t >= t_stop) return 0.0;
+  return v0 + decel * std::max(t, 0.0);
+}
+
+double StopRamp::acceleration(double t) const { return t >= 0.0 && t < t_stop ? decel : 0.0; }
+
+StopRamp plan_stop(double q, double v, const JointLimits& limits) {
+  StopRamp s;
+  s.q0 = q;
+  s.v0 = v;
+  s.decel = v > 0.0 ? -limits.qdd_max : (v < 0.0 ? limits.qdd_max : 0.0);
+  s.t_stop = std::abs(v) / limits.qdd_max;
+  return s;
+}
+
+void CatchTrajectory::sample(double t, JointVector& q, JointVector& qd, JointVector& qdd) const {
+  for (int i = 0; i < kDof; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    if (t <= t_final) {
+      q[i] = ramps[k].position(t);
+      qd[i] = ramps[k].velocity(t);
+      qdd[i] = ramps[k].acceleration(t);
+    } else {
+      q[i] = stops[k].position(t - t_final);
+      qd[i] = stops[k].velocity(t - t_final);
+      qdd[i] = stops[k].acceleration(t - t_final);
+    }
+  }
+}
+
+bool CatchTrajectory::stops_within_limits(const RobotModel& model) const {
+  for (int i = 0; i < kDof; ++i) {
+    const double q = stops[static_cast<std::size_t>(i)].final_position();
+    if (q < model.limits(i).q_min || q > model.limits(i).q_max) return false;
+  }
+  return true;
+}
+
+CatchTrajectoryResult plan_catch_trajectory(const RobotModel& model, const JointVector& q0,
+                                            const JointVector& qd0, const JointVector& q_f,
+                                            double t_f) {
+  CatchTrajectoryResult out;
+  out.trajectory.t_final = t_f;
+  for (int i = 0; i < kDof; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const RampResult r = plan_ramp(q0[i], qd0[i], q_f[i], t_f, model.limits(i));
+    if (r.status != RampStatus::Ok) {
+      out.status = r.status;
+      out.failed_joint = i;
+      return out;
+    }
+    out.trajectory.ramps[k] = r.ramp;
+    out.trajectory.stops[k] = plan_stop(q_f[i], r.ramp.v_cruise, model.limits(i));
+  }
+  out.status = RampStatus::Ok;
+  return out;
+}
+
+}  // namespace catchsim

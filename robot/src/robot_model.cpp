@@ -165,6 +165,9 @@ RobotModel load_robot_model(const std::string& path) {
     root = json::parse(in);
   } catch (const json::parse_error& e) {
     throw InputError(path + ": malformed JSON at byte " + std::to_string(e.byte) + ": " + e.what());
+  } catch (const json::exception& e) {
+    // For example a number beyond double range such as 1e999.
+    throw InputError(path + ": unreadable JSON: " + e.what());
   }
   Fields top(root, path, "");
   top.only({"name", "ur10_dh", "arm_mount", "tool_offset", "q6_fixed_deg", "catch_space", "joints",

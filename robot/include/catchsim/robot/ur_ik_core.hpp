@@ -53,8 +53,10 @@ IkEnumeration enumerate_ik(const UrIkGeometry& g, const Eigen::Vector3d& p, cons
     const double c1 = (-g.d4 * p05.y() + sk * p05.x()) / r_sq;
     const double q1 = std::atan2(s1, c1);
     // q5: z1 . n = cos q5, because the tool axis is z5 = -s5 x4 + c5 y4 and y4 = z1.
-    const double c5 = std::clamp(s1 * n.x() - c1 * n.y(), -1.0, 1.0);
-    const double s5_abs = std::sqrt(1.0 - c5 * c5);
+    // |n x z1| rather than sqrt(1 - c5^2), which loses half the digits near the singularity.
+    const double c5 = s1 * n.x() - c1 * n.y();
+    const double nx1 = c1 * n.x() + s1 * n.y();
+    const double s5_abs = std::sqrt(n.z() * n.z() + nx1 * nx1);
     const bool singular = s5_abs < kSingularSin;
     out.wrist_reachable = true;
     if (singular) continue;

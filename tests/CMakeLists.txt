@@ -1,0 +1,15 @@
+find_package(GTest REQUIRED)
+
+add_executable(catchsim_tests
+  kinematics_test.cpp
+  trapezoid_test.cpp
+  catch_problem_test.cpp
+  planners_test.cpp
+  robot_model_test.cpp)
+target_compile_definitions(catchsim_tests PRIVATE CATCHSIM_ASSETS_DIR="${CATCHSIM_ASSETS_DIR}")
+target_link_libraries(catchsim_tests PRIVATE catchsim::engine GTest::gtest GTest::gmock GTest::gtest_main)
+
+include(GoogleTest)
+gtest_discover_tests(catchsim_tests DISCOVERY_TIMEOUT 60)
+
+add_test(NAME cli_smoke COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:catchsim>)

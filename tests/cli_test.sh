@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# Smoke tests of the catchsim command line: help, the main job on a small input, bad input.
+# Usage: cli_test.sh CATCHSIM_BINARY
+set -u
+bin=$1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fails=0
+passes=0
+
+# expect CODE PATTERN -- command...: the exit code must be CODE and the output must match PATTERN.
+expect() {
+  local code=$1 pattern=$2
+  shift 3
+  local out rc
+  out=$("$@" 2>&1)
+  rc=$?
+  if [[ $rc -ne $code ]] || ! grep -qE -- "$pattern" <<<"$out"; then
+    echo "FAIL: $* -> exit $rc (want $code), output lacks /$pattern/:"
+    sed 's/^/    /' <<<"$out" | head -20
+    fails=$((fails + 1))
+  else
+    passes=$((passes + 1))
+  fi
+}
+
+expect 0 "bench-planners" -- "$bin" --help
+expect 0 "--throws INT:POSITIVE=9000" -- "$bin" bench-planners --help
+expect 0 "--seed UINT=1" -- "$bin" bench-planners --help
+expect 0 "ds\(DX,DY,DT\)" -- "$bin" bench-planners --help
+expect 2 "" -- "$bin"
+expect 2 "--bogus" -- "$bin" bench-planners --bogus
+expect 2 "throws" -- "$bin" bench-planners --throws -5
+expect 2 "unknown planner 'rrt'" -- "$bin" bench-planners --throws 5 --planners "ds;rrt"
+expect 2 "cannot open robot description" -- "$bin" --robot "$tmp/none.json" bench-planners --throws 5
+
+# The main job on a small set: a table with every planner and the paper's numbers beside them.
+expect 0 "DS\(0.05,0.05,0.05\) .*99.49 %" -- "$bin" bench-planners --throws 100 --json "$tmp/b.json"
+expect 0 "\"planner\": \"SQP\"" -- cat "$tmp/b.json"
+expect 0 "\"throws\": 100" -- cat "$tmp/b.json"
+
+# The user's own throws; bad lines are reported by number and nothing is run.
+printf 'px,py,pz,vx,vy,vz\n2.0,2.2,1.4,-2.2,-2.4,3.3\n' >"$tmp/good.csv"
+expect 0 "1 throws" -- "$bin" bench-planners --throws-file "$tmp/good.csv" --planners ds
+printf 'px,py,pz,vx,vy,vz\n2.0,2.2,1.4,-2.2,-2.4,3.3\n1,2,x,4,5,6\n1,2,3\n' >"$tmp/bad.csv"
+expect 2 "bad.csv:3: column pz: 'x' is not a finite number" -- "$bin" bench-planners --throws-file "$tmp/bad.csv"
+expect 2 "bad.csv:4: expected 6 values, got 3" -- "$bin" bench-planners --throws-file "$tmp/bad.csv"
+printf 'x,y,z\n' >"$tmp/hdr.csv"
+expect 2 "hdr.csv:1: expected the header" -- "$bin" bench-planners --throws-file "$tmp/hdr.csv"
+expect 2 "nan' is not a finite number" -- "$bin" bench-planners --throws-file "$tmp/good.csv" --planners "sqp:t_init=nan"
+
+# A JSON path that cannot be written fails clearly and leaves nothing behind.
+expect 2 "cannot write" -- "$bin" bench-planners --throws 3 --planners ds --json "$tmp/no/such/dir/b.json"
+
+echo "cli: $passes passed, $fails failed"
+[[ $fails -eq 0 ]]

@@ -1,0 +1,203 @@
+#include "catchsim/engine/bench_planners.hpp"
+#include "catchsim/planners/discrete_search.hpp"
+#include "catchsim/planners/planner.hpp"
+#include "catchsim/robot/ik.hpp"
+#include "catchsim/robot/kinematics.hpp"
+#include "test_support.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+namespace catchsim {
+namespace {
+
+using testing::robot;
+using ::testing::HasSubstr;
+
+CatchProblem table1_problem(std::uint64_t seed, std::uint64_t index) {
+  const BallThrow t = table1_throw(robot(), Table1ThrowParams{}, seed, index);
+  CatchProblem p;
+  p.ball = BallParabola::ballistic(t.p, t.v);
+  p.q0 = robot().q_start;
+  return p;
+}
+
+// ---- One conformance suite for every planner (same cases, success counts) ----
+
+class PlannerConformance : public ::testing::TestWithParam<std::string> {
+ protected:
+  std::unique_ptr<Planner> planner = make_planner(GetParam(), robot());
+};
+
+TEST_P(PlannerConformance, CatchesTable1ThrowsAndEverySuccessVerifies) {
+  const int n = testing::scaled(300);
+  int successes = 0;
+  for (int i = 0; i < n; ++i) {
+    const CatchProblem p = table1_problem(testing::test_seed(), static_cast<std::uint64_t>(i));
+    const PlanResult r = planner->plan(p);
+    if (r.status != PlanStatus::Success) continue;
+    ++successes;
+    const CatchVerification v = verify_catch(robot(), p, r.q_f, r.t_f);
+    EXPECT_TRUE(v.ok) << planner->name() << " throw " << i << ": " << v.failure;
+    EXPECT_NEAR(r.cost, catch_cost(p, r.q_f), 1e-12);
+    EXPECT_TRUE(check_feasibility(robot(), p, r.q_f, r.t_f).ok());
+  }
+  EXPECT_GE(successes, n * 97 / 100) << planner->name();
+}
+
+TEST_P(PlannerConformance, BallOutOfReachIsNotCaught) {
+  CatchProblem p;
+  p.q0 = robot().q_start;
+  // Lands 6 m away from the robot, never within reach.
+  p.ball = BallParabola::ballistic({6, -6, 1.5}, {1, -1, 2});
+  const PlanResult r = planner->plan(p);
+  EXPECT_NE(r.status, PlanStatus::Success);
+}
+
+TEST_P(PlannerConformance, BallBelowTheFloorHasNoPlan) {
+  CatchProblem p;
+  p.q0 = robot().q_start;
+  p.ball = BallParabola::ballistic({0.5, 0.5, -0.1}, {0, 0, -1});
+  EXPECT_NE(planner->plan(p).status, PlanStatus::Success);
+}
+
+TEST_P(PlannerConformance, IsDeterministic) {
+  const CatchProblem p = table1_problem(7, 3);
+  const PlanResult a = planner->plan(p);
+  const PlanResult b = make_planner(GetParam(), robot())->plan(p);
+  EXPECT_EQ(a.status, b.status);
+  EXPECT_EQ(a.t_f, b.t_f);
+  EXPECT_EQ(a.cost, b.cost);
+  for (int i = 0; i < kDof; ++i) EXPECT_EQ(a.q_f[i], b.q_f[i]);
+}
+
+TEST_P(PlannerConformance, NanBallStateIsAnInputError) {
+  CatchProblem p = table1_problem(1, 0);
+  p.ball.a2.x() = std::nan("");
+  try {
+    planner->plan(p);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("ball.a2[0]"));
+    EXPECT_THAT(e.what(), HasSubstr("nan"));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(AllPlanners, PlannerConformance, ::testing::Values("ds", "sqp"),
+                         [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });
+
+// ---- DS against an exhaustive search over the same grid ----
+
+struct Exhaustive {
+  bool found = false;
+  double cost = std::numeric_limits<double>::infinity();
+  JointVector q_f;
+  double t_f = 0.0;
+};
+
+/// Algorithm 1 verbatim: every grid sample, the public IK, the shared feasibility and cost.
+Exhaustive exhaustive_search(const CatchProblem& p, const DiscreteSearchParams& g) {
+  const RobotModel& m = robot();
+  Exhaustive best;
+  const long nx = static_cast<long>(std::floor(g.range_x / g.dx + 1e-9));
+  const long ny = static_cast<long>(std::floor(g.range_y / g.dy + 1e-9));
+  const long nt = static_cast<long>(std::floor(catch_horizon(p, g.t_cap) / g.dt + 1e-9));
+  for (long ix = -nx; ix <= nx; ++ix)
+    for (long iy = -ny; iy <= ny; ++iy)
+      for (long k = 1; k <= nt; ++k) {
+        const double x = p.q0[kBaseX] + static_cast<double>(ix) * g.dx;
+        const double y = p.q0[kBaseY] + static_cast<double>(iy) * g.dy;
+        const double t = static_cast<double>(k) * g.dt;
+        const IkSolutions s = solve_ik(m, {p.ball.position(t), -p.ball.velocity(t), x, y}, g.q6);
+        for (int b = 0; b < s.count; ++b) {
+          JointVector q;
+          q.head<kArmDof>() = s.q[static_cast<std::size_t>(b)];
+          q[kBaseX] = x;
+          q[kBaseY] = y;
+          if (!check_feasibility(m, p, q, t).ok()) continue;
+          const double c = catch_cost(p, q);
+          if (c < best.cost) best = {true, c, q, t};
+        }
+      }
+  return best;
+}
+
+void expect_same_optimum(const DiscreteSearchParams& params, int throws, std::uint64_t seed) {
+  DiscreteSearchPlanner ds(robot(), params);
+  int solved = 0;
+  for (int i = 0; i < throws; ++i) {
+    const CatchProblem p = table1_problem(seed, static_cast<std::uint64_t>(i));
+    const PlanResult r = ds.plan(p);
+    const Exhaustive e = exhaustive_search(p, params);
+    ASSERT_EQ(r.status == PlanStatus::Success, e.found) << "throw " << i;
+    if (!e.found) continue;
+    ++solved;
+    EXPECT_NEAR(r.cost, e.cost, 1e-12 * (1 + e.cost)) << "throw " << i;
+    EXPECT_EQ(r.t_f, e.t_f) << "throw " << i;
+    EXPECT_LT((r.q_f - e.q_f).norm(), 1e-9) << "throw " << i;
+  }
+  EXPECT_GT(solved, throws / 2);
+}
+
+TEST(DiscreteSearch, SameOptimumAsExhaustiveOnATinyGrid) {
+  DiscreteSearchParams g;
+  g.dx = g.dy = 0.1;
+  g.dt = 0.1;
+  g.range_x = g.range_y = 0.2;
+  g.q6 = robot().q6_fixed;
+  expect_same_optimum(g, testing::scaled(200), testing::test_seed());
+}
+
+TEST(DiscreteSearch, SameOptimumAsExhaustiveOnThePapersGrid) {
+  DiscreteSearchParams g;
+  g.q6 = robot().q6_fixed;
+  expect_same_optimum(g, testing::scaled(60), testing::test_seed() + 1);
+}
+
+TEST(DiscreteSearch, GridMatchesThePaper) {
+  // [-0.35, 0.35]^2 at 0.05 is 15 x 15 offsets; t_f in (0, 1] at 0.05 is 20 times.
+  DiscreteSearchPlanner ds(robot(), DiscreteSearchParams{});
+  CatchProblem p = table1_problem(1, 0);
+  p.ball = BallParabola::ballistic({0.5, 0.5, 20.0}, {0, 0, 0});  // high enough for a 1 s horizon
+  EXPECT_EQ(ds.plan(p).stats.grid_samples, 15 * 15 * 20);
+  EXPECT_EQ(ds.name(), "DS(0.05,0.05,0.05)");
+}
+
+// ---- Bad input: every message names the value ----
+
+void expect_input_error(const std::string& spec, const std::string& fragment) {
+  try {
+    make_planner(spec, robot());
+    ADD_FAILURE() << "expected InputError for '" << spec << "'";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr(fragment)) << "spec '" << spec << "'";
+  }
+}
+
+TEST(PlannerSpec, BadSpecsAreClearErrors) {
+  expect_input_error("ds:dx=-0.05", "dx must be finite and > 0, got -0.05");
+  expect_input_error("ds(0.1,0,0.05)", "dy must be finite and > 0, got 0");
+  expect_input_error("ds:dt=0", "dt must be finite and > 0, got 0");
+  expect_input_error("ds:dt=2,t_cap=1", "empty sample space");
+  expect_input_error("ds:range=-1", "range_x must be finite and >= 0, got -1");
+  expect_input_error("ds:dx=abc", "'abc' is not a finite number");
+  expect_input_error("ds:dz=0.1", "unknown parameter 'dz'");
+  expect_input_error("ds:dx=1e-6,dy=1e-6", "exceeds the cap");
+  expect_input_error("ds(0.1,0.1)", "expected ds(dx,dy,dt)");
+  expect_input_error("rrt", "unknown planner 'rrt'");
+  expect_input_error("sqp:max_evals=0", "max_evals");
+  expect_input_error("sqp:t_init=nan", "'nan' is not a finite number");
+}
+
+TEST(PlannerSpec, ParsesNamesAndParameters) {
+  EXPECT_EQ(make_planner("ds", robot())->name(), "DS(0.05,0.05,0.05)");
+  EXPECT_EQ(make_planner("DS(0.10,0.10,0.05)", robot())->name(), "DS(0.10,0.10,0.05)");
+  EXPECT_EQ(make_planner("ds:dt=0.01", robot())->name(), "DS(0.05,0.05,0.01)");
+  EXPECT_EQ(make_planner("sqp:max_evals=50", robot())->name(), "SQP");
+}
+
+}  // namespace
+}  // namespace catchsim

@@ -1,0 +1,34 @@
+#pragma once
+// Shared helpers for the catchsim tests: the robot model, seeded counts from the environment.
+
+#include "catchsim/robot/robot_model.hpp"
+
+#include <cstdint>
+#include <cstdlib>
+#include <string>
+
+namespace catchsim::testing {
+
+inline std::string asset(const std::string& relative) {
+  return std::string(CATCHSIM_ASSETS_DIR) + "/" + relative;
+}
+
+inline const RobotModel& robot() {
+  static const RobotModel model = load_robot_model(asset("robot/ur10_ridgeback.json"));
+  return model;
+}
+
+/// Seeded sweeps take their seed and count from the environment, so a failure can be rerun or a
+/// sweep made longer: CATCHSIM_TEST_SEED, CATCHSIM_TEST_SCALE (multiplies every count).
+inline std::uint64_t test_seed() {
+  const char* s = std::getenv("CATCHSIM_TEST_SEED");
+  return s != nullptr ? std::strtoull(s, nullptr, 10) : 20261213u;
+}
+
+inline int scaled(int count) {
+  const char* s = std::getenv("CATCHSIM_TEST_SCALE");
+  const double k = s != nullptr ? std::strtod(s, nullptr) : 1.0;
+  return static_cast<int>(count * (k > 0.0 ? k : 1.0));
+}
+
+}  // namespace catchsim::testing

@@ -1,0 +1,126 @@
+#include "catchsim/engine/random.hpp"
+#include "catchsim/robot/trapezoid.hpp"
+#include "test_support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace catchsim {
+namespace {
+
+const JointLimits kArm{-kPi, kPi, 86.0 * kPi / 180.0, 458.0 * kPi / 180.0};
+
+TEST(Ramp, ReachesTargetExactlyWithinLimits) {
+  Rng rng(testing::test_seed(), 0, 3);
+  const int count = testing::scaled(20000);
+  int ok = 0;
+  for (int i = 0; i < count; ++i) {
+    const JointLimits lim{-10, 10, rng.uniform(0.2, 2.0), rng.uniform(0.5, 10.0)};
+    const double q0 = rng.uniform(-1, 1), v0 = rng.uniform(-lim.qd_max, lim.qd_max);
+    const double tf = rng.uniform(0.02, 1.5);
+    const ReachInterval reach = reach_interval(q0, v0, tf, lim);
+    ASSERT_LE(reach.lo, reach.hi);
+    const double qf = rng.uniform(reach.lo, reach.hi);
+    const RampResult r = plan_ramp(q0, v0, qf, tf, lim);
+    ASSERT_EQ(r.status, RampStatus::Ok) << "q0=" << q0 << " v0=" << v0 << " qf=" << qf << " tf=" << tf;
+    const Ramp& p = r.ramp;
+    EXPECT_NEAR(p.position(tf), qf, 1e-12);
+    EXPECT_EQ(p.position(0.0), q0);
+    EXPECT_EQ(p.velocity(0.0), v0);
+    EXPECT_GE(p.t_accel, 0.0);
+    EXPECT_LE(p.t_accel, tf);
+    EXPECT_LE(std::abs(p.v_cruise), lim.qd_max * (1 + 1e-12));
+    // Acceleration never above the limit, velocity continuous at the phase change.
+    for (int k = 0; k <= 100; ++k) EXPECT_LE(std::abs(p.acceleration(tf * k / 100.0)), lim.qdd_max);
+    const double eps = 1e-9;
+    EXPECT_NEAR(p.velocity(p.t_accel - eps), p.velocity(p.t_accel + eps), 2 * eps * lim.qdd_max + 1e-9);
+    // Position is the integral of velocity: midpoint rule over a fine grid.
+    double integral = q0;
+    const int steps = 2000;
+    for (int k = 0; k < steps; ++k) integral += p.velocity((k + 0.5) * tf / steps) * tf / steps;
+    EXPECT_NEAR(integral, qf, 1e-3 * lim.qd_max * tf + 1e-6);
+    ++ok;
+  }
+  EXPECT_EQ(ok, count);
+}
+
+TEST(Ramp, ReachIntervalIsExactlyWhatPlanRampAccepts) {
+  Rng rng(testing::test_seed(), 0, 4);
+  for (int i = 0; i < testing::scaled(5000); ++i) {
+    const double q0 = rng.uniform(-1, 1), v0 = rng.uniform(-1.5, 1.5), tf = rng.uniform(0.05, 1.0);
+    const ReachInterval reach = reach_interval(q0, v0, tf, kArm);
+    for (double qf : {reach.lo, reach.hi})
+      EXPECT_EQ(plan_ramp(q0, v0, qf, tf, kArm).status, RampStatus::Ok);
+    const double out = 1e-6 * (1.0 + std::abs(reach.hi - reach.lo));
+    EXPECT_NE(plan_ramp(q0, v0, reach.hi + out, tf, kArm).status, RampStatus::Ok);
+    EXPECT_NE(plan_ramp(q0, v0, reach.lo - out, tf, kArm).status, RampStatus::Ok);
+  }
+}
+
+TEST(Ramp, InfeasibleCasesAreReported) {
+  const JointLimits lim{-10, 10, 10.0, 1.0};
+  // From rest with a = 1 the farthest point at t = 1 is 0.5: a real root does not exist beyond.
+  EXPECT_EQ(plan_ramp(0, 0, 0.6, 1.0, lim).status, RampStatus::NoRealSolution);
+  EXPECT_EQ(plan_ramp(0, 0, 0.5, 1.0, lim).status, RampStatus::Ok);
+  // A slow joint: reachable in time only with a cruise above qd_max.
+  const JointLimits slow{-10, 10, 0.3, 1.0};
+  EXPECT_EQ(plan_ramp(0, 0, 0.4, 1.0, slow).status, RampStatus::CruiseTooFast);
+  EXPECT_EQ(plan_ramp(0, 0, 0.25, 1.0, slow).status, RampStatus::Ok);
+  EXPECT_EQ(plan_ramp(0, 0, 0.1, 0.0, lim).status, RampStatus::InvalidInput);
+  EXPECT_EQ(plan_ramp(0, 0, 0.1, -1.0, lim).status, RampStatus::InvalidInput);
+  EXPECT_EQ(plan_ramp(std::nan(""), 0, 0.1, 1.0, lim).status, RampStatus::InvalidInput);
+  // A joint moving at +1 cannot be back at 0 after 0.5 s with a = 1.
+  EXPECT_EQ(plan_ramp(0, 1.0, -0.1, 0.5, lim).status, RampStatus::NoRealSolution);
+}
+
+TEST(Ramp, HandComputedDeceleration) {
+  // v0 = 1, a = 2, t_f = 1, target 0.75: excess -0.25 -> dv = 2 - sqrt(4 - 1) -> v_f = sqrt(3) - 1.
+  const JointLimits lim{-10, 10, 5.0, 2.0};
+  const RampResult r = plan_ramp(0.0, 1.0, 0.75, 1.0, lim);
+  ASSERT_EQ(r.status, RampStatus::Ok);
+  EXPECT_NEAR(r.ramp.v_cruise, std::sqrt(3.0) - 1.0, 1e-12);
+  EXPECT_EQ(r.ramp.accel, -2.0);
+  EXPECT_NEAR(r.ramp.t_accel, (2.0 - std::sqrt(3.0)) / 2.0, 1e-12);
+}
+
+TEST(StopRamp, DeceleratesToRestWithinLimits) {
+  Rng rng(testing::test_seed(), 0, 5);
+  for (int i = 0; i < 1000; ++i) {
+    const double q = rng.uniform(-1, 1), v = rng.uniform(-kArm.qd_max, kArm.qd_max);
+    const StopRamp s = plan_stop(q, v, kArm);
+    EXPECT_NEAR(s.t_stop, std::abs(v) / kArm.qdd_max, 1e-15);
+    EXPECT_EQ(s.velocity(s.t_stop), 0.0);
+    EXPECT_EQ(s.velocity(s.t_stop + 1.0), 0.0);
+    EXPECT_NEAR(s.final_position(), q + v * std::abs(v) / (2 * kArm.qdd_max), 1e-12);
+    double prev = std::abs(v);
+    for (int k = 0; k <= 50; ++k) {
+      const double t = s.t_stop * k / 50.0;
+      EXPECT_LE(std::abs(s.acceleration(t)), kArm.qdd_max);
+      EXPECT_LE(std::abs(s.velocity(t)), prev + 1e-15);
+      prev = std::abs(s.velocity(t));
+    }
+  }
+}
+
+TEST(CatchTrajectory, RampsThenStopsForAllJoints) {
+  const RobotModel& m = testing::robot();
+  JointVector qf = m.q_start;
+  qf[0] += 0.2;
+  qf[kBaseX] += 0.1;
+  const auto r = plan_catch_trajectory(m, m.q_start, JointVector::Zero(), qf, 0.6);
+  ASSERT_EQ(r.status, RampStatus::Ok);
+  JointVector q, qd, qdd;
+  r.trajectory.sample(0.6, q, qd, qdd);
+  EXPECT_LT((q - qf).norm(), 1e-12);
+  r.trajectory.sample(5.0, q, qd, qdd);
+  EXPECT_EQ(qd.norm(), 0.0);
+  EXPECT_TRUE(r.trajectory.stops_within_limits(m));
+  qf[1] += 3.0;
+  const auto bad = plan_catch_trajectory(m, m.q_start, JointVector::Zero(), qf, 0.6);
+  EXPECT_NE(bad.status, RampStatus::Ok);
+  EXPECT_EQ(bad.failed_joint, 1);
+}
+
+}  // namespace
+}  // namespace catchsim

@@ -86,6 +86,25 @@ TEST_P(PlannerConformance, NanBallStateIsAnInputError) {
   }
 }
 
+TEST_P(PlannerConformance, FittedParabolaWithHorizontalDrift) {
+  // A fitted parabola (Eqn 2) can have horizontal a0, e.g. from drag; the normal must still be
+  // -b_v(t_f), not the drag-free direction. Built so that the start catch point is hit at 0.5 s.
+  const RobotModel& m = robot();
+  const EndEffector ee = forward_kinematics(m, m.q_start);
+  CatchProblem p;
+  p.q0 = m.q_start;
+  p.ball.a0 = Eigen::Vector3d(0.4, 0.4, -0.5 * kGravity);
+  const double t = 0.5;
+  const Eigen::Vector3d v_t = -4.5 * ee.n_W;
+  p.ball.a1 = v_t - 2.0 * p.ball.a0 * t;
+  p.ball.a2 = ee.p_WE - (p.ball.a0 * t + p.ball.a1) * t;
+  const PlanResult r = planner->plan(p);
+  ASSERT_EQ(r.status, PlanStatus::Success) << planner->name();
+  const CatchVerification v = verify_catch(m, p, r.q_f, r.t_f);
+  EXPECT_TRUE(v.ok) << v.failure;
+  EXPECT_LT(v.normal_error, 1e-6);
+}
+
 INSTANTIATE_TEST_SUITE_P(AllPlanners, PlannerConformance, ::testing::Values("ds", "sqp"),
                          [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });
 

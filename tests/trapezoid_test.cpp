@@ -58,6 +58,21 @@ TEST(Ramp, ReachIntervalIsExactlyWhatPlanRampAccepts) {
   }
 }
 
+TEST(Ramp, AcceptsReachEndPointsWhereTheRootIsIllConditioned) {
+  // Found in review: near t_a = t_f the root's velocity error is ~1e-8 and a velocity test
+  // rejected these end points.
+  const double q0 = 2.9245020105115587, v0 = 0.70219325999090754;
+  const ReachInterval r = reach_interval(q0, v0, 0.1, kArm);
+  const RampResult hi = plan_ramp(q0, v0, r.hi, 0.1, kArm);
+  ASSERT_EQ(hi.status, RampStatus::Ok);
+  EXPECT_LE(std::abs(hi.ramp.v_cruise), kArm.qd_max);
+  const JointLimits base{-2, 2, 0.9, 1.5};
+  const double b0 = -0.83791011909189594, bv = 0.25062983501325231, t = 4.3185e-4;
+  const ReachInterval rb = reach_interval(b0, bv, t, base);
+  EXPECT_EQ(plan_ramp(b0, bv, rb.lo, t, base).status, RampStatus::Ok);
+  EXPECT_EQ(plan_ramp(b0, bv, rb.hi, t, base).status, RampStatus::Ok);
+}
+
 TEST(Ramp, InfeasibleCasesAreReported) {
   const JointLimits lim{-10, 10, 10.0, 1.0};
   // From rest with a = 1 the farthest point at t = 1 is 0.5: a real root does not exist beyond.

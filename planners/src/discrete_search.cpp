@@ -17,6 +17,17 @@ constexpr long kMaxGridSamples = 50'000'000;
 // the partial sums can never discard the grid's true optimum.
 constexpr double kPruneSlack = 1e-12;
 
+/// cos/sin of the centre and cos of the half-width of [lo, hi] intersected with the limits; a
+/// window wider than a turn never rejects (cos half-width = -2).
+std::array<double, 3> angular_window(const ReachInterval& reach, const JointLimits& lim) {
+  const double lo = std::max(reach.lo, lim.q_min), hi = std::min(reach.hi, lim.q_max);
+  if (lo > hi) return {1.0, 0.0, 2.0};  // empty: rejects every angle
+  const double half = 0.5 * (hi - lo);
+  if (half >= kPi) return {1.0, 0.0, -2.0};
+  const double mid = 0.5 * (hi + lo);
+  return {std::cos(mid), std::sin(mid), std::cos(half)};
+}
+
 /// Number of grid points k*step in (0, limit] (or [-limit, limit] per side), robust to rounding.
 long steps_within(double limit, double step) {
   return static_cast<long>(std::floor(limit / step + 1e-9));
@@ -98,6 +109,23 @@ struct BoundedVisitor {
   bool sample_feasible = false;
 
   static constexpr int kDepth[kArmDof] = {0, 3, 2, 4, 1, 0};  // visiting order q1, q5, q3, q2, q4
+  const std::array<double, 3>* window_q1 = nullptr;
+  const std::array<double, 3>* window_q5 = nullptr;
+  Eigen::Matrix<double, kArmDof, 1> cos_q0, sin_q0;
+
+  /// Cuts from sin and cos alone what joint() would cut, with slack on the safe side of rounding:
+  /// q1 and q5 outside their reach window (cos(q - mid) < cos(half)); and any of q1, q5, q3 whose
+  /// cost alone overruns the remaining budget, since (q - q0)^2 <= b implies cos(q - q0) >= 1 - b/2.
+  bool precheck(int i, double s, double c) const {
+    if (i != 2) {
+      const std::array<double, 3>& w = *(i == 0 ? window_q1 : window_q5);
+      if (c * w[0] + s * w[1] < w[2] - 1e-9) return false;
+    }
+    if (!(best < kInf) || problem.weights.arm <= 0.0) return true;
+    const double budget =
+        (best * (1.0 + kPruneSlack) - bound - partial[kDepth[i]]) / problem.weights.arm;
+    return c * cos_q0[i] + s * sin_q0[i] >= 1.0 - 0.5 * budget - 1e-9;
+  }
 
   bool joint(int i, double angle) {
     const JointLimits& lim = model.limits(i);
@@ -146,6 +174,8 @@ PlanResult DiscreteSearchPlanner::plan(const CatchProblem& problem) {
     for (int i = 0; i < kDof; ++i)
       s.reach[static_cast<std::size_t>(i)] = reach_interval(q0[i], problem.qd0[i], s.t, model_.limits(i));
     if (!joint_end_feasible(s.reach[5], model_.limits(5), params_.q6)) continue;
+    s.window_q1 = angular_window(s.reach[0], model_.limits(0));
+    s.window_q5 = angular_window(s.reach[4], model_.limits(4));
     s.p_W = problem.ball.position(s.t);
     s.c_D0 = R_D0W_ * (s.p_W - model_.p_BA);
     s.n_D0 = R_D0W_ * (-v / speed);
@@ -158,6 +188,10 @@ PlanResult DiscreteSearchPlanner::plan(const CatchProblem& problem) {
   const double r_sq = space.radius * space.radius;
   BoundedVisitor visitor(model_, problem);
   visitor.candidate = q0;
+  for (int i = 0; i < kArmDof; ++i) {
+    visitor.cos_q0[i] = std::cos(q0[i]);
+    visitor.sin_q0[i] = std::sin(q0[i]);
+  }
   visitor.candidate[5] = params_.q6;
   for (const BaseOffset& off : offsets_) {
     const double base_cost = problem.weights.base * off.dist_sq + q6_cost;
@@ -181,6 +215,8 @@ PlanResult DiscreteSearchPlanner::plan(const CatchProblem& problem) {
         continue;
       ++result.stats.evaluated_samples;
       visitor.reach = &s.reach;
+      visitor.window_q1 = &s.window_q1;
+      visitor.window_q5 = &s.window_q5;
       visitor.t = s.t;
       visitor.sample_feasible = false;
       detail::enumerate_ik(geometry_, p_D0, s.n_D0, params_.q6, visitor);

@@ -41,18 +41,18 @@ constexpr double kMinCatchTime = 1e-3;
 
 /// Everything the objective and constraints need at one point x = (q_f, t_f), computed once per x.
 struct Evaluation {
-  Evaluation(const RobotModel& m, const CatchProblem& p, const Eigen::Vector3d& e)
-      : model(m), problem(p), e1(e) {}
+  Evaluation(const RobotModel& m, const CatchProblem& p) : model(m), problem(p) {}
   const RobotModel& model;
   const CatchProblem& problem;
-  Eigen::Vector3d e1;  ///< horizontal unit vector perpendicular to the ball's velocity at all times
   double x[kVars] = {};
   bool valid = false;
   int evaluations = 0;
 
   EndEffector ee;
   EndEffectorJacobian J;
-  Eigen::Vector3d b_p, b_v, v_hat, dv_hat, e2, de2;
+  /// e1, e2 span the plane normal to the ball's velocity at t: e1 = z x v / |z x v| (horizontal),
+  /// e2 = v_hat x e1; with their time derivatives, for a parabola with any a0 (a fitted one drifts).
+  Eigen::Vector3d b_p, b_v, v_hat, dv_hat, e1, de1, e2, de2;
 
   void update(const double* xs) {
     if (valid && std::equal(xs, xs + kVars, x)) return;
@@ -67,8 +67,18 @@ struct Evaluation {
     v_hat = b_v / speed;
     const Eigen::Vector3d acc = problem.ball.acceleration();
     dv_hat = (acc - v_hat * v_hat.dot(acc)) / speed;
+    const Eigen::Vector3d w(-b_v.y(), b_v.x(), 0.0);
+    const double w_norm = w.norm();
+    if (w_norm > 1e-9) {
+      e1 = w / w_norm;
+      const Eigen::Vector3d dw(-acc.y(), acc.x(), 0.0);
+      de1 = (dw - e1 * e1.dot(dw)) / w_norm;
+    } else {  // a vertical drop: any horizontal direction is normal to it
+      e1 = Eigen::Vector3d::UnitX();
+      de1.setZero();
+    }
     e2 = v_hat.cross(e1);
-    de2 = dv_hat.cross(e1);
+    de2 = dv_hat.cross(e1) + v_hat.cross(de1);
   }
 };
 
@@ -101,7 +111,7 @@ void equalities(unsigned, double* h, unsigned, const double* x, double* grad, vo
     grad[3 * kVars + j] = ev.J.J_n.col(j).dot(ev.e1);
     grad[4 * kVars + j] = ev.J.J_n.col(j).dot(ev.e2);
   }
-  grad[3 * kVars + kDof] = 0.0;
+  grad[3 * kVars + kDof] = ev.ee.n_W.dot(ev.de1);
   grad[4 * kVars + kDof] = ev.ee.n_W.dot(ev.de2);
 }
 
@@ -167,10 +177,7 @@ PlanResult SqpPlanner::plan(const CatchProblem& problem) {
   const double horizon = catch_horizon(problem, params_.t_cap);
   if (!std::isfinite(horizon) || horizon < kMinCatchTime) return finish();
 
-  const Eigen::Vector3d v0 = problem.ball.velocity(0.0);
-  Eigen::Vector3d e1(-v0.y(), v0.x(), 0.0);
-  e1 = e1.norm() > 1e-9 ? Eigen::Vector3d(e1.normalized()) : Eigen::Vector3d::UnitX();
-  Evaluation ev(model_, problem, e1);
+  Evaluation ev(model_, problem);
 
   std::unique_ptr<nlopt_opt_s, OptDeleter> opt(nlopt_create(NLOPT_LD_SLSQP, kVars));
   double lb[kVars], ub[kVars], x[kVars];

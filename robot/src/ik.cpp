@@ -20,6 +20,8 @@ const char* to_string(IkStatus status) {
 
 bool wrap_into_limits(double& q, const JointLimits& limits) {
   constexpr double kTwoPi = 6.283185307179586476925;
+  if (q >= limits.q_min && q <= limits.q_max) return true;  // the common case, and exact
+  if (!std::isfinite(q)) return false;
   double w = std::remainder(q, kTwoPi);
   if (w < limits.q_min) w += kTwoPi;
   if (w > limits.q_max) w -= kTwoPi;
@@ -53,6 +55,7 @@ struct CollectInLimits {
   const RobotModel& model;
   IkSolutions& out;
   int geometric = 0;
+  bool precheck(int, double, double) { return true; }
   bool joint(int, double) { return true; }
   void solution(ArmVector q) {
     ++geometric;

@@ -6,8 +6,8 @@
 namespace catchsim {
 namespace {
 
-// Relative slack on the discriminant and on the cruise-speed bound, so that a q_f produced by
-// reach_interval at an end point is accepted by plan_ramp despite rounding.
+// Position slack, relative to the magnitudes involved, with which plan_ramp accepts the end points
+// that reach_interval produces.
 constexpr double kRelTol = 1e-12;
 
 /// Displacement of a ramp from v0 to v over duration t (Eqn 5 solved for q_f - q0).
@@ -49,41 +49,41 @@ RampResult plan_ramp(double q0, double v0, double q_f, double t_f, const JointLi
       !(t_f > 0.0))
     return out;
   const double a = limits.qdd_max;
-  const double delta = q_f - q0;
-  // Accelerate when the target lies beyond where the current velocity would carry the joint.
-  const double excess = delta - v0 * t_f;
+  const double v_hi = std::min(limits.qd_max, v0 + a * t_f);
+  const double v_lo = std::max(-limits.qd_max, v0 - a * t_f);
+  // Feasibility is decided on positions, where reach_interval's end points are exact up to an
+  // absolute rounding slack; deciding it on the root instead would reject them, because near
+  // t_a = t_f the square root turns 1e-16 in position into 1e-8 in velocity.
+  const ReachInterval reach = reach_interval(q0, v0, t_f, limits);
+  const double slack = kRelTol * (1.0 + std::abs(q0) + std::abs(q_f));
+  if (v_lo > v_hi || q_f > reach.hi + slack || q_f < reach.lo - slack) {
+    const bool above = v_lo > v_hi ? v0 > 0.0 : q_f > reach.hi;
+    const bool capped = above ? v0 + a * t_f > limits.qd_max : v0 - a * t_f < -limits.qd_max;
+    out.status = capped ? RampStatus::CruiseTooFast : RampStatus::NoRealSolution;
+    return out;
+  }
+  // Accelerate when the target lies beyond where the current velocity would carry the joint; the
+  // smaller root of Eqn 5 keeps 0 <= t_a <= t_f (the larger one would need t_a > t_f).
+  const double excess = (q_f - q0) - v0 * t_f;
   const double sign = excess >= 0.0 ? 1.0 : -1.0;
   const double aT = a * t_f;
-  double disc = aT * aT - 2.0 * a * std::abs(excess);
-  if (disc < 0.0) {
-    if (disc < -kRelTol * aT * aT) {
-      out.status = RampStatus::NoRealSolution;
-      return out;
-    }
-    disc = 0.0;
-  }
-  // The smaller root keeps 0 <= t_a <= t_f; the larger one would need t_a > t_f.
-  const double dv = aT - std::sqrt(disc);
-  double v_f = v0 + sign * dv;
-  if (std::abs(v_f) > limits.qd_max) {
-    if (std::abs(v_f) > limits.qd_max * (1.0 + kRelTol)) {
-      out.status = RampStatus::CruiseTooFast;
-      return out;
-    }
-    v_f = std::copysign(limits.qd_max, v_f);
-  }
+  const double disc = std::max(0.0, aT * aT - 2.0 * a * std::abs(excess));
+  const double dv = std::min(aT - std::sqrt(disc), aT);
+  const double v_f = std::clamp(v0 + sign * dv, v_lo, v_hi);
   out.status = RampStatus::Ok;
-  out.ramp.q0 = q0;
-  out.ramp.v0 = v0;
-  out.ramp.t_final = t_f;
-  out.ramp.v_cruise = v_f;
-  out.ramp.accel = dv > 0.0 ? sign * a : 0.0;
-  out.ramp.t_accel = std::min(dv / a, t_f);
-  // Cruise so that q(t_f) = q_f exactly, absorbing rounding in the root; not when the cruise is so
-  // short that the division would amplify the rounding instead.
-  if (t_f - out.ramp.t_accel > 1e-6 * t_f) {
-    const double q_a = q0 + v0 * out.ramp.t_accel + 0.5 * out.ramp.accel * out.ramp.t_accel * out.ramp.t_accel;
-    out.ramp.v_cruise = (q_f - q_a) / (t_f - out.ramp.t_accel);
+  Ramp& r = out.ramp;
+  r.q0 = q0;
+  r.v0 = v0;
+  r.t_final = t_f;
+  r.v_cruise = v_f;
+  r.accel = v_f > v0 ? a : (v_f < v0 ? -a : 0.0);
+  r.t_accel = std::min(std::abs(v_f - v0) / a, t_f);
+  // Cruise so that q(t_f) = q_f exactly, absorbing rounding in the root, as long as that stays
+  // within qd_max and the cruise is long enough for the division not to amplify the rounding.
+  if (t_f - r.t_accel > 1e-6 * t_f) {
+    const double q_a = q0 + v0 * r.t_accel + 0.5 * r.accel * r.t_accel * r.t_accel;
+    const double v = (q_f - q_a) / (t_f - r.t_accel);
+    if (std::abs(v) <= limits.qd_max) r.v_cruise = v;
   }
   return out;
 }

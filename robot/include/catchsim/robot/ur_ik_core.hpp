@@ -23,6 +23,13 @@ UrIkGeometry make_ik_geometry(const RobotModel& model);
 inline constexpr double kSingularSin = 1e-8;
 inline constexpr double kTwoPi = 6.283185307179586476925;
 
+/// Wraps an angle that is at most a few turns off into [-pi, pi]; std::remainder is exact but slow.
+inline double wrap_pi(double a) {
+  while (a > kPi) a -= kTwoPi;
+  while (a < -kPi) a += kTwoPi;
+  return a;
+}
+
 /// What the geometry allowed, before the visitor's own decisions.
 struct IkEnumeration {
   bool wrist_reachable = false;  ///< q1 has real roots
@@ -31,7 +38,9 @@ struct IkEnumeration {
 
 /// Enumerates the arm solutions for a catch point p and unit normal n, both in DH frame 0.
 /// Angles come wrapped into [-pi, pi]; joint limits are the visitor's business.
-/// Visitor: bool joint(int index, double q) -> false cuts the branch; void solution(const ArmVector&).
+/// Visitor: bool precheck(int index, double sin_q, double cos_q) may cut q1, q5 or q3 before its angle
+/// is computed (it must only cut what joint() would cut); bool joint(int index, double q) -> false
+/// cuts the branch; void solution(const ArmVector&).
 template <class Visitor>
 IkEnumeration enumerate_ik(const UrIkGeometry& g, const Eigen::Vector3d& p, const Eigen::Vector3d& n,
                            double q6, Visitor& visitor) {
@@ -51,7 +60,6 @@ IkEnumeration enumerate_ik(const UrIkGeometry& g, const Eigen::Vector3d& p, cons
     const double sk = i1 == 0 ? k : -k;
     const double s1 = (g.d4 * p05.x() + sk * p05.y()) / r_sq;
     const double c1 = (-g.d4 * p05.y() + sk * p05.x()) / r_sq;
-    const double q1 = std::atan2(s1, c1);
     // q5: z1 . n = cos q5, because the tool axis is z5 = -s5 x4 + c5 y4 and y4 = z1.
     // |n x z1| rather than sqrt(1 - c5^2), which loses half the digits near the singularity.
     const double c5 = s1 * n.x() - c1 * n.y();
@@ -61,11 +69,15 @@ IkEnumeration enumerate_ik(const UrIkGeometry& g, const Eigen::Vector3d& p, cons
     out.wrist_reachable = true;
     if (singular) continue;
     out.regular = true;
+    if (!visitor.precheck(0, s1, c1)) continue;
+    const double q1 = std::atan2(s1, c1);
     if (!visitor.joint(0, q1)) continue;
     q[0] = q1;
-    const double q5_abs = std::atan2(s5_abs, c5);
+    double q5_abs = -1.0;  // computed on first use
     for (int i5 = 0; i5 < 2; ++i5) {
       const double s5 = i5 == 0 ? s5_abs : -s5_abs;
+      if (!visitor.precheck(4, s5, c5)) continue;
+      if (q5_abs < 0.0) q5_abs = std::atan2(s5_abs, c5);
       const double q5 = i5 == 0 ? q5_abs : -q5_abs;
       if (!visitor.joint(4, q5)) continue;
       q[4] = q5;
@@ -80,15 +92,22 @@ IkEnumeration enumerate_ik(const UrIkGeometry& g, const Eigen::Vector3d& p, cons
       const double u = c1 * p05.x() + s1 * p05.y() - g.d5 * s234;
       const double v = dz + g.d5 * c234;
       const double c3_raw = (u * u + v * v - g.a2 * g.a2 - g.a3 * g.a3) / (2.0 * g.a2 * g.a3);
-      if (std::abs(c3_raw) > 1.0 + 1e-12) continue;
+      // Loose enough for the ill-conditioned q1 near the shoulder singularity (r ~ d4).
+      if (std::abs(c3_raw) > 1.0 + 1e-9) continue;
       const double c3 = std::clamp(c3_raw, -1.0, 1.0);
       const double s3_abs = std::sqrt(1.0 - c3 * c3);
-      const double phi = std::atan2(v, u);
+      double phi = 0.0, q3_abs = -1.0, beta = 0.0;  // shared by both elbows, computed on first use
       for (int i3 = 0; i3 < 2; ++i3) {
         const double s3 = i3 == 0 ? s3_abs : -s3_abs;
-        const double q3 = std::atan2(s3, c3);
-        const double q2 = std::remainder(phi - std::atan2(g.a3 * s3, g.a2 + g.a3 * c3), kTwoPi);
-        const double q4 = std::remainder(q234 - q2 - q3, kTwoPi);
+        if (!visitor.precheck(2, s3, c3)) continue;
+        if (q3_abs < 0.0) {
+          q3_abs = std::atan2(s3_abs, c3);
+          phi = std::atan2(v, u);
+          beta = std::atan2(g.a3 * s3_abs, g.a2 + g.a3 * c3);
+        }
+        const double q3 = i3 == 0 ? q3_abs : -q3_abs;
+        const double q2 = wrap_pi(i3 == 0 ? phi - beta : phi + beta);
+        const double q4 = wrap_pi(q234 - q2 - q3);
         if (!visitor.joint(2, q3) || !visitor.joint(1, q2) || !visitor.joint(3, q4)) continue;
         q[2] = q3;
         q[1] = q2;

@@ -114,10 +114,10 @@ struct BoundedVisitor {
   Eigen::Matrix<double, kArmDof, 1> cos_q0, sin_q0;
 
   /// Cuts from sin and cos alone what joint() would cut, with slack on the safe side of rounding:
-  /// q1 and q5 outside their reach window (cos(q - mid) < cos(half)); and any of q1, q5, q3 whose
-  /// cost alone overruns the remaining budget, since (q - q0)^2 <= b implies cos(q - q0) >= 1 - b/2.
+  /// q1 and q5 outside their reach window (cos(q - mid) < cos(half)); and any joint whose cost
+  /// alone overruns the remaining budget, since (q - q0)^2 <= b implies cos(q - q0) >= 1 - b/2.
   bool precheck(int i, double s, double c) const {
-    if (i != 2) {
+    if (i == 0 || i == 4) {
       const std::array<double, 3>& w = *(i == 0 ? window_q1 : window_q5);
       if (c * w[0] + s * w[1] < w[2] - 1e-9) return false;
     }

@@ -21,14 +21,6 @@ struct UrIkGeometry {
 UrIkGeometry make_ik_geometry(const RobotModel& model);
 
 inline constexpr double kSingularSin = 1e-8;
-inline constexpr double kTwoPi = 6.283185307179586476925;
-
-/// Wraps an angle that is at most a few turns off into [-pi, pi]; std::remainder is exact but slow.
-inline double wrap_pi(double a) {
-  while (a > kPi) a -= kTwoPi;
-  while (a < -kPi) a += kTwoPi;
-  return a;
-}
 
 /// What the geometry allowed, before the visitor's own decisions.
 struct IkEnumeration {
@@ -38,9 +30,9 @@ struct IkEnumeration {
 
 /// Enumerates the arm solutions for a catch point p and unit normal n, both in DH frame 0.
 /// Angles come wrapped into [-pi, pi]; joint limits are the visitor's business.
-/// Visitor: bool precheck(int index, double sin_q, double cos_q) may cut q1, q5 or q3 before its angle
-/// is computed (it must only cut what joint() would cut); bool joint(int index, double q) -> false
-/// cuts the branch; void solution(const ArmVector&).
+/// Visitor, called in the order q1, q5, q3, q2, q4: bool precheck(int index, double sin_q, double
+/// cos_q) may cut a joint before its atan2 (it must only cut what joint() would cut); bool
+/// joint(int index, double q) -> false cuts the branch; void solution(const ArmVector&).
 template <class Visitor>
 IkEnumeration enumerate_ik(const UrIkGeometry& g, const Eigen::Vector3d& p, const Eigen::Vector3d& n,
                            double q6, Visitor& visitor) {
@@ -87,28 +79,38 @@ IkEnumeration enumerate_ik(const UrIkGeometry& g, const Eigen::Vector3d& p, cons
       const double x4z = -n.z() / s5;
       const double c234 = c1 * x4x + s1 * x4y;
       const double s234 = x4z;
-      const double q234 = std::atan2(s234, c234);
       // Frame 4 origin: p05 - d5 z4 with z4 = s234 x1 - c234 y1; planar 2R problem in (x1, y1).
       const double u = c1 * p05.x() + s1 * p05.y() - g.d5 * s234;
       const double v = dz + g.d5 * c234;
-      const double c3_raw = (u * u + v * v - g.a2 * g.a2 - g.a3 * g.a3) / (2.0 * g.a2 * g.a3);
+      const double rho_sq = u * u + v * v;
+      const double c3_raw = (rho_sq - g.a2 * g.a2 - g.a3 * g.a3) / (2.0 * g.a2 * g.a3);
       // Loose enough for the ill-conditioned q1 near the shoulder singularity (r ~ d4).
-      if (std::abs(c3_raw) > 1.0 + 1e-9) continue;
+      if (std::abs(c3_raw) > 1.0 + 1e-9 || !(rho_sq > 0.0)) continue;
       const double c3 = std::clamp(c3_raw, -1.0, 1.0);
       const double s3_abs = std::sqrt(1.0 - c3 * c3);
-      double phi = 0.0, q3_abs = -1.0, beta = 0.0;  // shared by both elbows, computed on first use
+      const double k1 = g.a2 + g.a3 * c3;
+      double q3_abs = -1.0;  // shared by both elbows, computed on first use
       for (int i3 = 0; i3 < 2; ++i3) {
         const double s3 = i3 == 0 ? s3_abs : -s3_abs;
         if (!visitor.precheck(2, s3, c3)) continue;
-        if (q3_abs < 0.0) {
-          q3_abs = std::atan2(s3_abs, c3);
-          phi = std::atan2(v, u);
-          beta = std::atan2(g.a3 * s3_abs, g.a2 + g.a3 * c3);
-        }
+        if (q3_abs < 0.0) q3_abs = std::atan2(s3_abs, c3);
         const double q3 = i3 == 0 ? q3_abs : -q3_abs;
-        const double q2 = wrap_pi(i3 == 0 ? phi - beta : phi + beta);
-        const double q4 = wrap_pi(q234 - q2 - q3);
-        if (!visitor.joint(2, q3) || !visitor.joint(1, q2) || !visitor.joint(3, q4)) continue;
+        if (!visitor.joint(2, q3)) continue;
+        // q2 = atan2(v, u) - atan2(a3 s3, a2 + a3 c3), by angle subtraction: |(k1, k2)| = rho.
+        const double k2 = g.a3 * s3;
+        const double c2 = (u * k1 + v * k2) / rho_sq;
+        const double s2 = (v * k1 - u * k2) / rho_sq;
+        if (!visitor.precheck(1, s2, c2)) continue;
+        const double q2 = std::atan2(s2, c2);
+        if (!visitor.joint(1, q2)) continue;
+        // q4 = q234 - (q2 + q3), again by angle subtraction.
+        const double c23 = c2 * c3 - s2 * s3;
+        const double s23 = s2 * c3 + c2 * s3;
+        const double c4 = c234 * c23 + s234 * s23;
+        const double s4 = s234 * c23 - c234 * s23;
+        if (!visitor.precheck(3, s4, c4)) continue;
+        const double q4 = std::atan2(s4, c4);
+        if (!visitor.joint(3, q4)) continue;
         q[2] = q3;
         q[1] = q2;
         q[3] = q4;

@@ -1,0 +1,25 @@
+# Debian 12 packages catchsim builds and tests with; sourced by setup.sh and test.sh.
+CATCHSIM_PACKAGES=(
+  cmake g++ make pkg-config
+  libeigen3-dev libnlopt-dev nlohmann-json3-dev libcli11-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+)
+
+# Installs whatever is missing; does nothing (and needs no network) when all are present.
+catchsim_install_deps() {
+  local missing=()
+  for p in "${CATCHSIM_PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  [[ ${#missing[@]} -eq 0 ]] && return 0
+  echo "catchsim: installing ${missing[*]}" >&2
+  local sudo=""
+  [[ $(id -u) -ne 0 ]] && sudo="sudo"
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+}
+
+catchsim_build() {
+  cmake --preset release >/dev/null
+  cmake --build --preset release -j"$(nproc)"
+}

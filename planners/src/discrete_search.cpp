@@ -164,6 +164,10 @@ PlanResult DiscreteSearchPlanner::plan(const CatchProblem& problem) {
                       : 0;
   result.stats.grid_samples = static_cast<int>(offsets_.size() * static_cast<std::size_t>(nt));
   // Per catch time: ball, normal and every joint's reach; times at which q6 cannot be held drop out.
+  const CatchSpace& space = model_.catch_space;
+  const Eigen::Vector3d d_base = R_D0W_ * Eigen::Vector3d(q0[kBaseX], q0[kBaseY], 0.0);
+  const double max_offset = std::hypot(params_.range_x, params_.range_y) * (1.0 + 1e-9);
+  const double arm_reach = std::sqrt(geometry_.reach_sq) + geometry_.d6_tool;
   std::size_t used = 0;
   for (long k = 1; k <= nt; ++k) {
     TimeSlice& s = slices_[used];
@@ -178,13 +182,19 @@ PlanResult DiscreteSearchPlanner::plan(const CatchProblem& problem) {
     s.window_q5 = angular_window(s.reach[4], model_.limits(4));
     s.p_W = problem.ball.position(s.t);
     s.c_D0 = R_D0W_ * (s.p_W - model_.p_BA);
+    // Drop the whole slice when no base offset can bring the ball into Eqn 7's semi-cylinder or
+    // the arm's reach (the base moves horizontally by at most max_offset from the current base).
+    const double rho = std::hypot(s.c_D0.x() - d_base.x(), s.c_D0.y() - d_base.y());
+    const double shoulder_dist = std::hypot(rho, s.c_D0.z() - geometry_.d1);
+    if (s.c_D0.z() < 0.0 || s.c_D0.z() > space.height || rho > space.radius + max_offset ||
+        shoulder_dist > arm_reach + max_offset)
+      continue;
     s.n_D0 = R_D0W_ * (-v / speed);
     ++used;
   }
 
   const double d6 = params_.q6 - q0[5];
   const double q6_cost = problem.weights.arm * d6 * d6;
-  const CatchSpace& space = model_.catch_space;
   const double r_sq = space.radius * space.radius;
   BoundedVisitor visitor(model_, problem);
   visitor.candidate = q0;

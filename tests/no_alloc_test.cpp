@@ -1,0 +1,51 @@
+// DS must not allocate per plan. This binary replaces the global operator new to count calls (every
+// C++ container allocation goes through it; C libraries such as NLopt use malloc directly), so it
+// is kept apart from the main test executable.
+
+#include "catchsim/engine/bench_planners.hpp"
+#include "catchsim/planners/planner.hpp"
+#include "test_support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+namespace {
+std::atomic<long> g_allocations{0};
+}
+
+void* operator new(std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace catchsim {
+namespace {
+
+TEST(DiscreteSearch, PlansWithoutHeapAllocation) {
+  const RobotModel& m = testing::robot();
+  for (const char* spec : {"ds", "ds(0.10,0.10,0.05)", "ds(0.05,0.05,0.01)"}) {
+    auto planner = make_planner(spec, m);
+    std::vector<CatchProblem> problems;
+    for (int i = 0; i < 50; ++i) {
+      const BallThrow t = table1_throw(m, Table1ThrowParams{}, 5, static_cast<std::uint64_t>(i));
+      CatchProblem p;
+      p.ball = BallParabola::ballistic(t.p, t.v);
+      p.q0 = m.q_start;
+      problems.push_back(p);
+    }
+    int successes = 0;
+    const long before = g_allocations.load();
+    for (const CatchProblem& p : problems) successes += planner->plan(p).status == PlanStatus::Success;
+    EXPECT_EQ(g_allocations.load() - before, 0) << spec;
+    EXPECT_GT(successes, 40) << spec;
+  }
+}
+
+}  // namespace
+}  // namespace catchsim

@@ -14,7 +14,9 @@ gtest_discover_tests(catchsim_tests DISCOVERY_TIMEOUT 60)
 
 add_test(NAME cli_smoke COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:catchsim>)
 
-add_executable(catchsim_no_alloc_test no_alloc_test.cpp)
-target_compile_definitions(catchsim_no_alloc_test PRIVATE CATCHSIM_ASSETS_DIR="${CATCHSIM_ASSETS_DIR}")
-target_link_libraries(catchsim_no_alloc_test PRIVATE catchsim::engine GTest::gtest GTest::gtest_main)
-gtest_discover_tests(catchsim_no_alloc_test DISCOVERY_TIMEOUT 60)
+if(NOT CATCHSIM_SANITIZE)
+  add_executable(catchsim_no_alloc_test no_alloc_test.cpp)
+  target_compile_definitions(catchsim_no_alloc_test PRIVATE CATCHSIM_ASSETS_DIR="${CATCHSIM_ASSETS_DIR}")
+  target_link_libraries(catchsim_no_alloc_test PRIVATE catchsim::engine GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(catchsim_no_alloc_test DISCOVERY_TIMEOUT 60)
+endif()

@@ -1,6 +1,7 @@
 // DS must not allocate per plan. This binary replaces the global operator new to count calls (every
 // C++ container allocation goes through it; C libraries such as NLopt use malloc directly), so it
-// is kept apart from the main test executable.
+// is kept apart from the main test executable, and not built under sanitizers, which bring their
+// own allocator.
 
 #include "catchsim/engine/bench_planners.hpp"
 #include "catchsim/planners/planner.hpp"
@@ -16,13 +17,26 @@ namespace {
 std::atomic<long> g_allocations{0};
 }
 
+// Every replaceable form, so that no allocation escapes the count and each pair matches; GCC's
+// mismatch heuristic does not see that new and delete here are both malloc/free.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 void* operator new(std::size_t n) {
   ++g_allocations;
   if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
   throw std::bad_alloc();
 }
+void* operator new[](std::size_t n) { return operator new(n); }
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
+  ++g_allocations;
+  return std::malloc(n == 0 ? 1 : n);
+}
+void* operator new[](std::size_t n, const std::nothrow_t& t) noexcept { return operator new(n, t); }
 void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
+void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
 
 namespace catchsim {
 namespace {

@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <numeric>
 #include <ostream>
 #include <sstream>
 
@@ -176,7 +177,7 @@ BenchReport run_bench_planners(const RobotModel& model, const BenchConfig& confi
         cost_sum += r.cost;
       }
     }
-    const double sum = [&] { double s = 0; for (double x : times) s += x; return s; }();
+    const double sum = std::accumulate(times.begin(), times.end(), 0.0);
     row.success_rate = static_cast<double>(row.successes) / static_cast<double>(row.throws);
     row.mean_ms = sum / static_cast<double>(times.size());
     std::sort(times.begin(), times.end());

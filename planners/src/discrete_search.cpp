@@ -180,8 +180,7 @@ PlanResult DiscreteSearchPlanner::plan(const CatchProblem& problem) {
     if (!joint_end_feasible(s.reach[5], model_.limits(5), params_.q6)) continue;
     s.window_q1 = angular_window(s.reach[0], model_.limits(0));
     s.window_q5 = angular_window(s.reach[4], model_.limits(4));
-    s.p_W = problem.ball.position(s.t);
-    s.c_D0 = R_D0W_ * (s.p_W - model_.p_BA);
+    s.c_D0 = R_D0W_ * (problem.ball.position(s.t) - model_.p_BA);
     // Drop the whole slice when no base offset can bring the ball into Eqn 7's semi-cylinder or
     // the arm's reach (the base moves horizontally by at most max_offset from the current base).
     const double rho = std::hypot(s.c_D0.x() - d_base.x(), s.c_D0.y() - d_base.y());

@@ -125,15 +125,13 @@ void inequalities(unsigned, double* c, unsigned, const double* x, double* grad, 
   for (int i = 0; i < kDof; ++i) {
     const JointLimits& lim = ev.model.limits(i);
     const ReachInterval reach = reach_interval(p.q0[i], p.qd0[i], t, lim);
-    const double v_hi = std::min(lim.qd_max, p.qd0[i] + lim.qdd_max * t);
-    const double v_lo = std::max(-lim.qd_max, p.qd0[i] - lim.qdd_max * t);
     c[2 * i] = x[i] - reach.hi;
     c[2 * i + 1] = reach.lo - x[i];
     if (grad != nullptr) {
       grad[(2 * i) * kVars + i] = 1.0;
-      grad[(2 * i) * kVars + kDof] = -v_hi;
+      grad[(2 * i) * kVars + kDof] = -reach.v_hi;
       grad[(2 * i + 1) * kVars + i] = -1.0;
-      grad[(2 * i + 1) * kVars + kDof] = v_lo;
+      grad[(2 * i + 1) * kVars + kDof] = reach.v_lo;
     }
   }
   // Eqn 7 in the arm frame; the catch point moves with the base, so only arm joints enter.

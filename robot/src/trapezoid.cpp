@@ -49,15 +49,14 @@ RampResult plan_ramp(double q0, double v0, double q_f, double t_f, const JointLi
       !(t_f > 0.0))
     return out;
   const double a = limits.qdd_max;
-  const double v_hi = std::min(limits.qd_max, v0 + a * t_f);
-  const double v_lo = std::max(-limits.qd_max, v0 - a * t_f);
   // Feasibility is decided on positions, where reach_interval's end points are exact up to an
   // absolute rounding slack; deciding it on the root instead would reject them, because near
   // t_a = t_f the square root turns 1e-16 in position into 1e-8 in velocity.
   const ReachInterval reach = reach_interval(q0, v0, t_f, limits);
   const double slack = kRelTol * (1.0 + std::abs(q0) + std::abs(q_f));
-  if (v_lo > v_hi || q_f > reach.hi + slack || q_f < reach.lo - slack) {
-    const bool above = v_lo > v_hi ? v0 > 0.0 : q_f > reach.hi;
+  const bool empty = reach.v_lo > reach.v_hi;
+  if (empty || q_f > reach.hi + slack || q_f < reach.lo - slack) {
+    const bool above = empty ? v0 > 0.0 : q_f > reach.hi;
     const bool capped = above ? v0 + a * t_f > limits.qd_max : v0 - a * t_f < -limits.qd_max;
     out.status = capped ? RampStatus::CruiseTooFast : RampStatus::NoRealSolution;
     return out;
@@ -69,7 +68,7 @@ RampResult plan_ramp(double q0, double v0, double q_f, double t_f, const JointLi
   const double aT = a * t_f;
   const double disc = std::max(0.0, aT * aT - 2.0 * a * std::abs(excess));
   const double dv = std::min(aT - std::sqrt(disc), aT);
-  const double v_f = std::clamp(v0 + sign * dv, v_lo, v_hi);
+  const double v_f = std::clamp(v0 + sign * dv, reach.v_lo, reach.v_hi);
   out.status = RampStatus::Ok;
   Ramp& r = out.ramp;
   r.q0 = q0;
@@ -90,12 +89,12 @@ RampResult plan_ramp(double q0, double v0, double q_f, double t_f, const JointLi
 
 ReachInterval reach_interval(double q0, double v0, double t_f, const JointLimits& limits) {
   const double a = limits.qdd_max;
-  const double v_hi = std::min(limits.qd_max, v0 + a * t_f);
-  const double v_lo = std::max(-limits.qd_max, v0 - a * t_f);
   ReachInterval r;
-  if (v_lo > v_hi) return r;
-  r.lo = q0 + ramp_displacement(v0, v_lo, t_f, a);
-  r.hi = q0 + ramp_displacement(v0, v_hi, t_f, a);
+  r.v_hi = std::min(limits.qd_max, v0 + a * t_f);
+  r.v_lo = std::max(-limits.qd_max, v0 - a * t_f);
+  if (r.v_lo > r.v_hi) return r;
+  r.lo = q0 + ramp_displacement(v0, r.v_lo, t_f, a);
+  r.hi = q0 + ramp_displacement(v0, r.v_hi, t_f, a);
   return r;
 }
 

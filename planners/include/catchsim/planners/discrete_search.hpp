@@ -39,7 +39,6 @@ class DiscreteSearchPlanner final : public Planner {
     double t;
     Eigen::Vector3d c_D0;  ///< ball position relative to the base-independent part of X_WD0
     Eigen::Vector3d n_D0;  ///< approach normal in DH frame 0
-    Eigen::Vector3d p_W;   ///< ball position in the world
     std::array<ReachInterval, kDof> reach;
     /// Angular windows of q1 and q5 (reach within limits) as cos/sin of the centre and cos of the
     /// half-width, so that a root can be rejected from its sine and cosine without an atan2.

@@ -45,6 +45,8 @@ RampResult plan_ramp(double q0, double v0, double q_f, double t_f, const JointLi
 struct ReachInterval {
   double lo = 0.0;
   double hi = -1.0;
+  double v_lo = 0.0;  ///< cruise velocity at lo (d lo / d t_f); v_lo > v_hi when empty
+  double v_hi = 0.0;  ///< cruise velocity at hi (d hi / d t_f)
   bool contains(double q) const { return q >= lo && q <= hi; }
 };
 

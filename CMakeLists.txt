@@ -21,10 +21,18 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(NLopt REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(assimp REQUIRED)
+find_package(urdfdom REQUIRED)
+find_package(console_bridge REQUIRED)
+find_package(PkgConfig REQUIRED)
+# Debian's Bullet CMake config is broken; pkg-config gives the double-precision libraries together
+# with the matching -DBT_USE_DOUBLE_PRECISION, which must never be mixed with the float ones.
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 
 add_subdirectory(robot)
 add_subdirectory(planners)
 add_subdirectory(engine)
+add_subdirectory(tools)
 
 if(CATCHSIM_BUILD_TESTS)
   enable_testing()

@@ -1,13 +1,19 @@
 add_library(catchsim_engine
-  src/bench_planners.cpp)
+  src/bench_planners.cpp
+  src/mocap.cpp
+  src/mesh.cpp
+  src/robot_description.cpp
+  src/world.cpp
+  src/trial.cpp)
 add_library(catchsim::engine ALIAS catchsim_engine)
 target_include_directories(catchsim_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(catchsim_engine
   PUBLIC catchsim::planners
-  PRIVATE nlohmann_json::nlohmann_json)
+  PRIVATE nlohmann_json::nlohmann_json PkgConfig::BULLET assimp::assimp urdfdom::urdfdom_model
+          console_bridge::console_bridge)
 
 add_executable(catchsim src/cli.cpp)
 target_compile_definitions(catchsim PRIVATE
   CATCHSIM_ASSETS_DIR="${CATCHSIM_ASSETS_DIR}"
   CATCHSIM_VERSION="${PROJECT_VERSION}")
-target_link_libraries(catchsim PRIVATE catchsim::engine CLI11::CLI11)
+target_link_libraries(catchsim PRIVATE catchsim::engine CLI11::CLI11 nlohmann_json::nlohmann_json)

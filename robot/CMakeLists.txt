@@ -3,7 +3,8 @@ add_library(catchsim_robot
   src/robot_model.cpp
   src/kinematics.cpp
   src/ik.cpp
-  src/trapezoid.cpp)
+  src/trapezoid.cpp
+  src/controller.cpp)
 add_library(catchsim::robot ALIAS catchsim_robot)
 target_include_directories(catchsim_robot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(catchsim_robot

@@ -2,6 +2,7 @@
 CATCHSIM_PACKAGES=(
   cmake g++ make pkg-config
   libeigen3-dev libnlopt-dev nlohmann-json3-dev libcli11-dev
+  libbullet-dev libassimp-dev liburdfdom-dev libconsole-bridge-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 

@@ -5,9 +5,14 @@ add_executable(catchsim_tests
   trapezoid_test.cpp
   catch_problem_test.cpp
   planners_test.cpp
-  robot_model_test.cpp)
+  robot_model_test.cpp
+  estimation_test.cpp
+  assets_test.cpp
+  world_test.cpp
+  urdf_validation_test.cpp
+  trial_test.cpp)
 target_compile_definitions(catchsim_tests PRIVATE CATCHSIM_ASSETS_DIR="${CATCHSIM_ASSETS_DIR}")
-target_link_libraries(catchsim_tests PRIVATE catchsim::engine GTest::gtest GTest::gmock GTest::gtest_main)
+target_link_libraries(catchsim_tests PRIVATE catchsim::engine catchsim::assetgen GTest::gtest GTest::gmock GTest::gtest_main)
 
 include(GoogleTest)
 gtest_discover_tests(catchsim_tests DISCOVERY_TIMEOUT 60)

@@ -52,5 +52,14 @@ expect 2 "nan' is not a finite number" -- "$bin" bench-planners --throws-file "$
 # A JSON path that cannot be written fails clearly and leaves nothing behind.
 expect 2 "cannot write" -- "$bin" bench-planners --throws 3 --planners ds --json "$tmp/no/such/dir/b.json"
 
+# One closed-loop trial.
+expect 0 "--planner TEXT=ds" -- "$bin" run --help
+expect 0 "outcome: caught" -- "$bin" run
+expect 0 "\"outcome\":\"caught\"" -- "$bin" run --planner sqp --json
+expect 0 "outcome: no_plan" -- "$bin" run --throw 6,-6,1.5,1,-1,2
+expect 2 "value 3 'x' is not a finite number" -- "$bin" run --throw 1,2,x,4,5,6
+expect 2 "mocap: rate_hz must be finite and > 0, got -5" -- "$bin" run --rate -5
+expect 2 "cannot open URDF" -- "$bin" run --urdf "$tmp/none.urdf"
+
 echo "cli: $passes passed, $fails failed"
 [[ $fails -eq 0 ]]

@@ -1,11 +1,15 @@
 // The catchsim command-line program. This is the only translation unit that includes CLI11.
 
 #include "catchsim/engine/bench_planners.hpp"
+#include "catchsim/engine/trial.hpp"
 #include "catchsim/planners/planner.hpp"
 #include "catchsim/robot/robot_model.hpp"
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <iostream>
 #include <string>
@@ -28,6 +32,60 @@ std::string join(const std::vector<std::string>& v, const char* sep) {
   std::string s;
   for (const auto& x : v) s += (s.empty() ? "" : sep) + x;
   return s;
+}
+
+catchsim::Throw parse_throw(const std::string& text) {
+  double v[6];
+  std::size_t start = 0;
+  for (int i = 0; i < 6; ++i) {
+    const std::size_t comma = text.find(',', start);
+    const std::string cell = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    char* end = nullptr;
+    v[i] = std::strtod(cell.c_str(), &end);
+    if (cell.empty() || end != cell.c_str() + cell.size() || !std::isfinite(v[i]))
+      throw catchsim::InputError("--throw: value " + std::to_string(i + 1) + " '" + cell +
+                                 "' is not a finite number (expected px,py,pz,vx,vy,vz)");
+    if ((comma == std::string::npos) != (i == 5))
+      throw catchsim::InputError("--throw: expected 6 comma-separated values, got '" + text + "'");
+    start = comma + 1;
+  }
+  catchsim::Throw t;
+  t.p = Eigen::Vector3d(v[0], v[1], v[2]);
+  t.v = Eigen::Vector3d(v[3], v[4], v[5]);
+  return t;
+}
+
+void print_trial(const catchsim::TrialResult& r, const catchsim::Throw& t, const catchsim::TrialConfig& c,
+                 bool as_json) {
+  if (as_json) {
+    nlohmann::json j;
+    j["outcome"] = catchsim::to_string(r.outcome);
+    j["planner"] = c.planner;
+    j["seed"] = c.seed;
+    j["index"] = c.index;
+    j["throw"] = {{"p", {t.p.x(), t.p.y(), t.p.z()}}, {"v", {t.v.x(), t.v.y(), t.v.z()}}};
+    j["catch_time"] = r.catch_time;
+    j["closest_distance"] = r.closest_distance;
+    j["closest_time"] = r.closest_time;
+    j["end_time"] = r.end_time;
+    j["plans"] = r.plans;
+    j["plan_failures"] = r.plan_failures;
+    j["mean_plan_ms"] = r.mean_plan_ms;
+    j["max_plan_ms"] = r.max_plan_ms;
+    j["max_tracking_error"] = r.max_tracking_error;
+    std::cout << j.dump() << "\n";
+    return;
+  }
+  std::printf("outcome: %s (planner %s, seed %llu, index %llu)\n", catchsim::to_string(r.outcome), c.planner.c_str(),
+              static_cast<unsigned long long>(c.seed), static_cast<unsigned long long>(c.index));
+  std::printf("throw: p = (%.3f, %.3f, %.3f) m, v = (%.3f, %.3f, %.3f) m/s\n", t.p.x(), t.p.y(), t.p.z(), t.v.x(),
+              t.v.y(), t.v.z());
+  if (r.catch_time >= 0.0) std::printf("planned catch time: %.3f s after release\n", r.catch_time);
+  std::printf("closest approach of ball and catch point: %.1f mm at %.3f s\n", 1e3 * r.closest_distance, r.closest_time);
+  std::printf("plans: %d (%d re-plans found nothing and kept the previous plan)\n", r.plans, r.plan_failures);
+  std::printf("planner compute: mean %.3f ms, max %.3f ms (measured; the loop models %.1f ms)\n", r.mean_plan_ms,
+              r.max_plan_ms, 1e3 * c.plan_latency);
+  std::printf("arm tracking error: max %.4f rad; trial ended at %.3f s\n", r.max_tracking_error, r.end_time);
 }
 
 }  // namespace
@@ -65,6 +123,33 @@ int main(int argc, char** argv) {
   cmd_bench->add_option("--json", bench_json, "also write the table as JSON to this file");
   cmd_bench->footer(catchsim::planner_spec_help());
 
+  catchsim::TrialConfig trial;
+  std::string run_throw;
+  std::string ball_path = assets_dir() + "/ball.json";
+  std::string urdf_path = assets_dir() + "/robot/ur10_ridgeback.urdf";
+  std::string links_path = assets_dir() + "/robot/links.json";
+  bool run_json = false, run_drag = false;
+  auto* cmd_run = app.add_subcommand(
+      "run", "One closed-loop catch in the Bullet world: motion capture, Kalman filter and parabola fit, "
+             "re-planning on every estimate, PD through the joint motors; prints the outcome.");
+  cmd_run->add_option("--planner", trial.planner, "planner spec (see below)")->capture_default_str();
+  cmd_run->add_option("--throw", run_throw,
+                      "release state px,py,pz,vx,vy,vz in the world (default: the nominal fig5-like throw)");
+  cmd_run->add_option("--seed", trial.seed, "seed of the sensor noise")->capture_default_str();
+  cmd_run->add_option("--index", trial.index, "trial index (with the seed, selects the noise)")->capture_default_str();
+  cmd_run->add_option("--noise", trial.mocap.noise_sigma, "motion-capture noise sigma, m")->capture_default_str();
+  cmd_run->add_option("--rate", trial.mocap.rate_hz, "motion-capture rate, Hz")->capture_default_str();
+  cmd_run->add_option("--latency", trial.mocap.latency, "motion-capture latency, s")->capture_default_str();
+  cmd_run->add_option("--dropout", trial.mocap.dropout, "probability that a sample is lost")->capture_default_str();
+  cmd_run->add_flag("--drag", run_drag, "quadratic air drag on the ball (overrides the ball file)");
+  cmd_run->add_option("--ball", ball_path, "ball description (JSON)")->capture_default_str();
+  cmd_run->add_option("--urdf", urdf_path, "robot URDF for the physics")->capture_default_str();
+  cmd_run->add_option("--plan-latency", trial.plan_latency,
+                      "modelled planning time before a plan drives the robot, s")->capture_default_str();
+  cmd_run->add_option("--max-time", trial.max_time, "simulated time limit after release, s")->capture_default_str();
+  cmd_run->add_flag("--json", run_json, "print the result as one JSON object");
+  cmd_run->footer(catchsim::planner_spec_help());
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -90,6 +175,16 @@ int main(int argc, char** argv) {
       const catchsim::BenchReport report = catchsim::run_bench_planners(model, bench, &std::cerr);
       catchsim::print_bench_table(report, std::cout);
       if (!bench_json.empty()) catchsim::write_bench_json(report, bench_json);
+    }
+    if (cmd_run->parsed()) {
+      trial.world.ball = catchsim::load_ball_params(ball_path);
+      if (run_drag) trial.world.ball.drag = true;
+      trial.cup = catchsim::load_cup_geometry(links_path);
+      const catchsim::RobotDescription description = catchsim::load_robot_description(urdf_path);
+      catchsim::Throw t = catchsim::nominal_throw(model);
+      if (!run_throw.empty()) t = parse_throw(run_throw);
+      const catchsim::TrialResult r = catchsim::run_trial(model, description, trial, t);
+      print_trial(r, t, trial, run_json);
     }
   } catch (const catchsim::InputError& e) {
     std::cerr << "catchsim: error: " << e.what() << "\n";

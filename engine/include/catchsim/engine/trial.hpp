@@ -1,0 +1,79 @@
+#pragma once
+/// One closed-loop catch: throw -> motion capture -> estimator -> planner (re-planned on every
+/// estimate) -> trapezoidal references -> PD -> joint motors -> outcome. A trial is a pure function
+/// of its configuration, seed and trial index: wall-clock time is measured, never used.
+
+#include "catchsim/engine/mocap.hpp"
+#include "catchsim/engine/robot_description.hpp"
+#include "catchsim/engine/world.hpp"
+#include "catchsim/planners/estimation.hpp"
+#include "catchsim/robot/controller.hpp"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace catchsim {
+
+/// A throw: the ball's release state in the world at t = 0.
+struct Throw {
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v = Eigen::Vector3d::Zero();
+};
+
+/// A fig5-like throw: released 1.5 m high from (2.8, 2.8) towards the start catch point, reaching
+/// it after 1 s at about 6 m/s.
+Throw nominal_throw(const RobotModel& model);
+
+/// Inside dimensions of the cup, in the cup (flange) frame: axis +z, bottom face at z = bottom.
+struct CupGeometry {
+  double inner_radius = 0.05;
+  double bottom = 0.005;
+  double rim = 0.105;
+};
+
+/// Reads the cup section of the asset generator's links.json (the source the URDF is made from).
+CupGeometry load_cup_geometry(const std::string& links_json);
+/// Reads a ball description (radius, mass, restitution, friction, drag, drag_coefficient,
+/// air_density); throws InputError naming the file, field and value.
+BallParams load_ball_params(const std::string& path);
+
+struct TrialConfig {
+  std::string planner = "ds";
+  MocapParams mocap;
+  EstimatorParams estimator;
+  PdGains gains;
+  WorldParams world;
+  CupGeometry cup;
+  /// Modelled planning latency: a plan computed at t becomes active at t + plan_latency. Modelled,
+  /// not measured, so that the trial stays deterministic; measured times are reported beside it.
+  double plan_latency = 0.005;
+  double max_time = 2.5;   ///< s of simulated time after release
+  double hold_time = 0.5;  ///< the ball must stay in the cup this long to count as caught
+  std::uint64_t seed = 1;
+  std::uint64_t index = 0;
+
+  void validate() const;
+};
+
+enum class Outcome { Caught, NoPlan, Late, HitRim, BouncedOut, Missed, NumericalFailure };
+const char* to_string(Outcome outcome);
+
+struct TrialResult {
+  Outcome outcome = Outcome::Missed;
+  double end_time = 0.0;         ///< simulated time when the trial ended, s
+  double catch_time = -1.0;      ///< planned catch time of the last active plan (since release), s
+  double closest_distance = -1;  ///< closest approach of the ball to the catch point, m
+  double closest_time = -1;      ///< when it happened, s
+  int plans = 0;                 ///< successful plans
+  int plan_failures = 0;         ///< re-plans that found nothing (the previous plan was kept)
+  std::vector<double> plan_ms;   ///< measured compute time of every plan
+  double mean_plan_ms = 0.0;
+  double max_plan_ms = 0.0;
+  double max_tracking_error = 0.0;  ///< largest |q - q_ref| over the arm joints, rad
+};
+
+TrialResult run_trial(const RobotModel& model, const RobotDescription& description,
+                      const TrialConfig& config, const Throw& ball_throw);
+
+}  // namespace catchsim

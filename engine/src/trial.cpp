@@ -1,0 +1,256 @@
+#include "catchsim/engine/trial.hpp"
+
+#include "catchsim/planners/planner.hpp"
+#include "catchsim/robot/kinematics.hpp"
+#include "catchsim/robot/trapezoid.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <optional>
+
+namespace catchsim {
+namespace {
+
+nlohmann::json read_json(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open");
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path + ": malformed JSON: " + e.what());
+  }
+}
+
+double number(const nlohmann::json& obj, const std::string& path, const std::string& field) {
+  const auto it = obj.find(field);
+  if (it == obj.end()) throw InputError(path + ": " + field + ": missing");
+  if (!it->is_number()) throw InputError(path + ": " + field + ": must be a number, got " + it->dump());
+  return it->get<double>();
+}
+
+/// A plan waiting for its modelled computation time to pass, or already driving the robot.
+struct ActivePlan {
+  CatchTrajectory trajectory;
+  double t_start = 0.0;   ///< time the trajectory was generated from (the plan's t = 0)
+  double t_active = 0.0;  ///< time from which it drives the robot
+  double t_catch = 0.0;   ///< absolute planned catch time
+};
+
+}  // namespace
+
+Throw nominal_throw(const RobotModel& model) {
+  const EndEffector ee = forward_kinematics(model, model.q_start);
+  Throw t;
+  t.p = Eigen::Vector3d(2.8, 2.8, 1.5);
+  const double T = 1.0;
+  t.v.head<2>() = (ee.p_WE.head<2>() - t.p.head<2>()) / T;
+  t.v.z() = (ee.p_WE.z() - t.p.z() + 0.5 * kGravity * T * T) / T;
+  return t;
+}
+
+CupGeometry load_cup_geometry(const std::string& links_json) {
+  const nlohmann::json root = read_json(links_json);
+  const auto cup = root.find("cup");
+  if (cup == root.end() || !cup->is_object()) throw InputError(links_json + ": cup: missing");
+  CupGeometry g;
+  g.inner_radius = number(*cup, links_json, "inner_radius");
+  g.bottom = number(*cup, links_json, "bottom");
+  g.rim = g.bottom + number(*cup, links_json, "inner_depth");
+  if (!(g.inner_radius > 0.0) || !(g.rim > g.bottom))
+    throw InputError(links_json + ": cup: inner_radius and inner_depth must be > 0");
+  return g;
+}
+
+BallParams load_ball_params(const std::string& path) {
+  const nlohmann::json j = read_json(path);
+  if (!j.is_object()) throw InputError(path + ": must be a JSON object");
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    static const char* kKnown[] = {"radius", "mass", "restitution", "friction", "drag", "drag_coefficient", "air_density"};
+    bool known = false;
+    for (const char* k : kKnown) known = known || it.key() == k;
+    if (!known) throw InputError(path + ": " + it.key() + ": unknown field");
+  }
+  BallParams b;
+  b.radius = number(j, path, "radius");
+  b.mass = number(j, path, "mass");
+  b.restitution = number(j, path, "restitution");
+  b.friction = number(j, path, "friction");
+  b.drag_coefficient = number(j, path, "drag_coefficient");
+  b.air_density = number(j, path, "air_density");
+  const auto drag = j.find("drag");
+  if (drag == j.end() || !drag->is_boolean()) throw InputError(path + ": drag: must be true or false");
+  b.drag = drag->get<bool>();
+  try {
+    b.validate();
+  } catch (const InputError& e) {
+    throw InputError(path + ": " + e.what());
+  }
+  return b;
+}
+
+void TrialConfig::validate() const {
+  mocap.validate();
+  estimator.validate();
+  gains.validate();
+  world.ball.validate();
+  auto non_negative = [](const char* name, double v) {
+    if (!std::isfinite(v) || v < 0.0)
+      throw InputError(std::string("trial: ") + name + " must be finite and >= 0, got " + format_value(v));
+  };
+  non_negative("plan_latency", plan_latency);
+  non_negative("hold_time", hold_time);
+  if (!std::isfinite(max_time) || !(max_time > 0.0))
+    throw InputError("trial: max_time must be finite and > 0, got " + format_value(max_time));
+}
+
+const char* to_string(Outcome outcome) {
+  switch (outcome) {
+    case Outcome::Caught: return "caught";
+    case Outcome::NoPlan: return "no_plan";
+    case Outcome::Late: return "late";
+    case Outcome::HitRim: return "hit_rim";
+    case Outcome::BouncedOut: return "bounced_out";
+    case Outcome::Missed: return "missed";
+    case Outcome::NumericalFailure: return "numerical_failure";
+  }
+  return "unknown";
+}
+
+TrialResult run_trial(const RobotModel& model, const RobotDescription& description,
+                      const TrialConfig& config, const Throw& ball_throw) {
+  config.validate();
+  if (!ball_throw.p.allFinite() || !ball_throw.v.allFinite())
+    throw InputError("trial: the throw's release state must be finite");
+  World world(description, model, config.world);
+  MocapSensor mocap(config.mocap, config.seed, config.index);
+  BallEstimator estimator(config.estimator);
+  const std::unique_ptr<Planner> planner = make_planner(config.planner, model);
+  const int cup_link = description.link_index("cup");
+  if (cup_link < 0) throw InputError(description.source + ": no link named 'cup'");
+
+  world.set_robot_state(model.q_start, JointVector::Zero());
+  world.set_ball_state(ball_throw.p, ball_throw.v);
+
+  TrialResult result;
+  std::vector<MocapObservation> in_flight;  // measured, not yet available (latency)
+  std::optional<ActivePlan> active, pending;
+  const double dt = config.world.dt;
+  const long max_steps = static_cast<long>(std::ceil(config.max_time / dt));
+  bool was_inside = false, hit_cup_outside = false, numerical_failure = false;
+  double inside_since = -1.0, closest_ref = INFINITY;
+  result.closest_distance = INFINITY;
+  JointVector q_hold = model.q_start;
+
+  for (long step = 0; step <= max_steps; ++step) {
+    const double t = world.time();
+    const JointVector q = world.joint_positions(), qd = world.joint_velocities();
+    const Eigen::Vector3d ball = world.ball_position();
+
+    // Sensing: sample, hold through the latency, hand to the estimator in order.
+    if (mocap.sample_due(t))
+      if (auto obs = mocap.observe(ball, t)) in_flight.push_back(*obs);
+    bool new_estimate = false;
+    while (!in_flight.empty() && in_flight.front().t_available <= t + 1e-12) {
+      const MocapObservation obs = in_flight.front();
+      in_flight.erase(in_flight.begin());
+      new_estimate = estimator.observe(obs.t_measured, obs.p_W) == ObserveStatus::Accepted || new_estimate;
+    }
+
+    // Re-planning on every new estimate, until the active plan's catch time has passed.
+    const bool catching = !active || t < active->t_catch;
+    if (new_estimate && estimator.has_fit() && catching) {
+      CatchProblem problem;
+      problem.ball = estimator.fit(t);
+      problem.q0 = q;
+      problem.qd0 = qd;
+      PlanResult plan;
+      try {
+        plan = planner->plan(problem);
+      } catch (const InputError&) {
+        numerical_failure = true;
+        break;
+      }
+      result.plan_ms.push_back(plan.stats.compute_ms);
+      if (plan.status == PlanStatus::Success) {
+        const CatchTrajectoryResult traj = plan_catch_trajectory(model, q, qd, plan.q_f, plan.t_f);
+        if (traj.status == RampStatus::Ok) {
+          ++result.plans;
+          pending = ActivePlan{traj.trajectory, t, t + config.plan_latency, t + plan.t_f};
+        } else {
+          ++result.plan_failures;
+        }
+      } else {
+        ++result.plan_failures;
+      }
+    }
+    if (pending && t >= pending->t_active - 1e-12) {
+      active = pending;
+      pending.reset();
+      result.catch_time = active->t_catch;
+    }
+
+    // Control: follow the active plan's references, or hold the start pose.
+    JointVector q_ref = q_hold, qd_ref = JointVector::Zero(), qdd_ref;
+    if (active) active->trajectory.sample(t - active->t_start, q_ref, qd_ref, qdd_ref);
+    result.max_tracking_error =
+        std::max(result.max_tracking_error, (q - q_ref).head<kArmDof>().cwiseAbs().maxCoeff());
+    world.command_velocities(pd_velocity_command(model, config.gains, q_ref, qd_ref, q, qd));
+
+    // Outcome bookkeeping on the state before the step.
+    const Eigen::Vector3d p_catch = forward_kinematics(model, q).p_WE;
+    const double d = (ball - p_catch).norm();
+    if (d < result.closest_distance) {
+      result.closest_distance = d;
+      result.closest_time = t;
+    }
+    closest_ref = std::min(closest_ref, (ball - forward_kinematics(model, q_ref).p_WE).norm());
+    const Eigen::Vector3d p_C = world.link_frame(cup_link).inverse() * ball;
+    const bool inside = std::hypot(p_C.x(), p_C.y()) < config.cup.inner_radius && p_C.z() > config.cup.bottom &&
+                        p_C.z() < config.cup.rim;
+    if (inside) {
+      if (inside_since < 0.0) inside_since = t;
+      was_inside = true;
+      if (t - inside_since >= config.hold_time) {
+        result.outcome = Outcome::Caught;
+        result.end_time = t;
+        break;
+      }
+    } else {
+      inside_since = -1.0;
+    }
+
+    world.step();
+    if (!world.state_finite()) {
+      numerical_failure = true;
+      break;
+    }
+    const BallContacts contacts = world.ball_contacts();
+    if (contacts.robot && contacts.robot_link == cup_link && !inside) hit_cup_outside = true;
+    result.end_time = world.time();
+    if (contacts.floor) break;
+  }
+
+  if (result.outcome != Outcome::Caught) {
+    if (numerical_failure) result.outcome = Outcome::NumericalFailure;
+    else if (result.plans == 0) result.outcome = Outcome::NoPlan;
+    else if (was_inside) result.outcome = Outcome::BouncedOut;
+    else if (hit_cup_outside) result.outcome = Outcome::HitRim;
+    // The reference would have met the ball but the robot had not got there.
+    else if (closest_ref < config.cup.inner_radius && result.closest_distance >= config.cup.inner_radius)
+      result.outcome = Outcome::Late;
+    else result.outcome = Outcome::Missed;
+  }
+  if (!result.plan_ms.empty()) {
+    double sum = 0.0;
+    for (double ms : result.plan_ms) {
+      sum += ms;
+      result.max_plan_ms = std::max(result.max_plan_ms, ms);
+    }
+    result.mean_plan_ms = sum / static_cast<double>(result.plan_ms.size());
+  }
+  return result;
+}
+
+}  // namespace catchsim

@@ -1,0 +1,100 @@
+#pragma once
+/// Ball estimation (paper Sec. V-A): a Kalman filter of the ball's position and velocity under
+/// gravity, a buffer of the last N filtered states, and the least-squares parabola of Eqn 2 fitted
+/// to that buffer for the planners.
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "catchsim/planners/ball.hpp"
+
+namespace catchsim {
+
+struct EstimatorParams {
+  double noise_sigma = 0.002;  ///< measurement noise std per axis, m
+  /// Std of the unmodelled acceleration (drag, spin) per axis, m/s^2, as piecewise-constant white
+  /// noise per filter step. About a tennis ball's drag at 6 m/s (0.7 m/s^2): a stiffer filter
+  /// wins without drag and loses with it (mean catch-point error 0.3 s ahead, sigma 2 mm, the
+  /// paper's throw: 0.1 gives 3 mm drag-free but 53 mm with drag; 1.0 gives 11 mm and 24 mm).
+  double accel_sigma = 1.0;
+  int buffer_size = 30;       ///< filtered states kept for the fit (the paper's N)
+  int min_states = 10;        ///< filtered states needed before has_fit()
+  double gravity = kGravity;  ///< along -z of the world, m/s^2
+  /// Std of the fit's prior on the parabola's acceleration 2 a0 around (0, 0, -gravity), m/s^2:
+  /// weak next to drag's pull on a full buffer, it only keeps a short buffer well posed.
+  double fit_accel_prior_sigma = 2.0;
+
+  /// Throws InputError naming the field and value.
+  void validate() const;
+};
+
+/// Why observe() refused an observation; the estimator's state is untouched when it does.
+enum class ObserveStatus {
+  Accepted,
+  NonFinite,      ///< a NaN or infinite time or coordinate
+  NotIncreasing,  ///< t is not after the previous accepted observation
+};
+
+const char* to_string(ObserveStatus status);
+
+/// One filtered ball state in the world frame.
+struct BallState {
+  double t = 0.0;                                 ///< s
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();  ///< m
+  Eigen::Vector3d v_W = Eigen::Vector3d::Zero();  ///< m/s
+  double var_p = 0.0;                             ///< position variance per axis, m^2
+  double var_v = 0.0;                             ///< velocity variance per axis, m^2/s^2
+};
+
+/// Kalman filter + state buffer + Eqn 2 fit. The three axes are independent 2-state filters
+/// [p, v] that differ only in their input (gravity on z), so they share one covariance.
+/// The first observation is held; the second initialises the filter by two-point differencing,
+/// so a noise-free ballistic flight is tracked exactly. No allocation after construction.
+class BallEstimator {
+ public:
+  /// Validates params (InputError) and sizes the buffer once.
+  explicit BallEstimator(const EstimatorParams& params = {});
+
+  /// Adds a measured position z_W (m) taken at time t (s); refuses bad input without changing
+  /// any state.
+  [[nodiscard]] ObserveStatus observe(double t, const Eigen::Vector3d& z_W);
+
+  /// Forgets everything (a new throw).
+  void reset();
+
+  /// True once min_states filtered states are buffered.
+  bool has_fit() const { return count_ >= params_.min_states; }
+
+  /// True once the filter is initialised (two observations).
+  bool has_state() const { return count_ > 0; }
+
+  /// The latest filtered state; std::logic_error before has_state().
+  const BallState& state() const;
+
+  /// Number of buffered states (at most buffer_size).
+  int buffered_states() const { return count_; }
+
+  /// Buffered state i, 0 = oldest; std::out_of_range outside [0, buffered_states()).
+  const BallState& buffered_state(int i) const;
+
+  /// Eqn 2 fitted to the buffered states, with t = 0 at t_now (s; may be past the last state, e.g.
+  /// by the sensor latency). std::logic_error before has_fit(); InputError for a non-finite t_now.
+  BallParabola fit(double t_now) const;
+
+  const EstimatorParams& params() const { return params_; }
+
+ private:
+  EstimatorParams params_;
+  std::vector<BallState> ring_;  ///< fixed size buffer_size
+  int head_ = 0;                 ///< slot of the next state
+  int count_ = 0;                ///< buffered states, saturating at buffer_size
+  bool have_first_ = false;      ///< a held first observation awaiting the second
+  double t_first_ = 0.0;
+  Eigen::Vector3d p_first_W_ = Eigen::Vector3d::Zero();
+  BallState x_;       ///< current filtered state
+  double p01_ = 0.0;  ///< position-velocity covariance (var_p, var_v live in x_)
+
+  void push(const BallState& s);
+};
+
+}  // namespace catchsim

@@ -1,0 +1,30 @@
+#include "catchsim/robot/controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace catchsim {
+
+void PdGains::validate() const {
+  const std::pair<const char*, double> gains[] = {
+      {"kp_arm", kp_arm}, {"kd_arm", kd_arm}, {"kp_base", kp_base}, {"kd_base", kd_base}};
+  for (const auto& [name, v] : gains)
+    if (!std::isfinite(v) || v < 0.0)
+      throw InputError(std::string("controller: ") + name + " must be finite and >= 0, got " + format_value(v));
+}
+
+JointVector pd_velocity_command(const RobotModel& model, const PdGains& gains, const JointVector& q_ref,
+                                const JointVector& qd_ref, const JointVector& q, const JointVector& qd) {
+  JointVector cmd;
+  for (int i = 0; i < kDof; ++i) {
+    const bool arm = i < kArmDof;
+    const double kp = arm ? gains.kp_arm : gains.kp_base;
+    const double kd = arm ? gains.kd_arm : gains.kd_base;
+    const double v = qd_ref[i] + kp * (q_ref[i] - q[i]) + kd * (qd_ref[i] - qd[i]);
+    const double vmax = model.limits(i).qd_max;
+    cmd[i] = std::clamp(v, -vmax, vmax);
+  }
+  return cmd;
+}
+
+}  // namespace catchsim

@@ -1,0 +1,378 @@
+// Sensing and estimation: the mocap sensor's rate, latency, dropout and determinism; the ball
+// estimator's filter, buffer and Eqn 2 fit, on drag-free and drag truth.
+
+#include "catchsim/planners/estimation.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <vector>
+
+#include "catchsim/engine/mocap.hpp"
+#include "catchsim/engine/random.hpp"
+#include "catchsim/robot/types.hpp"
+#include "test_support.hpp"
+
+namespace catchsim {
+namespace {
+
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kMocapRateHz = 100.0;
+constexpr double kCatchTime = 1.0;  ///< s after release
+
+/// Tennis ball: k = 0.5 rho Cd A / m with rho 1.2 kg/m^3, Cd 0.55, r 0.033 m, m 0.057 kg.
+const double kTennisDrag = 0.5 * 1.2 * 0.55 * (kPi * 0.033 * 0.033) / 0.057;
+
+struct Release {
+  Eigen::Vector3d p_W, v_W;
+};
+
+/// A throw like the paper's robot experiment: from near (2.5, 2.5, 1.5) towards the robot near
+/// (-1, -1), reaching catch height 0.9-1.4 m after 1 s of drag-free flight (about 6.8 m/s).
+Release paper_throw(std::uint64_t seed, std::uint64_t index) {
+  Rng rng(seed, index, /*stream=*/0);
+  Release r;
+  r.p_W = Eigen::Vector3d(2.5 + rng.uniform(-0.1, 0.1), 2.5 + rng.uniform(-0.1, 0.1),
+                          1.5 + rng.uniform(-0.1, 0.1));
+  const Eigen::Vector3d target_W(-1.0 + rng.uniform(-0.3, 0.3), -1.0 + rng.uniform(-0.3, 0.3),
+                                 rng.uniform(0.9, 1.4));
+  r.v_W = (target_W - r.p_W) / kCatchTime;
+  r.v_W.z() += 0.5 * kGravity * kCatchTime;
+  return r;
+}
+
+/// True ball positions at the mocap sample times k / 100 Hz, k = 0..100, under
+/// dv/dt = -g z - k_drag |v| v, by RK4 at 0.1 ms (exactly ballistic for k_drag = 0 up to rounding).
+std::vector<Eigen::Vector3d> flight_at_samples(const Release& r, double k_drag) {
+  auto accel = [k_drag](const Eigen::Vector3d& v) -> Eigen::Vector3d {
+    return Eigen::Vector3d(0.0, 0.0, -kGravity) - k_drag * v.norm() * v;
+  };
+  constexpr double h = 1e-4;
+  constexpr int kStepsPerSample = 100;
+  const int samples = static_cast<int>(std::lround(kCatchTime * kMocapRateHz));
+  std::vector<Eigen::Vector3d> out{r.p_W};
+  Eigen::Vector3d p = r.p_W, v = r.v_W;
+  for (int k = 0; k < samples; ++k) {
+    for (int s = 0; s < kStepsPerSample; ++s) {
+      const Eigen::Vector3d a1 = accel(v), v1 = v;
+      const Eigen::Vector3d a2 = accel(v + 0.5 * h * a1), v2 = v + 0.5 * h * a1;
+      const Eigen::Vector3d a3 = accel(v + 0.5 * h * a2), v3 = v + 0.5 * h * a2;
+      const Eigen::Vector3d a4 = accel(v + h * a3), v4 = v + h * a3;
+      p += h / 6.0 * (v1 + 2.0 * v2 + 2.0 * v3 + v4);
+      v += h / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
+    }
+    out.push_back(p);
+  }
+  return out;
+}
+
+/// Feeds mocap samples of `truth` up to t_now (s) into a fresh estimator and returns it.
+BallEstimator estimate_until(const std::vector<Eigen::Vector3d>& truth, double t_now,
+                             const MocapParams& mocap, std::uint64_t seed, std::uint64_t index) {
+  MocapSensor sensor(mocap, seed, index);
+  BallEstimator est;
+  const int last = static_cast<int>(std::lround(t_now * kMocapRateHz));
+  for (int k = 0; k <= last; ++k) {
+    const auto obs = sensor.observe(truth[static_cast<std::size_t>(k)], k / kMocapRateHz);
+    if (obs) {
+      EXPECT_EQ(est.observe(obs->t_measured, obs->p_W), ObserveStatus::Accepted);
+    }
+  }
+  return est;
+}
+
+struct ErrorStats {
+  double mean_mm = 0.0, p95_mm = 0.0;
+};
+
+ErrorStats stats_mm(std::vector<double> errors_m) {
+  std::sort(errors_m.begin(), errors_m.end());
+  ErrorStats s;
+  for (double e : errors_m) s.mean_mm += 1e3 * e;
+  s.mean_mm /= static_cast<double>(errors_m.size());
+  s.p95_mm =
+      1e3 * errors_m[static_cast<std::size_t>(0.95 * static_cast<double>(errors_m.size() - 1))];
+  return s;
+}
+
+enum class Predictor { Fit, GravityOnly };
+
+/// Catch-point error (true position at kCatchTime minus prediction) over n seeded throws, with the
+/// estimate taken at t_estimate after release.
+ErrorStats catch_point_errors(double t_estimate, double k_drag, double sigma, int n,
+                              Predictor predictor = Predictor::Fit) {
+  MocapParams mocap;
+  mocap.noise_sigma = sigma;
+  std::vector<double> errors;
+  for (int i = 0; i < n; ++i) {
+    const auto index = static_cast<std::uint64_t>(i);
+    const auto truth = flight_at_samples(paper_throw(testing::test_seed(), index), k_drag);
+    const BallEstimator est = estimate_until(truth, t_estimate, mocap, testing::test_seed(), index);
+    const BallParabola b = predictor == Predictor::Fit
+                               ? est.fit(t_estimate)
+                               : BallParabola::ballistic(est.state().p_W, est.state().v_W);
+    errors.push_back((b.position(kCatchTime - t_estimate) - truth.back()).norm());
+  }
+  return stats_mm(errors);
+}
+
+// ---- Estimator ----
+
+TEST(EstimatorTest, NoiseFreeFlightFitReproducesTheParabola) {
+  const Eigen::Vector3d p0(2.5, 2.5, 1.5), v0(-4.9, -4.9, 4.6);
+  const BallParabola truth = BallParabola::ballistic(p0, v0);
+  BallEstimator est;
+  for (int k = 0; k <= 40; ++k) {
+    const double t = k / kMocapRateHz;
+    EXPECT_EQ(est.has_fit(), k > est.params().min_states);  // the first observation is held
+    ASSERT_EQ(est.observe(t, truth.position(t)), ObserveStatus::Accepted);
+  }
+  const double t_now = 0.4;
+  const BallParabola fit = est.fit(t_now);
+  EXPECT_LT((fit.position(0.5) - truth.position(t_now + 0.5)).norm(), 1e-6);
+  EXPECT_LT((fit.velocity(0.5) - truth.velocity(t_now + 0.5)).norm(), 1e-6);
+  EXPECT_LT((est.state().v_W - truth.velocity(t_now)).norm(), 1e-9);
+}
+
+TEST(EstimatorTest, CatchPointErrorDecreasesAsTheBallFlies) {
+  // sigma = 2 mm at 100 Hz, drag-free, the default estimator; errors are 3-D distances.
+  const int n = testing::scaled(200);
+  std::vector<double> means;
+  for (double t_estimate : {0.3, 0.5, 0.7}) {
+    const ErrorStats s = catch_point_errors(t_estimate, 0.0, 0.002, n);
+    std::printf(
+        "  estimate at %.1f s after release: catch-point error mean %.1f mm, p95 %.1f mm (%d "
+        "throws)\n",
+        t_estimate, s.mean_mm, s.p95_mm, n);
+    means.push_back(s.mean_mm);
+  }
+  EXPECT_LT(means[1], 0.8 * means[0]);
+  EXPECT_LT(means[2], 0.8 * means[1]);
+}
+
+TEST(EstimatorTest, DragShortensTheRangeAndTheFitAbsorbsPartOfIt) {
+  // Measured at sigma = 2 mm, 200 throws: at 0.3 s before the catch the fit misses by ~24 mm on
+  // average (p95 ~35 mm), so the 1 cm at 0.3 s does NOT hold with N = 30 at 100 Hz. It is
+  // the model, not the noise: noise-free, the error is still ~20 mm, because drag's jerk (about
+  // 1.2 m/s^3 vertically at these speeds) makes a parabola fitted over a 0.29 s window miss by
+  // ~2 cm 0.3 s ahead. What holds: the free a0 removes ~40 % of the error of a gravity-only
+  // prediction, and the fit is within 1 cm on average at 0.1 s before the catch.
+  EXPECT_NEAR(kTennisDrag, 0.0197, 5e-4);
+  const Release r = paper_throw(testing::test_seed(), 0);
+  const auto free_flight = flight_at_samples(r, 0.0), drag = flight_at_samples(r, kTennisDrag);
+  const double range_free = (free_flight.back() - r.p_W).head<2>().norm();
+  const double range_drag = (drag.back() - r.p_W).head<2>().norm();
+  std::printf("  range after 1 s: drag-free %.3f m, drag %.3f m\n", range_free, range_drag);
+  EXPECT_LT(range_drag, range_free - 0.1);
+
+  const int n = testing::scaled(200);
+  const ErrorStats fit_03 = catch_point_errors(kCatchTime - 0.3, kTennisDrag, 0.002, n);
+  const ErrorStats gravity_03 =
+      catch_point_errors(kCatchTime - 0.3, kTennisDrag, 0.002, n, Predictor::GravityOnly);
+  const ErrorStats noise_free_03 = catch_point_errors(kCatchTime - 0.3, kTennisDrag, 0.0, n);
+  const ErrorStats fit_01 = catch_point_errors(kCatchTime - 0.1, kTennisDrag, 0.002, n);
+  std::printf(
+      "  drag, sigma 2 mm, 0.3 s before the catch: fit mean %.1f mm p95 %.1f mm; gravity-only "
+      "mean %.1f mm; noise-free fit mean %.1f mm\n",
+      fit_03.mean_mm, fit_03.p95_mm, gravity_03.mean_mm, noise_free_03.mean_mm);
+  std::printf("  drag, sigma 2 mm, 0.1 s before the catch: fit mean %.1f mm p95 %.1f mm\n",
+              fit_01.mean_mm, fit_01.p95_mm);
+  EXPECT_LT(fit_03.mean_mm, 0.75 * gravity_03.mean_mm);
+  EXPECT_LT(fit_03.mean_mm, 30.0);
+  EXPECT_LT(fit_01.mean_mm, 10.0);
+}
+
+TEST(EstimatorTest, RefusesBadObservationsWithoutTouchingTheState) {
+  BallEstimator est;
+  EXPECT_EQ(est.observe(kNaN, Eigen::Vector3d(1, 2, 3)), ObserveStatus::NonFinite);
+  EXPECT_EQ(est.observe(0.0, Eigen::Vector3d(1, 2, 3)), ObserveStatus::Accepted);
+  EXPECT_EQ(est.observe(0.0, Eigen::Vector3d(1, 2, 3)), ObserveStatus::NotIncreasing);
+  EXPECT_FALSE(est.has_state());
+  EXPECT_EQ(est.observe(0.01, Eigen::Vector3d(1.0, 2.0, 3.0)), ObserveStatus::Accepted);
+  ASSERT_TRUE(est.has_state());
+  const BallState before = est.state();
+
+  EXPECT_EQ(est.observe(0.02, Eigen::Vector3d(kNaN, 2, 3)), ObserveStatus::NonFinite);
+  EXPECT_EQ(est.observe(0.02, Eigen::Vector3d(1, std::numeric_limits<double>::infinity(), 3)),
+            ObserveStatus::NonFinite);
+  EXPECT_EQ(est.observe(0.005, Eigen::Vector3d(1, 2, 3)), ObserveStatus::NotIncreasing);
+  EXPECT_EQ(est.observe(0.01, Eigen::Vector3d(1, 2, 3)), ObserveStatus::NotIncreasing);
+  EXPECT_EQ(est.state().t, before.t);
+  EXPECT_EQ(est.state().p_W, before.p_W);
+  EXPECT_EQ(est.state().v_W, before.v_W);
+  EXPECT_EQ(est.buffered_states(), 1);
+  EXPECT_STREQ(to_string(ObserveStatus::NotIncreasing),
+               "observation time not after the previous one");
+}
+
+TEST(EstimatorTest, BufferKeepsTheLastNStatesAndResetForgets) {
+  BallEstimator est;
+  const BallParabola truth =
+      BallParabola::ballistic(Eigen::Vector3d(0, 0, 2), Eigen::Vector3d(1, 0, 3));
+  for (int k = 0; k < 50; ++k)
+    ASSERT_EQ(est.observe(k * 0.01, truth.position(k * 0.01)), ObserveStatus::Accepted);
+  ASSERT_EQ(est.buffered_states(), 30);
+  EXPECT_DOUBLE_EQ(est.buffered_state(0).t, 0.20);  // states start at the second observation
+  EXPECT_DOUBLE_EQ(est.buffered_state(29).t, 0.49);
+  EXPECT_THROW(est.buffered_state(30), std::out_of_range);
+  EXPECT_THROW(est.fit(kNaN), InputError);
+
+  est.reset();
+  EXPECT_FALSE(est.has_state());
+  EXPECT_FALSE(est.has_fit());
+  EXPECT_EQ(est.buffered_states(), 0);
+  EXPECT_THROW(est.fit(0.0), std::logic_error);
+  EXPECT_EQ(est.observe(0.0, Eigen::Vector3d(5, 5, 5)), ObserveStatus::Accepted);  // time restarts
+}
+
+TEST(EstimatorTest, BadParamsNameTheFieldAndValue) {
+  auto message = [](EstimatorParams p) {
+    try {
+      p.validate();
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EstimatorParams p;
+  p.noise_sigma = -0.001;
+  EXPECT_THAT(message(p), AllOf(HasSubstr("noise_sigma"), HasSubstr("-0.001")));
+  p = {};
+  p.accel_sigma = kNaN;
+  EXPECT_THAT(message(p), AllOf(HasSubstr("accel_sigma"), HasSubstr("nan")));
+  p = {};
+  p.buffer_size = 2;
+  EXPECT_THAT(message(p), AllOf(HasSubstr("buffer_size"), HasSubstr("2")));
+  p = {};
+  p.min_states = 31;
+  EXPECT_THAT(message(p), AllOf(HasSubstr("min_states"), HasSubstr("31")));
+  p = {};
+  p.buffer_size = 0;
+  EXPECT_THROW(BallEstimator{p}, InputError);
+}
+
+// ---- Mocap ----
+
+TEST(MocapTest, SamplesAtItsRateFromA1kHzClockWithLatency) {
+  MocapParams params;
+  params.latency = 0.015;
+  MocapSensor sensor(params, testing::test_seed(), 0);
+  std::vector<double> times;
+  for (int step = 0; step <= 1000; ++step) {
+    const double t = step * 0.001;
+    if (!sensor.sample_due(t)) continue;
+    const auto obs = sensor.observe(Eigen::Vector3d(1, 2, 3), t);
+    ASSERT_TRUE(obs.has_value());
+    EXPECT_EQ(obs->t_measured, t);
+    EXPECT_DOUBLE_EQ(obs->t_available, t + 0.015);
+    times.push_back(t);
+  }
+  ASSERT_EQ(times.size(), 101u);
+  for (std::size_t k = 0; k < times.size(); ++k)
+    EXPECT_NEAR(times[k], 0.01 * static_cast<double>(k), 1e-12);
+  EXPECT_NEAR(sensor.next_sample_time(), 1.01, 1e-12);
+}
+
+TEST(MocapTest, NoiseAndDropoutHaveTheirStatistics) {
+  MocapParams params;
+  params.dropout = 0.2;
+  MocapSensor sensor(params, testing::test_seed(), 3);
+  const int n = testing::scaled(20000);
+  int dropped = 0, kept = 0;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero(), sum_sq = Eigen::Vector3d::Zero();
+  for (int k = 0; k < n; ++k) {
+    const auto obs = sensor.observe(Eigen::Vector3d(1, 2, 3), k / params.rate_hz);
+    if (!obs) {
+      ++dropped;
+      continue;
+    }
+    ++kept;
+    const Eigen::Vector3d e = obs->p_W - Eigen::Vector3d(1, 2, 3);
+    sum += e;
+    sum_sq += e.cwiseProduct(e);
+  }
+  // Tolerances are about 5 standard errors.
+  EXPECT_NEAR(dropped / static_cast<double>(n), 0.2, 5.0 * std::sqrt(0.2 * 0.8 / n));
+  const Eigen::Vector3d mean = sum / kept;
+  const Eigen::Vector3d sd = (sum_sq / kept).cwiseSqrt();
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(mean[i], 0.0, 5.0 * 0.002 / std::sqrt(kept));
+    EXPECT_NEAR(sd[i], 0.002, 5.0 * 0.002 / std::sqrt(2.0 * kept));
+  }
+}
+
+TEST(MocapTest, DrawsDependOnlyOnSeedIndexAndSample) {
+  MocapParams params;
+  params.dropout = 0.3;
+  auto run = [&](std::uint64_t index, int step_ms) {
+    MocapSensor sensor(params, testing::test_seed(), index);
+    std::vector<std::optional<MocapObservation>> out(101);
+    for (int ms = 0; ms <= 1000; ms += step_ms) {
+      const double t = ms * 0.001;
+      if (sensor.sample_due(t))
+        out[static_cast<std::size_t>(ms / 10)] = sensor.observe(Eigen::Vector3d::Zero(), t);
+    }
+    return out;
+  };
+  const auto a = run(7, 1), b = run(7, 1), c = run(8, 1), coarse = run(7, 20);
+  int both_kept = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    ASSERT_EQ(a[k].has_value(), b[k].has_value());
+    if (a[k]) {
+      EXPECT_EQ(a[k]->p_W, b[k]->p_W);
+    }
+    if (a[k] && c[k]) {
+      ++both_kept;
+      EXPECT_NE(a[k]->p_W, c[k]->p_W);  // another trial index, other noise
+    }
+    // Polling every 20 ms skips the odd samples, yet the even ones get the same draws.
+    if (k % 2 == 0) {
+      ASSERT_EQ(a[k].has_value(), coarse[k].has_value());
+      if (a[k]) {
+        EXPECT_EQ(a[k]->p_W, coarse[k]->p_W);
+      }
+    }
+  }
+  EXPECT_GT(both_kept, 30);
+}
+
+TEST(MocapTest, RefusesBadParamsAndBadCalls) {
+  auto message = [](MocapParams p) {
+    try {
+      MocapSensor sensor(p, 1, 0);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  MocapParams p;
+  p.rate_hz = -1;
+  EXPECT_EQ(message(p), "mocap: rate_hz must be finite and > 0, got -1");
+  p = {};
+  p.noise_sigma = kNaN;
+  EXPECT_THAT(message(p), AllOf(HasSubstr("noise_sigma"), HasSubstr("nan")));
+  p = {};
+  p.latency = -0.5;
+  EXPECT_THAT(message(p), AllOf(HasSubstr("latency"), HasSubstr("-0.5")));
+  p = {};
+  p.dropout = 1.5;
+  EXPECT_THAT(message(p), AllOf(HasSubstr("dropout"), HasSubstr("1.5")));
+
+  MocapSensor sensor(MocapParams{}, 1, 0);
+  EXPECT_THROW(sensor.observe(Eigen::Vector3d(kNaN, 0, 0), 0.0), InputError);
+  EXPECT_TRUE(sensor.observe(Eigen::Vector3d::Zero(), 0.0).has_value());
+  EXPECT_FALSE(sensor.sample_due(0.005));
+  EXPECT_THAT([&] { (void)sensor.observe(Eigen::Vector3d::Zero(), 0.005); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("no sample due at t = 0.005")));
+  EXPECT_THROW(sensor.observe(Eigen::Vector3d::Zero(), kNaN), InputError);
+}
+
+}  // namespace
+}  // namespace catchsim

@@ -1,0 +1,80 @@
+#include "catchsim/engine/trial.hpp"
+#include "test_support.hpp"
+
+#include <gtest/gtest.h>
+
+namespace catchsim {
+namespace {
+
+const RobotDescription& description() {
+  static const RobotDescription d = load_robot_description(testing::asset("robot/ur10_ridgeback.urdf"));
+  return d;
+}
+
+TrialConfig config(const std::string& planner) {
+  TrialConfig c;
+  c.planner = planner;
+  c.cup = load_cup_geometry(testing::asset("robot/links.json"));
+  c.world.ball = load_ball_params(testing::asset("ball.json"));
+  return c;
+}
+
+class NominalCatch : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(NominalCatch, IsCaughtWithSensorNoise) {
+  const RobotModel& m = testing::robot();
+  int caught = 0;
+  for (std::uint64_t i = 0; i < 3; ++i) {
+    TrialConfig c = config(GetParam());
+    c.index = i;
+    const TrialResult r = run_trial(m, description(), c, nominal_throw(m));
+    EXPECT_GT(r.plans, 10);
+    EXPECT_LT(r.closest_distance, 0.01) << "index " << i;
+    caught += r.outcome == Outcome::Caught;
+  }
+  EXPECT_EQ(caught, 3) << GetParam();
+}
+
+INSTANTIATE_TEST_SUITE_P(Planners, NominalCatch, ::testing::Values("ds", "sqp"),
+                         [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });
+
+TEST(Trial, ThrowOutOfReachEndsNoPlan) {
+  const RobotModel& m = testing::robot();
+  Throw t;
+  t.p = Eigen::Vector3d(6, -6, 1.5);
+  t.v = Eigen::Vector3d(1, -1, 2);
+  const TrialResult r = run_trial(m, description(), config("ds"), t);
+  EXPECT_EQ(r.outcome, Outcome::NoPlan);
+  EXPECT_EQ(r.plans, 0);
+}
+
+TEST(Trial, IsAPureFunctionOfConfigSeedAndIndex) {
+  const RobotModel& m = testing::robot();
+  TrialConfig c = config("ds");
+  c.index = 4;
+  const TrialResult a = run_trial(m, description(), c, nominal_throw(m));
+  const TrialResult b = run_trial(m, description(), c, nominal_throw(m));
+  EXPECT_EQ(a.outcome, b.outcome);
+  EXPECT_EQ(a.catch_time, b.catch_time);
+  EXPECT_EQ(a.closest_distance, b.closest_distance);
+  EXPECT_EQ(a.end_time, b.end_time);
+  EXPECT_EQ(a.plans, b.plans);
+  c.index = 5;
+  const TrialResult other = run_trial(m, description(), c, nominal_throw(m));
+  EXPECT_NE(a.closest_distance, other.closest_distance);  // a different noise draw
+}
+
+TEST(Trial, BadConfigurationIsAnInputError) {
+  const RobotModel& m = testing::robot();
+  TrialConfig c = config("ds");
+  c.mocap.rate_hz = -1;
+  EXPECT_THROW(run_trial(m, description(), c, nominal_throw(m)), InputError);
+  c = config("nope");
+  EXPECT_THROW(run_trial(m, description(), c, nominal_throw(m)), InputError);
+  Throw bad = nominal_throw(m);
+  bad.v.x() = std::nan("");
+  EXPECT_THROW(run_trial(m, description(), config("ds"), bad), InputError);
+}
+
+}  // namespace
+}  // namespace catchsim

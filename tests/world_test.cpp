@@ -1,0 +1,169 @@
+#include "catchsim/engine/random.hpp"
+#include "catchsim/engine/robot_description.hpp"
+#include "catchsim/engine/world.hpp"
+#include "catchsim/planners/ball.hpp"
+#include "catchsim/robot/controller.hpp"
+#include "catchsim/robot/kinematics.hpp"
+#include "catchsim/robot/trapezoid.hpp"
+#include "test_support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace catchsim {
+namespace {
+
+const RobotDescription& description() {
+  static const RobotDescription d = load_robot_description(testing::asset("robot/ur10_ridgeback.urdf"));
+  return d;
+}
+
+double frame_error(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+  return (a.translation() - b.translation()).norm() + (a.linear() - b.linear()).norm();
+}
+
+// One source of truth: every link frame that the analytic FK also computes agrees with Bullet's.
+TEST(World, UrdfInBulletAgreesWithAnalyticKinematics) {
+  const RobotModel& m = testing::robot();
+  const RobotDescription& d = description();
+  World world(d, m, WorldParams{});
+  const char* arm_links[kArmDof] = {"shoulder_link", "upper_arm_link", "forearm_link",
+                                    "wrist_1_link", "wrist_2_link", "wrist_3_link"};
+  Rng rng(testing::test_seed(), 0, 7);
+  double worst = 0.0;
+  for (int trial = 0; trial < testing::scaled(500); ++trial) {
+    JointVector q;
+    for (int i = 0; i < kArmDof; ++i) q[i] = rng.uniform(-kPi, kPi);
+    q[kBaseX] = rng.uniform(-1.9, 1.9);
+    q[kBaseY] = rng.uniform(-1.9, 1.9);
+    world.set_robot_state(q, JointVector::Zero());
+    const auto D = dh_frames_in_world(m, q);
+    for (int i = 0; i < kArmDof; ++i) {
+      // URDF link L_i = D_{i-1} Rz(q_i).
+      Eigen::Isometry3d L = D[static_cast<std::size_t>(i)];
+      L.rotate(Eigen::AngleAxisd(q[i], Eigen::Vector3d::UnitZ()));
+      const double e = frame_error(world.link_frame(d.link_index(arm_links[i])), L);
+      worst = std::max(worst, e);
+      ASSERT_LT(e, 1e-9) << arm_links[i] << " trial " << trial;
+    }
+    const double e_cup = frame_error(world.link_frame(d.link_index("cup")), D[6]);
+    ASSERT_LT(e_cup, 1e-9) << "cup (flange) trial " << trial;
+    const double e_arm = frame_error(world.link_frame(d.link_index("arm_base")), arm_in_world(m, q[kBaseX], q[kBaseY]));
+    ASSERT_LT(e_arm, 1e-9) << "arm_base trial " << trial;
+    Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+    base.translation() = Eigen::Vector3d(q[kBaseX], q[kBaseY], 0.0);
+    ASSERT_LT(frame_error(world.link_frame(d.link_index("base_link")), base), 1e-9);
+    worst = std::max({worst, e_cup, e_arm});
+  }
+  std::printf("worst link frame error: %.3g\n", worst);
+}
+
+TEST(World, UrdfJointsCarryTheConfiguredLimits) {
+  const RobotModel& m = testing::robot();
+  const RobotDescription& d = description();
+  for (int k = 0; k < kDof; ++k) {
+    const JointInfo& info = m.joints[static_cast<std::size_t>(k)];
+    const int j = d.joint_index(info.name);
+    ASSERT_GE(j, 0) << info.name;
+    EXPECT_NEAR(d.joints[static_cast<std::size_t>(j)].lower, info.limits.q_min, 1e-12) << info.name;
+    EXPECT_NEAR(d.joints[static_cast<std::size_t>(j)].upper, info.limits.q_max, 1e-12) << info.name;
+    EXPECT_NEAR(d.joints[static_cast<std::size_t>(j)].velocity, info.limits.qd_max, 1e-12) << info.name;
+  }
+}
+
+TEST(World, FreeBallFlightMatchesTheClosedForm) {
+  WorldParams params;
+  World world(description(), testing::robot(), params);
+  // Far from the robot so that nothing is touched.
+  const Eigen::Vector3d p0(-20, 20, 3), v0(2, -1, 4);
+  world.set_ball_state(p0, v0);
+  double worst = 0.0;
+  for (int k = 1; k <= 800; ++k) {
+    world.step();
+    const double t = k * params.dt;
+    const BallParabola exact = BallParabola::ballistic(p0, v0);
+    worst = std::max(worst, (world.ball_position() - exact.position(t)).norm());
+  }
+  std::printf("free flight, 0.8 s at 1 kHz: worst error %.3g m\n", worst);
+  EXPECT_LT(worst, 1e-9);
+  EXPECT_LT((world.ball_velocity() - BallParabola::ballistic(p0, v0).velocity(0.8)).norm(), 1e-9);
+}
+
+TEST(World, DragShortensTheRange) {
+  WorldParams with_drag;
+  with_drag.ball.drag = true;
+  World a(description(), testing::robot(), WorldParams{});
+  World b(description(), testing::robot(), with_drag);
+  const Eigen::Vector3d p0(-20, 20, 1.5), v0(5, 0, 3);
+  a.set_ball_state(p0, v0);
+  b.set_ball_state(p0, v0);
+  for (int k = 0; k < 700; ++k) {
+    a.step();
+    b.step();
+  }
+  const double range_free = a.ball_position().x() - p0.x();
+  const double range_drag = b.ball_position().x() - p0.x();
+  EXPECT_LT(range_drag, range_free - 0.05);
+  EXPECT_GT(range_drag, 0.8 * range_free);
+}
+
+}  // namespace
+}  // namespace catchsim
+
+namespace catchsim {
+namespace {
+
+// PD -> velocity commands -> Bullet joint motors tracks a catch trajectory (ramp, then stop).
+TEST(World, PdThroughJointMotorsTracksATrapezoidalReference) {
+  const RobotModel& m = testing::robot();
+  WorldParams params;
+  World world(description(), m, params);
+  JointVector q_f = m.q_start;
+  q_f[0] += 0.45;
+  q_f[1] -= 0.35;
+  q_f[2] += 0.40;
+  q_f[3] -= 0.50;
+  q_f[4] += 0.50;
+  q_f[kBaseX] += 0.25;
+  q_f[kBaseY] -= 0.20;
+  const double t_f = 0.6;
+  const CatchTrajectoryResult ref = plan_catch_trajectory(m, m.q_start, JointVector::Zero(), q_f, t_f);
+  ASSERT_EQ(ref.status, RampStatus::Ok);
+  const PdGains gains;
+  JointVector worst = JointVector::Zero();
+  for (int k = 0; k < 1500; ++k) {
+    JointVector q_ref, qd_ref, qdd_ref;
+    ref.trajectory.sample(world.time(), q_ref, qd_ref, qdd_ref);
+    const JointVector q = world.joint_positions(), qd = world.joint_velocities();
+    worst = worst.cwiseMax((q - q_ref).cwiseAbs());
+    world.command_velocities(pd_velocity_command(m, gains, q_ref, qd_ref, q, qd));
+    world.step();
+    ASSERT_TRUE(world.state_finite());
+  }
+  std::printf("worst tracking error per joint:");
+  for (int i = 0; i < kDof; ++i) std::printf(" %.4f", worst[i]);
+  std::printf(" (rad, m)\n");
+  // Stated bound: 2e-3 rad on the arm, 2e-3 m on the base, over the ramp and the stop
+  // (measured: about 2e-4 on every joint).
+  for (int i = 0; i < kArmDof; ++i) EXPECT_LT(worst[i], 2e-3) << "joint " << i;
+  EXPECT_LT(worst[kBaseX], 2e-3);
+  EXPECT_LT(worst[kBaseY], 2e-3);
+}
+
+TEST(World, NanCommandIsDetectedAsNonFiniteState) {
+  const RobotModel& m = testing::robot();
+  World world(description(), m, WorldParams{});
+  JointVector cmd = JointVector::Zero();
+  cmd[2] = std::nan("");
+  world.command_velocities(cmd);
+  bool detected = false;
+  for (int k = 0; k < 5 && !detected; ++k) {
+    world.step();
+    detected = !world.state_finite();
+  }
+  EXPECT_TRUE(detected);
+}
+
+}  // namespace
+}  // namespace catchsim

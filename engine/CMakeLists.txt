@@ -4,7 +4,8 @@ add_library(catchsim_engine
   src/mesh.cpp
   src/robot_description.cpp
   src/world.cpp
-  src/trial.cpp)
+  src/trial.cpp
+  src/bench_trial.cpp)
 add_library(catchsim::engine ALIAS catchsim_engine)
 target_include_directories(catchsim_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(catchsim_engine

@@ -1,6 +1,7 @@
 // The catchsim command-line program. This is the only translation unit that includes CLI11.
 
 #include "catchsim/engine/bench_planners.hpp"
+#include "catchsim/engine/bench_trial.hpp"
 #include "catchsim/engine/trial.hpp"
 #include "catchsim/planners/planner.hpp"
 #include "catchsim/robot/robot_model.hpp"
@@ -150,6 +151,14 @@ int main(int argc, char** argv) {
   cmd_run->add_flag("--json", run_json, "print the result as one JSON object");
   cmd_run->footer(catchsim::planner_spec_help());
 
+  int bench_trials = 50;
+  std::string bench_trial_planner = "ds";
+  auto* cmd_bench_trial = app.add_subcommand(
+      "bench-trial", "Cost of a closed-loop trial against its bare physics steps, with the breakdown "
+                     "(physics, estimation, planning, control) and the real-time factor.");
+  cmd_bench_trial->add_option("--trials", bench_trials, "nominal throws to run")->capture_default_str();
+  cmd_bench_trial->add_option("--planner", bench_trial_planner, "planner spec")->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -175,6 +184,14 @@ int main(int argc, char** argv) {
       const catchsim::BenchReport report = catchsim::run_bench_planners(model, bench, &std::cerr);
       catchsim::print_bench_table(report, std::cout);
       if (!bench_json.empty()) catchsim::write_bench_json(report, bench_json);
+    }
+    if (cmd_bench_trial->parsed()) {
+      catchsim::TrialConfig c;
+      c.planner = bench_trial_planner;
+      c.world.ball = catchsim::load_ball_params(ball_path);
+      c.cup = catchsim::load_cup_geometry(links_path);
+      const catchsim::RobotDescription description = catchsim::load_robot_description(urdf_path);
+      catchsim::print_bench_trial(catchsim::run_bench_trial(model, description, c, bench_trials), c, std::cout);
     }
     if (cmd_run->parsed()) {
       trial.world.ball = catchsim::load_ball_params(ball_path);

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <optional>
@@ -28,6 +29,15 @@ double number(const nlohmann::json& obj, const std::string& path, const std::str
   if (it == obj.end()) throw InputError(path + ": " + field + ": missing");
   if (!it->is_number()) throw InputError(path + ": " + field + ": must be a number, got " + it->dump());
   return it->get<double>();
+}
+
+using Clock = std::chrono::steady_clock;
+
+/// Adds the time since `mark` to `bucket` and moves the mark.
+void lap(Clock::time_point& mark, double& bucket) {
+  const Clock::time_point now = Clock::now();
+  bucket += std::chrono::duration<double>(now - mark).count();
+  mark = now;
 }
 
 /// A plan waiting for its modelled computation time to pass, or already driving the robot.
@@ -143,6 +153,9 @@ TrialResult run_trial(const RobotModel& model, const RobotDescription& descripti
   result.closest_distance = INFINITY;
   JointVector q_hold = model.q_start;
 
+  TrialTiming& timing = result.timing;
+  const Clock::time_point start = Clock::now();
+  Clock::time_point mark = start;
   for (long step = 0; step <= max_steps; ++step) {
     const double t = world.time();
     const JointVector q = world.joint_positions(), qd = world.joint_velocities();
@@ -157,6 +170,8 @@ TrialResult run_trial(const RobotModel& model, const RobotDescription& descripti
       in_flight.erase(in_flight.begin());
       new_estimate = estimator.observe(obs.t_measured, obs.p_W) == ObserveStatus::Accepted || new_estimate;
     }
+
+    lap(mark, timing.estimation);
 
     // Re-planning on every new estimate, until the active plan's catch time has passed.
     const bool catching = !active || t < active->t_catch;
@@ -191,6 +206,8 @@ TrialResult run_trial(const RobotModel& model, const RobotDescription& descripti
       result.catch_time = active->t_catch;
     }
 
+    lap(mark, timing.planning);
+
     // Control: follow the active plan's references, or hold the start pose.
     JointVector q_ref = q_hold, qd_ref = JointVector::Zero(), qdd_ref;
     if (active) active->trajectory.sample(t - active->t_start, q_ref, qd_ref, qdd_ref);
@@ -221,7 +238,10 @@ TrialResult run_trial(const RobotModel& model, const RobotDescription& descripti
       inside_since = -1.0;
     }
 
+    lap(mark, timing.control);
     world.step();
+    ++timing.steps;
+    lap(mark, timing.physics);
     if (!world.state_finite()) {
       numerical_failure = true;
       break;
@@ -229,9 +249,11 @@ TrialResult run_trial(const RobotModel& model, const RobotDescription& descripti
     const BallContacts contacts = world.ball_contacts();
     if (contacts.robot && contacts.robot_link == cup_link && !inside) hit_cup_outside = true;
     result.end_time = world.time();
+    lap(mark, timing.control);
     if (contacts.floor) break;
   }
 
+  timing.total = std::chrono::duration<double>(Clock::now() - start).count();
   if (result.outcome != Outcome::Caught) {
     if (numerical_failure) result.outcome = Outcome::NumericalFailure;
     else if (result.plans == 0) result.outcome = Outcome::NoPlan;

@@ -59,6 +59,16 @@ struct TrialConfig {
 enum class Outcome { Caught, NoPlan, Late, HitRim, BouncedOut, Missed, NumericalFailure };
 const char* to_string(Outcome outcome);
 
+/// Wall-clock seconds spent in each part of the loop: measured for benchmarks, never used.
+struct TrialTiming {
+  double physics = 0.0;     ///< World::step
+  double estimation = 0.0;  ///< sensing and the estimator
+  double planning = 0.0;    ///< the fit, the planner and the ramps
+  double control = 0.0;     ///< references, PD and the outcome checks
+  double total = 0.0;
+  long steps = 0;
+};
+
 struct TrialResult {
   Outcome outcome = Outcome::Missed;
   double end_time = 0.0;         ///< simulated time when the trial ended, s
@@ -71,6 +81,7 @@ struct TrialResult {
   double mean_plan_ms = 0.0;
   double max_plan_ms = 0.0;
   double max_tracking_error = 0.0;  ///< largest |q - q_ref| over the arm joints, rad
+  TrialTiming timing;
 };
 
 TrialResult run_trial(const RobotModel& model, const RobotDescription& description,

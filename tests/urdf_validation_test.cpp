@@ -80,7 +80,11 @@ TEST(UrdfValidation, EachDefectHasItsOwnClearError) {
                   replace_once(good, "</robot>",
                                "  <joint name=\"loop\" type=\"fixed\"><parent link=\"cup\"/><child link=\"world\"/></joint>\n</robot>"),
                   {"not a valid URDF", "not a valid tree"});
-  expect_rejected("truncated.urdf", good.substr(0, good.size() / 2), {"not a valid URDF", "Failed to read"});
+  // Cut inside a tag at a fixed place in the content (not at a byte count, which the absolute mesh
+  // paths would move from one checkout to another).
+  const std::string cut = "<joint name=\"elbow\"";
+  expect_rejected("truncated.urdf", good.substr(0, good.find(cut) + cut.size()),
+                  {"not a valid URDF: Error parsing Element"});
   {
     std::string no_inertial = good;
     const auto link = no_inertial.find("<link name=\"base_x_carriage\">");

@@ -48,6 +48,31 @@ TEST(Trial, ThrowOutOfReachEndsNoPlan) {
   EXPECT_EQ(r.plans, 0);
 }
 
+TEST(Trial, UnlinedCupLetsTheBallBounceOut) {
+  // The cup meets the ball, but a rigid (unlined) cup returns it over the rim.
+  const RobotModel& m = testing::robot();
+  TrialConfig c = config("ds");
+  c.world.cup_restitution = 0.3;
+  const TrialResult r = run_trial(m, description(), c, nominal_throw(m));
+  EXPECT_LT(r.closest_distance, 0.01);
+  EXPECT_EQ(r.outcome, Outcome::BouncedOut);
+}
+
+TEST(Trial, PlanThatActivatesTooLateEndsLate) {
+  // With 0.9 s of modelled planning time the first plan drives the robot only 0.1 s before the catch.
+  // Noise-free sensing makes that early plan right, so the robot, not the plan, is what is late.
+  const RobotModel& m = testing::robot();
+  TrialConfig c = config("ds");
+  c.plan_latency = 0.9;
+  c.mocap.noise_sigma = 0.0;
+  // The nominal throw, moved so that it arrives 0.3 m from the start catch point after 1 s.
+  Throw t = nominal_throw(m);
+  t.v.x() += 0.3;
+  const TrialResult r = run_trial(m, description(), c, t);
+  EXPECT_GT(r.plans, 0);
+  EXPECT_EQ(r.outcome, Outcome::Late) << to_string(r.outcome);
+}
+
 TEST(Trial, IsAPureFunctionOfConfigSeedAndIndex) {
   const RobotModel& m = testing::robot();
   TrialConfig c = config("ds");

@@ -173,9 +173,11 @@ TrialResult run_trial(const RobotModel& model, const RobotDescription& descripti
 
     lap(mark, timing.estimation);
 
-    // Re-planning on every new estimate, until the active plan's catch time has passed.
+    // Re-planning on every new estimate, until the active plan's catch time has passed. The planner
+    // computes one plan at a time: while a plan is still being computed (pending), new estimates
+    // only update the estimator.
     const bool catching = !active || t < active->t_catch;
-    if (new_estimate && estimator.has_fit() && catching) {
+    if (new_estimate && estimator.has_fit() && catching && !pending) {
       CatchProblem problem;
       problem.ball = estimator.fit(t);
       problem.q0 = q;

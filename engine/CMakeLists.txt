@@ -5,11 +5,14 @@ add_library(catchsim_engine
   src/robot_description.cpp
   src/world.cpp
   src/trial.cpp
-  src/bench_trial.cpp)
+  src/bench_trial.cpp
+  src/throws.cpp
+  src/campaign.cpp)
 add_library(catchsim::engine ALIAS catchsim_engine)
 target_include_directories(catchsim_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+find_package(Threads REQUIRED)
 target_link_libraries(catchsim_engine
-  PUBLIC catchsim::planners
+  PUBLIC catchsim::planners Threads::Threads
   PRIVATE nlohmann_json::nlohmann_json PkgConfig::BULLET assimp::assimp urdfdom::urdfdom_model
           console_bridge::console_bridge)
 

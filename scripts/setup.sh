@@ -5,4 +5,6 @@ cd "$(dirname "$0")/.."
 source scripts/deps.sh
 catchsim_install_deps
 catchsim_build
-./build/release/engine/catchsim bench-planners "$@"
+# The default campaign (300 fig5 throws, DS and SQP on the same throws); --resume makes a rerun
+# of this command finish or reprint the same campaign instead of refusing an existing directory.
+./build/release/engine/catchsim campaign --out build/default-campaign --resume "$@"

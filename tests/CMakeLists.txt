@@ -10,7 +10,8 @@ add_executable(catchsim_tests
   assets_test.cpp
   world_test.cpp
   urdf_validation_test.cpp
-  trial_test.cpp)
+  trial_test.cpp
+  campaign_test.cpp)
 target_compile_definitions(catchsim_tests PRIVATE CATCHSIM_ASSETS_DIR="${CATCHSIM_ASSETS_DIR}")
 target_link_libraries(catchsim_tests PRIVATE catchsim::engine catchsim::assetgen GTest::gtest GTest::gmock GTest::gtest_main)
 

@@ -61,5 +61,33 @@ expect 2 "value 3 'x' is not a finite number" -- "$bin" run --throw 1,2,x,4,5,6
 expect 2 "mocap: rate_hz must be finite and > 0, got -5" -- "$bin" run --rate -5
 expect 2 "cannot open URDF" -- "$bin" run --urdf "$tmp/none.urdf"
 
+# Throw distributions and campaigns.
+expect 0 "release speed   mean" -- "$bin" throws --count 100
+expect 2 "unknown throw distribution 'nope'" -- "$bin" throws --distribution nope
+expect 0 "paired on the same throws" -- "$bin" campaign --throws 4 --out "$tmp/camp"
+expect 2 "exists: pass --resume" -- "$bin" campaign --throws 4 --out "$tmp/camp"
+expect 0 "ds .* 4 " -- "$bin" summarize "$tmp/camp"
+expect 2 "cannot open" -- "$bin" summarize "$tmp/none"
+
+# A campaign killed with SIGKILL mid-run and resumed ends with exactly the trials of an
+# uninterrupted run, and every line parses.
+"$bin" campaign --throws 30 --planner ds --jobs 2 --out "$tmp/whole" >/dev/null 2>&1
+"$bin" campaign --throws 30 --planner ds --jobs 2 --out "$tmp/killed" >/dev/null 2>&1 &
+pid=$!
+sleep 0.4
+kill -9 "$pid" 2>/dev/null
+wait "$pid" 2>/dev/null
+before=$(wc -l <"$tmp/killed/results.jsonl" 2>/dev/null || echo 0)
+expect 0 "campaign summary: 30 throws" -- "$bin" campaign --throws 30 --planner ds --jobs 2 --out "$tmp/killed" --resume
+strip() { sed -E 's/"max_plan_ms":[^,]*,"mean_plan_ms":[^,]*,//' "$1" | sort; }
+if [[ "$(strip "$tmp/whole/results.jsonl")" == "$(strip "$tmp/killed/results.jsonl")" ]] &&
+   python3 -c 'import json,sys; [json.loads(l) for l in open(sys.argv[1])]' "$tmp/killed/results.jsonl"; then
+  passes=$((passes + 1))
+  echo "kill+resume: $before trials were done when killed; resumed to 30, identical to the uninterrupted run"
+else
+  echo "FAIL: killed+resumed campaign differs from the uninterrupted run"
+  fails=$((fails + 1))
+fi
+
 echo "cli: $passes passed, $fails failed"
 [[ $fails -eq 0 ]]

@@ -2,6 +2,8 @@
 
 #include "catchsim/engine/bench_planners.hpp"
 #include "catchsim/engine/bench_trial.hpp"
+#include "catchsim/engine/campaign.hpp"
+#include "catchsim/engine/throws.hpp"
 #include "catchsim/engine/trial.hpp"
 #include "catchsim/planners/planner.hpp"
 #include "catchsim/robot/robot_model.hpp"
@@ -11,6 +13,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <cstdlib>
 #include <iostream>
 #include <string>
@@ -151,6 +154,41 @@ int main(int argc, char** argv) {
   cmd_run->add_flag("--json", run_json, "print the result as one JSON object");
   cmd_run->footer(catchsim::planner_spec_help());
 
+  std::string run_distribution;
+  cmd_run->add_option("--distribution", run_distribution,
+                      "draw the throw from this distribution (name under assets/throws/ or a file), with --seed and --index");
+
+  std::string throws_distribution = "fig5", throws_out;
+  int throws_count = 1000;
+  std::uint64_t throws_seed = 1;
+  auto* cmd_throws = app.add_subcommand(
+      "throws", "Sample a throw distribution and print its statistics (speed, flight time, release and "
+                "arrival spread); optionally write the throws as CSV.");
+  cmd_throws->add_option("--distribution", throws_distribution, "name under assets/throws/ or a file")->capture_default_str();
+  cmd_throws->add_option("--count", throws_count, "throws to sample")->capture_default_str();
+  cmd_throws->add_option("--seed", throws_seed, "campaign seed")->capture_default_str();
+  cmd_throws->add_option("--out", throws_out, "write index,px,py,pz,vx,vy,vz,aim_x,aim_y,aim_z,flight_time");
+
+  catchsim::CampaignConfig campaign;
+  std::vector<std::string> campaign_planners;
+  bool campaign_drag = false;
+  auto* cmd_campaign = app.add_subcommand(
+      "campaign", "Many throws of a distribution, every planner on the same throws, on all cores. One JSON "
+                  "line per trial in OUT/results.jsonl, a manifest, and a summary at the end.");
+  cmd_campaign->add_option("--throws", campaign.throws, "throws (trial indices 0..N-1)")->capture_default_str();
+  cmd_campaign->add_option("--distribution", campaign.distribution, "name under assets/throws/ or a file")->capture_default_str();
+  cmd_campaign->add_option("--planner", campaign_planners, "planner spec; repeat for several (default: ds and sqp)");
+  cmd_campaign->add_option("--seed", campaign.seed, "campaign seed (throws and sensor noise)")->capture_default_str();
+  cmd_campaign->add_option("--jobs", campaign.jobs, "worker threads (0 = all cores)")->capture_default_str();
+  cmd_campaign->add_option("--out", campaign.out_dir, "output directory")->capture_default_str();
+  cmd_campaign->add_flag("--resume", campaign.resume, "continue the campaign in --out: no trial lost, none run twice");
+  cmd_campaign->add_option("--noise", campaign.trial.mocap.noise_sigma, "motion-capture noise sigma, m")->capture_default_str();
+  cmd_campaign->add_flag("--drag", campaign_drag, "quadratic air drag on the ball");
+
+  std::string summarize_dir;
+  auto* cmd_summarize = app.add_subcommand("summarize", "Summarise a campaign directory's results.jsonl.");
+  cmd_summarize->add_option("DIR", summarize_dir, "campaign output directory")->required();
+
   int bench_trials = 50;
   std::string bench_trial_planner = "ds";
   auto* cmd_bench_trial = app.add_subcommand(
@@ -193,13 +231,55 @@ int main(int argc, char** argv) {
       const catchsim::RobotDescription description = catchsim::load_robot_description(urdf_path);
       catchsim::print_bench_trial(catchsim::run_bench_trial(model, description, c, bench_trials), c, std::cout);
     }
+    if (cmd_throws->parsed()) {
+      const catchsim::ThrowDistribution d = catchsim::find_throw_distribution(assets_dir(), throws_distribution);
+      catchsim::print_throw_statistics(d, catchsim::throw_statistics(d, throws_seed, throws_count), throws_seed, std::cout);
+      if (!throws_out.empty()) {
+        std::ofstream csv(throws_out);
+        if (!csv) throw catchsim::InputError(throws_out + ": cannot write");
+        csv << "index,px,py,pz,vx,vy,vz,aim_x,aim_y,aim_z,flight_time\n";
+        csv.precision(17);
+        for (int i = 0; i < throws_count; ++i) {
+          const catchsim::ResolvedThrow t = catchsim::resolve_throw(d, throws_seed, static_cast<std::uint64_t>(i));
+          csv << i << "," << t.release.p.x() << "," << t.release.p.y() << "," << t.release.p.z() << ","
+              << t.release.v.x() << "," << t.release.v.y() << "," << t.release.v.z() << "," << t.aim.x() << ","
+              << t.aim.y() << "," << t.aim.z() << "," << t.flight_time << "\n";
+        }
+        if (!csv.flush()) throw catchsim::InputError(throws_out + ": write failed");
+      }
+    }
+    if (cmd_campaign->parsed()) {
+      if (!campaign_planners.empty()) campaign.planners = campaign_planners;
+      campaign.trial.world.ball = catchsim::load_ball_params(ball_path);
+      if (campaign_drag) campaign.trial.world.ball.drag = true;
+      campaign.trial.cup = catchsim::load_cup_geometry(links_path);
+      const catchsim::ThrowDistribution d = catchsim::find_throw_distribution(assets_dir(), campaign.distribution);
+      const catchsim::RobotDescription description = catchsim::load_robot_description(urdf_path);
+      const catchsim::CampaignSummary s = catchsim::run_campaign(model, description, d, campaign, &std::cerr);
+      catchsim::print_campaign_summary(s, std::cout);
+    }
+    if (cmd_summarize->parsed()) {
+      const std::string results = summarize_dir + "/results.jsonl";
+      std::ifstream mf(summarize_dir + "/manifest.json");
+      if (!mf) throw catchsim::InputError(summarize_dir + "/manifest.json: cannot open (not a campaign directory?)");
+      const nlohmann::json manifest = nlohmann::json::parse(mf, nullptr, false);
+      if (manifest.is_discarded() || !manifest.contains("planners"))
+        throw catchsim::InputError(summarize_dir + "/manifest.json: unreadable");
+      catchsim::print_campaign_summary(
+          catchsim::summarize_results(catchsim::read_results(results), manifest["planners"].get<std::vector<std::string>>()),
+          std::cout);
+    }
     if (cmd_run->parsed()) {
       trial.world.ball = catchsim::load_ball_params(ball_path);
       if (run_drag) trial.world.ball.drag = true;
       trial.cup = catchsim::load_cup_geometry(links_path);
       const catchsim::RobotDescription description = catchsim::load_robot_description(urdf_path);
       catchsim::Throw t = catchsim::nominal_throw(model);
+      if (!run_throw.empty() && !run_distribution.empty())
+        throw catchsim::InputError("run: --throw and --distribution exclude each other");
       if (!run_throw.empty()) t = parse_throw(run_throw);
+      if (!run_distribution.empty())
+        t = catchsim::resolve_throw(catchsim::find_throw_distribution(assets_dir(), run_distribution), trial.seed, trial.index).release;
       const catchsim::TrialResult r = catchsim::run_trial(model, description, trial, t);
       print_trial(r, t, trial, run_json);
     }

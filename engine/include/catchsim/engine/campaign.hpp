@@ -1,0 +1,63 @@
+#pragma once
+/// `catchsim campaign`: many trials of a throw distribution, every planner on the same throws,
+/// across worker threads. Each trial is resolved from (configuration, seed, index) alone, so the
+/// results do not depend on the number of workers or their order; one JSON line per trial is
+/// appended to DIR/results.jsonl as it finishes, and --resume continues an interrupted campaign.
+
+#include "catchsim/engine/throws.hpp"
+
+#include <iosfwd>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace catchsim {
+
+struct CampaignConfig {
+  std::string distribution = "fig5";
+  int throws = 300;
+  std::vector<std::string> planners = {"ds", "sqp"};
+  std::uint64_t seed = 1;
+  int jobs = 0;  ///< 0 = all cores
+  std::string out_dir = "campaign";
+  bool resume = false;
+  TrialConfig trial;  ///< shared settings; planner, seed and index are set per trial
+};
+
+/// One finished trial as stored in results.jsonl.
+struct TrialRecord {
+  int index = 0;
+  std::string planner;
+  std::string outcome;
+  double catch_time = -1, closest_distance = -1, mean_plan_ms = 0, max_plan_ms = 0;
+  int plans = 0;
+};
+
+struct PlannerSummary {
+  std::string planner;
+  int trials = 0;
+  int caught = 0;
+  double rate = 0, ci_low = 0, ci_high = 0;  ///< Wilson 95 % interval
+  std::map<std::string, int> reasons;
+  double plan_ms_mean = 0, plan_ms_p50 = 0, plan_ms_p99 = 0;
+};
+
+struct CampaignSummary {
+  int throws = 0;
+  std::vector<PlannerSummary> planners;
+  /// For the first two planners: throws caught by both, only the first, only the second.
+  int both = 0, only_first = 0, only_second = 0;
+};
+
+/// Runs (or resumes) a campaign; progress lines go to `progress`. Throws InputError before any
+/// trial runs for a bad distribution, impossible flags or an unwritable output directory.
+CampaignSummary run_campaign(const RobotModel& model, const RobotDescription& description,
+                             const ThrowDistribution& distribution, const CampaignConfig& config,
+                             std::ostream* progress);
+
+/// Reads DIR/results.jsonl (a truncated last line is ignored) and summarises it.
+CampaignSummary summarize_results(const std::vector<TrialRecord>& records, const std::vector<std::string>& planners);
+std::vector<TrialRecord> read_results(const std::string& path);
+void print_campaign_summary(const CampaignSummary& s, std::ostream& out);
+
+}  // namespace catchsim

@@ -1,0 +1,58 @@
+#pragma once
+/// Named throw distributions, from config files under assets/throws/. A throw is resolved from
+/// (distribution, campaign seed, trial index) alone, so it never depends on worker count or order.
+
+#include "catchsim/engine/trial.hpp"
+
+#include <cstdint>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace catchsim {
+
+/// Gaussian in each axis.
+struct Gaussian3 {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  Eigen::Vector3d sigma = Eigen::Vector3d::Zero();
+};
+
+/// A thrower: a release point, an aim point the ball passes through after the flight time.
+struct ThrowDistribution {
+  std::string name;
+  std::string description;
+  std::string source;
+  Gaussian3 release;
+  Gaussian3 aim;
+  double flight_mean = 1.0, flight_sigma = 0.0, flight_min = 0.5, flight_max = 1.5;
+};
+
+/// Reads and validates a distribution file; throws InputError naming the file, field and value.
+ThrowDistribution load_throw_distribution(const std::string& path);
+
+/// Finds a named distribution in assets_dir/throws/NAME.json, or reads NAME as a path.
+ThrowDistribution find_throw_distribution(const std::string& assets_dir, const std::string& name_or_path);
+
+/// A drawn throw: the release state, and the aim point it passes through after flight_time.
+struct ResolvedThrow {
+  Throw release;
+  Eigen::Vector3d aim = Eigen::Vector3d::Zero();
+  double flight_time = 0.0;
+};
+
+/// Throw `index` of the distribution for `seed`.
+ResolvedThrow resolve_throw(const ThrowDistribution& d, std::uint64_t seed, std::uint64_t index);
+
+/// Statistics a user checks before running a distribution.
+struct ThrowStats {
+  int count = 0;
+  double speed_mean = 0, speed_min = 0, speed_max = 0;     ///< release speed, m/s
+  double flight_mean = 0, flight_min = 0, flight_max = 0;  ///< time from release to the aim point, s
+  Eigen::Vector3d release_mean = Eigen::Vector3d::Zero(), release_std = Eigen::Vector3d::Zero();
+  Eigen::Vector3d arrival_mean = Eigen::Vector3d::Zero(), arrival_std = Eigen::Vector3d::Zero();
+};
+
+ThrowStats throw_statistics(const ThrowDistribution& d, std::uint64_t seed, int count);
+void print_throw_statistics(const ThrowDistribution& d, const ThrowStats& s, std::uint64_t seed, std::ostream& out);
+
+}  // namespace catchsim

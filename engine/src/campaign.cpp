@@ -1,0 +1,271 @@
+#include "catchsim/engine/campaign.hpp"
+
+#include "catchsim/planners/planner.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <ostream>
+#include <set>
+#include <sstream>
+#include <thread>
+
+namespace catchsim {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+json manifest_of(const ThrowDistribution& d, const CampaignConfig& c) {
+  return {{"format", "catchsim-campaign-1"},
+          {"distribution", d.name},
+          {"distribution_file", d.source},
+          {"throws", c.throws},
+          {"planners", c.planners},
+          {"seed", c.seed},
+          {"mocap", {{"rate_hz", c.trial.mocap.rate_hz}, {"noise_sigma", c.trial.mocap.noise_sigma},
+                     {"latency", c.trial.mocap.latency}, {"dropout", c.trial.mocap.dropout}}},
+          {"drag", c.trial.world.ball.drag},
+          {"plan_latency", c.trial.plan_latency}};
+}
+
+std::string record_line(const TrialRecord& r, const ResolvedThrow& t) {
+  const json j = {{"index", r.index},
+                  {"planner", r.planner},
+                  {"outcome", r.outcome},
+                  {"catch_time", r.catch_time},
+                  {"closest_distance", r.closest_distance},
+                  {"plans", r.plans},
+                  {"mean_plan_ms", r.mean_plan_ms},
+                  {"max_plan_ms", r.max_plan_ms},
+                  {"throw", {{"p", {t.release.p.x(), t.release.p.y(), t.release.p.z()}},
+                             {"v", {t.release.v.x(), t.release.v.y(), t.release.v.z()}},
+                             {"flight_time", t.flight_time}}}};
+  return j.dump() + "\n";
+}
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double rank = std::ceil(p * static_cast<double>(v.size()));
+  return v[static_cast<std::size_t>(std::clamp(rank, 1.0, static_cast<double>(v.size()))) - 1];
+}
+
+}  // namespace
+
+std::vector<TrialRecord> read_results(const std::string& path) {
+  std::vector<TrialRecord> out;
+  std::ifstream in(path);
+  if (!in) return out;
+  std::string line;
+  int line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty()) continue;
+    json j;
+    try {
+      j = json::parse(line);
+      TrialRecord r;
+      r.index = j.at("index").get<int>();
+      r.planner = j.at("planner").get<std::string>();
+      r.outcome = j.at("outcome").get<std::string>();
+      r.catch_time = j.at("catch_time").get<double>();
+      r.closest_distance = j.at("closest_distance").get<double>();
+      r.plans = j.at("plans").get<int>();
+      r.mean_plan_ms = j.at("mean_plan_ms").get<double>();
+      r.max_plan_ms = j.at("max_plan_ms").get<double>();
+      out.push_back(r);
+    } catch (const json::exception& e) {
+      // A line cut short by a kill is the last one; anything else is damage to report.
+      if (in.peek() == EOF) break;
+      throw InputError(path + ":" + std::to_string(line_no) + ": unreadable result line: " + e.what());
+    }
+  }
+  return out;
+}
+
+CampaignSummary summarize_results(const std::vector<TrialRecord>& records, const std::vector<std::string>& planners) {
+  CampaignSummary s;
+  std::set<int> indices;
+  std::map<std::pair<std::string, int>, bool> caught;
+  for (const std::string& p : planners) {
+    PlannerSummary ps;
+    ps.planner = p;
+    std::vector<double> ms;
+    for (const TrialRecord& r : records) {
+      if (r.planner != p) continue;
+      ++ps.trials;
+      indices.insert(r.index);
+      const bool ok = r.outcome == "caught";
+      ps.caught += ok;
+      caught[{p, r.index}] = ok;
+      if (!ok) ++ps.reasons[r.outcome];
+      if (r.plans > 0) ms.push_back(r.mean_plan_ms);
+    }
+    if (ps.trials > 0) {
+      const double n = ps.trials, phat = ps.caught / n, z = 1.959963984540054;
+      ps.rate = phat;
+      const double denom = 1 + z * z / n;
+      const double centre = (phat + z * z / (2 * n)) / denom;
+      const double half = z * std::sqrt(phat * (1 - phat) / n + z * z / (4 * n * n)) / denom;
+      ps.ci_low = std::max(0.0, centre - half);
+      ps.ci_high = std::min(1.0, centre + half);
+    }
+    double sum = 0;
+    for (double x : ms) sum += x;
+    ps.plan_ms_mean = ms.empty() ? 0.0 : sum / static_cast<double>(ms.size());
+    ps.plan_ms_p50 = percentile(ms, 0.5);
+    ps.plan_ms_p99 = percentile(ms, 0.99);
+    s.planners.push_back(ps);
+  }
+  s.throws = static_cast<int>(indices.size());
+  if (planners.size() >= 2) {
+    for (int i : indices) {
+      const auto a = caught.find({planners[0], i}), b = caught.find({planners[1], i});
+      if (a == caught.end() || b == caught.end()) continue;
+      s.both += a->second && b->second;
+      s.only_first += a->second && !b->second;
+      s.only_second += !a->second && b->second;
+    }
+  }
+  return s;
+}
+
+CampaignSummary run_campaign(const RobotModel& model, const RobotDescription& description,
+                             const ThrowDistribution& distribution, const CampaignConfig& config,
+                             std::ostream* progress) {
+  // Everything that can be wrong is checked before the first trial.
+  if (config.throws < 1) throw InputError("campaign: --throws must be >= 1, got " + std::to_string(config.throws));
+  if (config.planners.empty()) throw InputError("campaign: at least one --planner is needed");
+  if (config.jobs < 0) throw InputError("campaign: --jobs must be >= 0, got " + std::to_string(config.jobs));
+  for (const std::string& p : config.planners) make_planner(p, model);
+  config.trial.validate();
+  const json manifest = manifest_of(distribution, config);
+  const fs::path dir = config.out_dir;
+  const fs::path results_path = dir / "results.jsonl", manifest_path = dir / "manifest.json";
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw InputError(dir.string() + ": cannot create the output directory: " + ec.message());
+  std::set<std::pair<int, std::string>> done;
+  if (fs::exists(results_path)) {
+    if (!config.resume)
+      throw InputError(results_path.string() + " exists: pass --resume to continue that campaign, or another --out");
+    std::ifstream mf(manifest_path);
+    json old;
+    try {
+      old = json::parse(mf);
+    } catch (const json::exception&) {
+      throw InputError(manifest_path.string() + ": missing or unreadable; cannot resume");
+    }
+    if (old != manifest)
+      throw InputError(manifest_path.string() + ": the campaign there was run with other settings; cannot resume it with these");
+    // Drop a line cut short by a kill, so that appending starts on a line boundary.
+    std::string text;
+    {
+      std::ifstream in(results_path, std::ios::binary);
+      std::stringstream ss;
+      ss << in.rdbuf();
+      text = ss.str();
+    }
+    const auto last_newline = text.find_last_of('\n');
+    const std::size_t keep = last_newline == std::string::npos ? 0 : last_newline + 1;
+    if (keep != text.size()) fs::resize_file(results_path, keep);
+    for (const TrialRecord& r : read_results(results_path.string())) done.insert({r.index, r.planner});
+  } else {
+    std::ofstream mf(manifest_path);
+    mf << manifest.dump(2) << "\n";
+    if (!mf.flush()) throw InputError(manifest_path.string() + ": cannot write");
+  }
+  std::FILE* out = std::fopen(results_path.string().c_str(), "ab");
+  if (out == nullptr) throw InputError(results_path.string() + ": cannot open for writing");
+
+  struct Item {
+    int index;
+    std::string planner;
+  };
+  std::vector<Item> items;
+  for (int i = 0; i < config.throws; ++i)
+    for (const std::string& p : config.planners)
+      if (!done.count({i, p})) items.push_back({i, p});
+
+  const int jobs = config.jobs > 0 ? config.jobs : std::max(1u, std::thread::hardware_concurrency());
+  std::atomic<std::size_t> next{0};
+  std::mutex write_mutex;
+  std::atomic<int> finished{0}, caught{0};
+  std::string error;
+  const auto start = std::chrono::steady_clock::now();
+  auto last_report = start;
+  auto worker = [&]() {
+    for (std::size_t k = next++; k < items.size(); k = next++) {
+      const Item& item = items[k];
+      const ResolvedThrow t = resolve_throw(distribution, config.seed, static_cast<std::uint64_t>(item.index));
+      TrialConfig tc = config.trial;
+      tc.planner = item.planner;
+      tc.seed = config.seed;
+      tc.index = static_cast<std::uint64_t>(item.index);
+      TrialRecord r;
+      r.index = item.index;
+      r.planner = item.planner;
+      const TrialResult res = run_trial(model, description, tc, t.release);
+      r.outcome = to_string(res.outcome);
+      r.catch_time = res.catch_time;
+      r.closest_distance = res.closest_distance;
+      r.plans = res.plans;
+      r.mean_plan_ms = res.mean_plan_ms;
+      r.max_plan_ms = res.max_plan_ms;
+      const std::string line = record_line(r, t);
+      const std::lock_guard<std::mutex> lock(write_mutex);
+      if (std::fwrite(line.data(), 1, line.size(), out) != line.size() || std::fflush(out) != 0) {
+        if (error.empty()) error = results_path.string() + ": write failed (disk full or read-only?)";
+        next = items.size();
+        return;
+      }
+      ++finished;
+      caught += res.outcome == Outcome::Caught;
+      const auto now = std::chrono::steady_clock::now();
+      if (progress != nullptr && now - last_report > std::chrono::seconds(2)) {
+        last_report = now;
+        const double elapsed = std::chrono::duration<double>(now - start).count();
+        const double rate = finished / elapsed;
+        *progress << "campaign: " << finished << "/" << items.size() << " trials, " << static_cast<int>(rate)
+                  << " trials/s, ETA " << static_cast<int>((static_cast<double>(items.size()) - finished) / rate)
+                  << " s, caught " << caught << "\n" << std::flush;
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int j = 0; j < jobs; ++j) pool.emplace_back(worker);
+  for (std::thread& th : pool) th.join();
+  std::fclose(out);
+  if (!error.empty()) throw InputError(error + "; completed trials are kept, rerun with --resume");
+  return summarize_results(read_results(results_path.string()), config.planners);
+}
+
+void print_campaign_summary(const CampaignSummary& s, std::ostream& out) {
+  char buf[256];
+  out << "campaign summary: " << s.throws << " throws\n";
+  std::snprintf(buf, sizeof buf, "%-22s %7s %9s %17s %10s %10s %10s  %s\n", "planner", "trials", "caught",
+                "95% interval", "plan ms", "p50 ms", "p99 ms", "failures");
+  out << buf;
+  for (const PlannerSummary& p : s.planners) {
+    std::string reasons;
+    for (const auto& [k, v] : p.reasons) reasons += (reasons.empty() ? "" : ", ") + k + " " + std::to_string(v);
+    std::snprintf(buf, sizeof buf, "%-22s %7d %8.2f%% %7.2f-%6.2f %% %10.3f %10.3f %10.3f  %s\n", p.planner.c_str(),
+                  p.trials, 100 * p.rate, 100 * p.ci_low, 100 * p.ci_high, p.plan_ms_mean, p.plan_ms_p50,
+                  p.plan_ms_p99, reasons.empty() ? "-" : reasons.c_str());
+    out << buf;
+  }
+  if (s.planners.size() >= 2)
+    out << "paired on the same throws: both caught " << s.both << ", only " << s.planners[0].planner << " "
+        << s.only_first << ", only " << s.planners[1].planner << " " << s.only_second << "\n";
+  out << "paper, Table III (real robot, 75 throws each): DS(0.05,0.05,0.05) 76.00 % / 6.08 ms; SQP 69.33 % / 6.57 ms\n";
+}
+
+}  // namespace catchsim

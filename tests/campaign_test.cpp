@@ -1,0 +1,146 @@
+#include "catchsim/engine/campaign.hpp"
+#include "test_support.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace catchsim {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+const RobotDescription& description() {
+  static const RobotDescription d = load_robot_description(testing::asset("robot/ur10_ridgeback.urdf"));
+  return d;
+}
+
+CampaignConfig small_campaign(const std::string& dir, int jobs) {
+  CampaignConfig c;
+  c.throws = 6;
+  c.jobs = jobs;
+  c.out_dir = ::testing::TempDir() + dir;
+  fs::remove_all(c.out_dir);
+  c.trial.cup = load_cup_geometry(testing::asset("robot/links.json"));
+  c.trial.world.ball = load_ball_params(testing::asset("ball.json"));
+  return c;
+}
+
+std::vector<std::string> sorted_lines(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(in, l);) {
+    // mean/max plan ms are measured wall-clock times: strip them before comparing.
+    const auto a = l.find("\"max_plan_ms\"");
+    const auto b = l.find(",\"outcome\"");
+    if (a != std::string::npos && b != std::string::npos) l.erase(a, b - a);
+    lines.push_back(l);
+  }
+  std::sort(lines.begin(), lines.end());
+  return lines;
+}
+
+ThrowDistribution fig5() { return load_throw_distribution(testing::asset("throws/fig5.json")); }
+
+TEST(Campaign, ResultsDoNotDependOnTheNumberOfWorkers) {
+  const CampaignConfig one = small_campaign("camp_j1", 1), two = small_campaign("camp_j2", 2);
+  const CampaignSummary a = run_campaign(testing::robot(), description(), fig5(), one, nullptr);
+  const CampaignSummary b = run_campaign(testing::robot(), description(), fig5(), two, nullptr);
+  EXPECT_EQ(a.planners[0].caught, b.planners[0].caught);
+  EXPECT_EQ(a.throws, 6);
+  const auto la = sorted_lines(one.out_dir + "/results.jsonl"), lb = sorted_lines(two.out_dir + "/results.jsonl");
+  ASSERT_EQ(la.size(), 12u);
+  EXPECT_EQ(la, lb);
+}
+
+TEST(Campaign, ResumeAfterACutShortFileRunsEachTrialExactlyOnce) {
+  const CampaignConfig full = small_campaign("camp_full", 2);
+  run_campaign(testing::robot(), description(), fig5(), full, nullptr);
+  CampaignConfig cut = small_campaign("camp_cut", 2);
+  run_campaign(testing::robot(), description(), fig5(), cut, nullptr);
+  // Keep 5 whole lines and half of the sixth, as a kill in the middle of a write would.
+  const std::string path = cut.out_dir + "/results.jsonl";
+  std::string text;
+  {
+    std::ifstream in(path);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    text = ss.str();
+  }
+  std::size_t pos = 0;
+  for (int i = 0; i < 5; ++i) pos = text.find('\n', pos) + 1;
+  const std::size_t sixth_end = text.find('\n', pos);
+  std::ofstream(path, std::ios::trunc) << text.substr(0, pos + (sixth_end - pos) / 2);
+  EXPECT_THROW(run_campaign(testing::robot(), description(), fig5(), cut, nullptr), InputError);  // needs --resume
+  cut.resume = true;
+  run_campaign(testing::robot(), description(), fig5(), cut, nullptr);
+  EXPECT_EQ(sorted_lines(path), sorted_lines(full.out_dir + "/results.jsonl"));
+}
+
+TEST(Campaign, BadInputIsRejectedBeforeAnyTrial) {
+  CampaignConfig c = small_campaign("camp_bad", 1);
+  c.planners = {"ds", "nope"};
+  EXPECT_THROW(run_campaign(testing::robot(), description(), fig5(), c, nullptr), InputError);
+  EXPECT_FALSE(fs::exists(c.out_dir + "/results.jsonl"));
+  c = small_campaign("camp_bad2", 1);
+  c.throws = 0;
+  EXPECT_THROW(run_campaign(testing::robot(), description(), fig5(), c, nullptr), InputError);
+  c = small_campaign("camp_bad3", 1);
+  run_campaign(testing::robot(), description(), fig5(), c, nullptr);
+  c.resume = true;
+  c.seed = 99;
+  try {
+    run_campaign(testing::robot(), description(), fig5(), c, nullptr);
+    ADD_FAILURE() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("other settings"));
+  }
+  c = small_campaign("camp_bad4", 1);
+  c.out_dir = "/proc/catchsim_cannot_write_here";
+  EXPECT_THROW(run_campaign(testing::robot(), description(), fig5(), c, nullptr), InputError);
+}
+
+TEST(ThrowDistribution, ResolvedFromSeedAndIndexAlone) {
+  const ThrowDistribution d = fig5();
+  const ResolvedThrow a = resolve_throw(d, 3, 17), b = resolve_throw(d, 3, 17), c = resolve_throw(d, 3, 18);
+  EXPECT_EQ(a.release.p, b.release.p);
+  EXPECT_EQ(a.release.v, b.release.v);
+  EXPECT_NE(a.release.p, c.release.p);
+  // The drawn throw passes through its aim point after its flight time.
+  const double T = a.flight_time;
+  const Eigen::Vector3d p = a.release.p + a.release.v * T + Eigen::Vector3d(0, 0, -0.5 * kGravity * T * T);
+  EXPECT_LT((p - a.aim).norm(), 1e-12);
+  const ThrowStats s = throw_statistics(d, 1, 2000);
+  EXPECT_NEAR(s.speed_mean, 6.0, 0.5);
+  EXPECT_NEAR(s.flight_mean, 1.0, 0.02);
+}
+
+TEST(ThrowDistribution, BadFilesNameTheField) {
+  const std::string path = ::testing::TempDir() + "bad_dist.json";
+  auto expect_error = [&](const std::string& text, const std::string& fragment) {
+    std::ofstream(path, std::ios::trunc) << text;
+    try {
+      load_throw_distribution(path);
+      ADD_FAILURE() << "expected InputError for " << text;
+    } catch (const InputError& e) {
+      EXPECT_THAT(e.what(), HasSubstr(path));
+      EXPECT_THAT(e.what(), HasSubstr(fragment));
+    }
+  };
+  const std::string ok_tail = R"("aim": {"mean": [0,0,1], "sigma": [0,0,0]}, "flight_time": {"mean": 1, "sigma": 0, "min": 0.5, "max": 1.5}})";
+  expect_error(R"({"name": "x", "release": {"mean": [1,1,1], "sigma": [-1,0,0]}, )" + ok_tail, "release.sigma[0]: must be >= 0, got -1");
+  expect_error(R"({"name": "x", "release": {"mean": [1,1], "sigma": [0,0,0]}, )" + ok_tail, "release.mean: must be an array of 3 numbers");
+  expect_error(R"({"name": "x", "relase": {}, )" + ok_tail, "relase: unknown field");
+  expect_error(R"({"name": "x", "release": {"mean": [1,1,1], "sigma": [0,0,0]}, "aim": {"mean": [0,0,1], "sigma": [0,0,0]}, "flight_time": {"mean": 1, "sigma": 0, "min": 2, "max": 1}})",
+               "min must be <= max");
+  expect_error("{\"name\": ", "malformed JSON");
+  EXPECT_THROW(find_throw_distribution(testing::asset(""), "no_such_distribution"), InputError);
+}
+
+}  // namespace
+}  // namespace catchsim

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -103,6 +104,47 @@ TEST(Campaign, BadInputIsRejectedBeforeAnyTrial) {
   c = small_campaign("camp_bad4", 1);
   c.out_dir = "/proc/catchsim_cannot_write_here";
   EXPECT_THROW(run_campaign(testing::robot(), description(), fig5(), c, nullptr), InputError);
+}
+
+TEST(Campaign, ThreeShardsMergedEqualTheUnshardedRun) {
+  const CampaignConfig whole = small_campaign("camp_whole", 2);
+  run_campaign(testing::robot(), description(), fig5(), whole, nullptr);
+  std::vector<std::string> dirs;
+  for (int i = 0; i < 3; ++i) {
+    CampaignConfig s = small_campaign("camp_shard" + std::to_string(i), 1);
+    s.shard_index = i;
+    s.shard_count = 3;
+    run_campaign(testing::robot(), description(), fig5(), s, nullptr);
+    dirs.push_back(s.out_dir);
+  }
+  const std::string merged = ::testing::TempDir() + "camp_merged";
+  fs::remove_all(merged);
+  const CampaignSummary m = merge_campaigns(dirs, merged);
+  EXPECT_EQ(m.throws, 6);
+  EXPECT_EQ(sorted_lines(merged + "/results.jsonl"), sorted_lines(whole.out_dir + "/results.jsonl"));
+  EXPECT_TRUE(fs::exists(merged + "/summary.json"));
+  EXPECT_TRUE(fs::exists(merged + "/summary.csv"));
+  // A missing shard, or a shard given twice, is refused.
+  const std::string again = ::testing::TempDir() + "camp_merged2";
+  fs::remove_all(again);
+  EXPECT_THROW(merge_campaigns({dirs[0], dirs[1]}, again), InputError);
+  EXPECT_THROW(merge_campaigns({dirs[0], dirs[1], dirs[1]}, again), InputError);
+}
+
+TEST(Campaign, ShardSpecs) {
+  int i = -1, n = -1;
+  parse_shard("2/5", i, n);
+  EXPECT_EQ(i, 2);
+  EXPECT_EQ(n, 5);
+  EXPECT_THROW(parse_shard("5/5", i, n), InputError);
+  EXPECT_THROW(parse_shard("x/2", i, n), InputError);
+  EXPECT_THROW(parse_shard("3", i, n), InputError);
+  ::setenv("SLURM_ARRAY_TASK_ID", "1", 1);
+  parse_shard("auto/3", i, n);
+  EXPECT_EQ(i, 1);
+  ::unsetenv("SLURM_ARRAY_TASK_ID");
+  ::unsetenv("JOB_COMPLETION_INDEX");
+  EXPECT_THROW(parse_shard("auto/3", i, n), InputError);
 }
 
 TEST(ThrowDistribution, ResolvedFromSeedAndIndexAlone) {

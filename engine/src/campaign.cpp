@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
@@ -33,7 +34,8 @@ json manifest_of(const ThrowDistribution& d, const CampaignConfig& c) {
           {"mocap", {{"rate_hz", c.trial.mocap.rate_hz}, {"noise_sigma", c.trial.mocap.noise_sigma},
                      {"latency", c.trial.mocap.latency}, {"dropout", c.trial.mocap.dropout}}},
           {"drag", c.trial.world.ball.drag},
-          {"plan_latency", c.trial.plan_latency}};
+          {"plan_latency", c.trial.plan_latency},
+          {"shard", std::to_string(c.shard_index) + "/" + std::to_string(c.shard_count)}};
 }
 
 std::string record_line(const TrialRecord& r, const ResolvedThrow& t) {
@@ -145,6 +147,9 @@ CampaignSummary run_campaign(const RobotModel& model, const RobotDescription& de
   if (config.throws < 1) throw InputError("campaign: --throws must be >= 1, got " + std::to_string(config.throws));
   if (config.planners.empty()) throw InputError("campaign: at least one --planner is needed");
   if (config.jobs < 0) throw InputError("campaign: --jobs must be >= 0, got " + std::to_string(config.jobs));
+  if (config.shard_count < 1 || config.shard_index < 0 || config.shard_index >= config.shard_count)
+    throw InputError("campaign: shard " + std::to_string(config.shard_index) + "/" + std::to_string(config.shard_count) +
+                     " is not one of 0..N-1 of N");
   for (const std::string& p : config.planners) make_planner(p, model);
   config.trial.validate();
   const json manifest = manifest_of(distribution, config);
@@ -191,7 +196,7 @@ CampaignSummary run_campaign(const RobotModel& model, const RobotDescription& de
     std::string planner;
   };
   std::vector<Item> items;
-  for (int i = 0; i < config.throws; ++i)
+  for (int i = config.shard_index; i < config.throws; i += config.shard_count)
     for (const std::string& p : config.planners)
       if (!done.count({i, p})) items.push_back({i, p});
 
@@ -245,7 +250,116 @@ CampaignSummary run_campaign(const RobotModel& model, const RobotDescription& de
   for (std::thread& th : pool) th.join();
   std::fclose(out);
   if (!error.empty()) throw InputError(error + "; completed trials are kept, rerun with --resume");
-  return summarize_results(read_results(results_path.string()), config.planners);
+  const CampaignSummary summary = summarize_results(read_results(results_path.string()), config.planners);
+  write_campaign_summary(summary, config.out_dir);
+  return summary;
+}
+
+void parse_shard(const std::string& text, int& index, int& count) {
+  const auto slash = text.find('/');
+  auto to_int = [&](const std::string& s, int& out) {
+    char* end = nullptr;
+    const long v = std::strtol(s.c_str(), &end, 10);
+    if (s.empty() || end != s.c_str() + s.size() || v < 0 || v > 1000000) return false;
+    out = static_cast<int>(v);
+    return true;
+  };
+  std::string first = slash == std::string::npos ? "" : text.substr(0, slash);
+  if (first == "auto") {
+    const char* env = std::getenv("SLURM_ARRAY_TASK_ID");
+    if (env == nullptr) env = std::getenv("JOB_COMPLETION_INDEX");
+    if (env == nullptr)
+      throw InputError("--shard auto/N: neither SLURM_ARRAY_TASK_ID nor JOB_COMPLETION_INDEX is set");
+    first = env;
+  }
+  if (slash == std::string::npos || !to_int(first, index) || !to_int(text.substr(slash + 1), count) || count < 1 ||
+      index >= count)
+    throw InputError("--shard: expected I/N with 0 <= I < N (or auto/N), got '" + text + "' (index '" + first + "')");
+}
+
+CampaignSummary merge_campaigns(const std::vector<std::string>& shard_dirs, const std::string& out_dir) {
+  if (shard_dirs.empty()) throw InputError("merge: no shard directories given");
+  json base;
+  std::vector<TrialRecord> all;
+  std::vector<std::string> lines;
+  std::set<int> shards_seen;
+  int shard_count = 0;
+  for (const std::string& dir : shard_dirs) {
+    std::ifstream mf(dir + "/manifest.json");
+    json m = json::parse(mf, nullptr, false);
+    if (!mf || m.is_discarded() || !m.contains("shard"))
+      throw InputError(dir + "/manifest.json: missing or unreadable (not a campaign directory?)");
+    int index = 0, count = 1;
+    parse_shard(m["shard"].get<std::string>(), index, count);
+    if (!shards_seen.insert(index).second) throw InputError(dir + ": shard " + std::to_string(index) + " given twice");
+    m.erase("shard");
+    if (base.is_null()) {
+      base = m;
+      shard_count = count;
+    } else if (m != base || count != shard_count) {
+      throw InputError(dir + "/manifest.json: not a shard of the same campaign as " + shard_dirs.front());
+    }
+    std::ifstream in(dir + "/results.jsonl");
+    for (std::string l; std::getline(in, l);)
+      if (!l.empty()) lines.push_back(l);
+    const std::vector<TrialRecord> recs = read_results(dir + "/results.jsonl");
+    all.insert(all.end(), recs.begin(), recs.end());
+  }
+  if (static_cast<int>(shards_seen.size()) != shard_count)
+    throw InputError("merge: " + std::to_string(shards_seen.size()) + " of " + std::to_string(shard_count) +
+                     " shards given");
+  const int throws = base["throws"].get<int>();
+  const auto planners = base["planners"].get<std::vector<std::string>>();
+  std::map<std::pair<int, std::string>, int> seen;
+  for (const TrialRecord& r : all) ++seen[{r.index, r.planner}];
+  for (int i = 0; i < throws; ++i)
+    for (const std::string& p : planners) {
+      const int n = seen[{i, p}];
+      if (n != 1)
+        throw InputError("merge: trial " + std::to_string(i) + " of planner " + p + " is present " + std::to_string(n) +
+                         " times (expected exactly once; resume the shard that holds it)");
+    }
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec) throw InputError(out_dir + ": cannot create the output directory: " + ec.message());
+  if (fs::exists(fs::path(out_dir) / "results.jsonl")) throw InputError(out_dir + "/results.jsonl exists: merge into a new directory");
+  // Sorted by (index, planner), the order an unsharded single-worker run would not guarantee either.
+  std::sort(lines.begin(), lines.end(), [](const std::string& a, const std::string& b) {
+    const json ja = json::parse(a), jb = json::parse(b);
+    return std::make_pair(ja["index"].get<int>(), ja["planner"].get<std::string>()) <
+           std::make_pair(jb["index"].get<int>(), jb["planner"].get<std::string>());
+  });
+  {
+    std::ofstream out(fs::path(out_dir) / "results.jsonl");
+    for (const std::string& l : lines) out << l << "\n";
+    base["shard"] = "0/1";
+    std::ofstream(fs::path(out_dir) / "manifest.json") << base.dump(2) << "\n";
+    if (!out.flush()) throw InputError(out_dir + "/results.jsonl: write failed");
+  }
+  const CampaignSummary summary = summarize_results(all, planners);
+  write_campaign_summary(summary, out_dir);
+  return summary;
+}
+
+void write_campaign_summary(const CampaignSummary& s, const std::string& dir) {
+  const fs::path d = dir;
+  {
+    std::ofstream txt(d / "summary.txt");
+    print_campaign_summary(s, txt);
+  }
+  json j;
+  j["throws"] = s.throws;
+  j["paired"] = {{"both", s.both}, {"only_first", s.only_first}, {"only_second", s.only_second}};
+  std::ofstream csv(d / "summary.csv");
+  csv << "planner,trials,caught,rate,ci_low,ci_high,plan_ms_mean,plan_ms_p50,plan_ms_p99\n";
+  for (const PlannerSummary& p : s.planners) {
+    j["planners"].push_back({{"planner", p.planner}, {"trials", p.trials}, {"caught", p.caught}, {"rate", p.rate},
+                             {"ci95", {p.ci_low, p.ci_high}}, {"reasons", p.reasons},
+                             {"plan_ms", {{"mean", p.plan_ms_mean}, {"p50", p.plan_ms_p50}, {"p99", p.plan_ms_p99}}}});
+    csv << p.planner << "," << p.trials << "," << p.caught << "," << p.rate << "," << p.ci_low << "," << p.ci_high << ","
+        << p.plan_ms_mean << "," << p.plan_ms_p50 << "," << p.plan_ms_p99 << "\n";
+  }
+  std::ofstream(d / "summary.json") << j.dump(2) << "\n";
 }
 
 void print_campaign_summary(const CampaignSummary& s, std::ostream& out) {

@@ -184,6 +184,18 @@ int main(int argc, char** argv) {
   cmd_campaign->add_flag("--resume", campaign.resume, "continue the campaign in --out: no trial lost, none run twice");
   cmd_campaign->add_option("--noise", campaign.trial.mocap.noise_sigma, "motion-capture noise sigma, m")->capture_default_str();
   cmd_campaign->add_flag("--drag", campaign_drag, "quadratic air drag on the ball");
+  std::string campaign_shard;
+  cmd_campaign->add_option("--shard", campaign_shard,
+                           "run only trial indices i with i % N == I, as I/N; auto/N takes I from "
+                           "SLURM_ARRAY_TASK_ID or JOB_COMPLETION_INDEX (default: 0/1)");
+
+  std::vector<std::string> merge_inputs;
+  std::string merge_out;
+  auto* cmd_merge = app.add_subcommand(
+      "merge", "Join the output directories of a campaign's shards, checking that every trial index is "
+               "present exactly once for every planner.");
+  cmd_merge->add_option("--out", merge_out, "merged output directory")->required();
+  cmd_merge->add_option("SHARD_DIR", merge_inputs, "shard output directories")->required();
 
   std::string summarize_dir;
   auto* cmd_summarize = app.add_subcommand("summarize", "Summarise a campaign directory's results.jsonl.");
@@ -250,6 +262,7 @@ int main(int argc, char** argv) {
     }
     if (cmd_campaign->parsed()) {
       if (!campaign_planners.empty()) campaign.planners = campaign_planners;
+      if (!campaign_shard.empty()) catchsim::parse_shard(campaign_shard, campaign.shard_index, campaign.shard_count);
       campaign.trial.world.ball = catchsim::load_ball_params(ball_path);
       if (campaign_drag) campaign.trial.world.ball.drag = true;
       campaign.trial.cup = catchsim::load_cup_geometry(links_path);
@@ -265,10 +278,12 @@ int main(int argc, char** argv) {
       const nlohmann::json manifest = nlohmann::json::parse(mf, nullptr, false);
       if (manifest.is_discarded() || !manifest.contains("planners"))
         throw catchsim::InputError(summarize_dir + "/manifest.json: unreadable");
-      catchsim::print_campaign_summary(
-          catchsim::summarize_results(catchsim::read_results(results), manifest["planners"].get<std::vector<std::string>>()),
-          std::cout);
+      const catchsim::CampaignSummary s =
+          catchsim::summarize_results(catchsim::read_results(results), manifest["planners"].get<std::vector<std::string>>());
+      catchsim::print_campaign_summary(s, std::cout);
+      catchsim::write_campaign_summary(s, summarize_dir);
     }
+    if (cmd_merge->parsed()) catchsim::print_campaign_summary(catchsim::merge_campaigns(merge_inputs, merge_out), std::cout);
     if (cmd_run->parsed()) {
       trial.world.ball = catchsim::load_ball_params(ball_path);
       if (run_drag) trial.world.ball.drag = true;

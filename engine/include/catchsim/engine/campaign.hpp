@@ -21,6 +21,8 @@ struct CampaignConfig {
   int jobs = 0;  ///< 0 = all cores
   std::string out_dir = "campaign";
   bool resume = false;
+  int shard_index = 0;  ///< this run takes the trial indices i with i % shard_count == shard_index
+  int shard_count = 1;
   TrialConfig trial;  ///< shared settings; planner, seed and index are set per trial
 };
 
@@ -59,5 +61,14 @@ CampaignSummary run_campaign(const RobotModel& model, const RobotDescription& de
 CampaignSummary summarize_results(const std::vector<TrialRecord>& records, const std::vector<std::string>& planners);
 std::vector<TrialRecord> read_results(const std::string& path);
 void print_campaign_summary(const CampaignSummary& s, std::ostream& out);
+/// Writes DIR/summary.txt, summary.json and summary.csv.
+void write_campaign_summary(const CampaignSummary& s, const std::string& dir);
+
+/// Parses "I/N" (0 <= I < N); "auto/N" takes I from SLURM_ARRAY_TASK_ID or JOB_COMPLETION_INDEX.
+void parse_shard(const std::string& text, int& index, int& count);
+
+/// Joins shard directories into out_dir, checking that they are shards of one campaign and that
+/// every trial index is present exactly once for every planner. Returns the merged summary.
+CampaignSummary merge_campaigns(const std::vector<std::string>& shard_dirs, const std::string& out_dir);
 
 }  // namespace catchsim

@@ -203,7 +203,8 @@ CampaignSummary run_campaign(const RobotModel& model, const RobotDescription& de
   const int jobs = config.jobs > 0 ? config.jobs : std::max(1u, std::thread::hardware_concurrency());
   std::atomic<std::size_t> next{0};
   std::mutex write_mutex;
-  std::atomic<int> finished{0}, caught{0};
+  std::atomic<int> finished{0};
+  std::map<std::string, std::pair<int, int>> tally;  // per planner: caught, run (under write_mutex)
   std::string error;
   const auto start = std::chrono::steady_clock::now();
   auto last_report = start;
@@ -233,15 +234,19 @@ CampaignSummary run_campaign(const RobotModel& model, const RobotDescription& de
         return;
       }
       ++finished;
-      caught += res.outcome == Outcome::Caught;
+      auto& [caught_n, run_n] = tally[item.planner];
+      caught_n += res.outcome == Outcome::Caught;
+      ++run_n;
       const auto now = std::chrono::steady_clock::now();
       if (progress != nullptr && now - last_report > std::chrono::seconds(2)) {
         last_report = now;
         const double elapsed = std::chrono::duration<double>(now - start).count();
         const double rate = finished / elapsed;
         *progress << "campaign: " << finished << "/" << items.size() << " trials, " << static_cast<int>(rate)
-                  << " trials/s, ETA " << static_cast<int>((static_cast<double>(items.size()) - finished) / rate)
-                  << " s, caught " << caught << "\n" << std::flush;
+                  << " trials/s, ETA " << static_cast<int>((static_cast<double>(items.size()) - finished) / rate) << " s;";
+        for (const auto& [name, counts] : tally)
+          *progress << " " << name << " " << static_cast<int>(100.0 * counts.first / counts.second + 0.5) << " %";
+        *progress << "\n" << std::flush;
       }
     }
   };

@@ -68,6 +68,8 @@ expect 0 "paired on the same throws" -- "$bin" campaign --throws 4 --out "$tmp/c
 expect 2 "exists: pass --resume" -- "$bin" campaign --throws 4 --out "$tmp/camp"
 expect 0 "ds .* 4 " -- "$bin" summarize "$tmp/camp"
 expect 2 "cannot open" -- "$bin" summarize "$tmp/none"
+expect 0 "oracle:ds .* 3 " -- "$bin" campaign --throws 3 --planner oracle:ds --planner ds --out "$tmp/oracle"
+expect 0 "cost_mean" -- cat "$tmp/oracle/summary.json"
 
 # A campaign killed with SIGKILL mid-run and resumed ends with exactly the trials of an
 # uninterrupted run, and every line parses.

@@ -38,6 +38,17 @@ TEST_P(NominalCatch, IsCaughtWithSensorNoise) {
 INSTANTIATE_TEST_SUITE_P(Planners, NominalCatch, ::testing::Values("ds", "sqp"),
                          [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });
 
+TEST(Trial, OraclePlansFromTheTrueStateAndCatches) {
+  const RobotModel& m = testing::robot();
+  TrialConfig c = config("ds");
+  c.oracle = true;
+  const TrialResult r = run_trial(m, description(), c, nominal_throw(m));
+  EXPECT_EQ(r.outcome, Outcome::Caught);
+  // From the true state the first plan is right: the catch point meets the ball almost exactly.
+  EXPECT_LT(r.closest_distance, 2e-3);
+  EXPECT_GE(r.cost, 0.0);
+}
+
 TEST(Trial, ThrowOutOfReachEndsNoPlan) {
   const RobotModel& m = testing::robot();
   Throw t;

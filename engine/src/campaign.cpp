@@ -47,6 +47,7 @@ std::string record_line(const TrialRecord& r, const ResolvedThrow& t) {
                   {"plans", r.plans},
                   {"mean_plan_ms", r.mean_plan_ms},
                   {"max_plan_ms", r.max_plan_ms},
+                  {"cost", r.cost},
                   {"throw", {{"p", {t.release.p.x(), t.release.p.y(), t.release.p.z()}},
                              {"v", {t.release.v.x(), t.release.v.y(), t.release.v.z()}},
                              {"flight_time", t.flight_time}}}};
@@ -83,6 +84,7 @@ std::vector<TrialRecord> read_results(const std::string& path) {
       r.plans = j.at("plans").get<int>();
       r.mean_plan_ms = j.at("mean_plan_ms").get<double>();
       r.max_plan_ms = j.at("max_plan_ms").get<double>();
+      r.cost = j.at("cost").get<double>();
       out.push_back(r);
     } catch (const json::exception& e) {
       // A line cut short by a kill is the last one; anything else is damage to report.
@@ -101,6 +103,7 @@ CampaignSummary summarize_results(const std::vector<TrialRecord>& records, const
     PlannerSummary ps;
     ps.planner = p;
     std::vector<double> ms;
+    double cost_sum = 0.0;
     for (const TrialRecord& r : records) {
       if (r.planner != p) continue;
       ++ps.trials;
@@ -109,6 +112,7 @@ CampaignSummary summarize_results(const std::vector<TrialRecord>& records, const
       ps.caught += ok;
       caught[{p, r.index}] = ok;
       if (!ok) ++ps.reasons[r.outcome];
+      if (ok) cost_sum += r.cost;
       if (r.plans > 0) ms.push_back(r.mean_plan_ms);
     }
     if (ps.trials > 0) {
@@ -125,6 +129,7 @@ CampaignSummary summarize_results(const std::vector<TrialRecord>& records, const
     ps.plan_ms_mean = ms.empty() ? 0.0 : sum / static_cast<double>(ms.size());
     ps.plan_ms_p50 = percentile(ms, 0.5);
     ps.plan_ms_p99 = percentile(ms, 0.99);
+    ps.cost_mean = ps.caught > 0 ? cost_sum / ps.caught : 0.0;
     s.planners.push_back(ps);
   }
   s.throws = static_cast<int>(indices.size());
@@ -150,7 +155,7 @@ CampaignSummary run_campaign(const RobotModel& model, const RobotDescription& de
   if (config.shard_count < 1 || config.shard_index < 0 || config.shard_index >= config.shard_count)
     throw InputError("campaign: shard " + std::to_string(config.shard_index) + "/" + std::to_string(config.shard_count) +
                      " is not one of 0..N-1 of N");
-  for (const std::string& p : config.planners) make_planner(p, model);
+  for (const std::string& p : config.planners) make_planner(p.rfind("oracle:", 0) == 0 ? p.substr(7) : p, model);
   config.trial.validate();
   const json manifest = manifest_of(distribution, config);
   const fs::path dir = config.out_dir;
@@ -213,7 +218,8 @@ CampaignSummary run_campaign(const RobotModel& model, const RobotDescription& de
       const Item& item = items[k];
       const ResolvedThrow t = resolve_throw(distribution, config.seed, static_cast<std::uint64_t>(item.index));
       TrialConfig tc = config.trial;
-      tc.planner = item.planner;
+      tc.oracle = item.planner.rfind("oracle:", 0) == 0;
+      tc.planner = tc.oracle ? item.planner.substr(7) : item.planner;
       tc.seed = config.seed;
       tc.index = static_cast<std::uint64_t>(item.index);
       TrialRecord r;
@@ -226,6 +232,7 @@ CampaignSummary run_campaign(const RobotModel& model, const RobotDescription& de
       r.plans = res.plans;
       r.mean_plan_ms = res.mean_plan_ms;
       r.max_plan_ms = res.max_plan_ms;
+      r.cost = res.cost;
       const std::string line = record_line(r, t);
       const std::lock_guard<std::mutex> lock(write_mutex);
       if (std::fwrite(line.data(), 1, line.size(), out) != line.size() || std::fflush(out) != 0) {
@@ -356,13 +363,13 @@ void write_campaign_summary(const CampaignSummary& s, const std::string& dir) {
   j["throws"] = s.throws;
   j["paired"] = {{"both", s.both}, {"only_first", s.only_first}, {"only_second", s.only_second}};
   std::ofstream csv(d / "summary.csv");
-  csv << "planner,trials,caught,rate,ci_low,ci_high,plan_ms_mean,plan_ms_p50,plan_ms_p99\n";
+  csv << "planner,trials,caught,rate,ci_low,ci_high,plan_ms_mean,plan_ms_p50,plan_ms_p99,cost_mean\n";
   for (const PlannerSummary& p : s.planners) {
     j["planners"].push_back({{"planner", p.planner}, {"trials", p.trials}, {"caught", p.caught}, {"rate", p.rate},
-                             {"ci95", {p.ci_low, p.ci_high}}, {"reasons", p.reasons},
+                             {"ci95", {p.ci_low, p.ci_high}}, {"reasons", p.reasons}, {"cost_mean", p.cost_mean},
                              {"plan_ms", {{"mean", p.plan_ms_mean}, {"p50", p.plan_ms_p50}, {"p99", p.plan_ms_p99}}}});
     csv << p.planner << "," << p.trials << "," << p.caught << "," << p.rate << "," << p.ci_low << "," << p.ci_high << ","
-        << p.plan_ms_mean << "," << p.plan_ms_p50 << "," << p.plan_ms_p99 << "\n";
+        << p.plan_ms_mean << "," << p.plan_ms_p50 << "," << p.plan_ms_p99 << "," << p.cost_mean << "\n";
   }
   std::ofstream(d / "summary.json") << j.dump(2) << "\n";
 }
@@ -370,15 +377,15 @@ void write_campaign_summary(const CampaignSummary& s, const std::string& dir) {
 void print_campaign_summary(const CampaignSummary& s, std::ostream& out) {
   char buf[256];
   out << "campaign summary: " << s.throws << " throws\n";
-  std::snprintf(buf, sizeof buf, "%-22s %7s %9s %17s %10s %10s %10s  %s\n", "planner", "trials", "caught",
-                "95% interval", "plan ms", "p50 ms", "p99 ms", "failures");
+  std::snprintf(buf, sizeof buf, "%-22s %7s %9s %17s %10s %10s %10s %8s  %s\n", "planner", "trials", "caught",
+                "95% interval", "plan ms", "p50 ms", "p99 ms", "cost", "failures");
   out << buf;
   for (const PlannerSummary& p : s.planners) {
     std::string reasons;
     for (const auto& [k, v] : p.reasons) reasons += (reasons.empty() ? "" : ", ") + k + " " + std::to_string(v);
-    std::snprintf(buf, sizeof buf, "%-22s %7d %8.2f%% %7.2f-%6.2f %% %10.3f %10.3f %10.3f  %s\n", p.planner.c_str(),
-                  p.trials, 100 * p.rate, 100 * p.ci_low, 100 * p.ci_high, p.plan_ms_mean, p.plan_ms_p50,
-                  p.plan_ms_p99, reasons.empty() ? "-" : reasons.c_str());
+    std::snprintf(buf, sizeof buf, "%-22s %7d %8.2f%% %7.2f-%6.2f %% %10.3f %10.3f %10.3f %8.4f  %s\n",
+                  p.planner.c_str(), p.trials, 100 * p.rate, 100 * p.ci_low, 100 * p.ci_high, p.plan_ms_mean,
+                  p.plan_ms_p50, p.plan_ms_p99, p.cost_mean, reasons.empty() ? "-" : reasons.c_str());
     out << buf;
   }
   if (s.planners.size() >= 2)

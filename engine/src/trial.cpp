@@ -46,6 +46,7 @@ struct ActivePlan {
   double t_start = 0.0;   ///< time the trajectory was generated from (the plan's t = 0)
   double t_active = 0.0;  ///< time from which it drives the robot
   double t_catch = 0.0;   ///< absolute planned catch time
+  double cost = 0.0;
 };
 
 }  // namespace
@@ -162,9 +163,13 @@ TrialResult run_trial(const RobotModel& model, const RobotDescription& descripti
     const Eigen::Vector3d ball = world.ball_position();
 
     // Sensing: sample, hold through the latency, hand to the estimator in order.
-    if (mocap.sample_due(t))
-      if (auto obs = mocap.observe(ball, t)) in_flight.push_back(*obs);
     bool new_estimate = false;
+    if (config.oracle) {
+      new_estimate = mocap.sample_due(t);
+      if (new_estimate) mocap.observe(ball, t);  // keeps the sample clock moving
+    } else if (mocap.sample_due(t)) {
+      if (auto obs = mocap.observe(ball, t)) in_flight.push_back(*obs);
+    }
     while (!in_flight.empty() && in_flight.front().t_available <= t + 1e-12) {
       const MocapObservation obs = in_flight.front();
       in_flight.erase(in_flight.begin());
@@ -177,9 +182,9 @@ TrialResult run_trial(const RobotModel& model, const RobotDescription& descripti
     // computes one plan at a time: while a plan is still being computed (pending), new estimates
     // only update the estimator.
     const bool catching = !active || t < active->t_catch;
-    if (new_estimate && estimator.has_fit() && catching && !pending) {
+    if (new_estimate && (config.oracle || estimator.has_fit()) && catching && !pending) {
       CatchProblem problem;
-      problem.ball = estimator.fit(t);
+      problem.ball = config.oracle ? BallParabola::ballistic(ball, world.ball_velocity()) : estimator.fit(t);
       problem.q0 = q;
       problem.qd0 = qd;
       PlanResult plan;
@@ -194,7 +199,7 @@ TrialResult run_trial(const RobotModel& model, const RobotDescription& descripti
         const CatchTrajectoryResult traj = plan_catch_trajectory(model, q, qd, plan.q_f, plan.t_f);
         if (traj.status == RampStatus::Ok) {
           ++result.plans;
-          pending = ActivePlan{traj.trajectory, t, t + config.plan_latency, t + plan.t_f};
+          pending = ActivePlan{traj.trajectory, t, t + config.plan_latency, t + plan.t_f, plan.cost};
         } else {
           ++result.plan_failures;
         }
@@ -206,6 +211,7 @@ TrialResult run_trial(const RobotModel& model, const RobotDescription& descripti
       active = pending;
       pending.reset();
       result.catch_time = active->t_catch;
+      result.cost = active->cost;
     }
 
     lap(mark, timing.planning);

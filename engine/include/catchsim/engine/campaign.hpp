@@ -16,6 +16,7 @@ namespace catchsim {
 struct CampaignConfig {
   std::string distribution = "fig5";
   int throws = 300;
+  /// Planner specs; "oracle:SPEC" plans with SPEC from the true ball state (TrialConfig::oracle).
   std::vector<std::string> planners = {"ds", "sqp"};
   std::uint64_t seed = 1;
   int jobs = 0;  ///< 0 = all cores
@@ -31,7 +32,7 @@ struct TrialRecord {
   int index = 0;
   std::string planner;
   std::string outcome;
-  double catch_time = -1, closest_distance = -1, mean_plan_ms = 0, max_plan_ms = 0;
+  double catch_time = -1, closest_distance = -1, mean_plan_ms = 0, max_plan_ms = 0, cost = -1;
   int plans = 0;
 };
 
@@ -42,6 +43,7 @@ struct PlannerSummary {
   double rate = 0, ci_low = 0, ci_high = 0;  ///< Wilson 95 % interval
   std::map<std::string, int> reasons;
   double plan_ms_mean = 0, plan_ms_p50 = 0, plan_ms_p99 = 0;
+  double cost_mean = 0;  ///< Eqn 9 cost of the last active plan, over caught throws
 };
 
 struct CampaignSummary {

@@ -52,6 +52,10 @@ struct TrialConfig {
   double hold_time = 0.5;  ///< the ball must stay in the cup this long to count as caught
   std::uint64_t seed = 1;
   std::uint64_t index = 0;
+  /// Plan from the true ball state at every sample time instead of the estimator: the planner's
+  /// catches free of sensing and estimation error. Not an upper bound on outcomes: whether the
+  /// ball stays in the cup also depends on how the cup moves at the catch.
+  bool oracle = false;
 
   void validate() const;
 };
@@ -76,6 +80,7 @@ struct TrialResult {
   double closest_distance = -1;  ///< closest approach of the ball to the catch point, m
   double closest_time = -1;      ///< when it happened, s
   int plans = 0;                 ///< successful plans
+  double cost = -1.0;            ///< Eqn 9 cost of the last plan that became active
   int plan_failures = 0;         ///< re-plans that found nothing (the previous plan was kept)
   std::vector<double> plan_ms;   ///< measured compute time of every plan
   double mean_plan_ms = 0.0;

@@ -75,9 +75,12 @@ std::vector<Eigen::Vector3d> flight_at_samples(const Release& r, double k_drag) 
 
 /// Feeds mocap samples of `truth` up to t_now (s) into a fresh estimator and returns it.
 BallEstimator estimate_until(const std::vector<Eigen::Vector3d>& truth, double t_now,
-                             const MocapParams& mocap, std::uint64_t seed, std::uint64_t index) {
+                             const MocapParams& mocap, std::uint64_t seed, std::uint64_t index,
+                             BallModel model = BallModel::Parabola) {
   MocapSensor sensor(mocap, seed, index);
-  BallEstimator est;
+  EstimatorParams params;
+  params.model = model;
+  BallEstimator est(params);
   const int last = static_cast<int>(std::lround(t_now * kMocapRateHz));
   for (int k = 0; k <= last; ++k) {
     const auto obs = sensor.observe(truth[static_cast<std::size_t>(k)], k / kMocapRateHz);
@@ -107,14 +110,16 @@ enum class Predictor { Fit, GravityOnly };
 /// Catch-point error (true position at kCatchTime minus prediction) over n seeded throws, with the
 /// estimate taken at t_estimate after release.
 ErrorStats catch_point_errors(double t_estimate, double k_drag, double sigma, int n,
-                              Predictor predictor = Predictor::Fit) {
+                              Predictor predictor = Predictor::Fit,
+                              BallModel model = BallModel::Parabola) {
   MocapParams mocap;
   mocap.noise_sigma = sigma;
   std::vector<double> errors;
   for (int i = 0; i < n; ++i) {
     const auto index = static_cast<std::uint64_t>(i);
     const auto truth = flight_at_samples(paper_throw(testing::test_seed(), index), k_drag);
-    const BallEstimator est = estimate_until(truth, t_estimate, mocap, testing::test_seed(), index);
+    const BallEstimator est =
+        estimate_until(truth, t_estimate, mocap, testing::test_seed(), index, model);
     const BallParabola b = predictor == Predictor::Fit
                                ? est.fit(t_estimate)
                                : BallParabola::ballistic(est.state().p_W, est.state().v_W);
@@ -189,6 +194,35 @@ TEST(EstimatorTest, DragShortensTheRangeAndTheFitAbsorbsPartOfIt) {
   EXPECT_LT(fit_01.mean_mm, 10.0);
 }
 
+TEST(EstimatorTest, DragModelPredictsTheCatchPointWithin1cm) {
+  // The drag EKF learns k_drag over the whole flight, and the parabola is fitted to its predicted
+  // rest of the flight, so drag's jerk is in the prediction: 0.3 s before the catch, within 1 cm.
+  const int n = testing::scaled(200);
+  const ErrorStats noisy = catch_point_errors(kCatchTime - 0.3, kTennisDrag, 0.002, n,
+                                              Predictor::Fit, BallModel::Drag);
+  const ErrorStats noise_free = catch_point_errors(kCatchTime - 0.3, kTennisDrag, 0.0, n,
+                                                   Predictor::Fit, BallModel::Drag);
+  const ErrorStats no_drag =
+      catch_point_errors(kCatchTime - 0.3, 0.0, 0.002, n, Predictor::Fit, BallModel::Drag);
+  const ErrorStats no_drag_parabola = catch_point_errors(kCatchTime - 0.3, 0.0, 0.002, n);
+  std::printf(
+      "  drag model, 0.3 s before the catch: drag sigma 2 mm mean %.1f mm p95 %.1f mm; drag "
+      "noise-free mean %.2f mm; drag-free sigma 2 mm mean %.1f mm (parabola model %.1f mm)\n",
+      noisy.mean_mm, noisy.p95_mm, noise_free.mean_mm, no_drag.mean_mm, no_drag_parabola.mean_mm);
+  EXPECT_LT(noisy.mean_mm, 10.0);
+  EXPECT_LT(noise_free.mean_mm, 2.0);
+  // Estimating k costs nothing measurable on a drag-free flight.
+  EXPECT_LT(no_drag.mean_mm, 1.2 * no_drag_parabola.mean_mm);
+
+  MocapParams mocap;
+  const auto truth = flight_at_samples(paper_throw(testing::test_seed(), 0), kTennisDrag);
+  const BallEstimator est =
+      estimate_until(truth, 0.7, mocap, testing::test_seed(), 0, BallModel::Drag);
+  std::printf("  k_drag estimate after 0.7 s: %.4f 1/m (truth %.4f)\n", est.drag_estimate(),
+              kTennisDrag);
+  EXPECT_NEAR(est.drag_estimate(), kTennisDrag, 0.25 * kTennisDrag);
+}
+
 TEST(EstimatorTest, RefusesBadObservationsWithoutTouchingTheState) {
   BallEstimator est;
   EXPECT_EQ(est.observe(kNaN, Eigen::Vector3d(1, 2, 3)), ObserveStatus::NonFinite);
@@ -253,6 +287,16 @@ TEST(EstimatorTest, BadParamsNameTheFieldAndValue) {
   p = {};
   p.min_states = 31;
   EXPECT_THAT(message(p), AllOf(HasSubstr("min_states"), HasSubstr("31")));
+  p = {};
+  p.drag_prior_sigma = 0.0;
+  EXPECT_THAT(message(p), AllOf(HasSubstr("drag_prior_sigma"), HasSubstr("0")));
+  p = {};
+  p.drag_fit_horizon = 1e9;
+  EXPECT_THAT(message(p), AllOf(HasSubstr("drag_fit_horizon"), HasSubstr("1000000000")));
+  EXPECT_THAT(
+      [] { (void)parse_ball_model("kalman"); },
+      ::testing::ThrowsMessage<InputError>(AllOf(HasSubstr("model"), HasSubstr("'kalman'"))));
+  EXPECT_EQ(parse_ball_model(to_string(BallModel::Drag)), BallModel::Drag);
   p = {};
   p.buffer_size = 0;
   EXPECT_THROW(BallEstimator{p}, InputError);
@@ -364,6 +408,9 @@ TEST(MocapTest, RefusesBadParamsAndBadCalls) {
   p = {};
   p.dropout = 1.5;
   EXPECT_THAT(message(p), AllOf(HasSubstr("dropout"), HasSubstr("1.5")));
+  p = {};
+  p.bias_W.y() = kNaN;
+  EXPECT_THAT(message(p), AllOf(HasSubstr("bias[1]"), HasSubstr("nan")));
 
   MocapSensor sensor(MocapParams{}, 1, 0);
   EXPECT_THROW(sensor.observe(Eigen::Vector3d(kNaN, 0, 0), 0.0), InputError);

@@ -69,6 +69,30 @@ TEST(Trial, UnlinedCupLetsTheBallBounceOut) {
   EXPECT_EQ(r.outcome, Outcome::BouncedOut);
 }
 
+TEST(Trial, CalibrationErrorPutsTheRimOrNothingUnderTheBall) {
+  // A mocap-to-world calibration error moves every estimate, so the cup is placed beside the
+  // ball: 4 cm off and the ball strikes the rim from outside; 12 cm off and it passes the cup.
+  const RobotModel& m = testing::robot();
+  TrialConfig c = config("ds");
+  c.mocap.bias_W = Eigen::Vector3d(0.04, 0.0, 0.0);
+  const TrialResult rim = run_trial(m, description(), c, nominal_throw(m));
+  EXPECT_EQ(rim.outcome, Outcome::HitRim) << to_string(rim.outcome);
+  c.mocap.bias_W = Eigen::Vector3d(0.12, 0.0, 0.0);
+  const TrialResult wide = run_trial(m, description(), c, nominal_throw(m));
+  EXPECT_EQ(wide.outcome, Outcome::Missed) << to_string(wide.outcome);
+  EXPECT_GT(wide.closest_distance, 0.1);
+}
+
+TEST(Trial, DragEstimatorCatchesADragThrow) {
+  const RobotModel& m = testing::robot();
+  TrialConfig c = config("ds");
+  c.world.ball.drag = true;
+  c.estimator.model = BallModel::Drag;
+  const TrialResult r = run_trial(m, description(), c, nominal_throw(m));
+  EXPECT_EQ(r.outcome, Outcome::Caught) << to_string(r.outcome);
+  EXPECT_LT(r.closest_distance, 0.01);
+}
+
 TEST(Trial, PlanThatActivatesTooLateEndsLate) {
   // With 0.9 s of modelled planning time the first plan drives the robot only 0.1 s before the catch.
   // Noise-free sensing makes that early plan right, so the robot, not the plan, is what is late.

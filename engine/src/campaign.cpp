@@ -32,8 +32,10 @@ json manifest_of(const ThrowDistribution& d, const CampaignConfig& c) {
           {"planners", c.planners},
           {"seed", c.seed},
           {"mocap", {{"rate_hz", c.trial.mocap.rate_hz}, {"noise_sigma", c.trial.mocap.noise_sigma},
-                     {"latency", c.trial.mocap.latency}, {"dropout", c.trial.mocap.dropout}}},
+                     {"latency", c.trial.mocap.latency}, {"dropout", c.trial.mocap.dropout},
+                     {"bias", {c.trial.mocap.bias_W.x(), c.trial.mocap.bias_W.y(), c.trial.mocap.bias_W.z()}}}},
           {"drag", c.trial.world.ball.drag},
+          {"estimator", to_string(c.trial.estimator.model)},
           {"plan_latency", c.trial.plan_latency},
           {"shard", std::to_string(c.shard_index) + "/" + std::to_string(c.shard_count)}};
 }

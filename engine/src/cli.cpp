@@ -11,10 +11,11 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <cstdlib>
+#include <fstream>
 #include <iostream>
 #include <string>
 
@@ -38,25 +39,37 @@ std::string join(const std::vector<std::string>& v, const char* sep) {
   return s;
 }
 
-catchsim::Throw parse_throw(const std::string& text) {
-  double v[6];
+/// Parses exactly n comma-separated finite numbers given to `flag`, `layout` naming them.
+std::vector<double> parse_numbers(const char* flag, const std::string& text, int n, const char* layout) {
+  std::vector<double> v;
   std::size_t start = 0;
-  for (int i = 0; i < 6; ++i) {
+  for (int i = 0; i < n; ++i) {
     const std::size_t comma = text.find(',', start);
     const std::string cell = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
     char* end = nullptr;
-    v[i] = std::strtod(cell.c_str(), &end);
-    if (cell.empty() || end != cell.c_str() + cell.size() || !std::isfinite(v[i]))
-      throw catchsim::InputError("--throw: value " + std::to_string(i + 1) + " '" + cell +
-                                 "' is not a finite number (expected px,py,pz,vx,vy,vz)");
-    if ((comma == std::string::npos) != (i == 5))
-      throw catchsim::InputError("--throw: expected 6 comma-separated values, got '" + text + "'");
+    v.push_back(std::strtod(cell.c_str(), &end));
+    if (cell.empty() || end != cell.c_str() + cell.size() || !std::isfinite(v.back()))
+      throw catchsim::InputError(std::string(flag) + ": value " + std::to_string(i + 1) + " '" + cell +
+                                 "' is not a finite number (expected " + layout + ")");
+    if ((comma == std::string::npos) != (i == n - 1))
+      throw catchsim::InputError(std::string(flag) + ": expected " + std::to_string(n) +
+                                 " comma-separated values, got '" + text + "'");
     start = comma + 1;
   }
+  return v;
+}
+
+catchsim::Throw parse_throw(const std::string& text) {
+  const std::vector<double> v = parse_numbers("--throw", text, 6, "px,py,pz,vx,vy,vz");
   catchsim::Throw t;
   t.p = Eigen::Vector3d(v[0], v[1], v[2]);
   t.v = Eigen::Vector3d(v[3], v[4], v[5]);
   return t;
+}
+
+Eigen::Vector3d parse_vector3(const char* flag, const std::string& text) {
+  const std::vector<double> v = parse_numbers(flag, text, 3, "x,y,z");
+  return Eigen::Vector3d(v[0], v[1], v[2]);
 }
 
 void print_trial(const catchsim::TrialResult& r, const catchsim::Throw& t, const catchsim::TrialConfig& c,
@@ -65,6 +78,7 @@ void print_trial(const catchsim::TrialResult& r, const catchsim::Throw& t, const
     nlohmann::json j;
     j["outcome"] = catchsim::to_string(r.outcome);
     j["planner"] = c.planner;
+    j["estimator"] = catchsim::to_string(c.estimator.model);
     j["seed"] = c.seed;
     j["index"] = c.index;
     j["throw"] = {{"p", {t.p.x(), t.p.y(), t.p.z()}}, {"v", {t.v.x(), t.v.y(), t.v.z()}}};
@@ -80,8 +94,9 @@ void print_trial(const catchsim::TrialResult& r, const catchsim::Throw& t, const
     std::cout << j.dump() << "\n";
     return;
   }
-  std::printf("outcome: %s (planner %s, seed %llu, index %llu)\n", catchsim::to_string(r.outcome), c.planner.c_str(),
-              static_cast<unsigned long long>(c.seed), static_cast<unsigned long long>(c.index));
+  std::printf("outcome: %s (planner %s, estimator %s, seed %llu, index %llu)\n", catchsim::to_string(r.outcome),
+              c.planner.c_str(), catchsim::to_string(c.estimator.model), static_cast<unsigned long long>(c.seed),
+              static_cast<unsigned long long>(c.index));
   std::printf("throw: p = (%.3f, %.3f, %.3f) m, v = (%.3f, %.3f, %.3f) m/s\n", t.p.x(), t.p.y(), t.p.z(), t.v.x(),
               t.v.y(), t.v.z());
   if (r.catch_time >= 0.0) std::printf("planned catch time: %.3f s after release\n", r.catch_time);
@@ -90,6 +105,13 @@ void print_trial(const catchsim::TrialResult& r, const catchsim::Throw& t, const
   std::printf("planner compute: mean %.3f ms, max %.3f ms (measured; the loop models %.1f ms)\n", r.mean_plan_ms,
               r.max_plan_ms, 1e3 * c.plan_latency);
   std::printf("arm tracking error: max %.4f rad; trial ended at %.3f s\n", r.max_tracking_error, r.end_time);
+}
+
+/// The estimator assumes the sensor's noise; the floor keeps its filter well posed for a
+/// noise-free sensor.
+void set_estimator(catchsim::TrialConfig& trial, const std::string& model) {
+  trial.estimator.model = catchsim::parse_ball_model(model);
+  trial.estimator.noise_sigma = std::max(trial.mocap.noise_sigma, 1e-4);
 }
 
 }  // namespace
@@ -145,7 +167,13 @@ int main(int argc, char** argv) {
   cmd_run->add_option("--rate", trial.mocap.rate_hz, "motion-capture rate, Hz")->capture_default_str();
   cmd_run->add_option("--latency", trial.mocap.latency, "motion-capture latency, s")->capture_default_str();
   cmd_run->add_option("--dropout", trial.mocap.dropout, "probability that a sample is lost")->capture_default_str();
+  std::string run_bias;
+  cmd_run->add_option("--mocap-bias", run_bias, "calibration error bx,by,bz added to every sample, m");
   cmd_run->add_flag("--drag", run_drag, "quadratic air drag on the ball (overrides the ball file)");
+  std::string run_estimator = "parabola";
+  cmd_run->add_option("--estimator", run_estimator,
+                      "ball model: parabola (the paper's fit over the last 30 states) or drag (EKF with "
+                      "air drag, parabola fitted to the predicted flight)")->capture_default_str();
   cmd_run->add_option("--ball", ball_path, "ball description (JSON)")->capture_default_str();
   cmd_run->add_option("--urdf", urdf_path, "robot URDF for the physics")->capture_default_str();
   cmd_run->add_option("--plan-latency", trial.plan_latency,
@@ -184,6 +212,9 @@ int main(int argc, char** argv) {
   cmd_campaign->add_flag("--resume", campaign.resume, "continue the campaign in --out: no trial lost, none run twice");
   cmd_campaign->add_option("--noise", campaign.trial.mocap.noise_sigma, "motion-capture noise sigma, m")->capture_default_str();
   cmd_campaign->add_flag("--drag", campaign_drag, "quadratic air drag on the ball");
+  std::string campaign_estimator = "parabola";
+  cmd_campaign->add_option("--estimator", campaign_estimator, "ball model: parabola or drag (see run)")
+      ->capture_default_str();
   std::string campaign_shard;
   cmd_campaign->add_option("--shard", campaign_shard,
                            "run only trial indices i with i % N == I, as I/N; auto/N takes I from "
@@ -265,6 +296,7 @@ int main(int argc, char** argv) {
       if (!campaign_shard.empty()) catchsim::parse_shard(campaign_shard, campaign.shard_index, campaign.shard_count);
       campaign.trial.world.ball = catchsim::load_ball_params(ball_path);
       if (campaign_drag) campaign.trial.world.ball.drag = true;
+      set_estimator(campaign.trial, campaign_estimator);
       campaign.trial.cup = catchsim::load_cup_geometry(links_path);
       const catchsim::ThrowDistribution d = catchsim::find_throw_distribution(assets_dir(), campaign.distribution);
       const catchsim::RobotDescription description = catchsim::load_robot_description(urdf_path);
@@ -287,6 +319,8 @@ int main(int argc, char** argv) {
     if (cmd_run->parsed()) {
       trial.world.ball = catchsim::load_ball_params(ball_path);
       if (run_drag) trial.world.ball.drag = true;
+      set_estimator(trial, run_estimator);
+      if (!run_bias.empty()) trial.mocap.bias_W = parse_vector3("--mocap-bias", run_bias);
       trial.cup = catchsim::load_cup_geometry(links_path);
       const catchsim::RobotDescription description = catchsim::load_robot_description(urdf_path);
       catchsim::Throw t = catchsim::nominal_throw(model);

@@ -17,6 +17,10 @@ void MocapParams::validate() const {
     throw InputError("mocap: latency must be finite and >= 0, got " + format_value(latency));
   if (!std::isfinite(dropout) || dropout < 0.0 || dropout > 1.0)
     throw InputError("mocap: dropout must be in [0, 1], got " + format_value(dropout));
+  for (int i = 0; i < 3; ++i)
+    if (!std::isfinite(bias_W[i]) || std::abs(bias_W[i]) > 1.0)
+      throw InputError("mocap: bias[" + std::to_string(i) + "] must be finite and within 1 m, got " +
+                       format_value(bias_W[i]));
 }
 
 MocapSensor::MocapSensor(const MocapParams& params, std::uint64_t seed, std::uint64_t trial_index)
@@ -60,7 +64,7 @@ std::optional<MocapObservation> MocapSensor::observe(const Eigen::Vector3d& p_tr
   MocapObservation obs;
   obs.t_measured = t_s;
   obs.t_available = t_s + params_.latency;
-  obs.p_W = p_true_W + noise;
+  obs.p_W = p_true_W + params_.bias_W + noise;
   return obs;
 }
 

@@ -1,6 +1,7 @@
 #include "catchsim/planners/estimation.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -23,11 +24,36 @@ void EstimatorParams::validate() const {
   if (!std::isfinite(fit_accel_prior_sigma) || !(fit_accel_prior_sigma > 0.0))
     throw InputError("estimator: fit_accel_prior_sigma must be finite and > 0, got " +
                      format_value(fit_accel_prior_sigma));
+  if (!std::isfinite(drag_prior_mean))
+    throw InputError("estimator: drag_prior_mean must be finite, got " + format_value(drag_prior_mean));
+  if (!std::isfinite(drag_prior_sigma) || !(drag_prior_sigma > 0.0))
+    throw InputError("estimator: drag_prior_sigma must be finite and > 0, got " +
+                     format_value(drag_prior_sigma));
+  non_negative("drag_accel_sigma", drag_accel_sigma);
+  if (!std::isfinite(drag_fit_floor_z))
+    throw InputError("estimator: drag_fit_floor_z must be finite, got " + format_value(drag_fit_floor_z));
+  if (!std::isfinite(drag_fit_horizon) || !(drag_fit_horizon > 0.0) || drag_fit_horizon > 10.0)
+    throw InputError("estimator: drag_fit_horizon must be in (0, 10] s, got " +
+                     format_value(drag_fit_horizon));
   if (buffer_size < 3)
     throw InputError("estimator: buffer_size must be >= 3, got " + std::to_string(buffer_size));
   if (min_states < 3 || min_states > buffer_size)
     throw InputError("estimator: min_states must be in [3, buffer_size = " +
                      std::to_string(buffer_size) + "], got " + std::to_string(min_states));
+}
+
+const char* to_string(BallModel model) {
+  switch (model) {
+    case BallModel::Parabola: return "parabola";
+    case BallModel::Drag: return "drag";
+  }
+  return "unknown";
+}
+
+BallModel parse_ball_model(const std::string& name) {
+  if (name == "parabola") return BallModel::Parabola;
+  if (name == "drag") return BallModel::Drag;
+  throw InputError("estimator: model must be parabola or drag, got '" + name + "'");
 }
 
 const char* to_string(ObserveStatus status) {
@@ -90,11 +116,23 @@ ObserveStatus BallEstimator::observe(double t, const Eigen::Vector3d& z_W) {
     x_.var_p = r;
     x_.var_v = 2.0 * r / (dt * dt);
     p01_ = r / dt;
+    if (params_.model == BallModel::Drag) start_drag(dt);
     push(x_);
     return ObserveStatus::Accepted;
   }
 
+  if (params_.model == BallModel::Drag)
+    update_drag(t, z_W);
+  else
+    update_parabola(t, z_W);
+  push(x_);
+  return ObserveStatus::Accepted;
+}
+
+void BallEstimator::update_parabola(double t, const Eigen::Vector3d& z_W) {
   // Predict with gravity; the unmodelled acceleration enters as piecewise-constant white noise.
+  const Eigen::Vector3d g_W(0.0, 0.0, -params_.gravity);
+  const double r = params_.noise_sigma * params_.noise_sigma;
   const double dt = t - x_.t;
   const double qa = params_.accel_sigma * params_.accel_sigma;
   const double dt2 = dt * dt;
@@ -120,14 +158,139 @@ ObserveStatus BallEstimator::observe(double t, const Eigen::Vector3d& z_W) {
   x_.var_p = pp;
   x_.var_v = vv;
   p01_ = pv;
-  push(x_);
-  return ObserveStatus::Accepted;
+}
+
+namespace {
+
+using Vector7d = Eigen::Matrix<double, 7, 1>;
+using Matrix7d = Eigen::Matrix<double, 7, 7>;
+
+/// d/dt [p, v, k] under gravity and quadratic drag.
+Vector7d drag_rate(const Vector7d& x, double gravity) {
+  const Eigen::Vector3d v = x.segment<3>(3);
+  Vector7d d;
+  d.head<3>() = v;
+  d.segment<3>(3) = Eigen::Vector3d(0.0, 0.0, -gravity) - x(6) * v.norm() * v;
+  d(6) = 0.0;
+  return d;
+}
+
+/// One classical RK4 step of drag_rate.
+Vector7d drag_rk4(const Vector7d& x, double h, double gravity) {
+  const Vector7d k1 = drag_rate(x, gravity);
+  const Vector7d k2 = drag_rate(x + 0.5 * h * k1, gravity);
+  const Vector7d k3 = drag_rate(x + 0.5 * h * k2, gravity);
+  const Vector7d k4 = drag_rate(x + h * k3, gravity);
+  return x + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+}
+
+/// Mocap intervals are 10 ms; longer gaps (dropouts, latency) are integrated in steps this long.
+constexpr double kDragMaxStep = 0.01;
+
+/// Integrates over dt (s, either sign).
+Vector7d drag_propagate(Vector7d x, double dt, double gravity) {
+  const int steps = std::max(1, static_cast<int>(std::ceil(std::abs(dt) / kDragMaxStep)));
+  const double h = dt / steps;
+  for (int i = 0; i < steps; ++i) x = drag_rk4(x, h, gravity);
+  return x;
+}
+
+}  // namespace
+
+void BallEstimator::start_drag(double dt) {
+  const double r = params_.noise_sigma * params_.noise_sigma;
+  xd_.head<3>() = x_.p_W;
+  xd_.segment<3>(3) = x_.v_W;
+  xd_(6) = params_.drag_prior_mean;
+  pd_.setZero();
+  pd_.block<3, 3>(0, 0).diagonal().setConstant(r);
+  pd_.block<3, 3>(0, 3).diagonal().setConstant(r / dt);
+  pd_.block<3, 3>(3, 0).diagonal().setConstant(r / dt);
+  pd_.block<3, 3>(3, 3).diagonal().setConstant(2.0 * r / (dt * dt));
+  pd_(6, 6) = params_.drag_prior_sigma * params_.drag_prior_sigma;
+}
+
+void BallEstimator::update_drag(double t, const Eigen::Vector3d& z_W) {
+  const double dt = t - x_.t;
+  // Linearised transition about the prior mean: F = I + A dt + A^2 dt^2 / 2 for the Jacobian A of
+  // drag_rate, enough for 10 ms steps at these speeds.
+  const Eigen::Vector3d v = xd_.segment<3>(3);
+  const double speed = v.norm();
+  Matrix7d a = Matrix7d::Zero();
+  a.block<3, 3>(0, 3).setIdentity();
+  Eigen::Matrix3d dv_dv = -xd_(6) * speed * Eigen::Matrix3d::Identity();
+  if (speed > 0.0) dv_dv -= xd_(6) / speed * v * v.transpose();
+  a.block<3, 3>(3, 3) = dv_dv;
+  a.block<3, 1>(3, 6) = -speed * v;
+  const Matrix7d f = Matrix7d::Identity() + a * dt + 0.5 * (a * a) * (dt * dt);
+
+  Matrix7d q = Matrix7d::Zero();
+  const double qa = params_.drag_accel_sigma * params_.drag_accel_sigma;
+  const double dt2 = dt * dt;
+  q.block<3, 3>(0, 0).diagonal().setConstant(0.25 * qa * dt2 * dt2);
+  q.block<3, 3>(0, 3).diagonal().setConstant(0.5 * qa * dt2 * dt);
+  q.block<3, 3>(3, 0).diagonal().setConstant(0.5 * qa * dt2 * dt);
+  q.block<3, 3>(3, 3).diagonal().setConstant(qa * dt2);
+
+  xd_ = drag_propagate(xd_, dt, params_.gravity);
+  pd_ = f * pd_ * f.transpose() + q;
+
+  // Update with H = [I 0 0], in Joseph form so the covariance stays symmetric positive definite.
+  const double r = params_.noise_sigma * params_.noise_sigma;
+  const Eigen::Matrix3d s = pd_.block<3, 3>(0, 0) + r * Eigen::Matrix3d::Identity();
+  const Eigen::Matrix<double, 7, 3> gain =
+      pd_.block<7, 3>(0, 0) * s.llt().solve(Eigen::Matrix3d::Identity());
+  xd_ += gain * (z_W - xd_.head<3>());
+  Matrix7d i_kh = Matrix7d::Identity();
+  i_kh.block<7, 3>(0, 0) -= gain;
+  pd_ = i_kh * pd_ * i_kh.transpose() + r * gain * gain.transpose();
+  pd_ = 0.5 * (pd_ + pd_.transpose()).eval();
+
+  x_.t = t;
+  x_.p_W = xd_.head<3>();
+  x_.v_W = xd_.segment<3>(3);
+  x_.var_p = pd_.block<3, 3>(0, 0).trace() / 3.0;
+  x_.var_v = pd_.block<3, 3>(3, 3).trace() / 3.0;
+}
+
+double BallEstimator::drag_estimate() const {
+  return params_.model == BallModel::Drag && has_state() ? xd_(6) : 0.0;
 }
 
 BallParabola BallEstimator::fit(double t_now) const {
   if (!std::isfinite(t_now))
     throw InputError("estimator: fit time must be finite, got " + format_value(t_now));
   if (!has_fit()) throw std::logic_error("BallEstimator::fit() before min_states filtered states");
+  return params_.model == BallModel::Drag ? fit_drag(t_now) : fit_parabola(t_now);
+}
+
+BallParabola BallEstimator::fit_drag(double t_now) const {
+  // Least squares of Eqn 2 to the predicted positions every 10 ms from t_now until the ball
+  // reaches the floor height or the horizon. Over the ~0.5 s that remain when it matters, the
+  // parabola closest to a drag flight is within a millimetre of it, whereas extrapolating the
+  // current acceleration misses drag's change along the way.
+  Vector7d x = xd_;
+  if (t_now != x_.t) x = drag_propagate(x, t_now - x_.t, params_.gravity);
+  Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
+  Eigen::Matrix3d rhs = Eigen::Matrix3d::Zero();
+  const int max_samples = std::max(3, static_cast<int>(std::ceil(params_.drag_fit_horizon / kDragMaxStep)) + 1);
+  for (int j = 0; j < max_samples; ++j) {
+    const double tau = j * kDragMaxStep;
+    const Eigen::Vector3d row(tau * tau, tau, 1.0);
+    normal += row * row.transpose();
+    rhs += row * x.head<3>().transpose();
+    if (j >= 2 && x(2) < params_.drag_fit_floor_z) break;
+    x = drag_rk4(x, kDragMaxStep, params_.gravity);
+  }
+  const Eigen::Matrix3d c = normal.ldlt().solve(rhs);
+  BallParabola b;
+  b.a0 = c.row(0).transpose();
+  b.a1 = c.row(1).transpose();
+  b.a2 = c.row(2).transpose();
+  return b;
+}
+
+BallParabola BallEstimator::fit_parabola(double t_now) const {
 
   // Weighted least squares per axis for c = (a0, a1, a2) in b(tau) = a0 tau^2 + a1 tau + a2, tau =
   // t - t_now. Each filtered state contributes its position row [tau^2, tau, 1] and its velocity

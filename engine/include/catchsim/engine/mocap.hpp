@@ -15,9 +15,11 @@ struct MocapParams {
   double noise_sigma = 0.002;  ///< std of the position noise per axis, m
   double latency = 0.0;        ///< delay from measurement to availability, s
   double dropout = 0.0;        ///< probability that a sample is lost, in [0, 1]
+  /// Fixed error of the mocap-to-world calibration added to every sample, m.
+  Eigen::Vector3d bias_W = Eigen::Vector3d::Zero();
 
   /// Throws InputError naming the field and value: rate_hz <= 0, noise_sigma or latency < 0,
-  /// dropout outside [0, 1], or anything non-finite.
+  /// dropout outside [0, 1], |bias_W| above 1 m, or anything non-finite.
   void validate() const;
 };
 

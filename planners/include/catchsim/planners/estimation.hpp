@@ -1,16 +1,33 @@
 #pragma once
 /// Ball estimation (paper Sec. V-A): a Kalman filter of the ball's position and velocity under
 /// gravity, a buffer of the last N filtered states, and the least-squares parabola of Eqn 2 fitted
-/// to that buffer for the planners.
+/// to that buffer for the planners. A second model, beyond the paper, estimates quadratic air drag
+/// as well and hands the planners the parabola closest to the predicted rest of the flight.
 
 #include <Eigen/Core>
+#include <string>
 #include <vector>
 
 #include "catchsim/planners/ball.hpp"
 
 namespace catchsim {
 
+/// Which ball model the estimator fits.
+enum class BallModel {
+  /// The paper's: a gravity-only filter and Eqn 2 fitted to the last buffer_size states, whose
+  /// free a0 absorbs drag only as a constant acceleration over the buffer.
+  Parabola,
+  /// An extended Kalman filter of [p, v, k_drag] under dv/dt = g - k_drag |v| v; the parabola for
+  /// the planners is fitted to the filter's prediction of the flight from now on.
+  Drag,
+};
+
+const char* to_string(BallModel model);
+/// "parabola" or "drag"; InputError naming the value otherwise.
+BallModel parse_ball_model(const std::string& name);
+
 struct EstimatorParams {
+  BallModel model = BallModel::Parabola;
   double noise_sigma = 0.002;  ///< measurement noise std per axis, m
   /// Std of the unmodelled acceleration (drag, spin) per axis, m/s^2, as piecewise-constant white
   /// noise per filter step. About a tennis ball's drag at 6 m/s (0.7 m/s^2): a stiffer filter
@@ -23,6 +40,18 @@ struct EstimatorParams {
   /// Std of the fit's prior on the parabola's acceleration 2 a0 around (0, 0, -gravity), m/s^2:
   /// weak next to drag's pull on a full buffer, it only keeps a short buffer well posed.
   double fit_accel_prior_sigma = 2.0;
+
+  // BallModel::Drag only.
+  /// Prior on k_drag = rho Cd A / (2 m), 1/m: mean and std. The default std spans no drag to
+  /// twice a tennis ball's 0.02.
+  double drag_prior_mean = 0.0;
+  double drag_prior_sigma = 0.04;
+  /// Unmodelled acceleration left once drag is modelled (spin, wind), m/s^2.
+  double drag_accel_sigma = 0.1;
+  /// The predicted flight the parabola is fitted to ends at this height (m, the floor) or after
+  /// drag_fit_horizon seconds, whichever comes first.
+  double drag_fit_floor_z = 0.0;
+  double drag_fit_horizon = 1.5;
 
   /// Throws InputError naming the field and value.
   void validate() const;
@@ -46,8 +75,9 @@ struct BallState {
   double var_v = 0.0;                             ///< velocity variance per axis, m^2/s^2
 };
 
-/// Kalman filter + state buffer + Eqn 2 fit. The three axes are independent 2-state filters
-/// [p, v] that differ only in their input (gravity on z), so they share one covariance.
+/// Kalman filter + state buffer + Eqn 2 fit. With BallModel::Parabola the three axes are
+/// independent 2-state filters [p, v] that differ only in their input (gravity on z), so they share
+/// one covariance; with BallModel::Drag one 7-state EKF couples them through drag.
 /// The first observation is held; the second initialises the filter by two-point differencing,
 /// so a noise-free ballistic flight is tracked exactly. No allocation after construction.
 class BallEstimator {
@@ -77,7 +107,11 @@ class BallEstimator {
   /// Buffered state i, 0 = oldest; std::out_of_range outside [0, buffered_states()).
   const BallState& buffered_state(int i) const;
 
-  /// Eqn 2 fitted to the buffered states, with t = 0 at t_now (s; may be past the last state, e.g.
+  /// The drag model's current estimate of k_drag (1/m); 0 for BallModel::Parabola.
+  double drag_estimate() const;
+
+  /// Eqn 2 fitted to the buffered states (Parabola) or to the predicted flight (Drag), with t = 0
+  /// at t_now (s; may be past the last state, e.g.
   /// by the sensor latency). std::logic_error before has_fit(); InputError for a non-finite t_now.
   BallParabola fit(double t_now) const;
 
@@ -93,8 +127,15 @@ class BallEstimator {
   Eigen::Vector3d p_first_W_ = Eigen::Vector3d::Zero();
   BallState x_;       ///< current filtered state
   double p01_ = 0.0;  ///< position-velocity covariance (var_p, var_v live in x_)
+  Eigen::Matrix<double, 7, 1> xd_ = Eigen::Matrix<double, 7, 1>::Zero();  ///< Drag: [p, v, k]
+  Eigen::Matrix<double, 7, 7> pd_ = Eigen::Matrix<double, 7, 7>::Zero();  ///< Drag: covariance
 
   void push(const BallState& s);
+  void start_drag(double dt);
+  void update_drag(double t, const Eigen::Vector3d& z_W);
+  void update_parabola(double t, const Eigen::Vector3d& z_W);
+  BallParabola fit_parabola(double t_now) const;
+  BallParabola fit_drag(double t_now) const;
 };
 
 }  // namespace catchsim

@@ -1,7 +1,7 @@
 // Google Benchmark figures for the planning core: IK, the ramp, one DS and one SQP plan.
 // Run: build/release/bench/catchsim_bench
 
-#include "catchsim/engine/bench_planners.hpp"
+#include "catchsim/engine/throws.hpp"
 #include "catchsim/engine/random.hpp"
 #include "catchsim/planners/planner.hpp"
 #include "catchsim/robot/ik.hpp"
@@ -18,6 +18,12 @@ namespace {
 const RobotModel& robot() {
   static const RobotModel m = load_robot_model(std::string(CATCHSIM_ASSETS_DIR) + "/robot/ur10_ridgeback.json");
   return m;
+}
+
+const ThrowDistribution& table1() {
+  static const ThrowDistribution d =
+      load_throw_distribution(std::string(CATCHSIM_ASSETS_DIR) + "/throws/table1.json", robot());
+  return d;
 }
 
 std::vector<IkTarget> ik_targets() {
@@ -58,7 +64,7 @@ BENCHMARK(BM_RampSolve);
 std::vector<CatchProblem> table1_problems() {
   std::vector<CatchProblem> out;
   for (int i = 0; i < 256; ++i) {
-    const BallThrow t = table1_throw(robot(), Table1ThrowParams{}, 1, static_cast<std::uint64_t>(i));
+    const Throw t = resolve_throw(table1(), 1, static_cast<std::uint64_t>(i)).release;
     CatchProblem p;
     p.ball = BallParabola::ballistic(t.p, t.v);
     p.q0 = robot().q_start;

@@ -1,4 +1,5 @@
 #include "catchsim/engine/campaign.hpp"
+#include "catchsim/robot/kinematics.hpp"
 #include "test_support.hpp"
 
 #include <gmock/gmock.h>
@@ -46,7 +47,7 @@ std::vector<std::string> sorted_lines(const std::string& path) {
   return lines;
 }
 
-ThrowDistribution fig5() { return load_throw_distribution(testing::asset("throws/fig5.json")); }
+ThrowDistribution fig5() { return load_throw_distribution(testing::asset("throws/fig5.json"), testing::robot()); }
 
 TEST(Campaign, ResultsDoNotDependOnTheNumberOfWorkers) {
   const CampaignConfig one = small_campaign("camp_j1", 1), two = small_campaign("camp_j2", 2);
@@ -162,12 +163,32 @@ TEST(ThrowDistribution, ResolvedFromSeedAndIndexAlone) {
   EXPECT_NEAR(s.flight_mean, 1.0, 0.02);
 }
 
+TEST(ThrowDistribution, Table1ThrowsReachTheSphereAroundTheStartCatchPoint) {
+  const ThrowDistribution& d = testing::table1();
+  ASSERT_EQ(d.kind, ThrowDistribution::Kind::SphereArrival);
+  const Eigen::Vector3d center = forward_kinematics(testing::robot(), testing::robot().q_start).p_WE;
+  EXPECT_LT((d.sphere_center_W - center).norm(), 1e-12);
+  for (std::uint64_t i = 0; i < 200; ++i) {
+    const ResolvedThrow t = resolve_throw(d, 1, i);
+    const double T = t.flight_time;
+    EXPECT_EQ(T, d.sphere.arrival_time);
+    const Eigen::Vector3d p = t.release.p + t.release.v * T + Eigen::Vector3d(0, 0, -0.5 * kGravity * T * T);
+    EXPECT_LT((p - t.aim).norm(), 1e-12);
+    EXPECT_LE((t.aim - center).norm(), d.sphere.sphere_radius + 1e-12);
+    EXPECT_GE(t.release.p.z(), d.sphere.height_min);
+    EXPECT_LE(t.release.p.z(), d.sphere.height_max);
+    const double speed = t.release.v.head<2>().norm();
+    EXPECT_GE(speed, d.sphere.speed_min);
+    EXPECT_LE(speed, d.sphere.speed_max);
+  }
+}
+
 TEST(ThrowDistribution, BadFilesNameTheField) {
   const std::string path = ::testing::TempDir() + "bad_dist.json";
   auto expect_error = [&](const std::string& text, const std::string& fragment) {
     std::ofstream(path, std::ios::trunc) << text;
     try {
-      load_throw_distribution(path);
+      load_throw_distribution(path, testing::robot());
       ADD_FAILURE() << "expected InputError for " << text;
     } catch (const InputError& e) {
       EXPECT_THAT(e.what(), HasSubstr(path));
@@ -181,7 +202,15 @@ TEST(ThrowDistribution, BadFilesNameTheField) {
   expect_error(R"({"name": "x", "release": {"mean": [1,1,1], "sigma": [0,0,0]}, "aim": {"mean": [0,0,1], "sigma": [0,0,0]}, "flight_time": {"mean": 1, "sigma": 0, "min": 2, "max": 1}})",
                "min must be <= max");
   expect_error("{\"name\": ", "malformed JSON");
-  EXPECT_THROW(find_throw_distribution(testing::asset(""), "no_such_distribution"), InputError);
+  expect_error(R"({"name": "x", "kind": "sphere"})", "kind: must be \"thrower\" or \"sphere_arrival\", got \"sphere\"");
+  const std::string sphere = R"({"name": "t", "kind": "sphere_arrival", "arrival_time": 0.7, "sphere_radius": 0.5, )";
+  expect_error(sphere + R"("height": {"min": 2, "max": 1}, "horizontal_speed": {"min": 3, "max": 6}, "azimuth_spread_deg": 90})",
+               "height: min must be <= max, got 2 > 1");
+  expect_error(sphere + R"("height": {"min": 1, "max": 2}, "horizontal_speed": {"min": 3, "max": 6}, "azimuth_spread_deg": 270})",
+               "azimuth_spread_deg: must be in [0, 180], got 270");
+  expect_error(sphere + R"("height": {"min": 1, "max": 2}, "horizontal_speed": {"min": 3, "max": 6}})",
+               "azimuth_spread_deg: missing");
+  EXPECT_THROW(find_throw_distribution(testing::asset(""), "no_such_distribution", testing::robot()), InputError);
 }
 
 }  // namespace

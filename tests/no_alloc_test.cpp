@@ -47,7 +47,7 @@ TEST(DiscreteSearch, PlansWithoutHeapAllocation) {
     auto planner = make_planner(spec, m);
     std::vector<CatchProblem> problems;
     for (int i = 0; i < 50; ++i) {
-      const BallThrow t = table1_throw(m, Table1ThrowParams{}, 5, static_cast<std::uint64_t>(i));
+      const Throw t = testing::table1_throw(5, static_cast<std::uint64_t>(i));
       CatchProblem p;
       p.ball = BallParabola::ballistic(t.p, t.v);
       p.q0 = m.q_start;

@@ -18,7 +18,7 @@ using testing::robot;
 using ::testing::HasSubstr;
 
 CatchProblem table1_problem(std::uint64_t seed, std::uint64_t index) {
-  const BallThrow t = table1_throw(robot(), Table1ThrowParams{}, seed, index);
+  const Throw t = testing::table1_throw(seed, index);
   CatchProblem p;
   p.ball = BallParabola::ballistic(t.p, t.v);
   p.q0 = robot().q_start;

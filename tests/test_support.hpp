@@ -1,6 +1,7 @@
 #pragma once
 // Shared helpers for the catchsim tests: the robot model, seeded counts from the environment.
 
+#include "catchsim/engine/throws.hpp"
 #include "catchsim/robot/robot_model.hpp"
 
 #include <cstdint>
@@ -16,6 +17,17 @@ inline std::string asset(const std::string& relative) {
 inline const RobotModel& robot() {
   static const RobotModel model = load_robot_model(asset("robot/ur10_ridgeback.json"));
   return model;
+}
+
+/// The paper's Table I benchmark throws, assets/throws/table1.json.
+inline const ThrowDistribution& table1() {
+  static const ThrowDistribution d = load_throw_distribution(asset("throws/table1.json"), robot());
+  return d;
+}
+
+/// The ball state at the planning instant of Table I throw `index`.
+inline Throw table1_throw(std::uint64_t seed, std::uint64_t index) {
+  return resolve_throw(table1(), seed, index).release;
 }
 
 /// Seeded sweeps take their seed and count from the environment, so a failure can be rerun or a

@@ -2,7 +2,6 @@
 
 #include "catchsim/engine/random.hpp"
 #include "catchsim/planners/planner.hpp"
-#include "catchsim/robot/kinematics.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -18,8 +17,6 @@
 
 namespace catchsim {
 namespace {
-
-constexpr double kDeg = kPi / 180.0;
 
 /// Nearest-rank percentile of sorted values.
 double percentile(const std::vector<double>& sorted, double p) {
@@ -49,35 +46,10 @@ const char* paper_text(const std::string& planner) {
 
 }  // namespace
 
-BallThrow table1_throw(const RobotModel& model, const Table1ThrowParams& p, std::uint64_t seed,
-                       std::uint64_t index) {
-  Rng rng(seed, index);
-  const EndEffector ee = forward_kinematics(model, model.q_start);
-  Eigen::Vector3d u;
-  do {
-    u = Eigen::Vector3d(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
-  } while (u.squaredNorm() > 1.0);
-  const Eigen::Vector3d c = ee.p_WE + p.sphere_radius * u;
-  const double az0 = std::atan2(ee.n_W.y(), ee.n_W.x());
-  const double az = az0 + rng.uniform(-p.azimuth_spread_deg, p.azimuth_spread_deg) * kDeg;
-  const double speed = rng.uniform(p.speed_min, p.speed_max);
-  const double height = rng.uniform(p.height_min, p.height_max);
-  // Horizontal flight towards the robot at constant speed; the vertical velocity at t = 0 is
-  // whatever makes the parabola pass through the arrival point at arrival_time.
-  const double T = p.arrival_time;
-  BallThrow t;
-  const Eigen::Vector2d toward_robot(-std::cos(az), -std::sin(az));
-  t.v.head<2>() = speed * toward_robot;
-  t.v.z() = (c.z() - height + 0.5 * kGravity * T * T) / T;
-  t.p.head<2>() = c.head<2>() - t.v.head<2>() * T;
-  t.p.z() = height;
-  return t;
-}
-
-std::vector<BallThrow> read_throws_csv(const std::string& path) {
+std::vector<Throw> read_throws_csv(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open throws file");
-  std::vector<BallThrow> out;
+  std::vector<Throw> out;
   std::string line, errors;
   int line_no = 0, bad = 0;
   bool header = false;
@@ -143,12 +115,12 @@ BenchReport run_bench_planners(const RobotModel& model, const BenchConfig& confi
     throw InputError("bench-planners: --throws must be >= 1, got " + std::to_string(config.throws));
   if (!std::isfinite(config.threshold_ms) || !(config.threshold_ms > 0.0))
     throw InputError("bench-planners: --threshold-ms must be > 0, got " + format_value(config.threshold_ms));
-  std::vector<BallThrow> throws;
+  std::vector<Throw> throws;
   if (!config.throws_file.empty()) {
     throws = read_throws_csv(config.throws_file);
   } else {
     for (int i = 0; i < config.throws; ++i)
-      throws.push_back(table1_throw(model, config.throw_params, config.seed, static_cast<std::uint64_t>(i)));
+      throws.push_back(resolve_throw(config.distribution, config.seed, static_cast<std::uint64_t>(i)).release);
   }
   std::vector<std::unique_ptr<Planner>> planners;
   for (const std::string& spec : config.planners) planners.push_back(make_planner(spec, model));
@@ -162,7 +134,7 @@ BenchReport run_bench_planners(const RobotModel& model, const BenchConfig& confi
     row.throws = report.throws;
     std::vector<double> times;
     double cost_sum = 0.0;
-    for (const BallThrow& t : throws) {
+    for (const Throw& t : throws) {
       CatchProblem problem;
       problem.ball = BallParabola::ballistic(t.p, t.v);
       problem.q0 = model.q_start;
@@ -199,16 +171,7 @@ void print_bench_table(const BenchReport& report, std::ostream& out) {
       << (c.throws_file.empty() ? "seed " + std::to_string(c.seed) : "from " + c.throws_file)
       << ", robot at its start state, one thread, threshold " << format_value(c.threshold_ms)
       << " ms\n";
-  if (c.throws_file.empty()) {
-    const Table1ThrowParams& p = c.throw_params;
-    std::snprintf(buf, sizeof buf,
-                  "throws: reach a %.2f m sphere around the start catch point after %.2f s; "
-                  "height at t=0 %.1f-%.1f m, horizontal speed %.1f-%.1f m/s, from the start "
-                  "normal's azimuth +-%.0f deg\n",
-                  p.sphere_radius, p.arrival_time, p.height_min, p.height_max, p.speed_min,
-                  p.speed_max, p.azimuth_spread_deg);
-    out << buf;
-  }
+  if (c.throws_file.empty()) out << "throws: " << c.distribution.name << ", " << describe(c.distribution) << "\n";
   std::snprintf(buf, sizeof buf, "%-20s %9s %9s %9s %9s %9s   %s\n", "planner", "success", "mean ms",
                 "median ms", "p99 ms", "mean cost", "paper (Table I): success, time, cost");
   out << buf;

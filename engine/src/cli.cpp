@@ -137,6 +137,10 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   cmd_bench->add_option("--seed", bench.seed, "seed of the generated throws")->capture_default_str();
+  std::string bench_distribution = "table1";
+  cmd_bench->add_option("--distribution", bench_distribution,
+                        "throw distribution (name under assets/throws/ or a file); a thrower's release is the planning instant")
+      ->capture_default_str();
   cmd_bench->add_option("--throws-file", bench.throws_file,
                         "CSV of throws instead (header px,py,pz,vx,vy,vz; world frame, t = 0)")
       ->check(CLI::ExistingFile);
@@ -262,6 +266,8 @@ int main(int argc, char** argv) {
         }
       }
       if (bench.planners.empty()) throw catchsim::InputError("bench-planners: --planners is empty");
+      if (bench.throws_file.empty())
+        bench.distribution = catchsim::find_throw_distribution(assets_dir(), bench_distribution, model);
       const catchsim::BenchReport report = catchsim::run_bench_planners(model, bench, &std::cerr);
       catchsim::print_bench_table(report, std::cout);
       if (!bench_json.empty()) catchsim::write_bench_json(report, bench_json);
@@ -275,7 +281,7 @@ int main(int argc, char** argv) {
       catchsim::print_bench_trial(catchsim::run_bench_trial(model, description, c, bench_trials), c, std::cout);
     }
     if (cmd_throws->parsed()) {
-      const catchsim::ThrowDistribution d = catchsim::find_throw_distribution(assets_dir(), throws_distribution);
+      const catchsim::ThrowDistribution d = catchsim::find_throw_distribution(assets_dir(), throws_distribution, model);
       catchsim::print_throw_statistics(d, catchsim::throw_statistics(d, throws_seed, throws_count), throws_seed, std::cout);
       if (!throws_out.empty()) {
         std::ofstream csv(throws_out);
@@ -298,7 +304,7 @@ int main(int argc, char** argv) {
       if (campaign_drag) campaign.trial.world.ball.drag = true;
       set_estimator(campaign.trial, campaign_estimator);
       campaign.trial.cup = catchsim::load_cup_geometry(links_path);
-      const catchsim::ThrowDistribution d = catchsim::find_throw_distribution(assets_dir(), campaign.distribution);
+      const catchsim::ThrowDistribution d = catchsim::find_throw_distribution(assets_dir(), campaign.distribution, model);
       const catchsim::RobotDescription description = catchsim::load_robot_description(urdf_path);
       const catchsim::CampaignSummary s = catchsim::run_campaign(model, description, d, campaign, &std::cerr);
       catchsim::print_campaign_summary(s, std::cout);
@@ -328,7 +334,7 @@ int main(int argc, char** argv) {
         throw catchsim::InputError("run: --throw and --distribution exclude each other");
       if (!run_throw.empty()) t = parse_throw(run_throw);
       if (!run_distribution.empty())
-        t = catchsim::resolve_throw(catchsim::find_throw_distribution(assets_dir(), run_distribution), trial.seed, trial.index).release;
+        t = catchsim::resolve_throw(catchsim::find_throw_distribution(assets_dir(), run_distribution, model), trial.seed, trial.index).release;
       const catchsim::TrialResult r = catchsim::run_trial(model, description, trial, t);
       print_trial(r, t, trial, run_json);
     }

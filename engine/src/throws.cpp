@@ -2,6 +2,7 @@
 
 #include "catchsim/engine/random.hpp"
 #include "catchsim/planners/ball.hpp"
+#include "catchsim/robot/kinematics.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -69,7 +70,7 @@ struct Reader {
 
 }  // namespace
 
-ThrowDistribution load_throw_distribution(const std::string& path) {
+ThrowDistribution load_throw_distribution(const std::string& path, const RobotModel& model) {
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open throw distribution");
   json root;
@@ -80,13 +81,50 @@ ThrowDistribution load_throw_distribution(const std::string& path) {
   }
   const Reader r{path};
   if (!root.is_object()) r.fail("(top level)", "must be an object");
-  r.only(root, "", {"name", "description", "release", "aim", "flight_time"});
   ThrowDistribution d;
   d.source = path;
   const json& name = r.get(root, "", "name");
   if (!name.is_string() || name.get<std::string>().empty()) r.fail("name", "must be a non-empty string");
   d.name = name.get<std::string>();
-  if (root.contains("description")) d.description = root["description"].is_string() ? root["description"].get<std::string>() : "";
+  if (root.contains("description")) {
+    if (!root["description"].is_string()) r.fail("description", "must be a string");
+    d.description = root["description"].get<std::string>();
+  }
+  std::string kind = "thrower";
+  if (root.contains("kind")) {
+    if (!root["kind"].is_string()) r.fail("kind", "must be \"thrower\" or \"sphere_arrival\", got " + root["kind"].dump());
+    kind = root["kind"].get<std::string>();
+  }
+  if (kind == "sphere_arrival") {
+    d.kind = ThrowDistribution::Kind::SphereArrival;
+    r.only(root, "", {"name", "description", "kind", "arrival_time", "sphere_radius", "height",
+                      "horizontal_speed", "azimuth_spread_deg"});
+    SphereArrival& a = d.sphere;
+    a.arrival_time = r.number(root, "", "arrival_time");
+    a.sphere_radius = r.number(root, "", "sphere_radius");
+    a.azimuth_spread_deg = r.number(root, "", "azimuth_spread_deg");
+    auto range = [&](const char* key, double& lo, double& hi) {
+      const json& g = r.get(root, "", key);
+      r.only(g, key, {"min", "max"});
+      lo = r.number(g, key, "min");
+      hi = r.number(g, key, "max");
+      if (!(lo <= hi)) r.fail(key, "min must be <= max, got " + format_value(lo) + " > " + format_value(hi));
+    };
+    range("height", a.height_min, a.height_max);
+    range("horizontal_speed", a.speed_min, a.speed_max);
+    if (!(a.arrival_time > 0.0)) r.fail("arrival_time", "must be > 0, got " + format_value(a.arrival_time));
+    if (a.sphere_radius < 0.0) r.fail("sphere_radius", "must be >= 0, got " + format_value(a.sphere_radius));
+    if (!(a.height_min > 0.0)) r.fail("height.min", "must be > 0, got " + format_value(a.height_min));
+    if (!(a.speed_min > 0.0)) r.fail("horizontal_speed.min", "must be > 0, got " + format_value(a.speed_min));
+    if (a.azimuth_spread_deg < 0.0 || a.azimuth_spread_deg > 180.0)
+      r.fail("azimuth_spread_deg", "must be in [0, 180], got " + format_value(a.azimuth_spread_deg));
+    const EndEffector ee = forward_kinematics(model, model.q_start);
+    d.sphere_center_W = ee.p_WE;
+    d.approach_azimuth = std::atan2(ee.n_W.y(), ee.n_W.x());
+    return d;
+  }
+  if (kind != "thrower") r.fail("kind", "must be \"thrower\" or \"sphere_arrival\", got \"" + kind + "\"");
+  r.only(root, "", {"name", "description", "kind", "release", "aim", "flight_time"});
   d.release = r.gaussian(root, "release");
   d.aim = r.gaussian(root, "aim");
   const json& f = r.get(root, "", "flight_time");
@@ -103,17 +141,67 @@ ThrowDistribution load_throw_distribution(const std::string& path) {
   return d;
 }
 
-ThrowDistribution find_throw_distribution(const std::string& assets_dir, const std::string& name_or_path) {
+ThrowDistribution find_throw_distribution(const std::string& assets_dir, const std::string& name_or_path,
+                                          const RobotModel& model) {
   const std::filesystem::path named = std::filesystem::path(assets_dir) / "throws" / (name_or_path + ".json");
   std::error_code ec;
   if (name_or_path.find('/') == std::string::npos && std::filesystem::is_regular_file(named, ec))
-    return load_throw_distribution(named.string());
-  if (std::filesystem::is_regular_file(name_or_path, ec)) return load_throw_distribution(name_or_path);
+    return load_throw_distribution(named.string(), model);
+  if (std::filesystem::is_regular_file(name_or_path, ec)) return load_throw_distribution(name_or_path, model);
   throw InputError("unknown throw distribution '" + name_or_path + "' (neither " + named.string() +
                    " nor a file of that name)");
 }
 
+namespace {
+
+ResolvedThrow resolve_sphere_arrival(const ThrowDistribution& d, std::uint64_t seed, std::uint64_t index) {
+  // Stream 0: the draws bench-planners has always used for Table I.
+  Rng rng(seed, index, /*stream*/ 0);
+  const SphereArrival& p = d.sphere;
+  Eigen::Vector3d u;
+  do {
+    u = Eigen::Vector3d(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+  } while (u.squaredNorm() > 1.0);
+  const Eigen::Vector3d c = d.sphere_center_W + p.sphere_radius * u;
+  const double az = d.approach_azimuth + rng.uniform(-p.azimuth_spread_deg, p.azimuth_spread_deg) * (kPi / 180.0);
+  const double speed = rng.uniform(p.speed_min, p.speed_max);
+  const double height = rng.uniform(p.height_min, p.height_max);
+  // Horizontal flight towards the robot at constant speed; the vertical velocity at t = 0 is
+  // whatever makes the parabola pass through the arrival point at arrival_time.
+  const double T = p.arrival_time;
+  ResolvedThrow t;
+  const Eigen::Vector2d toward_robot(-std::cos(az), -std::sin(az));
+  t.release.v.head<2>() = speed * toward_robot;
+  t.release.v.z() = (c.z() - height + 0.5 * kGravity * T * T) / T;
+  t.release.p.head<2>() = c.head<2>() - t.release.v.head<2>() * T;
+  t.release.p.z() = height;
+  t.aim = c;
+  t.flight_time = T;
+  return t;
+}
+
+}  // namespace
+
+std::string describe(const ThrowDistribution& d) {
+  char buf[320];
+  if (d.kind == ThrowDistribution::Kind::SphereArrival) {
+    const SphereArrival& p = d.sphere;
+    std::snprintf(buf, sizeof buf,
+                  "reach a %.2f m sphere around the start catch point after %.2f s; height at t=0 %.1f-%.1f m, "
+                  "horizontal speed %.1f-%.1f m/s, from the start normal's azimuth +-%.0f deg",
+                  p.sphere_radius, p.arrival_time, p.height_min, p.height_max, p.speed_min, p.speed_max,
+                  p.azimuth_spread_deg);
+  } else {
+    std::snprintf(buf, sizeof buf,
+                  "released around (%.2f, %.2f, %.2f) m, aimed at (%.2f, %.2f, %.2f) m, flight %.2f +- %.2f s",
+                  d.release.mean.x(), d.release.mean.y(), d.release.mean.z(), d.aim.mean.x(), d.aim.mean.y(),
+                  d.aim.mean.z(), d.flight_mean, d.flight_sigma);
+  }
+  return buf;
+}
+
 ResolvedThrow resolve_throw(const ThrowDistribution& d, std::uint64_t seed, std::uint64_t index) {
+  if (d.kind == ThrowDistribution::Kind::SphereArrival) return resolve_sphere_arrival(d, seed, index);
   Rng rng(seed, index, /*stream*/ 2);
   ResolvedThrow t;
   Eigen::Vector3d release, aim;

@@ -1,6 +1,7 @@
 #pragma once
 /// `catchsim bench-planners`: the paper's Table I, our planners side by side on the same throws.
 
+#include "catchsim/engine/throws.hpp"
 #include "catchsim/robot/robot_model.hpp"
 
 #include <Eigen/Core>
@@ -12,30 +13,9 @@
 
 namespace catchsim {
 
-/// A ball state at t = 0 (the planning instant), in the world.
-struct BallThrow {
-  Eigen::Vector3d p = Eigen::Vector3d::Zero();
-  Eigen::Vector3d v = Eigen::Vector3d::Zero();
-};
-
-/// How the Table I throws are drawn (the paper gives only "reach a sphere centred on the end
-/// effector after 0.7 s, reachable within 0.7 s"; these are our choices, printed with the table).
-struct Table1ThrowParams {
-  double arrival_time = 0.7;       ///< s after t = 0
-  double sphere_radius = 0.5;      ///< arrival point uniform in this ball around the start catch point, m
-  double height_min = 1.0;         ///< ball height at t = 0, m (a throw at about shoulder height)
-  double height_max = 2.0;
-  double speed_min = 3.5;          ///< horizontal ball speed, m/s
-  double speed_max = 6.0;
-  double azimuth_spread_deg = 90;  ///< the ball comes from the start normal's azimuth +- this
-};
-
-/// Throw i of seed s depends on (s, i) alone.
-BallThrow table1_throw(const RobotModel& model, const Table1ThrowParams& params, std::uint64_t seed,
-                       std::uint64_t index);
-
 /// Reads a CSV with header px,py,pz,vx,vy,vz. Throws InputError listing bad lines by number.
-std::vector<BallThrow> read_throws_csv(const std::string& path);
+/// The states are the ball at the planning instant t = 0.
+std::vector<Throw> read_throws_csv(const std::string& path);
 
 struct BenchRow {
   std::string planner;
@@ -53,10 +33,12 @@ struct BenchConfig {
   int throws = 9000;
   std::uint64_t seed = 1;
   std::string throws_file;        ///< when set, replaces the generated throws
+  /// The throws' distribution (assets/throws/table1.json in the CLI); a thrower's release state
+  /// is the planning instant.
+  ThrowDistribution distribution;
   double threshold_ms = 50.0;     ///< computation threshold for a success
   std::vector<std::string> planners = {"ds(0.05,0.05,0.05)", "ds(0.10,0.10,0.05)",
                                        "ds(0.05,0.05,0.01)", "sqp"};
-  Table1ThrowParams throw_params;
 };
 
 struct BenchReport {

@@ -132,6 +132,25 @@ TEST(Campaign, ThreeShardsMergedEqualTheUnshardedRun) {
   EXPECT_THROW(merge_campaigns({dirs[0], dirs[1], dirs[1]}, again), InputError);
 }
 
+TEST(Campaign, ProgressShowsCountsRateEtaAndRunningSuccess) {
+  ProgressSnapshot s;
+  s.done = 150;
+  s.total = 600;
+  s.elapsed_s = 10.0;
+  s.tally["ds"] = {74, 75};
+  s.tally["sqp"] = {70, 75};
+  const std::string line = format_progress(s, ProgressStyle::Lines);
+  EXPECT_EQ(line, "campaign: 150/600 trials, 15.0 trials/s, ETA 30s; ds 98.7% sqp 93.3%\n");
+  const std::string bar = format_progress(s, ProgressStyle::Bar, 20);
+  EXPECT_EQ(bar, "\r[#####...............]  25% 150/600 trials, 15.0 trials/s, ETA 30s | ds 98.7% sqp 93.3%\x1b[K");
+  s.done = 0;
+  s.elapsed_s = 0.0;
+  EXPECT_THAT(format_progress(s, ProgressStyle::Lines), HasSubstr("ETA --"));
+  s.done = 10;
+  s.elapsed_s = 10.0;
+  EXPECT_THAT(format_progress(s, ProgressStyle::Lines), HasSubstr("ETA 9m50s"));
+}
+
 TEST(Campaign, ShardSpecs) {
   int i = -1, n = -1;
   parse_shard("2/5", i, n);

@@ -76,6 +76,13 @@ expect 2 "cannot open" -- "$bin" summarize "$tmp/none"
 expect 0 "oracle:ds .* 3 " -- "$bin" campaign --throws 3 --planner oracle:ds --planner ds --out "$tmp/oracle"
 expect 0 "cost_mean" -- cat "$tmp/oracle/summary.json"
 
+# Progress: plain lines when stderr is not a terminal, a live bar on one (script gives a pty).
+expect 0 "campaign: 6/6 trials, .* trials/s, ETA .*; ds 100.0% sqp" -- "$bin" campaign --throws 3 --out "$tmp/lines"
+expect 2 "--progress: bogus not in" -- "$bin" campaign --throws 3 --progress bogus --out "$tmp/p"
+if command -v script >/dev/null; then
+  expect 0 $'\r\\[#+\\] 100% 3/3 trials' -- script -qec "'$bin' campaign --throws 3 --planner ds --out '$tmp/bar'" /dev/null
+fi
+
 # A campaign killed with SIGKILL mid-run and resumed ends with exactly the trials of an
 # uninterrupted run, and every line parses.
 "$bin" campaign --throws 30 --planner ds --jobs 2 --out "$tmp/whole" >/dev/null 2>&1

@@ -215,6 +215,16 @@ CampaignSummary run_campaign(const RobotModel& model, const RobotDescription& de
   std::string error;
   const auto start = std::chrono::steady_clock::now();
   auto last_report = start;
+  const auto report_every = config.progress_style == ProgressStyle::Bar ? std::chrono::milliseconds(200)
+                                                                        : std::chrono::milliseconds(2000);
+  auto snapshot = [&](std::chrono::steady_clock::time_point now) {  // under write_mutex
+    ProgressSnapshot snap;
+    snap.done = static_cast<std::size_t>(finished.load());
+    snap.total = items.size();
+    snap.elapsed_s = std::chrono::duration<double>(now - start).count();
+    snap.tally = tally;
+    return snap;
+  };
   auto worker = [&]() {
     for (std::size_t k = next++; k < items.size(); k = next++) {
       const Item& item = items[k];
@@ -247,15 +257,9 @@ CampaignSummary run_campaign(const RobotModel& model, const RobotDescription& de
       caught_n += res.outcome == Outcome::Caught;
       ++run_n;
       const auto now = std::chrono::steady_clock::now();
-      if (progress != nullptr && now - last_report > std::chrono::seconds(2)) {
+      if (progress != nullptr && now - last_report > report_every) {
         last_report = now;
-        const double elapsed = std::chrono::duration<double>(now - start).count();
-        const double rate = finished / elapsed;
-        *progress << "campaign: " << finished << "/" << items.size() << " trials, " << static_cast<int>(rate)
-                  << " trials/s, ETA " << static_cast<int>((static_cast<double>(items.size()) - finished) / rate) << " s;";
-        for (const auto& [name, counts] : tally)
-          *progress << " " << name << " " << static_cast<int>(100.0 * counts.first / counts.second + 0.5) << " %";
-        *progress << "\n" << std::flush;
+        *progress << format_progress(snapshot(now), config.progress_style) << std::flush;
       }
     }
   };
@@ -263,10 +267,42 @@ CampaignSummary run_campaign(const RobotModel& model, const RobotDescription& de
   for (int j = 0; j < jobs; ++j) pool.emplace_back(worker);
   for (std::thread& th : pool) th.join();
   std::fclose(out);
+  if (progress != nullptr && !items.empty()) {  // the final state, whatever the last report showed
+    *progress << format_progress(snapshot(std::chrono::steady_clock::now()), config.progress_style);
+    if (config.progress_style == ProgressStyle::Bar) *progress << "\n";
+    *progress << std::flush;
+  }
   if (!error.empty()) throw InputError(error + "; completed trials are kept, rerun with --resume");
   const CampaignSummary summary = summarize_results(read_results(results_path.string()), config.planners);
   write_campaign_summary(summary, config.out_dir);
   return summary;
+}
+
+std::string format_progress(const ProgressSnapshot& s, ProgressStyle style, int width) {
+  const double rate = s.elapsed_s > 0.0 ? static_cast<double>(s.done) / s.elapsed_s : 0.0;
+  const double left = static_cast<double>(s.total - std::min(s.done, s.total));
+  char eta[32] = "--";
+  if (rate > 0.0) {
+    const long secs = std::lround(left / rate);
+    if (secs >= 60) std::snprintf(eta, sizeof eta, "%ldm%02lds", secs / 60, secs % 60);
+    else std::snprintf(eta, sizeof eta, "%lds", secs);
+  }
+  char counts[96];
+  std::snprintf(counts, sizeof counts, "%zu/%zu trials, %.1f trials/s, ETA %s", s.done, s.total, rate, eta);
+  std::string rates;
+  for (const auto& [name, c] : s.tally) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, " %s %.1f%%", name.c_str(), c.second > 0 ? 100.0 * c.first / c.second : 0.0);
+    rates += buf;
+  }
+  if (style == ProgressStyle::Lines) return "campaign: " + std::string(counts) + ";" + rates + "\n";
+  const double fraction = s.total > 0 ? static_cast<double>(s.done) / static_cast<double>(s.total) : 1.0;
+  const int filled = static_cast<int>(std::floor(fraction * width));
+  std::string bar = "\r[" + std::string(static_cast<std::size_t>(filled), '#') +
+                    std::string(static_cast<std::size_t>(width - filled), '.') + "] ";
+  char pct[16];
+  std::snprintf(pct, sizeof pct, "%3.0f%% ", 100.0 * fraction);
+  return bar + pct + counts + " |" + rates + "\x1b[K";
 }
 
 void parse_shard(const std::string& text, int& index, int& count) {

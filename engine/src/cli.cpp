@@ -19,6 +19,8 @@
 #include <iostream>
 #include <string>
 
+#include <unistd.h>
+
 #ifndef CATCHSIM_ASSETS_DIR
 #error "CATCHSIM_ASSETS_DIR must be defined by the build"
 #endif
@@ -219,6 +221,12 @@ int main(int argc, char** argv) {
   std::string campaign_estimator = "parabola";
   cmd_campaign->add_option("--estimator", campaign_estimator, "ball model: parabola or drag (see run)")
       ->capture_default_str();
+  std::string campaign_progress = "auto";
+  cmd_campaign->add_option("--progress", campaign_progress,
+                           "progress on stderr: bar (live, for a terminal), lines (periodic), none, or auto (bar on a "
+                           "terminal, lines otherwise)")
+      ->check(CLI::IsMember({"auto", "bar", "lines", "none"}))
+      ->capture_default_str();
   std::string campaign_shard;
   cmd_campaign->add_option("--shard", campaign_shard,
                            "run only trial indices i with i % N == I, as I/N; auto/N takes I from "
@@ -306,7 +314,10 @@ int main(int argc, char** argv) {
       campaign.trial.cup = catchsim::load_cup_geometry(links_path);
       const catchsim::ThrowDistribution d = catchsim::find_throw_distribution(assets_dir(), campaign.distribution, model);
       const catchsim::RobotDescription description = catchsim::load_robot_description(urdf_path);
-      const catchsim::CampaignSummary s = catchsim::run_campaign(model, description, d, campaign, &std::cerr);
+      const bool bar = campaign_progress == "bar" || (campaign_progress == "auto" && isatty(STDERR_FILENO) == 1);
+      campaign.progress_style = bar ? catchsim::ProgressStyle::Bar : catchsim::ProgressStyle::Lines;
+      const catchsim::CampaignSummary s =
+          catchsim::run_campaign(model, description, d, campaign, campaign_progress == "none" ? nullptr : &std::cerr);
       catchsim::print_campaign_summary(s, std::cout);
     }
     if (cmd_summarize->parsed()) {

@@ -13,6 +13,12 @@
 
 namespace catchsim {
 
+/// How progress is shown on the progress stream.
+enum class ProgressStyle {
+  Lines,  ///< a plain line every few seconds: logs, pipes, batch jobs
+  Bar,    ///< one live line redrawn in place: a terminal
+};
+
 struct CampaignConfig {
   std::string distribution = "fig5";
   int throws = 300;
@@ -25,7 +31,19 @@ struct CampaignConfig {
   int shard_index = 0;  ///< this run takes the trial indices i with i % shard_count == shard_index
   int shard_count = 1;
   TrialConfig trial;  ///< shared settings; planner, seed and index are set per trial
+  ProgressStyle progress_style = ProgressStyle::Lines;
 };
+
+/// Where a running campaign stands, for the progress display.
+struct ProgressSnapshot {
+  std::size_t done = 0, total = 0;  ///< trials finished and to run in this invocation
+  double elapsed_s = 0.0;
+  std::map<std::string, std::pair<int, int>> tally;  ///< per planner: caught, finished
+};
+
+/// The progress text: for Lines a line ending in '\n'; for Bar a carriage return, a bar `width`
+/// columns wide, the counts, and an erase-to-end-of-line, with no newline.
+std::string format_progress(const ProgressSnapshot& s, ProgressStyle style, int width = 24);
 
 /// One finished trial as stored in results.jsonl.
 struct TrialRecord {
@@ -53,7 +71,7 @@ struct CampaignSummary {
   int both = 0, only_first = 0, only_second = 0;
 };
 
-/// Runs (or resumes) a campaign; progress lines go to `progress`. Throws InputError before any
+/// Runs (or resumes) a campaign; progress goes to `progress` in config.progress_style. Throws InputError before any
 /// trial runs for a bad distribution, impossible flags or an unwritable output directory.
 CampaignSummary run_campaign(const RobotModel& model, const RobotDescription& description,
                              const ThrowDistribution& distribution, const CampaignConfig& config,

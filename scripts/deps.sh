@@ -6,10 +6,19 @@ CATCHSIM_PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 
+# What CI adds to run every test rather than skip some: a single-node Slurm for the job-array test.
+CATCHSIM_CI_PACKAGES=(
+  slurmctld slurmd slurm-client
+)
+
 # Installs whatever is missing; does nothing (and needs no network) when all are present.
 catchsim_install_deps() {
+  catchsim_install_packages "${CATCHSIM_PACKAGES[@]}"
+}
+
+catchsim_install_packages() {
   local missing=()
-  for p in "${CATCHSIM_PACKAGES[@]}"; do
+  for p in "$@"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
   done
   [[ ${#missing[@]} -eq 0 ]] && return 0

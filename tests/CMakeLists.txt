@@ -19,6 +19,8 @@ include(GoogleTest)
 gtest_discover_tests(catchsim_tests DISCOVERY_TIMEOUT 60)
 
 add_test(NAME cli_smoke COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:catchsim>)
+add_test(NAME slurm_job_array COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:catchsim>)
+set_tests_properties(slurm_job_array PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
 
 if(NOT CATCHSIM_SANITIZE)
   add_executable(catchsim_no_alloc_test no_alloc_test.cpp)

@@ -28,9 +28,11 @@ find_package(PkgConfig REQUIRED)
 # Debian's Bullet CMake config is broken; pkg-config gives the double-precision libraries together
 # with the matching -DBT_USE_DOUBLE_PRECISION, which must never be mixed with the float ones.
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 
 add_subdirectory(robot)
 add_subdirectory(planners)
+add_subdirectory(replays)
 add_subdirectory(engine)
 add_subdirectory(tools)
 

@@ -20,4 +20,4 @@ add_executable(catchsim src/cli.cpp)
 target_compile_definitions(catchsim PRIVATE
   CATCHSIM_ASSETS_DIR="${CATCHSIM_ASSETS_DIR}"
   CATCHSIM_VERSION="${PROJECT_VERSION}")
-target_link_libraries(catchsim PRIVATE catchsim::engine CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(catchsim PRIVATE catchsim::engine catchsim::replays CLI11::CLI11 nlohmann_json::nlohmann_json)

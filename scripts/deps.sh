@@ -2,7 +2,7 @@
 CATCHSIM_PACKAGES=(
   cmake g++ make pkg-config
   libeigen3-dev libnlopt-dev nlohmann-json3-dev libcli11-dev
-  libbullet-dev libassimp-dev liburdfdom-dev libconsole-bridge-dev
+  libbullet-dev libassimp-dev liburdfdom-dev libconsole-bridge-dev libzstd-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 

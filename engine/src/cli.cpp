@@ -6,6 +6,7 @@
 #include "catchsim/engine/throws.hpp"
 #include "catchsim/engine/trial.hpp"
 #include "catchsim/planners/planner.hpp"
+#include "catchsim/replays/inspect.hpp"
 #include "catchsim/robot/robot_model.hpp"
 
 #include <CLI/CLI.hpp>
@@ -244,6 +245,14 @@ int main(int argc, char** argv) {
   auto* cmd_summarize = app.add_subcommand("summarize", "Summarise a campaign directory's results.jsonl.");
   cmd_summarize->add_option("DIR", summarize_dir, "campaign output directory")->required();
 
+  std::string dump_path;
+  bool dump_salvage = false;
+  auto* cmd_dump = app.add_subcommand(
+      "mcap-dump", "Print any MCAP file's structure (schemas, channels, message counts, attachments, metadata, "
+                   "statistics) as JSON, after checking every record and CRC.");
+  cmd_dump->add_option("FILE", dump_path, "MCAP file")->required();
+  cmd_dump->add_flag("--salvage", dump_salvage, "read what is intact of a damaged file");
+
   int bench_trials = 50;
   std::string bench_trial_planner = "ds";
   auto* cmd_bench_trial = app.add_subcommand(
@@ -331,6 +340,13 @@ int main(int argc, char** argv) {
           catchsim::summarize_results(catchsim::read_results(results), manifest["planners"].get<std::vector<std::string>>());
       catchsim::print_campaign_summary(s, std::cout);
       catchsim::write_campaign_summary(s, summarize_dir);
+    }
+    if (cmd_dump->parsed()) {
+      catchsim::mcap::ReadOptions options;
+      options.salvage = dump_salvage;
+      const catchsim::mcap::File f = catchsim::mcap::read_file(dump_path, options);
+      std::cout << catchsim::mcap::structure_json(f) << "\n";
+      if (!f.complete) std::cerr << "catchsim: salvaged: " << f.salvage_note << "\n";
     }
     if (cmd_merge->parsed()) catchsim::print_campaign_summary(catchsim::merge_campaigns(merge_inputs, merge_out), std::cout);
     if (cmd_run->parsed()) {

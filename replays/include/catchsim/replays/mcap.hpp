@@ -1,0 +1,180 @@
+#pragma once
+/// An MCAP writer and reader (https://mcap.dev/spec, major version 0), written from the public
+/// specification because no C++ MCAP library is packaged in Debian.
+///
+/// The writer appends chunks (zstd or uncompressed) with CRCs, a message index per chunk, and at
+/// close a summary (schemas, channels, statistics, chunk, attachment and metadata indexes), the
+/// summary offsets and the footer. Schemas and channels are written to the data section as they are
+/// added, and each finished chunk is flushed to the file, so a file cut short by a crash holds every
+/// chunk completed before it.
+///
+/// The reader walks the whole file from the start, checking every record's bounds and every CRC,
+/// and then cross-checks the summary against what it read. With `salvage` it returns what precedes
+/// the first damaged record instead of throwing.
+
+#include <cstdint>
+#include <cstdio>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "catchsim/robot/types.hpp"
+
+namespace catchsim::mcap {
+
+/// A damaged or unsupported file: the message names the file, the byte offset and the record.
+class FormatError : public InputError {
+ public:
+  FormatError(const std::string& file, std::uint64_t offset, const std::string& what);
+  std::uint64_t offset() const { return offset_; }
+
+ private:
+  std::uint64_t offset_;
+};
+
+/// CRC-32 (IEEE 802.3, as zlib), continued from `crc` (0 to start).
+std::uint32_t crc32(const void* data, std::size_t size, std::uint32_t crc = 0);
+
+enum class Compression { None, Zstd };
+
+using KeyValues = std::map<std::string, std::string>;
+
+struct Schema {
+  std::uint16_t id = 0;
+  std::string name, encoding, data;
+};
+
+struct Channel {
+  std::uint16_t id = 0;
+  std::uint16_t schema_id = 0;  ///< 0: no schema
+  std::string topic, message_encoding;
+  KeyValues metadata;
+};
+
+struct Message {
+  std::uint16_t channel_id = 0;
+  std::uint32_t sequence = 0;
+  std::uint64_t log_time = 0, publish_time = 0;  ///< ns
+  std::string data;
+};
+
+struct Attachment {
+  std::uint64_t log_time = 0, create_time = 0;
+  std::string name, media_type, data;
+};
+
+struct Metadata {
+  std::string name;
+  KeyValues values;
+};
+
+struct Statistics {
+  std::uint64_t message_count = 0;
+  std::uint16_t schema_count = 0;
+  std::uint32_t channel_count = 0, attachment_count = 0, metadata_count = 0, chunk_count = 0;
+  std::uint64_t message_start_time = 0, message_end_time = 0;
+  std::map<std::uint16_t, std::uint64_t> channel_message_counts;
+};
+
+class Writer {
+ public:
+  struct Options {
+    std::string profile;
+    std::string library = "catchsim";
+    Compression compression = Compression::Zstd;
+    std::size_t chunk_size = 256 * 1024;  ///< uncompressed bytes before a chunk is closed
+    int zstd_level = 3;
+  };
+
+  /// Creates (truncates) `path`; InputError naming it when it cannot be written.
+  Writer(const std::string& path, Options options);
+  Writer(const std::string& path) : Writer(path, Options{}) {}
+  /// Closes the file if close() was not called; errors are swallowed here, so call close().
+  ~Writer();
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+
+  std::uint16_t add_schema(const std::string& name, const std::string& encoding, const std::string& data);
+  std::uint16_t add_channel(std::uint16_t schema_id, const std::string& topic, const std::string& message_encoding,
+                            const KeyValues& metadata = {});
+  /// Sequence numbers count per channel from 0. Times are ns.
+  void write(std::uint16_t channel_id, std::uint64_t log_time, std::uint64_t publish_time, const std::string& data);
+  void add_attachment(const Attachment& attachment);
+  void add_metadata(const Metadata& metadata);
+
+  /// Writes the last chunk, the summary and the footer. InputError naming the file on a failed write.
+  void close();
+
+  std::uint64_t bytes_written() const { return offset_; }
+
+ private:
+  std::string path_;
+  Options options_;
+  std::FILE* file_ = nullptr;
+  std::uint64_t offset_ = 0;
+  std::uint32_t data_crc_ = 0;
+  bool closed_ = false;
+
+  std::vector<Schema> schemas_;
+  std::vector<Channel> channels_;
+  std::map<std::uint16_t, std::uint32_t> sequence_;
+  Statistics stats_;
+  bool any_message_ = false;
+
+  struct ChunkIndex {
+    std::uint64_t start_time, end_time, offset, length;
+    std::map<std::uint16_t, std::uint64_t> index_offsets;
+    std::uint64_t index_length, compressed_size, uncompressed_size;
+  };
+  std::vector<ChunkIndex> chunk_indexes_;
+  struct AttachmentIndex {
+    std::uint64_t offset, length, log_time, create_time, data_size;
+    std::string name, media_type;
+  };
+  std::vector<AttachmentIndex> attachment_indexes_;
+  struct MetadataIndex {
+    std::uint64_t offset, length;
+    std::string name;
+  };
+  std::vector<MetadataIndex> metadata_indexes_;
+
+  // The open chunk.
+  std::string chunk_;
+  std::uint64_t chunk_start_ = 0, chunk_end_ = 0;
+  std::map<std::uint16_t, std::vector<std::pair<std::uint64_t, std::uint64_t>>> chunk_index_;
+
+  void emit(const std::string& bytes, bool data_section = true);
+  void flush_chunk();
+};
+
+/// Everything a file holds, in file order.
+struct File {
+  std::string profile, library;
+  std::map<std::uint16_t, Schema> schemas;
+  std::map<std::uint16_t, Channel> channels;
+  std::vector<Message> messages;
+  std::vector<Attachment> attachments;
+  std::vector<Metadata> metadata;
+  bool has_statistics = false;
+  Statistics statistics;
+  int chunks = 0;
+  /// False when salvaged: the file ended (or broke) before its footer.
+  bool complete = true;
+  /// With salvage, what was wrong and where reading stopped.
+  std::string salvage_note;
+
+  const Channel* channel(const std::string& topic) const;  ///< nullptr when absent
+};
+
+struct ReadOptions {
+  bool salvage = false;
+  std::uint64_t max_file_bytes = 1ull << 30;
+  std::uint64_t max_chunk_bytes = 256ull << 20;  ///< uncompressed
+};
+
+/// Reads and checks a whole file; FormatError naming the offset and record on any damage.
+File read_file(const std::string& path, const ReadOptions& options = {});
+/// The same from bytes already in memory; `name` is used in messages.
+File read_bytes(const std::string& bytes, const std::string& name, const ReadOptions& options = {});
+
+}  // namespace catchsim::mcap

@@ -7,14 +7,22 @@ add_library(catchsim_engine
   src/trial.cpp
   src/bench_trial.cpp
   src/throws.cpp
-  src/campaign.cpp)
+  src/campaign.cpp
+  src/trial_io.cpp
+  src/recorder.cpp
+  src/replay_tools.cpp)
 add_library(catchsim::engine ALIAS catchsim_engine)
 target_include_directories(catchsim_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 find_package(Threads REQUIRED)
 target_link_libraries(catchsim_engine
-  PUBLIC catchsim::planners Threads::Threads
+  PUBLIC catchsim::planners catchsim::replays Threads::Threads
   PRIVATE nlohmann_json::nlohmann_json PkgConfig::BULLET assimp::assimp urdfdom::urdfdom_model
           console_bridge::console_bridge)
+
+string(TOUPPER "${CMAKE_BUILD_TYPE}" _catchsim_config)
+target_compile_definitions(catchsim_engine PRIVATE
+  CATCHSIM_VERSION="${PROJECT_VERSION}"
+  CATCHSIM_BUILD_INFO="${CMAKE_BUILD_TYPE} ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_catchsim_config}} -ffp-contract=off sanitize=${CATCHSIM_SANITIZE}")
 
 add_executable(catchsim src/cli.cpp)
 target_compile_definitions(catchsim PRIVATE

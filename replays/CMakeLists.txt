@@ -1,6 +1,7 @@
 add_library(catchsim_replays
   src/mcap.cpp
-  src/inspect.cpp)
+  src/inspect.cpp
+  src/replay.cpp)
 add_library(catchsim::replays ALIAS catchsim_replays)
 target_include_directories(catchsim_replays PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(catchsim_replays

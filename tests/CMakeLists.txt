@@ -23,6 +23,18 @@ add_test(NAME cli_smoke COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET
 add_test(NAME slurm_job_array COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:catchsim>)
 set_tests_properties(slurm_job_array PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
 
+# Golden replays: each one re-simulated and compared with its recording.
+file(GLOB CATCHSIM_GOLDEN_REPLAYS ${PROJECT_SOURCE_DIR}/replays/golden/*.mcap)
+foreach(replay ${CATCHSIM_GOLDEN_REPLAYS})
+  get_filename_component(name ${replay} NAME_WE)
+  add_test(NAME golden_${name} COMMAND catchsim replay ${replay})
+endforeach()
+add_test(NAME golden_all_cases_recorded COMMAND catchsim golden --dir ${PROJECT_SOURCE_DIR}/replays/golden)
+# The official MCAP reader (@mcap/core) reads every golden replay; ours reads a file it wrote.
+add_test(NAME mcap_conformance COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mcap_conformance.sh $<TARGET_FILE:catchsim>
+         ${CMAKE_BINARY_DIR} ${CATCHSIM_GOLDEN_REPLAYS})
+set_tests_properties(mcap_conformance PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+
 if(NOT CATCHSIM_SANITIZE)
   add_executable(catchsim_no_alloc_test no_alloc_test.cpp)
   target_compile_definitions(catchsim_no_alloc_test PRIVATE CATCHSIM_ASSETS_DIR="${CATCHSIM_ASSETS_DIR}")

@@ -3,6 +3,8 @@
 #include "catchsim/engine/bench_planners.hpp"
 #include "catchsim/engine/bench_trial.hpp"
 #include "catchsim/engine/campaign.hpp"
+#include "catchsim/engine/recorder.hpp"
+#include "catchsim/engine/replay_tools.hpp"
 #include "catchsim/engine/throws.hpp"
 #include "catchsim/engine/trial.hpp"
 #include "catchsim/planners/planner.hpp"
@@ -16,8 +18,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <string>
 
 #include <unistd.h>
@@ -187,6 +191,8 @@ int main(int argc, char** argv) {
                       "modelled planning time before a plan drives the robot, s")->capture_default_str();
   cmd_run->add_option("--max-time", trial.max_time, "simulated time limit after release, s")->capture_default_str();
   cmd_run->add_flag("--json", run_json, "print the result as one JSON object");
+  std::string run_record;
+  cmd_run->add_option("--record", run_record, "write the trial's replay file (MCAP) here");
   cmd_run->footer(catchsim::planner_spec_help());
 
   std::string run_distribution;
@@ -252,6 +258,25 @@ int main(int argc, char** argv) {
                    "statistics) as JSON, after checking every record and CRC.");
   cmd_dump->add_option("FILE", dump_path, "MCAP file")->required();
   cmd_dump->add_flag("--salvage", dump_salvage, "read what is intact of a damaged file");
+
+  std::string replay_path, replay_diff, replay_planner, replay_record;
+  bool replay_info = false, replay_salvage = false;
+  auto* cmd_replay = app.add_subcommand(
+      "replay", "Re-simulate a recorded trial and compare it with the recording (exit 3 on a mismatch, with the "
+                "first divergence); or --info, --diff, or rerun its throw with another --planner.");
+  cmd_replay->add_option("FILE", replay_path, "replay file (MCAP)")->required();
+  cmd_replay->add_flag("--info", replay_info, "print a summary without simulating");
+  cmd_replay->add_option("--diff", replay_diff, "compare with another replay file (exit 3 when they differ)");
+  cmd_replay->add_option("--planner", replay_planner, "rerun the recorded throw with this planner spec instead");
+  cmd_replay->add_option("--record", replay_record, "with --planner: record the new run here");
+  cmd_replay->add_flag("--salvage", replay_salvage, "read what is intact of a damaged or cut-short file");
+
+  std::string golden_dir = (std::filesystem::path(assets_dir()) / ".." / "replays" / "golden").lexically_normal().string();
+  bool golden_update = false;
+  auto* cmd_golden = app.add_subcommand(
+      "golden", "Check that every golden replay (replays/golden/cases.json) reproduces; --update re-records them.");
+  cmd_golden->add_flag("--update", golden_update, "re-record every case (after an intended behaviour change)");
+  cmd_golden->add_option("--dir", golden_dir, "golden directory")->capture_default_str();
 
   int bench_trials = 50;
   std::string bench_trial_planner = "ds";
@@ -362,8 +387,64 @@ int main(int argc, char** argv) {
       if (!run_throw.empty()) t = parse_throw(run_throw);
       if (!run_distribution.empty())
         t = catchsim::resolve_throw(catchsim::find_throw_distribution(assets_dir(), run_distribution, model), trial.seed, trial.index).release;
-      const catchsim::TrialResult r = catchsim::run_trial(model, description, trial, t);
+      std::optional<catchsim::ReplayRecorder> recorder;
+      if (!run_record.empty()) recorder.emplace(run_record, model, description, trial, t);
+      const catchsim::TrialResult r =
+          catchsim::run_trial(model, description, trial, t, recorder ? &*recorder : nullptr);
       print_trial(r, t, trial, run_json);
+      if (recorder) std::cerr << "catchsim: recorded " << run_record << " (" << recorder->bytes_written() << " bytes)\n";
+    }
+    if (cmd_replay->parsed()) {
+      catchsim::mcap::ReadOptions options;
+      options.salvage = replay_salvage;
+      const catchsim::replay::Replay r = catchsim::replay::read(replay_path, options);
+      const std::string mesh_dir = assets_dir() + "/robot";
+      if (replay_info) {
+        catchsim::print_replay_info(r, std::cout);
+      } else if (!replay_diff.empty()) {
+        if (!catchsim::diff_replays(r, catchsim::replay::read(replay_diff, options), std::cout)) return 3;
+      } else if (!replay_planner.empty()) {
+        // What if another planner had caught the recorded throw, with everything else as recorded?
+        catchsim::ReplayInputs in = catchsim::replay_inputs(r, mesh_dir);
+        in.config.planner = replay_planner;
+        std::optional<catchsim::ReplayRecorder> recorder;
+        if (!replay_record.empty()) recorder.emplace(replay_record, in.model, in.description, in.config, in.ball_throw);
+        const catchsim::TrialResult res =
+            catchsim::run_trial(in.model, in.description, in.config, in.ball_throw, recorder ? &*recorder : nullptr);
+        const nlohmann::json recorded = r.of(catchsim::replay::Topic::Outcome).empty()
+                                            ? nlohmann::json(nullptr)
+                                            : nlohmann::json::parse(r.of(catchsim::replay::Topic::Outcome)[0].second);
+        std::cout << "recorded: " << r.header.planner << " -> "
+                  << (recorded.is_object() ? recorded.value("outcome", "?") : std::string("(no outcome)")) << "\n";
+        print_trial(res, in.ball_throw, in.config, false);
+      } else {
+        const catchsim::VerifyReport report = catchsim::verify_replay(r, mesh_dir);
+        catchsim::print_verify_report(r, report, std::cout);
+        if (!report.ok()) return 3;
+      }
+    }
+    if (cmd_golden->parsed()) {
+      if (golden_update) {
+        catchsim::TrialConfig defaults;
+        defaults.world.ball = catchsim::load_ball_params(ball_path);
+        defaults.cup = catchsim::load_cup_geometry(links_path);
+        const catchsim::RobotDescription description = catchsim::load_robot_description(urdf_path);
+        std::filesystem::create_directories(golden_dir);
+        std::cout << "golden replays in " << golden_dir << ":\n";
+        catchsim::update_golden(catchsim::load_golden_cases(golden_dir + "/cases.json", model, assets_dir()), defaults,
+                                model, description, golden_dir, std::cout);
+      } else {
+        int failed = 0, n = 0;
+        for (const auto& g : catchsim::load_golden_cases(golden_dir + "/cases.json", model, assets_dir())) {
+          const catchsim::replay::Replay r = catchsim::replay::read(golden_dir + "/" + g.name + ".mcap");
+          const catchsim::VerifyReport report = catchsim::verify_replay(r, assets_dir() + "/robot");
+          ++n;
+          failed += !report.ok();
+          catchsim::print_verify_report(r, report, std::cout);
+        }
+        std::cout << "golden: " << n - failed << " of " << n << " replays reproduce\n";
+        if (failed > 0) return 3;
+      }
     }
   } catch (const catchsim::InputError& e) {
     std::cerr << "catchsim: error: " << e.what() << "\n";

@@ -157,8 +157,15 @@ RobotDescription load_robot_description(const std::string& path, const Descripti
   std::ifstream in(path, std::ios::binary);
   std::stringstream ss;
   ss << in.rdbuf();
-  const std::string xml = ss.str();
+  return parse_robot_description(ss.str(), path, fs::path(path).parent_path().string(), limits);
+}
 
+RobotDescription parse_robot_description(const std::string& xml, const std::string& path, const std::string& mesh_dir,
+                                         const DescriptionLimits& limits) {
+  namespace fs = std::filesystem;
+  if (xml.size() > limits.max_file_bytes)
+    throw InputError(path + ": URDF is " + std::to_string(xml.size()) + " bytes, over the cap of " +
+                     std::to_string(limits.max_file_bytes));
   urdf::ModelInterfaceSharedPtr model;
   std::string messages;
   {
@@ -172,9 +179,10 @@ RobotDescription load_robot_description(const std::string& path, const Descripti
   if (!model) throw InputError(path + ": not a valid URDF" + (messages.empty() ? "" : ": " + messages));
 
   const Validator val(path);
-  const fs::path dir = fs::path(path).parent_path();
+  const fs::path dir = mesh_dir;
   RobotDescription d;
   d.source = path;
+  d.urdf = xml;
   const urdf::LinkConstSharedPtr root = model->getRoot();
   if (!root) val.fail("robot", "no root link");
   if (model->links_.size() > limits.max_links)

@@ -130,7 +130,7 @@ const char* to_string(Outcome outcome) {
 }
 
 TrialResult run_trial(const RobotModel& model, const RobotDescription& description,
-                      const TrialConfig& config, const Throw& ball_throw) {
+                      const TrialConfig& config, const Throw& ball_throw, TrialObserver* observer) {
   config.validate();
   if (!ball_throw.p.allFinite() || !ball_throw.v.allFinite())
     throw InputError("trial: the throw's release state must be finite");
@@ -168,12 +168,17 @@ TrialResult run_trial(const RobotModel& model, const RobotDescription& descripti
       new_estimate = mocap.sample_due(t);
       if (new_estimate) mocap.observe(ball, t);  // keeps the sample clock moving
     } else if (mocap.sample_due(t)) {
-      if (auto obs = mocap.observe(ball, t)) in_flight.push_back(*obs);
+      if (auto obs = mocap.observe(ball, t)) {
+        in_flight.push_back(*obs);
+        if (observer != nullptr) observer->observation(*obs);
+      }
     }
     while (!in_flight.empty() && in_flight.front().t_available <= t + 1e-12) {
       const MocapObservation obs = in_flight.front();
       in_flight.erase(in_flight.begin());
-      new_estimate = estimator.observe(obs.t_measured, obs.p_W) == ObserveStatus::Accepted || new_estimate;
+      const bool accepted = estimator.observe(obs.t_measured, obs.p_W) == ObserveStatus::Accepted;
+      if (accepted && observer != nullptr && estimator.has_state()) observer->estimate(t, estimator);
+      new_estimate = accepted || new_estimate;
     }
 
     lap(mark, timing.estimation);
@@ -195,10 +200,12 @@ TrialResult run_trial(const RobotModel& model, const RobotDescription& descripti
         break;
       }
       result.plan_ms.push_back(plan.stats.compute_ms);
+      bool accepted = false;
       if (plan.status == PlanStatus::Success) {
         const CatchTrajectoryResult traj = plan_catch_trajectory(model, q, qd, plan.q_f, plan.t_f);
         if (traj.status == RampStatus::Ok) {
           ++result.plans;
+          accepted = true;
           pending = ActivePlan{traj.trajectory, t, t + config.plan_latency, t + plan.t_f, plan.cost};
         } else {
           ++result.plan_failures;
@@ -206,6 +213,7 @@ TrialResult run_trial(const RobotModel& model, const RobotDescription& descripti
       } else {
         ++result.plan_failures;
       }
+      if (observer != nullptr) observer->plan(t, plan, accepted, t + config.plan_latency);
     }
     if (pending && t >= pending->t_active - 1e-12) {
       active = pending;
@@ -221,7 +229,9 @@ TrialResult run_trial(const RobotModel& model, const RobotDescription& descripti
     if (active) active->trajectory.sample(t - active->t_start, q_ref, qd_ref, qdd_ref);
     result.max_tracking_error =
         std::max(result.max_tracking_error, (q - q_ref).head<kArmDof>().cwiseAbs().maxCoeff());
-    world.command_velocities(pd_velocity_command(model, config.gains, q_ref, qd_ref, q, qd));
+    const JointVector cmd = pd_velocity_command(model, config.gains, q_ref, qd_ref, q, qd);
+    world.command_velocities(cmd);
+    if (observer != nullptr) observer->step(step, {t, ball, world.ball_velocity(), q, qd, q_ref, qd_ref, cmd}, world);
 
     // Outcome bookkeeping on the state before the step.
     const Eigen::Vector3d p_catch = forward_kinematics(model, q).p_WE;
@@ -280,6 +290,7 @@ TrialResult run_trial(const RobotModel& model, const RobotDescription& descripti
     }
     result.mean_plan_ms = sum / static_cast<double>(result.plan_ms.size());
   }
+  if (observer != nullptr) observer->finish(result);
   return result;
 }
 

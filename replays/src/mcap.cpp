@@ -520,8 +520,9 @@ struct Parser {
       in.fail("schema " + std::to_string(s.id) + " redefined differently");
     schemas[s.id] = s;
   }
-  void define(std::map<std::uint16_t, Channel>& channels, const Channel& c, const In& in) {
-    if (c.schema_id != 0 && !f.schemas.count(c.schema_id))
+  void define(std::map<std::uint16_t, Channel>& channels, const std::map<std::uint16_t, Schema>& schemas,
+              const Channel& c, const In& in) {
+    if (c.schema_id != 0 && !schemas.count(c.schema_id))
       in.fail("channel " + std::to_string(c.id) + " ('" + c.topic + "') refers to schema " +
               std::to_string(c.schema_id) + ", which is not defined before it");
     const auto it = channels.find(c.id);
@@ -577,7 +578,7 @@ struct Parser {
       const Rec r = next(raw, pos, raw.size(), chunk_offset, "inside the chunk");
       In rin{raw, r.content, r.end, name, chunk_offset, op_name(r.op), true};
       if (r.op == kSchema) define(schemas, schema(rin), rin);
-      else if (r.op == kChannel) define(channels, channel(rin), rin);
+      else if (r.op == kChannel) define(channels, schemas, channel(rin), rin);
       else if (r.op == kMessage) messages.push_back(message(rin, channels));
       else if (r.op < 0x80)
         rin.fail("not allowed inside a chunk");
@@ -642,7 +643,7 @@ struct Parser {
           f.library = in.str();
           break;
         case kSchema: define(f.schemas, schema(in), in); break;
-        case kChannel: define(f.channels, channel(in), in); break;
+        case kChannel: define(f.channels, f.schemas, channel(in), in); break;
         case kMessage:
           if (data_end) in.fail("message in the summary section");
           f.messages.push_back(message(in, f.channels));

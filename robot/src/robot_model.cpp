@@ -158,11 +158,17 @@ void validate_robot_model(const RobotModel& m) {
 }
 
 RobotModel load_robot_model(const std::string& path) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open robot description");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_robot_model(ss.str(), path);
+}
+
+RobotModel parse_robot_model(const std::string& text, const std::string& path) {
   json root;
   try {
-    root = json::parse(in);
+    root = json::parse(text);
   } catch (const json::parse_error& e) {
     throw InputError(path + ": malformed JSON at byte " + std::to_string(e.byte) + ": " + e.what());
   } catch (const json::exception& e) {
@@ -174,6 +180,7 @@ RobotModel load_robot_model(const std::string& path) {
             "start"});
   RobotModel m;
   m.source = path;
+  m.text = text;
   m.name = top.string("name");
 
   Fields dh(top.get("ur10_dh"), path, "ur10_dh");

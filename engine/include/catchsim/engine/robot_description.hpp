@@ -47,6 +47,7 @@ struct JointDescription {
 
 struct RobotDescription {
   std::string source;
+  std::string urdf;  ///< the XML it was parsed from
   std::vector<LinkDescription> links;
   std::vector<JointDescription> joints;
 
@@ -63,5 +64,8 @@ struct DescriptionLimits {
 /// triangle inequality, ordered limits, supported joint types, shapes with positive sizes, every
 /// mesh present and loadable. Throws InputError naming the file, the link or joint, and the value.
 RobotDescription load_robot_description(const std::string& path, const DescriptionLimits& limits = {});
+/// The same from URDF text; `source` names it in errors, relative mesh paths resolve in mesh_dir.
+RobotDescription parse_robot_description(const std::string& xml, const std::string& source, const std::string& mesh_dir,
+                                         const DescriptionLimits& limits = {});
 
 }  // namespace catchsim

@@ -7,6 +7,7 @@
 #include "catchsim/engine/robot_description.hpp"
 #include "catchsim/engine/world.hpp"
 #include "catchsim/planners/estimation.hpp"
+#include "catchsim/planners/planner.hpp"
 #include "catchsim/robot/controller.hpp"
 
 #include <cstdint>
@@ -89,7 +90,28 @@ struct TrialResult {
   TrialTiming timing;
 };
 
+/// The state of one control step, before the physics step: what a recorder writes.
+struct StepRecord {
+  double t = 0.0;
+  Eigen::Vector3d ball_p = Eigen::Vector3d::Zero(), ball_v = Eigen::Vector3d::Zero();
+  JointVector q, qd, q_ref, qd_ref;
+  JointVector cmd;  ///< the velocity command sent to the joint motors
+};
+
+/// Watches a trial without touching it (recording, plotting). Every callback is optional.
+class TrialObserver {
+ public:
+  virtual ~TrialObserver() = default;
+  virtual void observation(const MocapObservation& /*obs*/) {}
+  /// After the estimator accepted an observation at time t.
+  virtual void estimate(double /*t*/, const BallEstimator& /*estimator*/) {}
+  /// After every planner call; `accepted` when its trajectory was built, active from t_active.
+  virtual void plan(double /*t*/, const PlanResult& /*plan*/, bool /*accepted*/, double /*t_active*/) {}
+  virtual void step(long /*step*/, const StepRecord& /*s*/, const World& /*world*/) {}
+  virtual void finish(const TrialResult& /*result*/) {}
+};
+
 TrialResult run_trial(const RobotModel& model, const RobotDescription& description,
-                      const TrialConfig& config, const Throw& ball_throw);
+                      const TrialConfig& config, const Throw& ball_throw, TrialObserver* observer = nullptr);
 
 }  // namespace catchsim

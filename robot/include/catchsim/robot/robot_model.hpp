@@ -47,6 +47,7 @@ struct CatchSpace {
 struct RobotModel {
   std::string name;
   std::string source;  ///< file the model was loaded from, for messages
+  std::string text;    ///< the JSON it was parsed from (empty for a model built in code)
   UrDh dh;
   std::array<JointInfo, kDof> joints;
   /// Arm frame A (the UR base_link) in the base frame B: translation and yaw about z.
@@ -65,6 +66,8 @@ struct RobotModel {
 
 /// Loads and validates a robot description. Throws InputError naming the file, field and value.
 RobotModel load_robot_model(const std::string& path);
+/// The same from the file's text; `source` names it in errors.
+RobotModel parse_robot_model(const std::string& text, const std::string& source);
 
 /// Validates a model built in code; the same checks as load_robot_model.
 void validate_robot_model(const RobotModel& model);

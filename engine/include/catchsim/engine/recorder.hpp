@@ -1,0 +1,55 @@
+#pragma once
+/// Records a trial into a replay file (catchsim/replays/replay.hpp) as it runs.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "catchsim/engine/trial.hpp"
+#include "catchsim/replays/replay.hpp"
+
+namespace catchsim {
+
+/// The build as it affects floating-point results: compiler, flags, Bullet, and the CPU features
+/// glibc's libm dispatches on. Two builds with the same fingerprint reproduce bit for bit.
+std::string build_fingerprint();
+std::string catchsim_version();
+
+/// The state sample the recorder writes for a step; verification samples with it too.
+replay::State state_of(const StepRecord& s);
+
+/// A TrialObserver writing every channel of the replay format. The file is complete once
+/// finish() has run (run_trial calls it); a crash before that leaves a salvageable file.
+class ReplayRecorder : public TrialObserver {
+ public:
+  /// Samples of the state and plot channels every this many physics steps (10 ms at 1 kHz); the
+  /// 3D channels (/tf, /scene) every kSceneEvery (25 Hz, smooth enough to watch).
+  static constexpr long kStateEvery = 10;
+  static constexpr long kSceneEvery = 40;
+
+  ReplayRecorder(const std::string& path, const RobotModel& model, const RobotDescription& description,
+                 const TrialConfig& config, const Throw& ball_throw);
+
+  void observation(const MocapObservation& obs) override;
+  void estimate(double t, const BallEstimator& estimator) override;
+  void plan(double t, const PlanResult& plan, bool accepted, double t_active) override;
+  void step(long step, const StepRecord& s, const World& world) override;
+  void finish(const TrialResult& result) override;
+
+  std::uint64_t bytes_written() const { return writer_.bytes_written(); }
+
+ private:
+  const RobotModel& model_;
+  const RobotDescription& description_;
+  double ball_radius_;
+  replay::Writer writer_;
+  std::vector<Eigen::Vector3d> new_observations_;
+  int observations_drawn_ = 0;
+  bool have_prediction_ = false;
+  BallParabola prediction_;
+  double prediction_t_ = 0.0;
+  bool have_catch_point_ = false;
+  Eigen::Vector3d catch_point_ = Eigen::Vector3d::Zero();
+};
+
+}  // namespace catchsim

@@ -1,0 +1,90 @@
+#pragma once
+/// The catchsim replay file: an MCAP file (profile "catchsim") holding one trial.
+///
+/// - Metadata "catchsim.header": format_version, catchsim_version, build fingerprint, the full
+///   resolved trial configuration (JSON), seed, index, planner and the throw (JSON).
+/// - Attachments: the robot's URDF ("robot.urdf") and its kinematic config ("robot.json"), the
+///   recorded inputs a replay re-simulates from.
+/// - /catchsim/state: the exact simulation state every 10 ms as kStateDoubles little-endian
+///   doubles (JSON cannot carry NaN or every bit); the layout is in the channel's metadata.
+/// - JSON channels: /catchsim/ball, /catchsim/observation, /catchsim/estimate, /catchsim/plan,
+///   /catchsim/joints, /catchsim/outcome; and Foxglove's /tf (foxglove.FrameTransforms) and
+///   /scene (foxglove.SceneUpdate), so a trial plays in 3D in Foxglove or Lichtblick.
+///
+/// This layer knows the format, not the physics: payloads arrive serialised.
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "catchsim/replays/mcap.hpp"
+
+namespace catchsim::replay {
+
+inline constexpr int kFormatVersion = 1;
+inline constexpr const char* kProfile = "catchsim";
+inline constexpr const char* kHeaderName = "catchsim.header";
+
+/// t, ball position (3), ball velocity (3), and for the 8 joints: q, qd, q_ref, qd_ref, the
+/// velocity command.
+inline constexpr int kStateDoubles = 47;
+using State = std::array<double, kStateDoubles>;
+/// "t", "ball_p[0]", ..., "cmd[7]": the field at position i of a State.
+std::string state_field(int i);
+
+/// JSON channels, in the order they are registered.
+enum class Topic { Ball, Observation, Estimate, Plan, Joints, Outcome, FrameTransforms, SceneUpdate };
+const char* topic_name(Topic topic);
+
+struct Header {
+  int format_version = kFormatVersion;
+  std::string catchsim_version;
+  std::string fingerprint;
+  std::string config_json;
+  std::string throw_json;
+  std::string planner;
+  std::uint64_t seed = 0, index = 0;
+};
+
+class Writer {
+ public:
+  /// Creates the file and writes the header and the two robot attachments.
+  Writer(const std::string& path, const Header& header, const std::string& urdf, const std::string& robot_json);
+  void state(const State& s);
+  void json(Topic topic, double t, const std::string& payload);
+  /// Writes the summary; InputError naming the file on a failed write.
+  void close();
+  std::uint64_t bytes_written() const { return mcap_.bytes_written(); }
+
+ private:
+  mcap::Writer mcap_;
+  std::uint16_t state_channel_ = 0;
+  std::array<std::uint16_t, 8> json_channels_{};
+};
+
+struct Replay {
+  std::string path;
+  Header header;
+  std::string urdf, robot_json;
+  std::vector<State> states;
+  /// Each JSON channel's messages in order: (time s, payload).
+  std::array<std::vector<std::pair<double, std::string>>, 8> messages;
+  bool complete = true;
+  std::string salvage_note;
+  mcap::File file;
+
+  const std::vector<std::pair<double, std::string>>& of(Topic t) const {
+    return messages[static_cast<std::size_t>(t)];
+  }
+};
+
+/// Reads a replay; FormatError / InputError naming the file and the record, message or field on
+/// anything damaged, missing or unsupported. With salvage, a cut-short file yields what is intact.
+Replay read(const std::string& path, const mcap::ReadOptions& options = {});
+
+/// Nanoseconds of simulated time, as MCAP log times.
+std::uint64_t to_ns(double t);
+
+}  // namespace catchsim::replay

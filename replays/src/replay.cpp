@@ -1,0 +1,206 @@
+#include "catchsim/replays/replay.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <map>
+
+namespace catchsim::replay {
+namespace {
+
+struct TopicInfo {
+  const char* topic;
+  const char* schema;
+  const char* schema_json;
+};
+
+// Own JSON schemas, brief; Foxglove keys its 3D panel on the foxglove.* schema names.
+constexpr TopicInfo kTopics[] = {
+    {"/catchsim/ball", "catchsim.Ball",
+     R"({"title":"catchsim.Ball","description":"true ball state","type":"object","properties":{"t":{"type":"number"},"p":{"type":"array"},"v":{"type":"array"}}})"},
+    {"/catchsim/observation", "catchsim.Observation",
+     R"({"title":"catchsim.Observation","description":"a motion-capture sample","type":"object","properties":{"t_measured":{"type":"number"},"t_available":{"type":"number"},"p":{"type":"array"}}})"},
+    {"/catchsim/estimate", "catchsim.Estimate",
+     R"({"title":"catchsim.Estimate","description":"the estimator's state and Eqn 2 fit","type":"object","properties":{"t":{"type":"number"},"p":{"type":"array"},"v":{"type":"array"},"fit":{"type":"object"},"k_drag":{"type":"number"}}})"},
+    {"/catchsim/plan", "catchsim.Plan",
+     R"({"title":"catchsim.Plan","description":"one planner call","type":"object","properties":{"t":{"type":"number"},"status":{"type":"string"},"q_f":{"type":"array"},"t_f":{"type":"number"},"cost":{"type":"number"},"compute_ms":{"type":"number"},"accepted":{"type":"boolean"},"t_active":{"type":"number"}}})"},
+    {"/catchsim/joints", "catchsim.Joints",
+     R"({"title":"catchsim.Joints","description":"desired and actual joint state, motor velocity command","type":"object","properties":{"t":{"type":"number"},"q":{"type":"array"},"qd":{"type":"array"},"q_ref":{"type":"array"},"qd_ref":{"type":"array"},"cmd":{"type":"array"}}})"},
+    {"/catchsim/outcome", "catchsim.Outcome",
+     R"({"title":"catchsim.Outcome","type":"object","properties":{"outcome":{"type":"string"},"catch_time":{"type":"number"},"plans":{"type":"integer"}}})"},
+    {"/tf", "foxglove.FrameTransforms",
+     R"({"title":"foxglove.FrameTransforms","type":"object","properties":{"transforms":{"type":"array"}}})"},
+    {"/scene", "foxglove.SceneUpdate",
+     R"({"title":"foxglove.SceneUpdate","type":"object","properties":{"deletions":{"type":"array"},"entities":{"type":"array"}}})"},
+};
+constexpr const char* kStateTopic = "/catchsim/state";
+constexpr const char* kStateEncoding = "catchsim.f64le";
+
+std::string layout() {
+  std::string s;
+  for (int i = 0; i < kStateDoubles; ++i) s += (i ? "," : "") + state_field(i);
+  return s;
+}
+
+}  // namespace
+
+std::string state_field(int i) {
+  if (i == 0) return "t";
+  if (i <= 3) return "ball_p[" + std::to_string(i - 1) + "]";
+  if (i <= 6) return "ball_v[" + std::to_string(i - 4) + "]";
+  static const char* groups[] = {"q", "qd", "q_ref", "qd_ref", "cmd"};
+  const int k = i - 7;
+  return std::string(groups[k / 8]) + "[" + std::to_string(k % 8) + "]";
+}
+
+const char* topic_name(Topic topic) { return kTopics[static_cast<int>(topic)].topic; }
+
+std::uint64_t to_ns(double t) { return t <= 0.0 ? 0 : static_cast<std::uint64_t>(std::llround(t * 1e9)); }
+
+Writer::Writer(const std::string& path, const Header& h, const std::string& urdf, const std::string& robot_json)
+    : mcap_(path, [] {
+        mcap::Writer::Options o;
+        o.profile = kProfile;
+        o.library = "catchsim";
+        return o;
+      }()) {
+  mcap_.add_metadata({kHeaderName,
+                      {{"format_version", std::to_string(h.format_version)},
+                       {"catchsim_version", h.catchsim_version},
+                       {"fingerprint", h.fingerprint},
+                       {"config", h.config_json},
+                       {"throw", h.throw_json},
+                       {"planner", h.planner},
+                       {"seed", std::to_string(h.seed)},
+                       {"index", std::to_string(h.index)}}});
+  mcap_.add_attachment({0, 0, "robot.urdf", "application/xml", urdf});
+  mcap_.add_attachment({0, 0, "robot.json", "application/json", robot_json});
+  state_channel_ = mcap_.add_channel(0, kStateTopic, kStateEncoding, {{"layout", layout()}});
+  for (std::size_t i = 0; i < json_channels_.size(); ++i) {
+    const std::uint16_t schema = mcap_.add_schema(kTopics[i].schema, "jsonschema", kTopics[i].schema_json);
+    json_channels_[i] = mcap_.add_channel(schema, kTopics[i].topic, "json");
+  }
+}
+
+void Writer::state(const State& s) {
+  std::string bytes(kStateDoubles * 8, '\0');
+  for (int i = 0; i < kStateDoubles; ++i) {
+    std::uint64_t u;
+    std::memcpy(&u, &s[static_cast<std::size_t>(i)], 8);
+    for (int b = 0; b < 8; ++b) bytes[static_cast<std::size_t>(8 * i + b)] = static_cast<char>((u >> (8 * b)) & 0xff);
+  }
+  const std::uint64_t t = to_ns(s[0]);
+  mcap_.write(state_channel_, t, t, bytes);
+}
+
+void Writer::json(Topic topic, double t, const std::string& payload) {
+  const std::uint64_t ns = to_ns(t);
+  mcap_.write(json_channels_[static_cast<std::size_t>(topic)], ns, ns, payload);
+}
+
+void Writer::close() { mcap_.close(); }
+
+Replay read(const std::string& path, const mcap::ReadOptions& options) {
+  Replay r;
+  r.path = path;
+  r.file = mcap::read_file(path, options);
+  const mcap::File& f = r.file;
+  r.complete = f.complete;
+  r.salvage_note = f.salvage_note;
+  if (f.profile != kProfile)
+    throw mcap::FormatError(path, 8, "Header record: profile '" + f.profile + "' is not a catchsim replay ('" +
+                                         kProfile + "')");
+  const mcap::Metadata* header = nullptr;
+  for (const mcap::Metadata& m : f.metadata)
+    if (m.name == kHeaderName) header = &m;
+  if (header == nullptr) throw InputError(path + ": no '" + std::string(kHeaderName) + "' metadata record");
+  auto field = [&](const char* key) -> const std::string& {
+    const auto it = header->values.find(key);
+    if (it == header->values.end())
+      throw InputError(path + ": " + kHeaderName + ": missing field '" + key + "'");
+    return it->second;
+  };
+  auto integer = [&](const char* key) {
+    const std::string& s = field(key);
+    char* end = nullptr;
+    errno = 0;
+    const unsigned long long v = std::strtoull(s.c_str(), &end, 10);
+    if (s.empty() || end != s.c_str() + s.size() || errno != 0)
+      throw InputError(path + ": " + kHeaderName + ": field '" + key + "' is not an integer: '" + s + "'");
+    return static_cast<std::uint64_t>(v);
+  };
+  const std::uint64_t version = integer("format_version");
+  if (version != static_cast<std::uint64_t>(kFormatVersion))
+    throw InputError(path + ": " + kHeaderName + ": unknown format_version " + std::to_string(version) +
+                     " (this catchsim reads " + std::to_string(kFormatVersion) + ")");
+  r.header.format_version = kFormatVersion;
+  r.header.catchsim_version = field("catchsim_version");
+  r.header.fingerprint = field("fingerprint");
+  r.header.config_json = field("config");
+  r.header.throw_json = field("throw");
+  r.header.planner = field("planner");
+  r.header.seed = integer("seed");
+  r.header.index = integer("index");
+  for (const mcap::Attachment& a : f.attachments) {
+    if (a.name == "robot.urdf") r.urdf = a.data;
+    if (a.name == "robot.json") r.robot_json = a.data;
+  }
+  if (r.urdf.empty()) throw InputError(path + ": no 'robot.urdf' attachment");
+  if (r.robot_json.empty()) throw InputError(path + ": no 'robot.json' attachment");
+
+  const mcap::Channel* state = f.channel(kStateTopic);
+  if (state == nullptr) throw InputError(path + ": missing channel " + kStateTopic);
+  if (state->message_encoding != kStateEncoding || state->metadata.count("layout") == 0 ||
+      state->metadata.at("layout") != layout())
+    throw InputError(path + ": channel " + kStateTopic + ": unknown encoding or layout");
+  std::map<std::uint16_t, int> json_topic;
+  for (int i = 0; i < 8; ++i) {
+    const mcap::Channel* c = f.channel(kTopics[i].topic);
+    if (c == nullptr) {
+      // The outcome is written last: a salvaged file may lack it.
+      if (static_cast<Topic>(i) == Topic::Outcome && !f.complete) continue;
+      throw InputError(path + ": missing channel " + kTopics[i].topic);
+    }
+    json_topic[c->id] = i;
+  }
+  std::size_t n = 0;
+  for (const mcap::Message& m : f.messages) {
+    ++n;
+    if (m.channel_id == state->id) {
+      if (m.data.size() != kStateDoubles * 8)
+        throw InputError(path + ": message " + std::to_string(n) + " on " + kStateTopic + ": " +
+                         std::to_string(m.data.size()) + " bytes, expected " + std::to_string(kStateDoubles * 8));
+      State s;
+      for (int i = 0; i < kStateDoubles; ++i) {
+        std::uint64_t u = 0;
+        for (int b = 0; b < 8; ++b)
+          u |= static_cast<std::uint64_t>(static_cast<unsigned char>(m.data[static_cast<std::size_t>(8 * i + b)]))
+               << (8 * b);
+        std::memcpy(&s[static_cast<std::size_t>(i)], &u, 8);
+      }
+      r.states.push_back(s);
+    } else if (const auto it = json_topic.find(m.channel_id); it != json_topic.end()) {
+      r.messages[static_cast<std::size_t>(it->second)].push_back({static_cast<double>(m.log_time) * 1e-9, m.data});
+    }
+  }
+  if (r.states.empty()) throw InputError(path + ": channel " + std::string(kStateTopic) + " has no messages");
+  if (f.complete && r.of(Topic::Outcome).size() != 1)
+    throw InputError(path + ": channel /catchsim/outcome must hold exactly one message, holds " +
+                     std::to_string(r.of(Topic::Outcome).size()));
+  // The state must be finite, except at the very end of a trial that ended in a numerical failure.
+  const bool numerical_failure =
+      !r.of(Topic::Outcome).empty() && r.of(Topic::Outcome)[0].second.find("numerical_failure") != std::string::npos;
+  for (std::size_t k = 0; k < r.states.size(); ++k) {
+    if (numerical_failure && k + 1 == r.states.size()) break;
+    for (int i = 0; i < kStateDoubles; ++i)
+      if (!std::isfinite(r.states[k][static_cast<std::size_t>(i)]))
+        throw InputError(path + ": " + kStateTopic + " sample " + std::to_string(k) + " (t = " +
+                         std::to_string(r.states[k][0]) + " s): field " + state_field(i) + " is " +
+                         (std::isnan(r.states[k][static_cast<std::size_t>(i)]) ? "NaN" : "infinite") +
+                         " where a number must be finite");
+  }
+  return r;
+}
+
+}  // namespace catchsim::replay

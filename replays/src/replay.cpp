@@ -102,9 +102,13 @@ void Writer::json(Topic topic, double t, const std::string& payload) {
 void Writer::close() { mcap_.close(); }
 
 Replay read(const std::string& path, const mcap::ReadOptions& options) {
+  return parse(mcap::read_file(path, options), path);
+}
+
+Replay parse(mcap::File file, const std::string& path) {
   Replay r;
   r.path = path;
-  r.file = mcap::read_file(path, options);
+  r.file = std::move(file);
   const mcap::File& f = r.file;
   r.complete = f.complete;
   r.salvage_note = f.salvage_note;

@@ -83,6 +83,8 @@ struct Replay {
 /// Reads a replay; FormatError / InputError naming the file and the record, message or field on
 /// anything damaged, missing or unsupported. With salvage, a cut-short file yields what is intact.
 Replay read(const std::string& path, const mcap::ReadOptions& options = {});
+/// The same from a file already read (e.g. mcap::read_bytes); `path` names it in errors.
+Replay parse(mcap::File file, const std::string& path);
 
 /// Nanoseconds of simulated time, as MCAP log times.
 std::uint64_t to_ns(double t);

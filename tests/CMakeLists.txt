@@ -12,7 +12,8 @@ add_executable(catchsim_tests
   urdf_validation_test.cpp
   trial_test.cpp
   campaign_test.cpp
-  mcap_test.cpp)
+  mcap_test.cpp
+  replay_test.cpp)
 target_compile_definitions(catchsim_tests PRIVATE CATCHSIM_ASSETS_DIR="${CATCHSIM_ASSETS_DIR}")
 target_link_libraries(catchsim_tests PRIVATE catchsim::engine catchsim::replays catchsim::assetgen GTest::gtest GTest::gmock GTest::gtest_main)
 

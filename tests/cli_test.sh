@@ -76,6 +76,27 @@ expect 2 "cannot open" -- "$bin" summarize "$tmp/none"
 expect 0 "oracle:ds .* 3 " -- "$bin" campaign --throws 3 --planner oracle:ds --planner ds --out "$tmp/oracle"
 expect 0 "cost_mean" -- cat "$tmp/oracle/summary.json"
 
+# Replays: record, verify, inspect, what-if, diff, and damaged files.
+expect 0 "outcome: caught" -- "$bin" run --record "$tmp/r.mcap"
+expect 0 "outcome caught matches; the state stream matches" -- "$bin" replay "$tmp/r.mcap"
+expect 0 "outcome: caught; closest approach" -- "$bin" replay "$tmp/r.mcap" --info
+expect 0 "recorded: ds -> caught" -- "$bin" replay "$tmp/r.mcap" --planner sqp --record "$tmp/r_sqp.mcap"
+expect 3 "config /planner: \"ds\" -> \"sqp\"" -- "$bin" replay "$tmp/r.mcap" --diff "$tmp/r_sqp.mcap"
+expect 0 "the same trial with the same result" -- "$bin" replay "$tmp/r.mcap" --diff "$tmp/r.mcap"
+expect 2 "cannot open the replay file" -- "$bin" replay "$tmp/none.mcap"
+head -c 120000 "$tmp/r.mcap" >"$tmp/cut.mcap"
+expect 2 "cut.mcap: offset [0-9]+: truncated" -- "$bin" replay "$tmp/cut.mcap"
+expect 0 "salvaged: .*complete chunk" -- "$bin" replay "$tmp/cut.mcap" --info --salvage
+printf 'not an mcap file at all' >"$tmp/junk.mcap"
+expect 2 "junk.mcap: offset 0: not an MCAP file \(bad magic\)" -- "$bin" replay "$tmp/junk.mcap"
+expect 2 "--record: expected all, failed or none, got 'some'" -- "$bin" campaign --throws 2 --record some --out "$tmp/rs"
+# Campaigns record every trial, or only the failures (none of these three fig5 throws fails with DS).
+expect 0 "campaign summary: 3 throws" -- "$bin" campaign --throws 3 --planner ds --record all --out "$tmp/rec_all"
+expect 0 "^3$" -- sh -c "ls '$tmp/rec_all/replays' | grep -c '^00000[0-2]-ds.mcap$'"
+expect 0 "outcome caught matches" -- "$bin" replay "$tmp/rec_all/replays/000002-ds.mcap"
+expect 0 "campaign summary: 3 throws" -- "$bin" campaign --throws 3 --planner ds --record failed --out "$tmp/rec_failed"
+expect 0 "^0$" -- sh -c "ls '$tmp/rec_failed/replays' | wc -l"
+
 # Progress: plain lines when stderr is not a terminal, a live bar on one (script gives a pty).
 expect 0 "campaign: 6/6 trials, .* trials/s, ETA .*; ds 100.0% sqp" -- "$bin" campaign --throws 3 --out "$tmp/lines"
 expect 2 "--progress: bogus not in" -- "$bin" campaign --throws 3 --progress bogus --out "$tmp/p"

@@ -1,11 +1,14 @@
 #include "catchsim/engine/campaign.hpp"
 
+#include "catchsim/engine/recorder.hpp"
+
 #include "catchsim/planners/planner.hpp"
 
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -195,6 +198,10 @@ CampaignSummary run_campaign(const RobotModel& model, const RobotDescription& de
     mf << manifest.dump(2) << "\n";
     if (!mf.flush()) throw InputError(manifest_path.string() + ": cannot write");
   }
+  if (config.record != RecordMode::None) {
+    fs::create_directories(dir / "replays", ec);
+    if (ec) throw InputError((dir / "replays").string() + ": cannot create the replay directory: " + ec.message());
+  }
   std::FILE* out = std::fopen(results_path.string().c_str(), "ab");
   if (out == nullptr) throw InputError(results_path.string() + ": cannot open for writing");
 
@@ -237,7 +244,18 @@ CampaignSummary run_campaign(const RobotModel& model, const RobotDescription& de
       TrialRecord r;
       r.index = item.index;
       r.planner = item.planner;
-      const TrialResult res = run_trial(model, description, tc, t.release);
+      TrialResult res;
+      if (config.record == RecordMode::None) {
+        res = run_trial(model, description, tc, t.release);
+      } else {
+        const std::string path = replay_path(config.out_dir, item.index, item.planner);
+        {
+          ReplayRecorder recorder(path, model, description, tc, t.release);
+          res = run_trial(model, description, tc, t.release, &recorder);
+        }
+        std::error_code remove_ec;
+        if (config.record == RecordMode::Failed && res.outcome == Outcome::Caught) fs::remove(path, remove_ec);
+      }
       r.outcome = to_string(res.outcome);
       r.catch_time = res.catch_time;
       r.closest_distance = res.closest_distance;
@@ -303,6 +321,21 @@ std::string format_progress(const ProgressSnapshot& s, ProgressStyle style, int 
   char pct[16];
   std::snprintf(pct, sizeof pct, "%3.0f%% ", 100.0 * fraction);
   return bar + pct + counts + " |" + rates + "\x1b[K";
+}
+
+RecordMode parse_record_mode(const std::string& text) {
+  if (text == "none") return RecordMode::None;
+  if (text == "failed") return RecordMode::Failed;
+  if (text == "all") return RecordMode::All;
+  throw InputError("--record: expected all, failed or none, got '" + text + "'");
+}
+
+std::string replay_path(const std::string& out_dir, int index, const std::string& planner) {
+  std::string slug;
+  for (char c : planner) slug += (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_') ? c : '_';
+  char idx[16];
+  std::snprintf(idx, sizeof idx, "%06d", index);
+  return (fs::path(out_dir) / "replays" / (std::string(idx) + "-" + slug + ".mcap")).string();
 }
 
 void parse_shard(const std::string& text, int& index, int& count) {

@@ -228,6 +228,10 @@ int main(int argc, char** argv) {
   std::string campaign_estimator = "parabola";
   cmd_campaign->add_option("--estimator", campaign_estimator, "ball model: parabola or drag (see run)")
       ->capture_default_str();
+  std::string campaign_record = "none";
+  cmd_campaign->add_option("--record", campaign_record,
+                           "write replay files to OUT/replays/: all trials, only the failed ones, or none")
+      ->capture_default_str();
   std::string campaign_progress = "auto";
   cmd_campaign->add_option("--progress", campaign_progress,
                            "progress on stderr: bar (live, for a terminal), lines (periodic), none, or auto (bar on a "
@@ -348,6 +352,7 @@ int main(int argc, char** argv) {
       campaign.trial.cup = catchsim::load_cup_geometry(links_path);
       const catchsim::ThrowDistribution d = catchsim::find_throw_distribution(assets_dir(), campaign.distribution, model);
       const catchsim::RobotDescription description = catchsim::load_robot_description(urdf_path);
+      campaign.record = catchsim::parse_record_mode(campaign_record);
       const bool bar = campaign_progress == "bar" || (campaign_progress == "auto" && isatty(STDERR_FILENO) == 1);
       campaign.progress_style = bar ? catchsim::ProgressStyle::Bar : catchsim::ProgressStyle::Lines;
       const catchsim::CampaignSummary s =

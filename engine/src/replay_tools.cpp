@@ -108,7 +108,10 @@ void print_verify_report(const replay::Replay& r, const VerifyReport& rep, std::
                 rep.samples_compared, r.states.size());
   out << buf;
   if (rep.ok()) {
-    out << "  outcome " << rep.outcome << " matches; the state stream matches\n";
+    if (rep.recorded_outcome.empty())
+      out << "  outcome " << rep.outcome << " (the recording, cut short, holds none); the recorded state stream matches\n";
+    else
+      out << "  outcome " << rep.outcome << " matches; the state stream matches\n";
     return;
   }
   const Divergence& d = *rep.divergence;

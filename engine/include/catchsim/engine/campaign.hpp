@@ -19,6 +19,11 @@ enum class ProgressStyle {
   Bar,    ///< one live line redrawn in place: a terminal
 };
 
+/// Which trials of a campaign write a replay file to OUT/replays/.
+enum class RecordMode { None, Failed, All };
+/// "none", "failed" or "all"; InputError otherwise.
+RecordMode parse_record_mode(const std::string& text);
+
 struct CampaignConfig {
   std::string distribution = "fig5";
   int throws = 300;
@@ -32,7 +37,11 @@ struct CampaignConfig {
   int shard_count = 1;
   TrialConfig trial;  ///< shared settings; planner, seed and index are set per trial
   ProgressStyle progress_style = ProgressStyle::Lines;
+  RecordMode record = RecordMode::None;
 };
+
+/// OUT/replays/INDEX-PLANNER.mcap, the planner spec made safe for a file name.
+std::string replay_path(const std::string& out_dir, int index, const std::string& planner);
 
 /// Where a running campaign stands, for the progress display.
 struct ProgressSnapshot {

@@ -1,0 +1,99 @@
+// fuzz_config: the JSON configuration parsers. The first input byte selects the parser ('0'..'4';
+// every other byte value maps onto these, counted from '0' modulo 5), the rest is the JSON:
+//   '0' catchsim::parse_robot_model            (assets/robot/*.json)
+//   '1' catchsim::trial_config_from_json       (a replay header's "config")
+//   '2' catchsim::throw_from_json              (a replay header's "throw")
+//   '3' catchsim::load_throw_distribution      (assets/throws/*.json; from a file, for the shipped robot)
+//   '4' catchsim::load_ball_params             (assets/ball.json; from a file)
+//
+// Findings: any crash, sanitizer report, leak, hang, or exception other than InputError. Also
+// invariants: a trial configuration or throw that parses writes back (trial_config_json,
+// throw_json) to JSON that parses to the same JSON, as replay files rely on; a distribution that
+// loads resolves and describes a throw.
+
+#include "catchsim/engine/throws.hpp"
+#include "catchsim/engine/trial.hpp"
+#include "catchsim/engine/trial_io.hpp"
+#include "catchsim/robot/robot_model.hpp"
+#include "catchsim/robot/types.hpp"
+#include "fuzz_support.hpp"
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+namespace {
+
+using catchsim::InputError;
+
+constexpr const char* kTarget = "fuzz_config";
+
+const catchsim::RobotModel& robot() {
+  static const catchsim::RobotModel model =
+      catchsim::load_robot_model(std::string(CATCHSIM_ASSETS_DIR) + "/robot/ur10_ridgeback.json");
+  return model;
+}
+
+/// Re-reads what a writer produced from a parsed value; it must parse and write the same again.
+template <typename Parse, typename Write>
+void round_trip(const char* what, const std::string& written, Parse parse, Write write) {
+  std::string again;
+  try {
+    again = write(parse(written, "round trip"));
+  } catch (const InputError& e) {
+    catchsim::fuzz::invariant_failed(kTarget, std::string(what) + " written from a parsed value does not parse: " +
+                                                  e.what() + "\nwritten: " + written);
+  }
+  if (again != written)
+    catchsim::fuzz::invariant_failed(kTarget, std::string(what) + " does not round-trip:\nfirst:  " + written +
+                                                  "\nsecond: " + again);
+}
+
+void run(unsigned which, const std::uint8_t* data, std::size_t size) {
+  const std::string text = catchsim::fuzz::as_string(data, size);
+  switch (which) {
+    case 0:
+      (void)catchsim::parse_robot_model(text, "fuzz.json");
+      break;
+    case 1: {
+      const catchsim::TrialConfig c = catchsim::trial_config_from_json(text, "fuzz");
+      round_trip("trial config", catchsim::trial_config_json(c), catchsim::trial_config_from_json,
+                 [](const catchsim::TrialConfig& x) { return catchsim::trial_config_json(x); });
+      break;
+    }
+    case 2: {
+      const catchsim::Throw t = catchsim::throw_from_json(text, "fuzz");
+      round_trip("throw", catchsim::throw_json(t), catchsim::throw_from_json,
+                 [](const catchsim::Throw& x) { return catchsim::throw_json(x); });
+      break;
+    }
+    case 3: {
+      const std::string path = catchsim::fuzz::write_scratch("distribution.json", data, size);
+      const catchsim::ThrowDistribution d = catchsim::load_throw_distribution(path, robot());
+      (void)catchsim::resolve_throw(d, 1, 0);
+      (void)catchsim::describe(d);
+      break;
+    }
+    default: {
+      const std::string path = catchsim::fuzz::write_scratch("ball.json", data, size);
+      (void)catchsim::load_ball_params(path);
+      break;
+    }
+  }
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  (void)robot();  // once, outside the measured runs
+  return 0;
+}
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  if (size == 0) return 0;
+  try {
+    run(catchsim::fuzz::selector(data[0], 5), data + 1, size - 1);
+  } catch (const InputError&) {
+  }
+  return 0;
+}

@@ -1,0 +1,205 @@
+// Replay files: record, read back, re-simulate and compare; divergences named by time, channel and
+// field; what-if reruns; and damaged, cut-short, unknown-version, channel-less and NaN files.
+
+#include "catchsim/engine/replay_tools.hpp"
+#include "catchsim/engine/trial_io.hpp"
+#include "test_support.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+namespace catchsim {
+namespace {
+
+using ::testing::HasSubstr;
+
+const RobotDescription& description() {
+  static const RobotDescription d = load_robot_description(testing::asset("robot/ur10_ridgeback.urdf"));
+  return d;
+}
+
+TrialConfig config(const std::string& planner = "ds") {
+  TrialConfig c;
+  c.planner = planner;
+  c.cup = load_cup_geometry(testing::asset("robot/links.json"));
+  c.world.ball = load_ball_params(testing::asset("ball.json"));
+  return c;
+}
+
+std::string mesh_dir() { return testing::asset("robot"); }
+
+/// Records the nominal throw with `c` into a temp file and returns its path and the live result.
+std::string record(const std::string& name, const TrialConfig& c, TrialResult* result = nullptr) {
+  const std::string path = ::testing::TempDir() + name;
+  const RobotModel& m = testing::robot();
+  ReplayRecorder recorder(path, m, description(), c, nominal_throw(m));
+  const TrialResult r = run_trial(m, description(), c, nominal_throw(m), &recorder);
+  if (result != nullptr) *result = r;
+  return path;
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(Replay, RecordingDoesNotChangeTheTrialAndReplaysBitForBit) {
+  TrialResult recorded;
+  const std::string path = record("nominal.mcap", config(), &recorded);
+  const TrialResult plain = run_trial(testing::robot(), description(), config(), nominal_throw(testing::robot()));
+  EXPECT_EQ(plain.closest_distance, recorded.closest_distance);
+  EXPECT_EQ(plain.end_time, recorded.end_time);
+
+  const replay::Replay r = replay::read(path);
+  EXPECT_TRUE(r.complete);
+  EXPECT_EQ(r.header.planner, "ds");
+  EXPECT_GT(r.states.size(), 100u);
+  EXPECT_EQ(r.of(replay::Topic::Outcome).size(), 1u);
+  EXPECT_EQ(r.of(replay::Topic::Plan).size(), recorded.plan_ms.size());
+  EXPECT_FALSE(r.of(replay::Topic::FrameTransforms).empty());
+  EXPECT_FALSE(r.of(replay::Topic::SceneUpdate).empty());
+  EXPECT_EQ(r.urdf, description().urdf);
+
+  const VerifyReport v = verify_replay(r, mesh_dir());
+  EXPECT_TRUE(v.ok()) << v.divergence->field;
+  EXPECT_TRUE(v.bitwise);
+  EXPECT_EQ(v.outcome, "caught");
+  EXPECT_EQ(v.samples_compared, r.states.size());
+}
+
+TEST(Replay, TheFirstDivergenceIsNamedByTimeChannelAndField) {
+  replay::Replay r = replay::read(record("diverge.mcap", config()));
+  r.states[50][10] += 1e-12;  // q[3] at sample 50
+  VerifyReport v = verify_replay(r, mesh_dir());
+  ASSERT_FALSE(v.ok());
+  EXPECT_EQ(v.divergence->channel, "/catchsim/state");
+  EXPECT_EQ(v.divergence->field, "q[3]");
+  EXPECT_NEAR(v.divergence->t, 0.5, 1e-9);
+  std::ostringstream out;
+  print_verify_report(r, v, out);
+  EXPECT_THAT(out.str(), HasSubstr("first divergence at t = 0.500 s, channel /catchsim/state, field q[3]"));
+
+  // Another build compares within the stated tolerance: 1e-12 passes, 1e-3 does not.
+  r.header.fingerprint = "another build";
+  EXPECT_TRUE(verify_replay(r, mesh_dir()).ok());
+  r.states[50][10] += 1e-3;
+  EXPECT_FALSE(verify_replay(r, mesh_dir()).ok());
+}
+
+TEST(Replay, ADifferentOutcomeIsAMismatch) {
+  replay::Replay r = replay::read(record("outcome.mcap", config()));
+  auto& outcome = r.messages[static_cast<std::size_t>(replay::Topic::Outcome)][0].second;
+  nlohmann::json j = nlohmann::json::parse(outcome);
+  j["outcome"] = "missed";
+  outcome = j.dump();
+  const VerifyReport v = verify_replay(r, mesh_dir());
+  ASSERT_FALSE(v.ok());
+  EXPECT_EQ(v.divergence->field, "outcome");
+  EXPECT_EQ(v.divergence->recorded, "missed");
+  EXPECT_EQ(v.divergence->now, "caught");
+}
+
+TEST(Replay, AnotherPlannerOnTheRecordedThrow) {
+  const replay::Replay r = replay::read(record("whatif.mcap", config("ds")));
+  ReplayInputs in = replay_inputs(r, mesh_dir());
+  in.config.planner = "sqp";
+  const TrialResult res = run_trial(in.model, in.description, in.config, in.ball_throw);
+  EXPECT_EQ(res.outcome, Outcome::Caught);
+  // The same inputs with the recorded planner reproduce the recording.
+  in.config.planner = "ds";
+  EXPECT_EQ(to_string(run_trial(in.model, in.description, in.config, in.ball_throw).outcome), std::string("caught"));
+}
+
+TEST(Replay, ACutShortFileIsAnErrorAndSalvageVerifiesWhatIsIntact) {
+  const std::string path = record("whole.mcap", config());
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string bytes = ss.str();
+  const std::string cut_path = ::testing::TempDir() + "cut_replay.mcap";
+  std::ofstream(cut_path, std::ios::binary) << bytes.substr(0, bytes.size() * 7 / 10);
+  EXPECT_THAT(error_of([&] { (void)replay::read(cut_path); }), HasSubstr("truncated"));
+  mcap::ReadOptions salvage;
+  salvage.salvage = true;
+  const replay::Replay r = replay::read(cut_path, salvage);
+  EXPECT_FALSE(r.complete);
+  EXPECT_GT(r.states.size(), 10u);
+  const VerifyReport v = verify_replay(r, mesh_dir());
+  EXPECT_TRUE(v.ok());
+  EXPECT_EQ(v.samples_compared, r.states.size());
+}
+
+TEST(Replay, UnknownVersionMissingChannelAndNaNAreNamed) {
+  const std::string urdf = description().urdf, robot = testing::robot().text;
+  replay::Header h{replay::kFormatVersion, "0", "fp", trial_config_json(config()), throw_json(nominal_throw(testing::robot())),
+                   "ds", 1, 0};
+  {
+    replay::Header v2 = h;
+    v2.format_version = 2;
+    replay::Writer w(::testing::TempDir() + "v2.mcap", v2, urdf, robot);
+    w.state(replay::State{});
+    w.json(replay::Topic::Outcome, 0.0, R"({"outcome":"caught"})");
+    w.close();
+  }
+  EXPECT_THAT(error_of([] { (void)replay::read(::testing::TempDir() + "v2.mcap"); }),
+              HasSubstr("unknown format_version 2 (this catchsim reads 1)"));
+  {
+    mcap::Writer::Options o;
+    o.profile = replay::kProfile;
+    mcap::Writer w(::testing::TempDir() + "nochannel.mcap", o);
+    w.add_metadata({replay::kHeaderName,
+                    {{"format_version", "1"}, {"catchsim_version", "0"}, {"fingerprint", "fp"}, {"config", h.config_json},
+                     {"throw", h.throw_json}, {"planner", "ds"}, {"seed", "1"}, {"index", "0"}}});
+    w.add_attachment({0, 0, "robot.urdf", "application/xml", urdf});
+    w.add_attachment({0, 0, "robot.json", "application/json", robot});
+    w.close();
+  }
+  EXPECT_THAT(error_of([] { (void)replay::read(::testing::TempDir() + "nochannel.mcap"); }),
+              HasSubstr("missing channel /catchsim/state"));
+  {
+    replay::Writer w(::testing::TempDir() + "nan.mcap", h, urdf, robot);
+    replay::State s{};
+    s[1] = std::numeric_limits<double>::quiet_NaN();
+    w.state(s);
+    w.state(replay::State{});
+    w.json(replay::Topic::Outcome, 0.0, R"({"outcome":"caught"})");
+    w.close();
+  }
+  EXPECT_THAT(error_of([] { (void)replay::read(::testing::TempDir() + "nan.mcap"); }),
+              HasSubstr("sample 0 (t = 0.000000 s): field ball_p[0] is NaN where a number must be finite"));
+  EXPECT_THAT(error_of([] { (void)replay::read(::testing::TempDir() + "no_such_file.mcap"); }),
+              HasSubstr("cannot open the replay file"));
+}
+
+TEST(TrialIo, TheConfigurationRoundTripsAndMissingFieldsAreNamed) {
+  TrialConfig c = config("sqp:max_evals=50");
+  c.mocap.bias_W = Eigen::Vector3d(0.01, -0.02, 0.03);
+  c.estimator.model = BallModel::Drag;
+  c.world.ball.drag = true;
+  c.seed = 7;
+  c.index = 1234567890123ull;
+  const std::string text = trial_config_json(c);
+  EXPECT_EQ(trial_config_json(trial_config_from_json(text, "x")), text);
+  nlohmann::json j = nlohmann::json::parse(text);
+  j["mocap"].erase("dropout");
+  EXPECT_THAT(error_of([&] { (void)trial_config_from_json(j.dump(), "replay.mcap"); }),
+              HasSubstr("replay.mcap: mocap.dropout: missing"));
+  j = nlohmann::json::parse(text);
+  j["world"]["ball"]["radius"] = "big";
+  EXPECT_THAT(error_of([&] { (void)trial_config_from_json(j.dump(), "r"); }),
+              HasSubstr("world.ball.radius: must be a number, got \"big\""));
+}
+
+}  // namespace
+}  // namespace catchsim

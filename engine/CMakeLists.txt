@@ -10,7 +10,8 @@ add_library(catchsim_engine
   src/campaign.cpp
   src/trial_io.cpp
   src/recorder.cpp
-  src/replay_tools.cpp)
+  src/replay_tools.cpp
+  src/bench_replay.cpp)
 add_library(catchsim::engine ALIAS catchsim_engine)
 target_include_directories(catchsim_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 find_package(Threads REQUIRED)

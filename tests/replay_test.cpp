@@ -71,6 +71,19 @@ TEST(Replay, RecordingDoesNotChangeTheTrialAndReplaysBitForBit) {
   EXPECT_FALSE(r.of(replay::Topic::SceneUpdate).empty());
   EXPECT_EQ(r.urdf, description().urdf);
 
+  // Every JSON channel holds valid JSON objects; Foxglove's channels have their schema's fields.
+  for (std::size_t topic = 0; topic < r.messages.size(); ++topic)
+    for (const auto& [t, payload] : r.messages[topic]) {
+      const nlohmann::json j = nlohmann::json::parse(payload, nullptr, false);
+      ASSERT_TRUE(j.is_object()) << replay::topic_name(static_cast<replay::Topic>(topic)) << " at " << t << ": " << payload;
+    }
+  const nlohmann::json tf = nlohmann::json::parse(r.of(replay::Topic::FrameTransforms).back().second);
+  EXPECT_EQ(tf["transforms"].size(), description().links.size());
+  EXPECT_TRUE(tf["transforms"][0]["rotation"].contains("w"));
+  const nlohmann::json scene = nlohmann::json::parse(r.of(replay::Topic::SceneUpdate).back().second);
+  EXPECT_EQ(scene["entities"][0]["id"], "ball");
+  EXPECT_EQ(scene["entities"][0]["spheres"].size(), 1u);
+
   const VerifyReport v = verify_replay(r, mesh_dir());
   EXPECT_TRUE(v.ok()) << v.divergence->field;
   EXPECT_TRUE(v.bitwise);

@@ -1,6 +1,7 @@
 // The catchsim command-line program. This is the only translation unit that includes CLI11.
 
 #include "catchsim/engine/bench_planners.hpp"
+#include "catchsim/engine/bench_replay.hpp"
 #include "catchsim/engine/bench_trial.hpp"
 #include "catchsim/engine/campaign.hpp"
 #include "catchsim/engine/recorder.hpp"
@@ -282,6 +283,14 @@ int main(int argc, char** argv) {
   cmd_golden->add_flag("--update", golden_update, "re-record every case (after an intended behaviour change)");
   cmd_golden->add_option("--dir", golden_dir, "golden directory")->capture_default_str();
 
+  int bench_replay_trials = 50;
+  std::string bench_replay_dir = "bench-replay";
+  auto* cmd_bench_replay = app.add_subcommand(
+      "bench-replay", "What recording adds to a trial, replay file sizes, and verification speed, over fig5 throws "
+                      "with DS.");
+  cmd_bench_replay->add_option("--trials", bench_replay_trials, "throws")->capture_default_str();
+  cmd_bench_replay->add_option("--dir", bench_replay_dir, "scratch directory for the replay files")->capture_default_str();
+
   int bench_trials = 50;
   std::string bench_trial_planner = "ds";
   auto* cmd_bench_trial = app.add_subcommand(
@@ -325,6 +334,16 @@ int main(int argc, char** argv) {
       c.cup = catchsim::load_cup_geometry(links_path);
       const catchsim::RobotDescription description = catchsim::load_robot_description(urdf_path);
       catchsim::print_bench_trial(catchsim::run_bench_trial(model, description, c, bench_trials), c, std::cout);
+    }
+    if (cmd_bench_replay->parsed()) {
+      catchsim::TrialConfig c;
+      c.world.ball = catchsim::load_ball_params(ball_path);
+      c.cup = catchsim::load_cup_geometry(links_path);
+      const catchsim::RobotDescription description = catchsim::load_robot_description(urdf_path);
+      catchsim::print_bench_replay(
+          catchsim::run_bench_replay(model, description, catchsim::find_throw_distribution(assets_dir(), "fig5", model), c,
+                                     bench_replay_trials, bench_replay_dir, assets_dir() + "/robot"),
+          std::cout);
     }
     if (cmd_throws->parsed()) {
       const catchsim::ThrowDistribution d = catchsim::find_throw_distribution(assets_dir(), throws_distribution, model);
@@ -440,9 +459,10 @@ int main(int argc, char** argv) {
                                 model, description, golden_dir, std::cout);
       } else {
         int failed = 0, n = 0;
+        const catchsim::RobotDescription description = catchsim::load_robot_description(urdf_path);
         for (const auto& g : catchsim::load_golden_cases(golden_dir + "/cases.json", model, assets_dir())) {
           const catchsim::replay::Replay r = catchsim::replay::read(golden_dir + "/" + g.name + ".mcap");
-          const catchsim::VerifyReport report = catchsim::verify_replay(r, assets_dir() + "/robot");
+          const catchsim::VerifyReport report = catchsim::verify_replay(r, assets_dir() + "/robot", &description);
           ++n;
           failed += !report.ok();
           catchsim::print_verify_report(r, report, std::cout);

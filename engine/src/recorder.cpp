@@ -3,6 +3,7 @@
 #include <LinearMath/btScalar.h>
 #include <nlohmann/json.hpp>
 
+#include <charconv>
 #include <cmath>
 
 #include "catchsim/engine/trial_io.hpp"
@@ -14,50 +15,188 @@ namespace {
 
 using nlohmann::json;
 
-json arr(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
 json arr(const JointVector& v) {
   json a = json::array();
   for (int i = 0; i < kDof; ++i) a.push_back(v[i]);
   return a;
 }
 
+/// JSON text built directly: the per-step channels are written hundreds of times per trial, and
+/// building nlohmann trees for them cost more than the trial's planning. Numbers are the shortest
+/// text that reads back to the same double (std::to_chars), after the rounding each channel asks.
+struct Json {
+  std::string s;
+  bool first = true;
+
+  void sep() {
+    if (!first) s += ',';
+    first = false;
+  }
+  void key(const char* k) {
+    sep();
+    s += '"';
+    s += k;
+    s += "\":";
+    first = true;
+  }
+  void num(double v) {
+    sep();
+    if (!std::isfinite(v)) {
+      s += "null";  // JSON has no NaN; the exact state is in the binary channel
+      return;
+    }
+    char buf[32];
+    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    s.append(buf, r.ptr);
+  }
+  void literal(const char* v) {  // true, false, null
+    sep();
+    s += v;
+  }
+  void integer(long long v) {
+    sep();
+    s += std::to_string(v);
+  }
+  void str(const std::string& v) {
+    sep();
+    s += '"';
+    s += v;  // ids and frame names: no characters that need escaping
+    s += '"';
+  }
+  void open(char c) {
+    sep();
+    s += c;
+    first = true;
+  }
+  void close(char c) {
+    s += c;
+    first = false;
+  }
+  template <typename F>
+  void object(F&& body) {
+    open('{');
+    body();
+    close('}');
+  }
+};
+
 /// The plot channels (ball, joints, estimate) keep 1e-9: the exact values are in /catchsim/state.
 double nano(double x) { return std::round(x * 1e9) / 1e9; }
-json arr9(const Eigen::Vector3d& v) { return json::array({nano(v.x()), nano(v.y()), nano(v.z())}); }
-json arr9(const JointVector& v) {
-  json a = json::array();
-  for (int i = 0; i < kDof; ++i) a.push_back(nano(v[i]));
-  return a;
-}
-
 /// The 3D channels are for eyes: a micrometre is plenty, and short numbers keep files small.
 double um(double x) { return std::round(x * 1e6) / 1e6; }
-json xyz(const Eigen::Vector3d& v) { return {{"x", um(v.x())}, {"y", um(v.y())}, {"z", um(v.z())}}; }
-json stamp(double t) {
-  const std::uint64_t ns = replay::to_ns(t);
-  return {{"sec", ns / 1000000000u}, {"nsec", ns % 1000000000u}};
-}
-json pose(const Eigen::Vector3d& p, const Eigen::Quaterniond& q = Eigen::Quaterniond::Identity()) {
-  return {{"position", xyz(p)}, {"orientation", {{"x", um(q.x())}, {"y", um(q.y())}, {"z", um(q.z())}, {"w", um(q.w())}}}};
-}
-json color(double r, double g, double b, double a = 1.0) { return {{"r", r}, {"g", g}, {"b", b}, {"a", a}}; }
 
-/// A foxglove.SceneEntity with every primitive list present (empty unless filled in).
-json entity(double t, const std::string& id) {
-  return {{"timestamp", stamp(t)}, {"frame_id", "world"}, {"id", id}, {"lifetime", {{"sec", 0}, {"nsec", 0}}},
-          {"frame_locked", false}, {"metadata", json::array()}, {"arrows", json::array()}, {"cubes", json::array()},
-          {"spheres", json::array()}, {"cylinders", json::array()}, {"lines", json::array()},
-          {"triangles", json::array()}, {"texts", json::array()}, {"models", json::array()}};
+void vec(Json& j, const char* k, const double* v, int n, double (*round)(double)) {
+  j.key(k);
+  j.open('[');
+  for (int i = 0; i < n; ++i) j.num(round(v[i]));
+  j.close(']');
 }
-json sphere(const Eigen::Vector3d& p, double d, const json& c) {
-  return {{"pose", pose(p)}, {"size", {{"x", d}, {"y", d}, {"z", d}}}, {"color", c}};
+void vec3(Json& j, const char* k, const Eigen::Vector3d& v, double (*round)(double) = nano) {
+  vec(j, k, v.data(), 3, round);
 }
-json line_strip(const std::vector<Eigen::Vector3d>& points, double thickness, const json& c) {
-  json pts = json::array();
-  for (const Eigen::Vector3d& p : points) pts.push_back(xyz(p));
-  return {{"type", 0},         {"pose", pose(Eigen::Vector3d::Zero())}, {"thickness", thickness},
-          {"scale_invariant", false}, {"points", pts}, {"color", c}, {"colors", json::array()},
-          {"indices", json::array()}};
+void joints(Json& j, const char* k, const JointVector& v) { vec(j, k, v.data(), kDof, nano); }
+
+void xyz(Json& j, const char* k, const Eigen::Vector3d& v) {
+  j.key(k);
+  j.object([&] {
+    j.key("x"), j.num(um(v.x()));
+    j.key("y"), j.num(um(v.y()));
+    j.key("z"), j.num(um(v.z()));
+  });
+}
+void quat(Json& j, const char* k, const Eigen::Quaterniond& q) {
+  j.key(k);
+  j.object([&] {
+    j.key("x"), j.num(um(q.x()));
+    j.key("y"), j.num(um(q.y()));
+    j.key("z"), j.num(um(q.z()));
+    j.key("w"), j.num(um(q.w()));
+  });
+}
+void stamp(Json& j, double t) {
+  const std::uint64_t ns = replay::to_ns(t);
+  j.key("timestamp");
+  j.object([&] {
+    j.key("sec"), j.integer(static_cast<long long>(ns / 1000000000u));
+    j.key("nsec"), j.integer(static_cast<long long>(ns % 1000000000u));
+  });
+}
+void pose(Json& j, const Eigen::Vector3d& p, const Eigen::Quaterniond& q = Eigen::Quaterniond::Identity()) {
+  j.key("pose");
+  j.object([&] {
+    xyz(j, "position", p);
+    quat(j, "orientation", q);
+  });
+}
+struct Rgba {
+  double r, g, b, a;
+};
+void color(Json& j, const Rgba& c) {
+  j.key("color");
+  j.object([&] {
+    j.key("r"), j.num(c.r);
+    j.key("g"), j.num(c.g);
+    j.key("b"), j.num(c.b);
+    j.key("a"), j.num(c.a);
+  });
+}
+void size3(Json& j, double d) {
+  j.key("size");
+  j.object([&] {
+    j.key("x"), j.num(d);
+    j.key("y"), j.num(d);
+    j.key("z"), j.num(d);
+  });
+}
+
+/// A foxglove.SceneEntity with every primitive list present; `fill` writes the non-empty ones
+/// (as "spheres", "lines" or "cylinders") and the rest are written empty.
+template <typename F>
+void entity(Json& j, double t, const std::string& id, const std::string& filled, F&& fill) {
+  j.object([&] {
+    stamp(j, t);
+    j.key("frame_id"), j.str("world");
+    j.key("id"), j.str(id);
+    j.key("lifetime");
+    j.object([&] {
+      j.key("sec"), j.integer(0);
+      j.key("nsec"), j.integer(0);
+    });
+    j.key("frame_locked"), j.literal("false");
+    for (const char* list : {"metadata", "arrows", "cubes", "spheres", "cylinders", "lines", "triangles", "texts",
+                             "models"}) {
+      j.key(list);
+      j.open('[');
+      if (filled.find(list) != std::string::npos) fill(std::string(list));
+      j.close(']');
+    }
+  });
+}
+void sphere(Json& j, const Eigen::Vector3d& p, double d, const Rgba& c) {
+  j.object([&] {
+    pose(j, p);
+    size3(j, d);
+    color(j, c);
+  });
+}
+void line_strip(Json& j, const std::vector<Eigen::Vector3d>& points, double thickness, const Rgba& c) {
+  j.object([&] {
+    j.key("type"), j.integer(0);
+    pose(j, Eigen::Vector3d::Zero());
+    j.key("thickness"), j.num(thickness);
+    j.key("scale_invariant"), j.literal("false");
+    j.key("points");
+    j.open('[');
+    for (const Eigen::Vector3d& p : points) j.object([&] {
+        j.key("x"), j.num(um(p.x()));
+        j.key("y"), j.num(um(p.y()));
+        j.key("z"), j.num(um(p.z()));
+      });
+    j.close(']');
+    color(j, c);
+    j.key("colors"), j.open('['), j.close(']');
+    j.key("indices"), j.open('['), j.close(']');
+  });
 }
 
 }  // namespace
@@ -100,22 +239,42 @@ ReplayRecorder::ReplayRecorder(const std::string& path, const RobotModel& model,
 }
 
 void ReplayRecorder::observation(const MocapObservation& obs) {
-  writer_.json(replay::Topic::Observation, obs.t_measured,
-               json{{"t_measured", obs.t_measured}, {"t_available", obs.t_available}, {"p", arr(obs.p_W)}}.dump());
+  Json j;
+  j.object([&] {
+    j.key("t_measured"), j.num(obs.t_measured);
+    j.key("t_available"), j.num(obs.t_available);
+    vec(j, "p", obs.p_W.data(), 3, [](double x) { return x; });
+  });
+  writer_.json(replay::Topic::Observation, obs.t_measured, j.s);
   new_observations_.push_back(obs.p_W);
 }
 
 void ReplayRecorder::estimate(double t, const BallEstimator& est) {
   const BallState& s = est.state();
-  json j = {{"t", t},         {"t_state", s.t},   {"p", arr9(s.p_W)}, {"v", arr9(s.v_W)}, {"var_p", s.var_p},
-            {"var_v", s.var_v}, {"k_drag", nano(est.drag_estimate())}, {"fit", nullptr}};
-  if (est.has_fit()) {
-    prediction_ = est.fit(t);
-    prediction_t_ = t;
-    have_prediction_ = true;
-    j["fit"] = {{"a0", arr9(prediction_.a0)}, {"a1", arr9(prediction_.a1)}, {"a2", arr9(prediction_.a2)}};
-  }
-  writer_.json(replay::Topic::Estimate, t, j.dump());
+  Json j;
+  j.object([&] {
+    j.key("t"), j.num(t);
+    j.key("t_state"), j.num(s.t);
+    vec3(j, "p", s.p_W);
+    vec3(j, "v", s.v_W);
+    j.key("var_p"), j.num(s.var_p);
+    j.key("var_v"), j.num(s.var_v);
+    j.key("k_drag"), j.num(nano(est.drag_estimate()));
+    j.key("fit");
+    if (est.has_fit()) {
+      prediction_ = est.fit(t);
+      prediction_t_ = t;
+      have_prediction_ = true;
+      j.object([&] {
+        vec3(j, "a0", prediction_.a0);
+        vec3(j, "a1", prediction_.a1);
+        vec3(j, "a2", prediction_.a2);
+      });
+    } else {
+      j.literal("null");
+    }
+  });
+  writer_.json(replay::Topic::Estimate, t, j.s);
 }
 
 void ReplayRecorder::plan(double t, const PlanResult& p, bool accepted, double t_active) {
@@ -143,63 +302,90 @@ void ReplayRecorder::plan(double t, const PlanResult& p, bool accepted, double t
 void ReplayRecorder::step(long step, const StepRecord& s, const World& world) {
   if (step % kStateEvery != 0) return;
   writer_.state(state_of(s));
-  writer_.json(replay::Topic::Ball, s.t, json{{"t", s.t}, {"p", arr9(s.ball_p)}, {"v", arr9(s.ball_v)}}.dump());
-  writer_.json(replay::Topic::Joints, s.t,
-               json{{"t", s.t}, {"q", arr9(s.q)}, {"qd", arr9(s.qd)}, {"q_ref", arr9(s.q_ref)},
-                    {"qd_ref", arr9(s.qd_ref)}, {"cmd", arr9(s.cmd)}}
-                   .dump());
+  if (step % kPlotEvery != 0) return;
+  Json ball;
+  ball.object([&] {
+    ball.key("t"), ball.num(s.t);
+    vec3(ball, "p", s.ball_p);
+    vec3(ball, "v", s.ball_v);
+  });
+  writer_.json(replay::Topic::Ball, s.t, ball.s);
+  Json j;
+  j.object([&] {
+    j.key("t"), j.num(s.t);
+    joints(j, "q", s.q);
+    joints(j, "qd", s.qd);
+    joints(j, "q_ref", s.q_ref);
+    joints(j, "qd_ref", s.qd_ref);
+    joints(j, "cmd", s.cmd);
+  });
+  writer_.json(replay::Topic::Joints, s.t, j.s);
   if (step % kSceneEvery != 0) return;
 
   // 3D: every link's frame, and a scene of the ball, the robot as a stick figure through its link
   // origins, the cup, the observed samples, the predicted flight and the planned catch point.
-  json transforms = json::array();
   std::vector<Eigen::Vector3d> origins;
   Eigen::Isometry3d cup = Eigen::Isometry3d::Identity();
-  for (std::size_t i = 0; i < description_.links.size(); ++i) {
-    const Eigen::Isometry3d T = world.link_frame(static_cast<int>(i));
-    const Eigen::Quaterniond q(T.rotation());
-    transforms.push_back({{"timestamp", stamp(s.t)},
-                          {"parent_frame_id", "world"},
-                          {"child_frame_id", description_.links[i].name},
-                          {"translation", xyz(T.translation())},
-                          {"rotation", {{"x", um(q.x())}, {"y", um(q.y())}, {"z", um(q.z())}, {"w", um(q.w())}}}});
-    origins.push_back(T.translation());
-    if (description_.links[i].name == "cup") cup = T;
-  }
-  writer_.json(replay::Topic::FrameTransforms, s.t, json{{"transforms", transforms}}.dump());
+  Json tf;
+  tf.object([&] {
+    tf.key("transforms");
+    tf.open('[');
+    for (std::size_t i = 0; i < description_.links.size(); ++i) {
+      const Eigen::Isometry3d T = world.link_frame(static_cast<int>(i));
+      tf.object([&] {
+        stamp(tf, s.t);
+        tf.key("parent_frame_id"), tf.str("world");
+        tf.key("child_frame_id"), tf.str(description_.links[i].name);
+        xyz(tf, "translation", T.translation());
+        quat(tf, "rotation", Eigen::Quaterniond(T.rotation()));
+      });
+      origins.push_back(T.translation());
+      if (description_.links[i].name == "cup") cup = T;
+    }
+    tf.close(']');
+  });
+  writer_.json(replay::Topic::FrameTransforms, s.t, tf.s);
 
-  json entities = json::array();
-  json ball = entity(s.t, "ball");
-  ball["spheres"].push_back(sphere(s.ball_p, 2.0 * ball_radius_, color(0.8, 0.9, 0.1)));
-  entities.push_back(ball);
-  json robot = entity(s.t, "robot");
-  robot["lines"].push_back(line_strip(origins, 0.03, color(0.3, 0.4, 0.9)));
-  json cylinder = {{"pose", pose(cup * Eigen::Vector3d(0, 0, 0.05), Eigen::Quaterniond(cup.rotation()))},
-                   {"size", {{"x", 0.1}, {"y", 0.1}, {"z", 0.1}}},
-                   {"bottom_scale", 1.0},
-                   {"top_scale", 1.0},
-                   {"color", color(0.9, 0.5, 0.2, 0.6)}};
-  robot["cylinders"].push_back(cylinder);
-  entities.push_back(robot);
-  for (const Eigen::Vector3d& p : new_observations_) {
-    json obs = entity(s.t, "observation/" + std::to_string(observations_drawn_++));
-    obs["spheres"].push_back(sphere(p, 0.015, color(0.9, 0.2, 0.2, 0.8)));
-    entities.push_back(obs);
-  }
-  new_observations_.clear();
-  if (have_prediction_) {
-    std::vector<Eigen::Vector3d> path;
-    for (int k2 = 0; k2 <= 20; ++k2) path.push_back(prediction_.position(s.t - prediction_t_ + 0.05 * k2));
-    json pred = entity(s.t, "prediction");
-    pred["lines"].push_back(line_strip(path, 0.01, color(0.2, 0.8, 0.3)));
-    entities.push_back(pred);
-  }
-  if (have_catch_point_) {
-    json target = entity(s.t, "catch_point");
-    target["spheres"].push_back(sphere(catch_point_, 0.04, color(1.0, 0.1, 0.6, 0.7)));
-    entities.push_back(target);
-  }
-  writer_.json(replay::Topic::SceneUpdate, s.t, json{{"deletions", json::array()}, {"entities", entities}}.dump());
+  Json sc;
+  sc.object([&] {
+    sc.key("deletions"), sc.open('['), sc.close(']');
+    sc.key("entities");
+    sc.open('[');
+    entity(sc, s.t, "ball", "spheres", [&](const std::string&) {
+      sphere(sc, s.ball_p, 2.0 * ball_radius_, {0.8, 0.9, 0.1, 1.0});
+    });
+    entity(sc, s.t, "robot", "lines cylinders", [&](const std::string& list) {
+      if (list == "lines") {
+        line_strip(sc, origins, 0.03, {0.3, 0.4, 0.9, 1.0});
+        return;
+      }
+      sc.object([&] {
+        pose(sc, cup * Eigen::Vector3d(0, 0, 0.05), Eigen::Quaterniond(cup.rotation()));
+        size3(sc, 0.1);
+        sc.key("bottom_scale"), sc.num(1.0);
+        sc.key("top_scale"), sc.num(1.0);
+        color(sc, {0.9, 0.5, 0.2, 0.6});
+      });
+    });
+    // The samples since the last scene, as one entity that stays (lifetime 0) so the trail builds up.
+    if (!new_observations_.empty()) {
+      entity(sc, s.t, "observations/" + std::to_string(observation_batches_++), "spheres", [&](const std::string&) {
+        for (const Eigen::Vector3d& p : new_observations_) sphere(sc, p, 0.015, {0.9, 0.2, 0.2, 0.8});
+      });
+    }
+    new_observations_.clear();
+    if (have_prediction_) {
+      std::vector<Eigen::Vector3d> path;
+      for (int k = 0; k <= 20; ++k) path.push_back(prediction_.position(s.t - prediction_t_ + 0.05 * k));
+      entity(sc, s.t, "prediction", "lines",
+             [&](const std::string&) { line_strip(sc, path, 0.01, {0.2, 0.8, 0.3, 1.0}); });
+    }
+    if (have_catch_point_)
+      entity(sc, s.t, "catch_point", "spheres",
+             [&](const std::string&) { sphere(sc, catch_point_, 0.04, {1.0, 0.1, 0.6, 0.7}); });
+    sc.close(']');
+  });
+  writer_.json(replay::Topic::SceneUpdate, s.t, sc.s);
 }
 
 void ReplayRecorder::finish(const TrialResult& r) {

@@ -59,16 +59,18 @@ std::optional<Divergence> compare_states(const std::vector<replay::State>& a, co
 
 }  // namespace
 
-ReplayInputs replay_inputs(const replay::Replay& r, const std::string& mesh_dir) {
+ReplayInputs replay_inputs(const replay::Replay& r, const std::string& mesh_dir, const RobotDescription* loaded) {
   ReplayInputs in{parse_robot_model(r.robot_json, r.path + ": attachment robot.json"),
-                  parse_robot_description(r.urdf, r.path + ": attachment robot.urdf", mesh_dir),
+                  loaded != nullptr && loaded->urdf == r.urdf
+                      ? *loaded
+                      : parse_robot_description(r.urdf, r.path + ": attachment robot.urdf", mesh_dir),
                   trial_config_from_json(r.header.config_json, r.path + ": catchsim.header config"),
                   throw_from_json(r.header.throw_json, r.path + ": catchsim.header")};
   return in;
 }
 
-VerifyReport verify_replay(const replay::Replay& r, const std::string& mesh_dir) {
-  const ReplayInputs in = replay_inputs(r, mesh_dir);
+VerifyReport verify_replay(const replay::Replay& r, const std::string& mesh_dir, const RobotDescription* loaded) {
+  const ReplayInputs in = replay_inputs(r, mesh_dir, loaded);
   VerifyReport rep;
   rep.bitwise = r.header.fingerprint == build_fingerprint();
   rep.tolerance = rep.bitwise ? 0.0 : kCrossBuildTolerance;

@@ -98,13 +98,16 @@ std::string record(std::uint8_t op, const std::string& content) {
   return o.b;
 }
 
-std::array<std::uint32_t, 256> make_crc_table() {
-  std::array<std::uint32_t, 256> t{};
+/// Slicing-by-8 tables: table[k][b] is the CRC of byte b followed by k zero bytes.
+std::array<std::array<std::uint32_t, 256>, 8> make_crc_tables() {
+  std::array<std::array<std::uint32_t, 256>, 8> t{};
   for (std::uint32_t i = 0; i < 256; ++i) {
     std::uint32_t c = i;
     for (int k = 0; k < 8; ++k) c = (c & 1u) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-    t[i] = c;
+    t[0][i] = c;
   }
+  for (std::size_t k = 1; k < 8; ++k)
+    for (std::size_t i = 0; i < 256; ++i) t[k][i] = (t[k - 1][i] >> 8) ^ t[0][t[k - 1][i] & 0xffu];
   return t;
 }
 
@@ -114,10 +117,17 @@ FormatError::FormatError(const std::string& file, std::uint64_t offset, const st
     : InputError(file + ": offset " + std::to_string(offset) + ": " + what), offset_(offset) {}
 
 std::uint32_t crc32(const void* data, std::size_t size, std::uint32_t crc) {
-  static const std::array<std::uint32_t, 256> table = make_crc_table();
+  static const std::array<std::array<std::uint32_t, 256>, 8> t = make_crc_tables();
   const auto* p = static_cast<const unsigned char*>(data);
   crc = ~crc;
-  for (std::size_t i = 0; i < size; ++i) crc = table[(crc ^ p[i]) & 0xffu] ^ (crc >> 8);
+  // Eight bytes per step, assembled little-endian whatever the host's byte order.
+  for (; size >= 8; size -= 8, p += 8) {
+    const std::uint32_t lo = crc ^ (static_cast<std::uint32_t>(p[0]) | static_cast<std::uint32_t>(p[1]) << 8 |
+                                    static_cast<std::uint32_t>(p[2]) << 16 | static_cast<std::uint32_t>(p[3]) << 24);
+    crc = t[7][lo & 0xffu] ^ t[6][(lo >> 8) & 0xffu] ^ t[5][(lo >> 16) & 0xffu] ^ t[4][lo >> 24] ^ t[3][p[4]] ^
+          t[2][p[5]] ^ t[1][p[6]] ^ t[0][p[7]];
+  }
+  for (; size > 0; --size, ++p) crc = t[0][(crc ^ *p) & 0xffu] ^ (crc >> 8);
   return ~crc;
 }
 
@@ -148,6 +158,7 @@ Writer::~Writer() {
     }
   }
   if (file_ != nullptr) std::fclose(file_);
+  ZSTD_freeCCtx(static_cast<ZSTD_CCtx*>(zstd_));
 }
 
 void Writer::emit(const std::string& bytes, bool data_section) {
@@ -213,9 +224,11 @@ void Writer::flush_chunk() {
   std::string compressed;
   const char* compression = "";
   if (options_.compression == Compression::Zstd) {
+    if (zstd_ == nullptr) zstd_ = ZSTD_createCCtx();
+    if (zstd_ == nullptr) throw InputError(path_ + ": cannot allocate a zstd context");
     compressed.resize(ZSTD_compressBound(chunk_.size()));
-    const std::size_t n =
-        ZSTD_compress(compressed.data(), compressed.size(), chunk_.data(), chunk_.size(), options_.zstd_level);
+    const std::size_t n = ZSTD_compressCCtx(static_cast<ZSTD_CCtx*>(zstd_), compressed.data(), compressed.size(),
+                                            chunk_.data(), chunk_.size(), options_.zstd_level);
     if (ZSTD_isError(n)) throw InputError(path_ + ": zstd compression failed: " + ZSTD_getErrorName(n));
     compressed.resize(n);
     compression = "zstd";

@@ -22,9 +22,12 @@ replay::State state_of(const StepRecord& s);
 /// finish() has run (run_trial calls it); a crash before that leaves a salvageable file.
 class ReplayRecorder : public TrialObserver {
  public:
-  /// Samples of the state and plot channels every this many physics steps (10 ms at 1 kHz); the
-  /// 3D channels (/tf, /scene) every kSceneEvery (25 Hz, smooth enough to watch).
+  /// The exact state every this many physics steps (100 Hz at 1 kHz, the mocap rate); the JSON
+  /// plot channels (/catchsim/ball, /catchsim/joints) every kPlotEvery (50 Hz); the 3D channels
+  /// (/tf, /scene) every kSceneEvery (25 Hz, smooth enough to watch). Fewer, larger messages keep
+  /// recording within 10 % of a trial's cost.
   static constexpr long kStateEvery = 10;
+  static constexpr long kPlotEvery = 20;
   static constexpr long kSceneEvery = 40;
 
   ReplayRecorder(const std::string& path, const RobotModel& model, const RobotDescription& description,
@@ -44,7 +47,7 @@ class ReplayRecorder : public TrialObserver {
   double ball_radius_;
   replay::Writer writer_;
   std::vector<Eigen::Vector3d> new_observations_;
-  int observations_drawn_ = 0;
+  int observation_batches_ = 0;
   bool have_prediction_ = false;
   BallParabola prediction_;
   double prediction_t_ = 0.0;

@@ -19,8 +19,10 @@ struct ReplayInputs {
   TrialConfig config;
   Throw ball_throw;
 };
-/// Meshes referenced by the recorded URDF resolve in mesh_dir (the assets' robot directory).
-ReplayInputs replay_inputs(const replay::Replay& r, const std::string& mesh_dir);
+/// Meshes referenced by the recorded URDF resolve in mesh_dir (the assets' robot directory). When
+/// `loaded` was parsed from the very URDF text recorded, it is used instead of parsing again.
+ReplayInputs replay_inputs(const replay::Replay& r, const std::string& mesh_dir,
+                           const RobotDescription* loaded = nullptr);
 
 struct Divergence {
   double t = 0.0;
@@ -44,7 +46,8 @@ inline constexpr double kCrossBuildTolerance = 1e-6;
 /// Re-simulates and compares with the recording: the outcome exactly; the state stream bit for bit
 /// when the fingerprint matches, else within kCrossBuildTolerance. A salvaged (cut-short) file is
 /// compared over the samples it holds.
-VerifyReport verify_replay(const replay::Replay& r, const std::string& mesh_dir);
+VerifyReport verify_replay(const replay::Replay& r, const std::string& mesh_dir,
+                           const RobotDescription* loaded = nullptr);
 void print_verify_report(const replay::Replay& r, const VerifyReport& report, std::ostream& out);
 
 /// `replay --info`: throw, configuration, plans, outcome and timing, without simulating.

@@ -83,7 +83,8 @@ class Writer {
     std::string library = "catchsim";
     Compression compression = Compression::Zstd;
     std::size_t chunk_size = 256 * 1024;  ///< uncompressed bytes before a chunk is closed
-    int zstd_level = 3;
+    /// zstd's fastest level: higher ones shrink a replay by a few percent at several times the cost.
+    int zstd_level = 1;
   };
 
   /// Creates (truncates) `path`; InputError naming it when it cannot be written.
@@ -111,6 +112,7 @@ class Writer {
   std::string path_;
   Options options_;
   std::FILE* file_ = nullptr;
+  void* zstd_ = nullptr;  ///< ZSTD_CCtx, kept across chunks
   std::uint64_t offset_ = 0;
   std::uint32_t data_crc_ = 0;
   bool closed_ = false;

@@ -11,14 +11,19 @@ add_library(catchsim_engine
   src/trial_io.cpp
   src/recorder.cpp
   src/replay_tools.cpp
-  src/bench_replay.cpp)
+  src/bench_replay.cpp
+  src/image.cpp
+  src/render_egl.cpp
+  src/thumbnail.cpp)
 add_library(catchsim::engine ALIAS catchsim_engine)
 target_include_directories(catchsim_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 find_package(Threads REQUIRED)
+find_package(PNG REQUIRED)
+find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
 target_link_libraries(catchsim_engine
   PUBLIC catchsim::planners catchsim::replays Threads::Threads
   PRIVATE nlohmann_json::nlohmann_json PkgConfig::BULLET assimp::assimp urdfdom::urdfdom_model
-          console_bridge::console_bridge)
+          console_bridge::console_bridge PNG::PNG OpenGL::OpenGL OpenGL::EGL)
 
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _catchsim_config)
 target_compile_definitions(catchsim_engine PRIVATE

@@ -6,6 +6,7 @@
 #include "catchsim/engine/campaign.hpp"
 #include "catchsim/engine/recorder.hpp"
 #include "catchsim/engine/replay_tools.hpp"
+#include "catchsim/engine/thumbnail.hpp"
 #include "catchsim/engine/throws.hpp"
 #include "catchsim/engine/trial.hpp"
 #include "catchsim/planners/planner.hpp"
@@ -192,8 +193,9 @@ int main(int argc, char** argv) {
                       "modelled planning time before a plan drives the robot, s")->capture_default_str();
   cmd_run->add_option("--max-time", trial.max_time, "simulated time limit after release, s")->capture_default_str();
   cmd_run->add_flag("--json", run_json, "print the result as one JSON object");
-  std::string run_record;
+  std::string run_record, run_thumbnail;
   cmd_run->add_option("--record", run_record, "write the trial's replay file (MCAP) here");
+  cmd_run->add_option("--thumbnail", run_thumbnail, "write a 320x240 PNG of the catch moment here");
   cmd_run->footer(catchsim::planner_spec_help());
 
   std::string run_distribution;
@@ -282,6 +284,17 @@ int main(int argc, char** argv) {
       "golden", "Check that every golden replay (replays/golden/cases.json) reproduces; --update re-records them.");
   cmd_golden->add_flag("--update", golden_update, "re-record every case (after an intended behaviour change)");
   cmd_golden->add_option("--dir", golden_dir, "golden directory")->capture_default_str();
+
+  std::string thumbnail_replay, thumbnail_out, thumbnail_at = "catch";
+  int thumbnail_width = 320, thumbnail_height = 240;
+  auto* cmd_thumbnail = app.add_subcommand(
+      "thumbnail", "Render a PNG of a recorded trial at the catch moment (or --at TIME): robot, cup, ball, observed, "
+                   "true and predicted trajectories, planned catch point. Headless, through EGL.");
+  cmd_thumbnail->add_option("REPLAY", thumbnail_replay, "replay file")->required();
+  cmd_thumbnail->add_option("--out", thumbnail_out, "PNG to write (default: the replay's name with .png)");
+  cmd_thumbnail->add_option("--at", thumbnail_at, "'catch' or a time in seconds after release")->capture_default_str();
+  cmd_thumbnail->add_option("--width", thumbnail_width, "pixels")->check(CLI::Range(16, 4096))->capture_default_str();
+  cmd_thumbnail->add_option("--height", thumbnail_height, "pixels")->check(CLI::Range(16, 4096))->capture_default_str();
 
   int bench_replay_trials = 50;
   std::string bench_replay_dir = "bench-replay";
@@ -411,12 +424,37 @@ int main(int argc, char** argv) {
       if (!run_throw.empty()) t = parse_throw(run_throw);
       if (!run_distribution.empty())
         t = catchsim::resolve_throw(catchsim::find_throw_distribution(assets_dir(), run_distribution, model), trial.seed, trial.index).release;
+      // A thumbnail is drawn from the trial's replay: a temporary one unless --record keeps it.
+      const std::string replay_file =
+          !run_record.empty() ? run_record
+          : !run_thumbnail.empty()
+              ? (std::filesystem::temp_directory_path() / ("catchsim-" + std::to_string(getpid()) + "-thumbnail.mcap")).string()
+              : "";
       std::optional<catchsim::ReplayRecorder> recorder;
-      if (!run_record.empty()) recorder.emplace(run_record, model, description, trial, t);
+      if (!replay_file.empty()) recorder.emplace(replay_file, model, description, trial, t);
       const catchsim::TrialResult r =
           catchsim::run_trial(model, description, trial, t, recorder ? &*recorder : nullptr);
       print_trial(r, t, trial, run_json);
-      if (recorder) std::cerr << "catchsim: recorded " << run_record << " (" << recorder->bytes_written() << " bytes)\n";
+      if (!run_record.empty()) std::cerr << "catchsim: recorded " << run_record << " (" << recorder->bytes_written() << " bytes)\n";
+      if (!run_thumbnail.empty()) {
+        const catchsim::replay::Replay rec = catchsim::replay::read(replay_file);
+        if (run_record.empty()) std::filesystem::remove(replay_file);
+        const catchsim::ReplayInputs in = catchsim::replay_inputs(rec, assets_dir() + "/robot", &description);
+        const auto renderer = catchsim::make_renderer();
+        catchsim::write_png(catchsim::thumbnail(*renderer, rec, in, catchsim::catch_moment(rec)), run_thumbnail);
+        std::cerr << "catchsim: thumbnail " << run_thumbnail << "\n";
+      }
+    }
+    if (cmd_thumbnail->parsed()) {
+      const catchsim::replay::Replay rec = catchsim::replay::read(thumbnail_replay);
+      const catchsim::ReplayInputs in = catchsim::replay_inputs(rec, assets_dir() + "/robot");
+      const auto renderer = catchsim::make_renderer();
+      if (thumbnail_out.empty())
+        thumbnail_out = std::filesystem::path(thumbnail_replay).replace_extension(".png").string();
+      catchsim::write_png(catchsim::thumbnail(*renderer, rec, in, catchsim::parse_moment(rec, thumbnail_at),
+                                              thumbnail_width, thumbnail_height),
+                          thumbnail_out);
+      std::cout << "thumbnail " << thumbnail_out << " (" << renderer->description() << ")\n";
     }
     if (cmd_replay->parsed()) {
       catchsim::mcap::ReadOptions options;

@@ -1,0 +1,149 @@
+#include "catchsim/engine/thumbnail.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <map>
+#include <memory>
+#include <mutex>
+
+#include "catchsim/robot/kinematics.hpp"
+
+namespace catchsim {
+namespace {
+
+using nlohmann::json;
+
+/// Visual meshes are read once per process; campaigns render from several threads.
+std::shared_ptr<const Mesh> cached_mesh(const std::string& path) {
+  static std::mutex mutex;
+  static std::map<std::string, std::shared_ptr<const Mesh>> cache;
+  const std::lock_guard<std::mutex> lock(mutex);
+  auto& slot = cache[path];
+  if (!slot) slot = std::make_shared<const Mesh>(load_mesh(path));
+  return slot;
+}
+
+Rgb rgb_of(const Eigen::Vector4d& rgba) {
+  auto c = [](double v) { return static_cast<std::uint8_t>(std::lround(255.0 * std::clamp(v, 0.0, 1.0))); };
+  return {c(rgba[0]), c(rgba[1]), c(rgba[2])};
+}
+
+Eigen::Vector3d vec3(const json& a) { return {a[0].get<double>(), a[1].get<double>(), a[2].get<double>()}; }
+
+}  // namespace
+
+std::vector<Eigen::Isometry3d> link_frames_at(const RobotDescription& d, const RobotModel& model, const JointVector& q) {
+  std::vector<Eigen::Isometry3d> frames(d.links.size(), Eigen::Isometry3d::Identity());
+  for (std::size_t i = 0; i < d.links.size(); ++i) {
+    const int j = d.links[i].parent_joint;
+    if (j < 0) continue;
+    const JointDescription& joint = d.joints[static_cast<std::size_t>(j)];
+    double value = 0.0;
+    for (int k = 0; k < kDof; ++k)
+      if (model.joints[static_cast<std::size_t>(k)].name == joint.name) value = q[k];
+    Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
+    if (joint.kind == JointKind::Revolute) motion.linear() = Eigen::AngleAxisd(value, joint.axis).toRotationMatrix();
+    if (joint.kind == JointKind::Prismatic) motion.translation() = value * joint.axis;
+    frames[i] = frames[static_cast<std::size_t>(joint.parent_link)] * joint.X_PJ * motion;
+  }
+  return frames;
+}
+
+double catch_moment(const replay::Replay& r) {
+  if (!r.of(replay::Topic::Outcome).empty()) {
+    const json o = json::parse(r.of(replay::Topic::Outcome)[0].second, nullptr, false);
+    if (o.is_object() && o.value("closest_time", -1.0) >= 0.0) return o["closest_time"].get<double>();
+  }
+  return r.states.back()[0];
+}
+
+double parse_moment(const replay::Replay& r, const std::string& at) {
+  if (at == "catch") return catch_moment(r);
+  char* end = nullptr;
+  const double t = std::strtod(at.c_str(), &end);
+  if (at.empty() || end != at.c_str() + at.size() || !std::isfinite(t) || t < 0.0)
+    throw InputError("--at: expected 'catch' or a time >= 0 in seconds, got '" + at + "'");
+  return t;
+}
+
+RenderScene trial_scene(const replay::Replay& r, const ReplayInputs& in, double t, int width, int height) {
+  // The recorded state nearest t.
+  const replay::State* s = &r.states.front();
+  for (const replay::State& x : r.states)
+    if (std::abs(x[0] - t) < std::abs((*s)[0] - t)) s = &x;
+  JointVector q;
+  for (int k = 0; k < kDof; ++k) q[k] = (*s)[static_cast<std::size_t>(7 + k)];
+  const Eigen::Vector3d ball((*s)[1], (*s)[2], (*s)[3]);
+
+  RenderScene scene;
+  const std::vector<Eigen::Isometry3d> frames = link_frames_at(in.description, in.model, q);
+  std::vector<Eigen::Vector3d> frame_points{ball};
+  auto extend = [&](const Eigen::Vector3d& p) { frame_points.push_back(p); };
+  for (std::size_t i = 0; i < in.description.links.size(); ++i) {
+    for (const Shape& v : in.description.links[i].visuals) {
+      if (v.type != ShapeType::Mesh) continue;
+      scene.meshes.push_back({cached_mesh(v.mesh_path), frames[i] * v.X_LS, v.mesh_scale, rgb_of(v.rgba)});
+    }
+    extend(frames[i].translation());
+  }
+  scene.spheres.push_back({ball, in.config.world.ball.radius, {222, 226, 40}});
+
+  // The true path so far (thin), the observations (red), the last prediction (dashed green) and the
+  // last accepted plan's catch point (magenta).
+  RenderLine truth{{}, 0.004, {120, 120, 60}, false};
+  for (const replay::State& x : r.states)
+    if (x[0] <= (*s)[0]) truth.points.emplace_back(x[1], x[2], x[3]);
+  for (const Eigen::Vector3d& p : truth.points) extend(p);
+  if (!truth.points.empty()) {
+    extend(Eigen::Vector3d(truth.points.front().x(), truth.points.front().y(), 0.0));
+    scene.lines.push_back(truth);
+  }
+  RenderLine observed{{}, 0.008, {214, 50, 40}, false};
+  for (const auto& [time, payload] : r.of(replay::Topic::Observation)) {
+    if (time > (*s)[0]) break;
+    const json o = json::parse(payload, nullptr, false);
+    if (o.is_object()) observed.points.push_back(vec3(o["p"]));
+  }
+  if (observed.points.size() > 1) scene.lines.push_back(observed);
+  for (auto it = r.of(replay::Topic::Estimate).rbegin(); it != r.of(replay::Topic::Estimate).rend(); ++it) {
+    if (it->first > (*s)[0]) continue;
+    const json e = json::parse(it->second, nullptr, false);
+    if (!e.is_object() || !e["fit"].is_object()) continue;
+    BallParabola b;
+    b.a0 = vec3(e["fit"]["a0"]);
+    b.a1 = vec3(e["fit"]["a1"]);
+    b.a2 = vec3(e["fit"]["a2"]);
+    RenderLine predicted{{}, 0.007, {40, 170, 70}, true};
+    for (int k = 0; k <= 24; ++k) {
+      const Eigen::Vector3d p = b.position((*s)[0] - it->first + 0.03 * (k - 8));
+      if (p.z() < 0.0) break;
+      predicted.points.push_back(p);
+    }
+    if (predicted.points.size() > 1) scene.lines.push_back(predicted);
+    break;
+  }
+  for (auto it = r.of(replay::Topic::Plan).rbegin(); it != r.of(replay::Topic::Plan).rend(); ++it) {
+    if (it->first > (*s)[0]) continue;
+    const json p = json::parse(it->second, nullptr, false);
+    if (!p.is_object() || !p.value("accepted", false)) continue;
+    JointVector q_f;
+    for (int k = 0; k < kDof; ++k) q_f[k] = p["q_f"][static_cast<std::size_t>(k)].get<double>();
+    scene.spheres.push_back({forward_kinematics(in.model, q_f).p_WE, 0.02, {220, 40, 200}});
+    break;
+  }
+  for (const Eigen::Isometry3d& f : frames) extend(Eigen::Vector3d(f.translation().x(), f.translation().y(), 0.0));
+  // From the side of the throw, so robot and ball separate in the picture.
+  const Eigen::Vector2d throw_dir = (truth.points.empty() ? ball : truth.points.front()).head<2>() - frames[0].translation().head<2>();
+  const double az = std::atan2(throw_dir.y(), throw_dir.x()) * 180.0 / kPi - 70.0;
+  scene.camera = Camera::framing(frame_points, az, 22.0, width, height);
+  return scene;
+}
+
+Image thumbnail(Renderer& renderer, const replay::Replay& r, const ReplayInputs& in, double t, int width, int height) {
+  return renderer.render(trial_scene(r, in, t, width, height), width, height);
+}
+
+}  // namespace catchsim

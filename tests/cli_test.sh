@@ -97,6 +97,13 @@ expect 0 "outcome caught matches" -- "$bin" replay "$tmp/rec_all/replays/000002-
 expect 0 "campaign summary: 3 throws" -- "$bin" campaign --throws 3 --planner ds --record failed --out "$tmp/rec_failed"
 expect 0 "^0$" -- sh -c "ls '$tmp/rec_failed/replays' | wc -l"
 
+# Thumbnails through EGL, and a plain error where EGL cannot start.
+expect 0 "catchsim: thumbnail .*t.png" -- "$bin" run --thumbnail "$tmp/t.png"
+expect 0 "^PNG$" -- sh -c "head -c 4 '$tmp/t.png' | tail -c 3"
+expect 0 "thumbnail .*at.png \(EGL" -- "$bin" thumbnail "$tmp/r.mcap" --at 0.4 --out "$tmp/at.png"
+expect 2 "rendering is unavailable: .*surfaceless" -- env __EGL_VENDOR_LIBRARY_DIRS=/nonexistent "$bin" thumbnail "$tmp/r.mcap" --out "$tmp/x.png"
+expect 2 "--at: expected 'catch' or a time" -- "$bin" thumbnail "$tmp/r.mcap" --at later
+
 # Progress: plain lines when stderr is not a terminal, a live bar on one (script gives a pty).
 expect 0 "campaign: 6/6 trials, .* trials/s, ETA .*; ds 100.0% sqp" -- "$bin" campaign --throws 3 --out "$tmp/lines"
 expect 2 "--progress: bogus not in" -- "$bin" campaign --throws 3 --progress bogus --out "$tmp/p"

@@ -13,8 +13,10 @@ add_library(catchsim_engine
   src/replay_tools.cpp
   src/bench_replay.cpp
   src/image.cpp
+  src/plot.cpp
   src/render_egl.cpp
-  src/thumbnail.cpp)
+  src/thumbnail.cpp
+  src/bench_render.cpp)
 add_library(catchsim::engine ALIAS catchsim_engine)
 target_include_directories(catchsim_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 find_package(Threads REQUIRED)

@@ -75,7 +75,7 @@ TEST(Render, ThumbnailShowsTheBallAndTheCupWhereTheCameraProjectsThem) {
   // Early in the flight: ball and cup apart.
   const double t = 0.5;
   const int w = 640, h = 480;
-  const RenderScene scene = trial_scene(r, in, t, w, h);
+  const RenderScene scene = trial_scene(trace_of(r, in.config), in.model, in.description, t, w, h);
   const Image img = gl->render(scene, w, h);
   ASSERT_EQ(img.width, w);
 
@@ -104,8 +104,13 @@ TEST(Render, IsByteIdenticalRunToRun) {
   Renderer* gl = renderer(&why);
   ASSERT_NE(gl, nullptr) << why;
   const ReplayInputs in = replay_inputs(golden(), testing::asset("robot"), &description());
-  const Image a = thumbnail(*gl, golden(), in, catch_moment(golden()));
-  const Image b = thumbnail(*gl, golden(), in, catch_moment(golden()));
+  const TrialTrace trace = trace_of(golden(), in.config);
+  const Image a = thumbnail(*gl, trace, in.model, in.description, catch_moment(trace));
+  const Image b = thumbnail(*gl, trace, in.model, in.description, catch_moment(trace));
+  // A live trace of the same trial draws the same picture as its replay.
+  TraceObserver live(in.config.world.ball.radius);
+  run_trial(in.model, in.description, in.config, in.ball_throw, &live);
+  EXPECT_EQ(encode_png(thumbnail(*gl, live.trace, in.model, in.description, catch_moment(live.trace))), encode_png(a));
   EXPECT_EQ(a.width, 320);
   EXPECT_EQ(a.height, 240);
   EXPECT_EQ(encode_png(a), encode_png(b));
@@ -125,7 +130,7 @@ TEST(Render, PngRoundTripsAndBadInputIsNamed) {
   EXPECT_EQ(back.rgb, img.rgb);
   EXPECT_THAT([&] { write_png(img, "/nonexistent-dir/x.png"); },
               ::testing::ThrowsMessage<InputError>(HasSubstr("/nonexistent-dir/x.png: cannot write the PNG")));
-  EXPECT_THAT([&] { (void)parse_moment(golden(), "soon"); },
+  EXPECT_THAT([&] { (void)parse_moment(TrialTrace{}, "soon"); },
               ::testing::ThrowsMessage<InputError>(HasSubstr("expected 'catch' or a time >= 0 in seconds, got 'soon'")));
   std::string why;
   if (Renderer* gl = renderer(&why)) {

@@ -1,6 +1,7 @@
 #include "catchsim/engine/campaign.hpp"
 
 #include "catchsim/engine/recorder.hpp"
+#include "catchsim/engine/thumbnail.hpp"
 
 #include "catchsim/planners/planner.hpp"
 
@@ -16,6 +17,7 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <optional>
 #include <ostream>
 #include <set>
 #include <sstream>
@@ -198,6 +200,10 @@ CampaignSummary run_campaign(const RobotModel& model, const RobotDescription& de
     mf << manifest.dump(2) << "\n";
     if (!mf.flush()) throw InputError(manifest_path.string() + ": cannot write");
   }
+  if (config.thumbnails) {
+    fs::create_directories(dir / "thumbnails", ec);
+    if (ec) throw InputError((dir / "thumbnails").string() + ": cannot create the thumbnail directory: " + ec.message());
+  }
   if (config.record != RecordMode::None) {
     fs::create_directories(dir / "replays", ec);
     if (ec) throw InputError((dir / "replays").string() + ": cannot create the replay directory: " + ec.message());
@@ -232,6 +238,22 @@ CampaignSummary run_campaign(const RobotModel& model, const RobotDescription& de
     snap.tally = tally;
     return snap;
   };
+  // One renderer per worker thread (EGL contexts are per thread). Without EGL the campaign says so
+  // once and runs on without pictures.
+  std::atomic<bool> renderer_ok{config.thumbnails};
+  std::mutex render_note_mutex;
+  auto draw_thumbnail = [&](const TrialTrace& trace, int index, const std::string& planner) {
+    thread_local std::unique_ptr<Renderer> renderer;
+    try {
+      if (!renderer) renderer = make_renderer();
+      write_png(thumbnail(*renderer, trace, model, description, catch_moment(trace)),
+                thumbnail_path(config.out_dir, index, planner));
+    } catch (const RenderUnavailable& e) {
+      const std::lock_guard<std::mutex> lock(render_note_mutex);
+      if (renderer_ok.exchange(false) && progress != nullptr)
+        *progress << "campaign: no thumbnails: " << e.what() << "\n";
+    }
+  };
   auto worker = [&]() {
     for (std::size_t k = next++; k < items.size(); k = next++) {
       const Item& item = items[k];
@@ -245,14 +267,19 @@ CampaignSummary run_campaign(const RobotModel& model, const RobotDescription& de
       r.index = item.index;
       r.planner = item.planner;
       TrialResult res;
-      if (config.record == RecordMode::None) {
-        res = run_trial(model, description, tc, t.release);
-      } else {
+      {
+        std::optional<ReplayRecorder> recorder;
         const std::string path = replay_path(config.out_dir, item.index, item.planner);
-        {
-          ReplayRecorder recorder(path, model, description, tc, t.release);
-          res = run_trial(model, description, tc, t.release, &recorder);
-        }
+        if (config.record != RecordMode::None) recorder.emplace(path, model, description, tc, t.release);
+        const bool picture = config.thumbnails && renderer_ok;
+        TraceObserver trace(tc.world.ball.radius);
+        std::vector<TrialObserver*> observers;
+        if (recorder) observers.push_back(&*recorder);
+        if (picture) observers.push_back(&trace);
+        TrialObservers all(observers);
+        res = run_trial(model, description, tc, t.release, observers.empty() ? nullptr : &all);
+        recorder.reset();
+        if (picture) draw_thumbnail(trace.trace, item.index, item.planner);
         std::error_code remove_ec;
         if (config.record == RecordMode::Failed && res.outcome == Outcome::Caught) fs::remove(path, remove_ec);
       }
@@ -291,8 +318,10 @@ CampaignSummary run_campaign(const RobotModel& model, const RobotDescription& de
     *progress << std::flush;
   }
   if (!error.empty()) throw InputError(error + "; completed trials are kept, rerun with --resume");
-  const CampaignSummary summary = summarize_results(read_results(results_path.string()), config.planners);
+  const std::vector<TrialRecord> records = read_results(results_path.string());
+  const CampaignSummary summary = summarize_results(records, config.planners);
   write_campaign_summary(summary, config.out_dir);
+  if (config.thumbnails && renderer_ok) write_contact_sheet(records, config.out_dir);
   return summary;
 }
 
@@ -330,12 +359,44 @@ RecordMode parse_record_mode(const std::string& text) {
   throw InputError("--record: expected all, failed or none, got '" + text + "'");
 }
 
-std::string replay_path(const std::string& out_dir, int index, const std::string& planner) {
+namespace {
+
+std::string file_stem(int index, const std::string& planner) {
   std::string slug;
   for (char c : planner) slug += (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_') ? c : '_';
   char idx[16];
   std::snprintf(idx, sizeof idx, "%06d", index);
-  return (fs::path(out_dir) / "replays" / (std::string(idx) + "-" + slug + ".mcap")).string();
+  return std::string(idx) + "-" + slug;
+}
+
+}  // namespace
+
+std::string thumbnail_path(const std::string& out_dir, int index, const std::string& planner) {
+  return (fs::path(out_dir) / "thumbnails" / (file_stem(index, planner) + ".png")).string();
+}
+
+void write_contact_sheet(const std::vector<TrialRecord>& records, const std::string& out_dir) {
+  std::vector<std::string> failed;
+  for (const TrialRecord& r : records) {
+    const std::string path = thumbnail_path(out_dir, r.index, r.planner);
+    std::error_code ec;
+    if (r.outcome != "caught" && fs::exists(path, ec)) failed.push_back(path);
+  }
+  std::sort(failed.begin(), failed.end());
+  if (failed.empty()) return;
+  constexpr std::size_t kMax = 48;
+  constexpr int kColumns = 6, kW = 320, kH = 240, kGap = 4;
+  const int n = static_cast<int>(std::min(failed.size(), kMax));
+  const int rows = (n + kColumns - 1) / kColumns, cols = std::min(n, kColumns);
+  Image sheet(cols * (kW + kGap) + kGap, rows * (kH + kGap) + kGap, {60, 60, 60});
+  for (int i = 0; i < n; ++i)
+    sheet.blit(read_png(failed[static_cast<std::size_t>(i)]), kGap + (i % kColumns) * (kW + kGap),
+               kGap + (i / kColumns) * (kH + kGap));
+  write_png(sheet, (fs::path(out_dir) / "failures.png").string());
+}
+
+std::string replay_path(const std::string& out_dir, int index, const std::string& planner) {
+  return (fs::path(out_dir) / "replays" / (file_stem(index, planner) + ".mcap")).string();
 }
 
 void parse_shard(const std::string& text, int& index, int& count) {

@@ -1,6 +1,7 @@
 // The catchsim command-line program. This is the only translation unit that includes CLI11.
 
 #include "catchsim/engine/bench_planners.hpp"
+#include "catchsim/engine/bench_render.hpp"
 #include "catchsim/engine/bench_replay.hpp"
 #include "catchsim/engine/bench_trial.hpp"
 #include "catchsim/engine/campaign.hpp"
@@ -235,6 +236,8 @@ int main(int argc, char** argv) {
   cmd_campaign->add_option("--record", campaign_record,
                            "write replay files to OUT/replays/: all trials, only the failed ones, or none")
       ->capture_default_str();
+  cmd_campaign->add_flag("--thumbnails", campaign.thumbnails,
+                         "a PNG of every trial's catch moment in OUT/thumbnails/, and OUT/failures.png");
   std::string campaign_progress = "auto";
   cmd_campaign->add_option("--progress", campaign_progress,
                            "progress on stderr: bar (live, for a terminal), lines (periodic), none, or auto (bar on a "
@@ -296,6 +299,14 @@ int main(int argc, char** argv) {
   cmd_thumbnail->add_option("--width", thumbnail_width, "pixels")->check(CLI::Range(16, 4096))->capture_default_str();
   cmd_thumbnail->add_option("--height", thumbnail_height, "pixels")->check(CLI::Range(16, 4096))->capture_default_str();
 
+  int bench_render_renders = 50, bench_render_trials = 30;
+  std::string bench_render_dir = "bench-render";
+  auto* cmd_bench_render = app.add_subcommand(
+      "bench-render", "EGL start-up, the cost of a 320x240 thumbnail, and what a thumbnail adds to a trial.");
+  cmd_bench_render->add_option("--renders", bench_render_renders, "thumbnails to time")->capture_default_str();
+  cmd_bench_render->add_option("--trials", bench_render_trials, "fig5 throws, alone and with a thumbnail")->capture_default_str();
+  cmd_bench_render->add_option("--dir", bench_render_dir, "scratch directory")->capture_default_str();
+
   int bench_replay_trials = 50;
   std::string bench_replay_dir = "bench-replay";
   auto* cmd_bench_replay = app.add_subcommand(
@@ -347,6 +358,16 @@ int main(int argc, char** argv) {
       c.cup = catchsim::load_cup_geometry(links_path);
       const catchsim::RobotDescription description = catchsim::load_robot_description(urdf_path);
       catchsim::print_bench_trial(catchsim::run_bench_trial(model, description, c, bench_trials), c, std::cout);
+    }
+    if (cmd_bench_render->parsed()) {
+      catchsim::TrialConfig c;
+      c.world.ball = catchsim::load_ball_params(ball_path);
+      c.cup = catchsim::load_cup_geometry(links_path);
+      const catchsim::RobotDescription description = catchsim::load_robot_description(urdf_path);
+      catchsim::print_bench_render(
+          catchsim::run_bench_render(model, description, catchsim::find_throw_distribution(assets_dir(), "fig5", model), c,
+                                     bench_render_renders, bench_render_trials, bench_render_dir),
+          std::cout);
     }
     if (cmd_bench_replay->parsed()) {
       catchsim::TrialConfig c;
@@ -424,36 +445,35 @@ int main(int argc, char** argv) {
       if (!run_throw.empty()) t = parse_throw(run_throw);
       if (!run_distribution.empty())
         t = catchsim::resolve_throw(catchsim::find_throw_distribution(assets_dir(), run_distribution, model), trial.seed, trial.index).release;
-      // A thumbnail is drawn from the trial's replay: a temporary one unless --record keeps it.
-      const std::string replay_file =
-          !run_record.empty() ? run_record
-          : !run_thumbnail.empty()
-              ? (std::filesystem::temp_directory_path() / ("catchsim-" + std::to_string(getpid()) + "-thumbnail.mcap")).string()
-              : "";
       std::optional<catchsim::ReplayRecorder> recorder;
-      if (!replay_file.empty()) recorder.emplace(replay_file, model, description, trial, t);
-      const catchsim::TrialResult r =
-          catchsim::run_trial(model, description, trial, t, recorder ? &*recorder : nullptr);
+      if (!run_record.empty()) recorder.emplace(run_record, model, description, trial, t);
+      catchsim::TraceObserver trace(trial.world.ball.radius);
+      std::vector<catchsim::TrialObserver*> observers;
+      if (recorder) observers.push_back(&*recorder);
+      if (!run_thumbnail.empty()) observers.push_back(&trace);
+      catchsim::TrialObservers all(observers);
+      const catchsim::TrialResult r = catchsim::run_trial(model, description, trial, t, &all);
       print_trial(r, t, trial, run_json);
-      if (!run_record.empty()) std::cerr << "catchsim: recorded " << run_record << " (" << recorder->bytes_written() << " bytes)\n";
+      if (recorder) std::cerr << "catchsim: recorded " << run_record << " (" << recorder->bytes_written() << " bytes)\n";
       if (!run_thumbnail.empty()) {
-        const catchsim::replay::Replay rec = catchsim::replay::read(replay_file);
-        if (run_record.empty()) std::filesystem::remove(replay_file);
-        const catchsim::ReplayInputs in = catchsim::replay_inputs(rec, assets_dir() + "/robot", &description);
         const auto renderer = catchsim::make_renderer();
-        catchsim::write_png(catchsim::thumbnail(*renderer, rec, in, catchsim::catch_moment(rec)), run_thumbnail);
+        catchsim::write_png(
+            catchsim::thumbnail(*renderer, trace.trace, model, description, catchsim::catch_moment(trace.trace)),
+            run_thumbnail);
         std::cerr << "catchsim: thumbnail " << run_thumbnail << "\n";
       }
     }
     if (cmd_thumbnail->parsed()) {
       const catchsim::replay::Replay rec = catchsim::replay::read(thumbnail_replay);
       const catchsim::ReplayInputs in = catchsim::replay_inputs(rec, assets_dir() + "/robot");
+      const catchsim::TrialTrace trace = catchsim::trace_of(rec, in.config);
+      const double at = catchsim::parse_moment(trace, thumbnail_at);
       const auto renderer = catchsim::make_renderer();
       if (thumbnail_out.empty())
         thumbnail_out = std::filesystem::path(thumbnail_replay).replace_extension(".png").string();
-      catchsim::write_png(catchsim::thumbnail(*renderer, rec, in, catchsim::parse_moment(rec, thumbnail_at),
-                                              thumbnail_width, thumbnail_height),
-                          thumbnail_out);
+      catchsim::write_png(
+          catchsim::thumbnail(*renderer, trace, in.model, in.description, at, thumbnail_width, thumbnail_height),
+          thumbnail_out);
       std::cout << "thumbnail " << thumbnail_out << " (" << renderer->description() << ")\n";
     }
     if (cmd_replay->parsed()) {

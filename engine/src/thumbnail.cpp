@@ -31,7 +31,11 @@ Rgb rgb_of(const Eigen::Vector4d& rgba) {
   return {c(rgba[0]), c(rgba[1]), c(rgba[2])};
 }
 
-Eigen::Vector3d vec3(const json& a) { return {a[0].get<double>(), a[1].get<double>(), a[2].get<double>()}; }
+Eigen::Vector3d vec3(const json& a) {
+  if (!a.is_array() || a.size() != 3 || !a[0].is_number() || !a[1].is_number() || !a[2].is_number())
+    throw InputError("replay: expected 3 numbers, got " + a.dump());
+  return {a[0].get<double>(), a[1].get<double>(), a[2].get<double>()};
+}
 
 }  // namespace
 
@@ -52,16 +56,56 @@ std::vector<Eigen::Isometry3d> link_frames_at(const RobotDescription& d, const R
   return frames;
 }
 
-double catch_moment(const replay::Replay& r) {
+TrialTrace trace_of(const replay::Replay& r, const TrialConfig& config) {
+  TrialTrace tr;
+  tr.ball_radius = config.world.ball.radius;
+  tr.states = r.states;
+  for (const auto& [t, payload] : r.of(replay::Topic::Observation)) {
+    const json o = json::parse(payload, nullptr, false);
+    if (o.is_object() && o.contains("p")) tr.observations.push_back({o.value("t_measured", t), vec3(o["p"])});
+  }
+  for (const auto& [t, payload] : r.of(replay::Topic::Estimate)) {
+    const json e = json::parse(payload, nullptr, false);
+    if (!e.is_object() || !e.contains("fit") || !e["fit"].is_object()) continue;
+    BallParabola b;
+    b.a0 = vec3(e["fit"]["a0"]);
+    b.a1 = vec3(e["fit"]["a1"]);
+    b.a2 = vec3(e["fit"]["a2"]);
+    tr.predictions.push_back({t, b});
+  }
+  for (const auto& [t, payload] : r.of(replay::Topic::Plan)) {
+    const json p = json::parse(payload, nullptr, false);
+    if (!p.is_object() || !p.value("accepted", false) || !p["q_f"].is_array()) continue;
+    JointVector q_f;
+    for (int k = 0; k < kDof; ++k) q_f[k] = p["q_f"][static_cast<std::size_t>(k)].get<double>();
+    tr.accepted_plans.push_back({t, q_f});
+  }
   if (!r.of(replay::Topic::Outcome).empty()) {
     const json o = json::parse(r.of(replay::Topic::Outcome)[0].second, nullptr, false);
-    if (o.is_object() && o.value("closest_time", -1.0) >= 0.0) return o["closest_time"].get<double>();
+    if (o.is_object() && o["closest_time"].is_number()) tr.closest_time = o["closest_time"].get<double>();
   }
-  return r.states.back()[0];
+  return tr;
 }
 
-double parse_moment(const replay::Replay& r, const std::string& at) {
-  if (at == "catch") return catch_moment(r);
+void TraceObserver::observation(const MocapObservation& obs) { trace.observations.push_back({obs.t_measured, obs.p_W}); }
+void TraceObserver::estimate(double t, const BallEstimator& est) {
+  if (est.has_fit()) trace.predictions.push_back({t, est.fit(t)});
+}
+void TraceObserver::plan(double t, const PlanResult& plan, bool accepted, double) {
+  if (accepted) trace.accepted_plans.push_back({t, plan.q_f});
+}
+void TraceObserver::step(long step, const StepRecord& s, const World&) {
+  if (step % ReplayRecorder::kStateEvery == 0) trace.states.push_back(state_of(s));
+}
+void TraceObserver::finish(const TrialResult& result) { trace.closest_time = result.closest_time; }
+
+double catch_moment(const TrialTrace& tr) {
+  if (tr.closest_time >= 0.0) return tr.closest_time;
+  return tr.states.empty() ? 0.0 : tr.states.back()[0];
+}
+
+double parse_moment(const TrialTrace& tr, const std::string& at) {
+  if (at == "catch") return catch_moment(tr);
   char* end = nullptr;
   const double t = std::strtod(at.c_str(), &end);
   if (at.empty() || end != at.c_str() + at.size() || !std::isfinite(t) || t < 0.0)
@@ -69,7 +113,9 @@ double parse_moment(const replay::Replay& r, const std::string& at) {
   return t;
 }
 
-RenderScene trial_scene(const replay::Replay& r, const ReplayInputs& in, double t, int width, int height) {
+RenderScene trial_scene(const TrialTrace& r, const RobotModel& model, const RobotDescription& description, double t,
+                        int width, int height) {
+  if (r.states.empty()) throw InputError("thumbnail: the trial has no recorded state");
   // The recorded state nearest t.
   const replay::State* s = &r.states.front();
   for (const replay::State& x : r.states)
@@ -79,17 +125,17 @@ RenderScene trial_scene(const replay::Replay& r, const ReplayInputs& in, double 
   const Eigen::Vector3d ball((*s)[1], (*s)[2], (*s)[3]);
 
   RenderScene scene;
-  const std::vector<Eigen::Isometry3d> frames = link_frames_at(in.description, in.model, q);
+  const std::vector<Eigen::Isometry3d> frames = link_frames_at(description, model, q);
   std::vector<Eigen::Vector3d> frame_points{ball};
   auto extend = [&](const Eigen::Vector3d& p) { frame_points.push_back(p); };
-  for (std::size_t i = 0; i < in.description.links.size(); ++i) {
-    for (const Shape& v : in.description.links[i].visuals) {
+  for (std::size_t i = 0; i < description.links.size(); ++i) {
+    for (const Shape& v : description.links[i].visuals) {
       if (v.type != ShapeType::Mesh) continue;
       scene.meshes.push_back({cached_mesh(v.mesh_path), frames[i] * v.X_LS, v.mesh_scale, rgb_of(v.rgba)});
     }
     extend(frames[i].translation());
   }
-  scene.spheres.push_back({ball, in.config.world.ball.radius, {222, 226, 40}});
+  scene.spheres.push_back({ball, r.ball_radius, {222, 226, 40}});
 
   // The true path so far (thin), the observations (red), the last prediction (dashed green) and the
   // last accepted plan's catch point (magenta).
@@ -102,36 +148,25 @@ RenderScene trial_scene(const replay::Replay& r, const ReplayInputs& in, double 
     scene.lines.push_back(truth);
   }
   RenderLine observed{{}, 0.008, {214, 50, 40}, false};
-  for (const auto& [time, payload] : r.of(replay::Topic::Observation)) {
+  for (const auto& [time, p] : r.observations) {
     if (time > (*s)[0]) break;
-    const json o = json::parse(payload, nullptr, false);
-    if (o.is_object()) observed.points.push_back(vec3(o["p"]));
+    observed.points.push_back(p);
   }
   if (observed.points.size() > 1) scene.lines.push_back(observed);
-  for (auto it = r.of(replay::Topic::Estimate).rbegin(); it != r.of(replay::Topic::Estimate).rend(); ++it) {
+  for (auto it = r.predictions.rbegin(); it != r.predictions.rend(); ++it) {
     if (it->first > (*s)[0]) continue;
-    const json e = json::parse(it->second, nullptr, false);
-    if (!e.is_object() || !e["fit"].is_object()) continue;
-    BallParabola b;
-    b.a0 = vec3(e["fit"]["a0"]);
-    b.a1 = vec3(e["fit"]["a1"]);
-    b.a2 = vec3(e["fit"]["a2"]);
     RenderLine predicted{{}, 0.007, {40, 170, 70}, true};
     for (int k = 0; k <= 24; ++k) {
-      const Eigen::Vector3d p = b.position((*s)[0] - it->first + 0.03 * (k - 8));
+      const Eigen::Vector3d p = it->second.position((*s)[0] - it->first + 0.03 * (k - 8));
       if (p.z() < 0.0) break;
       predicted.points.push_back(p);
     }
     if (predicted.points.size() > 1) scene.lines.push_back(predicted);
     break;
   }
-  for (auto it = r.of(replay::Topic::Plan).rbegin(); it != r.of(replay::Topic::Plan).rend(); ++it) {
+  for (auto it = r.accepted_plans.rbegin(); it != r.accepted_plans.rend(); ++it) {
     if (it->first > (*s)[0]) continue;
-    const json p = json::parse(it->second, nullptr, false);
-    if (!p.is_object() || !p.value("accepted", false)) continue;
-    JointVector q_f;
-    for (int k = 0; k < kDof; ++k) q_f[k] = p["q_f"][static_cast<std::size_t>(k)].get<double>();
-    scene.spheres.push_back({forward_kinematics(in.model, q_f).p_WE, 0.02, {220, 40, 200}});
+    scene.spheres.push_back({forward_kinematics(model, it->second).p_WE, 0.02, {220, 40, 200}});
     break;
   }
   for (const Eigen::Isometry3d& f : frames) extend(Eigen::Vector3d(f.translation().x(), f.translation().y(), 0.0));
@@ -142,8 +177,9 @@ RenderScene trial_scene(const replay::Replay& r, const ReplayInputs& in, double 
   return scene;
 }
 
-Image thumbnail(Renderer& renderer, const replay::Replay& r, const ReplayInputs& in, double t, int width, int height) {
-  return renderer.render(trial_scene(r, in, t, width, height), width, height);
+Image thumbnail(Renderer& renderer, const TrialTrace& trace, const RobotModel& model,
+                const RobotDescription& description, double t, int width, int height) {
+  return renderer.render(trial_scene(trace, model, description, t, width, height), width, height);
 }
 
 }  // namespace catchsim

@@ -38,6 +38,9 @@ struct CampaignConfig {
   TrialConfig trial;  ///< shared settings; planner, seed and index are set per trial
   ProgressStyle progress_style = ProgressStyle::Lines;
   RecordMode record = RecordMode::None;
+  /// A 320x240 PNG of every trial's catch moment in OUT/thumbnails/, and OUT/failures.png, a
+  /// contact sheet of the failures' thumbnails. Without EGL the campaign runs on without them.
+  bool thumbnails = false;
 };
 
 /// OUT/replays/INDEX-PLANNER.mcap, the planner spec made safe for a file name.
@@ -62,6 +65,12 @@ struct TrialRecord {
   double catch_time = -1, closest_distance = -1, mean_plan_ms = 0, max_plan_ms = 0, cost = -1;
   int plans = 0;
 };
+
+/// OUT/thumbnails/INDEX-PLANNER.png.
+std::string thumbnail_path(const std::string& out_dir, int index, const std::string& planner);
+/// OUT/failures.png from the failed trials' thumbnails (up to 48, in index order); nothing when no
+/// failure has one.
+void write_contact_sheet(const std::vector<TrialRecord>& records, const std::string& out_dir);
 
 struct PlannerSummary {
   std::string planner;

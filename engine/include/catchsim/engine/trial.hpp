@@ -111,6 +111,30 @@ class TrialObserver {
   virtual void finish(const TrialResult& /*result*/) {}
 };
 
+/// Several observers watching one trial, called in order.
+class TrialObservers : public TrialObserver {
+ public:
+  explicit TrialObservers(std::vector<TrialObserver*> observers) : list_(std::move(observers)) {}
+  void observation(const MocapObservation& obs) override {
+    for (TrialObserver* o : list_) o->observation(obs);
+  }
+  void estimate(double t, const BallEstimator& e) override {
+    for (TrialObserver* o : list_) o->estimate(t, e);
+  }
+  void plan(double t, const PlanResult& p, bool accepted, double t_active) override {
+    for (TrialObserver* o : list_) o->plan(t, p, accepted, t_active);
+  }
+  void step(long step, const StepRecord& s, const World& w) override {
+    for (TrialObserver* o : list_) o->step(step, s, w);
+  }
+  void finish(const TrialResult& r) override {
+    for (TrialObserver* o : list_) o->finish(r);
+  }
+
+ private:
+  std::vector<TrialObserver*> list_;
+};
+
 TrialResult run_trial(const RobotModel& model, const RobotDescription& description,
                       const TrialConfig& config, const Throw& ball_throw, TrialObserver* observer = nullptr);
 

@@ -16,7 +16,8 @@ add_library(catchsim_engine
   src/plot.cpp
   src/render_egl.cpp
   src/thumbnail.cpp
-  src/bench_render.cpp)
+  src/bench_render.cpp
+  src/report.cpp)
 add_library(catchsim::engine ALIAS catchsim_engine)
 target_include_directories(catchsim_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 find_package(Threads REQUIRED)

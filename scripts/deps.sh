@@ -3,12 +3,15 @@ CATCHSIM_PACKAGES=(
   cmake g++ make pkg-config
   libeigen3-dev libnlopt-dev nlohmann-json3-dev libcli11-dev
   libbullet-dev libassimp-dev liburdfdom-dev libconsole-bridge-dev libzstd-dev
+  libpng-dev libegl-dev libgl-dev libgl1-mesa-dri
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 
-# What CI adds to run every test rather than skip some: a single-node Slurm for the job-array test.
+# What CI adds to run every test rather than skip some: a single-node Slurm for the job-array
+# test and Chromium for the report test. The @mcap/core conformance test uses the machine's own
+# Node.js and npm (these machines ship them; Debian's npm package would replace that Node.js).
 CATCHSIM_CI_PACKAGES=(
-  slurmctld slurmd slurm-client
+  slurmctld slurmd slurm-client chromium
 )
 
 # Installs whatever is missing; does nothing (and needs no network) when all are present.

@@ -13,7 +13,9 @@ add_executable(catchsim_tests
   trial_test.cpp
   campaign_test.cpp
   mcap_test.cpp
-  replay_test.cpp)
+  plot_test.cpp
+  replay_test.cpp
+  render_test.cpp)
 target_compile_definitions(catchsim_tests PRIVATE CATCHSIM_ASSETS_DIR="${CATCHSIM_ASSETS_DIR}")
 target_link_libraries(catchsim_tests PRIVATE catchsim::engine catchsim::replays catchsim::assetgen GTest::gtest GTest::gmock GTest::gtest_main)
 
@@ -23,6 +25,9 @@ gtest_discover_tests(catchsim_tests DISCOVERY_TIMEOUT 60)
 add_test(NAME cli_smoke COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:catchsim>)
 add_test(NAME slurm_job_array COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:catchsim>)
 set_tests_properties(slurm_job_array PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+
+add_test(NAME report_in_chromium COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_test.sh $<TARGET_FILE:catchsim>)
+set_tests_properties(report_in_chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 
 # Golden replays: each one re-simulated and compared with its recording.
 file(GLOB CATCHSIM_GOLDEN_REPLAYS ${PROJECT_SOURCE_DIR}/replays/golden/*.mcap)

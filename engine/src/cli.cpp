@@ -7,6 +7,7 @@
 #include "catchsim/engine/campaign.hpp"
 #include "catchsim/engine/recorder.hpp"
 #include "catchsim/engine/replay_tools.hpp"
+#include "catchsim/engine/report.hpp"
 #include "catchsim/engine/thumbnail.hpp"
 #include "catchsim/engine/throws.hpp"
 #include "catchsim/engine/trial.hpp"
@@ -299,6 +300,18 @@ int main(int argc, char** argv) {
   cmd_thumbnail->add_option("--width", thumbnail_width, "pixels")->check(CLI::Range(16, 4096))->capture_default_str();
   cmd_thumbnail->add_option("--height", thumbnail_height, "pixels")->check(CLI::Range(16, 4096))->capture_default_str();
 
+  std::string report_dir;
+  auto* cmd_report = app.add_subcommand(
+      "report", "Write DIR/report.html for a campaign: summary table, the throws in 3D, success against speed and "
+                "arrival point, compute time per planner, the failures' thumbnails; one self-contained page.");
+  cmd_report->add_option("DIR", report_dir, "campaign output directory")->required();
+
+  std::string plot_replay, plot_out;
+  auto* cmd_plot = app.add_subcommand(
+      "plot", "Plot a recorded trial's desired against actual joint positions (the paper's Fig. 6 and 7) as PNG.");
+  cmd_plot->add_option("REPLAY", plot_replay, "replay file")->required();
+  cmd_plot->add_option("--out", plot_out, "PNG to write (default: the replay's name with -joints.png)");
+
   int bench_render_renders = 50, bench_render_trials = 30;
   std::string bench_render_dir = "bench-render";
   auto* cmd_bench_render = app.add_subcommand(
@@ -358,6 +371,20 @@ int main(int argc, char** argv) {
       c.cup = catchsim::load_cup_geometry(links_path);
       const catchsim::RobotDescription description = catchsim::load_robot_description(urdf_path);
       catchsim::print_bench_trial(catchsim::run_bench_trial(model, description, c, bench_trials), c, std::cout);
+    }
+    if (cmd_report->parsed()) {
+      const catchsim::ReportSummary rep = catchsim::write_campaign_report(report_dir, assets_dir());
+      std::cout << "report " << rep.path << ": " << rep.images << " images, " << rep.failure_thumbnails
+                << " failure thumbnails" << (rep.rendered_3d ? "" : "; no 3D picture: " + rep.note) << "\n";
+    }
+    if (cmd_plot->parsed()) {
+      const catchsim::replay::Replay rec = catchsim::replay::read(plot_replay);
+      if (plot_out.empty())
+        plot_out = (std::filesystem::path(plot_replay).parent_path() /
+                    (std::filesystem::path(plot_replay).stem().string() + "-joints.png"))
+                       .string();
+      catchsim::write_png(catchsim::joint_tracking_plot(rec), plot_out);
+      std::cout << "plot " << plot_out << "\n";
     }
     if (cmd_bench_render->parsed()) {
       catchsim::TrialConfig c;

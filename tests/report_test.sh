@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# The campaign report opened in headless Chromium: the page loads and every image in it decodes.
+# Usage: report_test.sh CATCHSIM_BINARY
+# Exit 77 (CTest: skipped) without Chromium, unless CATCHSIM_REQUIRE_CHROMIUM=1 (CI).
+set -u
+bin=$1
+browser=$(command -v chromium || command -v chromium-browser || true)
+if [[ -z "$browser" ]]; then
+  echo "report_test: chromium not found (Debian: apt-get install chromium)"
+  [[ "${CATCHSIM_REQUIRE_CHROMIUM:-0}" == 1 ]] && exit 1
+  exit 77
+fi
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+# hard throws, so that some fail and the report shows failure thumbnails.
+"$bin" campaign --distribution hard --throws 12 --thumbnails --progress none --out "$tmp/c" >/dev/null || exit 1
+out=$("$bin" report "$tmp/c") || { echo "FAIL: catchsim report: $out"; exit 1; }
+echo "$out"
+written=$(sed -nE 's/.*: ([0-9]+) images,.*/\1/p' <<<"$out")
+# The page's own script writes how many images decoded into the title once it has loaded.
+dom=$(timeout 120 "$browser" --headless --no-sandbox --disable-gpu --virtual-time-budget=10000 --dump-dom \
+  "file://$tmp/c/report.html" 2>/dev/null)
+title=$(grep -o '<title>[^<]*</title>' <<<"$dom")
+echo "chromium: $title"
+if [[ "$title" =~ catchsim\ report:\ ([0-9]+)\ of\ ([0-9]+)\ images\ loaded ]] &&
+   [[ ${BASH_REMATCH[1]} == "${BASH_REMATCH[2]}" && ${BASH_REMATCH[2]} == "$written" && $written -ge 6 ]]; then
+  echo "report: all $written images load in $("$browser" --version 2>/dev/null)"
+  exit 0
+fi
+echo "FAIL: expected all $written images to load, got '$title'"
+exit 1

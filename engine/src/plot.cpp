@@ -258,6 +258,10 @@ bool clip_segment(double& ax, double& ay, double& bx, double& by, double xmin, d
   double nax = ax, nay = ay, nbx = bx, nby = by;
   if (e0 >= 0) at(t0, e0, nax, nay);
   if (e1 >= 0) at(t1, e1, nbx, nby);
+  // Rounding can let through a segment that only passes near the box (t0 == t1 == 1 for an end
+  // outside it): what is left must lie in the box.
+  auto inside = [&](double x, double y) { return x >= xmin && x <= xmax && y >= ymin && y <= ymax; };
+  if (!inside(nax, nay) || !inside(nbx, nby)) return false;
   ax = nax;
   ay = nay;
   bx = nbx;
@@ -291,12 +295,12 @@ class Mask {
     const int px1 = std::min(r_.x1 - 1, static_cast<int>(std::ceil(std::max(ax, bx) + m)));
     const int py0 = std::max(r_.y0, static_cast<int>(std::floor(std::min(ay, by) - m)));
     const int py1 = std::min(r_.y1 - 1, static_cast<int>(std::ceil(std::max(ay, by) + m)));
-    const double len = std::sqrt(len2);
+    const double len = std::sqrt(len2), reach2 = (hw + 0.5) * (hw + 0.5);
     auto cover = [&](int px, int py) {
       const double qx = px + 0.5 - ax, qy = py + 0.5 - ay;
       const double t = std::clamp((qx * dx + qy * dy) / len2, 0.0, 1.0);
-      const double ex = qx - t * dx, ey = qy - t * dy;
-      put(px, py, hw + 0.5 - std::sqrt(ex * ex + ey * ey));
+      const double ex = qx - t * dx, ey = qy - t * dy, d2 = ex * ex + ey * ey;
+      if (d2 < reach2) put(px, py, hw + 0.5 - std::sqrt(d2));
     };
     if (std::fabs(dy) > std::fabs(dx)) {
       const double e = (hw + 1.5) * len / std::fabs(dy) + m;
@@ -325,8 +329,12 @@ class Mask {
     const int px1 = std::min(r_.x1 - 1, static_cast<int>(std::ceil(cx + m)));
     const int py0 = std::max(r_.y0, static_cast<int>(std::floor(cy - m)));
     const int py1 = std::min(r_.y1 - 1, static_cast<int>(std::ceil(cy + m)));
+    const double reach2 = (radius + 0.5) * (radius + 0.5);
     for (int py = py0; py <= py1; ++py)
-      for (int px = px0; px <= px1; ++px) put(px, py, radius + 0.5 - std::hypot(px + 0.5 - cx, py + 0.5 - cy));
+      for (int px = px0; px <= px1; ++px) {
+        const double ex = px + 0.5 - cx, ey = py + 0.5 - cy, d2 = ex * ex + ey * ey;
+        if (d2 < reach2) put(px, py, radius + 0.5 - std::sqrt(d2));
+      }
   }
 
   void composite(Image& img, Rgb color, double alpha = 1.0) const {
@@ -478,8 +486,9 @@ std::string format_tick(double v, double step, double maxabs) {
   char buf[64];
   if (maxabs >= 1e6 || step < 1e-4) {
     const double mag = std::floor(std::log10(std::max(maxabs, step))) - std::floor(std::log10(step));
-    const int digits = static_cast<int>(std::clamp(mag, 0.0, 14.0)) + 1;
-    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+    const int decimals = static_cast<int>(std::clamp(mag, 0.0, 14.0));
+    if (v == 0.0) return "0";
+    std::snprintf(buf, sizeof buf, "%.*e", decimals, v);
     return compact_exponent(buf);
   }
   const int decimals = std::clamp(static_cast<int>(-std::floor(std::log10(step) + 1e-9)), 0, 12);
@@ -574,9 +583,11 @@ Axis log_axis(double lo, double hi, int pixels, const std::function<int(const st
     return a;
   }
   const double vlo = std::pow(10.0, lo), vhi = std::pow(10.0, hi);
-  // Linear ticks in value space are unevenly spaced on the log axis; require the densest end to fit.
-  const double px_per_value_max = pixels / (std::log10(vhi) - std::log10(vlo)) / (vlo * std::log(10.0));
-  Axis lin = linear_axis(vlo, vhi, std::max(1, static_cast<int>((vhi - vlo) * px_per_value_max)), 60.0, false, room);
+  if (!(vlo > 0.0) || !std::isfinite(vhi) || !(vhi > vlo)) return a;
+  // Linear ticks in value space are unevenly spaced on the log axis (densest at the low end):
+  // space them as if the whole axis were as dense as that end.
+  const double as_linear = pixels * (std::pow(10.0, span) - 1.0) / (span * std::log(10.0));
+  Axis lin = linear_axis(vlo, vhi, static_cast<int>(std::clamp(as_linear, 1.0, 1e6)), 60.0, false, room);
   for (const Tick& t : lin.major)
     if (t.value > 0.0) a.major.push_back({std::log10(t.value), t.label});
   return a;
@@ -588,9 +599,11 @@ std::pair<double, double> usable_range(double lo, double hi) {
   if (lo > hi) std::swap(lo, hi);
   lo = std::max(lo, -1e300);
   hi = std::min(hi, 1e300);
-  if (hi - lo <= 1e-12 * std::max(1.0, std::max(std::fabs(lo), std::fabs(hi)))) {
-    const double c = 0.5 * (lo + hi), h = c == 0.0 ? 1.0 : std::fabs(c) * 0.1;
-    return {c - h, c + h};
+  // All equal (to within rounding, or a span too small to label): +-10% around the value, or
+  // +-1 around one that is (nearly) zero.
+  if (hi - lo <= 1e-12 * std::max(std::fabs(lo), std::fabs(hi)) || hi - lo < 1e-200) {
+    const double c = 0.5 * lo + 0.5 * hi, h = std::fabs(c) * 0.1;
+    return h < 1e-200 ? std::pair{c - 1.0, c + 1.0} : std::pair{c - h, c + h};
   }
   return {lo, hi};
 }
@@ -1096,6 +1109,7 @@ Image histogram(const std::string& title, const std::string& x_label,
       }
   std::pair<double, double> xr = std::isfinite(lo) ? usable_range(lo, hi) : std::pair{0.0, 1.0};
   if (std::isfinite(lo) && lo == hi) xr = log_x ? std::pair{lo - 0.5, hi + 0.5} : usable_range(lo, hi);
+  if (log_x) xr = {std::clamp(xr.first, -300.0, 299.0), std::clamp(xr.second, -299.0, 300.0)};
   std::vector<std::vector<int>> counts(groups.size(), std::vector<int>(static_cast<std::size_t>(nb), 0));
   std::vector<int> totals(groups.size(), 0);
   int max_count = 0;

@@ -20,7 +20,7 @@ Rgb palette(int i);
 struct Series {
   std::string label;  ///< shown in the legend; empty leaves the series out of it
   std::vector<double> x, y;  ///< the shorter length is used; a non-finite x or y breaks a line
-  Rgb color;
+  Rgb color;  ///< no automatic coloring: pick from palette(i)
   enum class Style { Line, Points, DashedLine } style = Style::Line;
   double width = 1.5;  ///< line width in pixels; Points are discs of radius 1.5 * width
 };

@@ -1,5 +1,6 @@
 #include "catchsim/engine/campaign.hpp"
 
+#include "catchsim/engine/plot.hpp"
 #include "catchsim/engine/recorder.hpp"
 #include "catchsim/engine/thumbnail.hpp"
 
@@ -376,11 +377,12 @@ std::string thumbnail_path(const std::string& out_dir, int index, const std::str
 }
 
 void write_contact_sheet(const std::vector<TrialRecord>& records, const std::string& out_dir) {
-  std::vector<std::string> failed;
+  std::vector<std::pair<std::string, std::string>> failed;  // thumbnail, label
   for (const TrialRecord& r : records) {
     const std::string path = thumbnail_path(out_dir, r.index, r.planner);
     std::error_code ec;
-    if (r.outcome != "caught" && fs::exists(path, ec)) failed.push_back(path);
+    if (r.outcome != "caught" && fs::exists(path, ec))
+      failed.push_back({path, "#" + std::to_string(r.index) + " " + r.planner + ": " + r.outcome});
   }
   std::sort(failed.begin(), failed.end());
   if (failed.empty()) return;
@@ -389,9 +391,11 @@ void write_contact_sheet(const std::vector<TrialRecord>& records, const std::str
   const int n = static_cast<int>(std::min(failed.size(), kMax));
   const int rows = (n + kColumns - 1) / kColumns, cols = std::min(n, kColumns);
   Image sheet(cols * (kW + kGap) + kGap, rows * (kH + kGap) + kGap, {60, 60, 60});
-  for (int i = 0; i < n; ++i)
-    sheet.blit(read_png(failed[static_cast<std::size_t>(i)]), kGap + (i % kColumns) * (kW + kGap),
-               kGap + (i / kColumns) * (kH + kGap));
+  for (int i = 0; i < n; ++i) {
+    const int x = kGap + (i % kColumns) * (kW + kGap), y = kGap + (i / kColumns) * (kH + kGap);
+    sheet.blit(read_png(failed[static_cast<std::size_t>(i)].first), x, y);
+    draw_text(sheet, x + 6, y + 5, failed[static_cast<std::size_t>(i)].second, {30, 30, 30});
+  }
   write_png(sheet, (fs::path(out_dir) / "failures.png").string());
 }
 

@@ -5,10 +5,12 @@
 #include "catchsim/engine/bench_replay.hpp"
 #include "catchsim/engine/bench_trial.hpp"
 #include "catchsim/engine/campaign.hpp"
+#include "catchsim/engine/mesh.hpp"
 #include "catchsim/engine/recorder.hpp"
 #include "catchsim/engine/replay_tools.hpp"
 #include "catchsim/engine/report.hpp"
 #include "catchsim/engine/thumbnail.hpp"
+#include "catchsim/engine/trial_io.hpp"
 #include "catchsim/engine/throws.hpp"
 #include "catchsim/engine/trial.hpp"
 #include "catchsim/planners/planner.hpp"
@@ -116,6 +118,39 @@ void print_trial(const catchsim::TrialResult& r, const catchsim::Throw& t, const
   std::printf("planner compute: mean %.3f ms, max %.3f ms (measured; the loop models %.1f ms)\n", r.mean_plan_ms,
               r.max_plan_ms, 1e3 * c.plan_latency);
   std::printf("arm tracking error: max %.4f rad; trial ended at %.3f s\n", r.max_tracking_error, r.end_time);
+}
+
+/// Validates one input file by its kind (extension, and for JSON the fields it has); returns the
+/// kind, or throws InputError naming the file and the problem.
+std::string check_file(const std::string& path, const catchsim::RobotModel& model) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  if (ext == ".urdf") {
+    const catchsim::RobotDescription d = catchsim::load_robot_description(path);
+    return "URDF, " + std::to_string(d.links.size()) + " links, " + std::to_string(d.joints.size()) + " joints";
+  }
+  if (ext == ".mcap") {
+    const catchsim::replay::Replay r = catchsim::replay::read(path);
+    (void)catchsim::trial_config_from_json(r.header.config_json, path + ": catchsim.header config");
+    return "replay, " + std::to_string(r.states.size()) + " state samples";
+  }
+  if (ext == ".json") {
+    std::ifstream in(path);
+    if (!in) throw catchsim::InputError(path + ": cannot open");
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(in);
+    } catch (const nlohmann::json::exception& e) {
+      throw catchsim::InputError(path + ": malformed JSON: " + e.what());
+    }
+    if (!j.is_object()) throw catchsim::InputError(path + ": must be a JSON object");
+    if (j.contains("ur10_dh")) return (void)catchsim::load_robot_model(path), "robot model";
+    if (j.contains("release") || j.contains("kind"))
+      return (void)catchsim::load_throw_distribution(path, model), "throw distribution";
+    if (j.contains("radius") && j.contains("mass")) return (void)catchsim::load_ball_params(path), "ball";
+    throw catchsim::InputError(path + ": not a config catchsim knows (robot model, throw distribution or ball)");
+  }
+  const catchsim::Mesh m = catchsim::load_mesh(path);
+  return "mesh, " + std::to_string(m.indices.size() / 3) + " triangles";
 }
 
 /// The estimator assumes the sensor's noise; the floor keeps its filter well posed for a
@@ -300,6 +335,12 @@ int main(int argc, char** argv) {
   cmd_thumbnail->add_option("--width", thumbnail_width, "pixels")->check(CLI::Range(16, 4096))->capture_default_str();
   cmd_thumbnail->add_option("--height", thumbnail_height, "pixels")->check(CLI::Range(16, 4096))->capture_default_str();
 
+  std::vector<std::string> check_files;
+  auto* cmd_check = app.add_subcommand(
+      "check", "Validate input files without running anything: URDFs (with their meshes), meshes (.obj .stl .dae), "
+               "robot models, throw distributions and ball files (.json), replays (.mcap). Exit 2 at the first bad one.");
+  cmd_check->add_option("FILE", check_files, "files to check")->required();
+
   std::string report_dir;
   auto* cmd_report = app.add_subcommand(
       "report", "Write DIR/report.html for a campaign: summary table, the throws in 3D, success against speed and "
@@ -336,6 +377,15 @@ int main(int argc, char** argv) {
   cmd_bench_trial->add_option("--trials", bench_trials, "nominal throws to run")->capture_default_str();
   cmd_bench_trial->add_option("--planner", bench_trial_planner, "planner spec")->capture_default_str();
 
+  // CLI11 would only say that a subcommand is required.
+  if (argc > 1 && argv[1][0] != '-') {
+    bool known = false;
+    for (const CLI::App* sub : app.get_subcommands({})) known = known || sub->get_name() == argv[1];
+    if (!known) {
+      std::cerr << "catchsim: error: unknown command '" << argv[1] << "' (catchsim --help lists them)\n";
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -371,6 +421,12 @@ int main(int argc, char** argv) {
       c.cup = catchsim::load_cup_geometry(links_path);
       const catchsim::RobotDescription description = catchsim::load_robot_description(urdf_path);
       catchsim::print_bench_trial(catchsim::run_bench_trial(model, description, c, bench_trials), c, std::cout);
+    }
+    if (cmd_check->parsed()) {
+      for (const std::string& f : check_files) {
+        const std::string kind = check_file(f, model);
+        std::cout << "ok: " << f << " (" << kind << ")\n";
+      }
     }
     if (cmd_report->parsed()) {
       const catchsim::ReportSummary rep = catchsim::write_campaign_report(report_dir, assets_dir());

@@ -33,7 +33,10 @@ Mesh load_mesh(const std::string& path, const MeshLimits& limits) {
       path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_GenSmoothNormals |
                 aiProcess_ValidateDataStructure | aiProcess_FindInvalidData | aiProcess_PreTransformVertices);
   if (scene == nullptr || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0 || scene->mNumMeshes == 0)
-    throw InputError(path + ": cannot load mesh: " + importer.GetErrorString());
+    throw InputError(path + ": cannot load mesh: " + importer.GetErrorString() +
+                     (std::string(importer.GetErrorString()).find("No meshes remaining") != std::string::npos
+                          ? " (every mesh was invalid: non-finite vertices or degenerate faces)"
+                          : ""));
 
   Mesh out;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {

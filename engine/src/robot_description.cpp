@@ -8,12 +8,15 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <deque>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <set>
 #include <sstream>
 
 namespace catchsim {
@@ -146,6 +149,37 @@ int RobotDescription::joint_index(const std::string& name) const {
   return -1;
 }
 
+namespace {
+
+/// urdfdom reads a number beyond double range (1e999) as 0 without a word; find such numbers first.
+void reject_out_of_range_numbers(const std::string& xml, const std::string& path) {
+  int line = 1;
+  for (std::size_t i = 0; i < xml.size(); ++i) {
+    if (xml[i] == '\n') ++line;
+    const bool starts = std::isdigit(static_cast<unsigned char>(xml[i])) &&
+                        (i == 0 || !(std::isalnum(static_cast<unsigned char>(xml[i - 1])) || xml[i - 1] == '.' ||
+                                     xml[i - 1] == '_'));
+    if (!starts) continue;
+    std::size_t j = i;
+    while (j < xml.size() && (std::isdigit(static_cast<unsigned char>(xml[j])) || xml[j] == '.')) ++j;
+    if (j + 1 < xml.size() && (xml[j] == 'e' || xml[j] == 'E')) {
+      std::size_t k = j + 1;
+      if (k < xml.size() && (xml[k] == '+' || xml[k] == '-')) ++k;
+      if (k < xml.size() && std::isdigit(static_cast<unsigned char>(xml[k]))) {
+        while (k < xml.size() && std::isdigit(static_cast<unsigned char>(xml[k]))) ++k;
+        const std::string token = xml.substr(i, k - i);
+        if (!std::isfinite(std::strtod(token.c_str(), nullptr)))
+          throw InputError(path + ": line " + std::to_string(line) + ": number " + token + " is beyond double range");
+        i = k - 1;
+        continue;
+      }
+    }
+    i = j - 1;
+  }
+}
+
+}  // namespace
+
 RobotDescription load_robot_description(const std::string& path, const DescriptionLimits& limits) {
   namespace fs = std::filesystem;
   std::error_code ec;
@@ -166,6 +200,7 @@ RobotDescription parse_robot_description(const std::string& xml, const std::stri
   if (xml.size() > limits.max_file_bytes)
     throw InputError(path + ": URDF is " + std::to_string(xml.size()) + " bytes, over the cap of " +
                      std::to_string(limits.max_file_bytes));
+  reject_out_of_range_numbers(xml, path);
   urdf::ModelInterfaceSharedPtr model;
   std::string messages;
   {
@@ -189,8 +224,10 @@ RobotDescription parse_robot_description(const std::string& xml, const std::stri
     val.fail("robot", std::to_string(model->links_.size()) + " links, over the cap of " +
                           std::to_string(limits.max_links));
 
-  // Breadth-first from the root, so that every parent precedes its children.
+  // Breadth-first from the root, so that every parent precedes its children. A link reached twice
+  // closes a loop (urdfdom accepts some loops and lists the link as a child twice over).
   std::deque<urdf::LinkConstSharedPtr> queue{root};
+  std::set<std::string> reached{root->name};
   while (!queue.empty()) {
     const urdf::LinkConstSharedPtr link = queue.front();
     queue.pop_front();
@@ -254,7 +291,11 @@ RobotDescription parse_robot_description(const std::string& xml, const std::stri
       d.joints.push_back(J);
     }
     d.links.push_back(std::move(L));
-    for (const urdf::LinkSharedPtr& child : link->child_links) queue.push_back(child);
+    for (const urdf::LinkSharedPtr& child : link->child_links) {
+      if (!reached.insert(child->name).second)
+        val.fail("link '" + child->name + "'", "is reached twice from the root: the joints form a loop");
+      queue.push_back(child);
+    }
   }
   if (d.links.size() != model->links_.size())
     val.fail("robot", "only " + std::to_string(d.links.size()) + " of " + std::to_string(model->links_.size()) +

@@ -1,0 +1,108 @@
+#!/usr/bin/env bash
+# The bad-input corpus: every file in tests/bad_inputs/expected.tsv, replay files damaged in ten
+# ways, oversized files, and bad command lines. Each must exit 2 with a message naming the file and
+# what is wrong, within 30 s, and never crash.
+# Usage: bad_inputs_test.sh CATCHSIM_BINARY GOLDEN_REPLAY
+set -u
+bin=$(realpath "$1")
+golden=$(realpath "$2")
+here=$(cd "$(dirname "$0")" && pwd)
+corpus=$here/bad_inputs
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+tried=0
+fails=0
+
+# check CODE FILE_IN_MESSAGE PATTERN -- command...
+check() {
+  local code=$1 name=$2 pattern=$3
+  shift 4
+  local out rc
+  out=$(timeout 30 "$@" 2>&1)
+  rc=$?
+  tried=$((tried + 1))
+  if [[ $rc -ne $code ]] || ! grep -qF -- "$name" <<<"$out" || ! grep -qE -- "$pattern" <<<"$out"; then
+    echo "FAIL: $* -> exit $rc (want $code), message must name '$name' and match /$pattern/:"
+    sed 's/^/    /' <<<"$out" | head -5
+    fails=$((fails + 1))
+  fi
+}
+
+# The committed corpus.
+cd "$corpus" || exit 1
+while IFS=$'\t' read -r file pattern; do
+  [[ -z "$file" || "$file" == \#* ]] && continue
+  check 2 "$file" "$pattern" -- "$bin" check "$file"
+done <"$corpus/expected.tsv"
+
+# Oversized inputs, made here rather than committed: a 200 MB mesh (sparse) and a 5 MB URDF.
+truncate -s 200M "$tmp/huge.obj"
+check 2 "huge.obj" "over the cap|too large|exceeds" -- "$bin" check "$tmp/huge.obj"
+printf '<robot name="%s"/>\n' "$(head -c 5000000 /dev/zero | tr '\0' 'x')" >"$tmp/huge.urdf"
+check 2 "huge.urdf" "over the cap" -- "$bin" check "$tmp/huge.urdf"
+sed -e "s|meshes/cup.obj|$tmp/huge.obj|" -e "s|\"meshes/|\"$here/../assets/robot/meshes/|g" \
+  "$here/../assets/robot/ur10_ridgeback.urdf" >"$tmp/huge_mesh.urdf"
+check 2 "huge.obj" "over the cap|too large|exceeds" -- "$bin" check "$tmp/huge_mesh.urdf"
+
+# Replay files damaged in ten ways (python3 does the byte surgery on a golden replay).
+python3 - "$golden" "$tmp" <<'PY' || { echo "FAIL: could not make the damaged replays"; exit 1; }
+import struct, sys, zlib
+src, out = sys.argv[1], sys.argv[2]
+b = open(src, "rb").read()
+def put(name, data): open(f"{out}/{name}", "wb").write(data)
+# Walk the top-level records to find the first chunk and the Data End record.
+pos, chunk, data_end, meta = 8, None, None, None
+while pos + 9 <= len(b):
+    op = b[pos]; n = struct.unpack_from("<Q", b, pos + 1)[0]
+    if op == 0x06 and chunk is None: chunk = (pos, n)
+    if op == 0x0C and meta is None: meta = (pos, n)
+    if op == 0x0F: data_end = pos; break
+    pos += 9 + n
+put("empty.mcap", b"")
+put("cut_in_magic.mcap", b[:5])
+put("cut_in_header.mcap", b[:20])
+put("cut_in_chunk.mcap", b[:chunk[0] + chunk[1] // 2])
+put("cut_in_summary.mcap", b[:len(b) - 30])
+put("wrong_magic.mcap", b"\x89MCAX0\r\n" + b[8:])
+put("mcap_version_1.mcap", b[:5] + b"1" + b[6:])
+flip = bytearray(b); flip[chunk[0] + chunk[1] // 2] ^= 0x40; put("flipped_chunk_byte.mcap", bytes(flip))
+put("trailing_garbage.mcap", b + b"garbage")
+# A replay format version this build does not know, with the data section CRC made right again.
+v = bytearray(b)
+k = v.find(b"format_version", meta[0])
+v[k + len("format_version") + 4] = ord("9")
+struct.pack_into("<I", v, data_end + 9, zlib.crc32(bytes(v[:data_end])))
+put("format_version_9.mcap", bytes(v))
+PY
+check 2 "empty.mcap" "offset 0: not an MCAP file \(bad magic\)" -- "$bin" replay "$tmp/empty.mcap"
+check 2 "cut_in_magic.mcap" "bad magic" -- "$bin" replay "$tmp/cut_in_magic.mcap"
+check 2 "cut_in_header.mcap" "offset 8: truncated Header record" -- "$bin" replay "$tmp/cut_in_header.mcap"
+check 2 "cut_in_chunk.mcap" "offset [0-9]+: truncated Chunk record" -- "$bin" replay "$tmp/cut_in_chunk.mcap"
+check 2 "cut_in_summary.mcap" "offset [0-9]+: truncated" -- "$bin" replay "$tmp/cut_in_summary.mcap"
+check 2 "wrong_magic.mcap" "bad magic" -- "$bin" replay "$tmp/wrong_magic.mcap"
+check 2 "mcap_version_1.mcap" "unsupported MCAP major version '1'" -- "$bin" replay "$tmp/mcap_version_1.mcap"
+check 2 "flipped_chunk_byte.mcap" "Chunk record: (CRC mismatch|zstd data is damaged)" -- "$bin" replay "$tmp/flipped_chunk_byte.mcap"
+check 2 "trailing_garbage.mcap" "followed by the closing magic and nothing else" -- "$bin" replay "$tmp/trailing_garbage.mcap"
+check 2 "format_version_9.mcap" "unknown format_version 9 \(this catchsim reads 1\)" -- "$bin" replay "$tmp/format_version_9.mcap"
+# --salvage reads what is intact of the cut one.
+out=$("$bin" replay "$tmp/cut_in_summary.mcap" --info --salvage 2>&1)
+tried=$((tried + 1))
+grep -q "salvaged" <<<"$out" || { echo "FAIL: --salvage did not read the cut file: $out"; fails=$((fails + 1)); }
+
+# Bad command lines: exit 2 and say what is wrong.
+check 2 "bogus" "unknown command 'bogus'" -- "$bin" bogus
+check 2 "--throws" "throws" -- "$bin" campaign --throws abc
+check 2 "--jobs" "jobs must be >= 0, got -1" -- "$bin" campaign --jobs -1 --out "$tmp/j"
+check 2 "--shard" "expected I/N with 0 <= I < N" -- "$bin" campaign --shard 3/2 --out "$tmp/s"
+check 2 "ds(0.1)" "ds\(0.1\)" -- "$bin" run --planner "ds(0.1)"
+check 2 "noise_sigma" "noise_sigma must be finite and >= 0, got -1" -- "$bin" run --noise -1
+check 2 "--throw" "expected 6 comma-separated values" -- "$bin" run --throw 1,2,3
+check 2 "--width" "width" -- "$bin" thumbnail "$golden" --width 0
+check 2 "estimator: model" "model must be parabola or drag, got 'kalman'" -- "$bin" campaign --estimator kalman --out "$tmp/e"
+check 2 "nan" "nan' is not a finite number" -- "$bin" run --mocap-bias nan,0,0
+check 2 "unknown throw distribution" "unknown throw distribution 'nowhere'" -- "$bin" campaign --distribution nowhere --out "$tmp/d"
+mkdir -p "$tmp/ro" && touch "$tmp/ro/results.jsonl"
+check 2 "results.jsonl" "exists: pass --resume" -- "$bin" campaign --throws 2 --out "$tmp/ro"
+
+echo "bad inputs: $tried tried, $((tried - fails)) rejected with the expected message, $fails wrong"
+[[ $fails -eq 0 ]]

@@ -29,6 +29,9 @@ set_tests_properties(slurm_job_array PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
 add_test(NAME bad_inputs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs_test.sh $<TARGET_FILE:catchsim>
          ${PROJECT_SOURCE_DIR}/replays/golden/ds_nominal_caught.mcap)
 set_tests_properties(bad_inputs PROPERTIES TIMEOUT 900)
+# The CI-sized soak (200 throws); the full one is a documented benchmark command (README).
+add_test(NAME faults_and_soak COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/faults_test.sh $<TARGET_FILE:catchsim> 200)
+set_tests_properties(faults_and_soak PROPERTIES TIMEOUT 1200 RUN_SERIAL TRUE)
 add_test(NAME report_in_chromium COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_test.sh $<TARGET_FILE:catchsim>)
 set_tests_properties(report_in_chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 

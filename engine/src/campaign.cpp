@@ -6,15 +6,20 @@
 
 #include "catchsim/planners/planner.hpp"
 
+#include <fcntl.h>
 #include <nlohmann/json.hpp>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cctype>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
@@ -29,6 +34,27 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+
+/// One campaign per output directory at a time: two writing one results.jsonl would run trials
+/// twice. An flock, so a killed campaign leaves no stale lock behind.
+class DirectoryLock {
+ public:
+  explicit DirectoryLock(const fs::path& dir) {
+    const std::string path = (dir / ".lock").string();
+    fd_ = ::open(path.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw InputError(path + ": cannot create the campaign lock: " + std::strerror(errno));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      ::close(fd_);
+      throw InputError(dir.string() + ": another catchsim campaign is running in this directory");
+    }
+  }
+  ~DirectoryLock() { ::close(fd_); }
+  DirectoryLock(const DirectoryLock&) = delete;
+  DirectoryLock& operator=(const DirectoryLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
 
 json manifest_of(const ThrowDistribution& d, const CampaignConfig& c) {
   return {{"format", "catchsim-campaign-1"},
@@ -171,6 +197,7 @@ CampaignSummary run_campaign(const RobotModel& model, const RobotDescription& de
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw InputError(dir.string() + ": cannot create the output directory: " + ec.message());
+  const DirectoryLock dir_lock(dir);
   std::set<std::pair<int, std::string>> done;
   if (fs::exists(results_path)) {
     if (!config.resume)

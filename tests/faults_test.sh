@@ -1,0 +1,144 @@
+#!/usr/bin/env bash
+# Load and faults while a campaign runs. A soak campaign with its memory sampled; then a full disk,
+# the results file made read-only, a second campaign in the same directory, and SIGKILL, each while trials are being written. Every
+# fault must end with a clear message, and --resume must complete the campaign with exactly the
+# trials of an uninterrupted run: none lost, none twice, every line parsing.
+# Usage: faults_test.sh CATCHSIM_BINARY [SOAK_THROWS]
+set -u
+bin=$(realpath "$1")
+soak_throws=${2:-300}
+tmp=$(mktemp -d)
+mounts=()
+cleanup() {
+  for m in "${mounts[@]}"; do umount "$m" 2>/dev/null; done
+  chattr -R -i "$tmp" 2>/dev/null
+  rm -rf "$tmp"
+}
+trap cleanup EXIT
+fails=0
+faults=0
+fail() {
+  echo "FAIL: $*"
+  fails=$((fails + 1))
+}
+
+strip() { sed -E 's/"max_plan_ms":[^,]*,"mean_plan_ms":[^,]*,//' "$1" | sort; }
+parses() { python3 -c 'import json,sys; [json.loads(l) for l in open(sys.argv[1])]' "$1" 2>/dev/null; }
+# same_as_reference DIR: the campaign in DIR holds exactly the reference's trials.
+same_as_reference() {
+  parses "$1/results.jsonl" || { fail "$1/results.jsonl has a line that does not parse"; return 1; }
+  [[ "$(strip "$1/results.jsonl")" == "$(strip "$tmp/reference/results.jsonl")" ]] ||
+    { fail "$1 differs from the uninterrupted run ($(wc -l <"$1/results.jsonl") lines)"; return 1; }
+}
+
+# ---- Soak: memory sampled while it runs; every trial must end in a recorded outcome.
+"$bin" campaign --throws "$soak_throws" --jobs 2 --progress none --out "$tmp/soak" >/dev/null 2>"$tmp/soak.err" &
+pid=$!
+samples=()
+while kill -0 "$pid" 2>/dev/null; do
+  rss=$(awk '/VmRSS/ {print $2}' "/proc/$pid/status" 2>/dev/null)
+  [[ -n "$rss" ]] && samples+=("$rss")
+  sleep 0.2
+done
+wait "$pid" || fail "soak campaign exited $?: $(cat "$tmp/soak.err")"
+n=${#samples[@]}
+if ((n >= 4)); then
+  # Peak of the second half against the peak of the first: flat means no growth with trials.
+  first=0 second=0
+  for ((i = 0; i < n; i++)); do
+    v=${samples[$i]}
+    if ((i < n / 2)); then ((v > first)) && first=$v; else ((v > second)) && second=$v; fi
+  done
+  echo "soak: $soak_throws throws x 2 planners, $n memory samples, peak RSS first half $((first / 1024)) MB, second half $((second / 1024)) MB"
+  ((second <= first + first / 10 + 2048)) || fail "memory grew during the soak: $first kB -> $second kB"
+fi
+lines=$(wc -l <"$tmp/soak/results.jsonl")
+((lines == 2 * soak_throws)) || fail "soak: $lines results, expected $((2 * soak_throws))"
+python3 - "$tmp/soak/results.jsonl" <<'PY' || fail "soak: a trial without a recorded outcome"
+import json, sys
+known = {"caught", "no_plan", "late", "hit_rim", "bounced_out", "missed", "numerical_failure"}
+rows = [json.loads(l) for l in open(sys.argv[1])]
+bad = [r for r in rows if r["outcome"] not in known]
+sys.exit(1 if bad else 0)
+PY
+
+# ---- The uninterrupted run every fault is compared with.
+campaign() { "$bin" campaign --throws 60 --planner ds --jobs 2 --progress none "$@"; }
+campaign --out "$tmp/reference" >/dev/null 2>&1 || fail "reference campaign failed"
+
+# ---- A full disk: a 24 KB tmpfs where the mount is allowed, else a 24 KB file-size limit.
+mkdir -p "$tmp/full"
+if mount -t tmpfs -o size=24k tmpfs "$tmp/full" 2>/dev/null; then
+  mounts+=("$tmp/full")
+  kind="a 24 KB tmpfs"
+  out=$(campaign --out "$tmp/full/c" 2>&1)
+  rc=$?
+  mount -o remount,size=4m "$tmp/full"
+else
+  kind="a 24 KB file-size limit (ulimit -f)"
+  out=$(bash -c "ulimit -f 24; trap '' XFSZ; exec '$bin' campaign --throws 60 --planner ds --jobs 2 --progress none --out '$tmp/full/c'" 2>&1)
+  rc=$?
+fi
+faults=$((faults + 1))
+if [[ $rc -ne 2 ]] || ! grep -qE "write failed|No space|cannot write" <<<"$out"; then
+  fail "full disk ($kind): exit $rc, message: $out"
+fi
+campaign --out "$tmp/full/c" --resume >/dev/null 2>&1 || fail "resume after the full disk failed"
+same_as_reference "$tmp/full/c" && echo "full disk ($kind): '${out##*error: }' -> resumed, identical to the uninterrupted run"
+
+# ---- The results file made read-only mid-run. Root writes through file modes, so the file is made
+# immutable (chattr +i), which stops even an open descriptor, where the file system allows it.
+# wait_lines FILE N: until FILE holds N lines (at most 5 s).
+wait_lines() {
+  for _ in $(seq 1 100); do
+    [[ -s "$1" ]] && (($(wc -l <"$1") >= $2)) && return 0
+    sleep 0.05
+  done
+}
+mkdir -p "$tmp/ro"
+"$bin" campaign --throws 60 --planner ds --jobs 2 --progress none --out "$tmp/ro" >"$tmp/ro.out" 2>&1 &
+pid=$!
+wait_lines "$tmp/ro/results.jsonl" 5
+if chattr +i "$tmp/ro/results.jsonl" 2>/dev/null; then
+  wait "$pid"
+  rc=$?
+  chattr -i "$tmp/ro/results.jsonl"
+  faults=$((faults + 1))
+  if [[ $rc -eq 0 ]]; then
+    echo "read-only: the campaign finished before the file was made read-only; nothing to check"
+  elif [[ $rc -ne 2 ]] || ! grep -q "write failed" "$tmp/ro.out"; then
+    fail "read-only results file: exit $rc, message: $(cat "$tmp/ro.out")"
+  fi
+  campaign --out "$tmp/ro" --resume >/dev/null 2>&1 || fail "resume after read-only failed"
+  same_as_reference "$tmp/ro" &&
+    echo "read-only results file: '$(sed -n 's/.*error: //p' "$tmp/ro.out" | head -c 100)...' -> resumed, identical"
+else
+  wait "$pid"
+  echo "read-only results file: skipped (chattr +i is not supported here)"
+fi
+
+# ---- A second campaign in the same directory is refused while the first runs.
+"$bin" campaign --throws 60 --planner ds --jobs 1 --progress none --out "$tmp/locked" >/dev/null 2>&1 &
+pid=$!
+wait_lines "$tmp/locked/results.jsonl" 1
+out=$("$bin" campaign --throws 60 --planner ds --jobs 1 --progress none --out "$tmp/locked" --resume 2>&1)
+rc=$?
+wait "$pid"
+faults=$((faults + 1))
+[[ $rc -eq 2 ]] && grep -q "another catchsim campaign is running in this directory" <<<"$out" ||
+  fail "a concurrent campaign in the same directory was not refused: exit $rc: $out"
+same_as_reference "$tmp/locked" && echo "concurrent campaign in the same directory: refused; the first completed intact"
+
+# ---- SIGKILL mid-run.
+"$bin" campaign --throws 60 --planner ds --jobs 2 --progress none --out "$tmp/killed" >/dev/null 2>&1 &
+pid=$!
+wait_lines "$tmp/killed/results.jsonl" 5
+kill -9 "$pid" 2>/dev/null
+wait "$pid" 2>/dev/null
+faults=$((faults + 1))
+done_before=$(wc -l <"$tmp/killed/results.jsonl")
+campaign --out "$tmp/killed" --resume >/dev/null 2>&1 || fail "resume after SIGKILL failed"
+same_as_reference "$tmp/killed" && echo "SIGKILL after $done_before trials -> resumed, identical"
+
+echo "faults: $faults injected, $fails failures; soak $soak_throws throws"
+[[ $fails -eq 0 ]]

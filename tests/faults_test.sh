@@ -6,7 +6,8 @@
 # Usage: faults_test.sh CATCHSIM_BINARY [SOAK_THROWS]
 set -u
 bin=$(realpath "$1")
-soak_throws=${2:-300}
+# CATCHSIM_SOAK_THROWS overrides the count (CI makes it smaller under the sanitizers).
+soak_throws=${CATCHSIM_SOAK_THROWS:-${2:-300}}
 tmp=$(mktemp -d)
 mounts=()
 cleanup() {

@@ -337,7 +337,7 @@ int main(int argc, char** argv) {
 
   std::vector<std::string> check_files;
   auto* cmd_check = app.add_subcommand(
-      "check", "Validate input files without running anything: URDFs (with their meshes), meshes (.obj .stl .dae), "
+      "check", "Validate input files without running anything: URDFs (with their meshes), meshes (.obj .stl), "
                "robot models, throw distributions and ball files (.json), replays (.mcap). Exit 2 at the first bad one.");
   cmd_check->add_option("FILE", check_files, "files to check")->required();
 

@@ -25,8 +25,9 @@ Mesh load_mesh(const std::string& path, const MeshLimits& limits) {
   std::string ext = fs::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
   // assimp's importers have a history of fuzzing crashes: accept only what the project ships.
-  if (ext != ".obj" && ext != ".stl" && ext != ".dae")
-    throw InputError(path + ": unsupported mesh format '" + ext + "' (supported: .obj, .stl, .dae)");
+  // Not COLLADA: fuzzing found inputs that crash assimp 5.2's importer for it (tests/fuzz/regressions/fuzz_mesh).
+  if (ext != ".obj" && ext != ".stl")
+    throw InputError(path + ": unsupported mesh format '" + ext + "' (supported: .obj, .stl)");
 
   Assimp::Importer importer;
   const aiScene* scene = importer.ReadFile(

@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "catchsim/engine/json_fields.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -16,6 +18,7 @@ namespace catchsim {
 namespace {
 
 using nlohmann::json;
+namespace jf = json_fields;
 
 /// Collects what verification compares, sampled exactly as the recorder samples.
 class StateCollector : public TrialObserver {
@@ -80,16 +83,16 @@ VerifyReport verify_replay(const replay::Replay& r, const std::string& mesh_dir,
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   rep.outcome = to_string(result.outcome);
   const json recorded = outcome_of(r);
-  rep.recorded_outcome = recorded.is_object() ? recorded.value("outcome", "") : "";
+  rep.recorded_outcome = jf::string(recorded, "outcome", "");
   rep.divergence = compare_states(r.states, now.states, rep.bitwise, rep.tolerance, rep.samples_compared, !r.complete);
   if (!rep.divergence && recorded.is_object()) {
     if (rep.recorded_outcome != rep.outcome) {
       rep.divergence = Divergence{result.end_time, "/catchsim/outcome", "outcome", rep.recorded_outcome, rep.outcome};
-    } else if (recorded.value("plans", -1) != result.plans) {
+    } else if (jf::integer(recorded, "plans", -1) != result.plans) {
       rep.divergence = Divergence{result.end_time, "/catchsim/outcome", "plans",
-                                  std::to_string(recorded.value("plans", -1)), std::to_string(result.plans)};
+                                  std::to_string(jf::integer(recorded, "plans", -1)), std::to_string(result.plans)};
     } else {
-      const double ct = recorded.value("catch_time", -1.0);
+      const double ct = jf::number(recorded, "catch_time", -1.0);
       if (rep.bitwise ? !same_bits(ct, result.catch_time) : std::abs(ct - result.catch_time) > rep.tolerance)
         rep.divergence = Divergence{result.end_time, "/catchsim/outcome", "catch_time", full(ct), full(result.catch_time)};
     }
@@ -131,20 +134,22 @@ void print_replay_info(const replay::Replay& r, std::ostream& out) {
   out << "  recorded by catchsim " << r.header.catchsim_version << "; " << r.header.fingerprint << "\n";
   out << "  planner " << r.header.planner << ", seed " << r.header.seed << ", index " << r.header.index;
   if (config.is_object())
-    out << ", estimator " << config["estimator"].value("model", "?") << ", noise "
-        << config["mocap"].value("noise_sigma", 0.0) << " m, drag " << (config["world"]["ball"].value("drag", false) ? "on" : "off")
-        << ", plan latency " << config.value("plan_latency", 0.0) << " s";
+    out << ", estimator " << jf::string(jf::object(config, "estimator"), "model", "?") << ", noise "
+        << jf::number(jf::object(config, "mocap"), "noise_sigma", 0.0) << " m, drag "
+        << (jf::boolean(jf::object(jf::object(config, "world"), "ball"), "drag", false) ? "on" : "off")
+        << ", plan latency " << jf::number(config, "plan_latency", 0.0) << " s";
   out << "\n";
-  if (t.is_object()) out << "  throw: p = " << t["p"].dump() << " m, v = " << t["v"].dump() << " m/s\n";
+  if (const json* p = jf::field(t, "p"), *v = jf::field(t, "v"); p != nullptr && v != nullptr)
+    out << "  throw: p = " << p->dump() << " m, v = " << v->dump() << " m/s\n";
   int accepted = 0;
   double compute = 0.0, t_f = -1.0;
   for (const auto& [time, payload] : r.of(replay::Topic::Plan)) {
     const json p = json::parse(payload, nullptr, false);
     if (!p.is_object()) continue;
-    compute += p.value("compute_ms", 0.0);
-    if (p.value("accepted", false)) {
+    compute += jf::number(p, "compute_ms", 0.0);
+    if (jf::boolean(p, "accepted", false)) {
       ++accepted;
-      t_f = time + p.value("t_f", 0.0);
+      t_f = time + jf::number(p, "t_f", 0.0);
     }
   }
   const std::size_t calls = r.of(replay::Topic::Plan).size();
@@ -159,8 +164,8 @@ void print_replay_info(const replay::Replay& r, std::ostream& out) {
   const json o = outcome_of(r);
   if (o.is_object()) {
     std::snprintf(buf, sizeof buf, "  outcome: %s; closest approach %.1f mm at %.3f s; trial ended at %.3f s\n",
-                  o.value("outcome", "?").c_str(), 1e3 * o.value("closest_distance", -1.0), o.value("closest_time", -1.0),
-                  o.value("end_time", -1.0));
+                  jf::string(o, "outcome", "?").c_str(), 1e3 * jf::number(o, "closest_distance", -1.0),
+                  jf::number(o, "closest_time", -1.0), jf::number(o, "end_time", -1.0));
     out << buf;
   } else {
     out << "  outcome: not recorded (the file was cut short)\n";
@@ -174,8 +179,13 @@ bool diff_replays(const replay::Replay& a, const replay::Replay& b, std::ostream
   const json patch = json::diff(ca, cb);
   for (const json& op : patch) {
     same = false;
-    const std::string path = op.value("path", "");
-    const json va = ca.contains(json::json_pointer(path)) ? ca.at(json::json_pointer(path)) : json(nullptr);
+    const std::string path = jf::string(op, "path", "");
+    json va = nullptr;
+    try {
+      va = ca.at(json::json_pointer(path));
+    } catch (const json::exception&) {
+      // added in b: nothing in a
+    }
     out << "  config " << path << ": " << va.dump() << " -> " << op.value("value", json(nullptr)).dump() << "\n";
   }
   if (a.header.throw_json != b.header.throw_json) {
@@ -218,18 +228,22 @@ std::vector<GoldenCase> load_golden_cases(const std::string& path, const RobotMo
   for (std::size_t i = 0; i < root.size(); ++i) {
     const json& c = root[i];
     const std::string where = path + ": case " + std::to_string(i);
-    if (!c.is_object() || !c.contains("name") || !c["name"].is_string() || !c.contains("why"))
+    if (!c.is_object() || !c.contains("name") || !c["name"].is_string() || !c.contains("why") || !c["why"].is_string())
       throw InputError(where + ": needs \"name\" and \"why\"");
     GoldenCase g;
     g.name = c["name"].get<std::string>();
     g.why = c["why"].get<std::string>();
-    g.config_patch = c.value("config", json::object()).dump();
+    if (c.contains("config") && !c["config"].is_object()) throw InputError(where + ": \"config\" must be an object");
+    g.config_patch = jf::object(c, "config").dump();
     if (c.contains("throw")) {
       g.ball_throw = throw_from_json(c["throw"].dump(), where);
     } else if (c.contains("distribution")) {
+      if (!c["distribution"].is_string()) throw InputError(where + ": \"distribution\" must be a string");
       const ThrowDistribution d = find_throw_distribution(assets_dir, c["distribution"].get<std::string>(), model);
       const json patch = json::parse(g.config_patch);
-      g.ball_throw = resolve_throw(d, patch.value("seed", std::uint64_t{1}), patch.value("index", std::uint64_t{0})).release;
+      g.ball_throw = resolve_throw(d, static_cast<std::uint64_t>(jf::integer(patch, "seed", 1)),
+                                   static_cast<std::uint64_t>(jf::integer(patch, "index", 0)))
+                         .release;
     } else {
       g.ball_throw = nominal_throw(model);
     }

@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "catchsim/engine/json_fields.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -20,6 +22,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+namespace jf = json_fields;
 
 constexpr double kRadToDeg = 180.0 / kPi;
 
@@ -64,16 +67,18 @@ std::vector<Row> read_rows(const std::string& path) {
     const json j = json::parse(line, nullptr, false);
     if (!j.is_object() || !j.contains("throw")) continue;  // a torn last line
     Row r;
-    r.index = j.value("index", 0);
-    r.planner = j.value("planner", "");
-    r.outcome = j.value("outcome", "");
-    r.mean_plan_ms = j.value("mean_plan_ms", 0.0);
-    const json& t = j["throw"];
+    r.index = static_cast<int>(jf::integer(j, "index", -1));
+    r.planner = jf::string(j, "planner", "");
+    r.outcome = jf::string(j, "outcome", "");
+    r.mean_plan_ms = jf::number(j, "mean_plan_ms", 0.0);
+    const json& t = jf::object(j, "throw");
     for (int i = 0; i < 3; ++i) {
-      r.p[i] = t["p"][static_cast<std::size_t>(i)].get<double>();
-      r.v[i] = t["v"][static_cast<std::size_t>(i)].get<double>();
+      r.p[i] = jf::element(t, "p", static_cast<std::size_t>(i), std::nan(""));
+      r.v[i] = jf::element(t, "v", static_cast<std::size_t>(i), std::nan(""));
     }
-    r.flight_time = t.value("flight_time", 1.0);
+    r.flight_time = jf::number(t, "flight_time", 1.0);
+    if (r.index < 0 || r.planner.empty() || !r.p.allFinite() || !r.v.allFinite())
+      throw InputError(path + ": line " + std::to_string(rows.size() + 1) + " is not a trial record: " + line);
     rows.push_back(r);
   }
   return rows;
@@ -137,7 +142,10 @@ ReportSummary write_campaign_report(const std::string& dir, const std::string& a
   const json manifest = json::parse(mf, nullptr, false);
   if (manifest.is_discarded() || !manifest.contains("planners"))
     throw InputError((fs::path(dir) / "manifest.json").string() + ": missing or unreadable (not a campaign directory?)");
-  const std::vector<std::string> planners = manifest["planners"].get<std::vector<std::string>>();
+  std::vector<std::string> planners;
+  for (const json& p : manifest["planners"])
+    if (p.is_string()) planners.push_back(p.get<std::string>());
+  if (planners.empty()) throw InputError((fs::path(dir) / "manifest.json").string() + ": no planners");
   const std::vector<Row> rows = read_rows((fs::path(dir) / "results.jsonl").string());
   if (rows.empty()) throw InputError((fs::path(dir) / "results.jsonl").string() + ": no trials yet");
   const CampaignSummary summary = summarize_results(read_results((fs::path(dir) / "results.jsonl").string()), planners);
@@ -154,10 +162,11 @@ ReportSummary write_campaign_report(const std::string& dir, const std::string& a
       "th{background:#eef}td:first-child,th:first-child{text-align:left}figure{display:inline-block;margin:6px}"
       "figcaption{font-size:12px;color:#555}img{border:1px solid #ddd}</style></head><body>\n");
   add("<h1>catchsim campaign report</h1>\n<p>" + html_escape(dir) + ": distribution <b>" +
-      html_escape(manifest.value("distribution", "?")) + "</b>, " + std::to_string(summary.throws) + " throws, seed " +
-      std::to_string(manifest.value("seed", 0)) + ", drag " + (manifest.value("drag", false) ? "on" : "off") +
-      ", estimator " + html_escape(manifest.value("estimator", "parabola")) + ", mocap noise " +
-      fmt("%.4g", manifest["mocap"].value("noise_sigma", 0.0)) + " m.</p>\n");
+      html_escape(jf::string(manifest, "distribution", "?")) + "</b>, " + std::to_string(summary.throws) +
+      " throws, seed " + std::to_string(jf::integer(manifest, "seed", 0)) + ", drag " +
+      (jf::boolean(manifest, "drag", false) ? "on" : "off") + ", estimator " +
+      html_escape(jf::string(manifest, "estimator", "parabola")) + ", mocap noise " +
+      fmt("%.4g", jf::number(jf::object(manifest, "mocap"), "noise_sigma", 0.0)) + " m.</p>\n");
 
   // Summary table, with the paper's Table III beside it.
   add("<h2>Summary</h2>\n<table><tr><th>planner</th><th>trials</th><th>caught</th><th>95 % interval</th>"
@@ -304,8 +313,8 @@ ReportSummary write_campaign_report(const std::string& dir, const std::string& a
     const std::string rerun =
         fs::exists(replay_file, ec)
             ? "catchsim replay " + replay_file
-            : "catchsim run --distribution " + manifest.value("distribution", std::string("?")) + " --seed " +
-                  std::to_string(manifest.value("seed", 0)) + " --index " + std::to_string(r.index) + " --planner " +
+            : "catchsim run --distribution " + jf::string(manifest, "distribution", "?") + " --seed " +
+                  std::to_string(jf::integer(manifest, "seed", 0)) + " --index " + std::to_string(r.index) + " --planner " +
                   (r.planner.rfind("oracle:", 0) == 0 ? r.planner.substr(7) : r.planner);
     add("<figcaption>#" + std::to_string(r.index) + " " + html_escape(r.planner) + ": " + html_escape(r.outcome) +
         " &mdash; <code>" + html_escape(rerun) + "</code></figcaption></figure>\n");

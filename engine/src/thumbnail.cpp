@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "catchsim/engine/json_fields.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -15,6 +17,7 @@ namespace catchsim {
 namespace {
 
 using nlohmann::json;
+namespace jf = json_fields;
 
 /// Visual meshes are read once per process; campaigns render from several threads.
 std::shared_ptr<const Mesh> cached_mesh(const std::string& path) {
@@ -62,27 +65,31 @@ TrialTrace trace_of(const replay::Replay& r, const TrialConfig& config) {
   tr.states = r.states;
   for (const auto& [t, payload] : r.of(replay::Topic::Observation)) {
     const json o = json::parse(payload, nullptr, false);
-    if (o.is_object() && o.contains("p")) tr.observations.push_back({o.value("t_measured", t), vec3(o["p"])});
+    if (const json* p = jf::field(o, "p")) tr.observations.push_back({jf::number(o, "t_measured", t), vec3(*p)});
   }
   for (const auto& [t, payload] : r.of(replay::Topic::Estimate)) {
     const json e = json::parse(payload, nullptr, false);
-    if (!e.is_object() || !e.contains("fit") || !e["fit"].is_object()) continue;
+    const json& fit = jf::object(e, "fit");
+    if (fit.empty()) continue;
     BallParabola b;
-    b.a0 = vec3(e["fit"]["a0"]);
-    b.a1 = vec3(e["fit"]["a1"]);
-    b.a2 = vec3(e["fit"]["a2"]);
+    b.a0 = vec3(fit.value("a0", json()));
+    b.a1 = vec3(fit.value("a1", json()));
+    b.a2 = vec3(fit.value("a2", json()));
     tr.predictions.push_back({t, b});
   }
   for (const auto& [t, payload] : r.of(replay::Topic::Plan)) {
     const json p = json::parse(payload, nullptr, false);
-    if (!p.is_object() || !p.value("accepted", false) || !p["q_f"].is_array()) continue;
+    if (!jf::boolean(p, "accepted", false)) continue;
     JointVector q_f;
-    for (int k = 0; k < kDof; ++k) q_f[k] = p["q_f"][static_cast<std::size_t>(k)].get<double>();
+    for (int k = 0; k < kDof; ++k) {
+      q_f[k] = jf::element(p, "q_f", static_cast<std::size_t>(k), std::nan(""));
+      if (!std::isfinite(q_f[k])) throw InputError("replay: a plan's q_f is not 8 finite numbers: " + payload);
+    }
     tr.accepted_plans.push_back({t, q_f});
   }
   if (!r.of(replay::Topic::Outcome).empty()) {
     const json o = json::parse(r.of(replay::Topic::Outcome)[0].second, nullptr, false);
-    if (o.is_object() && o["closest_time"].is_number()) tr.closest_time = o["closest_time"].get<double>();
+    tr.closest_time = jf::number(o, "closest_time", -1.0);
   }
   return tr;
 }

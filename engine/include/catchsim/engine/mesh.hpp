@@ -21,7 +21,7 @@ struct MeshLimits {
   std::size_t max_triangles = 1u << 20;
 };
 
-/// Loads an OBJ, STL or DAE file. Throws InputError naming the file and the problem.
+/// Loads an OBJ or STL file. Throws InputError naming the file and the problem.
 Mesh load_mesh(const std::string& path, const MeshLimits& limits = {});
 
 }  // namespace catchsim

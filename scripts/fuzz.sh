@@ -1,0 +1,136 @@
+#!/usr/bin/env bash
+# Bounded coverage-guided fuzzing of every loader and parser of untrusted input (tests/fuzz/).
+#
+#   bash scripts/fuzz.sh [SECONDS_PER_TARGET]     (default 60)
+#
+# Installs what is missing (clang and its libFuzzer runtime, the project's packages), builds the
+# fuzz preset (build/fuzz), replays every reproducer in tests/fuzz/regressions/<target>/, then runs
+# each target for SECONDS_PER_TARGET on a scratch copy of its seed corpus (the committed corpus is
+# never grown). Exits 1 if a regression reproducer or a fuzzing run fails, printing the reproducer
+# path. FUZZ_TARGETS="fuzz_mcap fuzz_urdf" restricts the set. A run stops at its first finding;
+# FUZZ_KEEP_GOING=1 runs libFuzzer's fork mode instead (-fork=1 -ignore_crashes=1 ...), which uses
+# the whole time budget and keeps every crash it finds.
+#
+# Scratch corpora, logs and the inputs libFuzzer saves go to build/fuzz/run/ and
+# build/fuzz/findings/<target>/ (crash-*, leak-*, timeout-*, oom-*). To reproduce one:
+#   build/fuzz/tests/fuzz/<target> FILE
+# To minimise it:
+#   build/fuzz/tests/fuzz/<target> -minimize_crash=1 -runs=10000 -exact_artifact_path=OUT FILE
+set -euo pipefail
+cd "$(dirname "$0")/.."
+ROOT=$PWD
+
+SECONDS_PER_TARGET=${1:-60}
+if ! [[ $SECONDS_PER_TARGET =~ ^[0-9]+$ ]] || [[ $SECONDS_PER_TARGET -lt 1 ]]; then
+  echo "usage: $0 [SECONDS_PER_TARGET]" >&2
+  exit 2
+fi
+read -r -a TARGETS <<<"${FUZZ_TARGETS:-fuzz_mcap fuzz_replay_tools fuzz_urdf fuzz_mesh fuzz_config}"
+
+# Longest input per target: above every seed, small enough to keep each run fast.
+declare -A MAX_LEN=([fuzz_mcap]=131072 [fuzz_replay_tools]=131072 [fuzz_urdf]=32768 [fuzz_mesh]=16384
+                    [fuzz_config]=4096)
+declare -A DICT=([fuzz_mcap]=mcap [fuzz_replay_tools]=mcap [fuzz_urdf]=urdf [fuzz_mesh]=mesh [fuzz_config]=json)
+
+source scripts/deps.sh
+catchsim_install_deps
+# clang++ and libclang_rt.fuzzer-x86_64.a (/usr/lib/llvm-14/lib/clang/14.0.6/lib/linux/).
+catchsim_install_packages clang libclang-rt-14-dev
+
+cmake --preset fuzz >/dev/null
+cmake --build --preset fuzz -j"$(nproc)"
+
+BIN=$ROOT/build/fuzz/tests/fuzz
+RUN=$ROOT/build/fuzz/run
+FINDINGS=$ROOT/build/fuzz/findings
+rm -rf "$RUN"
+mkdir -p "$RUN/tmp"
+# The targets' scratch files (mesh and config inputs written to disk) stay under build/fuzz/run.
+export TMPDIR=$RUN/tmp
+# Leaks inside urdfdom and assimp on input they reject are not findings (tests/fuzz/lsan.supp).
+export LSAN_OPTIONS="suppressions=$ROOT/tests/fuzz/lsan.supp:print_suppressions=0"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+export ASAN_OPTIONS="${ASAN_OPTIONS:-}${ASAN_OPTIONS:+:}detect_leaks=1"
+
+COMMON=(-timeout=10 -rss_limit_mb=2048)
+MODE=()
+[[ ${FUZZ_KEEP_GOING:-0} == 1 ]] && MODE=(-fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1)
+failures=()
+
+# The sanitizer's or libFuzzer's verdict and the top frames, the project's first.
+explain() {
+  grep -m1 -E "ERROR: |runtime error|invariant violated|ai_assert|terminate called|what\(\):" "$1" | sed "s/^/$2/" || true
+  grep -m1 -A1 -E "terminate called" "$1" | tail -n1 | sed "s/^/$2/" || true
+  grep -m2 -E "^ +#[0-9]+ .* in [^_]|^ +#[0-9]+ .*lib(assimp|urdfdom|tinyxml|zstd)" "$1" |
+    grep -v -E "fuzzer::|__sanitizer|pthread_kill|raise|abort" | sed "s/^/$2/" || true
+  grep -E "^ +#[0-9]+ .* in catchsim::" "$1" | head -n3 | sed "s/^/$2/" || true
+}
+
+echo "== regression reproducers (tests/fuzz/regressions/)"
+for t in "${TARGETS[@]}"; do
+  dir=tests/fuzz/regressions/$t
+  [[ -d $dir ]] || continue
+  for f in "$dir"/*; do
+    [[ -f $f && $(basename "$f") != README* ]] || continue
+    log=$RUN/regression-$t-$(basename "$f").log
+    if "$BIN/$t" "${COMMON[@]}" "$f" >"$log" 2>&1; then
+      echo "  ok    $t $f"
+    else
+      echo "  FAIL  $t $f (reproducer: $ROOT/$f; log: $log)"
+      explain "$log" "        "
+      failures+=("$t: regression $ROOT/$f")
+    fi
+  done
+done
+
+summary=()
+for t in "${TARGETS[@]}"; do
+  echo "== $t: ${SECONDS_PER_TARGET} s"
+  corpus=$RUN/corpus/$t
+  rm -rf "${FINDINGS:?}/$t"
+  mkdir -p "$corpus" "$FINDINGS/$t"
+  cp tests/fuzz/corpus/"$t"/* "$corpus"/
+  log=$RUN/$t.log
+  status=ok
+  rc=0
+  "$BIN/$t" "${COMMON[@]}" "${MODE[@]}" -max_total_time="$SECONDS_PER_TARGET" -max_len="${MAX_LEN[$t]}" \
+    -dict="tests/fuzz/dict/${DICT[$t]}.dict" -artifact_prefix="$FINDINGS/$t/" -print_final_stats=1 \
+    "$corpus" >"$log" 2>&1 || rc=$?
+  mapfile -t artifacts < <(find "$FINDINGS/$t" -type f | sort)
+  if [[ $rc -ne 0 || ${#artifacts[@]} -gt 0 ]]; then
+    status=FINDING
+    echo "  FINDING in $t (exit $rc; log: $log)"
+    explain "$log" "    "
+    if [[ ${#artifacts[@]} -eq 0 ]]; then
+      failures+=("$t: no reproducer written, see $log")
+    fi
+    for a in "${artifacts[@]}"; do
+      echo "    reproducer: $a"
+      failures+=("$t: $a")
+    done
+  fi
+  # Plain mode: "#N DONE cov: ..." and stat:: lines; fork mode: "#N: cov: ... exec/s E ...".
+  last=$(grep -E "^#[0-9]+" "$log" | tail -n1 || true)
+  cov=$(sed -n 's/.* cov: \([0-9]*\).*/\1/p' <<<"$last")
+  ft=$(sed -n 's/.* ft: \([0-9]*\).*/\1/p' <<<"$last")
+  corp=$(sed -n 's/.* corp: \([0-9]*\(\/[0-9a-zA-Z]*\)\{0,1\}\).*/\1/p' <<<"$last")
+  execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n1)
+  eps=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -n1)
+  rss=$(sed -n 's/^stat::peak_rss_mb: *//p' "$log" | tail -n1)
+  [[ -n $execs ]] || execs=$(sed -n 's/^#\([0-9]*\).*/\1/p' <<<"$last")
+  [[ -n $eps ]] || eps=$(sed -n 's/.* exec\/s:\{0,1\} \([0-9]*\).*/\1/p' <<<"$last")
+  summary+=("$(printf '%-18s %-8s %10s %8s %7s %7s %12s %8s' "$t" "$status" "${execs:--}" "${eps:--}" "${cov:--}" \
+                "${ft:--}" "${corp:--}" "${rss:--}")")
+done
+
+echo
+echo "== summary (${SECONDS_PER_TARGET} s per target; logs in $RUN)"
+printf '%-18s %-8s %10s %8s %7s %7s %12s %8s\n' target status execs exec/s cov ft corpus rss_mb
+printf '%s\n' "${summary[@]}"
+if [[ ${#failures[@]} -gt 0 ]]; then
+  echo
+  echo "fuzz: ${#failures[@]} failure(s):"
+  printf '  %s\n' "${failures[@]}"
+  exit 1
+fi
+echo "fuzz: no findings"

@@ -1,0 +1,5 @@
+<?xml version="1.0"?>
+<robot name="bad">
+  <link name="base">
+    <inertial><mass value="1"/>
+</robot>

@@ -70,8 +70,8 @@ std::string encode_png(const Image& image) {
     throw std::runtime_error("libpng: encoding failed");
   }
   png_set_write_fn(png, &out, write_to_string, flush_nothing);
-  // Fast deflate: thumbnails are written per trial, and level 3 is within a few percent of 9 on them.
-  png_set_compression_level(png, 3);
+  // Fastest deflate: thumbnails are written per trial, and level 1 costs them little in size.
+  png_set_compression_level(png, 1);
   png_set_IHDR(png, info, static_cast<png_uint_32>(image.width), static_cast<png_uint_32>(image.height), 8,
                PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_write_info(png, info);

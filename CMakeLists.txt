@@ -4,7 +4,7 @@ project(catchsim VERSION 0.1.0 LANGUAGES CXX)
 option(CATCHSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CATCHSIM_BUILD_BENCHMARKS "Build the Google Benchmark binary" ON)
 option(CATCHSIM_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
-option(CATCHSIM_BUILD_FUZZERS "Build the libFuzzer targets in tests/fuzz (clang; see the fuzz preset)" OFF)
+option(CATCHSIM_BUILD_FUZZERS "Build the libFuzzer targets in tests/fuzz (clang; the asan preset does)" OFF)
 set(CATCHSIM_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)

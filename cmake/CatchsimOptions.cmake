@@ -16,6 +16,11 @@ if(CATCHSIM_SANITIZE)
     -fsanitize=${CATCHSIM_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   target_link_options(catchsim_options INTERFACE -fsanitize=${CATCHSIM_SANITIZE})
 endif()
+if(CATCHSIM_BUILD_FUZZERS)
+  # Coverage counters in every project library, so libFuzzer can steer into them; the tests built
+  # alongside link no libFuzzer and run as usual.
+  target_compile_options(catchsim_options INTERFACE -fsanitize=fuzzer-no-link)
+endif()
 
 # The data directory that tools fall back to when no --robot/--assets path is given.
 set(CATCHSIM_ASSETS_DIR "${PROJECT_SOURCE_DIR}/assets" CACHE PATH "Default assets directory")

@@ -8,10 +8,11 @@ CATCHSIM_PACKAGES=(
 )
 
 # What CI adds to run every test rather than skip some: a single-node Slurm for the job-array
-# test and Chromium for the report test. The @mcap/core conformance test uses the machine's own
+# test, Chromium for the report test, and clang with its sanitizer and libFuzzer runtimes for the
+# asan preset (which also builds the fuzz targets). The @mcap/core conformance test uses the machine's own
 # Node.js and npm (these machines ship them; Debian's npm package would replace that Node.js).
 CATCHSIM_CI_PACKAGES=(
-  slurmctld slurmd slurm-client chromium
+  slurmctld slurmd slurm-client chromium clang libclang-rt-14-dev
 )
 
 # Installs whatever is missing; does nothing (and needs no network) when all are present.

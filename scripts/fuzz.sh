@@ -4,18 +4,19 @@
 #   bash scripts/fuzz.sh [SECONDS_PER_TARGET]     (default 60)
 #
 # Installs what is missing (clang and its libFuzzer runtime, the project's packages), builds the
-# fuzz preset (build/fuzz), replays every reproducer in tests/fuzz/regressions/<target>/, then runs
-# each target for SECONDS_PER_TARGET on a scratch copy of its seed corpus (the committed corpus is
-# never grown). Exits 1 if a regression reproducer or a fuzzing run fails, printing the reproducer
-# path. FUZZ_TARGETS="fuzz_mcap fuzz_urdf" restricts the set. A run stops at its first finding;
-# FUZZ_KEEP_GOING=1 runs libFuzzer's fork mode instead (-fork=1 -ignore_crashes=1 ...), which uses
-# the whole time budget and keeps every crash it finds.
+# asan preset (build/asan, which holds the fuzz targets), runs every seed and every reproducer in
+# tests/fuzz/regressions/ once (the CTest tests fuzz_*_inputs), then fuzzes each target for
+# SECONDS_PER_TARGET on a scratch copy of its seed corpus (the committed corpus is never grown), two
+# targets at a time on two or more cores. Exits 1 if a reproducer or a fuzzing run fails, printing
+# the reproducer path. FUZZ_TARGETS="fuzz_mcap fuzz_urdf" restricts the set. A run stops at its
+# first finding; FUZZ_KEEP_GOING=1 runs libFuzzer's fork mode instead (-fork=1 -ignore_crashes=1
+# ...), which uses the whole time budget and keeps every crash it finds.
 #
-# Scratch corpora, logs and the inputs libFuzzer saves go to build/fuzz/run/ and
-# build/fuzz/findings/<target>/ (crash-*, leak-*, timeout-*, oom-*). To reproduce one:
-#   build/fuzz/tests/fuzz/<target> FILE
+# Scratch corpora, logs and the inputs libFuzzer saves go to build/asan/fuzz-run/ and
+# build/asan/fuzz-findings/<target>/ (crash-*, leak-*, timeout-*, oom-*). To reproduce one:
+#   build/asan/tests/fuzz/<target> FILE
 # To minimise it:
-#   build/fuzz/tests/fuzz/<target> -minimize_crash=1 -runs=10000 -exact_artifact_path=OUT FILE
+#   build/asan/tests/fuzz/<target> -minimize_crash=1 -runs=10000 -exact_artifact_path=OUT FILE
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
@@ -37,15 +38,15 @@ catchsim_install_deps
 # clang++ and libclang_rt.fuzzer-x86_64.a (/usr/lib/llvm-14/lib/clang/14.0.6/lib/linux/).
 catchsim_install_packages clang libclang-rt-14-dev
 
-cmake --preset fuzz >/dev/null
-cmake --build --preset fuzz -j"$(nproc)"
+cmake --preset asan >/dev/null
+cmake --build --preset asan -j"$(nproc)" --target catchsim_fuzzers
 
-BIN=$ROOT/build/fuzz/tests/fuzz
-RUN=$ROOT/build/fuzz/run
-FINDINGS=$ROOT/build/fuzz/findings
+BIN=$ROOT/build/asan/tests/fuzz
+RUN=$ROOT/build/asan/fuzz-run
+FINDINGS=$ROOT/build/asan/fuzz-findings
 rm -rf "$RUN"
 mkdir -p "$RUN/tmp"
-# The targets' scratch files (mesh and config inputs written to disk) stay under build/fuzz/run.
+# The targets' scratch files (mesh and config inputs written to disk) stay under the run directory.
 export TMPDIR=$RUN/tmp
 # Leaks inside urdfdom and assimp on input they reject are not findings (tests/fuzz/lsan.supp).
 export LSAN_OPTIONS="suppressions=$ROOT/tests/fuzz/lsan.supp:print_suppressions=0"
@@ -66,50 +67,35 @@ explain() {
   grep -E "^ +#[0-9]+ .* in catchsim::" "$1" | head -n3 | sed "s/^/$2/" || true
 }
 
-echo "== regression reproducers (tests/fuzz/regressions/)"
-for t in "${TARGETS[@]}"; do
-  dir=tests/fuzz/regressions/$t
-  [[ -d $dir ]] || continue
-  for f in "$dir"/*; do
-    [[ -f $f && $(basename "$f") != README* ]] || continue
-    log=$RUN/regression-$t-$(basename "$f").log
-    if "$BIN/$t" "${COMMON[@]}" "$f" >"$log" 2>&1; then
-      echo "  ok    $t $f"
-    else
-      echo "  FAIL  $t $f (reproducer: $ROOT/$f; log: $log)"
-      explain "$log" "        "
-      failures+=("$t: regression $ROOT/$f")
-    fi
-  done
-done
+echo "== seeds and regression reproducers, each run once (ctest -R fuzz_.*_inputs)"
+regex="^($(IFS='|'; echo "${TARGETS[*]}"))_inputs\$"
+ctest --preset asan -R "$regex" --output-on-failure -j"$(nproc)" | grep -E "Test +#|tests passed" ||
+  failures+=("a seed or regression input fails: ctest --preset asan -R '$regex'")
 
-summary=()
-for t in "${TARGETS[@]}"; do
-  echo "== $t: ${SECONDS_PER_TARGET} s"
-  corpus=$RUN/corpus/$t
+# One target's bounded run; writes its summary row to $RUN/<target>.row and any failure to
+# $RUN/<target>.failures.
+fuzz_one() {
+  local t=$1 corpus=$RUN/corpus/$1 log=$RUN/$1.log status=ok rc=0 out=""
   rm -rf "${FINDINGS:?}/$t"
   mkdir -p "$corpus" "$FINDINGS/$t"
   cp tests/fuzz/corpus/"$t"/* "$corpus"/
-  log=$RUN/$t.log
-  status=ok
-  rc=0
+  : >"$RUN/$t.failures"
   "$BIN/$t" "${COMMON[@]}" "${MODE[@]}" -max_total_time="$SECONDS_PER_TARGET" -max_len="${MAX_LEN[$t]}" \
     -dict="tests/fuzz/dict/${DICT[$t]}.dict" -artifact_prefix="$FINDINGS/$t/" -print_final_stats=1 \
     "$corpus" >"$log" 2>&1 || rc=$?
   mapfile -t artifacts < <(find "$FINDINGS/$t" -type f | sort)
   if [[ $rc -ne 0 || ${#artifacts[@]} -gt 0 ]]; then
     status=FINDING
-    echo "  FINDING in $t (exit $rc; log: $log)"
-    explain "$log" "    "
-    if [[ ${#artifacts[@]} -eq 0 ]]; then
-      failures+=("$t: no reproducer written, see $log")
-    fi
+    out+="  FINDING in $t (exit $rc; log: $log)"$'\n'
+    out+=$(explain "$log" "    ")$'\n'
+    [[ ${#artifacts[@]} -gt 0 ]] || echo "$t: no reproducer written, see $log" >>"$RUN/$t.failures"
     for a in "${artifacts[@]}"; do
-      echo "    reproducer: $a"
-      failures+=("$t: $a")
+      out+="    reproducer: $a"$'\n'
+      echo "$t: $a" >>"$RUN/$t.failures"
     done
   fi
   # Plain mode: "#N DONE cov: ..." and stat:: lines; fork mode: "#N: cov: ... exec/s E ...".
+  local last cov ft corp execs eps rss
   last=$(grep -E "^#[0-9]+" "$log" | tail -n1 || true)
   cov=$(sed -n 's/.* cov: \([0-9]*\).*/\1/p' <<<"$last")
   ft=$(sed -n 's/.* ft: \([0-9]*\).*/\1/p' <<<"$last")
@@ -119,14 +105,26 @@ for t in "${TARGETS[@]}"; do
   rss=$(sed -n 's/^stat::peak_rss_mb: *//p' "$log" | tail -n1)
   [[ -n $execs ]] || execs=$(sed -n 's/^#\([0-9]*\).*/\1/p' <<<"$last")
   [[ -n $eps ]] || eps=$(sed -n 's/.* exec\/s:\{0,1\} \([0-9]*\).*/\1/p' <<<"$last")
-  summary+=("$(printf '%-18s %-8s %10s %8s %7s %7s %12s %8s' "$t" "$status" "${execs:--}" "${eps:--}" "${cov:--}" \
-                "${ft:--}" "${corp:--}" "${rss:--}")")
+  printf '%-18s %-8s %10s %8s %7s %7s %12s %8s\n' "$t" "$status" "${execs:--}" "${eps:--}" "${cov:--}" \
+    "${ft:--}" "${corp:--}" "${rss:--}" >"$RUN/$t.row"
+  printf '== %s: %s s, %s\n%s' "$t" "$SECONDS_PER_TARGET" "$status" "$out"
+}
+
+# libFuzzer is single-threaded: one target per core.
+slots=$(nproc)
+for t in "${TARGETS[@]}"; do
+  while [[ $(jobs -rp | wc -l) -ge $slots ]]; do wait -n || true; done
+  fuzz_one "$t" &
 done
+wait
 
 echo
 echo "== summary (${SECONDS_PER_TARGET} s per target; logs in $RUN)"
 printf '%-18s %-8s %10s %8s %7s %7s %12s %8s\n' target status execs exec/s cov ft corpus rss_mb
-printf '%s\n' "${summary[@]}"
+for t in "${TARGETS[@]}"; do
+  cat "$RUN/$t.row"
+  while IFS= read -r line; do failures+=("$line"); done <"$RUN/$t.failures"
+done
 if [[ ${#failures[@]} -gt 0 ]]; then
   echo
   echo "fuzz: ${#failures[@]} failure(s):"

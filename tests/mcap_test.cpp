@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <random>
 #include <sstream>
 
 namespace catchsim::mcap {
@@ -68,6 +69,25 @@ TEST(Mcap, RoundTripsMessagesSchemasChannelsAttachmentsAndMetadata) {
 TEST(Mcap, Crc32MatchesTheStandardCheckValue) {
   EXPECT_EQ(crc32("123456789", 9), 0xCBF43926u);
   EXPECT_EQ(crc32("6789", 4, crc32("12345", 5)), 0xCBF43926u);
+  EXPECT_EQ(crc32_portable("123456789", 9), 0xCBF43926u);
+}
+
+// The carry-less-multiply path (taken from 64 bytes on) against the table at every length and
+// alignment around its block sizes, continued from a running CRC, and over a whole chunk's worth.
+TEST(Mcap, Crc32AgreesWithTheTableAtEveryLengthAndAlignment) {
+  std::mt19937 rng(7);
+  std::string data(300000, '\0');
+  for (char& c : data) c = static_cast<char>(rng());
+  int mismatches = 0;
+  for (std::size_t offset = 0; offset < 16; ++offset)
+    for (std::size_t n = 0; n <= 300; ++n) {
+      const auto seed = static_cast<std::uint32_t>(rng());
+      mismatches += crc32(data.data() + offset, n, seed) != crc32_portable(data.data() + offset, n, seed);
+    }
+  EXPECT_EQ(mismatches, 0);
+  for (std::size_t n : {1000u, 4096u, 65537u, 262144u, 299999u})
+    EXPECT_EQ(crc32(data.data() + 1, n), crc32_portable(data.data() + 1, n)) << n;
+  EXPECT_EQ(crc32(data.data() + 100, 5000, crc32(data.data(), 100)), crc32_portable(data.data(), 5100));
 }
 
 TEST(Mcap, ATruncatedFileIsAnErrorAndSalvageKeepsItsCompleteChunks) {

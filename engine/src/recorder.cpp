@@ -15,12 +15,6 @@ namespace {
 
 using nlohmann::json;
 
-json arr(const JointVector& v) {
-  json a = json::array();
-  for (int i = 0; i < kDof; ++i) a.push_back(v[i]);
-  return a;
-}
-
 /// JSON text built directly: the per-step channels are written hundreds of times per trial, and
 /// building nlohmann trees for them cost more than the trial's planning. Numbers are the shortest
 /// text that reads back to the same double (std::to_chars), after the rounding each channel asks.
@@ -82,6 +76,8 @@ struct Json {
 
 /// The plot channels (ball, joints, estimate) keep 1e-9: the exact values are in /catchsim/state.
 double nano(double x) { return std::round(x * 1e9) / 1e9; }
+/// Observations and plans are written as they were.
+double exact(double x) { return x; }
 /// The 3D channels are for eyes: a micrometre is plenty, and short numbers keep files small.
 double um(double x) { return std::round(x * 1e6) / 1e6; }
 
@@ -243,13 +239,13 @@ void ReplayRecorder::observation(const MocapObservation& obs) {
   j.object([&] {
     j.key("t_measured"), j.num(obs.t_measured);
     j.key("t_available"), j.num(obs.t_available);
-    vec(j, "p", obs.p_W.data(), 3, [](double x) { return x; });
+    vec(j, "p", obs.p_W.data(), 3, exact);
   });
   writer_.json(replay::Topic::Observation, obs.t_measured, j.s);
   new_observations_.push_back(obs.p_W);
 }
 
-void ReplayRecorder::estimate(double t, const BallEstimator& est) {
+void ReplayRecorder::estimate(double t, const BallEstimator& est, const BallParabola* fit) {
   const BallState& s = est.state();
   Json j;
   j.object([&] {
@@ -261,8 +257,8 @@ void ReplayRecorder::estimate(double t, const BallEstimator& est) {
     j.key("var_v"), j.num(s.var_v);
     j.key("k_drag"), j.num(nano(est.drag_estimate()));
     j.key("fit");
-    if (est.has_fit()) {
-      prediction_ = est.fit(t);
+    if (fit != nullptr) {
+      prediction_ = *fit;
       prediction_t_ = t;
       have_prediction_ = true;
       j.object([&] {
@@ -279,24 +275,31 @@ void ReplayRecorder::estimate(double t, const BallEstimator& est) {
 
 void ReplayRecorder::plan(double t, const PlanResult& p, bool accepted, double t_active) {
   const bool success = p.status == PlanStatus::Success;
-  json j = {{"t", t},
-            {"status", to_string(p.status)},
-            {"q_f", success ? arr(p.q_f) : json(nullptr)},
-            {"t_f", success ? json(p.t_f) : json(nullptr)},
-            {"cost", success ? json(p.cost) : json(nullptr)},
-            {"compute_ms", p.stats.compute_ms},
-            {"grid_samples", p.stats.grid_samples},
-            {"evaluated_samples", p.stats.evaluated_samples},
-            {"ik_solutions", p.stats.ik_solutions},
-            {"feasible_samples", p.stats.feasible_samples},
-            {"evaluations", p.stats.evaluations},
-            {"accepted", accepted},
-            {"t_active", t_active}};
+  Json j;
+  j.object([&] {
+    j.key("t"), j.num(t);
+    j.key("status"), j.str(to_string(p.status));
+    if (success) {
+      vec(j, "q_f", p.q_f.data(), kDof, exact);
+    } else {
+      j.key("q_f"), j.literal("null");
+    }
+    j.key("t_f"), success ? j.num(p.t_f) : j.literal("null");
+    j.key("cost"), success ? j.num(p.cost) : j.literal("null");
+    j.key("compute_ms"), j.num(p.stats.compute_ms);
+    j.key("grid_samples"), j.integer(p.stats.grid_samples);
+    j.key("evaluated_samples"), j.integer(p.stats.evaluated_samples);
+    j.key("ik_solutions"), j.integer(p.stats.ik_solutions);
+    j.key("feasible_samples"), j.integer(p.stats.feasible_samples);
+    j.key("evaluations"), j.integer(p.stats.evaluations);
+    j.key("accepted"), j.literal(accepted ? "true" : "false");
+    j.key("t_active"), j.num(t_active);
+  });
   if (accepted) {
     catch_point_ = forward_kinematics(model_, p.q_f).p_WE;
     have_catch_point_ = true;
   }
-  writer_.json(replay::Topic::Plan, t, j.dump());
+  writer_.json(replay::Topic::Plan, t, j.s);
 }
 
 void ReplayRecorder::step(long step, const StepRecord& s, const World& world) {

@@ -95,8 +95,8 @@ TrialTrace trace_of(const replay::Replay& r, const TrialConfig& config) {
 }
 
 void TraceObserver::observation(const MocapObservation& obs) { trace.observations.push_back({obs.t_measured, obs.p_W}); }
-void TraceObserver::estimate(double t, const BallEstimator& est) {
-  if (est.has_fit()) trace.predictions.push_back({t, est.fit(t)});
+void TraceObserver::estimate(double t, const BallEstimator&, const BallParabola* fit) {
+  if (fit != nullptr) trace.predictions.push_back({t, *fit});
 }
 void TraceObserver::plan(double t, const PlanResult& plan, bool accepted, double) {
   if (accepted) trace.accepted_plans.push_back({t, plan.q_f});

@@ -164,6 +164,7 @@ TrialResult run_trial(const RobotModel& model, const RobotDescription& descripti
 
     // Sensing: sample, hold through the latency, hand to the estimator in order.
     bool new_estimate = false;
+    std::optional<BallParabola> fit;  // the estimator's fit at t, when an observer already needed it
     if (config.oracle) {
       new_estimate = mocap.sample_due(t);
       if (new_estimate) mocap.observe(ball, t);  // keeps the sample clock moving
@@ -176,8 +177,12 @@ TrialResult run_trial(const RobotModel& model, const RobotDescription& descripti
     while (!in_flight.empty() && in_flight.front().t_available <= t + 1e-12) {
       const MocapObservation obs = in_flight.front();
       in_flight.erase(in_flight.begin());
+      fit.reset();
       const bool accepted = estimator.observe(obs.t_measured, obs.p_W) == ObserveStatus::Accepted;
-      if (accepted && observer != nullptr && estimator.has_state()) observer->estimate(t, estimator);
+      if (accepted && observer != nullptr && estimator.has_state()) {
+        if (estimator.has_fit()) fit = estimator.fit(t);
+        observer->estimate(t, estimator, fit ? &*fit : nullptr);
+      }
       new_estimate = accepted || new_estimate;
     }
 
@@ -189,7 +194,9 @@ TrialResult run_trial(const RobotModel& model, const RobotDescription& descripti
     const bool catching = !active || t < active->t_catch;
     if (new_estimate && (config.oracle || estimator.has_fit()) && catching && !pending) {
       CatchProblem problem;
-      problem.ball = config.oracle ? BallParabola::ballistic(ball, world.ball_velocity()) : estimator.fit(t);
+      problem.ball = config.oracle ? BallParabola::ballistic(ball, world.ball_velocity())
+                     : fit        ? *fit
+                                  : estimator.fit(t);
       problem.q0 = q;
       problem.qd0 = qd;
       PlanResult plan;

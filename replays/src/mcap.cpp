@@ -2,6 +2,10 @@
 
 #include <zstd.h>
 
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
 #include <array>
 #include <cerrno>
 #include <cstring>
@@ -54,16 +58,7 @@ const char* op_name(std::uint8_t op) {
 
 // ---- Little-endian encoding ----
 
-struct Out {
-  std::string b;
-  void u8(std::uint8_t v) { b.push_back(static_cast<char>(v)); }
-  template <typename T>
-  void le(T v) {
-    for (std::size_t i = 0; i < sizeof(T); ++i) b.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
-  }
-  void u16(std::uint16_t v) { le(v); }
-  void u32(std::uint32_t v) { le(v); }
-  void u64(std::uint64_t v) { le(v); }
+struct Out : detail::LeBytes {
   void str(const std::string& s) {
     u32(static_cast<std::uint32_t>(s.size()));
     b += s;
@@ -98,6 +93,25 @@ std::string record(std::uint8_t op, const std::string& content) {
   return o.b;
 }
 
+std::string schema_content(const Schema& s) {
+  Out o;
+  o.u16(s.id);
+  o.str(s.name);
+  o.str(s.encoding);
+  o.str(s.data);
+  return o.b;
+}
+
+std::string channel_content(const Channel& c) {
+  Out o;
+  o.u16(c.id);
+  o.u16(c.schema_id);
+  o.str(c.topic);
+  o.str(c.message_encoding);
+  o.kv(c.metadata);
+  return o.b;
+}
+
 /// Slicing-by-8 tables: table[k][b] is the CRC of byte b followed by k zero bytes.
 std::array<std::array<std::uint32_t, 256>, 8> make_crc_tables() {
   std::array<std::array<std::uint32_t, 256>, 8> t{};
@@ -116,10 +130,11 @@ std::array<std::array<std::uint32_t, 256>, 8> make_crc_tables() {
 FormatError::FormatError(const std::string& file, std::uint64_t offset, const std::string& what)
     : InputError(file + ": offset " + std::to_string(offset) + ": " + what), offset_(offset) {}
 
-std::uint32_t crc32(const void* data, std::size_t size, std::uint32_t crc) {
+namespace {
+
+/// Slicing-by-8 over the internal (inverted) CRC state.
+std::uint32_t crc32_table(const unsigned char* p, std::size_t size, std::uint32_t crc) {
   static const std::array<std::array<std::uint32_t, 256>, 8> t = make_crc_tables();
-  const auto* p = static_cast<const unsigned char*>(data);
-  crc = ~crc;
   // Eight bytes per step, assembled little-endian whatever the host's byte order.
   for (; size >= 8; size -= 8, p += 8) {
     const std::uint32_t lo = crc ^ (static_cast<std::uint32_t>(p[0]) | static_cast<std::uint32_t>(p[1]) << 8 |
@@ -128,7 +143,86 @@ std::uint32_t crc32(const void* data, std::size_t size, std::uint32_t crc) {
           t[2][p[5]] ^ t[1][p[6]] ^ t[0][p[7]];
   }
   for (; size > 0; --size, ++p) crc = t[0][(crc ^ *p) & 0xffu] ^ (crc >> 8);
-  return ~crc;
+  return crc;
+}
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define CATCHSIM_CRC32_CLMUL 1
+#define CATCHSIM_CLMUL_TARGET __attribute__((target("pclmul,sse4.1")))
+
+CATCHSIM_CLMUL_TARGET inline __m128i load16(const unsigned char* q) {
+  return _mm_loadu_si128(reinterpret_cast<const __m128i*>(q));
+}
+
+/// x carried 128 bits further (by k's distance) and xor-ed into the next block.
+CATCHSIM_CLMUL_TARGET inline __m128i fold(__m128i x, __m128i k, __m128i next) {
+  return _mm_xor_si128(_mm_xor_si128(_mm_clmulepi64_si128(x, k, 0x11), _mm_clmulepi64_si128(x, k, 0x00)), next);
+}
+
+/// Carry-less multiplication folding (Gopal et al., "Fast CRC Computation for Generic Polynomials
+/// Using PCLMULQDQ Instruction", Intel 2009) for the reflected polynomial 0xEDB88320: four 128-bit
+/// lanes folded 512 bits at a time, then to 128, 64 and by Barrett reduction to 32 bits. The
+/// constants are x^k mod P for the fold distances, and P and floor(x^64 / P). Needs size >= 64 and
+/// a multiple of 16; works on the internal (inverted) state like crc32_table, and gives exactly its
+/// result (tested) at about ten times its speed.
+CATCHSIM_CLMUL_TARGET std::uint32_t crc32_clmul(const unsigned char* p, std::size_t size, std::uint32_t crc) {
+  const __m128i k1k2 = _mm_set_epi64x(0x01c6e41596, 0x0154442bd4);
+  const __m128i k3k4 = _mm_set_epi64x(0x00ccaa009e, 0x01751997d0);
+  const __m128i k5 = _mm_set_epi64x(0, 0x0163cd6124);
+  const __m128i poly = _mm_set_epi64x(0x01f7011641, 0x01db710641);
+  const __m128i low32 = _mm_setr_epi32(~0, 0, ~0, 0);
+
+  __m128i x1 = _mm_xor_si128(load16(p), _mm_cvtsi32_si128(static_cast<int>(crc)));
+  __m128i x2 = load16(p + 16), x3 = load16(p + 32), x4 = load16(p + 48);
+  p += 64;
+  size -= 64;
+  for (; size >= 64; size -= 64, p += 64) {
+    x1 = fold(x1, k1k2, load16(p));
+    x2 = fold(x2, k1k2, load16(p + 16));
+    x3 = fold(x3, k1k2, load16(p + 32));
+    x4 = fold(x4, k1k2, load16(p + 48));
+  }
+  x1 = fold(x1, k3k4, x2);
+  x1 = fold(x1, k3k4, x3);
+  x1 = fold(x1, k3k4, x4);
+  for (; size >= 16; size -= 16, p += 16) x1 = fold(x1, k3k4, load16(p));
+
+  // 128 -> 64 bits.
+  __m128i x = _mm_xor_si128(_mm_srli_si128(x1, 8), _mm_clmulepi64_si128(x1, k3k4, 0x10));
+  x = _mm_xor_si128(_mm_clmulepi64_si128(_mm_and_si128(x, low32), k5, 0x00), _mm_srli_si128(x, 4));
+  // Barrett reduction to 32 bits.
+  __m128i t = _mm_clmulepi64_si128(_mm_and_si128(x, low32), poly, 0x10);
+  t = _mm_clmulepi64_si128(_mm_and_si128(t, low32), poly, 0x00);
+  return static_cast<std::uint32_t>(_mm_extract_epi32(_mm_xor_si128(x, t), 1));
+}
+
+bool have_clmul() {
+  static const bool yes = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("pclmul") && __builtin_cpu_supports("sse4.1");
+  }();
+  return yes;
+}
+#endif
+
+}  // namespace
+
+std::uint32_t crc32(const void* data, std::size_t size, std::uint32_t crc) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  crc = ~crc;
+#ifdef CATCHSIM_CRC32_CLMUL
+  if (size >= 64 && have_clmul()) {
+    const std::size_t bulk = size & ~static_cast<std::size_t>(15);
+    crc = crc32_clmul(p, bulk, crc);
+    p += bulk;
+    size -= bulk;
+  }
+#endif
+  return ~crc32_table(p, size, crc);
+}
+
+std::uint32_t crc32_portable(const void* data, std::size_t size, std::uint32_t crc) {
+  return ~crc32_table(static_cast<const unsigned char*>(data), size, ~crc);
 }
 
 const Channel* File::channel(const std::string& topic) const {
@@ -161,21 +255,16 @@ Writer::~Writer() {
   ZSTD_freeCCtx(static_cast<ZSTD_CCtx*>(zstd_));
 }
 
-void Writer::emit(const std::string& bytes, bool data_section) {
-  if (std::fwrite(bytes.data(), 1, bytes.size(), file_) != bytes.size())
+void Writer::emit(const char* bytes, std::size_t size, bool data_section) {
+  if (std::fwrite(bytes, 1, size, file_) != size)
     throw InputError(path_ + ": write failed at offset " + std::to_string(offset_) + ": " + std::strerror(errno));
-  if (data_section) data_crc_ = crc32(bytes.data(), bytes.size(), data_crc_);
-  offset_ += bytes.size();
+  if (data_section) data_crc_ = crc32(bytes, size, data_crc_);
+  offset_ += size;
 }
 
 std::uint16_t Writer::add_schema(const std::string& name, const std::string& encoding, const std::string& data) {
   Schema s{static_cast<std::uint16_t>(schemas_.size() + 1), name, encoding, data};
-  Out o;
-  o.u16(s.id);
-  o.str(s.name);
-  o.str(s.encoding);
-  o.str(s.data);
-  emit(record(kSchema, o.b));
+  emit(record(kSchema, schema_content(s)));
   schemas_.push_back(s);
   return s.id;
 }
@@ -183,13 +272,7 @@ std::uint16_t Writer::add_schema(const std::string& name, const std::string& enc
 std::uint16_t Writer::add_channel(std::uint16_t schema_id, const std::string& topic,
                                   const std::string& message_encoding, const KeyValues& metadata) {
   Channel c{static_cast<std::uint16_t>(channels_.size()), schema_id, topic, message_encoding, metadata};
-  Out o;
-  o.u16(c.id);
-  o.u16(c.schema_id);
-  o.str(c.topic);
-  o.str(c.message_encoding);
-  o.kv(c.metadata);
-  emit(record(kChannel, o.b));
+  emit(record(kChannel, channel_content(c)));
   channels_.push_back(c);
   return c.id;
 }
@@ -198,17 +281,20 @@ void Writer::write(std::uint16_t channel_id, std::uint64_t log_time, std::uint64
                    const std::string& data) {
   if (channel_id >= channels_.size())
     throw std::logic_error("mcap::Writer::write: channel " + std::to_string(channel_id) + " was never added");
-  if (chunk_.empty()) chunk_start_ = chunk_end_ = log_time;
+  if (chunk_.b.empty()) chunk_start_ = chunk_end_ = log_time;
   chunk_start_ = std::min(chunk_start_, log_time);
   chunk_end_ = std::max(chunk_end_, log_time);
-  chunk_index_[channel_id].push_back({log_time, chunk_.size()});
-  Out o;
-  o.u16(channel_id);
-  o.u32(sequence_[channel_id]++);
-  o.u64(log_time);
-  o.u64(publish_time);
-  o.b += data;
-  chunk_ += record(kMessage, o.b);
+  chunk_index_[channel_id].push_back({log_time, chunk_.b.size()});
+  // Messages are most of a file: their records are assembled in place in the chunk, one copy of
+  // the payload, into a buffer that keeps its capacity from chunk to chunk.
+  if (chunk_.b.capacity() < options_.chunk_size) chunk_.b.reserve(options_.chunk_size + 64 * 1024);
+  chunk_.u8(kMessage);
+  chunk_.u64(2 + 4 + 8 + 8 + data.size());
+  chunk_.u16(channel_id);
+  chunk_.u32(sequence_[channel_id]++);
+  chunk_.u64(log_time);
+  chunk_.u64(publish_time);
+  chunk_.b += data;
 
   if (!any_message_) stats_.message_start_time = stats_.message_end_time = log_time;
   any_message_ = true;
@@ -216,35 +302,42 @@ void Writer::write(std::uint16_t channel_id, std::uint64_t log_time, std::uint64
   stats_.message_end_time = std::max(stats_.message_end_time, log_time);
   ++stats_.message_count;
   ++stats_.channel_message_counts[channel_id];
-  if (chunk_.size() >= options_.chunk_size) flush_chunk();
+  if (chunk_.b.size() >= options_.chunk_size) flush_chunk();
 }
 
 void Writer::flush_chunk() {
-  if (chunk_.empty()) return;
-  std::string compressed;
+  const std::string& records = chunk_.b;
+  if (records.empty()) return;
+  const char* compressed = records.data();
+  std::size_t compressed_size = records.size();
   const char* compression = "";
   if (options_.compression == Compression::Zstd) {
     if (zstd_ == nullptr) zstd_ = ZSTD_createCCtx();
     if (zstd_ == nullptr) throw InputError(path_ + ": cannot allocate a zstd context");
-    compressed.resize(ZSTD_compressBound(chunk_.size()));
-    const std::size_t n = ZSTD_compressCCtx(static_cast<ZSTD_CCtx*>(zstd_), compressed.data(), compressed.size(),
-                                            chunk_.data(), chunk_.size(), options_.zstd_level);
-    if (ZSTD_isError(n)) throw InputError(path_ + ": zstd compression failed: " + ZSTD_getErrorName(n));
-    compressed.resize(n);
+    const std::size_t bound = ZSTD_compressBound(records.size());
+    if (compressed_.size() < bound) compressed_.resize(bound);
+    compressed_size = ZSTD_compressCCtx(static_cast<ZSTD_CCtx*>(zstd_), compressed_.data(), compressed_.size(),
+                                        records.data(), records.size(), options_.zstd_level);
+    if (ZSTD_isError(compressed_size))
+      throw InputError(path_ + ": zstd compression failed: " + ZSTD_getErrorName(compressed_size));
+    compressed = compressed_.data();
     compression = "zstd";
-  } else {
-    compressed = chunk_;
   }
   Out c;
   c.u64(chunk_start_);
   c.u64(chunk_end_);
-  c.u64(chunk_.size());
-  c.u32(crc32(chunk_.data(), chunk_.size()));
+  c.u64(records.size());
+  c.u32(crc32(records.data(), records.size()));
   c.str(compression);
-  c.bytes64(compressed);
-  const std::string chunk_record = record(kChunk, c.b);
-  ChunkIndex index{chunk_start_, chunk_end_, offset_, chunk_record.size(), {}, 0, compressed.size(), chunk_.size()};
-  emit(chunk_record);
+  c.u64(compressed_size);
+  Out head;
+  head.u8(kChunk);
+  head.u64(c.b.size() + compressed_size);
+  head.b += c.b;
+  const std::uint64_t record_size = head.b.size() + compressed_size;
+  ChunkIndex index{chunk_start_, chunk_end_, offset_, record_size, {}, 0, compressed_size, records.size()};
+  emit(head.b);
+  emit(compressed, compressed_size);
   const std::uint64_t index_start = offset_;
   for (const auto& [channel, entries] : chunk_index_) {
     Out m;
@@ -261,7 +354,7 @@ void Writer::flush_chunk() {
   index.index_length = offset_ - index_start;
   chunk_indexes_.push_back(index);
   ++stats_.chunk_count;
-  chunk_.clear();
+  chunk_.b.clear();
   chunk_index_.clear();
   // A finished chunk reaches the file now: a crash later keeps it.
   if (std::fflush(file_) != 0) throw InputError(path_ + ": write failed: " + std::strerror(errno));
@@ -310,25 +403,10 @@ void Writer::close() {
     groups.push_back({op, start, summary_start + summary.size() - start});
   };
   std::vector<std::string> recs;
-  for (const Schema& s : schemas_) {
-    Out o;
-    o.u16(s.id);
-    o.str(s.name);
-    o.str(s.encoding);
-    o.str(s.data);
-    recs.push_back(o.b);
-  }
+  for (const Schema& s : schemas_) recs.push_back(schema_content(s));
   group(kSchema, recs);
   recs.clear();
-  for (const Channel& c : channels_) {
-    Out o;
-    o.u16(c.id);
-    o.u16(c.schema_id);
-    o.str(c.topic);
-    o.str(c.message_encoding);
-    o.kv(c.metadata);
-    recs.push_back(o.b);
-  }
+  for (const Channel& c : channels_) recs.push_back(channel_content(c));
   group(kChannel, recs);
   recs.clear();
   {

@@ -34,7 +34,7 @@ class ReplayRecorder : public TrialObserver {
                  const TrialConfig& config, const Throw& ball_throw);
 
   void observation(const MocapObservation& obs) override;
-  void estimate(double t, const BallEstimator& estimator) override;
+  void estimate(double t, const BallEstimator& estimator, const BallParabola* fit) override;
   void plan(double t, const PlanResult& plan, bool accepted, double t_active) override;
   void step(long step, const StepRecord& s, const World& world) override;
   void finish(const TrialResult& result) override;

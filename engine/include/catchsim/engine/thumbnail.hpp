@@ -30,7 +30,7 @@ class TraceObserver : public TrialObserver {
   explicit TraceObserver(double ball_radius) { trace.ball_radius = ball_radius; }
   TrialTrace trace;
   void observation(const MocapObservation& obs) override;
-  void estimate(double t, const BallEstimator& estimator) override;
+  void estimate(double t, const BallEstimator& estimator, const BallParabola* fit) override;
   void plan(double t, const PlanResult& plan, bool accepted, double t_active) override;
   void step(long step, const StepRecord& s, const World& world) override;
   void finish(const TrialResult& result) override;

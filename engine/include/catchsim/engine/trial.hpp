@@ -103,8 +103,10 @@ class TrialObserver {
  public:
   virtual ~TrialObserver() = default;
   virtual void observation(const MocapObservation& /*obs*/) {}
-  /// After the estimator accepted an observation at time t.
-  virtual void estimate(double /*t*/, const BallEstimator& /*estimator*/) {}
+  /// After the estimator accepted an observation at time t. `fit` is its parabola at t (what a
+  /// planner called now gets), nullptr before it has one; computed once for the trial and every
+  /// observer.
+  virtual void estimate(double /*t*/, const BallEstimator& /*estimator*/, const BallParabola* /*fit*/) {}
   /// After every planner call; `accepted` when its trajectory was built, active from t_active.
   virtual void plan(double /*t*/, const PlanResult& /*plan*/, bool /*accepted*/, double /*t_active*/) {}
   virtual void step(long /*step*/, const StepRecord& /*s*/, const World& /*world*/) {}
@@ -118,8 +120,8 @@ class TrialObservers : public TrialObserver {
   void observation(const MocapObservation& obs) override {
     for (TrialObserver* o : list_) o->observation(obs);
   }
-  void estimate(double t, const BallEstimator& e) override {
-    for (TrialObserver* o : list_) o->estimate(t, e);
+  void estimate(double t, const BallEstimator& e, const BallParabola* fit) override {
+    for (TrialObserver* o : list_) o->estimate(t, e, fit);
   }
   void plan(double t, const PlanResult& p, bool accepted, double t_active) override {
     for (TrialObserver* o : list_) o->plan(t, p, accepted, t_active);

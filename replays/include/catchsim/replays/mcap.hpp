@@ -34,6 +34,8 @@ class FormatError : public InputError {
 
 /// CRC-32 (IEEE 802.3, as zlib), continued from `crc` (0 to start).
 std::uint32_t crc32(const void* data, std::size_t size, std::uint32_t crc = 0);
+/// The same CRC by table lookups only (what crc32 does on CPUs without carry-less multiply).
+std::uint32_t crc32_portable(const void* data, std::size_t size, std::uint32_t crc = 0);
 
 enum class Compression { None, Zstd };
 
@@ -75,6 +77,23 @@ struct Statistics {
   std::uint64_t message_start_time = 0, message_end_time = 0;
   std::map<std::uint16_t, std::uint64_t> channel_message_counts;
 };
+
+namespace detail {
+/// Little-endian integers appended to a byte string, whatever the host's byte order.
+struct LeBytes {
+  std::string b;
+  void u8(std::uint8_t v) { b.push_back(static_cast<char>(v)); }
+  template <typename T>
+  void le(T v) {
+    char bytes[sizeof(T)];
+    for (std::size_t i = 0; i < sizeof(T); ++i) bytes[i] = static_cast<char>((v >> (8 * i)) & 0xff);
+    b.append(bytes, sizeof(T));
+  }
+  void u16(std::uint16_t v) { le(v); }
+  void u32(std::uint32_t v) { le(v); }
+  void u64(std::uint64_t v) { le(v); }
+};
+}  // namespace detail
 
 class Writer {
  public:
@@ -140,12 +159,14 @@ class Writer {
   };
   std::vector<MetadataIndex> metadata_indexes_;
 
-  // The open chunk.
-  std::string chunk_;
+  /// The open chunk's records, and the buffer its compressed form goes to; both keep their capacity.
+  detail::LeBytes chunk_;
+  std::string compressed_;
   std::uint64_t chunk_start_ = 0, chunk_end_ = 0;
   std::map<std::uint16_t, std::vector<std::pair<std::uint64_t, std::uint64_t>>> chunk_index_;
 
-  void emit(const std::string& bytes, bool data_section = true);
+  void emit(const char* bytes, std::size_t size, bool data_section = true);
+  void emit(const std::string& bytes, bool data_section = true) { emit(bytes.data(), bytes.size(), data_section); }
   void flush_chunk();
 };
 

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <sstream>
 
 namespace catchsim {
@@ -89,6 +90,37 @@ TEST(Replay, RecordingDoesNotChangeTheTrialAndReplaysBitForBit) {
   EXPECT_TRUE(v.bitwise);
   EXPECT_EQ(v.outcome, "caught");
   EXPECT_EQ(v.samples_compared, r.states.size());
+}
+
+// The JSON channels are the exact state rounded as documented: the plot channels to 1e-9, the 3D
+// ones to 1e-6, each reading back to exactly std::round(x * 10^n) / 10^n.
+TEST(Replay, TheJsonChannelsHoldTheStateRoundedAsDocumented) {
+  const replay::Replay r = replay::read(record("rounding.mcap", config()));
+  std::map<double, const replay::State*> at;
+  for (const replay::State& s : r.states) at[s[0]] = &s;
+  auto rounded = [](double x, double scale) { return std::round(x * scale) / scale; };
+  std::size_t compared = 0;
+  for (const auto& [t, payload] : r.of(replay::Topic::Joints)) {
+    const nlohmann::json j = nlohmann::json::parse(payload);
+    ASSERT_EQ(at.count(j["t"].get<double>()), 1u) << payload;
+    const replay::State& s = *at[j["t"].get<double>()];
+    int k = 7;
+    for (const char* field : {"q", "qd", "q_ref", "qd_ref", "cmd"})
+      for (int i = 0; i < kDof; ++i, ++compared) {
+        const double x = s[static_cast<std::size_t>(k++)];
+        ASSERT_EQ(j[field][static_cast<std::size_t>(i)].get<double>(), rounded(x, 1e9)) << field << i << " " << x;
+      }
+  }
+  for (const auto& [t, payload] : r.of(replay::Topic::SceneUpdate)) {
+    const nlohmann::json j = nlohmann::json::parse(payload);
+    const auto near = at.lower_bound(t - 1e-6);  // message times are whole nanoseconds
+    ASSERT_TRUE(near != at.end() && std::abs(near->first - t) < 1e-6) << t;
+    const replay::State& s = *near->second;
+    const nlohmann::json& p = j["entities"][0]["spheres"][0]["pose"]["position"];
+    for (int i = 0; i < 3; ++i, ++compared)
+      ASSERT_EQ(p[std::string(1, "xyz"[i])].get<double>(), rounded(s[static_cast<std::size_t>(1 + i)], 1e6)) << i;
+  }
+  EXPECT_GT(compared, 3000u);
 }
 
 TEST(Replay, TheFirstDivergenceIsNamedByTimeChannelAndField) {

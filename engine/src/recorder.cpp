@@ -16,8 +16,12 @@ namespace {
 using nlohmann::json;
 
 /// JSON text built directly: the per-step channels are written hundreds of times per trial, and
-/// building nlohmann trees for them cost more than the trial's planning. Numbers are the shortest
-/// text that reads back to the same double (std::to_chars), after the rounding each channel asks.
+/// building nlohmann trees for them cost more than the trial's planning. Exact numbers are the
+/// shortest text that reads back to the same double (std::to_chars); rounded ones (a channel's
+/// decimal places, std::round) are written as the decimal they are, which reads back to the same
+/// double as to_chars of the rounded value would, in about half the time.
+enum Places : int { kExact = -1, kMicro = 6, kNano = 9 };
+
 struct Json {
   std::string s;
   bool first = true;
@@ -33,15 +37,49 @@ struct Json {
     s += "\":";
     first = true;
   }
-  void num(double v) {
+  void num(double v, int places = kExact) {
     sep();
     if (!std::isfinite(v)) {
       s += "null";  // JSON has no NaN; the exact state is in the binary channel
       return;
     }
+    if (places >= 0) {
+      static constexpr double kScale[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9};
+      const double scale = kScale[places];
+      const double r = std::round(v * scale);
+      if (std::fabs(r) < 9007199254740992.0) {  // 2^53: every integer below is exact
+        decimal(r, places);
+        return;
+      }
+      v = r / scale;
+    }
     char buf[32];
     const auto r = std::to_chars(buf, buf + sizeof buf, v);
     s.append(buf, r.ptr);
+  }
+  /// r * 10^-places for an integer-valued r, without trailing zeros ("-0" for negative zero, as
+  /// to_chars).
+  void decimal(double r, int places) {
+    char buf[32];
+    char* const end = buf + sizeof buf;
+    char* p = end;
+    const bool negative = std::signbit(r);
+    auto u = static_cast<unsigned long long>(std::fabs(r));
+    bool fraction = false;
+    for (int i = 0; i < places; ++i, u /= 10) {
+      const auto d = static_cast<char>(u % 10);
+      if (fraction || d != 0) {
+        *--p = static_cast<char>('0' + d);
+        fraction = true;
+      }
+    }
+    if (fraction) *--p = '.';
+    do {
+      *--p = static_cast<char>('0' + u % 10);
+      u /= 10;
+    } while (u != 0);
+    if (negative) *--p = '-';
+    s.append(p, end);
   }
   void literal(const char* v) {  // true, false, null
     sep();
@@ -74,39 +112,34 @@ struct Json {
   }
 };
 
-/// The plot channels (ball, joints, estimate) keep 1e-9: the exact values are in /catchsim/state.
-double nano(double x) { return std::round(x * 1e9) / 1e9; }
-/// Observations and plans are written as they were.
-double exact(double x) { return x; }
-/// The 3D channels are for eyes: a micrometre is plenty, and short numbers keep files small.
-double um(double x) { return std::round(x * 1e6) / 1e6; }
+// The plot channels (ball, joints, estimate) keep kNano: the exact values are in /catchsim/state.
+// Observations and plans are written exactly. The 3D channels are for eyes: a micrometre (kMicro)
+// is plenty, and short numbers keep files small.
 
-void vec(Json& j, const char* k, const double* v, int n, double (*round)(double)) {
+void vec(Json& j, const char* k, const double* v, int n, int places) {
   j.key(k);
   j.open('[');
-  for (int i = 0; i < n; ++i) j.num(round(v[i]));
+  for (int i = 0; i < n; ++i) j.num(v[i], places);
   j.close(']');
 }
-void vec3(Json& j, const char* k, const Eigen::Vector3d& v, double (*round)(double) = nano) {
-  vec(j, k, v.data(), 3, round);
-}
-void joints(Json& j, const char* k, const JointVector& v) { vec(j, k, v.data(), kDof, nano); }
+void vec3(Json& j, const char* k, const Eigen::Vector3d& v, int places = kNano) { vec(j, k, v.data(), 3, places); }
+void joints(Json& j, const char* k, const JointVector& v) { vec(j, k, v.data(), kDof, kNano); }
 
 void xyz(Json& j, const char* k, const Eigen::Vector3d& v) {
   j.key(k);
   j.object([&] {
-    j.key("x"), j.num(um(v.x()));
-    j.key("y"), j.num(um(v.y()));
-    j.key("z"), j.num(um(v.z()));
+    j.key("x"), j.num(v.x(), kMicro);
+    j.key("y"), j.num(v.y(), kMicro);
+    j.key("z"), j.num(v.z(), kMicro);
   });
 }
 void quat(Json& j, const char* k, const Eigen::Quaterniond& q) {
   j.key(k);
   j.object([&] {
-    j.key("x"), j.num(um(q.x()));
-    j.key("y"), j.num(um(q.y()));
-    j.key("z"), j.num(um(q.z()));
-    j.key("w"), j.num(um(q.w()));
+    j.key("x"), j.num(q.x(), kMicro);
+    j.key("y"), j.num(q.y(), kMicro);
+    j.key("z"), j.num(q.z(), kMicro);
+    j.key("w"), j.num(q.w(), kMicro);
   });
 }
 void stamp(Json& j, double t) {
@@ -184,9 +217,9 @@ void line_strip(Json& j, const std::vector<Eigen::Vector3d>& points, double thic
     j.key("points");
     j.open('[');
     for (const Eigen::Vector3d& p : points) j.object([&] {
-        j.key("x"), j.num(um(p.x()));
-        j.key("y"), j.num(um(p.y()));
-        j.key("z"), j.num(um(p.z()));
+        j.key("x"), j.num(p.x(), kMicro);
+        j.key("y"), j.num(p.y(), kMicro);
+        j.key("z"), j.num(p.z(), kMicro);
       });
     j.close(']');
     color(j, c);
@@ -239,7 +272,7 @@ void ReplayRecorder::observation(const MocapObservation& obs) {
   j.object([&] {
     j.key("t_measured"), j.num(obs.t_measured);
     j.key("t_available"), j.num(obs.t_available);
-    vec(j, "p", obs.p_W.data(), 3, exact);
+    vec(j, "p", obs.p_W.data(), 3, kExact);
   });
   writer_.json(replay::Topic::Observation, obs.t_measured, j.s);
   new_observations_.push_back(obs.p_W);
@@ -255,7 +288,7 @@ void ReplayRecorder::estimate(double t, const BallEstimator& est, const BallPara
     vec3(j, "v", s.v_W);
     j.key("var_p"), j.num(s.var_p);
     j.key("var_v"), j.num(s.var_v);
-    j.key("k_drag"), j.num(nano(est.drag_estimate()));
+    j.key("k_drag"), j.num(est.drag_estimate(), kNano);
     j.key("fit");
     if (fit != nullptr) {
       prediction_ = *fit;
@@ -280,7 +313,7 @@ void ReplayRecorder::plan(double t, const PlanResult& p, bool accepted, double t
     j.key("t"), j.num(t);
     j.key("status"), j.str(to_string(p.status));
     if (success) {
-      vec(j, "q_f", p.q_f.data(), kDof, exact);
+      vec(j, "q_f", p.q_f.data(), kDof, kExact);
     } else {
       j.key("q_f"), j.literal("null");
     }

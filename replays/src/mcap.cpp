@@ -11,6 +11,7 @@
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 namespace catchsim::mcap {
 namespace {
@@ -233,14 +234,38 @@ const Channel* File::channel(const std::string& topic) const {
 
 // ---- Writer ----
 
+namespace {
+
+/// The chunk buffers and zstd context of the thread's last writer, handed to its next: a campaign
+/// writes a replay per trial, and fresh buffers and zstd tables (zeroed, page by page) cost about
+/// as much as compressing a chunk.
+struct Spare {
+  void* zstd = nullptr;
+  std::string chunk, compressed;
+  ~Spare() { ZSTD_freeCCtx(static_cast<ZSTD_CCtx*>(zstd)); }
+};
+thread_local Spare spare;
+
+}  // namespace
+
 Writer::Writer(const std::string& path, Options options) : path_(path), options_(std::move(options)) {
   file_ = std::fopen(path.c_str(), "wb");
   if (file_ == nullptr) throw InputError(path + ": cannot create the replay file: " + std::strerror(errno));
-  emit(std::string(kMagic, 8));
   Out h;
   h.str(options_.profile);
   h.str(options_.library);
-  emit(record(kHeader, h.b));
+  try {
+    emit(std::string(kMagic, 8));
+    emit(record(kHeader, h.b));
+  } catch (...) {
+    std::fclose(file_);  // the destructor does not run for a constructor that throws
+    throw;
+  }
+  // Last, so that nothing taken is lost if the constructor throws.
+  zstd_ = std::exchange(spare.zstd, nullptr);
+  chunk_.b = std::move(spare.chunk);
+  chunk_.b.clear();
+  compressed_ = std::move(spare.compressed);
 }
 
 Writer::~Writer() {
@@ -252,7 +277,13 @@ Writer::~Writer() {
     }
   }
   if (file_ != nullptr) std::fclose(file_);
-  ZSTD_freeCCtx(static_cast<ZSTD_CCtx*>(zstd_));
+  if (spare.zstd == nullptr) {
+    spare.zstd = zstd_;
+    spare.chunk = std::move(chunk_.b);
+    spare.compressed = std::move(compressed_);
+  } else {
+    ZSTD_freeCCtx(static_cast<ZSTD_CCtx*>(zstd_));
+  }
 }
 
 void Writer::emit(const char* bytes, std::size_t size, bool data_section) {

@@ -57,12 +57,19 @@ Eigen::Matrix4d Camera::view_projection(int width, int height) const {
   return proj * view;
 }
 
-bool Camera::project(const Eigen::Vector3d& p_W, int width, int height, Eigen::Vector2d& pixel) const {
-  const Eigen::Vector4d clip = view_projection(width, height) * p_W.homogeneous();
+namespace {
+bool project_with(const Eigen::Matrix4d& view_projection, const Eigen::Vector3d& p_W, int width, int height,
+                  Eigen::Vector2d& pixel) {
+  const Eigen::Vector4d clip = view_projection * p_W.homogeneous();
   if (clip.w() <= 0.0) return false;
   const Eigen::Vector3d ndc = clip.head<3>() / clip.w();
   pixel = Eigen::Vector2d(0.5 * (ndc.x() + 1.0) * width, 0.5 * (1.0 - ndc.y()) * height);
   return true;
+}
+}  // namespace
+
+bool Camera::project(const Eigen::Vector3d& p_W, int width, int height, Eigen::Vector2d& pixel) const {
+  return project_with(view_projection(width, height), p_W, width, height, pixel);
 }
 
 Camera Camera::framing(const std::vector<Eigen::Vector3d>& points, double azimuth_deg, double elevation_deg,
@@ -82,9 +89,10 @@ Camera Camera::framing(const std::vector<Eigen::Vector3d>& points, double azimut
   auto fits = [&](const Camera& cam, Eigen::Vector2d& min_px, Eigen::Vector2d& max_px) {
     min_px = Eigen::Vector2d(1e9, 1e9);
     max_px = -min_px;
+    const Eigen::Matrix4d vp = cam.view_projection(width, height);
     for (const Eigen::Vector3d& p : points) {
       Eigen::Vector2d px;
-      if (!cam.project(p, width, height, px)) return false;
+      if (!project_with(vp, p, width, height, px)) return false;
       min_px = min_px.cwiseMin(px);
       max_px = max_px.cwiseMax(px);
     }
@@ -145,6 +153,9 @@ struct Vertex {
   float p[3], n[3], c[3];
 };
 
+/// The direction towards the light, in the world frame.
+const Eigen::Vector3d kLight = Eigen::Vector3d(0.4, -0.3, 0.87).normalized();
+
 void push(std::vector<Vertex>& out, const Eigen::Vector3d& p, const Eigen::Vector3d& n, Rgb c) {
   out.push_back({{static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())},
                  {static_cast<float>(n.x()), static_cast<float>(n.y()), static_cast<float>(n.z())},
@@ -157,7 +168,7 @@ void quad(std::vector<Vertex>& out, const Eigen::Vector3d& a, const Eigen::Vecto
 }
 
 void sphere(std::vector<Vertex>& out, const RenderSphere& s) {
-  constexpr int kRings = 12, kSegments = 20;
+  constexpr int kRings = 9, kSegments = 16;
   auto point = [&](int i, int j) {
     const double th = kPi * i / kRings, ph = 2.0 * kPi * j / kSegments;
     return Eigen::Vector3d(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th));
@@ -169,19 +180,15 @@ void sphere(std::vector<Vertex>& out, const RenderSphere& s) {
     }
 }
 
-void tube(std::vector<Vertex>& out, const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, double r, Rgb color) {
-  const Eigen::Vector3d axis = p1 - p0;
-  if (axis.norm() < 1e-9) return;
-  const Eigen::Vector3d z = axis.normalized();
-  const Eigen::Vector3d x = (std::abs(z.z()) < 0.9 ? z.cross(Eigen::Vector3d::UnitZ()) : z.cross(Eigen::Vector3d::UnitX())).normalized();
-  const Eigen::Vector3d y = z.cross(x);
-  constexpr int kSides = 8;
-  for (int k = 0; k < kSides; ++k) {
-    const double a0 = 2.0 * kPi * k / kSides, a1 = 2.0 * kPi * (k + 1) / kSides;
-    const Eigen::Vector3d n0 = std::cos(a0) * x + std::sin(a0) * y, n1 = std::cos(a1) * x + std::sin(a1) * y;
-    const Eigen::Vector3d n = (n0 + n1).normalized();
-    quad(out, p0 + r * n0, p0 + r * n1, p1 + r * n1, p1 + r * n0, n, color);
-  }
+/// A line segment as a flat ribbon facing the eye: two triangles where an 8-sided tube took 16.
+/// Lines in a picture are a few pixels wide, and llvmpipe's time goes by the triangle. Lit head-on,
+/// so a line keeps its colour.
+void ribbon(std::vector<Vertex>& out, const Eigen::Vector3d& eye, const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,
+            double r, Rgb color) {
+  const Eigen::Vector3d side = (p1 - p0).cross(eye - 0.5 * (p0 + p1));
+  if (side.norm() < 1e-12) return;  // a point, or seen end-on
+  const Eigen::Vector3d s = r * side.normalized();
+  quad(out, p0 - s, p0 + s, p1 + s, p1 - s, kLight, color);
 }
 
 std::vector<Vertex> build(const RenderScene& scene) {
@@ -214,7 +221,7 @@ std::vector<Vertex> build(const RenderScene& scene) {
   for (const RenderSphere& s : scene.spheres) sphere(v, s);
   for (const RenderLine& l : scene.lines)
     for (std::size_t i = 1; i < l.points.size(); ++i)
-      if (!l.dashed || i % 2 == 1) tube(v, l.points[i - 1], l.points[i], l.radius, l.color);
+      if (!l.dashed || i % 2 == 1) ribbon(v, scene.camera.eye, l.points[i - 1], l.points[i], l.radius, l.color);
   return v;
 }
 
@@ -311,7 +318,7 @@ class EglRenderer final : public Renderer {
     glUseProgram(program_);
     const Eigen::Matrix4f vp = scene.camera.view_projection(width, height).cast<float>();
     glUniformMatrix4fv(glGetUniformLocation(program_, "view_projection"), 1, GL_FALSE, vp.data());
-    const Eigen::Vector3f light = Eigen::Vector3f(0.4f, -0.3f, 0.87f).normalized();
+    const Eigen::Vector3f light = kLight.cast<float>();
     glUniform3f(glGetUniformLocation(program_, "light"), light.x(), light.y(), light.z());
     glBindVertexArray(vao_);
     glBindBuffer(GL_ARRAY_BUFFER, vbo_);
@@ -323,16 +330,17 @@ class EglRenderer final : public Renderer {
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo_);
     glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
     glBindFramebuffer(GL_READ_FRAMEBUFFER, resolve_fbo_);
-    glPixelStorei(GL_PACK_ALIGNMENT, 1);
-    std::vector<std::uint8_t> bottom_up(static_cast<std::size_t>(width) * height * 3);
-    glReadPixels(0, 0, width, height, GL_RGB, GL_UNSIGNED_BYTE, bottom_up.data());
+    // RGBA, the framebuffer's own layout: Mesa converts to RGB on a slower path.
+    std::vector<std::uint8_t> bottom_up(static_cast<std::size_t>(width) * height * 4);
+    glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, bottom_up.data());
     if (const GLenum e = glGetError(); e != GL_NO_ERROR)
       fail("rendering: OpenGL error 0x" + std::to_string(e) + " while drawing");
     Image image(width, height);
-    const std::size_t row = static_cast<std::size_t>(width) * 3;
-    for (int y = 0; y < height; ++y)
-      std::memcpy(image.rgb.data() + static_cast<std::size_t>(y) * row,
-                  bottom_up.data() + static_cast<std::size_t>(height - 1 - y) * row, row);
+    for (int y = 0; y < height; ++y) {
+      const std::uint8_t* src = bottom_up.data() + static_cast<std::size_t>(height - 1 - y) * width * 4;
+      std::uint8_t* dst = image.rgb.data() + static_cast<std::size_t>(y) * width * 3;
+      for (int x = 0; x < width; ++x, src += 4, dst += 3) std::memcpy(dst, src, 3);
+    }
     return image;
   }
 

@@ -5,6 +5,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <string_view>
 
 #include "catchsim/engine/trial_io.hpp"
 #include "catchsim/planners/planner.hpp"
@@ -23,14 +24,16 @@ using nlohmann::json;
 enum Places : int { kExact = -1, kMicro = 6, kNano = 9 };
 
 struct Json {
-  std::string s;
+  std::string& s;  ///< the recorder's buffer, reused message after message
   bool first = true;
+
+  explicit Json(std::string& buffer) : s(buffer) { s.clear(); }
 
   void sep() {
     if (!first) s += ',';
     first = false;
   }
-  void key(const char* k) {
+  void key(std::string_view k) {
     sep();
     s += '"';
     s += k;
@@ -178,25 +181,21 @@ void size3(Json& j, double d) {
   });
 }
 
-/// A foxglove.SceneEntity with every primitive list present; `fill` writes the non-empty ones
-/// (as "spheres", "lines" or "cylinders") and the rest are written empty.
+/// A foxglove.SceneEntity in world coordinates that stays until replaced; `fill` writes the lists
+/// named in `filled` ("spheres", "lines", "cylinders"). Fields at their defaults (lifetime 0,
+/// frame_locked false, empty lists) are left out: Foxglove and Lichtblick fill them in, and the
+/// 3D channels are a third of a replay.
 template <typename F>
 void entity(Json& j, double t, const std::string& id, const std::string& filled, F&& fill) {
   j.object([&] {
     stamp(j, t);
     j.key("frame_id"), j.str("world");
     j.key("id"), j.str(id);
-    j.key("lifetime");
-    j.object([&] {
-      j.key("sec"), j.integer(0);
-      j.key("nsec"), j.integer(0);
-    });
-    j.key("frame_locked"), j.literal("false");
-    for (const char* list : {"metadata", "arrows", "cubes", "spheres", "cylinders", "lines", "triangles", "texts",
-                             "models"}) {
+    for (const char* list : {"spheres", "cylinders", "lines"}) {
+      if (filled.find(list) == std::string::npos) continue;
       j.key(list);
       j.open('[');
-      if (filled.find(list) != std::string::npos) fill(std::string(list));
+      fill(std::string(list));
       j.close(']');
     }
   });
@@ -213,7 +212,6 @@ void line_strip(Json& j, const std::vector<Eigen::Vector3d>& points, double thic
     j.key("type"), j.integer(0);
     pose(j, Eigen::Vector3d::Zero());
     j.key("thickness"), j.num(thickness);
-    j.key("scale_invariant"), j.literal("false");
     j.key("points");
     j.open('[');
     for (const Eigen::Vector3d& p : points) j.object([&] {
@@ -223,8 +221,6 @@ void line_strip(Json& j, const std::vector<Eigen::Vector3d>& points, double thic
       });
     j.close(']');
     color(j, c);
-    j.key("colors"), j.open('['), j.close(']');
-    j.key("indices"), j.open('['), j.close(']');
   });
 }
 
@@ -244,14 +240,18 @@ replay::State state_of(const StepRecord& s) {
 }
 
 std::string build_fingerprint() {
-  std::string cpu;
-  __builtin_cpu_init();
-  if (__builtin_cpu_supports("fma")) cpu += " fma";
-  if (__builtin_cpu_supports("avx2")) cpu += " avx2";
-  if (__builtin_cpu_supports("avx512f")) cpu += " avx512f";
-  return std::string("compiler ") + __VERSION__ + "; build " + CATCHSIM_BUILD_INFO + "; bullet " +
-         std::to_string(btGetVersion()) + (sizeof(btScalar) == 8 ? " double" : " float") + "; cpu" +
-         (cpu.empty() ? " baseline" : cpu);
+  // Fixed for the process; a campaign records a replay per trial.
+  static const std::string fingerprint = [] {
+    std::string cpu;
+    __builtin_cpu_init();
+    if (__builtin_cpu_supports("fma")) cpu += " fma";
+    if (__builtin_cpu_supports("avx2")) cpu += " avx2";
+    if (__builtin_cpu_supports("avx512f")) cpu += " avx512f";
+    return std::string("compiler ") + __VERSION__ + "; build " + CATCHSIM_BUILD_INFO + "; bullet " +
+           std::to_string(btGetVersion()) + (sizeof(btScalar) == 8 ? " double" : " float") + "; cpu" +
+           (cpu.empty() ? " baseline" : cpu);
+  }();
+  return fingerprint;
 }
 
 ReplayRecorder::ReplayRecorder(const std::string& path, const RobotModel& model, const RobotDescription& description,
@@ -268,7 +268,7 @@ ReplayRecorder::ReplayRecorder(const std::string& path, const RobotModel& model,
 }
 
 void ReplayRecorder::observation(const MocapObservation& obs) {
-  Json j;
+  Json j(text_);
   j.object([&] {
     j.key("t_measured"), j.num(obs.t_measured);
     j.key("t_available"), j.num(obs.t_available);
@@ -280,7 +280,7 @@ void ReplayRecorder::observation(const MocapObservation& obs) {
 
 void ReplayRecorder::estimate(double t, const BallEstimator& est, const BallParabola* fit) {
   const BallState& s = est.state();
-  Json j;
+  Json j(text_);
   j.object([&] {
     j.key("t"), j.num(t);
     j.key("t_state"), j.num(s.t);
@@ -308,7 +308,7 @@ void ReplayRecorder::estimate(double t, const BallEstimator& est, const BallPara
 
 void ReplayRecorder::plan(double t, const PlanResult& p, bool accepted, double t_active) {
   const bool success = p.status == PlanStatus::Success;
-  Json j;
+  Json j(text_);
   j.object([&] {
     j.key("t"), j.num(t);
     j.key("status"), j.str(to_string(p.status));
@@ -339,14 +339,14 @@ void ReplayRecorder::step(long step, const StepRecord& s, const World& world) {
   if (step % kStateEvery != 0) return;
   writer_.state(state_of(s));
   if (step % kPlotEvery != 0) return;
-  Json ball;
+  Json ball(text_);
   ball.object([&] {
     ball.key("t"), ball.num(s.t);
     vec3(ball, "p", s.ball_p);
     vec3(ball, "v", s.ball_v);
   });
   writer_.json(replay::Topic::Ball, s.t, ball.s);
-  Json j;
+  Json j(text_);
   j.object([&] {
     j.key("t"), j.num(s.t);
     joints(j, "q", s.q);
@@ -362,7 +362,7 @@ void ReplayRecorder::step(long step, const StepRecord& s, const World& world) {
   // origins, the cup, the observed samples, the predicted flight and the planned catch point.
   std::vector<Eigen::Vector3d> origins;
   Eigen::Isometry3d cup = Eigen::Isometry3d::Identity();
-  Json tf;
+  Json tf(text_);
   tf.object([&] {
     tf.key("transforms");
     tf.open('[');
@@ -382,7 +382,7 @@ void ReplayRecorder::step(long step, const StepRecord& s, const World& world) {
   });
   writer_.json(replay::Topic::FrameTransforms, s.t, tf.s);
 
-  Json sc;
+  Json sc(text_);
   sc.object([&] {
     sc.key("deletions"), sc.open('['), sc.close(']');
     sc.key("entities");

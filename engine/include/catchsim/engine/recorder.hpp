@@ -47,6 +47,7 @@ class ReplayRecorder : public TrialObserver {
   double ball_radius_;
   replay::Writer writer_;
   std::vector<Eigen::Vector3d> new_observations_;
+  std::string text_;  ///< the JSON of the message being written, its capacity kept
   int observation_batches_ = 0;
   bool have_prediction_ = false;
   BallParabola prediction_;

@@ -46,6 +46,9 @@ add_test(NAME golden_all_cases_recorded COMMAND catchsim golden --dir ${PROJECT_
 add_test(NAME mcap_conformance COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mcap_conformance.sh $<TARGET_FILE:catchsim>
          ${CMAKE_BINARY_DIR} ${CATCHSIM_GOLDEN_REPLAYS})
 set_tests_properties(mcap_conformance PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+# The long tests first, so that a fresh checkout (no CTest timing history) keeps both cores busy.
+set_tests_properties(slurm_job_array mcap_conformance PROPERTIES COST 30)
+set_tests_properties(cli_smoke report_in_chromium bad_inputs PROPERTIES COST 20)
 
 if(NOT CATCHSIM_SANITIZE)
   add_executable(catchsim_no_alloc_test no_alloc_test.cpp)

@@ -205,6 +205,8 @@ TEST(PlannerSpec, BadSpecsAreClearErrors) {
   expect_input_error("ds:dx=abc", "'abc' is not a finite number");
   expect_input_error("ds:dz=0.1", "unknown parameter 'dz'");
   expect_input_error("ds:dx=1e-6,dy=1e-6", "exceeds the cap");
+  // A step so small that the count overflows any integer (was undefined behaviour; fuzz_config).
+  expect_input_error("ds:dt=1e-300", "exceeds the cap");
   expect_input_error("ds(0.1,0.1)", "expected ds(dx,dy,dt)");
   expect_input_error("rrt", "unknown planner 'rrt'");
   expect_input_error("sqp:max_evals=0", "max_evals");

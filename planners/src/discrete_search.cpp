@@ -48,12 +48,13 @@ void DiscreteSearchParams::validate() const {
     if (!std::isfinite(v) || v < 0.0)
       throw InputError(std::string("ds: ") + name + " must be finite and >= 0, got " + format_value(v));
   if (!std::isfinite(q6)) throw InputError("ds: q6 must be finite, got " + format_value(q6));
-  if (steps_within(t_cap, dt) < 1)
-    throw InputError("ds: empty sample space: no catch time k*dt in (0, t_cap] with dt=" +
-                     format_value(dt) + ", t_cap=" + format_value(t_cap));
+  // Counted in doubles: a tiny step makes counts beyond any integer type (found by fuzz_config).
   const double nx = 2.0 * std::floor(range_x / dx + 1e-9) + 1.0;
   const double ny = 2.0 * std::floor(range_y / dy + 1e-9) + 1.0;
   const double nt = std::floor(t_cap / dt + 1e-9);
+  if (nt < 1.0)
+    throw InputError("ds: empty sample space: no catch time k*dt in (0, t_cap] with dt=" +
+                     format_value(dt) + ", t_cap=" + format_value(t_cap));
   if (nx * ny * nt > static_cast<double>(kMaxGridSamples))
     throw InputError("ds: grid of " + format_value(nx * ny * nt) + " samples exceeds the cap of " +
                      std::to_string(kMaxGridSamples) + " (steps too small for the ranges)");

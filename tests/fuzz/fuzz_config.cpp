@@ -1,10 +1,11 @@
-// fuzz_config: the JSON configuration parsers. The first input byte selects the parser ('0'..'4';
-// every other byte value maps onto these, counted from '0' modulo 5), the rest is the JSON:
+// fuzz_config: the configuration parsers. The first input byte selects the parser ('0'..'5';
+// every other byte value maps onto these, counted from '0' modulo 6), the rest is the input:
 //   '0' catchsim::parse_robot_model            (assets/robot/*.json)
 //   '1' catchsim::trial_config_from_json       (a replay header's "config")
 //   '2' catchsim::throw_from_json              (a replay header's "throw")
 //   '3' catchsim::load_throw_distribution      (assets/throws/*.json; from a file, for the shipped robot)
 //   '4' catchsim::load_ball_params             (assets/ball.json; from a file)
+//   '5' catchsim::make_planner                 (a planner spec, "ds(0.05,0.05,0.05)", "sqp:max_evals=50")
 //
 // Findings: any crash, sanitizer report, leak, hang, or exception other than InputError. Also
 // invariants: a trial configuration or throw that parses writes back (trial_config_json,
@@ -14,6 +15,7 @@
 #include "catchsim/engine/throws.hpp"
 #include "catchsim/engine/trial.hpp"
 #include "catchsim/engine/trial_io.hpp"
+#include "catchsim/planners/planner.hpp"
 #include "catchsim/robot/robot_model.hpp"
 #include "catchsim/robot/types.hpp"
 #include "fuzz_support.hpp"
@@ -74,11 +76,14 @@ void run(unsigned which, const std::uint8_t* data, std::size_t size) {
       (void)catchsim::describe(d);
       break;
     }
-    default: {
+    case 4: {
       const std::string path = catchsim::fuzz::write_scratch("ball.json", data, size);
       (void)catchsim::load_ball_params(path);
       break;
     }
+    default:
+      (void)catchsim::make_planner(text, robot());
+      break;
   }
 }
 
@@ -92,7 +97,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return 0;
   try {
-    run(catchsim::fuzz::selector(data[0], 5), data + 1, size - 1);
+    run(catchsim::fuzz::selector(data[0], 6), data + 1, size - 1);
   } catch (const InputError&) {
   }
   return 0;

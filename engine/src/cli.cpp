@@ -163,6 +163,11 @@ void set_estimator(catchsim::TrialConfig& trial, const std::string& model) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Mesa's llvmpipe rasterizes in the drawing thread unless the user says otherwise: catchsim draws
+  // small pictures from as many threads as there are cores, and llvmpipe's own rasterizer threads
+  // then only contend (a 200-throw campaign with thumbnails: +22-29 % with them, +0-6 % without).
+  // Set before any thread starts and before EGL reads it.
+  setenv("LP_NUM_THREADS", "0", 0);
   CLI::App app{"catchsim: robot ball catching with a UR10 on an omnidirectional base.\n"
                "Simulation, planners (discrete search, SQP) and benchmarks."};
   app.set_version_flag("--version", std::string(CATCHSIM_VERSION));

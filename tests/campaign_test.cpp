@@ -17,11 +17,6 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-const RobotDescription& description() {
-  static const RobotDescription d = load_robot_description(testing::asset("robot/ur10_ridgeback.urdf"));
-  return d;
-}
-
 CampaignConfig small_campaign(const std::string& dir, int jobs) {
   CampaignConfig c;
   c.throws = 6;
@@ -51,8 +46,8 @@ ThrowDistribution fig5() { return load_throw_distribution(testing::asset("throws
 
 TEST(Campaign, ResultsDoNotDependOnTheNumberOfWorkers) {
   const CampaignConfig one = small_campaign("camp_j1", 1), two = small_campaign("camp_j2", 2);
-  const CampaignSummary a = run_campaign(testing::robot(), description(), fig5(), one, nullptr);
-  const CampaignSummary b = run_campaign(testing::robot(), description(), fig5(), two, nullptr);
+  const CampaignSummary a = run_campaign(testing::robot(), testing::robot_description(), fig5(), one, nullptr);
+  const CampaignSummary b = run_campaign(testing::robot(), testing::robot_description(), fig5(), two, nullptr);
   EXPECT_EQ(a.planners[0].caught, b.planners[0].caught);
   EXPECT_EQ(a.throws, 6);
   const auto la = sorted_lines(one.out_dir + "/results.jsonl"), lb = sorted_lines(two.out_dir + "/results.jsonl");
@@ -62,9 +57,9 @@ TEST(Campaign, ResultsDoNotDependOnTheNumberOfWorkers) {
 
 TEST(Campaign, ResumeAfterACutShortFileRunsEachTrialExactlyOnce) {
   const CampaignConfig full = small_campaign("camp_full", 2);
-  run_campaign(testing::robot(), description(), fig5(), full, nullptr);
+  run_campaign(testing::robot(), testing::robot_description(), fig5(), full, nullptr);
   CampaignConfig cut = small_campaign("camp_cut", 2);
-  run_campaign(testing::robot(), description(), fig5(), cut, nullptr);
+  run_campaign(testing::robot(), testing::robot_description(), fig5(), cut, nullptr);
   // Keep 5 whole lines and half of the sixth, as a kill in the middle of a write would.
   const std::string path = cut.out_dir + "/results.jsonl";
   std::string text;
@@ -78,44 +73,44 @@ TEST(Campaign, ResumeAfterACutShortFileRunsEachTrialExactlyOnce) {
   for (int i = 0; i < 5; ++i) pos = text.find('\n', pos) + 1;
   const std::size_t sixth_end = text.find('\n', pos);
   std::ofstream(path, std::ios::trunc) << text.substr(0, pos + (sixth_end - pos) / 2);
-  EXPECT_THROW(run_campaign(testing::robot(), description(), fig5(), cut, nullptr), InputError);  // needs --resume
+  EXPECT_THROW(run_campaign(testing::robot(), testing::robot_description(), fig5(), cut, nullptr), InputError);  // needs --resume
   cut.resume = true;
-  run_campaign(testing::robot(), description(), fig5(), cut, nullptr);
+  run_campaign(testing::robot(), testing::robot_description(), fig5(), cut, nullptr);
   EXPECT_EQ(sorted_lines(path), sorted_lines(full.out_dir + "/results.jsonl"));
 }
 
 TEST(Campaign, BadInputIsRejectedBeforeAnyTrial) {
   CampaignConfig c = small_campaign("camp_bad", 1);
   c.planners = {"ds", "nope"};
-  EXPECT_THROW(run_campaign(testing::robot(), description(), fig5(), c, nullptr), InputError);
+  EXPECT_THROW(run_campaign(testing::robot(), testing::robot_description(), fig5(), c, nullptr), InputError);
   EXPECT_FALSE(fs::exists(c.out_dir + "/results.jsonl"));
   c = small_campaign("camp_bad2", 1);
   c.throws = 0;
-  EXPECT_THROW(run_campaign(testing::robot(), description(), fig5(), c, nullptr), InputError);
+  EXPECT_THROW(run_campaign(testing::robot(), testing::robot_description(), fig5(), c, nullptr), InputError);
   c = small_campaign("camp_bad3", 1);
-  run_campaign(testing::robot(), description(), fig5(), c, nullptr);
+  run_campaign(testing::robot(), testing::robot_description(), fig5(), c, nullptr);
   c.resume = true;
   c.seed = 99;
   try {
-    run_campaign(testing::robot(), description(), fig5(), c, nullptr);
+    run_campaign(testing::robot(), testing::robot_description(), fig5(), c, nullptr);
     ADD_FAILURE() << "expected InputError";
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("other settings"));
   }
   c = small_campaign("camp_bad4", 1);
   c.out_dir = "/proc/catchsim_cannot_write_here";
-  EXPECT_THROW(run_campaign(testing::robot(), description(), fig5(), c, nullptr), InputError);
+  EXPECT_THROW(run_campaign(testing::robot(), testing::robot_description(), fig5(), c, nullptr), InputError);
 }
 
 TEST(Campaign, ThreeShardsMergedEqualTheUnshardedRun) {
   const CampaignConfig whole = small_campaign("camp_whole", 2);
-  run_campaign(testing::robot(), description(), fig5(), whole, nullptr);
+  run_campaign(testing::robot(), testing::robot_description(), fig5(), whole, nullptr);
   std::vector<std::string> dirs;
   for (int i = 0; i < 3; ++i) {
     CampaignConfig s = small_campaign("camp_shard" + std::to_string(i), 1);
     s.shard_index = i;
     s.shard_count = 3;
-    run_campaign(testing::robot(), description(), fig5(), s, nullptr);
+    run_campaign(testing::robot(), testing::robot_description(), fig5(), s, nullptr);
     dirs.push_back(s.out_dir);
   }
   const std::string merged = ::testing::TempDir() + "camp_merged";

@@ -15,11 +15,6 @@ namespace {
 
 using ::testing::HasSubstr;
 
-const RobotDescription& description() {
-  static const RobotDescription d = load_robot_description(testing::asset("robot/ur10_ridgeback.urdf"));
-  return d;
-}
-
 /// One renderer for the suite (EGL initialisation is the slow part); nullptr when EGL is missing,
 /// which fails the tests that need it with the reason.
 Renderer* renderer(std::string* why = nullptr) {
@@ -54,16 +49,16 @@ bool near_color(const Image& img, const Eigen::Vector2d& px, int radius, const s
 TEST(Render, LinkFramesMatchBullet) {
   const RobotModel& m = testing::robot();
   WorldParams params;
-  World world(description(), m, params);
+  World world(testing::robot_description(), m, params);
   JointVector q = m.q_start;
   q[1] += 0.3;
   q[6] = 0.4;
   q[7] = -0.2;
   world.set_robot_state(q, JointVector::Zero());
-  const std::vector<Eigen::Isometry3d> frames = link_frames_at(description(), m, q);
+  const std::vector<Eigen::Isometry3d> frames = link_frames_at(testing::robot_description(), m, q);
   for (std::size_t i = 0; i < frames.size(); ++i)
     EXPECT_LT((frames[i].matrix() - world.link_frame(static_cast<int>(i)).matrix()).norm(), 1e-9)
-        << description().links[i].name;
+        << testing::robot_description().links[i].name;
 }
 
 TEST(Render, ThumbnailShowsTheBallAndTheCupWhereTheCameraProjectsThem) {
@@ -71,7 +66,7 @@ TEST(Render, ThumbnailShowsTheBallAndTheCupWhereTheCameraProjectsThem) {
   Renderer* gl = renderer(&why);
   ASSERT_NE(gl, nullptr) << why;
   const replay::Replay& r = golden();
-  const ReplayInputs in = replay_inputs(r, testing::asset("robot"), &description());
+  const ReplayInputs in = replay_inputs(r, testing::asset("robot"), &testing::robot_description());
   // Early in the flight: ball and cup apart.
   const double t = 0.5;
   const int w = 640, h = 480;
@@ -85,8 +80,8 @@ TEST(Render, ThumbnailShowsTheBallAndTheCupWhereTheCameraProjectsThem) {
   EXPECT_TRUE(near_color(img, ball_px, 1, [](Rgb c) { return c.r > 140 && c.g > 140 && c.b < 90; }))
       << "no ball-yellow pixel at " << ball_px.transpose();
 
-  const int cup = description().link_index("cup");
-  const Eigen::Isometry3d cup_frame = link_frames_at(description(), in.model, [&] {
+  const int cup = testing::robot_description().link_index("cup");
+  const Eigen::Isometry3d cup_frame = link_frames_at(testing::robot_description(), in.model, [&] {
     JointVector q;
     for (int k = 0; k < kDof; ++k) q[k] = r.states[50][static_cast<std::size_t>(7 + k)];
     return q;
@@ -103,7 +98,7 @@ TEST(Render, IsByteIdenticalRunToRun) {
   std::string why;
   Renderer* gl = renderer(&why);
   ASSERT_NE(gl, nullptr) << why;
-  const ReplayInputs in = replay_inputs(golden(), testing::asset("robot"), &description());
+  const ReplayInputs in = replay_inputs(golden(), testing::asset("robot"), &testing::robot_description());
   const TrialTrace trace = trace_of(golden(), in.config);
   const Image a = thumbnail(*gl, trace, in.model, in.description, catch_moment(trace));
   const Image b = thumbnail(*gl, trace, in.model, in.description, catch_moment(trace));

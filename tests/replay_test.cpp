@@ -21,11 +21,6 @@ namespace {
 
 using ::testing::HasSubstr;
 
-const RobotDescription& description() {
-  static const RobotDescription d = load_robot_description(testing::asset("robot/ur10_ridgeback.urdf"));
-  return d;
-}
-
 TrialConfig config(const std::string& planner = "ds") {
   TrialConfig c;
   c.planner = planner;
@@ -40,8 +35,8 @@ std::string mesh_dir() { return testing::asset("robot"); }
 std::string record(const std::string& name, const TrialConfig& c, TrialResult* result = nullptr) {
   const std::string path = ::testing::TempDir() + name;
   const RobotModel& m = testing::robot();
-  ReplayRecorder recorder(path, m, description(), c, nominal_throw(m));
-  const TrialResult r = run_trial(m, description(), c, nominal_throw(m), &recorder);
+  ReplayRecorder recorder(path, m, testing::robot_description(), c, nominal_throw(m));
+  const TrialResult r = run_trial(m, testing::robot_description(), c, nominal_throw(m), &recorder);
   if (result != nullptr) *result = r;
   return path;
 }
@@ -58,7 +53,7 @@ std::string error_of(const std::function<void()>& f) {
 TEST(Replay, RecordingDoesNotChangeTheTrialAndReplaysBitForBit) {
   TrialResult recorded;
   const std::string path = record("nominal.mcap", config(), &recorded);
-  const TrialResult plain = run_trial(testing::robot(), description(), config(), nominal_throw(testing::robot()));
+  const TrialResult plain = run_trial(testing::robot(), testing::robot_description(), config(), nominal_throw(testing::robot()));
   EXPECT_EQ(plain.closest_distance, recorded.closest_distance);
   EXPECT_EQ(plain.end_time, recorded.end_time);
 
@@ -70,7 +65,7 @@ TEST(Replay, RecordingDoesNotChangeTheTrialAndReplaysBitForBit) {
   EXPECT_EQ(r.of(replay::Topic::Plan).size(), recorded.plan_ms.size());
   EXPECT_FALSE(r.of(replay::Topic::FrameTransforms).empty());
   EXPECT_FALSE(r.of(replay::Topic::SceneUpdate).empty());
-  EXPECT_EQ(r.urdf, description().urdf);
+  EXPECT_EQ(r.urdf, testing::robot_description().urdf);
 
   // Every JSON channel holds valid JSON objects; Foxglove's channels have their schema's fields.
   for (std::size_t topic = 0; topic < r.messages.size(); ++topic)
@@ -79,7 +74,7 @@ TEST(Replay, RecordingDoesNotChangeTheTrialAndReplaysBitForBit) {
       ASSERT_TRUE(j.is_object()) << replay::topic_name(static_cast<replay::Topic>(topic)) << " at " << t << ": " << payload;
     }
   const nlohmann::json tf = nlohmann::json::parse(r.of(replay::Topic::FrameTransforms).back().second);
-  EXPECT_EQ(tf["transforms"].size(), description().links.size());
+  EXPECT_EQ(tf["transforms"].size(), testing::robot_description().links.size());
   EXPECT_TRUE(tf["transforms"][0]["rotation"].contains("w"));
   const nlohmann::json scene = nlohmann::json::parse(r.of(replay::Topic::SceneUpdate).back().second);
   EXPECT_EQ(scene["entities"][0]["id"], "ball");
@@ -186,7 +181,7 @@ TEST(Replay, ACutShortFileIsAnErrorAndSalvageVerifiesWhatIsIntact) {
 }
 
 TEST(Replay, UnknownVersionMissingChannelAndNaNAreNamed) {
-  const std::string urdf = description().urdf, robot = testing::robot().text;
+  const std::string urdf = testing::robot_description().urdf, robot = testing::robot().text;
   replay::Header h{replay::kFormatVersion, "0", "fp", trial_config_json(config()), throw_json(nominal_throw(testing::robot())),
                    "ds", 1, 0};
   {

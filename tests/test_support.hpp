@@ -1,6 +1,7 @@
 #pragma once
-// Shared helpers for the catchsim tests: the robot model, seeded counts from the environment.
+// Shared helpers for the catchsim tests: the robot model and URDF, seeded counts from the environment.
 
+#include "catchsim/engine/robot_description.hpp"
 #include "catchsim/engine/throws.hpp"
 #include "catchsim/robot/robot_model.hpp"
 
@@ -17,6 +18,12 @@ inline std::string asset(const std::string& relative) {
 inline const RobotModel& robot() {
   static const RobotModel model = load_robot_model(asset("robot/ur10_ridgeback.json"));
   return model;
+}
+
+/// The shipped URDF with its meshes, loaded once.
+inline const RobotDescription& robot_description() {
+  static const RobotDescription d = load_robot_description(asset("robot/ur10_ridgeback.urdf"));
+  return d;
 }
 
 /// The paper's Table I benchmark throws, assets/throws/table1.json.

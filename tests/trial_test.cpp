@@ -6,11 +6,6 @@
 namespace catchsim {
 namespace {
 
-const RobotDescription& description() {
-  static const RobotDescription d = load_robot_description(testing::asset("robot/ur10_ridgeback.urdf"));
-  return d;
-}
-
 TrialConfig config(const std::string& planner) {
   TrialConfig c;
   c.planner = planner;
@@ -27,7 +22,7 @@ TEST_P(NominalCatch, IsCaughtWithSensorNoise) {
   for (std::uint64_t i = 0; i < 3; ++i) {
     TrialConfig c = config(GetParam());
     c.index = i;
-    const TrialResult r = run_trial(m, description(), c, nominal_throw(m));
+    const TrialResult r = run_trial(m, testing::robot_description(), c, nominal_throw(m));
     EXPECT_GT(r.plans, 10);
     EXPECT_LT(r.closest_distance, 0.01) << "index " << i;
     caught += r.outcome == Outcome::Caught;
@@ -42,7 +37,7 @@ TEST(Trial, OraclePlansFromTheTrueStateAndCatches) {
   const RobotModel& m = testing::robot();
   TrialConfig c = config("ds");
   c.oracle = true;
-  const TrialResult r = run_trial(m, description(), c, nominal_throw(m));
+  const TrialResult r = run_trial(m, testing::robot_description(), c, nominal_throw(m));
   EXPECT_EQ(r.outcome, Outcome::Caught);
   // From the true state the first plan is right: the catch point meets the ball almost exactly.
   EXPECT_LT(r.closest_distance, 2e-3);
@@ -54,7 +49,7 @@ TEST(Trial, ThrowOutOfReachEndsNoPlan) {
   Throw t;
   t.p = Eigen::Vector3d(6, -6, 1.5);
   t.v = Eigen::Vector3d(1, -1, 2);
-  const TrialResult r = run_trial(m, description(), config("ds"), t);
+  const TrialResult r = run_trial(m, testing::robot_description(), config("ds"), t);
   EXPECT_EQ(r.outcome, Outcome::NoPlan);
   EXPECT_EQ(r.plans, 0);
 }
@@ -64,7 +59,7 @@ TEST(Trial, UnlinedCupLetsTheBallBounceOut) {
   const RobotModel& m = testing::robot();
   TrialConfig c = config("ds");
   c.world.cup_restitution = 0.3;
-  const TrialResult r = run_trial(m, description(), c, nominal_throw(m));
+  const TrialResult r = run_trial(m, testing::robot_description(), c, nominal_throw(m));
   EXPECT_LT(r.closest_distance, 0.01);
   EXPECT_EQ(r.outcome, Outcome::BouncedOut);
 }
@@ -75,10 +70,10 @@ TEST(Trial, CalibrationErrorPutsTheRimOrNothingUnderTheBall) {
   const RobotModel& m = testing::robot();
   TrialConfig c = config("ds");
   c.mocap.bias_W = Eigen::Vector3d(0.04, 0.0, 0.0);
-  const TrialResult rim = run_trial(m, description(), c, nominal_throw(m));
+  const TrialResult rim = run_trial(m, testing::robot_description(), c, nominal_throw(m));
   EXPECT_EQ(rim.outcome, Outcome::HitRim) << to_string(rim.outcome);
   c.mocap.bias_W = Eigen::Vector3d(0.12, 0.0, 0.0);
-  const TrialResult wide = run_trial(m, description(), c, nominal_throw(m));
+  const TrialResult wide = run_trial(m, testing::robot_description(), c, nominal_throw(m));
   EXPECT_EQ(wide.outcome, Outcome::Missed) << to_string(wide.outcome);
   EXPECT_GT(wide.closest_distance, 0.1);
 }
@@ -88,7 +83,7 @@ TEST(Trial, DragEstimatorCatchesADragThrow) {
   TrialConfig c = config("ds");
   c.world.ball.drag = true;
   c.estimator.model = BallModel::Drag;
-  const TrialResult r = run_trial(m, description(), c, nominal_throw(m));
+  const TrialResult r = run_trial(m, testing::robot_description(), c, nominal_throw(m));
   EXPECT_EQ(r.outcome, Outcome::Caught) << to_string(r.outcome);
   EXPECT_LT(r.closest_distance, 0.01);
 }
@@ -103,7 +98,7 @@ TEST(Trial, PlanThatActivatesTooLateEndsLate) {
   // The nominal throw, moved so that it arrives 0.3 m from the start catch point after 1 s.
   Throw t = nominal_throw(m);
   t.v.x() += 0.3;
-  const TrialResult r = run_trial(m, description(), c, t);
+  const TrialResult r = run_trial(m, testing::robot_description(), c, t);
   EXPECT_GT(r.plans, 0);
   EXPECT_EQ(r.outcome, Outcome::Late) << to_string(r.outcome);
 }
@@ -112,15 +107,15 @@ TEST(Trial, IsAPureFunctionOfConfigSeedAndIndex) {
   const RobotModel& m = testing::robot();
   TrialConfig c = config("ds");
   c.index = 4;
-  const TrialResult a = run_trial(m, description(), c, nominal_throw(m));
-  const TrialResult b = run_trial(m, description(), c, nominal_throw(m));
+  const TrialResult a = run_trial(m, testing::robot_description(), c, nominal_throw(m));
+  const TrialResult b = run_trial(m, testing::robot_description(), c, nominal_throw(m));
   EXPECT_EQ(a.outcome, b.outcome);
   EXPECT_EQ(a.catch_time, b.catch_time);
   EXPECT_EQ(a.closest_distance, b.closest_distance);
   EXPECT_EQ(a.end_time, b.end_time);
   EXPECT_EQ(a.plans, b.plans);
   c.index = 5;
-  const TrialResult other = run_trial(m, description(), c, nominal_throw(m));
+  const TrialResult other = run_trial(m, testing::robot_description(), c, nominal_throw(m));
   EXPECT_NE(a.closest_distance, other.closest_distance);  // a different noise draw
 }
 
@@ -128,12 +123,12 @@ TEST(Trial, BadConfigurationIsAnInputError) {
   const RobotModel& m = testing::robot();
   TrialConfig c = config("ds");
   c.mocap.rate_hz = -1;
-  EXPECT_THROW(run_trial(m, description(), c, nominal_throw(m)), InputError);
+  EXPECT_THROW(run_trial(m, testing::robot_description(), c, nominal_throw(m)), InputError);
   c = config("nope");
-  EXPECT_THROW(run_trial(m, description(), c, nominal_throw(m)), InputError);
+  EXPECT_THROW(run_trial(m, testing::robot_description(), c, nominal_throw(m)), InputError);
   Throw bad = nominal_throw(m);
   bad.v.x() = std::nan("");
-  EXPECT_THROW(run_trial(m, description(), config("ds"), bad), InputError);
+  EXPECT_THROW(run_trial(m, testing::robot_description(), config("ds"), bad), InputError);
 }
 
 }  // namespace

@@ -14,11 +14,6 @@
 namespace catchsim {
 namespace {
 
-const RobotDescription& description() {
-  static const RobotDescription d = load_robot_description(testing::asset("robot/ur10_ridgeback.urdf"));
-  return d;
-}
-
 double frame_error(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
   return (a.translation() - b.translation()).norm() + (a.linear() - b.linear()).norm();
 }
@@ -26,7 +21,7 @@ double frame_error(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
 // One source of truth: every link frame that the analytic FK also computes agrees with Bullet's.
 TEST(World, UrdfInBulletAgreesWithAnalyticKinematics) {
   const RobotModel& m = testing::robot();
-  const RobotDescription& d = description();
+  const RobotDescription& d = testing::robot_description();
   World world(d, m, WorldParams{});
   const char* arm_links[kArmDof] = {"shoulder_link", "upper_arm_link", "forearm_link",
                                     "wrist_1_link", "wrist_2_link", "wrist_3_link"};
@@ -61,7 +56,7 @@ TEST(World, UrdfInBulletAgreesWithAnalyticKinematics) {
 
 TEST(World, UrdfJointsCarryTheConfiguredLimits) {
   const RobotModel& m = testing::robot();
-  const RobotDescription& d = description();
+  const RobotDescription& d = testing::robot_description();
   for (int k = 0; k < kDof; ++k) {
     const JointInfo& info = m.joints[static_cast<std::size_t>(k)];
     const int j = d.joint_index(info.name);
@@ -74,7 +69,7 @@ TEST(World, UrdfJointsCarryTheConfiguredLimits) {
 
 TEST(World, FreeBallFlightMatchesTheClosedForm) {
   WorldParams params;
-  World world(description(), testing::robot(), params);
+  World world(testing::robot_description(), testing::robot(), params);
   // Far from the robot so that nothing is touched.
   const Eigen::Vector3d p0(-20, 20, 3), v0(2, -1, 4);
   world.set_ball_state(p0, v0);
@@ -93,8 +88,8 @@ TEST(World, FreeBallFlightMatchesTheClosedForm) {
 TEST(World, DragShortensTheRange) {
   WorldParams with_drag;
   with_drag.ball.drag = true;
-  World a(description(), testing::robot(), WorldParams{});
-  World b(description(), testing::robot(), with_drag);
+  World a(testing::robot_description(), testing::robot(), WorldParams{});
+  World b(testing::robot_description(), testing::robot(), with_drag);
   const Eigen::Vector3d p0(-20, 20, 1.5), v0(5, 0, 3);
   a.set_ball_state(p0, v0);
   b.set_ball_state(p0, v0);
@@ -118,7 +113,7 @@ namespace {
 TEST(World, PdThroughJointMotorsTracksATrapezoidalReference) {
   const RobotModel& m = testing::robot();
   WorldParams params;
-  World world(description(), m, params);
+  World world(testing::robot_description(), m, params);
   JointVector q_f = m.q_start;
   q_f[0] += 0.45;
   q_f[1] -= 0.35;
@@ -153,7 +148,7 @@ TEST(World, PdThroughJointMotorsTracksATrapezoidalReference) {
 
 TEST(World, NanCommandIsDetectedAsNonFiniteState) {
   const RobotModel& m = testing::robot();
-  World world(description(), m, WorldParams{});
+  World world(testing::robot_description(), m, WorldParams{});
   JointVector cmd = JointVector::Zero();
   cmd[2] = std::nan("");
   world.command_velocities(cmd);

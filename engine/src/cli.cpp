@@ -397,6 +397,13 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
   }
+  // A trial configuration with the ball and cup of the chosen asset files, the rest at defaults.
+  auto asset_trial_config = [&] {
+    catchsim::TrialConfig c;
+    c.world.ball = catchsim::load_ball_params(ball_path);
+    c.cup = catchsim::load_cup_geometry(links_path);
+    return c;
+  };
 
   try {
     const catchsim::RobotModel model = catchsim::load_robot_model(robot_path);
@@ -420,10 +427,8 @@ int main(int argc, char** argv) {
       if (!bench_json.empty()) catchsim::write_bench_json(report, bench_json);
     }
     if (cmd_bench_trial->parsed()) {
-      catchsim::TrialConfig c;
+      catchsim::TrialConfig c = asset_trial_config();
       c.planner = bench_trial_planner;
-      c.world.ball = catchsim::load_ball_params(ball_path);
-      c.cup = catchsim::load_cup_geometry(links_path);
       const catchsim::RobotDescription description = catchsim::load_robot_description(urdf_path);
       catchsim::print_bench_trial(catchsim::run_bench_trial(model, description, c, bench_trials), c, std::cout);
     }
@@ -448,9 +453,7 @@ int main(int argc, char** argv) {
       std::cout << "plot " << plot_out << "\n";
     }
     if (cmd_bench_render->parsed()) {
-      catchsim::TrialConfig c;
-      c.world.ball = catchsim::load_ball_params(ball_path);
-      c.cup = catchsim::load_cup_geometry(links_path);
+      const catchsim::TrialConfig c = asset_trial_config();
       const catchsim::RobotDescription description = catchsim::load_robot_description(urdf_path);
       catchsim::print_bench_render(
           catchsim::run_bench_render(model, description, catchsim::find_throw_distribution(assets_dir(), "fig5", model), c,
@@ -458,9 +461,7 @@ int main(int argc, char** argv) {
           std::cout);
     }
     if (cmd_bench_replay->parsed()) {
-      catchsim::TrialConfig c;
-      c.world.ball = catchsim::load_ball_params(ball_path);
-      c.cup = catchsim::load_cup_geometry(links_path);
+      const catchsim::TrialConfig c = asset_trial_config();
       const catchsim::RobotDescription description = catchsim::load_robot_description(urdf_path);
       catchsim::print_bench_replay(
           catchsim::run_bench_replay(model, description, catchsim::find_throw_distribution(assets_dir(), "fig5", model), c,
@@ -595,9 +596,7 @@ int main(int argc, char** argv) {
     }
     if (cmd_golden->parsed()) {
       if (golden_update) {
-        catchsim::TrialConfig defaults;
-        defaults.world.ball = catchsim::load_ball_params(ball_path);
-        defaults.cup = catchsim::load_cup_geometry(links_path);
+        const catchsim::TrialConfig defaults = asset_trial_config();
         const catchsim::RobotDescription description = catchsim::load_robot_description(urdf_path);
         std::filesystem::create_directories(golden_dir);
         std::cout << "golden replays in " << golden_dir << ":\n";

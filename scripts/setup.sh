@@ -7,4 +7,4 @@ catchsim_install_deps
 catchsim_build
 # The default campaign (300 fig5 throws, DS and SQP on the same throws); --resume makes a rerun
 # of this command finish or reprint the same campaign instead of refusing an existing directory.
-./build/release/engine/catchsim campaign --out build/default-campaign --resume "$@"
+./build/release/bin/catchsim campaign --out build/default-campaign --resume "$@"

@@ -17,7 +17,7 @@ add_executable(catchsim_tests
   replay_test.cpp
   render_test.cpp)
 target_compile_definitions(catchsim_tests PRIVATE CATCHSIM_ASSETS_DIR="${CATCHSIM_ASSETS_DIR}")
-target_link_libraries(catchsim_tests PRIVATE catchsim::engine catchsim::replays catchsim::assetgen GTest::gtest GTest::gmock GTest::gtest_main)
+target_link_libraries(catchsim_tests PRIVATE catchsim::viz catchsim::assetgen GTest::gtest GTest::gmock GTest::gtest_main)
 
 include(GoogleTest)
 gtest_discover_tests(catchsim_tests DISCOVERY_TIMEOUT 60)
@@ -53,6 +53,19 @@ set_tests_properties(cli_smoke report_in_chromium bad_inputs PROPERTIES COST 20)
 if(NOT CATCHSIM_SANITIZE)
   add_executable(catchsim_no_alloc_test no_alloc_test.cpp)
   target_compile_definitions(catchsim_no_alloc_test PRIVATE CATCHSIM_ASSETS_DIR="${CATCHSIM_ASSETS_DIR}")
-  target_link_libraries(catchsim_no_alloc_test PRIVATE catchsim::engine GTest::gtest GTest::gtest_main)
+  target_link_libraries(catchsim_no_alloc_test PRIVATE catchsim::viz GTest::gtest GTest::gtest_main)
   gtest_discover_tests(catchsim_no_alloc_test DISCOVERY_TIMEOUT 60)
 endif()
+
+# Each engine target links only what its concern needs: a campaign without the viz target, and the
+# planner benchmark without the physics.
+add_executable(catchsim_campaign_without_viz links/campaign_without_viz.cpp)
+target_link_libraries(catchsim_campaign_without_viz PRIVATE catchsim::experiments)
+add_test(NAME campaign_links_without_viz
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/links/needed_libs.sh $<TARGET_FILE:catchsim_campaign_without_viz>
+                 "libEGL|libGL|libOpenGL|libpng" ${CATCHSIM_ASSETS_DIR})
+add_executable(catchsim_planners_without_physics links/planners_without_physics.cpp)
+target_link_libraries(catchsim_planners_without_physics PRIVATE catchsim::throws)
+add_test(NAME planners_link_without_physics
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/links/needed_libs.sh $<TARGET_FILE:catchsim_planners_without_physics>
+                 "libBullet|libLinearMath|liburdfdom|libassimp|libEGL|libGL|libpng" ${CATCHSIM_ASSETS_DIR})

@@ -3,7 +3,7 @@
 
 #include "test_support.hpp"
 
-#include "catchsim/engine/random.hpp"
+#include "catchsim/experiments/random.hpp"
 #include "catchsim/robot/kinematics.hpp"
 #include "catchsim/tools/gen_assets.hpp"
 

@@ -1,4 +1,4 @@
-#include "catchsim/engine/campaign.hpp"
+#include "catchsim/experiments/campaign.hpp"
 #include "catchsim/robot/kinematics.hpp"
 #include "test_support.hpp"
 

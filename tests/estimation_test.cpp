@@ -12,8 +12,8 @@
 #include <limits>
 #include <vector>
 
-#include "catchsim/engine/mocap.hpp"
-#include "catchsim/engine/random.hpp"
+#include "catchsim/sim/mocap.hpp"
+#include "catchsim/experiments/random.hpp"
 #include "catchsim/robot/types.hpp"
 #include "test_support.hpp"
 

@@ -1,4 +1,4 @@
-#include "catchsim/engine/bench_planners.hpp"
+#include "catchsim/experiments/bench_planners.hpp"
 #include "catchsim/planners/discrete_search.hpp"
 #include "catchsim/planners/planner.hpp"
 #include "catchsim/robot/ik.hpp"

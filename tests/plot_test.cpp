@@ -2,7 +2,7 @@
 // degenerate inputs and determinism. PLOT_SAMPLES (disabled) writes one of each to
 // /tmp/plot_samples for looking at: --gtest_also_run_disabled_tests --gtest_filter=*PlotSamples*
 
-#include "catchsim/engine/plot.hpp"
+#include "catchsim/viz/plot.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,8 +1,8 @@
 // The headless renderer and thumbnails: deterministic pixels, the ball and the cup where the camera
 // projects them, link frames equal to Bullet's, PNG round trips, and clear errors.
 
-#include "catchsim/engine/thumbnail.hpp"
-#include "catchsim/engine/world.hpp"
+#include "catchsim/viz/thumbnail.hpp"
+#include "catchsim/sim/world.hpp"
 #include "test_support.hpp"
 
 #include <gmock/gmock.h>

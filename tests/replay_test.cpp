@@ -1,8 +1,8 @@
 // Replay files: record, read back, re-simulate and compare; divergences named by time, channel and
 // field; what-if reruns; and damaged, cut-short, unknown-version, channel-less and NaN files.
 
-#include "catchsim/engine/replay_tools.hpp"
-#include "catchsim/engine/trial_io.hpp"
+#include "catchsim/record/replay_tools.hpp"
+#include "catchsim/sim/trial_io.hpp"
 #include "test_support.hpp"
 
 #include <gmock/gmock.h>

@@ -1,8 +1,8 @@
 #pragma once
 // Shared helpers for the catchsim tests: the robot model and URDF, seeded counts from the environment.
 
-#include "catchsim/engine/robot_description.hpp"
-#include "catchsim/engine/throws.hpp"
+#include "catchsim/sim/robot_description.hpp"
+#include "catchsim/experiments/throws.hpp"
 #include "catchsim/robot/robot_model.hpp"
 
 #include <cstdint>

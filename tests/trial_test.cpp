@@ -1,4 +1,4 @@
-#include "catchsim/engine/trial.hpp"
+#include "catchsim/sim/trial.hpp"
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>

@@ -1,5 +1,5 @@
-#include "catchsim/engine/mesh.hpp"
-#include "catchsim/engine/robot_description.hpp"
+#include "catchsim/sim/mesh.hpp"
+#include "catchsim/sim/robot_description.hpp"
 #include "test_support.hpp"
 
 #include <gmock/gmock.h>

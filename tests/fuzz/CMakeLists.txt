@@ -14,7 +14,7 @@ foreach(target fuzz_mcap fuzz_replay_tools fuzz_urdf fuzz_mesh fuzz_config)
   target_compile_definitions(${target} PRIVATE CATCHSIM_ASSETS_DIR="${CATCHSIM_ASSETS_DIR}")
   target_compile_options(${target} PRIVATE ${CATCHSIM_FUZZ_FLAGS})
   target_link_options(${target} PRIVATE ${CATCHSIM_FUZZ_FLAGS})
-  target_link_libraries(${target} PRIVATE catchsim::engine catchsim::replays)
+  target_link_libraries(${target} PRIVATE catchsim::viz)
   add_dependencies(catchsim_fuzzers ${target})
 
   # Every seed and every past finding, run once: a regression test that needs no fuzzing time.

@@ -12,9 +12,9 @@
 // throw_json) to JSON that parses to the same JSON, as replay files rely on; a distribution that
 // loads resolves and describes a throw.
 
-#include "catchsim/engine/throws.hpp"
-#include "catchsim/engine/trial.hpp"
-#include "catchsim/engine/trial_io.hpp"
+#include "catchsim/experiments/throws.hpp"
+#include "catchsim/sim/trial.hpp"
+#include "catchsim/sim/trial_io.hpp"
 #include "catchsim/planners/planner.hpp"
 #include "catchsim/robot/robot_model.hpp"
 #include "catchsim/robot/types.hpp"

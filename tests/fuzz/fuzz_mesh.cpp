@@ -5,7 +5,7 @@
 //
 // Findings: any crash, sanitizer report, leak, hang, or exception other than InputError.
 
-#include "catchsim/engine/mesh.hpp"
+#include "catchsim/sim/mesh.hpp"
 #include "catchsim/robot/types.hpp"
 #include "fuzz_support.hpp"
 

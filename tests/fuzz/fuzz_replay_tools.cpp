@@ -5,7 +5,7 @@
 //
 // Findings: any crash, sanitizer report, leak, hang, or exception other than InputError.
 
-#include "catchsim/engine/replay_tools.hpp"
+#include "catchsim/record/replay_tools.hpp"
 #include "catchsim/replays/mcap.hpp"
 #include "catchsim/replays/replay.hpp"
 #include "catchsim/robot/types.hpp"

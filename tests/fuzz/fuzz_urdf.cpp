@@ -3,7 +3,7 @@
 //
 // Findings: any crash, sanitizer report, leak, hang, or exception other than InputError.
 
-#include "catchsim/engine/robot_description.hpp"
+#include "catchsim/sim/robot_description.hpp"
 #include "catchsim/robot/types.hpp"
 #include "fuzz_support.hpp"
 

@@ -1,0 +1,117 @@
+#pragma once
+/// `catchsim campaign`: many trials of a throw distribution, every planner on the same throws,
+/// across worker threads. Each trial is resolved from (configuration, seed, index) alone, so the
+/// results do not depend on the number of workers or their order; one JSON line per trial is
+/// appended to DIR/results.jsonl as it finishes, and --resume continues an interrupted campaign.
+
+#include "catchsim/experiments/throws.hpp"
+#include "catchsim/sim/trial.hpp"
+
+#include <functional>
+#include <iosfwd>
+#include <memory>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace catchsim {
+
+/// How progress is shown on the progress stream.
+enum class ProgressStyle {
+  Lines,  ///< a plain line every few seconds: logs, pipes, batch jobs
+  Bar,    ///< one live line redrawn in place: a terminal
+};
+
+struct CampaignConfig {
+  std::string distribution = "fig5";
+  int throws = 300;
+  /// Planner specs; "oracle:SPEC" plans with SPEC from the true ball state (TrialConfig::oracle).
+  std::vector<std::string> planners = {"ds", "sqp"};
+  std::uint64_t seed = 1;
+  int jobs = 0;  ///< 0 = all cores
+  std::string out_dir = "campaign";
+  bool resume = false;
+  int shard_index = 0;  ///< this run takes the trial indices i with i % shard_count == shard_index
+  int shard_count = 1;
+  TrialConfig trial;  ///< shared settings; planner, seed and index are set per trial
+  ProgressStyle progress_style = ProgressStyle::Lines;
+};
+
+/// One trial of a campaign, as its observers see it before it runs.
+struct CampaignTrial {
+  int index = 0;
+  const std::string& planner;  ///< as listed in the campaign, "oracle:" prefix included
+  const TrialConfig& config;
+  const ResolvedThrow& ball_throw;
+};
+
+/// Makes what watches one trial (a replay recorder, a thumbnail tracer), or nullptr. Called from
+/// the worker thread that runs the trial, so it must be safe to call from several at once. This is
+/// how recording and pictures reach a campaign without the campaign linking them.
+using ObserverFactory = std::function<std::unique_ptr<TrialObserver>(const CampaignTrial&)>;
+
+/// OUT/replays/INDEX-PLANNER.mcap, the planner spec made safe for a file name.
+std::string replay_path(const std::string& out_dir, int index, const std::string& planner);
+
+/// Where a running campaign stands, for the progress display.
+struct ProgressSnapshot {
+  std::size_t done = 0, total = 0;  ///< trials finished and to run in this invocation
+  double elapsed_s = 0.0;
+  std::map<std::string, std::pair<int, int>> tally;  ///< per planner: caught, finished
+};
+
+/// The progress text: for Lines a line ending in '\n'; for Bar a carriage return, a bar `width`
+/// columns wide, the counts, and an erase-to-end-of-line, with no newline.
+std::string format_progress(const ProgressSnapshot& s, ProgressStyle style, int width = 24);
+
+/// One finished trial as stored in results.jsonl.
+struct TrialRecord {
+  int index = 0;
+  std::string planner;
+  std::string outcome;
+  double catch_time = -1, closest_distance = -1, mean_plan_ms = 0, max_plan_ms = 0, cost = -1;
+  int plans = 0;
+};
+
+/// OUT/thumbnails/INDEX-PLANNER.png.
+std::string thumbnail_path(const std::string& out_dir, int index, const std::string& planner);
+
+struct PlannerSummary {
+  std::string planner;
+  int trials = 0;
+  int caught = 0;
+  double rate = 0, ci_low = 0, ci_high = 0;  ///< Wilson 95 % interval
+  std::map<std::string, int> reasons;
+  double plan_ms_mean = 0, plan_ms_p50 = 0, plan_ms_p99 = 0;
+  double cost_mean = 0;  ///< Eqn 9 cost of the last active plan, over caught throws
+};
+
+struct CampaignSummary {
+  int throws = 0;
+  std::vector<PlannerSummary> planners;
+  /// For the first two planners: throws caught by both, only the first, only the second.
+  int both = 0, only_first = 0, only_second = 0;
+};
+
+/// Runs (or resumes) a campaign; progress goes to `progress` in config.progress_style, and every
+/// trial is watched by what the factories make for it. Throws InputError before any trial runs for
+/// a bad distribution, impossible flags or an unwritable output directory.
+CampaignSummary run_campaign(const RobotModel& model, const RobotDescription& description,
+                             const ThrowDistribution& distribution, const CampaignConfig& config,
+                             std::ostream* progress, const std::vector<ObserverFactory>& observer_factories = {});
+
+/// Reads DIR/results.jsonl (a truncated last line is ignored) and summarises it.
+CampaignSummary summarize_results(const std::vector<TrialRecord>& records, const std::vector<std::string>& planners);
+std::vector<TrialRecord> read_results(const std::string& path);
+void print_campaign_summary(const CampaignSummary& s, std::ostream& out);
+/// Writes DIR/summary.txt, summary.json and summary.csv.
+void write_campaign_summary(const CampaignSummary& s, const std::string& dir);
+
+/// Parses "I/N" (0 <= I < N); "auto/N" takes I from SLURM_ARRAY_TASK_ID or JOB_COMPLETION_INDEX.
+void parse_shard(const std::string& text, int& index, int& count);
+
+/// Joins shard directories into out_dir, checking that they are shards of one campaign and that
+/// every trial index is present exactly once for every planner. Returns the merged summary.
+CampaignSummary merge_campaigns(const std::vector<std::string>& shard_dirs, const std::string& out_dir);
+
+}  // namespace catchsim

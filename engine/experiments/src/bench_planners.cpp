@@ -1,0 +1,231 @@
+#include "catchsim/experiments/bench_planners.hpp"
+
+#include "catchsim/experiments/random.hpp"
+#include "catchsim/planners/planner.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <numeric>
+#include <ostream>
+#include <sstream>
+
+namespace catchsim {
+namespace {
+
+/// Nearest-rank percentile of sorted values.
+double percentile(const std::vector<double>& sorted, double p) {
+  if (sorted.empty()) return 0.0;
+  const double rank = std::ceil(p * static_cast<double>(sorted.size()));
+  const auto i = static_cast<std::size_t>(std::clamp(rank, 1.0, static_cast<double>(sorted.size()))) - 1;
+  return sorted[i];
+}
+
+struct PaperRow {
+  const char* planner;
+  const char* text;
+};
+// Table I of the paper (i7-8850H); SQP's row is not in our copy, only the text's description.
+constexpr PaperRow kPaper[] = {
+    {"DS(0.05,0.05,0.05)", "99.49 %    7.0 ms  1.0931"},
+    {"DS(0.10,0.10,0.05)", "99.33 %    2.2 ms  1.1080"},
+    {"DS(0.05,0.05,0.01)", "99.60 %   38.5 ms  1.0608"},
+    {"SQP", "slightly below DS, ~DS(0.10,0.10,0.05) time, slightly cheaper"},
+};
+
+const char* paper_text(const std::string& planner) {
+  for (const PaperRow& r : kPaper)
+    if (planner == r.planner) return r.text;
+  return "-";
+}
+
+}  // namespace
+
+std::vector<Throw> read_throws_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open throws file");
+  std::vector<Throw> out;
+  std::string line, errors;
+  int line_no = 0, bad = 0;
+  bool header = false;
+  auto report = [&](const std::string& what) {
+    if (++bad <= 20) errors += "\n  " + path + ":" + std::to_string(line_no) + ": " + what;
+  };
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const auto first = line.find_first_not_of(" \t");
+    if (first == std::string::npos || line[first] == '#') continue;
+    if (!header) {
+      std::string h;
+      for (char c : line)
+        if (c != ' ' && c != '\t') h += c;
+      if (h != "px,py,pz,vx,vy,vz") {
+        report("expected the header 'px,py,pz,vx,vy,vz', got '" + line + "'");
+        break;
+      }
+      header = true;
+      continue;
+    }
+    std::vector<double> values;
+    std::stringstream ss(line);
+    std::string cell;
+    bool ok = true;
+    int col = 0;
+    static const char* kCols[] = {"px", "py", "pz", "vx", "vy", "vz"};
+    while (std::getline(ss, cell, ',')) {
+      errno = 0;
+      char* end = nullptr;
+      const auto b = cell.find_first_not_of(" \t");
+      const auto e = cell.find_last_not_of(" \t");
+      const std::string c = b == std::string::npos ? "" : cell.substr(b, e - b + 1);
+      const double v = std::strtod(c.c_str(), &end);
+      if (c.empty() || end != c.c_str() + c.size() || errno == ERANGE || !std::isfinite(v)) {
+        report(std::string("column ") + (col < 6 ? kCols[col] : "?") + ": '" + c +
+               "' is not a finite number");
+        ok = false;
+        break;
+      }
+      values.push_back(v);
+      ++col;
+    }
+    if (!ok) continue;
+    if (values.size() != 6) {
+      report("expected 6 values, got " + std::to_string(values.size()));
+      continue;
+    }
+    out.push_back({Eigen::Vector3d(values[0], values[1], values[2]),
+                   Eigen::Vector3d(values[3], values[4], values[5])});
+  }
+  if (!header && bad == 0) throw InputError(path + ": no header line 'px,py,pz,vx,vy,vz'");
+  if (bad > 0)
+    throw InputError(path + ": " + std::to_string(bad) + " bad line" + (bad > 1 ? "s" : "") + errors);
+  if (out.empty()) throw InputError(path + ": no throws after the header");
+  return out;
+}
+
+BenchReport run_bench_planners(const RobotModel& model, const BenchConfig& config,
+                               std::ostream* progress) {
+  if (config.throws_file.empty() && config.throws < 1)
+    throw InputError("bench-planners: --throws must be >= 1, got " + std::to_string(config.throws));
+  if (!std::isfinite(config.threshold_ms) || !(config.threshold_ms > 0.0))
+    throw InputError("bench-planners: --threshold-ms must be > 0, got " + format_value(config.threshold_ms));
+  std::vector<Throw> throws;
+  if (!config.throws_file.empty()) {
+    throws = read_throws_csv(config.throws_file);
+  } else {
+    for (int i = 0; i < config.throws; ++i)
+      throws.push_back(resolve_throw(config.distribution, config.seed, static_cast<std::uint64_t>(i)).release);
+  }
+  std::vector<std::unique_ptr<Planner>> planners;
+  for (const std::string& spec : config.planners) planners.push_back(make_planner(spec, model));
+
+  BenchReport report;
+  report.config = config;
+  report.throws = static_cast<int>(throws.size());
+  for (auto& planner : planners) {
+    BenchRow row;
+    row.planner = planner->name();
+    row.throws = report.throws;
+    std::vector<double> times;
+    double cost_sum = 0.0;
+    for (const Throw& t : throws) {
+      CatchProblem problem;
+      problem.ball = BallParabola::ballistic(t.p, t.v);
+      problem.q0 = model.q_start;
+      const PlanResult r = planner->plan(problem);
+      times.push_back(r.stats.compute_ms);
+      // Success is judged here, not by the planner: FK against the ball, plan_ramp, every limit.
+      const bool ok = r.status == PlanStatus::Success && r.stats.compute_ms <= config.threshold_ms &&
+                      verify_catch(model, problem, r.q_f, r.t_f).ok;
+      row.success.push_back(ok ? 1 : 0);
+      if (ok) {
+        ++row.successes;
+        cost_sum += r.cost;
+      }
+    }
+    const double sum = std::accumulate(times.begin(), times.end(), 0.0);
+    row.success_rate = static_cast<double>(row.successes) / static_cast<double>(row.throws);
+    row.mean_ms = sum / static_cast<double>(times.size());
+    std::sort(times.begin(), times.end());
+    row.median_ms = percentile(times, 0.5);
+    row.p99_ms = percentile(times, 0.99);
+    row.mean_cost = row.successes > 0 ? cost_sum / row.successes : 0.0;
+    if (progress != nullptr)
+      *progress << "bench-planners: " << row.planner << " done (" << row.successes << "/"
+                << row.throws << ")\n" << std::flush;
+    report.rows.push_back(std::move(row));
+  }
+  return report;
+}
+
+void print_bench_table(const BenchReport& report, std::ostream& out) {
+  const BenchConfig& c = report.config;
+  char buf[256];
+  out << "bench-planners: " << report.throws << " throws, "
+      << (c.throws_file.empty() ? "seed " + std::to_string(c.seed) : "from " + c.throws_file)
+      << ", robot at its start state, one thread, threshold " << format_value(c.threshold_ms)
+      << " ms\n";
+  if (c.throws_file.empty()) out << "throws: " << c.distribution.name << ", " << describe(c.distribution) << "\n";
+  std::snprintf(buf, sizeof buf, "%-20s %9s %9s %9s %9s %9s   %s\n", "planner", "success", "mean ms",
+                "median ms", "p99 ms", "mean cost", "paper (Table I): success, time, cost");
+  out << buf;
+  for (const BenchRow& r : report.rows) {
+    std::snprintf(buf, sizeof buf, "%-20s %8.2f%% %9.3f %9.3f %9.3f %9.4f   %s\n", r.planner.c_str(),
+                  100.0 * r.success_rate, r.mean_ms, r.median_ms, r.p99_ms, r.mean_cost,
+                  paper_text(r.planner));
+    out << buf;
+  }
+  // Paired comparison of every DS row against SQP on the same throws.
+  const BenchRow* sqp = nullptr;
+  for (const BenchRow& r : report.rows)
+    if (r.planner == "SQP") sqp = &r;
+  if (sqp != nullptr) {
+    for (const BenchRow& r : report.rows) {
+      if (&r == sqp) continue;
+      int only_ds = 0, only_sqp = 0;
+      for (std::size_t i = 0; i < r.success.size(); ++i) {
+        only_ds += r.success[i] && !sqp->success[i];
+        only_sqp += !r.success[i] && sqp->success[i];
+      }
+      out << "paired: " << r.planner << " caught " << only_ds << " throws SQP missed; SQP caught "
+          << only_sqp << " that it missed\n";
+    }
+  }
+}
+
+void write_bench_json(const BenchReport& report, const std::string& path) {
+  nlohmann::json j;
+  j["throws"] = report.throws;
+  j["seed"] = report.config.seed;
+  if (!report.config.throws_file.empty()) j["throws_file"] = report.config.throws_file;
+  j["threshold_ms"] = report.config.threshold_ms;
+  j["rows"] = nlohmann::json::array();
+  for (const BenchRow& r : report.rows)
+    j["rows"].push_back({{"planner", r.planner},
+                         {"success_rate", r.success_rate},
+                         {"successes", r.successes},
+                         {"mean_ms", r.mean_ms},
+                         {"median_ms", r.median_ms},
+                         {"p99_ms", r.p99_ms},
+                         {"mean_cost", r.mean_cost}});
+  // Write beside the target and rename, so a failure never leaves a half-written file.
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    if (!out) throw InputError(path + ": cannot write (" + tmp + " could not be created)");
+    out << j.dump(2) << "\n";
+    if (!out.flush()) throw InputError(path + ": write failed");
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw InputError(path + ": cannot write (rename from " + tmp + " failed)");
+  }
+}
+
+}  // namespace catchsim

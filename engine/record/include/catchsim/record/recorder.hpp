@@ -1,0 +1,71 @@
+#pragma once
+/// Records a trial into a replay file (catchsim/replays/replay.hpp) as it runs.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "catchsim/experiments/campaign.hpp"
+#include "catchsim/sim/trial.hpp"
+#include "catchsim/replays/replay.hpp"
+
+namespace catchsim {
+
+/// The build as it affects floating-point results: compiler, flags, Bullet, and the CPU features
+/// glibc's libm dispatches on. Two builds with the same fingerprint reproduce bit for bit.
+std::string build_fingerprint();
+std::string catchsim_version();
+
+/// The state sample the recorder writes for a step; verification samples with it too.
+replay::State state_of(const StepRecord& s);
+
+/// A TrialObserver writing every channel of the replay format. The file is complete once
+/// finish() has run (run_trial calls it); a crash before that leaves a salvageable file.
+class ReplayRecorder : public TrialObserver {
+ public:
+  /// The exact state every this many physics steps (100 Hz at 1 kHz, the mocap rate); the JSON
+  /// plot channels (/catchsim/ball, /catchsim/joints) every kPlotEvery (50 Hz); the 3D channels
+  /// (/tf, /scene) every kSceneEvery (25 Hz, smooth enough to watch). Fewer, larger messages keep
+  /// recording within 10 % of a trial's cost.
+  static constexpr long kStateEvery = 10;
+  static constexpr long kPlotEvery = 20;
+  static constexpr long kSceneEvery = 40;
+
+  ReplayRecorder(const std::string& path, const RobotModel& model, const RobotDescription& description,
+                 const TrialConfig& config, const Throw& ball_throw);
+
+  void observation(const MocapObservation& obs) override;
+  void estimate(double t, const BallEstimator& estimator, const BallParabola* fit) override;
+  void plan(double t, const PlanResult& plan, bool accepted, double t_active) override;
+  void step(long step, const StepRecord& s, const World& world) override;
+  void finish(const TrialResult& result) override;
+
+  std::uint64_t bytes_written() const { return writer_.bytes_written(); }
+
+ private:
+  const RobotModel& model_;
+  const RobotDescription& description_;
+  double ball_radius_;
+  replay::Writer writer_;
+  std::vector<Eigen::Vector3d> new_observations_;
+  std::string text_;  ///< the JSON of the message being written, its capacity kept
+  int observation_batches_ = 0;
+  bool have_prediction_ = false;
+  BallParabola prediction_;
+  double prediction_t_ = 0.0;
+  bool have_catch_point_ = false;
+  Eigen::Vector3d catch_point_ = Eigen::Vector3d::Zero();
+};
+
+/// Which trials of a campaign write a replay file to OUT/replays/.
+enum class RecordMode { None, Failed, All };
+/// "none", "failed" or "all"; InputError otherwise.
+RecordMode parse_record_mode(const std::string& text);
+
+/// A campaign's replay files: a recorder per trial writing OUT/replays/INDEX-PLANNER.mcap (the
+/// directory made on first use); with Failed, a caught trial's file is removed as the trial ends.
+/// An empty factory for None.
+ObserverFactory campaign_recorders(RecordMode mode, const std::string& out_dir, const RobotModel& model,
+                                   const RobotDescription& description);
+
+}  // namespace catchsim

@@ -1,0 +1,73 @@
+#pragma once
+/// Re-simulating, verifying, summarising and comparing replay files (`catchsim replay`), and the
+/// golden replay set (`catchsim golden`).
+
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "catchsim/record/recorder.hpp"
+#include "catchsim/replays/replay.hpp"
+
+namespace catchsim {
+
+/// What a replay re-simulates from: its own robot files and configuration, and the throw.
+struct ReplayInputs {
+  RobotModel model;
+  RobotDescription description;
+  TrialConfig config;
+  Throw ball_throw;
+};
+/// Meshes referenced by the recorded URDF resolve in mesh_dir (the assets' robot directory). When
+/// `loaded` was parsed from the very URDF text recorded, it is used instead of parsing again.
+ReplayInputs replay_inputs(const replay::Replay& r, const std::string& mesh_dir,
+                           const RobotDescription* loaded = nullptr);
+
+struct Divergence {
+  double t = 0.0;
+  std::string channel, field;
+  std::string recorded, now;
+};
+
+struct VerifyReport {
+  bool bitwise = false;  ///< fingerprints match, so the comparison is bit for bit
+  double tolerance = 0.0;
+  std::size_t samples_compared = 0;
+  std::string recorded_outcome, outcome;
+  std::optional<Divergence> divergence;  ///< the first one, if any
+  double seconds = 0.0;                  ///< wall-clock time of the re-simulation
+  bool ok() const { return !divergence.has_value(); }
+};
+
+/// Tolerance on every state field when the build fingerprint differs (m, m/s, rad, rad/s).
+inline constexpr double kCrossBuildTolerance = 1e-6;
+
+/// Re-simulates and compares with the recording: the outcome exactly; the state stream bit for bit
+/// when the fingerprint matches, else within kCrossBuildTolerance. A salvaged (cut-short) file is
+/// compared over the samples it holds.
+VerifyReport verify_replay(const replay::Replay& r, const std::string& mesh_dir,
+                           const RobotDescription* loaded = nullptr);
+void print_verify_report(const replay::Replay& r, const VerifyReport& report, std::ostream& out);
+
+/// `replay --info`: throw, configuration, plans, outcome and timing, without simulating.
+void print_replay_info(const replay::Replay& r, std::ostream& out);
+
+/// `replay --diff A B`: the configuration fields, outcome and first state divergence that differ.
+/// Returns true when the two are the same trial with the same result.
+bool diff_replays(const replay::Replay& a, const replay::Replay& b, std::ostream& out);
+
+/// One golden case: a partial trial configuration (JSON merge patch over the defaults) and a
+/// throw, from replays/golden/cases.json.
+struct GoldenCase {
+  std::string name, why;
+  std::string config_patch;  ///< JSON object
+  Throw ball_throw;
+};
+std::vector<GoldenCase> load_golden_cases(const std::string& path, const RobotModel& model,
+                                          const std::string& assets_dir);
+/// Records every case into dir/NAME.mcap and prints one line each.
+void update_golden(const std::vector<GoldenCase>& cases, const TrialConfig& defaults, const RobotModel& model,
+                   const RobotDescription& description, const std::string& dir, std::ostream& out);
+
+}  // namespace catchsim

@@ -1,0 +1,24 @@
+#pragma once
+/// `catchsim bench-trial`: what a closed-loop trial costs against its physics steps alone.
+
+#include "catchsim/sim/trial.hpp"
+
+#include <iosfwd>
+
+namespace catchsim {
+
+struct TrialBenchReport {
+  int trials = 0;
+  int caught = 0;
+  TrialTiming loop;          ///< summed over the trials
+  double physics_only = 0.0; ///< wall seconds of the same number of steps with no sensing, planning or control
+  double simulated = 0.0;    ///< simulated seconds
+};
+
+/// Runs `trials` nominal throws (indices 0..trials-1), then the same steps as bare physics.
+TrialBenchReport run_bench_trial(const RobotModel& model, const RobotDescription& description,
+                                 const TrialConfig& config, int trials);
+
+void print_bench_trial(const TrialBenchReport& report, const TrialConfig& config, std::ostream& out);
+
+}  // namespace catchsim

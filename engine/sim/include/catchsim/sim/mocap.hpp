@@ -1,0 +1,69 @@
+#pragma once
+/// A motion-capture sensor for the ball (the paper's Vicon): position samples at a fixed rate with
+/// Gaussian noise, a fixed latency and random dropouts, all drawn from a seeded Rng.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+
+#include "catchsim/experiments/random.hpp"
+
+namespace catchsim {
+
+struct MocapParams {
+  double rate_hz = 100;        ///< sample rate; sample k is taken at t_k = k / rate_hz, s
+  double noise_sigma = 0.002;  ///< std of the position noise per axis, m
+  double latency = 0.0;        ///< delay from measurement to availability, s
+  double dropout = 0.0;        ///< probability that a sample is lost, in [0, 1]
+  /// Fixed error of the mocap-to-world calibration added to every sample, m.
+  Eigen::Vector3d bias_W = Eigen::Vector3d::Zero();
+
+  /// Throws InputError naming the field and value: rate_hz <= 0, noise_sigma or latency < 0,
+  /// dropout outside [0, 1], |bias_W| above 1 m, or anything non-finite.
+  void validate() const;
+};
+
+/// One mocap sample of the ball centre.
+struct MocapObservation {
+  double t_measured = 0.0;   ///< time the position holds at, s
+  double t_available = 0.0;  ///< t_measured + latency: the earliest time a consumer may use it, s
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();  ///< measured position in the world, m
+};
+
+/// Usage from a fixed-step simulator: each step, `if (sensor.sample_due(t)) obs = sensor.observe(
+/// ball_W, t);`, then deliver `*obs` to the estimator once the clock reaches obs->t_available.
+///
+/// Sample k always consumes the same draws from Rng(seed, trial_index, 1), dropped or not, and
+/// samples the caller skipped are burnt: sample k's noise and dropout depend only on
+/// (seed, trial_index, k), never on how often the caller polls.
+class MocapSensor {
+ public:
+  /// Validates params (InputError); the first sample is due at t = 0.
+  MocapSensor(const MocapParams& params, std::uint64_t seed, std::uint64_t trial_index);
+
+  /// True when the next sample time is <= t_s (to within 1 ns, so that k / rate_hz computed by
+  /// the caller's clock counts as reached).
+  bool sample_due(double t_s) const;
+
+  /// Time of the next sample not yet taken, s.
+  double next_sample_time() const;
+
+  /// Takes the latest sample due at t_s (skipping earlier ones) with the ball at p_true_W at t_s;
+  /// std::nullopt when that sample is dropped. The observation's t_measured is t_s itself, which
+  /// equals t_k when the caller's step divides the sample period. Throws InputError when no sample
+  /// is due (including time going backwards) or when an input is non-finite.
+  std::optional<MocapObservation> observe(const Eigen::Vector3d& p_true_W, double t_s);
+
+  const MocapParams& params() const { return params_; }
+
+ private:
+  static constexpr double kDueTolerance = 1e-9;  ///< s
+
+  void draw_sample(double& u_dropout, Eigen::Vector3d& noise);
+
+  MocapParams params_;
+  Rng rng_;
+  std::uint64_t next_k_ = 0;  ///< index of the next sample not yet taken
+};
+
+}  // namespace catchsim

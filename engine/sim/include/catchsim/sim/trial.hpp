@@ -1,0 +1,134 @@
+#pragma once
+/// One closed-loop catch: throw -> motion capture -> estimator -> planner (re-planned on every
+/// estimate) -> trapezoidal references -> PD -> joint motors -> outcome. A trial is a pure function
+/// of its configuration, seed and trial index: wall-clock time is measured, never used.
+
+#include "catchsim/experiments/throw.hpp"
+#include "catchsim/sim/mocap.hpp"
+#include "catchsim/sim/robot_description.hpp"
+#include "catchsim/sim/world.hpp"
+#include "catchsim/planners/estimation.hpp"
+#include "catchsim/planners/planner.hpp"
+#include "catchsim/robot/controller.hpp"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace catchsim {
+
+/// Inside dimensions of the cup, in the cup (flange) frame: axis +z, bottom face at z = bottom.
+struct CupGeometry {
+  double inner_radius = 0.05;
+  double bottom = 0.005;
+  double rim = 0.105;
+};
+
+/// Reads the cup section of the asset generator's links.json (the source the URDF is made from).
+CupGeometry load_cup_geometry(const std::string& links_json);
+/// Reads a ball description (radius, mass, restitution, friction, drag, drag_coefficient,
+/// air_density); throws InputError naming the file, field and value.
+BallParams load_ball_params(const std::string& path);
+
+struct TrialConfig {
+  std::string planner = "ds";
+  MocapParams mocap;
+  EstimatorParams estimator;
+  PdGains gains;
+  WorldParams world;
+  CupGeometry cup;
+  /// Modelled planning latency: a plan computed at t becomes active at t + plan_latency. Modelled,
+  /// not measured, so that the trial stays deterministic; measured times are reported beside it.
+  double plan_latency = 0.005;
+  double max_time = 2.5;   ///< s of simulated time after release
+  double hold_time = 0.5;  ///< the ball must stay in the cup this long to count as caught
+  std::uint64_t seed = 1;
+  std::uint64_t index = 0;
+  /// Plan from the true ball state at every sample time instead of the estimator: the planner's
+  /// catches free of sensing and estimation error. Not an upper bound on outcomes: whether the
+  /// ball stays in the cup also depends on how the cup moves at the catch.
+  bool oracle = false;
+
+  void validate() const;
+};
+
+enum class Outcome { Caught, NoPlan, Late, HitRim, BouncedOut, Missed, NumericalFailure };
+const char* to_string(Outcome outcome);
+
+/// Wall-clock seconds spent in each part of the loop: measured for benchmarks, never used.
+struct TrialTiming {
+  double physics = 0.0;     ///< World::step
+  double estimation = 0.0;  ///< sensing and the estimator
+  double planning = 0.0;    ///< the fit, the planner and the ramps
+  double control = 0.0;     ///< references, PD and the outcome checks
+  double total = 0.0;
+  long steps = 0;
+};
+
+struct TrialResult {
+  Outcome outcome = Outcome::Missed;
+  double end_time = 0.0;         ///< simulated time when the trial ended, s
+  double catch_time = -1.0;      ///< planned catch time of the last active plan (since release), s
+  double closest_distance = -1;  ///< closest approach of the ball to the catch point, m
+  double closest_time = -1;      ///< when it happened, s
+  int plans = 0;                 ///< successful plans
+  double cost = -1.0;            ///< Eqn 9 cost of the last plan that became active
+  int plan_failures = 0;         ///< re-plans that found nothing (the previous plan was kept)
+  std::vector<double> plan_ms;   ///< measured compute time of every plan
+  double mean_plan_ms = 0.0;
+  double max_plan_ms = 0.0;
+  double max_tracking_error = 0.0;  ///< largest |q - q_ref| over the arm joints, rad
+  TrialTiming timing;
+};
+
+/// The state of one control step, before the physics step: what a recorder writes.
+struct StepRecord {
+  double t = 0.0;
+  Eigen::Vector3d ball_p = Eigen::Vector3d::Zero(), ball_v = Eigen::Vector3d::Zero();
+  JointVector q, qd, q_ref, qd_ref;
+  JointVector cmd;  ///< the velocity command sent to the joint motors
+};
+
+/// Watches a trial without touching it (recording, plotting). Every callback is optional.
+class TrialObserver {
+ public:
+  virtual ~TrialObserver() = default;
+  virtual void observation(const MocapObservation& /*obs*/) {}
+  /// After the estimator accepted an observation at time t. `fit` is its parabola at t (what a
+  /// planner called now gets), nullptr before it has one; computed once for the trial and every
+  /// observer.
+  virtual void estimate(double /*t*/, const BallEstimator& /*estimator*/, const BallParabola* /*fit*/) {}
+  /// After every planner call; `accepted` when its trajectory was built, active from t_active.
+  virtual void plan(double /*t*/, const PlanResult& /*plan*/, bool /*accepted*/, double /*t_active*/) {}
+  virtual void step(long /*step*/, const StepRecord& /*s*/, const World& /*world*/) {}
+  virtual void finish(const TrialResult& /*result*/) {}
+};
+
+/// Several observers watching one trial, called in order.
+class TrialObservers : public TrialObserver {
+ public:
+  explicit TrialObservers(std::vector<TrialObserver*> observers) : list_(std::move(observers)) {}
+  void observation(const MocapObservation& obs) override {
+    for (TrialObserver* o : list_) o->observation(obs);
+  }
+  void estimate(double t, const BallEstimator& e, const BallParabola* fit) override {
+    for (TrialObserver* o : list_) o->estimate(t, e, fit);
+  }
+  void plan(double t, const PlanResult& p, bool accepted, double t_active) override {
+    for (TrialObserver* o : list_) o->plan(t, p, accepted, t_active);
+  }
+  void step(long step, const StepRecord& s, const World& w) override {
+    for (TrialObserver* o : list_) o->step(step, s, w);
+  }
+  void finish(const TrialResult& r) override {
+    for (TrialObserver* o : list_) o->finish(r);
+  }
+
+ private:
+  std::vector<TrialObserver*> list_;
+};
+
+TrialResult run_trial(const RobotModel& model, const RobotDescription& description,
+                      const TrialConfig& config, const Throw& ball_throw, TrialObserver* observer = nullptr);
+
+}  // namespace catchsim

@@ -1,0 +1,363 @@
+#include "catchsim/sim/world.hpp"
+
+#include "catchsim/sim/mesh.hpp"
+#include "catchsim/planners/ball.hpp"
+#include "catchsim/robot/types.hpp"
+
+#include <btBulletDynamicsCommon.h>
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
+#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+
+#include <Eigen/Eigenvalues>
+
+#include <array>
+#include <cmath>
+#include <vector>
+
+namespace catchsim {
+namespace {
+
+constexpr int kGroupFloor = 1;
+constexpr int kGroupRobot = 2;
+constexpr int kGroupBall = 4;
+// Bullet's default margin (0.04 m) is thicker than the cup wall and the ball; keep it small.
+constexpr double kMargin = 0.0005;
+
+btVector3 bt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
+Eigen::Vector3d eig(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
+
+btTransform bt(const Eigen::Isometry3d& X) {
+  const Eigen::Quaterniond q(X.linear());
+  return btTransform(btQuaternion(q.x(), q.y(), q.z(), q.w()), bt(Eigen::Vector3d(X.translation())));
+}
+
+Eigen::Isometry3d eig(const btTransform& T) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  const btQuaternion q = T.getRotation();
+  X.linear() = Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()).toRotationMatrix();
+  X.translation() = eig(T.getOrigin());
+  return X;
+}
+
+/// The principal inertial frame of a link (X_LC) and its principal moments: Bullet wants the link
+/// body frame at the COM with a diagonal inertia.
+void principal_frame(const LinkDescription& link, Eigen::Isometry3d& X_LC, Eigen::Vector3d& moments) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig_solver(link.inertia);
+  Eigen::Matrix3d R = eig_solver.eigenvectors();
+  if (R.determinant() < 0.0) R.col(2) = -R.col(2);
+  X_LC = link.X_LI;
+  X_LC.linear() = link.X_LI.linear() * R;
+  moments = eig_solver.eigenvalues();
+}
+
+}  // namespace
+
+double BallParams::drag_per_speed_sq() const {
+  return 0.5 * air_density * drag_coefficient * kPi * radius * radius / mass;
+}
+
+void BallParams::validate() const {
+  auto positive = [](const char* name, double v) {
+    if (!std::isfinite(v) || !(v > 0.0))
+      throw InputError(std::string("ball: ") + name + " must be finite and > 0, got " + format_value(v));
+  };
+  positive("radius", radius);
+  positive("mass", mass);
+  positive("drag_coefficient", drag_coefficient);
+  positive("air_density", air_density);
+  if (!std::isfinite(restitution) || restitution < 0.0 || restitution > 1.0)
+    throw InputError("ball: restitution must be in [0, 1], got " + format_value(restitution));
+  if (!std::isfinite(friction) || friction < 0.0)
+    throw InputError("ball: friction must be finite and >= 0, got " + format_value(friction));
+}
+
+struct World::Impl {
+  WorldParams params;
+  btDefaultCollisionConfiguration config;
+  btCollisionDispatcher dispatcher{&config};
+  btDbvtBroadphase broadphase;
+  btMultiBodyConstraintSolver solver;
+  btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
+
+  std::unique_ptr<btMultiBody> robot;
+  std::vector<std::unique_ptr<btCollisionShape>> shapes;
+  std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
+  std::vector<std::unique_ptr<btMultiBodyConstraint>> constraints;
+  std::array<btMultiBodyJointMotor*, kDof> motors{};
+  std::array<int, kDof> dof_link{};           ///< Bullet link index of each model joint
+  std::vector<Eigen::Isometry3d> X_CL;        ///< per description link: link frame in its COM frame
+  std::vector<int> collider_link;             ///< description link of each collider
+
+  std::unique_ptr<btSphereShape> ball_shape;
+  std::unique_ptr<btDefaultMotionState> ball_motion;
+  std::unique_ptr<btRigidBody> ball;
+  btStaticPlaneShape floor_shape{btVector3(0, 0, 1), 0.0};
+  std::unique_ptr<btCollisionObject> floor;
+
+  long steps = 0;
+  btAlignedObjectArray<btQuaternion> scratch_q;
+  btAlignedObjectArray<btVector3> scratch_m;
+
+  /// Velocity offset of the leapfrog staggering: Bullet's ball velocity is the one at t + dt/2.
+  Eigen::Vector3d half_step_gravity() const { return Eigen::Vector3d(0, 0, 0.5 * kGravity * params.dt); }
+
+  void update_transforms() {
+    robot->forwardKinematics(scratch_q, scratch_m);
+    robot->updateCollisionObjectWorldTransforms(scratch_q, scratch_m);
+  }
+};
+
+World::World(const RobotDescription& d, const RobotModel& model, const WorldParams& params)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& w = *impl_;
+  params.ball.validate();
+  if (!std::isfinite(params.dt) || !(params.dt > 0.0))
+    throw InputError("world: dt must be finite and > 0, got " + format_value(params.dt));
+  w.params = params;
+  w.world.setGravity(btVector3(0, 0, -kGravity));
+  w.world.getDispatchInfo().m_deterministicOverlappingPairs = true;
+
+  const int n_links = static_cast<int>(d.links.size()) - 1;
+  if (n_links < 1) throw InputError(d.source + ": the robot has no links below the root");
+  w.robot = std::make_unique<btMultiBody>(n_links, 0.0, btVector3(0, 0, 0), /*fixedBase=*/true,
+                                          /*canSleep=*/false);
+  w.robot->setHasSelfCollision(false);
+  w.robot->setLinearDamping(0.0);
+  w.robot->setAngularDamping(0.0);
+  w.X_CL.assign(d.links.size(), Eigen::Isometry3d::Identity());
+
+  std::vector<Eigen::Isometry3d> X_LC(d.links.size(), Eigen::Isometry3d::Identity());
+  for (std::size_t li = 1; li < d.links.size(); ++li) {
+    const LinkDescription& link = d.links[li];
+    const JointDescription& j = d.joints[static_cast<std::size_t>(link.parent_joint)];
+    Eigen::Vector3d moments;
+    principal_frame(link, X_LC[li], moments);
+    w.X_CL[li] = X_LC[li].inverse();
+    // Parent COM frame P, child COM frame C, joint frame J (the child link frame at q = 0).
+    const Eigen::Isometry3d X_PJ = X_LC[static_cast<std::size_t>(j.parent_link)].inverse() * j.X_PJ;
+    const Eigen::Isometry3d X_PC = X_PJ * X_LC[li];
+    const Eigen::Quaterniond rot_parent_to_this(X_PC.linear().transpose());
+    const btQuaternion q_pc(rot_parent_to_this.x(), rot_parent_to_this.y(), rot_parent_to_this.z(),
+                            rot_parent_to_this.w());
+    const Eigen::Matrix3d R_CL = X_LC[li].linear().transpose();
+    const btVector3 pivot_in_parent = bt(Eigen::Vector3d(X_PJ.translation()));
+    const btVector3 pivot_to_com = bt(Eigen::Vector3d(R_CL * X_LC[li].translation()));
+    const btVector3 axis = bt(Eigen::Vector3d(R_CL * j.axis));
+    const int i = static_cast<int>(li) - 1;
+    const int parent = j.parent_link - 1;
+    switch (j.kind) {
+      case JointKind::Revolute:
+        w.robot->setupRevolute(i, link.mass, bt(moments), parent, q_pc, axis, pivot_in_parent, pivot_to_com, true);
+        break;
+      case JointKind::Prismatic:
+        w.robot->setupPrismatic(i, link.mass, bt(moments), parent, q_pc, axis, pivot_in_parent, pivot_to_com, true);
+        break;
+      case JointKind::Fixed:
+        w.robot->setupFixed(i, link.mass, bt(moments), parent, q_pc, pivot_in_parent, pivot_to_com);
+        break;
+    }
+  }
+  w.robot->finalizeMultiDof();
+  w.world.addMultiBody(w.robot.get());
+
+  for (int k = 0; k < kDof; ++k) {
+    const std::string& name = model.joints[static_cast<std::size_t>(k)].name;
+    const int ji = d.joint_index(name);
+    if (ji < 0) throw InputError(d.source + ": no joint named '" + name + "' (from " + model.source + ")");
+    const JointDescription& j = d.joints[static_cast<std::size_t>(ji)];
+    const JointKind expected = k < kArmDof ? JointKind::Revolute : JointKind::Prismatic;
+    if (j.kind != expected)
+      throw InputError(d.source + ": joint '" + name + "' must be " +
+                       (expected == JointKind::Revolute ? "revolute" : "prismatic") + " as in " + model.source);
+    const int link = j.child_link - 1;
+    w.dof_link[static_cast<std::size_t>(k)] = link;
+    auto limit = std::make_unique<btMultiBodyJointLimitConstraint>(w.robot.get(), link, j.lower, j.upper);
+    auto motor = std::make_unique<btMultiBodyJointMotor>(w.robot.get(), link, 0.0, j.effort * params.dt);
+    w.motors[static_cast<std::size_t>(k)] = motor.get();
+    w.world.addMultiBodyConstraint(limit.get());
+    w.world.addMultiBodyConstraint(motor.get());
+    w.constraints.push_back(std::move(limit));
+    w.constraints.push_back(std::move(motor));
+  }
+
+  for (std::size_t li = 1; li < d.links.size(); ++li) {
+    const LinkDescription& link = d.links[li];
+    // Every link gets a collider, even an empty one: Bullet assigns a multibody constraint to a
+    // simulation island through its link's collider, and without one the joint's motor and limit
+    // are silently never solved.
+    auto compound = std::make_unique<btCompoundShape>(/*enableDynamicAabbTree=*/false);
+    for (const Shape& s : link.collisions) {
+      std::unique_ptr<btCollisionShape> child;
+      switch (s.type) {
+        case ShapeType::Box: child = std::make_unique<btBoxShape>(bt(Eigen::Vector3d(0.5 * s.box_size))); break;
+        case ShapeType::Cylinder:
+          child = std::make_unique<btCylinderShapeZ>(btVector3(s.radius, s.radius, 0.5 * s.length));
+          break;
+        case ShapeType::Sphere: child = std::make_unique<btSphereShape>(s.radius); break;
+        case ShapeType::Mesh: {
+          const Mesh mesh = load_mesh(s.mesh_path);
+          auto hull = std::make_unique<btConvexHullShape>();
+          for (const Eigen::Vector3f& v : mesh.vertices)
+            hull->addPoint(bt(Eigen::Vector3d(v.cast<double>().cwiseProduct(s.mesh_scale))), false);
+          hull->recalcLocalAabb();
+          child = std::move(hull);
+          break;
+        }
+      }
+      child->setMargin(kMargin);
+      compound->addChildShape(bt(w.X_CL[li] * s.X_LS), child.get());
+      w.shapes.push_back(std::move(child));
+    }
+    const int i = static_cast<int>(li) - 1;
+    auto col = std::make_unique<btMultiBodyLinkCollider>(w.robot.get(), i);
+    col->setCollisionShape(compound.get());
+    const bool cup = link.name == params.cup_link;
+    col->setRestitution(cup ? params.cup_restitution : params.robot_restitution);
+    col->setFriction(cup ? params.cup_friction : params.robot_friction);
+    w.world.addCollisionObject(col.get(), kGroupRobot, link.collisions.empty() ? 0 : kGroupBall);
+    w.robot->getLink(i).m_collider = col.get();
+    w.collider_link.push_back(static_cast<int>(li));
+    w.shapes.push_back(std::move(compound));
+    w.colliders.push_back(std::move(col));
+  }
+
+  w.ball_shape = std::make_unique<btSphereShape>(params.ball.radius);
+  btVector3 ball_inertia(0, 0, 0);
+  w.ball_shape->calculateLocalInertia(params.ball.mass, ball_inertia);
+  w.ball_motion = std::make_unique<btDefaultMotionState>();
+  btRigidBody::btRigidBodyConstructionInfo info(params.ball.mass, w.ball_motion.get(), w.ball_shape.get(), ball_inertia);
+  info.m_restitution = params.ball.restitution;
+  info.m_friction = params.ball.friction;
+  w.ball = std::make_unique<btRigidBody>(info);
+  w.ball->setActivationState(DISABLE_DEACTIVATION);
+  // Continuous collision keeps a fast ball from tunnelling through the 5 mm cup wall.
+  w.ball->setCcdMotionThreshold(0.5 * params.ball.radius);
+  w.ball->setCcdSweptSphereRadius(0.9 * params.ball.radius);
+  w.world.addRigidBody(w.ball.get(), kGroupBall, kGroupRobot | kGroupFloor);
+
+  w.floor = std::make_unique<btCollisionObject>();
+  w.floor->setCollisionShape(&w.floor_shape);
+  w.floor->setRestitution(params.floor_restitution);
+  w.floor->setFriction(params.floor_friction);
+  w.world.addCollisionObject(w.floor.get(), kGroupFloor, kGroupBall);
+
+  set_robot_state(model.q_start, JointVector::Zero());
+  set_ball_state(Eigen::Vector3d(0, 0, -10), Eigen::Vector3d::Zero());
+}
+
+World::~World() {
+  Impl& w = *impl_;
+  w.world.removeCollisionObject(w.floor.get());
+  w.world.removeRigidBody(w.ball.get());
+  for (auto& c : w.colliders) w.world.removeCollisionObject(c.get());
+  for (auto& c : w.constraints) w.world.removeMultiBodyConstraint(c.get());
+  w.world.removeMultiBody(w.robot.get());
+}
+
+void World::set_robot_state(const JointVector& q, const JointVector& qd) {
+  Impl& w = *impl_;
+  for (int k = 0; k < kDof; ++k) {
+    w.robot->setJointPos(w.dof_link[static_cast<std::size_t>(k)], q[k]);
+    w.robot->setJointVel(w.dof_link[static_cast<std::size_t>(k)], qd[k]);
+  }
+  w.update_transforms();
+}
+
+void World::set_ball_state(const Eigen::Vector3d& p, const Eigen::Vector3d& v) {
+  Impl& w = *impl_;
+  btTransform T;
+  T.setIdentity();
+  T.setOrigin(bt(p));
+  w.ball->setWorldTransform(T);
+  w.ball_motion->setWorldTransform(T);
+  // Bullet's semi-implicit Euler (v += g dt, then p += v dt) lags a parabola by g dt t / 2. Holding
+  // the velocity half a step ahead (leapfrog) makes the positions at step times exactly ballistic.
+  w.ball->setLinearVelocity(bt(Eigen::Vector3d(v + w.half_step_gravity())));
+  w.ball->setAngularVelocity(btVector3(0, 0, 0));
+  w.ball->clearForces();
+}
+
+void World::command_velocities(const JointVector& qd) {
+  for (int k = 0; k < kDof; ++k) impl_->motors[static_cast<std::size_t>(k)]->setVelocityTarget(qd[k], 1.0);
+}
+
+void World::step() {
+  Impl& w = *impl_;
+  if (w.params.ball.drag) {
+    const btVector3 v = bt(ball_velocity());
+    const double k = w.params.ball.drag_per_speed_sq() * w.params.ball.mass;
+    w.ball->applyCentralForce(-k * v.length() * v);
+  }
+  // One internal step of exactly dt.
+  w.world.stepSimulation(w.params.dt, 0, w.params.dt);
+  ++w.steps;
+  w.robot->forwardKinematics(w.scratch_q, w.scratch_m);
+}
+
+double World::time() const { return static_cast<double>(impl_->steps) * impl_->params.dt; }
+
+JointVector World::joint_positions() const {
+  JointVector q;
+  for (int k = 0; k < kDof; ++k) q[k] = impl_->robot->getJointPos(impl_->dof_link[static_cast<std::size_t>(k)]);
+  return q;
+}
+
+JointVector World::joint_velocities() const {
+  JointVector qd;
+  for (int k = 0; k < kDof; ++k) qd[k] = impl_->robot->getJointVel(impl_->dof_link[static_cast<std::size_t>(k)]);
+  return qd;
+}
+
+Eigen::Vector3d World::ball_position() const { return eig(impl_->ball->getWorldTransform().getOrigin()); }
+Eigen::Vector3d World::ball_velocity() const {
+  return eig(impl_->ball->getLinearVelocity()) - impl_->half_step_gravity();
+}
+
+BallContacts World::ball_contacts() const {
+  const Impl& w = *impl_;
+  BallContacts c;
+  const int n = w.dispatcher.getNumManifolds();
+  for (int m = 0; m < n; ++m) {
+    const btPersistentManifold* man = w.dispatcher.getManifoldByIndexInternal(m);
+    const btCollisionObject* a = man->getBody0();
+    const btCollisionObject* b = man->getBody1();
+    if (a != w.ball.get() && b != w.ball.get()) continue;
+    const btCollisionObject* other = a == w.ball.get() ? b : a;
+    bool touching = false;
+    for (int p = 0; p < man->getNumContacts(); ++p) touching = touching || man->getContactPoint(p).getDistance() <= 1e-4;
+    if (!touching) continue;
+    if (other == w.floor.get()) {
+      c.floor = true;
+    } else if (const auto* col = btMultiBodyLinkCollider::upcast(other)) {
+      c.robot = true;
+      c.robot_link = col->m_link + 1;
+    }
+  }
+  return c;
+}
+
+Eigen::Isometry3d World::link_frame(int link) const {
+  const Impl& w = *impl_;
+  if (link == 0) return Eigen::Isometry3d::Identity();
+  const btTransform& T = w.robot->getLink(link - 1).m_cachedWorldTransform;
+  return eig(T) * w.X_CL[static_cast<std::size_t>(link)];
+}
+
+bool World::state_finite() const {
+  const Impl& w = *impl_;
+  for (int k = 0; k < kDof; ++k) {
+    const int l = w.dof_link[static_cast<std::size_t>(k)];
+    if (!std::isfinite(w.robot->getJointPos(l)) || !std::isfinite(w.robot->getJointVel(l))) return false;
+  }
+  return ball_position().allFinite() && ball_velocity().allFinite();
+}
+
+std::string physics_engine_version() {
+  return "bullet " + std::to_string(btGetVersion()) + (sizeof(btScalar) == 8 ? " double" : " float");
+}
+
+}  // namespace catchsim

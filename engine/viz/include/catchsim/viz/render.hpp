@@ -1,0 +1,84 @@
+#pragma once
+/// Offscreen rendering behind a small interface: the rest of the engine builds a RenderScene and
+/// gets an Image; only render_egl.cpp knows EGL and OpenGL. EGL needs no display: Mesa's
+/// surfaceless platform (llvmpipe, no GPU) or, where a GPU is present, the EGL device platform;
+/// OpenGL 3.3 core into a multisampled framebuffer object.
+
+#include <Eigen/Geometry>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "catchsim/viz/image.hpp"
+#include "catchsim/sim/mesh.hpp"
+#include "catchsim/robot/types.hpp"
+
+namespace catchsim {
+
+/// No usable EGL / OpenGL here: the message says why, plainly.
+class RenderUnavailable : public InputError {
+ public:
+  using InputError::InputError;
+};
+
+struct Camera {
+  Eigen::Vector3d eye = Eigen::Vector3d(4, -4, 3), target = Eigen::Vector3d::Zero(), up = Eigen::Vector3d::UnitZ();
+  double fov_y_deg = 40.0;
+  double near = 0.05, far = 100.0;
+
+  /// OpenGL clip-space projection * view for an image of width x height.
+  Eigen::Matrix4d view_projection(int width, int height) const;
+  /// Pixel (x right, y down from the top row) of a world point; false when behind the camera.
+  bool project(const Eigen::Vector3d& p_W, int width, int height, Eigen::Vector2d& pixel) const;
+  /// A camera looking from azimuth / elevation (degrees) at the points, as close as it can with
+  /// every point inside a width x height picture, the points' extent centred.
+  static Camera framing(const std::vector<Eigen::Vector3d>& points, double azimuth_deg, double elevation_deg,
+                        int width, int height);
+};
+
+struct RenderMesh {
+  std::shared_ptr<const Mesh> mesh;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  ///< mesh frame in the world
+  Eigen::Vector3d scale = Eigen::Vector3d::Ones();
+  Rgb color{180, 180, 180};
+};
+
+struct RenderSphere {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  double radius = 0.05;
+  Rgb color{200, 200, 40};
+};
+
+/// A polyline drawn as a tube; dashed draws every other segment.
+struct RenderLine {
+  std::vector<Eigen::Vector3d> points;
+  double radius = 0.006;
+  Rgb color{40, 40, 40};
+  bool dashed = false;
+};
+
+struct RenderScene {
+  std::vector<RenderMesh> meshes;
+  std::vector<RenderSphere> spheres;
+  std::vector<RenderLine> lines;
+  bool floor_grid = true;  ///< a 1 m grid on z = 0
+  Camera camera;
+  Rgb background{236, 240, 245};
+};
+
+class Renderer {
+ public:
+  virtual ~Renderer() = default;
+  /// Renders the scene; deterministic for the same scene and size on the same GL implementation
+  /// (llvmpipe with LP_NUM_THREADS=1 is byte-identical run to run).
+  virtual Image render(const RenderScene& scene, int width, int height) = 0;
+  /// EGL platform, GL renderer and version, e.g. "EGL surfaceless; llvmpipe (LLVM 15.0.6, 256 bits); 4.5 ...".
+  virtual std::string description() const = 0;
+};
+
+/// Initialises EGL and a GL 3.3 core context for the calling thread (about 0.1 s on llvmpipe);
+/// RenderUnavailable when that cannot be done. One renderer per thread.
+std::unique_ptr<Renderer> make_renderer();
+
+}  // namespace catchsim

@@ -1,0 +1,33 @@
+#pragma once
+/// Plots of one trial (the paper's Fig. 6 and 7) and the self-contained HTML report of a campaign
+/// (`catchsim report DIR`): summary table, the throws in 3D (Fig. 5), success rate against throw
+/// speed and arrival point, compute time per planner, and the failures' thumbnails.
+
+#include <iosfwd>
+#include <string>
+
+#include "catchsim/viz/image.hpp"
+#include "catchsim/replays/replay.hpp"
+
+namespace catchsim {
+
+/// Desired (dashed) against actual (solid) joint positions over the trial: the six arm joints in
+/// degrees and the base's x and y in metres, one panel each.
+Image joint_tracking_plot(const replay::Replay& r, int panel_width = 320, int panel_height = 220);
+
+struct ReportSummary {
+  std::string path;
+  int images = 0;             ///< <img> elements written
+  int failure_thumbnails = 0;
+  bool rendered_3d = false;   ///< the Fig. 5 picture (needs EGL)
+  std::string note;           ///< why something is missing, if it is
+};
+
+/// Writes DIR/report.html from DIR/manifest.json and DIR/results.jsonl (and DIR/thumbnails/ when
+/// the campaign drew them). Every image is embedded, so the page is one self-contained file.
+ReportSummary write_campaign_report(const std::string& dir, const std::string& assets_dir);
+
+/// Standard base64 (RFC 4648), for data: URIs.
+std::string base64(const std::string& bytes);
+
+}  // namespace catchsim

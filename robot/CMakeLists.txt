@@ -1,6 +1,8 @@
 add_library(catchsim_robot
   src/types.cpp
+  src/fields.cpp
   src/robot_model.cpp
+  src/links_spec.cpp
   src/kinematics.cpp
   src/ik.cpp
   src/trapezoid.cpp

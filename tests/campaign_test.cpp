@@ -23,7 +23,7 @@ CampaignConfig small_campaign(const std::string& dir, int jobs) {
   c.jobs = jobs;
   c.out_dir = ::testing::TempDir() + dir;
   fs::remove_all(c.out_dir);
-  c.trial.cup = load_cup_geometry(testing::asset("robot/links.json"));
+  c.trial.cup = load_cup_geometry(testing::asset("robot/links.json"), testing::robot());
   c.trial.world.ball = load_ball_params(testing::asset("ball.json"));
   return c;
 }
@@ -210,7 +210,7 @@ TEST(ThrowDistribution, BadFilesNameTheField) {
     }
   };
   const std::string ok_tail = R"("aim": {"mean": [0,0,1], "sigma": [0,0,0]}, "flight_time": {"mean": 1, "sigma": 0, "min": 0.5, "max": 1.5}})";
-  expect_error(R"({"name": "x", "release": {"mean": [1,1,1], "sigma": [-1,0,0]}, )" + ok_tail, "release.sigma[0]: must be >= 0, got -1");
+  expect_error(R"({"name": "x", "release": {"mean": [1,1,1], "sigma": [-1,0,0]}, )" + ok_tail, "release.sigma[0]: must be finite and >= 0, got -1");
   expect_error(R"({"name": "x", "release": {"mean": [1,1], "sigma": [0,0,0]}, )" + ok_tail, "release.mean: must be an array of 3 numbers");
   expect_error(R"({"name": "x", "relase": {}, )" + ok_tail, "relase: unknown field");
   expect_error(R"({"name": "x", "release": {"mean": [1,1,1], "sigma": [0,0,0]}, "aim": {"mean": [0,0,1], "sigma": [0,0,0]}, "flight_time": {"mean": 1, "sigma": 0, "min": 2, "max": 1}})",

@@ -59,11 +59,11 @@ expect 0 "\"outcome\":\"caught\"" -- "$bin" run --planner sqp --json
 expect 0 "outcome: no_plan" -- "$bin" run --throw 6,-6,1.5,1,-1,2
 expect 2 "value 3 'x' is not a finite number" -- "$bin" run --throw 1,2,x,4,5,6
 expect 0 "outcome: caught \(planner ds, estimator drag" -- "$bin" run --drag --estimator drag
-expect 2 "model must be parabola or drag, got 'ekf'" -- "$bin" run --estimator ekf
+expect 2 "model: must be \"parabola\" or \"drag\", got \"ekf\"" -- "$bin" run --estimator ekf
 expect 0 "outcome: hit_rim" -- "$bin" run --mocap-bias 0.04,0,0
 expect 2 "--mocap-bias: expected 3 comma-separated values" -- "$bin" run --mocap-bias 0.04,0
-expect 2 "bias\[0\] must be finite and within 1 m, got 5" -- "$bin" run --mocap-bias 5,0,0
-expect 2 "mocap: rate_hz must be finite and > 0, got -5" -- "$bin" run --rate -5
+expect 2 "mocap.bias\[0\]: must be in \[-1, 1\], got 5" -- "$bin" run --mocap-bias 5,0,0
+expect 2 "mocap.rate_hz: must be finite and > 0, got -5" -- "$bin" run --rate -5
 expect 2 "cannot open URDF" -- "$bin" run --urdf "$tmp/none.urdf"
 
 # Throw distributions and campaigns.

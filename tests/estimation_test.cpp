@@ -292,10 +292,10 @@ TEST(EstimatorTest, BadParamsNameTheFieldAndValue) {
   EXPECT_THAT(message(p), AllOf(HasSubstr("drag_prior_sigma"), HasSubstr("0")));
   p = {};
   p.drag_fit_horizon = 1e9;
-  EXPECT_THAT(message(p), AllOf(HasSubstr("drag_fit_horizon"), HasSubstr("1000000000")));
+  EXPECT_THAT(message(p), AllOf(HasSubstr("drag_fit_horizon"), HasSubstr("1e+09")));
   EXPECT_THAT(
       [] { (void)parse_ball_model("kalman"); },
-      ::testing::ThrowsMessage<InputError>(AllOf(HasSubstr("model"), HasSubstr("'kalman'"))));
+      ::testing::ThrowsMessage<InputError>(AllOf(HasSubstr("model"), HasSubstr("\"kalman\""))));
   EXPECT_EQ(parse_ball_model(to_string(BallModel::Drag)), BallModel::Drag);
   p = {};
   p.buffer_size = 0;
@@ -398,7 +398,7 @@ TEST(MocapTest, RefusesBadParamsAndBadCalls) {
   };
   MocapParams p;
   p.rate_hz = -1;
-  EXPECT_EQ(message(p), "mocap: rate_hz must be finite and > 0, got -1");
+  EXPECT_EQ(message(p), "mocap: rate_hz: must be finite and > 0, got -1");
   p = {};
   p.noise_sigma = kNaN;
   EXPECT_THAT(message(p), AllOf(HasSubstr("noise_sigma"), HasSubstr("nan")));

@@ -2,7 +2,6 @@
 // field; what-if reruns; and damaged, cut-short, unknown-version, channel-less and NaN files.
 
 #include "catchsim/record/replay_tools.hpp"
-#include "catchsim/sim/trial_io.hpp"
 #include "test_support.hpp"
 
 #include <gmock/gmock.h>
@@ -24,7 +23,7 @@ using ::testing::HasSubstr;
 TrialConfig config(const std::string& planner = "ds") {
   TrialConfig c;
   c.planner = planner;
-  c.cup = load_cup_geometry(testing::asset("robot/links.json"));
+  c.cup = load_cup_geometry(testing::asset("robot/links.json"), testing::robot());
   c.world.ball = load_ball_params(testing::asset("ball.json"));
   return c;
 }

@@ -58,7 +58,7 @@ TEST(RobotModel, ShippedDescriptionHasThePapersLimits) {
 }
 
 TEST(RobotModel, BadDescriptionsNameFileFieldAndValue) {
-  expect_error(variant("\"qd_max_deg\": 86", "\"qd_max_deg\": -3"), "joints[0].qd_max_deg: must be > 0, got -3");
+  expect_error(variant("\"qd_max_deg\": 86", "\"qd_max_deg\": -3"), "joints[0].qd_max_deg: must be finite and > 0, got -3");
   expect_error(variant("\"q_min\": -2.0", "\"q_min\": 3.0"), "joints[6]: q_min must be < q_max, got 3 >= 2");
   expect_error(variant("\"d4\": 0.163941", "\"d4\": 1e999"), "number overflow parsing '1e999'");
   expect_error(variant("\"radius\": 1.36", "\"radius\": 0"), "catch_space.radius: must be finite and > 0, got 0");
@@ -68,7 +68,7 @@ TEST(RobotModel, BadDescriptionsNameFileFieldAndValue) {
   expect_error(variant("\"base\": [0.0, 0.0]", "\"base\": [0.0, 2.5]"), "base_y start 2.5 is outside");
   expect_error(variant("\"q6_fixed_deg\": 90.0", "\"q6_fixed_deg\": 400"), "q6_fixed_deg");
   expect_error(variant("\"tool_offset\": 0.06,", ""), "tool_offset: missing");
-  expect_error(variant("\"joints\": [", "\"joints\": {"), "malformed JSON at byte");
+  expect_error(variant("\"joints\": [", "\"joints\": {"), "malformed JSON: ");
   expect_error(testing::asset("robot/does_not_exist.json"), "cannot open");
 }
 

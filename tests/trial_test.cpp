@@ -9,7 +9,7 @@ namespace {
 TrialConfig config(const std::string& planner) {
   TrialConfig c;
   c.planner = planner;
-  c.cup = load_cup_geometry(testing::asset("robot/links.json"));
+  c.cup = load_cup_geometry(testing::asset("robot/links.json"), testing::robot());
   c.world.ball = load_ball_params(testing::asset("ball.json"));
   return c;
 }

@@ -10,8 +10,7 @@ add_library(catchsim_assetgen STATIC gen_assets.cpp)
 add_library(catchsim::assetgen ALIAS catchsim_assetgen)
 target_include_directories(catchsim_assetgen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(catchsim_assetgen
-  PUBLIC catchsim::robot urdfdom::urdfdom_model
-  PRIVATE nlohmann_json::nlohmann_json)
+  PUBLIC catchsim::robot urdfdom::urdfdom_model)
 
 add_executable(catchsim_gen_assets gen_assets_main.cpp)
 target_link_libraries(catchsim_gen_assets PRIVATE catchsim::assetgen)

@@ -16,10 +16,10 @@
 
 #include "catchsim/tools/gen_assets.hpp"
 
+#include "catchsim/robot/links_spec.hpp"
 #include "catchsim/robot/robot_model.hpp"
 #include "catchsim/robot/types.hpp"
 
-#include <nlohmann/json.hpp>
 #include <urdf_parser/urdf_parser.h>
 
 #include <Eigen/Geometry>
@@ -35,7 +35,6 @@
 namespace catchsim::assetgen {
 namespace {
 
-using nlohmann::json;
 using Eigen::Vector3d;
 
 // ---------------------------------------------------------------------------------------------
@@ -59,213 +58,6 @@ constexpr int kMeshDecimals = 6;   // mesh vertices (micrometres)
 std::string num(double v) { return fmt(v, kUrdfDecimals); }
 std::string vec3(double x, double y, double z) { return num(x) + " " + num(y) + " " + num(z); }
 std::string vec3(const Vector3d& v) { return vec3(v.x(), v.y(), v.z()); }
-
-// ---------------------------------------------------------------------------------------------
-// links.json reading: every error names the file, the field path and the value.
-
-class Fields {
- public:
-  Fields(const json& obj, std::string file, std::string path)
-      : obj_(obj), file_(std::move(file)), path_(std::move(path)) {
-    if (!obj_.is_object()) fail(path_, "must be an object, got " + obj_.dump());
-  }
-
-  [[noreturn]] void fail(const std::string& field, const std::string& what) const {
-    throw InputError(file_ + ": " + field + ": " + what);
-  }
-
-  std::string name(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
-
-  bool has(const char* key) const { return obj_.find(key) != obj_.end(); }
-
-  const json& get(const char* key) const {
-    auto it = obj_.find(key);
-    if (it == obj_.end()) fail(name(key), "missing");
-    return *it;
-  }
-
-  Fields object(const char* key) const { return Fields(get(key), file_, name(key)); }
-
-  double positive(const char* key) const { return check_positive(get(key), name(key)); }
-
-  int count(const char* key, int lo, int hi) const {
-    const json& v = get(key);
-    if (!v.is_number_integer() || v.get<long long>() < lo || v.get<long long>() > hi)
-      fail(name(key), "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                          "], got " + v.dump());
-    return static_cast<int>(v.get<long long>());
-  }
-
-  std::vector<double> numbers(const json& v, const std::string& field, std::size_t n,
-                              bool positive_only) const {
-    if (!v.is_array() || v.size() != n)
-      fail(field, "must be an array of " + std::to_string(n) + " numbers, got " + v.dump());
-    std::vector<double> out;
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::string f = field + "[" + std::to_string(i) + "]";
-      out.push_back(positive_only ? check_positive(v[i], f) : check_finite(v[i], f));
-    }
-    return out;
-  }
-
-  std::vector<double> numbers(const char* key, std::size_t n, bool positive_only) const {
-    return numbers(get(key), name(key), n, positive_only);
-  }
-
-  void only(std::initializer_list<const char*> keys) const {
-    for (auto it = obj_.begin(); it != obj_.end(); ++it) {
-      bool known = false;
-      for (const char* k : keys) known = known || it.key() == k;
-      if (!known) fail(name(it.key()), "unknown field");
-    }
-  }
-
-  const json& raw() const { return obj_; }
-  const std::string& file() const { return file_; }
-
- private:
-  double check_finite(const json& v, const std::string& field) const {
-    if (!v.is_number()) fail(field, "must be a number, got " + v.dump());
-    const double d = v.get<double>();
-    if (!std::isfinite(d)) fail(field, "must be finite, got " + format_value(d));
-    return d;
-  }
-  double check_positive(const json& v, const std::string& field) const {
-    const double d = check_finite(v, field);
-    if (!(d > 0.0)) fail(field, "must be > 0, got " + format_value(d));
-    return d;
-  }
-
-  const json& obj_;
-  std::string file_;
-  std::string path_;
-};
-
-struct Housing {
-  bool present = false;
-  double radius = 0.0;
-  double length = 0.0;
-};
-
-struct ArmLinkSpec {
-  double mass = 0.0;
-  double effort = 0.0;
-  double radius = 0.0;
-  Housing housing;
-};
-
-struct LinksSpec {
-  int mesh_segments = 24;
-  double inertia_radius = 0.075;
-  double carriage_mass = 1.0;
-  double base_mass = 195.0;
-  Vector3d chassis_size = Vector3d::Zero();
-  double wheel_radius = 0.0;
-  double wheel_width = 0.0;
-  std::vector<std::array<double, 2>> wheel_xy;
-  double base_effort = 0.0;
-  double arm_base_mass = 0.0;
-  double arm_base_radius = 0.0;
-  double arm_base_height = 0.0;
-  std::array<ArmLinkSpec, kArmDof> arm;
-  double cup_mass = 0.0;
-  double cup_inner_radius = 0.0;
-  double cup_inner_depth = 0.0;
-  double cup_wall = 0.0;
-  double cup_bottom = 0.0;
-  int cup_wall_segments = 16;
-  int cup_mesh_segments = 32;
-};
-
-json read_json(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open");
-  try {
-    return json::parse(in);
-  } catch (const json::parse_error& e) {
-    throw InputError(path + ": malformed JSON at byte " + std::to_string(e.byte) + ": " + e.what());
-  } catch (const json::exception& e) {
-    throw InputError(path + ": unreadable JSON: " + e.what());
-  }
-}
-
-LinksSpec read_links(const std::string& path, const RobotModel& model) {
-  const json root = read_json(path);
-  Fields top(root, path, "");
-  top.only({"comment", "mesh_segments", "inertia_cylinder_radius", "base", "arm_base", "arm", "cup"});
-  LinksSpec s;
-  s.mesh_segments = top.count("mesh_segments", 6, 128);
-  s.inertia_radius = top.positive("inertia_cylinder_radius");
-
-  const Fields base = top.object("base");
-  base.only({"carriage_mass", "mass", "chassis_size", "wheel_radius", "wheel_width", "wheel_xy",
-             "effort"});
-  s.carriage_mass = base.positive("carriage_mass");
-  s.base_mass = base.positive("mass");
-  const auto size = base.numbers("chassis_size", 3, true);
-  s.chassis_size = Vector3d(size[0], size[1], size[2]);
-  s.wheel_radius = base.positive("wheel_radius");
-  s.wheel_width = base.positive("wheel_width");
-  const json& wheels = base.get("wheel_xy");
-  if (!wheels.is_array() || wheels.size() > 8)
-    base.fail(base.name("wheel_xy"), "must be an array of at most 8 [x, y] pairs, got " + wheels.dump());
-  for (std::size_t i = 0; i < wheels.size(); ++i) {
-    const auto xy = base.numbers(wheels[i], base.name("wheel_xy") + "[" + std::to_string(i) + "]", 2, false);
-    s.wheel_xy.push_back({xy[0], xy[1]});
-  }
-  s.base_effort = base.positive("effort");
-  const double deck = model.p_BA.z();
-  if (!(s.chassis_size.z() <= deck))
-    base.fail(base.name("chassis_size") + "[2]",
-              "chassis height " + format_value(s.chassis_size.z()) +
-                  " exceeds the deck height arm_mount.xyz[2] = " + format_value(deck) + " in " +
-                  model.source);
-  if (!(2.0 * s.wheel_radius <= deck))
-    base.fail(base.name("wheel_radius"), "wheel diameter " + format_value(2.0 * s.wheel_radius) +
-                                             " exceeds the deck height " + format_value(deck));
-
-  const Fields arm_base = top.object("arm_base");
-  arm_base.only({"mass", "radius", "height"});
-  s.arm_base_mass = arm_base.positive("mass");
-  s.arm_base_radius = arm_base.positive("radius");
-  s.arm_base_height = arm_base.positive("height");
-
-  const Fields arm = top.object("arm");
-  for (auto it = arm.raw().begin(); it != arm.raw().end(); ++it) {
-    bool known = false;
-    for (int i = 0; i < kArmDof; ++i) known = known || it.key() == model.joints[static_cast<std::size_t>(i)].name;
-    if (!known)
-      arm.fail(arm.name(it.key()), "is not an arm joint of " + model.source);
-  }
-  for (int i = 0; i < kArmDof; ++i) {
-    const std::string& jname = model.joints[static_cast<std::size_t>(i)].name;
-    const Fields l = arm.object(jname.c_str());
-    l.only({"mass", "effort", "radius", "housing"});
-    ArmLinkSpec& a = s.arm[static_cast<std::size_t>(i)];
-    a.mass = l.positive("mass");
-    a.effort = l.positive("effort");
-    a.radius = l.positive("radius");
-    if (l.has("housing")) {
-      if (i == kArmDof - 1)
-        l.fail(l.name("housing"), "the last link has no next joint to house");
-      const Fields h = l.object("housing");
-      h.only({"radius", "length"});
-      a.housing = {true, h.positive("radius"), h.positive("length")};
-    }
-  }
-
-  const Fields cup = top.object("cup");
-  cup.only({"mass", "inner_radius", "inner_depth", "wall", "bottom", "wall_segments",
-            "mesh_segments"});
-  s.cup_mass = cup.positive("mass");
-  s.cup_inner_radius = cup.positive("inner_radius");
-  s.cup_inner_depth = cup.positive("inner_depth");
-  s.cup_wall = cup.positive("wall");
-  s.cup_bottom = cup.positive("bottom");
-  s.cup_wall_segments = cup.count("wall_segments", 16, 128);
-  s.cup_mesh_segments = cup.count("mesh_segments", 6, 128);
-  return s;
-}
 
 // ---------------------------------------------------------------------------------------------
 // Meshes.
@@ -457,7 +249,7 @@ constexpr double kAlpha[kArmDof] = {kPi / 2, 0.0, 0.0, kPi / 2, -kPi / 2, 0.0};
 
 GeneratedFiles generate_assets(const std::string& robot_json, const std::string& links_json) {
   const RobotModel model = load_robot_model(robot_json);
-  const LinksSpec s = read_links(links_json, model);
+  const LinksSpec s = load_links_spec(links_json, model);
   const int n = s.mesh_segments;
   GeneratedFiles meshes;
   auto add_mesh = [&](const std::string& name, const Mesh& m) {

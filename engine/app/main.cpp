@@ -10,7 +10,6 @@
 #include "catchsim/record/replay_tools.hpp"
 #include "catchsim/viz/report.hpp"
 #include "catchsim/viz/thumbnail.hpp"
-#include "catchsim/sim/trial_io.hpp"
 #include "catchsim/experiments/throws.hpp"
 #include "catchsim/sim/trial.hpp"
 #include "catchsim/planners/planner.hpp"
@@ -399,15 +398,14 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   // A trial configuration with the ball and cup of the chosen asset files, the rest at defaults.
-  auto asset_trial_config = [&] {
-    catchsim::TrialConfig c;
-    c.world.ball = catchsim::load_ball_params(ball_path);
-    c.cup = catchsim::load_cup_geometry(links_path);
-    return c;
-  };
-
   try {
     const catchsim::RobotModel model = catchsim::load_robot_model(robot_path);
+    auto asset_trial_config = [&] {
+      catchsim::TrialConfig c;
+      c.world.ball = catchsim::load_ball_params(ball_path);
+      c.cup = catchsim::load_cup_geometry(links_path, model);
+      return c;
+    };
     if (cmd_bench->parsed()) {
       // Specs contain commas (ds(0.1,0.1,0.05)), so the list separator is ';'.
       bench.planners.clear();
@@ -492,7 +490,7 @@ int main(int argc, char** argv) {
       campaign.trial.world.ball = catchsim::load_ball_params(ball_path);
       if (campaign_drag) campaign.trial.world.ball.drag = true;
       set_estimator(campaign.trial, campaign_estimator);
-      campaign.trial.cup = catchsim::load_cup_geometry(links_path);
+      campaign.trial.cup = catchsim::load_cup_geometry(links_path, model);
       const catchsim::ThrowDistribution d = catchsim::find_throw_distribution(assets_dir(), campaign.distribution, model);
       const catchsim::RobotDescription description = catchsim::load_robot_description(urdf_path);
       const catchsim::RecordMode record = catchsim::parse_record_mode(campaign_record);
@@ -534,7 +532,7 @@ int main(int argc, char** argv) {
       if (run_drag) trial.world.ball.drag = true;
       set_estimator(trial, run_estimator);
       if (!run_bias.empty()) trial.mocap.bias_W = parse_vector3("--mocap-bias", run_bias);
-      trial.cup = catchsim::load_cup_geometry(links_path);
+      trial.cup = catchsim::load_cup_geometry(links_path, model);
       const catchsim::RobotDescription description = catchsim::load_robot_description(urdf_path);
       catchsim::Throw t = catchsim::nominal_throw(model);
       if (!run_throw.empty() && !run_distribution.empty())

@@ -4,7 +4,6 @@ add_library(catchsim_sim
   src/robot_description.cpp
   src/world.cpp
   src/trial.cpp
-  src/trial_io.cpp
   src/bench_trial.cpp)
 add_library(catchsim::sim ALIAS catchsim_sim)
 target_include_directories(catchsim_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

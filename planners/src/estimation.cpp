@@ -10,36 +10,26 @@
 
 namespace catchsim {
 
+void EstimatorParams::fields(fields::Archive& a) {
+  a.enumeration("model", model, {{"parabola", BallModel::Parabola}, {"drag", BallModel::Drag}});
+  a.number("noise_sigma", noise_sigma, fields::positive());
+  a.number("accel_sigma", accel_sigma, fields::non_negative());
+  a.integer("buffer_size", buffer_size, 3, 100000);
+  a.integer("min_states", min_states, 3, 100000);
+  a.number("gravity", gravity, fields::non_negative());
+  a.number("fit_accel_prior_sigma", fit_accel_prior_sigma, fields::positive());
+  a.number("drag_prior_mean", drag_prior_mean);
+  a.number("drag_prior_sigma", drag_prior_sigma, fields::positive());
+  a.number("drag_accel_sigma", drag_accel_sigma, fields::non_negative());
+  a.number("drag_fit_floor_z", drag_fit_floor_z);
+  a.number("drag_fit_horizon", drag_fit_horizon, fields::above_up_to(0.0, 10.0));
+}
+
 void EstimatorParams::validate() const {
-  auto non_negative = [](const char* name, double v) {
-    if (!std::isfinite(v) || v < 0.0)
-      throw InputError(std::string("estimator: ") + name + " must be finite and >= 0, got " +
-                       format_value(v));
-  };
-  if (!std::isfinite(noise_sigma) || !(noise_sigma > 0.0))
-    throw InputError("estimator: noise_sigma must be finite and > 0, got " +
-                     format_value(noise_sigma));
-  non_negative("accel_sigma", accel_sigma);
-  non_negative("gravity", gravity);
-  if (!std::isfinite(fit_accel_prior_sigma) || !(fit_accel_prior_sigma > 0.0))
-    throw InputError("estimator: fit_accel_prior_sigma must be finite and > 0, got " +
-                     format_value(fit_accel_prior_sigma));
-  if (!std::isfinite(drag_prior_mean))
-    throw InputError("estimator: drag_prior_mean must be finite, got " + format_value(drag_prior_mean));
-  if (!std::isfinite(drag_prior_sigma) || !(drag_prior_sigma > 0.0))
-    throw InputError("estimator: drag_prior_sigma must be finite and > 0, got " +
-                     format_value(drag_prior_sigma));
-  non_negative("drag_accel_sigma", drag_accel_sigma);
-  if (!std::isfinite(drag_fit_floor_z))
-    throw InputError("estimator: drag_fit_floor_z must be finite, got " + format_value(drag_fit_floor_z));
-  if (!std::isfinite(drag_fit_horizon) || !(drag_fit_horizon > 0.0) || drag_fit_horizon > 10.0)
-    throw InputError("estimator: drag_fit_horizon must be in (0, 10] s, got " +
-                     format_value(drag_fit_horizon));
-  if (buffer_size < 3)
-    throw InputError("estimator: buffer_size must be >= 3, got " + std::to_string(buffer_size));
-  if (min_states < 3 || min_states > buffer_size)
-    throw InputError("estimator: min_states must be in [3, buffer_size = " +
-                     std::to_string(buffer_size) + "], got " + std::to_string(min_states));
+  fields::validate(fields::of(*this), "estimator");
+  if (min_states > buffer_size)
+    throw InputError("estimator: min_states: must be at most buffer_size = " + std::to_string(buffer_size) +
+                     ", got " + std::to_string(min_states));
 }
 
 const char* to_string(BallModel model) {
@@ -53,7 +43,7 @@ const char* to_string(BallModel model) {
 BallModel parse_ball_model(const std::string& name) {
   if (name == "parabola") return BallModel::Parabola;
   if (name == "drag") return BallModel::Drag;
-  throw InputError("estimator: model must be parabola or drag, got '" + name + "'");
+  throw InputError("estimator: model: must be \"parabola\" or \"drag\", got \"" + name + "\"");
 }
 
 const char* to_string(ObserveStatus status) {

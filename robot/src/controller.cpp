@@ -1,17 +1,20 @@
 #include "catchsim/robot/controller.hpp"
 
+#include "catchsim/robot/fields.hpp"
+
 #include <algorithm>
 #include <cmath>
 
 namespace catchsim {
 
-void PdGains::validate() const {
-  const std::pair<const char*, double> gains[] = {
-      {"kp_arm", kp_arm}, {"kd_arm", kd_arm}, {"kp_base", kp_base}, {"kd_base", kd_base}};
-  for (const auto& [name, v] : gains)
-    if (!std::isfinite(v) || v < 0.0)
-      throw InputError(std::string("controller: ") + name + " must be finite and >= 0, got " + format_value(v));
+void PdGains::fields(fields::Archive& a) {
+  a.number("kp_arm", kp_arm, fields::non_negative());
+  a.number("kd_arm", kd_arm, fields::non_negative());
+  a.number("kp_base", kp_base, fields::non_negative());
+  a.number("kd_base", kd_base, fields::non_negative());
 }
+
+void PdGains::validate() const { fields::validate(fields::of(*this), "controller"); }
 
 JointVector pd_velocity_command(const RobotModel& model, const PdGains& gains, const JointVector& q_ref,
                                 const JointVector& qd_ref, const JointVector& q, const JointVector& qd) {

@@ -1,13 +1,13 @@
 #include "catchsim/robot/types.hpp"
 
-#include <cstdio>
+#include <charconv>
 
 namespace catchsim {
 
 std::string format_value(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);  // the shortest text that reads back to v
+  return std::string(buf, r.ptr);
 }
 
 }  // namespace catchsim

@@ -14,7 +14,6 @@
 
 #include "catchsim/experiments/throws.hpp"
 #include "catchsim/sim/trial.hpp"
-#include "catchsim/sim/trial_io.hpp"
 #include "catchsim/planners/planner.hpp"
 #include "catchsim/robot/robot_model.hpp"
 #include "catchsim/robot/types.hpp"

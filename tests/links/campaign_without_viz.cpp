@@ -21,7 +21,7 @@ int main(int argc, char** argv) {
   c.out_dir = (std::filesystem::temp_directory_path() / "catchsim_campaign_without_viz").string();
   std::filesystem::remove_all(c.out_dir);
   c.trial.world.ball = catchsim::load_ball_params(assets + "/ball.json");
-  c.trial.cup = catchsim::load_cup_geometry(assets + "/robot/links.json");
+  c.trial.cup = catchsim::load_cup_geometry(assets + "/robot/links.json", model);
   const catchsim::CampaignSummary s = catchsim::run_campaign(
       model, description, catchsim::load_throw_distribution(assets + "/throws/fig5.json", model), c, nullptr);
   catchsim::print_campaign_summary(s, std::cout);

@@ -2,73 +2,38 @@
 
 #include "catchsim/experiments/random.hpp"
 #include "catchsim/planners/ball.hpp"
+#include "catchsim/robot/fields.hpp"
 #include "catchsim/robot/kinematics.hpp"
-
-#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <ostream>
 
 namespace catchsim {
 namespace {
 
-using nlohmann::json;
-
-struct Reader {
-  const std::string& file;
-  [[noreturn]] void fail(const std::string& field, const std::string& what) const {
-    throw InputError(file + ": " + field + ": " + what);
-  }
-  const json& get(const json& obj, const std::string& path, const char* key) const {
-    if (!obj.is_object()) fail(path, "must be an object");
-    const auto it = obj.find(key);
-    if (it == obj.end()) fail(path.empty() ? key : path + "." + key, "missing");
-    return *it;
-  }
-  void only(const json& obj, const std::string& path, std::initializer_list<const char*> keys) const {
-    for (auto it = obj.begin(); it != obj.end(); ++it) {
-      bool known = false;
-      for (const char* k : keys) known = known || it.key() == k;
-      if (!known) fail(path.empty() ? it.key() : path + "." + it.key(), "unknown field");
-    }
-  }
-  double number(const json& obj, const std::string& path, const char* key) const {
-    const json& v = get(obj, path, key);
-    const std::string name = path + "." + key;
-    if (!v.is_number()) fail(name, "must be a number, got " + v.dump());
-    const double d = v.get<double>();
-    if (!std::isfinite(d)) fail(name, "must be finite, got " + format_value(d));
-    return d;
-  }
-  Eigen::Vector3d vec3(const json& obj, const std::string& path, const char* key) const {
-    const json& v = get(obj, path, key);
-    const std::string name = path + "." + key;
-    if (!v.is_array() || v.size() != 3) fail(name, "must be an array of 3 numbers, got " + v.dump());
-    Eigen::Vector3d out;
-    for (int i = 0; i < 3; ++i) {
-      if (!v[static_cast<std::size_t>(i)].is_number())
-        fail(name + "[" + std::to_string(i) + "]", "must be a number, got " + v[static_cast<std::size_t>(i)].dump());
-      out[i] = v[static_cast<std::size_t>(i)].get<double>();
-      if (!std::isfinite(out[i])) fail(name + "[" + std::to_string(i) + "]", "must be finite");
-    }
-    return out;
-  }
-  Gaussian3 gaussian(const json& obj, const char* key) const {
-    const json& g = get(obj, "", key);
-    only(g, key, {"mean", "sigma"});
-    Gaussian3 out{vec3(g, key, "mean"), vec3(g, key, "sigma")};
-    for (int i = 0; i < 3; ++i)
-      if (out.sigma[i] < 0.0)
-        fail(std::string(key) + ".sigma[" + std::to_string(i) + "]", "must be >= 0, got " + format_value(out.sigma[i]));
-    return out;
-  }
-};
+/// Ranges whose ends must be ordered: "field: min must be <= max, got 2 > 1".
+void require_ordered(const std::string& file, const std::string& field, double lo, double hi) {
+  if (!(lo <= hi))
+    throw InputError(file + ": " + field + ": min must be <= max, got " + format_value(lo) + " > " + format_value(hi));
+}
 
 }  // namespace
+
+void Throw::fields(fields::Archive& a) {
+  a.vector3("p", p);
+  a.vector3("v", v);
+}
+
+std::string throw_json(const Throw& t) { return fields::to_json(t); }
+
+Throw throw_from_json(const std::string& text, const std::string& where) {
+  Throw t;
+  fields::from_json(text, where, t);
+  return t;
+}
 
 Throw nominal_throw(const RobotModel& model) {
   const EndEffector ee = forward_kinematics(model, model.q_start);
@@ -80,74 +45,60 @@ Throw nominal_throw(const RobotModel& model) {
   return t;
 }
 
+void Gaussian3::fields(fields::Archive& a) {
+  a.vector3("mean", mean);
+  a.vector3("sigma", sigma, fields::non_negative());
+}
+
+void SphereArrival::fields(fields::Archive& a) {
+  a.number("arrival_time", arrival_time, fields::positive());
+  a.number("sphere_radius", sphere_radius, fields::non_negative());
+  a.nested("height", [&](fields::Archive& h) {
+    h.number("min", height_min, fields::positive());
+    h.number("max", height_max);
+  });
+  a.nested("horizontal_speed", [&](fields::Archive& v) {
+    v.number("min", speed_min, fields::positive());
+    v.number("max", speed_max);
+  });
+  a.number("azimuth_spread_deg", azimuth_spread_deg, fields::closed(0.0, 180.0));
+}
+
+void ThrowDistribution::fields(fields::Archive& a) {
+  a.text("name", name);
+  a.text("description", description, fields::Need::Optional);
+  a.enumeration("kind", kind, {{"thrower", Kind::Thrower}, {"sphere_arrival", Kind::SphereArrival}},
+                fields::Need::Optional);
+  if (kind == Kind::SphereArrival) {
+    sphere.fields(a);
+    return;
+  }
+  a.object("release", release);
+  a.object("aim", aim);
+  a.nested("flight_time", [&](fields::Archive& f) {
+    f.number("mean", flight_mean);
+    f.number("sigma", flight_sigma, fields::non_negative());
+    f.number("min", flight_min, fields::positive());
+    f.number("max", flight_max);
+  });
+}
+
 ThrowDistribution load_throw_distribution(const std::string& path, const RobotModel& model) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open throw distribution");
-  json root;
-  try {
-    root = json::parse(in);
-  } catch (const json::exception& e) {
-    throw InputError(path + ": malformed JSON: " + e.what());
-  }
-  const Reader r{path};
-  if (!root.is_object()) r.fail("(top level)", "must be an object");
   ThrowDistribution d;
+  fields::from_json(fields::read_file(path, "throw distribution", 1u << 20), path, d);
   d.source = path;
-  const json& name = r.get(root, "", "name");
-  if (!name.is_string() || name.get<std::string>().empty()) r.fail("name", "must be a non-empty string");
-  d.name = name.get<std::string>();
-  if (root.contains("description")) {
-    if (!root["description"].is_string()) r.fail("description", "must be a string");
-    d.description = root["description"].get<std::string>();
-  }
-  std::string kind = "thrower";
-  if (root.contains("kind")) {
-    if (!root["kind"].is_string()) r.fail("kind", "must be \"thrower\" or \"sphere_arrival\", got " + root["kind"].dump());
-    kind = root["kind"].get<std::string>();
-  }
-  if (kind == "sphere_arrival") {
-    d.kind = ThrowDistribution::Kind::SphereArrival;
-    r.only(root, "", {"name", "description", "kind", "arrival_time", "sphere_radius", "height",
-                      "horizontal_speed", "azimuth_spread_deg"});
-    SphereArrival& a = d.sphere;
-    a.arrival_time = r.number(root, "", "arrival_time");
-    a.sphere_radius = r.number(root, "", "sphere_radius");
-    a.azimuth_spread_deg = r.number(root, "", "azimuth_spread_deg");
-    auto range = [&](const char* key, double& lo, double& hi) {
-      const json& g = r.get(root, "", key);
-      r.only(g, key, {"min", "max"});
-      lo = r.number(g, key, "min");
-      hi = r.number(g, key, "max");
-      if (!(lo <= hi)) r.fail(key, "min must be <= max, got " + format_value(lo) + " > " + format_value(hi));
-    };
-    range("height", a.height_min, a.height_max);
-    range("horizontal_speed", a.speed_min, a.speed_max);
-    if (!(a.arrival_time > 0.0)) r.fail("arrival_time", "must be > 0, got " + format_value(a.arrival_time));
-    if (a.sphere_radius < 0.0) r.fail("sphere_radius", "must be >= 0, got " + format_value(a.sphere_radius));
-    if (!(a.height_min > 0.0)) r.fail("height.min", "must be > 0, got " + format_value(a.height_min));
-    if (!(a.speed_min > 0.0)) r.fail("horizontal_speed.min", "must be > 0, got " + format_value(a.speed_min));
-    if (a.azimuth_spread_deg < 0.0 || a.azimuth_spread_deg > 180.0)
-      r.fail("azimuth_spread_deg", "must be in [0, 180], got " + format_value(a.azimuth_spread_deg));
+  if (d.name.empty()) throw InputError(path + ": name: must be a non-empty string");
+  if (d.kind == ThrowDistribution::Kind::SphereArrival) {
+    require_ordered(path, "height", d.sphere.height_min, d.sphere.height_max);
+    require_ordered(path, "horizontal_speed", d.sphere.speed_min, d.sphere.speed_max);
     const EndEffector ee = forward_kinematics(model, model.q_start);
     d.sphere_center_W = ee.p_WE;
     d.approach_azimuth = std::atan2(ee.n_W.y(), ee.n_W.x());
     return d;
   }
-  if (kind != "thrower") r.fail("kind", "must be \"thrower\" or \"sphere_arrival\", got \"" + kind + "\"");
-  r.only(root, "", {"name", "description", "kind", "release", "aim", "flight_time"});
-  d.release = r.gaussian(root, "release");
-  d.aim = r.gaussian(root, "aim");
-  const json& f = r.get(root, "", "flight_time");
-  r.only(f, "flight_time", {"mean", "sigma", "min", "max"});
-  d.flight_mean = r.number(f, "flight_time", "mean");
-  d.flight_sigma = r.number(f, "flight_time", "sigma");
-  d.flight_min = r.number(f, "flight_time", "min");
-  d.flight_max = r.number(f, "flight_time", "max");
-  if (d.flight_sigma < 0.0) r.fail("flight_time.sigma", "must be >= 0, got " + format_value(d.flight_sigma));
-  if (!(d.flight_min > 0.0)) r.fail("flight_time.min", "must be > 0, got " + format_value(d.flight_min));
-  if (!(d.flight_min <= d.flight_max))
-    r.fail("flight_time", "min must be <= max, got " + format_value(d.flight_min) + " > " + format_value(d.flight_max));
-  if (d.release.mean.z() <= 0.0) r.fail("release.mean[2]", "release height must be > 0, got " + format_value(d.release.mean.z()));
+  require_ordered(path, "flight_time", d.flight_min, d.flight_max);
+  if (d.release.mean.z() <= 0.0)
+    throw InputError(path + ": release.mean[2]: release height must be > 0, got " + format_value(d.release.mean.z()));
   return d;
 }
 

@@ -8,7 +8,6 @@
 #include <cmath>
 #include <string_view>
 
-#include "catchsim/sim/trial_io.hpp"
 #include "catchsim/planners/planner.hpp"
 #include "catchsim/robot/kinematics.hpp"
 

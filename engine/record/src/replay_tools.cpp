@@ -12,7 +12,6 @@
 #include <ostream>
 
 #include "catchsim/experiments/throws.hpp"
-#include "catchsim/sim/trial_io.hpp"
 
 namespace catchsim {
 namespace {

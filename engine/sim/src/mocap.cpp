@@ -7,21 +7,15 @@
 
 namespace catchsim {
 
-void MocapParams::validate() const {
-  if (!std::isfinite(rate_hz) || !(rate_hz > 0.0))
-    throw InputError("mocap: rate_hz must be finite and > 0, got " + format_value(rate_hz));
-  if (!std::isfinite(noise_sigma) || noise_sigma < 0.0)
-    throw InputError("mocap: noise_sigma must be finite and >= 0, got " +
-                     format_value(noise_sigma));
-  if (!std::isfinite(latency) || latency < 0.0)
-    throw InputError("mocap: latency must be finite and >= 0, got " + format_value(latency));
-  if (!std::isfinite(dropout) || dropout < 0.0 || dropout > 1.0)
-    throw InputError("mocap: dropout must be in [0, 1], got " + format_value(dropout));
-  for (int i = 0; i < 3; ++i)
-    if (!std::isfinite(bias_W[i]) || std::abs(bias_W[i]) > 1.0)
-      throw InputError("mocap: bias[" + std::to_string(i) + "] must be finite and within 1 m, got " +
-                       format_value(bias_W[i]));
+void MocapParams::fields(fields::Archive& a) {
+  a.number("rate_hz", rate_hz, fields::positive());
+  a.number("noise_sigma", noise_sigma, fields::non_negative());
+  a.number("latency", latency, fields::non_negative());
+  a.number("dropout", dropout, fields::closed(0.0, 1.0));
+  a.vector3("bias", bias_W, fields::closed(-1.0, 1.0));
 }
+
+void MocapParams::validate() const { fields::validate(fields::of(*this), "mocap"); }
 
 MocapSensor::MocapSensor(const MocapParams& params, std::uint64_t seed, std::uint64_t trial_index)
     : params_(params), rng_(seed, trial_index, /*stream=*/1) {

@@ -2,34 +2,15 @@
 
 #include "catchsim/planners/planner.hpp"
 #include "catchsim/robot/kinematics.hpp"
+#include "catchsim/robot/links_spec.hpp"
 #include "catchsim/robot/trapezoid.hpp"
-
-#include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <cmath>
-#include <fstream>
 #include <optional>
 
 namespace catchsim {
 namespace {
-
-nlohmann::json read_json(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open");
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(path + ": malformed JSON: " + e.what());
-  }
-}
-
-double number(const nlohmann::json& obj, const std::string& path, const std::string& field) {
-  const auto it = obj.find(field);
-  if (it == obj.end()) throw InputError(path + ": " + field + ": missing");
-  if (!it->is_number()) throw InputError(path + ": " + field + ": must be a number, got " + it->dump());
-  return it->get<double>();
-}
 
 using Clock = std::chrono::steady_clock;
 
@@ -51,59 +32,69 @@ struct ActivePlan {
 
 }  // namespace
 
-CupGeometry load_cup_geometry(const std::string& links_json) {
-  const nlohmann::json root = read_json(links_json);
-  const auto cup = root.find("cup");
-  if (cup == root.end() || !cup->is_object()) throw InputError(links_json + ": cup: missing");
+void CupGeometry::fields(fields::Archive& a) {
+  a.number("inner_radius", inner_radius, fields::positive());
+  a.number("bottom", bottom);
+  a.number("rim", rim);
+}
+
+void CupGeometry::validate() const {
+  fields::validate(fields::of(*this), "cup");
+  if (!(rim > bottom))
+    throw InputError("cup: rim: must be above the bottom (" + format_value(bottom) + "), got " + format_value(rim));
+}
+
+CupGeometry load_cup_geometry(const std::string& links_json, const RobotModel& model) {
+  const LinksSpec spec = load_links_spec(links_json, model);
   CupGeometry g;
-  g.inner_radius = number(*cup, links_json, "inner_radius");
-  g.bottom = number(*cup, links_json, "bottom");
-  g.rim = g.bottom + number(*cup, links_json, "inner_depth");
-  if (!(g.inner_radius > 0.0) || !(g.rim > g.bottom))
-    throw InputError(links_json + ": cup: inner_radius and inner_depth must be > 0");
+  g.inner_radius = spec.cup_inner_radius;
+  g.bottom = spec.cup_bottom;
+  g.rim = spec.cup_bottom + spec.cup_inner_depth;
   return g;
 }
 
 BallParams load_ball_params(const std::string& path) {
-  const nlohmann::json j = read_json(path);
-  if (!j.is_object()) throw InputError(path + ": must be a JSON object");
-  for (auto it = j.begin(); it != j.end(); ++it) {
-    static const char* kKnown[] = {"radius", "mass", "restitution", "friction", "drag", "drag_coefficient", "air_density"};
-    bool known = false;
-    for (const char* k : kKnown) known = known || it.key() == k;
-    if (!known) throw InputError(path + ": " + it.key() + ": unknown field");
-  }
   BallParams b;
-  b.radius = number(j, path, "radius");
-  b.mass = number(j, path, "mass");
-  b.restitution = number(j, path, "restitution");
-  b.friction = number(j, path, "friction");
-  b.drag_coefficient = number(j, path, "drag_coefficient");
-  b.air_density = number(j, path, "air_density");
-  const auto drag = j.find("drag");
-  if (drag == j.end() || !drag->is_boolean()) throw InputError(path + ": drag: must be true or false");
-  b.drag = drag->get<bool>();
-  try {
-    b.validate();
-  } catch (const InputError& e) {
-    throw InputError(path + ": " + e.what());
-  }
+  fields::from_json(fields::read_file(path, "ball description", 1u << 20), path, b);
   return b;
 }
 
+void TrialConfig::shared_fields(fields::Archive& a) {
+  a.object("mocap", mocap);
+  a.object("estimator", estimator);
+  a.object("gains", gains);
+  a.object("world", world);
+  a.object("cup", cup);
+  a.number("plan_latency", plan_latency, fields::non_negative());
+  a.number("max_time", max_time, fields::positive());
+  a.number("hold_time", hold_time, fields::non_negative());
+}
+
+void TrialConfig::fields(fields::Archive& a) {
+  a.text("planner", planner);
+  shared_fields(a);
+  a.unsigned64("seed", seed);
+  a.unsigned64("index", index);
+  a.boolean("oracle", oracle);
+}
+
 void TrialConfig::validate() const {
-  mocap.validate();
+  fields::validate(fields::of(*this), "trial");
   estimator.validate();
-  gains.validate();
-  world.ball.validate();
-  auto non_negative = [](const char* name, double v) {
-    if (!std::isfinite(v) || v < 0.0)
-      throw InputError(std::string("trial: ") + name + " must be finite and >= 0, got " + format_value(v));
-  };
-  non_negative("plan_latency", plan_latency);
-  non_negative("hold_time", hold_time);
-  if (!std::isfinite(max_time) || !(max_time > 0.0))
-    throw InputError("trial: max_time must be finite and > 0, got " + format_value(max_time));
+  cup.validate();
+}
+
+std::string trial_config_json(const TrialConfig& config) { return fields::to_json(config); }
+
+TrialConfig trial_config_from_json(const std::string& text, const std::string& where) {
+  TrialConfig c;
+  fields::from_json(text, where, c);
+  try {
+    c.validate();
+  } catch (const InputError& e) {
+    throw InputError(where + ": " + e.what());
+  }
+  return c;
 }
 
 const char* to_string(Outcome outcome) {

@@ -60,20 +60,31 @@ double BallParams::drag_per_speed_sq() const {
   return 0.5 * air_density * drag_coefficient * kPi * radius * radius / mass;
 }
 
-void BallParams::validate() const {
-  auto positive = [](const char* name, double v) {
-    if (!std::isfinite(v) || !(v > 0.0))
-      throw InputError(std::string("ball: ") + name + " must be finite and > 0, got " + format_value(v));
-  };
-  positive("radius", radius);
-  positive("mass", mass);
-  positive("drag_coefficient", drag_coefficient);
-  positive("air_density", air_density);
-  if (!std::isfinite(restitution) || restitution < 0.0 || restitution > 1.0)
-    throw InputError("ball: restitution must be in [0, 1], got " + format_value(restitution));
-  if (!std::isfinite(friction) || friction < 0.0)
-    throw InputError("ball: friction must be finite and >= 0, got " + format_value(friction));
+void BallParams::fields(fields::Archive& a) {
+  a.number("radius", radius, fields::positive());
+  a.number("mass", mass, fields::positive());
+  a.number("restitution", restitution, fields::closed(0.0, 1.0));
+  a.number("friction", friction, fields::non_negative());
+  a.boolean("drag", drag);
+  a.number("drag_coefficient", drag_coefficient, fields::positive());
+  a.number("air_density", air_density, fields::positive());
 }
+
+void BallParams::validate() const { fields::validate(fields::of(*this), "ball"); }
+
+void WorldParams::fields(fields::Archive& a) {
+  a.number("dt", dt, fields::positive());
+  a.object("ball", ball);
+  a.number("floor_restitution", floor_restitution, fields::closed(0.0, 1.0));
+  a.number("floor_friction", floor_friction, fields::non_negative());
+  a.number("robot_restitution", robot_restitution, fields::closed(0.0, 1.0));
+  a.number("robot_friction", robot_friction, fields::non_negative());
+  a.number("cup_restitution", cup_restitution, fields::closed(0.0, 1.0));
+  a.number("cup_friction", cup_friction, fields::non_negative());
+  a.text("cup_link", cup_link);
+}
+
+void WorldParams::validate() const { fields::validate(fields::of(*this), "world"); }
 
 struct World::Impl {
   WorldParams params;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "catchsim/planners/ball.hpp"
+#include "catchsim/robot/fields.hpp"
 
 namespace catchsim {
 
@@ -53,6 +54,7 @@ struct EstimatorParams {
   double drag_fit_floor_z = 0.0;
   double drag_fit_horizon = 1.5;
 
+  void fields(fields::Archive& a);
   /// Throws InputError naming the field and value.
   void validate() const;
 };

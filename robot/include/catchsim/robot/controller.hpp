@@ -12,6 +12,7 @@ struct PdGains {
   double kp_base = 10.0;
   double kd_base = 0.05;
 
+  void fields(fields::Archive& a);
   /// Throws InputError naming a gain that is negative or not finite.
   void validate() const;
 };

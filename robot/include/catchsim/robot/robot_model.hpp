@@ -11,6 +11,10 @@
 
 namespace catchsim {
 
+namespace fields {
+class Archive;
+}
+
 /// UR10 Denavit-Hartenberg lengths in metres (standard DH, alpha = [pi/2, 0, 0, pi/2, -pi/2, 0]).
 struct UrDh {
   double d1 = 0.1273;
@@ -62,6 +66,9 @@ struct RobotModel {
   JointVector q_start = JointVector::Zero();
 
   const JointLimits& limits(int i) const { return joints[static_cast<std::size_t>(i)].limits; }
+
+  /// The file's fields (assets/robot/*.json): angles in degrees there, radians here.
+  void fields(fields::Archive& a);
 };
 
 /// Loads and validates a robot description. Throws InputError naming the file, field and value.

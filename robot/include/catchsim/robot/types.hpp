@@ -24,7 +24,7 @@ class InputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Formats a double with enough digits to round-trip, for error messages.
+/// The shortest decimal that reads back to the same double ("0.05", "-3", "1e-09"), for messages.
 std::string format_value(double v);
 
 }  // namespace catchsim

@@ -3,6 +3,7 @@
 /// (distribution, campaign seed, trial index) alone, so it never depends on worker count or order.
 
 #include "catchsim/experiments/throw.hpp"
+#include "catchsim/robot/fields.hpp"
 #include "catchsim/robot/robot_model.hpp"
 
 #include <cstdint>
@@ -16,6 +17,8 @@ namespace catchsim {
 struct Gaussian3 {
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   Eigen::Vector3d sigma = Eigen::Vector3d::Zero();
+
+  void fields(fields::Archive& a);
 };
 
 /// The paper's Table I benchmark throws (which it specifies only as "reach a sphere centred on
@@ -29,6 +32,8 @@ struct SphereArrival {
   double height_min = 0.0, height_max = 0.0;  ///< ball height at t = 0, m
   double speed_min = 0.0, speed_max = 0.0;    ///< horizontal speed, m/s
   double azimuth_spread_deg = 0.0;
+
+  void fields(fields::Archive& a);
 };
 
 struct ThrowDistribution {
@@ -48,6 +53,9 @@ struct ThrowDistribution {
   SphereArrival sphere;
   Eigen::Vector3d sphere_center_W = Eigen::Vector3d::Zero();
   double approach_azimuth = 0.0;  ///< rad
+
+  /// The file's fields, by kind.
+  void fields(fields::Archive& a);
 };
 
 /// Reads and validates a distribution file for `model`; throws InputError naming the file, field

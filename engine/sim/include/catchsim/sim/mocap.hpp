@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "catchsim/experiments/random.hpp"
+#include "catchsim/robot/fields.hpp"
 
 namespace catchsim {
 
@@ -18,8 +19,9 @@ struct MocapParams {
   /// Fixed error of the mocap-to-world calibration added to every sample, m.
   Eigen::Vector3d bias_W = Eigen::Vector3d::Zero();
 
+  void fields(fields::Archive& a);
   /// Throws InputError naming the field and value: rate_hz <= 0, noise_sigma or latency < 0,
-  /// dropout outside [0, 1], |bias_W| above 1 m, or anything non-finite.
+  /// dropout outside [0, 1], a bias component beyond 1 m, or anything non-finite.
   void validate() const;
 };
 

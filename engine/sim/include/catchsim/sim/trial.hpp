@@ -22,10 +22,14 @@ struct CupGeometry {
   double inner_radius = 0.05;
   double bottom = 0.005;
   double rim = 0.105;
+
+  void fields(fields::Archive& a);
+  void validate() const;
 };
 
-/// Reads the cup section of the asset generator's links.json (the source the URDF is made from).
-CupGeometry load_cup_geometry(const std::string& links_json);
+/// The cup's inside as the asset generator's links.json (the source the URDF is made from) gives it;
+/// `model` names the arm joints that file is keyed by.
+CupGeometry load_cup_geometry(const std::string& links_json, const RobotModel& model);
 /// Reads a ball description (radius, mass, restitution, friction, drag, drag_coefficient,
 /// air_density); throws InputError naming the file, field and value.
 BallParams load_ball_params(const std::string& path);
@@ -49,8 +53,19 @@ struct TrialConfig {
   /// ball stays in the cup also depends on how the cup moves at the catch.
   bool oracle = false;
 
+  /// Every field: the planner, what every trial of a campaign shares, then seed, index and oracle.
+  /// Replay headers hold this list, and a replay re-simulates from it.
+  void fields(fields::Archive& a);
+  /// What every trial of a campaign shares (sensing, estimation, control, physics, timing).
+  void shared_fields(fields::Archive& a);
   void validate() const;
 };
+
+/// The configuration as JSON, every field written (replay headers).
+std::string trial_config_json(const TrialConfig& config);
+/// Reads a configuration written by trial_config_json: every field required, then validated;
+/// InputError "where: path: what".
+TrialConfig trial_config_from_json(const std::string& text, const std::string& where);
 
 enum class Outcome { Caught, NoPlan, Late, HitRim, BouncedOut, Missed, NumericalFailure };
 const char* to_string(Outcome outcome);

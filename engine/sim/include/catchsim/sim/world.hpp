@@ -4,6 +4,7 @@
 /// Bullet stays behind this interface.
 
 #include "catchsim/sim/robot_description.hpp"
+#include "catchsim/robot/fields.hpp"
 #include "catchsim/robot/robot_model.hpp"
 
 #include <Eigen/Geometry>
@@ -25,6 +26,7 @@ struct BallParams {
 
   /// Drag deceleration per squared speed, 0.5 rho Cd A / m (1/m).
   double drag_per_speed_sq() const;
+  void fields(fields::Archive& a);
   void validate() const;
 };
 
@@ -40,6 +42,9 @@ struct WorldParams {
   double cup_restitution = 0.05;
   double cup_friction = 1.0;
   std::string cup_link = "cup";
+
+  void fields(fields::Archive& a);
+  void validate() const;
 };
 
 /// What the ball touched during the last step.

@@ -1,0 +1,167 @@
+#pragma once
+/// One field list per configuration struct (Drake's `Serialize(Archive*)` idea). A struct names its
+/// fields once, in `void fields(fields::Archive& a)`, with each field's key, range and whether it
+/// is required; JSON writing, strict JSON reading, validation and flattening (for comparisons and
+/// printing) all walk that one list, so they cannot disagree.
+///
+///   void MocapParams::fields(fields::Archive& a) {
+///     a.number("rate_hz", rate_hz, fields::positive());
+///     a.vector3("bias", bias_W, fields::closed(-1.0, 1.0));
+///   }
+///
+/// Keys nest with '.' and index with [i] in messages: "mocap.rate_hz", "joints[3].qd_max_deg".
+
+#include "catchsim/robot/types.hpp"
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <functional>
+#include <initializer_list>
+#include <limits>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace catchsim::fields {
+
+/// What a number may be: finite, and within lo..hi with each end open or closed.
+struct Range {
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  bool lo_open = false;
+  bool hi_open = false;
+
+  bool contains(double v) const;
+  /// "finite", "finite and > 0", "finite and >= 0", "finite and <= 5", "in [0, 1]", "in (0, 10]".
+  std::string describe() const;
+};
+
+inline Range finite() { return {}; }
+inline Range positive() { return {0.0, std::numeric_limits<double>::infinity(), true, false}; }
+inline Range non_negative() { return {0.0, std::numeric_limits<double>::infinity(), false, false}; }
+inline Range closed(double lo, double hi) { return {lo, hi, false, false}; }
+/// (lo, hi]
+inline Range above_up_to(double lo, double hi) { return {lo, hi, true, false}; }
+
+/// Whether a reader requires the field. In an overriding read (Mode::Overrides) none is required.
+enum class Need { Required, Optional };
+
+/// The visitor a field list is walked with. An empty key inside a list element means the element
+/// itself (a list of number pairs: `numbers("", xy, 2)`).
+class Archive {
+ public:
+  virtual ~Archive() = default;
+
+  /// `scale` converts the file's unit to the struct's, value = file value * scale (degrees to
+  /// radians); the range applies to the file's value.
+  virtual void number(std::string_view key, double& v, const Range& range = {}, Need need = Need::Required,
+                      double scale = 1.0) = 0;
+  /// Exactly n numbers, each within the range.
+  virtual void numbers(std::string_view key, double* v, std::size_t n, const Range& range = {},
+                       Need need = Need::Required, double scale = 1.0) = 0;
+  virtual void integer64(std::string_view key, long long& v, long long lo, long long hi, Need need = Need::Required) = 0;
+  virtual void unsigned64(std::string_view key, std::uint64_t& v, Need need = Need::Required) = 0;
+  virtual void boolean(std::string_view key, bool& v, Need need = Need::Required) = 0;
+  /// A string; with `allowed` non-empty, one of those.
+  virtual void text(std::string_view key, std::string& v, Need need = Need::Required,
+                    const std::vector<std::string>& allowed = {}) = 0;
+  virtual void texts(std::string_view key, std::vector<std::string>& v, Need need = Need::Required) = 0;
+  /// A nested object. With `present`: a reader sets it to whether the object was there, a writer
+  /// writes the object only when it is true, and the other archives visit it only then.
+  virtual void nested(std::string_view key, const std::function<void(Archive&)>& fields, Need need = Need::Required,
+                      bool* present = nullptr) = 0;
+  /// A list of between min_size and max_size elements; a reader sets `size` from the file before
+  /// visiting element 0.
+  virtual void sequence(std::string_view key, std::size_t& size, std::size_t min_size, std::size_t max_size,
+                        const std::function<void(std::size_t, Archive&)>& element, Need need = Need::Required) = 0;
+  /// True while a field list fills its struct from a file.
+  virtual bool reading() const { return false; }
+
+  void vector3(std::string_view key, Eigen::Vector3d& v, const Range& range = {}, Need need = Need::Required) {
+    numbers(key, v.data(), 3, range, need);
+  }
+  template <class Int>
+  void integer(std::string_view key, Int& v, long long lo, long long hi, Need need = Need::Required) {
+    long long x = static_cast<long long>(v);
+    integer64(key, x, lo, hi, need);
+    v = static_cast<Int>(x);
+  }
+  /// A struct with its own `fields(Archive&)`.
+  template <class T>
+  void object(std::string_view key, T& sub, Need need = Need::Required) {
+    nested(key, [&](Archive& a) { sub.fields(a); }, need);
+  }
+  /// An enum written as one of its names.
+  template <class E>
+  void enumeration(std::string_view key, E& v, std::initializer_list<std::pair<const char*, E>> names,
+                   Need need = Need::Required) {
+    std::string name;
+    std::vector<std::string> allowed;
+    for (const auto& [n, e] : names) {
+      allowed.emplace_back(n);
+      if (e == v) name = n;
+    }
+    text(key, name, need, allowed);
+    for (const auto& [n, e] : names)
+      if (name == n) v = e;
+  }
+  /// A list of structs with their own `fields(Archive&)`.
+  template <class T>
+  void objects(std::string_view key, std::vector<T>& v, std::size_t min_size = 0,
+               std::size_t max_size = std::numeric_limits<std::size_t>::max(), Need need = Need::Required) {
+    std::size_t n = v.size();
+    sequence(key, n, min_size, max_size, [&](std::size_t i, Archive& a) {
+      if (v.size() <= i) v.resize(i + 1);
+      v[i].fields(a);
+    }, need);
+    v.resize(n);
+  }
+};
+
+using FieldList = std::function<void(Archive&)>;
+
+/// How a reader treats fields the file leaves out.
+enum class Mode {
+  Strict,     ///< every Required field must be present
+  Overrides,  ///< missing fields keep their current values (scenario files, patches)
+};
+
+/// The fields as one JSON object, in field-list order; indent < 0 writes one line.
+std::string write_json(const FieldList& fields, int indent = -1);
+/// Reads a JSON object (text) into the fields. A malformed document, an unknown key, a wrong type,
+/// a missing required field or a value outside its range is an InputError "where: path: what".
+void read_json(const std::string& text, const std::string& where, const FieldList& fields, Mode mode = Mode::Strict);
+/// Checks every value against its field's range, bounds and choices: InputError
+/// "what: path: must be finite and > 0, got -1".
+void validate(const FieldList& fields, const std::string& what);
+
+/// Every value as (path, text), in field-list order, numbers with all their digits.
+using Flat = std::vector<std::pair<std::string, std::string>>;
+Flat flatten(const FieldList& fields);
+struct Difference {
+  std::string path, a, b;  ///< "(absent)" for a field only one side has
+};
+/// The first field whose value differs, in field-list order.
+std::optional<Difference> first_difference(const Flat& a, const Flat& b);
+
+/// A file's bytes; InputError naming it when it cannot be read or exceeds max_bytes.
+std::string read_file(const std::string& path, const std::string& what, std::uint64_t max_bytes = 64ull << 20);
+
+template <class T>
+FieldList of(const T& v) {
+  // Writers and validators only read; readers are given a non-const struct.
+  return [&v](Archive& a) { const_cast<T&>(v).fields(a); };
+}
+template <class T>
+std::string to_json(const T& v, int indent = -1) {
+  return write_json(of(v), indent);
+}
+template <class T>
+void from_json(const std::string& text, const std::string& where, T& v, Mode mode = Mode::Strict) {
+  read_json(text, where, of(v), mode);
+}
+
+}  // namespace catchsim::fields

@@ -1,0 +1,409 @@
+#include "catchsim/robot/fields.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace catchsim::fields {
+namespace {
+
+using nlohmann::json;
+using nlohmann::ordered_json;
+
+std::string join_key(const std::string& path, std::string_view key) {
+  if (key.empty()) return path;
+  return path.empty() ? std::string(key) : path + "." + std::string(key);
+}
+std::string indexed(const std::string& path, std::size_t i) { return path + "[" + std::to_string(i) + "]"; }
+
+/// `"a"`, `"a" or "b"`, `"a", "b" or "c"`.
+std::string one_of(const std::vector<std::string>& allowed) {
+  std::string s;
+  for (std::size_t i = 0; i < allowed.size(); ++i) {
+    if (i > 0) s += i + 1 == allowed.size() ? " or " : ", ";
+    s += "\"" + allowed[i] + "\"";
+  }
+  return s;
+}
+bool allowed_value(const std::vector<std::string>& allowed, const std::string& v) {
+  if (allowed.empty()) return true;
+  for (const std::string& a : allowed)
+    if (a == v) return true;
+  return false;
+}
+std::string integer_bounds(long long lo, long long hi) {
+  if (hi == std::numeric_limits<long long>::max()) return "an integer >= " + std::to_string(lo);
+  return "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+}
+std::string size_bounds(std::size_t lo, std::size_t hi) {
+  if (lo == hi) return std::to_string(lo) + " entries";
+  if (hi == std::numeric_limits<std::size_t>::max()) return "at least " + std::to_string(lo) + " entries";
+  return "between " + std::to_string(lo) + " and " + std::to_string(hi) + " entries";
+}
+
+// ---------------------------------------------------------------------------------------------
+// Writing: an ordered JSON tree, in field-list order.
+
+class Writer final : public Archive {
+ public:
+  explicit Writer(ordered_json& node) : node_(node) {}
+
+  void number(std::string_view key, double& v, const Range&, Need, double scale) override { put(key, v / scale); }
+  void numbers(std::string_view key, double* v, std::size_t n, const Range&, Need, double scale) override {
+    ordered_json a = ordered_json::array();
+    for (std::size_t i = 0; i < n; ++i) a.push_back(v[i] / scale);
+    put(key, std::move(a));
+  }
+  void integer64(std::string_view key, long long& v, long long, long long, Need) override { put(key, v); }
+  void unsigned64(std::string_view key, std::uint64_t& v, Need) override { put(key, v); }
+  void boolean(std::string_view key, bool& v, Need) override { put(key, v); }
+  void text(std::string_view key, std::string& v, Need, const std::vector<std::string>&) override { put(key, v); }
+  void texts(std::string_view key, std::vector<std::string>& v, Need) override { put(key, v); }
+  void nested(std::string_view key, const FieldList& fields, Need, bool* present) override {
+    if (present != nullptr && !*present) return;
+    ordered_json sub = ordered_json::object();
+    Writer w(sub);
+    fields(w);
+    put(key, std::move(sub));
+  }
+  void sequence(std::string_view key, std::size_t& size, std::size_t, std::size_t,
+                const std::function<void(std::size_t, Archive&)>& element, Need) override {
+    ordered_json list = ordered_json::array();
+    for (std::size_t i = 0; i < size; ++i) {
+      ordered_json e = ordered_json::object();
+      Writer w(e);
+      element(i, w);
+      list.push_back(std::move(e));
+    }
+    put(key, std::move(list));
+  }
+
+ private:
+  void put(std::string_view key, ordered_json value) {
+    if (key.empty()) node_ = std::move(value);
+    else node_[std::string(key)] = std::move(value);
+  }
+  ordered_json& node_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Reading: strict about keys, types and ranges; every message names the file and the path.
+
+class Reader final : public Archive {
+ public:
+  Reader(const json& node, const std::string& where, std::string path, Mode mode)
+      : node_(node), where_(where), path_(std::move(path)), mode_(mode) {}
+
+  bool reading() const override { return true; }
+
+  void number(std::string_view key, double& v, const Range& range, Need need, double scale) override {
+    const json* j = find(key, need);
+    if (j == nullptr) return;
+    v = read_number(*j, join_key(path_, key), range) * scale;
+  }
+  void numbers(std::string_view key, double* v, std::size_t n, const Range& range, Need need, double scale) override {
+    const json* j = find(key, need);
+    if (j == nullptr) return;
+    const std::string p = join_key(path_, key);
+    if (!j->is_array() || j->size() != n)
+      fail(p, "must be an array of " + std::to_string(n) + " numbers, got " + j->dump());
+    for (std::size_t i = 0; i < n; ++i) v[i] = read_number((*j)[i], indexed(p, i), range) * scale;
+  }
+  void integer64(std::string_view key, long long& v, long long lo, long long hi, Need need) override {
+    const json* j = find(key, need);
+    if (j == nullptr) return;
+    const std::string p = join_key(path_, key);
+    if (!j->is_number_integer()) fail(p, "must be " + integer_bounds(lo, hi) + ", got " + j->dump());
+    const bool fits = j->is_number_unsigned() ? j->get<std::uint64_t>() <= static_cast<std::uint64_t>(hi)
+                                              : j->get<long long>() >= lo && j->get<long long>() <= hi;
+    if (!fits) fail(p, "must be " + integer_bounds(lo, hi) + ", got " + j->dump());
+    v = j->get<long long>();
+  }
+  void unsigned64(std::string_view key, std::uint64_t& v, Need need) override {
+    const json* j = find(key, need);
+    if (j == nullptr) return;
+    if (!j->is_number_unsigned())
+      fail(join_key(path_, key), "must be a non-negative integer, got " + j->dump());
+    v = j->get<std::uint64_t>();
+  }
+  void boolean(std::string_view key, bool& v, Need need) override {
+    const json* j = find(key, need);
+    if (j == nullptr) return;
+    if (!j->is_boolean()) fail(join_key(path_, key), "must be true or false, got " + j->dump());
+    v = j->get<bool>();
+  }
+  void text(std::string_view key, std::string& v, Need need, const std::vector<std::string>& allowed) override {
+    const json* j = find(key, need);
+    if (j == nullptr) return;
+    const std::string p = join_key(path_, key);
+    if (!j->is_string())
+      fail(p, allowed.empty() ? "must be a string, got " + j->dump() : "must be " + one_of(allowed) + ", got " + j->dump());
+    const std::string s = j->get<std::string>();
+    if (!allowed_value(allowed, s)) fail(p, "must be " + one_of(allowed) + ", got \"" + s + "\"");
+    v = s;
+  }
+  void texts(std::string_view key, std::vector<std::string>& v, Need need) override {
+    const json* j = find(key, need);
+    if (j == nullptr) return;
+    const std::string p = join_key(path_, key);
+    if (!j->is_array()) fail(p, "must be a list of strings, got " + j->dump());
+    std::vector<std::string> out;
+    for (std::size_t i = 0; i < j->size(); ++i) {
+      if (!(*j)[i].is_string()) fail(indexed(p, i), "must be a string, got " + (*j)[i].dump());
+      out.push_back((*j)[i].get<std::string>());
+    }
+    v = std::move(out);
+  }
+  void nested(std::string_view key, const FieldList& fields, Need need, bool* present) override {
+    const json* j = find(key, need);
+    if (present != nullptr) *present = j != nullptr;
+    if (j == nullptr) return;
+    visit(*j, join_key(path_, key), fields);
+  }
+  void sequence(std::string_view key, std::size_t& size, std::size_t min_size, std::size_t max_size,
+                const std::function<void(std::size_t, Archive&)>& element, Need need) override {
+    const json* j = find(key, need);
+    if (j == nullptr) return;
+    const std::string p = join_key(path_, key);
+    if (!j->is_array()) fail(p, "must be a list of " + size_bounds(min_size, max_size) + ", got " + j->dump());
+    if (j->size() < min_size || j->size() > max_size)
+      fail(p, "must be a list of " + size_bounds(min_size, max_size) + ", got " + std::to_string(j->size()));
+    size = j->size();
+    for (std::size_t i = 0; i < size; ++i) {
+      const json& e = (*j)[i];
+      visit_element(e, indexed(p, i), [&](Archive& a) { element(i, a); });
+    }
+  }
+
+  /// Visits an object's fields, then refuses any key the field list did not ask for.
+  void visit(const json& node, const std::string& path, const FieldList& fields) const {
+    if (!node.is_object()) fail(path.empty() ? "(top level)" : path, "must be an object, got " + node.dump());
+    Reader r(node, where_, path, mode_);
+    fields(r);
+    r.refuse_unknown();
+  }
+
+ private:
+  /// A list element: an object visited by its keys, or a value named by the empty key.
+  void visit_element(const json& node, const std::string& path, const FieldList& fields) const {
+    Reader r(node, where_, path, mode_);
+    fields(r);
+    r.refuse_unknown();
+  }
+
+  /// An unknown key first: a misspelt key is why its field is missing.
+  void refuse_unknown() const {
+    if (node_.is_object())
+      for (auto it = node_.begin(); it != node_.end(); ++it)
+        if (seen_.count(it.key()) == 0) fail(join_key(path_, it.key()), "unknown field");
+    if (!missing_.empty()) fail(missing_, "missing");
+  }
+
+  const json* find(std::string_view key, Need need) {
+    if (key.empty()) return &node_;
+    if (!node_.is_object()) fail(path_, "must be an object, got " + node_.dump());
+    const std::string k(key);
+    seen_.insert(k);
+    const auto it = node_.find(k);
+    if (it != node_.end()) return &*it;
+    if (need == Need::Required && mode_ == Mode::Strict && missing_.empty()) missing_ = join_key(path_, key);
+    return nullptr;
+  }
+
+  double read_number(const json& j, const std::string& path, const Range& range) const {
+    if (!j.is_number()) fail(path, "must be a number, got " + j.dump());
+    const double d = j.get<double>();
+    if (!range.contains(d)) fail(path, "must be " + range.describe() + ", got " + format_value(d));
+    return d;
+  }
+
+  [[noreturn]] void fail(const std::string& path, const std::string& what) const {
+    throw InputError(where_ + ": " + path + ": " + what);
+  }
+
+  const json& node_;
+  const std::string& where_;
+  std::string path_;
+  Mode mode_;
+  std::set<std::string> seen_;
+  std::string missing_;  ///< the first required field not there, reported once the keys are checked
+};
+
+// ---------------------------------------------------------------------------------------------
+// Validation of values set in code or by flags, against the same ranges the readers apply.
+
+class Validator final : public Archive {
+ public:
+  Validator(const std::string& what, std::string path) : what_(what), path_(std::move(path)) {}
+
+  void number(std::string_view key, double& v, const Range& range, Need, double scale) override {
+    check(join_key(path_, key), v / scale, range);
+  }
+  void numbers(std::string_view key, double* v, std::size_t n, const Range& range, Need, double scale) override {
+    for (std::size_t i = 0; i < n; ++i) check(indexed(join_key(path_, key), i), v[i] / scale, range);
+  }
+  void integer64(std::string_view key, long long& v, long long lo, long long hi, Need) override {
+    if (v < lo || v > hi) fail(join_key(path_, key), "must be " + integer_bounds(lo, hi) + ", got " + std::to_string(v));
+  }
+  void unsigned64(std::string_view, std::uint64_t&, Need) override {}
+  void boolean(std::string_view, bool&, Need) override {}
+  void text(std::string_view key, std::string& v, Need, const std::vector<std::string>& allowed) override {
+    if (!allowed_value(allowed, v)) fail(join_key(path_, key), "must be " + one_of(allowed) + ", got \"" + v + "\"");
+  }
+  void texts(std::string_view, std::vector<std::string>&, Need) override {}
+  void nested(std::string_view key, const FieldList& fields, Need, bool* present) override {
+    if (present != nullptr && !*present) return;
+    Validator v(what_, join_key(path_, key));
+    fields(v);
+  }
+  void sequence(std::string_view key, std::size_t& size, std::size_t min_size, std::size_t max_size,
+                const std::function<void(std::size_t, Archive&)>& element, Need) override {
+    const std::string p = join_key(path_, key);
+    if (size < min_size || size > max_size)
+      fail(p, "must be a list of " + size_bounds(min_size, max_size) + ", got " + std::to_string(size));
+    for (std::size_t i = 0; i < size; ++i) {
+      Validator v(what_, indexed(p, i));
+      element(i, v);
+    }
+  }
+
+ private:
+  void check(const std::string& path, double v, const Range& range) const {
+    if (!range.contains(v)) fail(path, "must be " + range.describe() + ", got " + format_value(v));
+  }
+  [[noreturn]] void fail(const std::string& path, const std::string& what) const {
+    throw InputError(what_ + ": " + path + ": " + what);
+  }
+  const std::string& what_;
+  std::string path_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Flattening: every value with its path, for comparisons and printing.
+
+class Flattener final : public Archive {
+ public:
+  Flattener(Flat& out, std::string path) : out_(out), path_(std::move(path)) {}
+
+  void number(std::string_view key, double& v, const Range&, Need, double scale) override {
+    add(key, format_value(v / scale));
+  }
+  void numbers(std::string_view key, double* v, std::size_t n, const Range&, Need, double scale) override {
+    for (std::size_t i = 0; i < n; ++i) out_.emplace_back(indexed(join_key(path_, key), i), format_value(v[i] / scale));
+  }
+  void integer64(std::string_view key, long long& v, long long, long long, Need) override { add(key, std::to_string(v)); }
+  void unsigned64(std::string_view key, std::uint64_t& v, Need) override { add(key, std::to_string(v)); }
+  void boolean(std::string_view key, bool& v, Need) override { add(key, v ? "true" : "false"); }
+  void text(std::string_view key, std::string& v, Need, const std::vector<std::string>&) override {
+    add(key, "\"" + v + "\"");
+  }
+  void texts(std::string_view key, std::vector<std::string>& v, Need) override {
+    std::string s = "[";
+    for (std::size_t i = 0; i < v.size(); ++i) s += (i > 0 ? ", \"" : "\"") + v[i] + "\"";
+    add(key, s + "]");
+  }
+  void nested(std::string_view key, const FieldList& fields, Need, bool* present) override {
+    if (present != nullptr && !*present) return;
+    Flattener f(out_, join_key(path_, key));
+    fields(f);
+  }
+  void sequence(std::string_view key, std::size_t& size, std::size_t, std::size_t,
+                const std::function<void(std::size_t, Archive&)>& element, Need) override {
+    const std::string p = join_key(path_, key);
+    out_.emplace_back(p + ".size", std::to_string(size));
+    for (std::size_t i = 0; i < size; ++i) {
+      Flattener f(out_, indexed(p, i));
+      element(i, f);
+    }
+  }
+
+ private:
+  void add(std::string_view key, std::string value) { out_.emplace_back(join_key(path_, key), std::move(value)); }
+  Flat& out_;
+  std::string path_;
+};
+
+}  // namespace
+
+bool Range::contains(double v) const {
+  if (!std::isfinite(v)) return false;
+  if (lo_open ? !(v > lo) : !(v >= lo)) return false;
+  if (hi_open ? !(v < hi) : !(v <= hi)) return false;
+  return true;
+}
+
+std::string Range::describe() const {
+  const bool has_lo = std::isfinite(lo), has_hi = std::isfinite(hi);
+  if (has_lo && has_hi)
+    return std::string("in ") + (lo_open ? "(" : "[") + format_value(lo) + ", " + format_value(hi) + (hi_open ? ")" : "]");
+  if (has_lo) return std::string("finite and ") + (lo_open ? "> " : ">= ") + format_value(lo);
+  if (has_hi) return std::string("finite and ") + (hi_open ? "< " : "<= ") + format_value(hi);
+  return "finite";
+}
+
+std::string write_json(const FieldList& fields, int indent) {
+  ordered_json root = ordered_json::object();
+  Writer w(root);
+  fields(w);
+  return root.dump(indent);
+}
+
+void read_json(const std::string& text, const std::string& where, const FieldList& fields, Mode mode) {
+  json root;
+  try {
+    root = json::parse(text);
+  } catch (const json::exception& e) {
+    // Parse errors, and numbers beyond double range such as 1e999.
+    throw InputError(where + ": malformed JSON: " + e.what());
+  }
+  const Reader top(root, where, "", mode);
+  top.visit(root, "", fields);
+}
+
+void validate(const FieldList& fields, const std::string& what) {
+  Validator v(what, "");
+  fields(v);
+}
+
+Flat flatten(const FieldList& fields) {
+  Flat out;
+  Flattener f(out, "");
+  fields(f);
+  return out;
+}
+
+std::optional<Difference> first_difference(const Flat& a, const Flat& b) {
+  const std::size_t n = std::max(a.size(), b.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i >= a.size()) return Difference{b[i].first, "(absent)", b[i].second};
+    if (i >= b.size()) return Difference{a[i].first, a[i].second, "(absent)"};
+    if (a[i].first != b[i].first) {
+      // The lists took different branches (another kind): report the field that one side lacks.
+      for (const auto& [path, value] : b)
+        if (path == a[i].first) return Difference{a[i].first, a[i].second, value};
+      return Difference{a[i].first, a[i].second, "(absent)"};
+    }
+    if (a[i].second != b[i].second) return Difference{a[i].first, a[i].second, b[i].second};
+  }
+  return std::nullopt;
+}
+
+std::string read_file(const std::string& path, const std::string& what, std::uint64_t max_bytes) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open " + what);
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  if (size < 0) throw InputError(path + ": cannot read " + what + " (not a regular file?)");
+  if (static_cast<std::uint64_t>(size) > max_bytes)
+    throw InputError(path + ": " + what + " of " + std::to_string(size) + " bytes exceeds the limit of " +
+                     std::to_string(max_bytes));
+  in.seekg(0);
+  std::string text(static_cast<std::size_t>(size), '\0');
+  if (!in.read(text.data(), size)) throw InputError(path + ": cannot read " + what);
+  return text;
+}
+
+}  // namespace catchsim::fields

@@ -194,9 +194,11 @@ RobotDescription load_robot_description(const std::string& path, const Descripti
   return parse_robot_description(ss.str(), path, fs::path(path).parent_path().string(), limits);
 }
 
-RobotDescription parse_robot_description(const std::string& xml, const std::string& path, const std::string& mesh_dir,
+namespace {
+
+/// urdfdom's model of `xml`, or an InputError with what urdfdom reported.
+urdf::ModelInterfaceSharedPtr parse_urdf(const std::string& xml, const std::string& path,
                                          const DescriptionLimits& limits) {
-  namespace fs = std::filesystem;
   if (xml.size() > limits.max_file_bytes)
     throw InputError(path + ": URDF is " + std::to_string(xml.size()) + " bytes, over the cap of " +
                      std::to_string(limits.max_file_bytes));
@@ -212,9 +214,113 @@ RobotDescription parse_robot_description(const std::string& xml, const std::stri
     messages = collect.messages;
   }
   if (!model) throw InputError(path + ": not a valid URDF" + (messages.empty() ? "" : ": " + messages));
+  return model;
+}
 
+void read_inertial(const Validator& val, const std::string& where, const urdf::Link& link, LinkDescription& L) {
+  if (!link.inertial) val.fail(where, "has no <inertial> (every link but the root needs mass)");
+  const urdf::Inertial& in_ = *link.inertial;
+  val.pose(where, "inertial origin", in_.origin);
+  val.positive(where, "mass", in_.mass);
+  L.mass = in_.mass;
+  L.X_LI = to_isometry(in_.origin);
+  L.inertia << in_.ixx, in_.ixy, in_.ixz, in_.ixy, in_.iyy, in_.iyz, in_.ixz, in_.iyz, in_.izz;
+  validate_inertia(val, where, L.inertia);
+}
+
+void read_shapes(const Validator& val, const std::string& where, const urdf::Link& link,
+                 const std::filesystem::path& dir, LinkDescription& L) {
+  for (std::size_t k = 0; k < link.collision_array.size(); ++k) {
+    const auto& c = link.collision_array[k];
+    L.collisions.push_back(read_geometry(val, where + " collision " + std::to_string(k), c->geometry, c->origin, dir));
+  }
+  for (std::size_t k = 0; k < link.visual_array.size(); ++k) {
+    const auto& v = link.visual_array[k];
+    Shape s = read_geometry(val, where + " visual " + std::to_string(k), v->geometry, v->origin, dir);
+    if (v->material) s.rgba = Eigen::Vector4d(v->material->color.r, v->material->color.g, v->material->color.b, v->material->color.a);
+    L.visuals.push_back(s);
+  }
+}
+
+/// The axis and limits of a revolute or prismatic joint.
+void read_joint_motion(const Validator& val, const std::string& jw, const urdf::Joint& j, JointDescription& J) {
+  const Eigen::Vector3d axis(j.axis.x, j.axis.y, j.axis.z);
+  for (int i = 0; i < 3; ++i) val.finite(jw, "axis", axis[i]);
+  if (!(axis.norm() > 1e-9)) val.fail(jw, "axis must be non-zero");
+  J.axis = axis.normalized();
+  if (!j.limits) val.fail(jw, "has no <limit>");
+  val.finite(jw, "limit lower", j.limits->lower);
+  val.finite(jw, "limit upper", j.limits->upper);
+  if (!(j.limits->lower < j.limits->upper))
+    val.fail(jw, "limit lower must be < upper, got " + fmt(j.limits->lower) + " >= " + fmt(j.limits->upper));
+  val.positive(jw, "limit velocity", j.limits->velocity);
+  val.positive(jw, "limit effort", j.limits->effort);
+  J.lower = j.limits->lower;
+  J.upper = j.limits->upper;
+  J.velocity = j.limits->velocity;
+  J.effort = j.limits->effort;
+}
+
+/// The joint above the link that `d` gets next; its parent link must be in `d` already.
+JointDescription read_joint(const Validator& val, const urdf::Joint& j, const RobotDescription& d) {
+  const std::string jw = "joint '" + j.name + "'";
+  JointDescription J;
+  J.name = j.name;
+  J.parent_link = d.link_index(j.parent_link_name);
+  J.child_link = static_cast<int>(d.links.size());
+  val.pose(jw, "origin", j.parent_to_joint_origin_transform);
+  J.X_PJ = to_isometry(j.parent_to_joint_origin_transform);
+  switch (j.type) {
+    case urdf::Joint::REVOLUTE: J.kind = JointKind::Revolute; break;
+    case urdf::Joint::PRISMATIC: J.kind = JointKind::Prismatic; break;
+    case urdf::Joint::FIXED: J.kind = JointKind::Fixed; break;
+    default: val.fail(jw, "unsupported joint type (supported: revolute, prismatic, fixed)");
+  }
+  if (J.kind != JointKind::Fixed) read_joint_motion(val, jw, j, J);
+  return J;
+}
+
+/// Appends `link` and the joint above it (none for the first, the root) to `d`.
+void add_link(const Validator& val, const urdf::Link& link, const std::filesystem::path& dir, RobotDescription& d) {
+  const std::string where = "link '" + link.name + "'";
+  LinkDescription L;
+  L.name = link.name;
+  const bool is_root = d.links.empty();
+  if (!is_root) read_inertial(val, where, link, L);
+  read_shapes(val, where, link, dir, L);
+  if (!is_root) {
+    const JointDescription J = read_joint(val, *link.parent_joint, d);
+    L.parent_joint = static_cast<int>(d.joints.size());
+    d.joints.push_back(J);
+  }
+  d.links.push_back(std::move(L));
+}
+
+/// Adds every link reachable from the root to `d`, breadth-first so that every parent precedes its
+/// children. A link reached twice closes a loop (urdfdom accepts some loops and lists the link as a
+/// child twice over).
+void add_links_in_tree_order(const Validator& val, const urdf::LinkConstSharedPtr& root,
+                             const std::filesystem::path& dir, RobotDescription& d) {
+  std::deque<urdf::LinkConstSharedPtr> queue{root};
+  std::set<std::string> reached{root->name};
+  while (!queue.empty()) {
+    const urdf::LinkConstSharedPtr link = queue.front();
+    queue.pop_front();
+    add_link(val, *link, dir, d);
+    for (const urdf::LinkSharedPtr& child : link->child_links) {
+      if (!reached.insert(child->name).second)
+        val.fail("link '" + child->name + "'", "is reached twice from the root: the joints form a loop");
+      queue.push_back(child);
+    }
+  }
+}
+
+}  // namespace
+
+RobotDescription parse_robot_description(const std::string& xml, const std::string& path, const std::string& mesh_dir,
+                                         const DescriptionLimits& limits) {
+  const urdf::ModelInterfaceSharedPtr model = parse_urdf(xml, path, limits);
   const Validator val(path);
-  const fs::path dir = mesh_dir;
   RobotDescription d;
   d.source = path;
   d.urdf = xml;
@@ -223,80 +329,7 @@ RobotDescription parse_robot_description(const std::string& xml, const std::stri
   if (model->links_.size() > limits.max_links)
     val.fail("robot", std::to_string(model->links_.size()) + " links, over the cap of " +
                           std::to_string(limits.max_links));
-
-  // Breadth-first from the root, so that every parent precedes its children. A link reached twice
-  // closes a loop (urdfdom accepts some loops and lists the link as a child twice over).
-  std::deque<urdf::LinkConstSharedPtr> queue{root};
-  std::set<std::string> reached{root->name};
-  while (!queue.empty()) {
-    const urdf::LinkConstSharedPtr link = queue.front();
-    queue.pop_front();
-    const std::string where = "link '" + link->name + "'";
-    LinkDescription L;
-    L.name = link->name;
-    const bool is_root = d.links.empty();
-    if (!is_root) {
-      if (!link->inertial) val.fail(where, "has no <inertial> (every link but the root needs mass)");
-      const urdf::Inertial& in_ = *link->inertial;
-      val.pose(where, "inertial origin", in_.origin);
-      val.positive(where, "mass", in_.mass);
-      L.mass = in_.mass;
-      L.X_LI = to_isometry(in_.origin);
-      L.inertia << in_.ixx, in_.ixy, in_.ixz, in_.ixy, in_.iyy, in_.iyz, in_.ixz, in_.iyz, in_.izz;
-      validate_inertia(val, where, L.inertia);
-    }
-    for (std::size_t k = 0; k < link->collision_array.size(); ++k) {
-      const auto& c = link->collision_array[k];
-      L.collisions.push_back(read_geometry(val, where + " collision " + std::to_string(k), c->geometry, c->origin, dir));
-    }
-    for (std::size_t k = 0; k < link->visual_array.size(); ++k) {
-      const auto& v = link->visual_array[k];
-      Shape s = read_geometry(val, where + " visual " + std::to_string(k), v->geometry, v->origin, dir);
-      if (v->material) s.rgba = Eigen::Vector4d(v->material->color.r, v->material->color.g, v->material->color.b, v->material->color.a);
-      L.visuals.push_back(s);
-    }
-    if (!is_root) {
-      const urdf::JointConstSharedPtr& j = link->parent_joint;
-      const std::string jw = "joint '" + j->name + "'";
-      JointDescription J;
-      J.name = j->name;
-      J.parent_link = d.link_index(j->parent_link_name);
-      J.child_link = static_cast<int>(d.links.size());
-      val.pose(jw, "origin", j->parent_to_joint_origin_transform);
-      J.X_PJ = to_isometry(j->parent_to_joint_origin_transform);
-      switch (j->type) {
-        case urdf::Joint::REVOLUTE: J.kind = JointKind::Revolute; break;
-        case urdf::Joint::PRISMATIC: J.kind = JointKind::Prismatic; break;
-        case urdf::Joint::FIXED: J.kind = JointKind::Fixed; break;
-        default: val.fail(jw, "unsupported joint type (supported: revolute, prismatic, fixed)");
-      }
-      if (J.kind != JointKind::Fixed) {
-        const Eigen::Vector3d axis(j->axis.x, j->axis.y, j->axis.z);
-        for (int i = 0; i < 3; ++i) val.finite(jw, "axis", axis[i]);
-        if (!(axis.norm() > 1e-9)) val.fail(jw, "axis must be non-zero");
-        J.axis = axis.normalized();
-        if (!j->limits) val.fail(jw, "has no <limit>");
-        val.finite(jw, "limit lower", j->limits->lower);
-        val.finite(jw, "limit upper", j->limits->upper);
-        if (!(j->limits->lower < j->limits->upper))
-          val.fail(jw, "limit lower must be < upper, got " + fmt(j->limits->lower) + " >= " + fmt(j->limits->upper));
-        val.positive(jw, "limit velocity", j->limits->velocity);
-        val.positive(jw, "limit effort", j->limits->effort);
-        J.lower = j->limits->lower;
-        J.upper = j->limits->upper;
-        J.velocity = j->limits->velocity;
-        J.effort = j->limits->effort;
-      }
-      L.parent_joint = static_cast<int>(d.joints.size());
-      d.joints.push_back(J);
-    }
-    d.links.push_back(std::move(L));
-    for (const urdf::LinkSharedPtr& child : link->child_links) {
-      if (!reached.insert(child->name).second)
-        val.fail("link '" + child->name + "'", "is reached twice from the root: the joints form a loop");
-      queue.push_back(child);
-    }
-  }
+  add_links_in_tree_order(val, root, std::filesystem::path(mesh_dir), d);
   if (d.links.size() != model->links_.size())
     val.fail("robot", "only " + std::to_string(d.links.size()) + " of " + std::to_string(model->links_.size()) +
                           " links are reachable from the root '" + root->name + "'");

@@ -54,6 +54,41 @@ void principal_frame(const LinkDescription& link, Eigen::Isometry3d& X_LC, Eigen
   moments = eig_solver.eigenvalues();
 }
 
+/// The Bullet shape of one collision shape, in the shape's own frame.
+std::unique_ptr<btCollisionShape> make_collision_shape(const Shape& s) {
+  std::unique_ptr<btCollisionShape> shape;
+  switch (s.type) {
+    case ShapeType::Box: shape = std::make_unique<btBoxShape>(bt(Eigen::Vector3d(0.5 * s.box_size))); break;
+    case ShapeType::Cylinder:
+      shape = std::make_unique<btCylinderShapeZ>(btVector3(s.radius, s.radius, 0.5 * s.length));
+      break;
+    case ShapeType::Sphere: shape = std::make_unique<btSphereShape>(s.radius); break;
+    case ShapeType::Mesh: {
+      const Mesh mesh = load_mesh(s.mesh_path);
+      auto hull = std::make_unique<btConvexHullShape>();
+      for (const Eigen::Vector3f& v : mesh.vertices)
+        hull->addPoint(bt(Eigen::Vector3d(v.cast<double>().cwiseProduct(s.mesh_scale))), false);
+      hull->recalcLocalAabb();
+      shape = std::move(hull);
+      break;
+    }
+  }
+  return shape;
+}
+
+/// The description joint that drives model joint k, checked to be of the model's kind.
+const JointDescription& dof_joint(const RobotDescription& d, const RobotModel& model, int k) {
+  const std::string& name = model.joints[static_cast<std::size_t>(k)].name;
+  const int ji = d.joint_index(name);
+  if (ji < 0) throw InputError(d.source + ": no joint named '" + name + "' (from " + model.source + ")");
+  const JointDescription& j = d.joints[static_cast<std::size_t>(ji)];
+  const JointKind expected = k < kArmDof ? JointKind::Revolute : JointKind::Prismatic;
+  if (j.kind != expected)
+    throw InputError(d.source + ": joint '" + name + "' must be " +
+                     (expected == JointKind::Revolute ? "revolute" : "prismatic") + " as in " + model.source);
+  return j;
+}
+
 }  // namespace
 
 double BallParams::drag_per_speed_sq() const {
@@ -109,7 +144,132 @@ struct World::Impl {
     robot->forwardKinematics(scratch_q, scratch_m);
     robot->updateCollisionObjectWorldTransforms(scratch_q, scratch_m);
   }
+
+  void build_multibody(const RobotDescription& d);
+  void setup_link(const RobotDescription& d, std::size_t li, std::vector<Eigen::Isometry3d>& X_LC);
+  void add_motors_and_limits(const RobotDescription& d, const RobotModel& model);
+  void add_link_colliders(const RobotDescription& d);
+  void add_link_collider(const LinkDescription& link, std::size_t li);
+  void add_ball();
+  void add_floor();
 };
+
+void World::Impl::build_multibody(const RobotDescription& d) {
+  const int n_links = static_cast<int>(d.links.size()) - 1;
+  if (n_links < 1) throw InputError(d.source + ": the robot has no links below the root");
+  robot = std::make_unique<btMultiBody>(n_links, 0.0, btVector3(0, 0, 0), /*fixedBase=*/true,
+                                        /*canSleep=*/false);
+  robot->setHasSelfCollision(false);
+  robot->setLinearDamping(0.0);
+  robot->setAngularDamping(0.0);
+  X_CL.assign(d.links.size(), Eigen::Isometry3d::Identity());
+
+  std::vector<Eigen::Isometry3d> X_LC(d.links.size(), Eigen::Isometry3d::Identity());
+  for (std::size_t li = 1; li < d.links.size(); ++li) setup_link(d, li, X_LC);
+  robot->finalizeMultiDof();
+  world.addMultiBody(robot.get());
+}
+
+/// Sets up Bullet link li - 1 from description link li; fills X_LC[li] and X_CL[li]. X_LC of the
+/// parent must be filled already.
+void World::Impl::setup_link(const RobotDescription& d, std::size_t li, std::vector<Eigen::Isometry3d>& X_LC) {
+  const LinkDescription& link = d.links[li];
+  const JointDescription& j = d.joints[static_cast<std::size_t>(link.parent_joint)];
+  Eigen::Vector3d moments;
+  principal_frame(link, X_LC[li], moments);
+  X_CL[li] = X_LC[li].inverse();
+  // Parent COM frame P, child COM frame C, joint frame J (the child link frame at q = 0).
+  const Eigen::Isometry3d X_PJ = X_LC[static_cast<std::size_t>(j.parent_link)].inverse() * j.X_PJ;
+  const Eigen::Isometry3d X_PC = X_PJ * X_LC[li];
+  const Eigen::Quaterniond rot_parent_to_this(X_PC.linear().transpose());
+  const btQuaternion q_pc(rot_parent_to_this.x(), rot_parent_to_this.y(), rot_parent_to_this.z(),
+                          rot_parent_to_this.w());
+  const Eigen::Matrix3d R_CL = X_LC[li].linear().transpose();
+  const btVector3 pivot_in_parent = bt(Eigen::Vector3d(X_PJ.translation()));
+  const btVector3 pivot_to_com = bt(Eigen::Vector3d(R_CL * X_LC[li].translation()));
+  const btVector3 axis = bt(Eigen::Vector3d(R_CL * j.axis));
+  const int i = static_cast<int>(li) - 1;
+  const int parent = j.parent_link - 1;
+  switch (j.kind) {
+    case JointKind::Revolute:
+      robot->setupRevolute(i, link.mass, bt(moments), parent, q_pc, axis, pivot_in_parent, pivot_to_com, true);
+      break;
+    case JointKind::Prismatic:
+      robot->setupPrismatic(i, link.mass, bt(moments), parent, q_pc, axis, pivot_in_parent, pivot_to_com, true);
+      break;
+    case JointKind::Fixed:
+      robot->setupFixed(i, link.mass, bt(moments), parent, q_pc, pivot_in_parent, pivot_to_com);
+      break;
+  }
+}
+
+void World::Impl::add_motors_and_limits(const RobotDescription& d, const RobotModel& model) {
+  for (int k = 0; k < kDof; ++k) {
+    const JointDescription& j = dof_joint(d, model, k);
+    const int link = j.child_link - 1;
+    dof_link[static_cast<std::size_t>(k)] = link;
+    auto limit = std::make_unique<btMultiBodyJointLimitConstraint>(robot.get(), link, j.lower, j.upper);
+    auto motor = std::make_unique<btMultiBodyJointMotor>(robot.get(), link, 0.0, j.effort * params.dt);
+    motors[static_cast<std::size_t>(k)] = motor.get();
+    world.addMultiBodyConstraint(limit.get());
+    world.addMultiBodyConstraint(motor.get());
+    constraints.push_back(std::move(limit));
+    constraints.push_back(std::move(motor));
+  }
+}
+
+void World::Impl::add_link_colliders(const RobotDescription& d) {
+  for (std::size_t li = 1; li < d.links.size(); ++li) add_link_collider(d.links[li], li);
+}
+
+void World::Impl::add_link_collider(const LinkDescription& link, std::size_t li) {
+  // Every link gets a collider, even an empty one: Bullet assigns a multibody constraint to a
+  // simulation island through its link's collider, and without one the joint's motor and limit
+  // are silently never solved.
+  auto compound = std::make_unique<btCompoundShape>(/*enableDynamicAabbTree=*/false);
+  for (const Shape& s : link.collisions) {
+    std::unique_ptr<btCollisionShape> child = make_collision_shape(s);
+    child->setMargin(kMargin);
+    compound->addChildShape(bt(X_CL[li] * s.X_LS), child.get());
+    shapes.push_back(std::move(child));
+  }
+  const int i = static_cast<int>(li) - 1;
+  auto col = std::make_unique<btMultiBodyLinkCollider>(robot.get(), i);
+  col->setCollisionShape(compound.get());
+  const bool cup = link.name == params.cup_link;
+  col->setRestitution(cup ? params.cup_restitution : params.robot_restitution);
+  col->setFriction(cup ? params.cup_friction : params.robot_friction);
+  world.addCollisionObject(col.get(), kGroupRobot, link.collisions.empty() ? 0 : kGroupBall);
+  robot->getLink(i).m_collider = col.get();
+  collider_link.push_back(static_cast<int>(li));
+  shapes.push_back(std::move(compound));
+  colliders.push_back(std::move(col));
+}
+
+void World::Impl::add_ball() {
+  ball_shape = std::make_unique<btSphereShape>(params.ball.radius);
+  btVector3 ball_inertia(0, 0, 0);
+  ball_shape->calculateLocalInertia(params.ball.mass, ball_inertia);
+  ball_motion = std::make_unique<btDefaultMotionState>();
+  btRigidBody::btRigidBodyConstructionInfo info(params.ball.mass, ball_motion.get(), ball_shape.get(), ball_inertia);
+  info.m_restitution = params.ball.restitution;
+  info.m_friction = params.ball.friction;
+  ball = std::make_unique<btRigidBody>(info);
+  ball->setActivationState(DISABLE_DEACTIVATION);
+  // A safety net only: CCD engages when the ball moves over half its radius in a step, but it moves
+  // 6-8 mm per step and would need about 71 mm to pass the cup wall, so at these speeds it never does.
+  ball->setCcdMotionThreshold(0.5 * params.ball.radius);
+  ball->setCcdSweptSphereRadius(0.9 * params.ball.radius);
+  world.addRigidBody(ball.get(), kGroupBall, kGroupRobot | kGroupFloor);
+}
+
+void World::Impl::add_floor() {
+  floor = std::make_unique<btCollisionObject>();
+  floor->setCollisionShape(&floor_shape);
+  floor->setRestitution(params.floor_restitution);
+  floor->setFriction(params.floor_friction);
+  world.addCollisionObject(floor.get(), kGroupFloor, kGroupBall);
+}
 
 World::World(const RobotDescription& d, const RobotModel& model, const WorldParams& params)
     : impl_(std::make_unique<Impl>()) {
@@ -120,131 +280,12 @@ World::World(const RobotDescription& d, const RobotModel& model, const WorldPara
   w.params = params;
   w.world.setGravity(btVector3(0, 0, -kGravity));
   w.world.getDispatchInfo().m_deterministicOverlappingPairs = true;
-
-  const int n_links = static_cast<int>(d.links.size()) - 1;
-  if (n_links < 1) throw InputError(d.source + ": the robot has no links below the root");
-  w.robot = std::make_unique<btMultiBody>(n_links, 0.0, btVector3(0, 0, 0), /*fixedBase=*/true,
-                                          /*canSleep=*/false);
-  w.robot->setHasSelfCollision(false);
-  w.robot->setLinearDamping(0.0);
-  w.robot->setAngularDamping(0.0);
-  w.X_CL.assign(d.links.size(), Eigen::Isometry3d::Identity());
-
-  std::vector<Eigen::Isometry3d> X_LC(d.links.size(), Eigen::Isometry3d::Identity());
-  for (std::size_t li = 1; li < d.links.size(); ++li) {
-    const LinkDescription& link = d.links[li];
-    const JointDescription& j = d.joints[static_cast<std::size_t>(link.parent_joint)];
-    Eigen::Vector3d moments;
-    principal_frame(link, X_LC[li], moments);
-    w.X_CL[li] = X_LC[li].inverse();
-    // Parent COM frame P, child COM frame C, joint frame J (the child link frame at q = 0).
-    const Eigen::Isometry3d X_PJ = X_LC[static_cast<std::size_t>(j.parent_link)].inverse() * j.X_PJ;
-    const Eigen::Isometry3d X_PC = X_PJ * X_LC[li];
-    const Eigen::Quaterniond rot_parent_to_this(X_PC.linear().transpose());
-    const btQuaternion q_pc(rot_parent_to_this.x(), rot_parent_to_this.y(), rot_parent_to_this.z(),
-                            rot_parent_to_this.w());
-    const Eigen::Matrix3d R_CL = X_LC[li].linear().transpose();
-    const btVector3 pivot_in_parent = bt(Eigen::Vector3d(X_PJ.translation()));
-    const btVector3 pivot_to_com = bt(Eigen::Vector3d(R_CL * X_LC[li].translation()));
-    const btVector3 axis = bt(Eigen::Vector3d(R_CL * j.axis));
-    const int i = static_cast<int>(li) - 1;
-    const int parent = j.parent_link - 1;
-    switch (j.kind) {
-      case JointKind::Revolute:
-        w.robot->setupRevolute(i, link.mass, bt(moments), parent, q_pc, axis, pivot_in_parent, pivot_to_com, true);
-        break;
-      case JointKind::Prismatic:
-        w.robot->setupPrismatic(i, link.mass, bt(moments), parent, q_pc, axis, pivot_in_parent, pivot_to_com, true);
-        break;
-      case JointKind::Fixed:
-        w.robot->setupFixed(i, link.mass, bt(moments), parent, q_pc, pivot_in_parent, pivot_to_com);
-        break;
-    }
-  }
-  w.robot->finalizeMultiDof();
-  w.world.addMultiBody(w.robot.get());
-
-  for (int k = 0; k < kDof; ++k) {
-    const std::string& name = model.joints[static_cast<std::size_t>(k)].name;
-    const int ji = d.joint_index(name);
-    if (ji < 0) throw InputError(d.source + ": no joint named '" + name + "' (from " + model.source + ")");
-    const JointDescription& j = d.joints[static_cast<std::size_t>(ji)];
-    const JointKind expected = k < kArmDof ? JointKind::Revolute : JointKind::Prismatic;
-    if (j.kind != expected)
-      throw InputError(d.source + ": joint '" + name + "' must be " +
-                       (expected == JointKind::Revolute ? "revolute" : "prismatic") + " as in " + model.source);
-    const int link = j.child_link - 1;
-    w.dof_link[static_cast<std::size_t>(k)] = link;
-    auto limit = std::make_unique<btMultiBodyJointLimitConstraint>(w.robot.get(), link, j.lower, j.upper);
-    auto motor = std::make_unique<btMultiBodyJointMotor>(w.robot.get(), link, 0.0, j.effort * params.dt);
-    w.motors[static_cast<std::size_t>(k)] = motor.get();
-    w.world.addMultiBodyConstraint(limit.get());
-    w.world.addMultiBodyConstraint(motor.get());
-    w.constraints.push_back(std::move(limit));
-    w.constraints.push_back(std::move(motor));
-  }
-
-  for (std::size_t li = 1; li < d.links.size(); ++li) {
-    const LinkDescription& link = d.links[li];
-    // Every link gets a collider, even an empty one: Bullet assigns a multibody constraint to a
-    // simulation island through its link's collider, and without one the joint's motor and limit
-    // are silently never solved.
-    auto compound = std::make_unique<btCompoundShape>(/*enableDynamicAabbTree=*/false);
-    for (const Shape& s : link.collisions) {
-      std::unique_ptr<btCollisionShape> child;
-      switch (s.type) {
-        case ShapeType::Box: child = std::make_unique<btBoxShape>(bt(Eigen::Vector3d(0.5 * s.box_size))); break;
-        case ShapeType::Cylinder:
-          child = std::make_unique<btCylinderShapeZ>(btVector3(s.radius, s.radius, 0.5 * s.length));
-          break;
-        case ShapeType::Sphere: child = std::make_unique<btSphereShape>(s.radius); break;
-        case ShapeType::Mesh: {
-          const Mesh mesh = load_mesh(s.mesh_path);
-          auto hull = std::make_unique<btConvexHullShape>();
-          for (const Eigen::Vector3f& v : mesh.vertices)
-            hull->addPoint(bt(Eigen::Vector3d(v.cast<double>().cwiseProduct(s.mesh_scale))), false);
-          hull->recalcLocalAabb();
-          child = std::move(hull);
-          break;
-        }
-      }
-      child->setMargin(kMargin);
-      compound->addChildShape(bt(w.X_CL[li] * s.X_LS), child.get());
-      w.shapes.push_back(std::move(child));
-    }
-    const int i = static_cast<int>(li) - 1;
-    auto col = std::make_unique<btMultiBodyLinkCollider>(w.robot.get(), i);
-    col->setCollisionShape(compound.get());
-    const bool cup = link.name == params.cup_link;
-    col->setRestitution(cup ? params.cup_restitution : params.robot_restitution);
-    col->setFriction(cup ? params.cup_friction : params.robot_friction);
-    w.world.addCollisionObject(col.get(), kGroupRobot, link.collisions.empty() ? 0 : kGroupBall);
-    w.robot->getLink(i).m_collider = col.get();
-    w.collider_link.push_back(static_cast<int>(li));
-    w.shapes.push_back(std::move(compound));
-    w.colliders.push_back(std::move(col));
-  }
-
-  w.ball_shape = std::make_unique<btSphereShape>(params.ball.radius);
-  btVector3 ball_inertia(0, 0, 0);
-  w.ball_shape->calculateLocalInertia(params.ball.mass, ball_inertia);
-  w.ball_motion = std::make_unique<btDefaultMotionState>();
-  btRigidBody::btRigidBodyConstructionInfo info(params.ball.mass, w.ball_motion.get(), w.ball_shape.get(), ball_inertia);
-  info.m_restitution = params.ball.restitution;
-  info.m_friction = params.ball.friction;
-  w.ball = std::make_unique<btRigidBody>(info);
-  w.ball->setActivationState(DISABLE_DEACTIVATION);
-  // Continuous collision keeps a fast ball from tunnelling through the 5 mm cup wall.
-  w.ball->setCcdMotionThreshold(0.5 * params.ball.radius);
-  w.ball->setCcdSweptSphereRadius(0.9 * params.ball.radius);
-  w.world.addRigidBody(w.ball.get(), kGroupBall, kGroupRobot | kGroupFloor);
-
-  w.floor = std::make_unique<btCollisionObject>();
-  w.floor->setCollisionShape(&w.floor_shape);
-  w.floor->setRestitution(params.floor_restitution);
-  w.floor->setFriction(params.floor_friction);
-  w.world.addCollisionObject(w.floor.get(), kGroupFloor, kGroupBall);
-
+  // Bullet's results depend on the order in which objects join the world.
+  w.build_multibody(d);
+  w.add_motors_and_limits(d, model);
+  w.add_link_colliders(d);
+  w.add_ball();
+  w.add_floor();
   set_robot_state(model.q_start, JointVector::Zero());
   set_ball_state(Eigen::Vector3d(0, 0, -10), Eigen::Vector3d::Zero());
 }

@@ -1007,17 +1007,90 @@ Image plot_grid(const std::vector<Axes>& panels, int columns, int panel_width, i
   return img;
 }
 
+namespace {
+
+double bar_value(const Bars& bars, std::size_t i) { return i < bars.values.size() ? bars.values[i] : std::nan(""); }
+
+/// The value axis over [vmin, vmax] (which include 0), up to y_max when it is given.
+Axis bar_value_axis(const Bars& bars, double vmin, double vmax, int px, int s) {
+  double lo = vmin, hi = vmax;
+  if (bars.y_max && std::isfinite(*bars.y_max) && *bars.y_max > lo) {
+    hi = *bars.y_max;
+  } else {
+    // Headroom above the tallest bar for its annotation.
+    const bool annotated = !bars.annotations.empty();
+    const double room = (annotated ? 9.0 * s + 8.0 * s : 6.0 * s) / std::max(1, px);
+    hi = vmax > 0.0 ? vmax / (1.0 - std::min(room, 0.5)) : (vmin < 0.0 ? 0.0 : 1.0);
+    if (vmin < 0.0) lo = vmin - (vmax > 0.0 ? hi - vmax : -vmin * std::min(room, 0.5) * 2.0);
+  }
+  const auto r = usable_range(lo, hi);
+  return linear_axis(r.first, r.second, px, 45.0 * s, false, height_room(s));
+}
+
+/// A bar's annotation above its top (below a negative bar), or inside the bar when there is no room.
+void draw_bar_annotation(Image& img, const Panel& p, const std::string& a, double cx, double top, double base,
+                         bool down, int s) {
+  const int th = 7 * s, g = 3 * s;
+  int ty = down ? static_cast<int>(std::lround(top)) + g : static_cast<int>(std::lround(top)) - g - th;
+  Rgb col = kText;
+  if (!down && ty < p.T + 2 * s) {  // no room above: inside the bar, in white when it is tall enough
+    ty = static_cast<int>(std::lround(top)) + g;
+    if (std::lround(base) - std::lround(top) >= th + 2 * g) col = {255, 255, 255};
+  } else if (down && ty + th > p.B - 2 * s) {
+    ty = static_cast<int>(std::lround(top)) - g - th;
+    if (std::lround(top) - std::lround(base) >= th + 2 * g) col = {255, 255, 255};
+  }
+  draw_text(img, static_cast<int>(std::floor(cx)), ty, a, col, s, 0);
+}
+
+/// Bar i in its slot, from `base` to its value, with its annotation.
+void draw_bar(Image& img, const Panel& p, const Axis& y, const Bars& bars, std::size_t i, double slot, double base,
+              int s) {
+  const Rect pr = p.plot_rect();
+  const double cx = p.L + 0.5 + slot * (static_cast<double>(i) + 0.5);
+  const double half = std::max(0.5, 0.35 * slot);
+  const int bx0 = static_cast<int>(std::lround(cx - half)), bx1 = std::max(bx0 + 1, static_cast<int>(std::lround(cx + half)));
+  const double v = bar_value(bars, i);
+  double top = base;
+  if (std::isfinite(v)) {
+    const double yv = std::clamp(p.py(y, v), p.T - 1.0, p.B + 1.0);
+    top = yv;
+    const int y0 = static_cast<int>(std::lround(std::min(yv, base))), y1 = static_cast<int>(std::lround(std::max(yv, base)));
+    fill_rect(img, bx0, y0, bx1, std::max(y1, y0 + (v != 0.0 ? 1 : 0)), bars.color, 1.0, &pr);
+  }
+  if (i < bars.annotations.size() && !bars.annotations[i].empty())
+    draw_bar_annotation(img, p, bars.annotations[i], cx, top, base, std::isfinite(v) && v < 0.0, s);
+}
+
+/// Category labels under the bars; when they would touch, only every k-th is shown.
+void draw_category_labels(Image& img, const Panel& p, const std::vector<std::string>& categories, std::size_t n,
+                          double slot, int s) {
+  int need = 0;
+  for (const std::string& c : categories) need = std::max(need, text_width(c, s) + 6 * s);
+  int every = 1;
+  while (every < static_cast<int>(n) && every * slot < need) ++every;
+  for (std::size_t i = 0; i < categories.size(); ++i) {
+    if (static_cast<int>(i) % every != 0) continue;
+    const int cx = static_cast<int>(std::floor(p.L + 0.5 + slot * (static_cast<double>(i) + 0.5)));
+    fill_rect(img, cx, p.B + 1, cx + 1, p.B + 1 + p.tick(), kFrame);
+    const std::string label = fit_text(categories[i], std::max(need - 6 * s, 1), s);
+    const int w = text_width(label, s);
+    const int left = std::clamp(cx - w / 2, p.outer.x0, std::max(p.outer.x0, p.outer.x1 - w));
+    draw_text(img, left, p.B + 1 + p.tick() + s, label, kTickText, s, -1);
+  }
+}
+
+}  // namespace
+
 Image bar_chart(const Bars& bars, int width, int height) {
   Image img(clamp_size(width), clamp_size(height));
   const std::size_t n = std::max(bars.categories.size(), bars.values.size());
-  auto value = [&](std::size_t i) { return i < bars.values.size() ? bars.values[i] : std::nan(""); };
   double vmin = 0.0, vmax = 0.0;
-  for (std::size_t i = 0; i < n; ++i)
-    if (std::isfinite(value(i))) {
-      vmin = std::min(vmin, value(i));
-      vmax = std::max(vmax, value(i));
+  for (double v : bars.values)
+    if (std::isfinite(v)) {
+      vmin = std::min(vmin, v);
+      vmax = std::max(vmax, v);
     }
-  const bool annotated = !bars.annotations.empty();
   Panel p;
   p.outer = image_rect(img);
   p.title = bars.title;
@@ -1026,101 +1099,147 @@ Image bar_chart(const Bars& bars, int width, int height) {
   const int s = base_scale(img.width, img.height);
   Axis x, y;
   layout(
-      p, n > 0,
-      [&](int px) {
-        double lo = vmin, hi = vmax;
-        if (bars.y_max && std::isfinite(*bars.y_max) && *bars.y_max > lo) {
-          hi = *bars.y_max;
-        } else {
-          // Headroom above the tallest bar for its annotation.
-          const double room = (annotated ? 9.0 * s + 8.0 * s : 6.0 * s) / std::max(1, px);
-          hi = vmax > 0.0 ? vmax / (1.0 - std::min(room, 0.5)) : (vmin < 0.0 ? 0.0 : 1.0);
-          if (vmin < 0.0) lo = vmin - (vmax > 0.0 ? hi - vmax : -vmin * std::min(room, 0.5) * 2.0);
-        }
-        const auto r = usable_range(lo, hi);
-        return linear_axis(r.first, r.second, px, 45.0 * s, false, height_room(s));
-      },
-      y, [&](int) { return Axis{}; }, x, 6 * s);
+      p, n > 0, [&](int px) { return bar_value_axis(bars, vmin, vmax, px, s); }, y, [&](int) { return Axis{}; }, x,
+      6 * s);
   draw_grid(img, p, nullptr, y);
-  const Rect pr = p.plot_rect();
   const double slot = n > 0 ? static_cast<double>(p.R - p.L) / static_cast<double>(n) : 1.0;
   const double base = p.py(y, std::clamp(0.0, y.lo, y.hi));
-  for (std::size_t i = 0; i < n; ++i) {
-    const double cx = p.L + 0.5 + slot * (static_cast<double>(i) + 0.5);
-    const double half = std::max(0.5, 0.35 * slot);
-    const int bx0 = static_cast<int>(std::lround(cx - half)), bx1 = std::max(bx0 + 1, static_cast<int>(std::lround(cx + half)));
-    const double v = value(i);
-    double top = base;
-    if (std::isfinite(v)) {
-      const double yv = std::clamp(p.py(y, v), p.T - 1.0, p.B + 1.0);
-      top = yv;
-      const int y0 = static_cast<int>(std::lround(std::min(yv, base))), y1 = static_cast<int>(std::lround(std::max(yv, base)));
-      fill_rect(img, bx0, y0, bx1, std::max(y1, y0 + (v != 0.0 ? 1 : 0)), bars.color, 1.0, &pr);
-    }
-    if (i < bars.annotations.size() && !bars.annotations[i].empty()) {
-      const std::string& a = bars.annotations[i];
-      const int th = 7 * s, g = 3 * s;
-      const bool down = std::isfinite(v) && v < 0.0;
-      int ty = down ? static_cast<int>(std::lround(top)) + g : static_cast<int>(std::lround(top)) - g - th;
-      Rgb col = kText;
-      if (!down && ty < p.T + 2 * s) {  // no room above: inside the bar, in white when it is tall enough
-        ty = static_cast<int>(std::lround(top)) + g;
-        if (std::lround(base) - std::lround(top) >= th + 2 * g) col = {255, 255, 255};
-      } else if (down && ty + th > p.B - 2 * s) {
-        ty = static_cast<int>(std::lround(top)) - g - th;
-        if (std::lround(top) - std::lround(base) >= th + 2 * g) col = {255, 255, 255};
-      }
-      draw_text(img, static_cast<int>(std::floor(cx)), ty, a, col, s, 0);
-    }
-  }
+  for (std::size_t i = 0; i < n; ++i) draw_bar(img, p, y, bars, i, slot, base, s);
   draw_axes(img, p, nullptr, y);
-  // Category labels under the bars; when they would touch, only every k-th is shown.
-  int need = 0;
-  for (const std::string& c : bars.categories) need = std::max(need, text_width(c, s) + 6 * s);
-  int every = 1;
-  while (every < static_cast<int>(n) && every * slot < need) ++every;
-  for (std::size_t i = 0; i < bars.categories.size(); ++i) {
-    if (static_cast<int>(i) % every != 0) continue;
-    const int cx = static_cast<int>(std::floor(p.L + 0.5 + slot * (static_cast<double>(i) + 0.5)));
-    fill_rect(img, cx, p.B + 1, cx + 1, p.B + 1 + p.tick(), kFrame);
-    const std::string label = fit_text(bars.categories[i], std::max(need - 6 * s, 1), s);
-    const int w = text_width(label, s);
-    const int left = std::clamp(cx - w / 2, p.outer.x0, std::max(p.outer.x0, p.outer.x1 - w));
-    draw_text(img, left, p.B + 1 + p.tick() + s, label, kTickText, s, -1);
-  }
+  draw_category_labels(img, p, bars.categories, n, slot, s);
   draw_title_and_labels(img, p);
   return img;
 }
 
-Image histogram(const std::string& title, const std::string& x_label,
-                const std::vector<std::pair<std::string, std::vector<double>>>& groups, int bins, int width,
-                int height, bool log_x, HistogramLayout hist_layout) {
-  Image img(clamp_size(width), clamp_size(height));
-  const int nb = std::clamp(bins, 1, 10000);
-  // Shared bins over every group's usable values.
-  auto usable = [&](double v) { return std::isfinite(v) && (!log_x || v > 0.0); };
-  auto to_axis = [&](double v) { return log_x ? std::log10(v) : v; };
+namespace {
+
+using HistogramGroups = std::vector<std::pair<std::string, std::vector<double>>>;
+
+bool binned(double v, bool log_x) { return std::isfinite(v) && (!log_x || v > 0.0); }
+double bin_axis_value(double v, bool log_x) { return log_x ? std::log10(v) : v; }
+
+/// The x range of the bins, over every group's binned values.
+std::pair<double, double> histogram_range(const HistogramGroups& groups, bool log_x) {
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (const auto& g : groups)
     for (double v : g.second)
-      if (usable(v)) {
-        lo = std::min(lo, to_axis(v));
-        hi = std::max(hi, to_axis(v));
+      if (binned(v, log_x)) {
+        lo = std::min(lo, bin_axis_value(v, log_x));
+        hi = std::max(hi, bin_axis_value(v, log_x));
       }
   std::pair<double, double> xr = std::isfinite(lo) ? usable_range(lo, hi) : std::pair{0.0, 1.0};
   if (std::isfinite(lo) && lo == hi) xr = log_x ? std::pair{lo - 0.5, hi + 0.5} : usable_range(lo, hi);
   if (log_x) xr = {std::clamp(xr.first, -300.0, 299.0), std::clamp(xr.second, -299.0, 300.0)};
-  std::vector<std::vector<int>> counts(groups.size(), std::vector<int>(static_cast<std::size_t>(nb), 0));
-  std::vector<int> totals(groups.size(), 0);
+  return xr;
+}
+
+struct HistogramBins {
+  std::pair<double, double> xr;          ///< on the axis, so in log10 with log_x
+  int nb = 1;                            ///< number of bins
+  std::vector<std::vector<int>> counts;  ///< per group and bin
+  std::vector<int> totals;               ///< per group
   int max_count = 0;
+};
+
+/// Every group's values in shared bins.
+HistogramBins bin_groups(const HistogramGroups& groups, int nb, bool log_x) {
+  HistogramBins h;
+  h.xr = histogram_range(groups, log_x);
+  h.nb = nb;
+  h.counts.assign(groups.size(), std::vector<int>(static_cast<std::size_t>(nb), 0));
+  h.totals.assign(groups.size(), 0);
   for (std::size_t gi = 0; gi < groups.size(); ++gi)
     for (double v : groups[gi].second) {
-      if (!usable(v)) continue;
-      const double t = (to_axis(v) - xr.first) / (xr.second - xr.first);
+      if (!binned(v, log_x)) continue;
+      const double t = (bin_axis_value(v, log_x) - h.xr.first) / (h.xr.second - h.xr.first);
       const int b = static_cast<int>(std::clamp(std::floor(t * nb), 0.0, nb - 1.0));
-      max_count = std::max(max_count, ++counts[gi][static_cast<std::size_t>(b)]);
-      ++totals[gi];
+      h.max_count = std::max(h.max_count, ++h.counts[gi][static_cast<std::size_t>(b)]);
+      ++h.totals[gi];
     }
+  return h;
+}
+
+void layout_histogram(Panel& p, Axis& x, Axis& y, const HistogramBins& h, bool log_x, int s) {
+  layout(
+      p, true,
+      [&](int px) {
+        const double hi_c = std::max(1.0, h.max_count * 1.08);
+        return linear_axis(0.0, hi_c, px, 45.0 * s, true, height_room(s));
+      },
+      y,
+      [&](int px) {
+        return log_x ? log_axis(h.xr.first, h.xr.second, px, width_room(s))
+                     : linear_axis(h.xr.first, h.xr.second, px, 80.0 * s, false, width_room(s));
+      },
+      x, 24 * s);
+}
+
+/// The pixel column of the left edge of bin b.
+double bin_edge(const Panel& p, const Axis& x, const HistogramBins& h, int b) {
+  return p.px(x, h.xr.first + (h.xr.second - h.xr.first) * b / h.nb);
+}
+
+/// Marks [x0, x1) x [y0, y1), clipped to the plot frame, in the plot's occupancy grid.
+void mark_rect(std::vector<std::uint8_t>& occupied, const Panel& p, int x0, int y0, int x1, int y1) {
+  const std::size_t pw = static_cast<std::size_t>(p.R - p.L + 1);
+  for (int yy = std::max(y0, p.T); yy < std::min(y1, p.B + 1); ++yy)
+    for (int xx = std::max(x0, p.L); xx < std::min(x1, p.R + 1); ++xx)
+      occupied[static_cast<std::size_t>(yy - p.T) * pw + static_cast<std::size_t>(xx - p.L)] = 1;
+}
+
+/// Group gi of ng as solid bars, each taking its share of the bin.
+void draw_side_by_side_group(Image& img, const Panel& p, const Axis& x, const Axis& y, const HistogramBins& h,
+                             std::size_t gi, std::size_t ng, Rgb color, std::vector<std::uint8_t>& occupied) {
+  const Rect pr = p.plot_rect();
+  const double base = p.py(y, 0.0);
+  for (int b = 0; b < h.nb; ++b) {
+    const int c = h.counts[gi][static_cast<std::size_t>(b)];
+    if (c <= 0) continue;
+    const double top = p.py(y, c);
+    const double e0 = bin_edge(p, x, h, b), e1 = bin_edge(p, x, h, b + 1);
+    const double inner = (e1 - e0) * 0.85, w = inner / static_cast<double>(ng);
+    const double x0 = e0 + (e1 - e0 - inner) / 2 + w * static_cast<double>(gi);
+    const int ix0 = static_cast<int>(std::lround(x0)), ix1 = std::max(ix0 + 1, static_cast<int>(std::lround(x0 + w)));
+    const int iy0 = static_cast<int>(std::lround(top)), iy1 = static_cast<int>(std::lround(base));
+    fill_rect(img, ix0, iy0, ix1, iy1, color, 1.0, &pr);
+    mark_rect(occupied, p, ix0, iy0, ix1, iy1);
+  }
+}
+
+/// Group gi as a translucent fill and a 1-pixel step outline on pixel centers.
+void draw_overlay_group(Image& img, const Panel& p, const Axis& x, const Axis& y, const HistogramBins& h,
+                        std::size_t gi, Rgb color, std::vector<std::uint8_t>& occupied) {
+  const Rect pr = p.plot_rect();
+  Mask outline(pr);
+  Mask fill(pr);
+  const double base = p.py(y, 0.0);
+  double prev_top = base;
+  for (int b = 0; b < h.nb; ++b) {
+    const int c = h.counts[gi][static_cast<std::size_t>(b)];
+    const double top = c > 0 ? p.py(y, c) : base;
+    const double e0 = bin_edge(p, x, h, b), e1 = bin_edge(p, x, h, b + 1);
+    const double cx0 = std::floor(e0) + 0.5, cx1 = std::floor(e1) + 0.5, ct = std::floor(top) + 0.5, cb = std::floor(base) + 0.5;
+    if (c > 0) {
+      for (int yy = static_cast<int>(std::floor(top)); yy <= static_cast<int>(std::floor(base)); ++yy)
+        fill.segment(cx0, yy + 0.5, cx1, yy + 0.5, 0.5);
+      outline.segment(cx0, ct, cx1, ct, 0.5);
+    }
+    const double pt = std::floor(prev_top) + 0.5;
+    if (pt != ct) outline.segment(cx0, std::min(pt, ct), cx0, std::max(pt, ct), 0.5);
+    if (b == h.nb - 1 && c > 0) outline.segment(cx1, ct, cx1, cb, 0.5);
+    prev_top = top;
+  }
+  fill.composite(img, color, 0.3);
+  outline.composite(img, color);
+  mark(occupied, p, fill);
+}
+
+}  // namespace
+
+Image histogram(const std::string& title, const std::string& x_label, const HistogramGroups& groups, int bins,
+                int width, int height, bool log_x, HistogramLayout hist_layout) {
+  Image img(clamp_size(width), clamp_size(height));
+  const HistogramBins h = bin_groups(groups, std::clamp(bins, 1, 10000), log_x);
   Panel p;
   p.outer = image_rect(img);
   p.title = title;
@@ -1128,65 +1247,20 @@ Image histogram(const std::string& title, const std::string& x_label,
   p.y_label = "count";
   const int s = base_scale(img.width, img.height);
   Axis x, y;
-  layout(
-      p, true,
-      [&](int px) {
-        const double hi_c = std::max(1.0, max_count * 1.08);
-        return linear_axis(0.0, hi_c, px, 45.0 * s, true, height_room(s));
-      },
-      y,
-      [&](int px) {
-        return log_x ? log_axis(xr.first, xr.second, px, width_room(s))
-                     : linear_axis(xr.first, xr.second, px, 80.0 * s, false, width_room(s));
-      },
-      x, 24 * s);
+  layout_histogram(p, x, y, h, log_x, s);
   draw_grid(img, p, &x, y);
   const Rect pr = p.plot_rect();
   std::vector<std::uint8_t> occupied(static_cast<std::size_t>(pr.w()) * static_cast<std::size_t>(pr.h()), 0);
-  auto edge = [&](int b) { return p.px(x, xr.first + (xr.second - xr.first) * b / nb); };
-  const double base = p.py(y, 0.0);
-  const std::size_t ng = groups.size();
   std::vector<LegendEntry> legend;
-  for (std::size_t gi = 0; gi < ng; ++gi) {
+  for (std::size_t gi = 0; gi < groups.size(); ++gi) {
     const Rgb color = palette(static_cast<int>(gi));
-    Mask outline(pr);
-    Mask fill(pr);
-    double prev_top = base;
-    for (int b = 0; b < nb; ++b) {
-      const int c = counts[gi][static_cast<std::size_t>(b)];
-      const double top = c > 0 ? p.py(y, c) : base;
-      const double e0 = edge(b), e1 = edge(b + 1);
-      if (hist_layout == HistogramLayout::SideBySide) {
-        const double inner = (e1 - e0) * 0.85, w = inner / static_cast<double>(ng);
-        const double x0 = e0 + (e1 - e0 - inner) / 2 + w * static_cast<double>(gi);
-        if (c > 0) {
-          const int ix0 = static_cast<int>(std::lround(x0)), ix1 = std::max(ix0 + 1, static_cast<int>(std::lround(x0 + w)));
-          const int iy0 = static_cast<int>(std::lround(top));
-          fill_rect(img, ix0, iy0, ix1, static_cast<int>(std::lround(base)), color, 1.0, &pr);
-          for (int yy = std::max(iy0, p.T); yy < std::min(static_cast<int>(std::lround(base)), p.B + 1); ++yy)
-            for (int xx = std::max(ix0, p.L); xx < std::min(ix1, p.R + 1); ++xx)
-              occupied[static_cast<std::size_t>(yy - p.T) * static_cast<std::size_t>(pr.w()) + static_cast<std::size_t>(xx - p.L)] = 1;
-        }
-        continue;
-      }
-      // Overlay: a translucent fill and a 1-pixel step outline on pixel centers.
-      const double cx0 = std::floor(e0) + 0.5, cx1 = std::floor(e1) + 0.5, ct = std::floor(top) + 0.5, cb = std::floor(base) + 0.5;
-      if (c > 0) {
-        for (int yy = static_cast<int>(std::floor(top)); yy <= static_cast<int>(std::floor(base)); ++yy)
-          fill.segment(cx0, yy + 0.5, cx1, yy + 0.5, 0.5);
-        outline.segment(cx0, ct, cx1, ct, 0.5);
-      }
-      const double pt = std::floor(prev_top) + 0.5;
-      if (pt != ct) outline.segment(cx0, std::min(pt, ct), cx0, std::max(pt, ct), 0.5);
-      if (b == nb - 1 && c > 0) outline.segment(cx1, ct, cx1, cb, 0.5);
-      prev_top = top;
+    switch (hist_layout) {
+      case HistogramLayout::Overlay: draw_overlay_group(img, p, x, y, h, gi, color, occupied); break;
+      case HistogramLayout::SideBySide:
+        draw_side_by_side_group(img, p, x, y, h, gi, groups.size(), color, occupied);
+        break;
     }
-    if (hist_layout == HistogramLayout::Overlay) {
-      fill.composite(img, color, 0.3);
-      outline.composite(img, color);
-      mark(occupied, p, fill);
-    }
-    legend.push_back({groups[gi].first + " (n=" + std::to_string(totals[gi]) + ")", color,
+    legend.push_back({groups[gi].first + " (n=" + std::to_string(h.totals[gi]) + ")", color,
                       hist_layout == HistogramLayout::Overlay ? LegendEntry::Kind::Box : LegendEntry::Kind::SolidBox, 1.0});
   }
   draw_axes(img, p, &x, y);

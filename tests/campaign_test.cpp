@@ -19,12 +19,12 @@ using ::testing::HasSubstr;
 
 CampaignConfig small_campaign(const std::string& dir, int jobs) {
   CampaignConfig c;
-  c.throws = 6;
+  c.scenario.campaign.throws = 6;
   c.jobs = jobs;
   c.out_dir = ::testing::TempDir() + dir;
   fs::remove_all(c.out_dir);
-  c.trial.cup = load_cup_geometry(testing::asset("robot/links.json"), testing::robot());
-  c.trial.world.ball = load_ball_params(testing::asset("ball.json"));
+  c.scenario.trial.cup = load_cup_geometry(testing::asset("robot/links.json"), testing::robot());
+  c.scenario.trial.world.ball = load_ball_params(testing::asset("ball.json"));
   return c;
 }
 
@@ -32,10 +32,10 @@ std::vector<std::string> sorted_lines(const std::string& path) {
   std::ifstream in(path);
   std::vector<std::string> lines;
   for (std::string l; std::getline(in, l);) {
-    // mean/max plan ms are measured wall-clock times: strip them before comparing.
-    const auto a = l.find("\"max_plan_ms\"");
-    const auto b = l.find(",\"outcome\"");
-    if (a != std::string::npos && b != std::string::npos) l.erase(a, b - a);
+    // mean/max plan ms are measured wall-clock times, the line's last fields: strip them.
+    const auto a = l.find(",\"mean_plan_ms\"");
+    EXPECT_NE(a, std::string::npos) << l;
+    if (a != std::string::npos) l.erase(a);
     lines.push_back(l);
   }
   std::sort(lines.begin(), lines.end());
@@ -81,25 +81,74 @@ TEST(Campaign, ResumeAfterACutShortFileRunsEachTrialExactlyOnce) {
 
 TEST(Campaign, BadInputIsRejectedBeforeAnyTrial) {
   CampaignConfig c = small_campaign("camp_bad", 1);
-  c.planners = {"ds", "nope"};
+  c.scenario.campaign.planners = {"ds", "nope"};
   EXPECT_THROW(run_campaign(testing::robot(), testing::robot_description(), fig5(), c, nullptr), InputError);
   EXPECT_FALSE(fs::exists(c.out_dir + "/results.jsonl"));
   c = small_campaign("camp_bad2", 1);
-  c.throws = 0;
+  c.scenario.campaign.throws = 0;
   EXPECT_THROW(run_campaign(testing::robot(), testing::robot_description(), fig5(), c, nullptr), InputError);
   c = small_campaign("camp_bad3", 1);
   run_campaign(testing::robot(), testing::robot_description(), fig5(), c, nullptr);
   c.resume = true;
-  c.seed = 99;
+  c.scenario.campaign.seed = 99;
   try {
     run_campaign(testing::robot(), testing::robot_description(), fig5(), c, nullptr);
     ADD_FAILURE() << "expected InputError";
   } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("other settings"));
+    EXPECT_THAT(e.what(), HasSubstr("cannot resume: the campaign there has campaign.seed = 1, this run 99"));
   }
   c = small_campaign("camp_bad4", 1);
   c.out_dir = "/proc/catchsim_cannot_write_here";
   EXPECT_THROW(run_campaign(testing::robot(), testing::robot_description(), fig5(), c, nullptr), InputError);
+}
+
+TEST(Campaign, ResumeRefusesEveryOtherSettingNamingIt) {
+  CampaignConfig c = small_campaign("camp_other", 1);
+  c.scenario.campaign.throws = 2;
+  c.scenario.campaign.planners = {"ds"};
+  run_campaign(testing::robot(), testing::robot_description(), fig5(), c, nullptr);
+  c.resume = true;
+  auto refusal = [&](const CampaignConfig& changed) {
+    try {
+      run_campaign(testing::robot(), testing::robot_description(), fig5(), changed, nullptr);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  CampaignConfig latency = c;
+  latency.scenario.trial.mocap.latency = 0.02;
+  EXPECT_THAT(refusal(latency), HasSubstr("trial.mocap.latency = 0, this run 0.02"));
+  CampaignConfig gains = c;
+  gains.scenario.trial.gains.kp_arm = 30;
+  EXPECT_THAT(refusal(gains), HasSubstr("trial.gains.kp_arm = 20, this run 30"));
+  CampaignConfig robot = c;
+  robot.scenario.inputs.urdf.hash = "fnv1a64:0000000000000000";
+  EXPECT_THAT(refusal(robot), HasSubstr("inputs.urdf.hash"));
+  CampaignConfig fewer = c;
+  fewer.scenario.campaign.throws = 1;
+  EXPECT_THAT(refusal(fewer), HasSubstr("has 2 throws; --throws 1 would leave some out"));
+  // The manifest is itself a configuration: read back, it resumes.
+  Scenario again;
+  read_scenario(c.out_dir + "/manifest.json", again);
+  CampaignConfig same = c;
+  same.scenario = again;
+  EXPECT_EQ(refusal(same), "(accepted)");
+}
+
+TEST(Campaign, GrowsWhenResumedWithMoreThrows) {
+  CampaignConfig small = small_campaign("camp_grow", 2);
+  small.scenario.campaign.throws = 3;
+  run_campaign(testing::robot(), testing::robot_description(), fig5(), small, nullptr);
+  CampaignConfig grown = small;
+  grown.resume = true;
+  grown.scenario.campaign.throws = 6;
+  const CampaignSummary s = run_campaign(testing::robot(), testing::robot_description(), fig5(), grown, nullptr);
+  EXPECT_EQ(s.throws, 6);
+  EXPECT_EQ(read_manifest(grown.out_dir).campaign.throws, 6);
+  const CampaignConfig whole = small_campaign("camp_grow_whole", 2);
+  run_campaign(testing::robot(), testing::robot_description(), fig5(), whole, nullptr);
+  EXPECT_EQ(sorted_lines(grown.out_dir + "/results.jsonl"), sorted_lines(whole.out_dir + "/results.jsonl"));
 }
 
 TEST(Campaign, ThreeShardsMergedEqualTheUnshardedRun) {
@@ -108,8 +157,8 @@ TEST(Campaign, ThreeShardsMergedEqualTheUnshardedRun) {
   std::vector<std::string> dirs;
   for (int i = 0; i < 3; ++i) {
     CampaignConfig s = small_campaign("camp_shard" + std::to_string(i), 1);
-    s.shard_index = i;
-    s.shard_count = 3;
+    s.scenario.campaign.shard_index = i;
+    s.scenario.campaign.shard_count = 3;
     run_campaign(testing::robot(), testing::robot_description(), fig5(), s, nullptr);
     dirs.push_back(s.out_dir);
   }
@@ -125,6 +174,18 @@ TEST(Campaign, ThreeShardsMergedEqualTheUnshardedRun) {
   fs::remove_all(again);
   EXPECT_THROW(merge_campaigns({dirs[0], dirs[1]}, again), InputError);
   EXPECT_THROW(merge_campaigns({dirs[0], dirs[1], dirs[1]}, again), InputError);
+  // A shard of another campaign is named by the setting that differs.
+  CampaignConfig other = small_campaign("camp_shard_other", 1);
+  other.scenario.campaign.shard_index = 2;
+  other.scenario.campaign.shard_count = 3;
+  other.scenario.trial.mocap.noise_sigma = 0.005;
+  run_campaign(testing::robot(), testing::robot_description(), fig5(), other, nullptr);
+  try {
+    merge_campaigns({dirs[0], dirs[1], other.out_dir}, again);
+    ADD_FAILURE() << "merged a shard of another campaign";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("trial.mocap.noise_sigma = 0.002 there, 0.005 here"));
+  }
 }
 
 TEST(Campaign, ProgressShowsCountsRateEtaAndRunningSuccess) {

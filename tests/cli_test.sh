@@ -72,7 +72,7 @@ expect 2 "unknown throw distribution 'nope'" -- "$bin" throws --distribution nop
 expect 0 "paired on the same throws" -- "$bin" campaign --throws 4 --out "$tmp/camp"
 expect 2 "exists: pass --resume" -- "$bin" campaign --throws 4 --out "$tmp/camp"
 expect 0 "ds .* 4 " -- "$bin" summarize "$tmp/camp"
-expect 2 "cannot open" -- "$bin" summarize "$tmp/none"
+expect 2 "none/manifest.json: missing \(not a campaign directory\?\)" -- "$bin" summarize "$tmp/none"
 expect 0 "oracle:ds .* 3 " -- "$bin" campaign --throws 3 --planner oracle:ds --planner ds --out "$tmp/oracle"
 expect 0 "cost_mean" -- cat "$tmp/oracle/summary.json"
 
@@ -81,7 +81,7 @@ expect 0 "outcome: caught" -- "$bin" run --record "$tmp/r.mcap"
 expect 0 "outcome caught matches; the state stream matches" -- "$bin" replay "$tmp/r.mcap"
 expect 0 "outcome: caught; closest approach" -- "$bin" replay "$tmp/r.mcap" --info
 expect 0 "recorded: ds -> caught" -- "$bin" replay "$tmp/r.mcap" --planner sqp --record "$tmp/r_sqp.mcap"
-expect 3 "config /planner: \"ds\" -> \"sqp\"" -- "$bin" replay "$tmp/r.mcap" --diff "$tmp/r_sqp.mcap"
+expect 3 "config planner: \"ds\" -> \"sqp\"" -- "$bin" replay "$tmp/r.mcap" --diff "$tmp/r_sqp.mcap"
 expect 0 "the same trial with the same result" -- "$bin" replay "$tmp/r.mcap" --diff "$tmp/r.mcap"
 expect 2 "cannot open the replay file" -- "$bin" replay "$tmp/none.mcap"
 head -c 120000 "$tmp/r.mcap" >"$tmp/cut.mcap"
@@ -121,8 +121,8 @@ kill -9 "$pid" 2>/dev/null
 wait "$pid" 2>/dev/null
 before=$(wc -l <"$tmp/killed/results.jsonl" 2>/dev/null || echo 0)
 expect 0 "campaign summary: 30 throws" -- "$bin" campaign --throws 30 --planner ds --jobs 2 --out "$tmp/killed" --resume
-strip() { sed -E 's/"max_plan_ms":[^,]*,"mean_plan_ms":[^,]*,//' "$1" | sort; }
-if [[ "$(strip "$tmp/whole/results.jsonl")" == "$(strip "$tmp/killed/results.jsonl")" ]] &&
+source "$(dirname "$0")/results_lib.sh"
+if [[ "$(strip_measured "$tmp/whole/results.jsonl")" == "$(strip_measured "$tmp/killed/results.jsonl")" ]] &&
    python3 -c 'import json,sys; [json.loads(l) for l in open(sys.argv[1])]' "$tmp/killed/results.jsonl"; then
   passes=$((passes + 1))
   echo "kill+resume: $before trials were done when killed; resumed to 30, identical to the uninterrupted run"

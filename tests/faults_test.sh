@@ -23,12 +23,12 @@ fail() {
   fails=$((fails + 1))
 }
 
-strip() { sed -E 's/"max_plan_ms":[^,]*,"mean_plan_ms":[^,]*,//' "$1" | sort; }
+source "$(dirname "$0")/results_lib.sh"
 parses() { python3 -c 'import json,sys; [json.loads(l) for l in open(sys.argv[1])]' "$1" 2>/dev/null; }
 # same_as_reference DIR: the campaign in DIR holds exactly the reference's trials.
 same_as_reference() {
   parses "$1/results.jsonl" || { fail "$1/results.jsonl has a line that does not parse"; return 1; }
-  [[ "$(strip "$1/results.jsonl")" == "$(strip "$tmp/reference/results.jsonl")" ]] ||
+  [[ "$(strip_measured "$1/results.jsonl")" == "$(strip_measured "$tmp/reference/results.jsonl")" ]] ||
     { fail "$1 differs from the uninterrupted run ($(wc -l <"$1/results.jsonl") lines)"; return 1; }
 }
 

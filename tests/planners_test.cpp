@@ -197,13 +197,15 @@ void expect_input_error(const std::string& spec, const std::string& fragment) {
 }
 
 TEST(PlannerSpec, BadSpecsAreClearErrors) {
-  expect_input_error("ds:dx=-0.05", "dx must be finite and > 0, got -0.05");
-  expect_input_error("ds(0.1,0,0.05)", "dy must be finite and > 0, got 0");
-  expect_input_error("ds:dt=0", "dt must be finite and > 0, got 0");
+  expect_input_error("ds:dx=-0.05", "ds: dx: must be finite and > 0, got -0.05");
+  expect_input_error("ds(0.1,0,0.05)", "ds: dy: must be finite and > 0, got 0");
+  expect_input_error("ds:dt=0", "ds: dt: must be finite and > 0, got 0");
   expect_input_error("ds:dt=2,t_cap=1", "empty sample space");
-  expect_input_error("ds:range=-1", "range_x must be finite and >= 0, got -1");
+  expect_input_error("ds:range=-1", "ds: range_x: must be finite and >= 0, got -1");
   expect_input_error("ds:dx=abc", "'abc' is not a finite number");
-  expect_input_error("ds:dz=0.1", "unknown parameter 'dz'");
+  expect_input_error("ds:dz=0.1", "unknown parameter 'dz' (known: dx, dy, dt, range_x, range_y, t_cap, q6_deg, range)");
+  expect_input_error("sqp:max_evals=1.5", "sqp: max_evals: must be an integer in [1, 1000000000], got '1.5'");
+  expect_input_error("sqp(1,2)", "sqp: takes key=value parameters");
   expect_input_error("ds:dx=1e-6,dy=1e-6", "exceeds the cap");
   // A step so small that the count overflows any integer (was undefined behaviour; fuzz_config).
   expect_input_error("ds:dt=1e-300", "exceeds the cap");
@@ -217,7 +219,11 @@ TEST(PlannerSpec, ParsesNamesAndParameters) {
   EXPECT_EQ(make_planner("ds", robot())->name(), "DS(0.05,0.05,0.05)");
   EXPECT_EQ(make_planner("DS(0.10,0.10,0.05)", robot())->name(), "DS(0.10,0.10,0.05)");
   EXPECT_EQ(make_planner("ds:dt=0.01", robot())->name(), "DS(0.05,0.05,0.01)");
-  EXPECT_EQ(make_planner("sqp:max_evals=50", robot())->name(), "SQP");
+  EXPECT_EQ(make_planner("sqp", robot())->name(), "SQP");
+  // Every parameter away from its default shows in the name; two decimals only where exact.
+  EXPECT_EQ(make_planner("sqp:max_evals=50", robot())->name(), "SQP(max_evals=50)");
+  EXPECT_EQ(make_planner("ds:dt=0.005,range=0.7", robot())->name(), "DS(0.05,0.05,0.005 range_x=0.7 range_y=0.7)");
+  EXPECT_EQ(make_planner("ds:q6_deg=90", robot())->name(), "DS(0.05,0.05,0.05)");
 }
 
 }  // namespace

@@ -85,7 +85,7 @@ timeout 600 sbatch --wait --quiet "$tmp/campaign.sh" || fail "sbatch --wait fail
   fail "catchsim merge of the Slurm shards failed"
 "$bin" campaign --throws 12 --planner ds --jobs 1 --progress none --out "$tmp/whole" >/dev/null ||
   fail "the unsharded campaign failed"
-strip() { sed -E 's/"max_plan_ms":[^,]*,"mean_plan_ms":[^,]*,//' "$1" | sort; }
-[[ "$(strip "$tmp/merged/results.jsonl")" == "$(strip "$tmp/whole/results.jsonl")" ]] ||
+source "$(dirname "$0")/results_lib.sh"
+[[ "$(strip_measured "$tmp/merged/results.jsonl")" == "$(strip_measured "$tmp/whole/results.jsonl")" ]] ||
   fail "the merged Slurm shards differ from the unsharded run"
 echo "slurm: 3 array tasks on a single-node Slurm ($(sinfo -V)), merged: identical to the unsharded run"

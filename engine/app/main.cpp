@@ -260,14 +260,14 @@ int main(int argc, char** argv) {
   auto* cmd_campaign = app.add_subcommand(
       "campaign", "Many throws of a distribution, every planner on the same throws, on all cores. One JSON "
                   "line per trial in OUT/results.jsonl, a manifest, and a summary at the end.");
-  cmd_campaign->add_option("--throws", campaign.throws, "throws (trial indices 0..N-1)")->capture_default_str();
-  cmd_campaign->add_option("--distribution", campaign.distribution, "name under assets/throws/ or a file")->capture_default_str();
+  cmd_campaign->add_option("--throws", campaign.scenario.campaign.throws, "throws (trial indices 0..N-1)")->capture_default_str();
+  cmd_campaign->add_option("--distribution", campaign.scenario.campaign.distribution, "name under assets/throws/ or a file")->capture_default_str();
   cmd_campaign->add_option("--planner", campaign_planners, "planner spec; repeat for several (default: ds and sqp)");
-  cmd_campaign->add_option("--seed", campaign.seed, "campaign seed (throws and sensor noise)")->capture_default_str();
+  cmd_campaign->add_option("--seed", campaign.scenario.campaign.seed, "campaign seed (throws and sensor noise)")->capture_default_str();
   cmd_campaign->add_option("--jobs", campaign.jobs, "worker threads (0 = all cores)")->capture_default_str();
   cmd_campaign->add_option("--out", campaign.out_dir, "output directory")->capture_default_str();
   cmd_campaign->add_flag("--resume", campaign.resume, "continue the campaign in --out: no trial lost, none run twice");
-  cmd_campaign->add_option("--noise", campaign.trial.mocap.noise_sigma, "motion-capture noise sigma, m")->capture_default_str();
+  cmd_campaign->add_option("--noise", campaign.scenario.trial.mocap.noise_sigma, "motion-capture noise sigma, m")->capture_default_str();
   cmd_campaign->add_flag("--drag", campaign_drag, "quadratic air drag on the ball");
   std::string campaign_estimator = "parabola";
   cmd_campaign->add_option("--estimator", campaign_estimator, "ball model: parabola or drag (see run)")
@@ -438,7 +438,7 @@ int main(int argc, char** argv) {
       }
     }
     if (cmd_report->parsed()) {
-      const catchsim::ReportSummary rep = catchsim::write_campaign_report(report_dir, assets_dir());
+      const catchsim::ReportSummary rep = catchsim::write_campaign_report(report_dir, "", assets_dir());
       std::cout << "report " << rep.path << ": " << rep.images << " images, " << rep.failure_thumbnails
                 << " failure thumbnails" << (rep.rendered_3d ? "" : "; no 3D picture: " + rep.note) << "\n";
     }
@@ -485,14 +485,15 @@ int main(int argc, char** argv) {
       }
     }
     if (cmd_campaign->parsed()) {
-      if (!campaign_planners.empty()) campaign.planners = campaign_planners;
-      if (!campaign_shard.empty()) catchsim::parse_shard(campaign_shard, campaign.shard_index, campaign.shard_count);
-      campaign.trial.world.ball = catchsim::load_ball_params(ball_path);
-      if (campaign_drag) campaign.trial.world.ball.drag = true;
-      set_estimator(campaign.trial, campaign_estimator);
-      campaign.trial.cup = catchsim::load_cup_geometry(links_path, model);
-      const catchsim::ThrowDistribution d = catchsim::find_throw_distribution(assets_dir(), campaign.distribution, model);
+      if (!campaign_planners.empty()) campaign.scenario.campaign.planners = campaign_planners;
+      if (!campaign_shard.empty()) catchsim::parse_shard(campaign_shard, campaign.scenario.campaign.shard_index, campaign.scenario.campaign.shard_count);
+      campaign.scenario.trial.world.ball = catchsim::load_ball_params(ball_path);
+      if (campaign_drag) campaign.scenario.trial.world.ball.drag = true;
+      set_estimator(campaign.scenario.trial, campaign_estimator);
+      campaign.scenario.trial.cup = catchsim::load_cup_geometry(links_path, model);
+      const catchsim::ThrowDistribution d = catchsim::find_throw_distribution(assets_dir(), campaign.scenario.campaign.distribution, model);
       const catchsim::RobotDescription description = catchsim::load_robot_description(urdf_path);
+      campaign.scenario.inputs = catchsim::hash_inputs(robot_path, urdf_path, links_path, ball_path, d.source, description);
       const catchsim::RecordMode record = catchsim::parse_record_mode(campaign_record);
       const bool bar = campaign_progress == "bar" || (campaign_progress == "auto" && isatty(STDERR_FILENO) == 1);
       campaign.progress_style = bar ? catchsim::ProgressStyle::Bar : catchsim::ProgressStyle::Lines;
@@ -508,14 +509,7 @@ int main(int argc, char** argv) {
       catchsim::print_campaign_summary(s, std::cout);
     }
     if (cmd_summarize->parsed()) {
-      const std::string results = summarize_dir + "/results.jsonl";
-      std::ifstream mf(summarize_dir + "/manifest.json");
-      if (!mf) throw catchsim::InputError(summarize_dir + "/manifest.json: cannot open (not a campaign directory?)");
-      const nlohmann::json manifest = nlohmann::json::parse(mf, nullptr, false);
-      if (manifest.is_discarded() || !manifest.contains("planners"))
-        throw catchsim::InputError(summarize_dir + "/manifest.json: unreadable");
-      const catchsim::CampaignSummary s =
-          catchsim::summarize_results(catchsim::read_results(results), manifest["planners"].get<std::vector<std::string>>());
+      const catchsim::CampaignSummary s = catchsim::summarize_campaign(summarize_dir);
       catchsim::print_campaign_summary(s, std::cout);
       catchsim::write_campaign_summary(s, summarize_dir);
     }
@@ -606,12 +600,13 @@ int main(int argc, char** argv) {
         const catchsim::RobotDescription description = catchsim::load_robot_description(urdf_path);
         std::filesystem::create_directories(golden_dir);
         std::cout << "golden replays in " << golden_dir << ":\n";
-        catchsim::update_golden(catchsim::load_golden_cases(golden_dir + "/cases.json", model, assets_dir()), defaults,
+        catchsim::update_golden(catchsim::load_golden_cases(golden_dir + "/cases.json", defaults, model, assets_dir()),
                                 model, description, golden_dir, std::cout);
       } else {
         int failed = 0, n = 0;
         const catchsim::RobotDescription description = catchsim::load_robot_description(urdf_path);
-        for (const auto& g : catchsim::load_golden_cases(golden_dir + "/cases.json", model, assets_dir())) {
+        for (const auto& g : catchsim::load_golden_cases(golden_dir + "/cases.json", asset_trial_config(), model,
+                                                         assets_dir())) {
           const catchsim::replay::Replay r = catchsim::replay::read(golden_dir + "/" + g.name + ".mcap");
           const catchsim::VerifyReport report = catchsim::verify_replay(r, assets_dir() + "/robot", &description);
           ++n;

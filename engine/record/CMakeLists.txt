@@ -1,5 +1,6 @@
 add_library(catchsim_record
   src/recorder.cpp
+  src/messages.cpp
   src/replay_tools.cpp
   src/bench_replay.cpp)
 add_library(catchsim::record ALIAS catchsim_record)

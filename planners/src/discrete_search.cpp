@@ -35,19 +35,24 @@ long steps_within(double limit, double step) {
 
 }  // namespace
 
+void DiscreteSearchParams::fields(fields::Archive& a) {
+  a.number("dx", dx, fields::positive());
+  a.number("dy", dy, fields::positive());
+  a.number("dt", dt, fields::positive());
+  a.number("range_x", range_x, fields::non_negative());
+  a.number("range_y", range_y, fields::non_negative());
+  a.number("t_cap", t_cap, fields::positive());
+  a.number("q6_deg", q6, fields::finite(), fields::Need::Required, kPi / 180.0);
+}
+
+DiscreteSearchParams DiscreteSearchParams::defaults(const RobotModel& model) {
+  DiscreteSearchParams p;
+  p.q6 = model.q6_fixed;
+  return p;
+}
+
 void DiscreteSearchParams::validate() const {
-  auto positive = [](const char* name, double v) {
-    if (!std::isfinite(v) || !(v > 0.0))
-      throw InputError(std::string("ds: ") + name + " must be finite and > 0, got " + format_value(v));
-  };
-  positive("dx", dx);
-  positive("dy", dy);
-  positive("dt", dt);
-  positive("t_cap", t_cap);
-  for (auto [name, v] : {std::pair{"range_x", range_x}, std::pair{"range_y", range_y}})
-    if (!std::isfinite(v) || v < 0.0)
-      throw InputError(std::string("ds: ") + name + " must be finite and >= 0, got " + format_value(v));
-  if (!std::isfinite(q6)) throw InputError("ds: q6 must be finite, got " + format_value(q6));
+  fields::validate(fields::of(*this), "ds");
   // Counted in doubles: a tiny step makes counts beyond any integer type (found by fuzz_config).
   const double nx = 2.0 * std::floor(range_x / dx + 1e-9) + 1.0;
   const double ny = 2.0 * std::floor(range_y / dy + 1e-9) + 1.0;
@@ -84,9 +89,7 @@ DiscreteSearchPlanner::DiscreteSearchPlanner(const RobotModel& model,
 }
 
 std::string DiscreteSearchPlanner::name() const {
-  char buf[96];
-  std::snprintf(buf, sizeof buf, "DS(%.2f,%.2f,%.2f)", params_.dx, params_.dy, params_.dt);
-  return buf;
+  return planner_name("DS", {"dx", "dy", "dt"}, fields::of(params_), fields::of(DiscreteSearchParams::defaults(model_)));
 }
 
 namespace {
@@ -152,9 +155,7 @@ struct BoundedVisitor {
 
 }  // namespace
 
-PlanResult DiscreteSearchPlanner::plan(const CatchProblem& problem) {
-  const auto start = std::chrono::steady_clock::now();
-  validate_problem(problem);
+PlanResult DiscreteSearchPlanner::solve(const CatchProblem& problem) {
   PlanResult result;
   result.status = PlanStatus::NoSolution;
 
@@ -240,8 +241,6 @@ PlanResult DiscreteSearchPlanner::plan(const CatchProblem& problem) {
     result.t_f = visitor.t_best;
     result.cost = visitor.best;
   }
-  result.stats.compute_ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return result;
 }
 

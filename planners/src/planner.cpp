@@ -9,6 +9,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <chrono>
+#include <deque>
+#include <map>
 #include <vector>
 
 namespace catchsim {
@@ -50,15 +53,6 @@ std::vector<std::string> split(const std::string& s, char sep) {
   return out;
 }
 
-double parse_number(const std::string& planner, const std::string& key, const std::string& text) {
-  errno = 0;
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE || !std::isfinite(v))
-    throw InputError(planner + ": parameter " + key + ": '" + text + "' is not a finite number");
-  return v;
-}
-
 /// Splits "name:key=value,..." or "name(a,b,c)" into its name, positional and keyed parameters.
 struct Spec {
   std::string name;
@@ -90,77 +84,205 @@ Spec parse_spec(const std::string& text) {
   return spec;
 }
 
-constexpr double kDeg = kPi / 180.0;
+double parse_number(const std::string& planner, const std::string& key, const std::string& text) {
+  errno = 0;
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE || !std::isfinite(v))
+    throw InputError(planner + ": " + key + ": '" + text + "' is not a finite number");
+  return v;
+}
 
-std::string short_number(double v) {
+using fields::Flat;
+
+/// Sets the parameters a spec names, through the parameter struct's field list; every value must
+/// be a finite number (and an integer where the field is one). Ranges are the struct's validate().
+class SpecReader final : public fields::Archive {
+ public:
+  SpecReader(std::string planner, std::map<std::string, std::string>& values)
+      : planner_(std::move(planner)), values_(values) {}
+
+  void number(std::string_view key, double& v, const fields::Range&, fields::Need, double scale) override {
+    if (const std::string* text = take(key)) v = parse_number(planner_, std::string(key), *text) * scale;
+  }
+  void integer64(std::string_view key, long long& v, long long lo, long long hi, fields::Need) override {
+    const std::string* text = take(key);
+    if (text == nullptr) return;
+    const double d = parse_number(planner_, std::string(key), *text);
+    if (d != std::floor(d) || d < static_cast<double>(lo) || d > static_cast<double>(hi))
+      throw InputError(planner_ + ": " + std::string(key) + ": must be an integer in [" + std::to_string(lo) + ", " +
+                       std::to_string(hi) + "], got '" + *text + "'");
+    v = static_cast<long long>(d);
+  }
+  void numbers(std::string_view, double*, std::size_t, const fields::Range&, fields::Need, double) override {}
+  void unsigned64(std::string_view, std::uint64_t&, fields::Need) override {}
+  void boolean(std::string_view, bool&, fields::Need) override {}
+  void text(std::string_view, std::string&, fields::Need, const std::vector<std::string>&) override {}
+  void texts(std::string_view, std::vector<std::string>&, fields::Need) override {}
+  void nested(std::string_view, const fields::FieldList&, fields::Need, bool*) override {}
+  void patch(std::string_view, const fields::FieldList&) override {}
+  void sequence(std::string_view, std::size_t&, std::size_t, std::size_t,
+                const std::function<void(std::size_t, fields::Archive&)>&, fields::Need) override {}
+  bool reading() const override { return true; }
+
+ private:
+  const std::string* take(std::string_view key) {
+    const auto it = values_.find(std::string(key));
+    if (it == values_.end()) return nullptr;
+    taken_.push_back(it->second);
+    values_.erase(it);
+    return &taken_.back();
+  }
+  std::string planner_;
+  std::map<std::string, std::string>& values_;
+  std::deque<std::string> taken_;
+};
+
+/// A planner as a spec names it: its parameters are its parameter struct's field list.
+struct PlannerKind {
+  std::string name;      ///< in specs, lower case
+  std::string summary;
+  std::vector<std::string> positional;  ///< keys that name(a,b,c) sets, in order
+  std::vector<std::pair<std::string, std::vector<std::string>>> aliases;  ///< one key setting several
+  std::unique_ptr<Planner> (*make)(const RobotModel&, const Spec&, const PlannerKind&, const std::string& text);
+  Flat (*defaults)();  ///< the parameters' keys and defaults (for a default robot): help and "known:"
+};
+
+/// The spec's values by key: positional ones given their keys, aliases expanded, unknown keys
+/// refused with the list of known ones.
+std::map<std::string, std::string> spec_values(const PlannerKind& kind, const Spec& spec, const std::string& text) {
+  std::map<std::string, std::string> values;
+  if (!spec.positional.empty()) {
+    if (kind.positional.empty())
+      throw InputError(kind.name + ": takes key=value parameters, got '" + text + "'");
+    if (spec.positional.size() != kind.positional.size()) {
+      std::string form;
+      for (const std::string& k : kind.positional) form += (form.empty() ? "" : ",") + k;
+      throw InputError(kind.name + ": expected " + kind.name + "(" + form + "), got " +
+                       std::to_string(spec.positional.size()) + " values in '" + text + "'");
+    }
+    for (std::size_t i = 0; i < spec.positional.size(); ++i) values[kind.positional[i]] = spec.positional[i];
+  }
+  std::vector<std::string> known;
+  for (const auto& [key, value] : kind.defaults()) known.push_back(key);
+  for (const auto& [alias, targets] : kind.aliases) known.push_back(alias);
+  for (const auto& [key, value] : spec.keyed) {
+    std::vector<std::string> targets{key};
+    for (const auto& [alias, to] : kind.aliases)
+      if (alias == key) targets = to;
+    for (const std::string& t : targets) {
+      if (std::find(known.begin(), known.end(), t) == known.end()) {
+        std::string list;
+        for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+        throw InputError(kind.name + ": unknown parameter '" + key + "' (known: " + list + ")");
+      }
+      values[t] = value;
+    }
+  }
+  return values;
+}
+
+template <class Params, class Impl>
+std::unique_ptr<Planner> make_from_spec(const RobotModel& model, const Spec& spec, const PlannerKind& kind,
+                                        const std::string& text) {
+  Params params = Params::defaults(model);
+  std::map<std::string, std::string> values = spec_values(kind, spec, text);
+  SpecReader reader(kind.name, values);
+  params.fields(reader);
+  return std::make_unique<Impl>(model, params);
+}
+
+template <class Params>
+Flat default_values() {
+  Params p;
+  return fields::flatten(fields::of(p));
+}
+
+const std::vector<PlannerKind>& planner_kinds() {
+  static const std::vector<PlannerKind> kinds = [] {
+    std::vector<PlannerKind> k;
+    k.push_back({"ds", "discrete search (Algorithm 1)", {"dx", "dy", "dt"}, {{"range", {"range_x", "range_y"}}},
+                 make_from_spec<DiscreteSearchParams, DiscreteSearchPlanner>, default_values<DiscreteSearchParams>});
+    k.push_back({"sqp", "SLSQP baseline (NLopt)", {}, {}, make_from_spec<SqpParams, SqpPlanner>,
+                 default_values<SqpParams>});
+    return k;
+  }();
+  return kinds;
+}
+
+/// 0.05 -> "0.05", 0.1 -> "0.10" (the paper's two decimals where they are exact), 0.025 -> "0.025".
+std::string positional_number(double v) {
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
+  const double hundredths = v * 100.0;
+  if (std::abs(hundredths - std::round(hundredths)) < 1e-9 * std::max(1.0, std::abs(hundredths)))
+    std::snprintf(buf, sizeof buf, "%.2f", v);
+  else
+    return format_value(v);
   return buf;
 }
 
 }  // namespace
 
+PlanResult Planner::plan(const CatchProblem& problem) {
+  const auto start = std::chrono::steady_clock::now();
+  validate_problem(problem);
+  PlanResult result = solve(problem);
+  result.stats.compute_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+std::string planner_name(const std::string& label, const std::vector<std::string>& positional,
+                         const fields::FieldList& params, const fields::FieldList& defaults) {
+  const Flat now = fields::flatten(params), base = fields::flatten(defaults);
+  std::string shown, others;
+  for (const std::string& key : positional)
+    for (const auto& [k, v] : now)
+      if (k == key) shown += (shown.empty() ? "" : ",") + positional_number(std::strtod(v.c_str(), nullptr));
+  for (std::size_t i = 0; i < now.size() && i < base.size(); ++i) {
+    const bool is_positional = std::find(positional.begin(), positional.end(), now[i].first) != positional.end();
+    if (!is_positional && now[i].second != base[i].second) others += " " + now[i].first + "=" + now[i].second;
+  }
+  if (shown.empty() && others.empty()) return label;
+  if (shown.empty()) others.erase(0, 1);
+  return label + "(" + shown + others + ")";
+}
+
 std::unique_ptr<Planner> make_planner(const std::string& text, const RobotModel& model) {
   const Spec spec = parse_spec(text);
-  if (spec.name == "ds") {
-    DiscreteSearchParams p;
-    p.q6 = model.q6_fixed;
-    if (!spec.positional.empty()) {
-      if (spec.positional.size() != 3)
-        throw InputError("ds: expected ds(dx,dy,dt), got " + std::to_string(spec.positional.size()) +
-                         " values in '" + text + "'");
-      p.dx = parse_number("ds", "dx", spec.positional[0]);
-      p.dy = parse_number("ds", "dy", spec.positional[1]);
-      p.dt = parse_number("ds", "dt", spec.positional[2]);
-    }
-    for (const auto& [k, v] : spec.keyed) {
-      const double d = parse_number("ds", k, v);
-      if (k == "dx") p.dx = d;
-      else if (k == "dy") p.dy = d;
-      else if (k == "dt") p.dt = d;
-      else if (k == "range") p.range_x = p.range_y = d;
-      else if (k == "range_x") p.range_x = d;
-      else if (k == "range_y") p.range_y = d;
-      else if (k == "t_cap") p.t_cap = d;
-      else if (k == "q6_deg") p.q6 = d * kDeg;
-      else throw InputError("ds: unknown parameter '" + k + "' (known: dx, dy, dt, range, range_x, range_y, t_cap, q6_deg)");
-    }
-    return std::make_unique<DiscreteSearchPlanner>(model, p);
-  }
-  if (spec.name == "sqp") {
-    if (!spec.positional.empty()) throw InputError("sqp: takes key=value parameters, got '" + text + "'");
-    SqpParams p;
-    for (const auto& [k, v] : spec.keyed) {
-      const double d = parse_number("sqp", k, v);
-      if (k == "t_init") p.t_init = d;
-      else if (k == "t_cap") p.t_cap = d;
-      else if (k == "max_evals") {
-        if (d != std::floor(d) || d < 1 || d > 1e9)
-          throw InputError("sqp: parameter max_evals: '" + v + "' is not a positive integer");
-        p.max_evals = static_cast<int>(d);
-      } else if (k == "max_time_ms") p.max_time_ms = d;
-      else if (k == "position_tol") p.position_tol = d;
-      else if (k == "normal_tol_deg") p.normal_tol = d * kDeg;
-      else throw InputError("sqp: unknown parameter '" + k + "' (known: t_init, t_cap, max_evals, max_time_ms, position_tol, normal_tol_deg)");
-    }
-    return std::make_unique<SqpPlanner>(model, p);
-  }
-  throw InputError("unknown planner '" + spec.name + "' in spec '" + text + "' (known: ds, sqp)");
+  for (const PlannerKind& kind : planner_kinds())
+    if (kind.name == spec.name) return kind.make(model, spec, kind, text);
+  std::string known;
+  for (const PlannerKind& kind : planner_kinds()) known += (known.empty() ? "" : ", ") + kind.name;
+  throw InputError("unknown planner '" + spec.name + "' in spec '" + text + "' (known: " + known + ")");
 }
 
 std::string planner_spec_help() {
-  const DiscreteSearchParams ds;
-  const SqpParams sqp;
-  std::string s;
-  s += "Planner specs:\n";
-  s += "  ds | ds(DX,DY,DT) | ds:KEY=VALUE,...   discrete search (Algorithm 1)\n";
-  s += "     dx=" + short_number(ds.dx) + " dy=" + short_number(ds.dy) + " dt=" + short_number(ds.dt) +
-       " range=" + short_number(ds.range_x) + " (or range_x, range_y) t_cap=" +
-       short_number(ds.t_cap) + " q6_deg=<robot's q6_fixed_deg>\n";
-  s += "  sqp | sqp:KEY=VALUE,...                 SLSQP baseline (NLopt)\n";
-  s += "     t_init=" + short_number(sqp.t_init) + " t_cap=" + short_number(sqp.t_cap) +
-       " max_evals=" + std::to_string(sqp.max_evals) + " max_time_ms=0 (off) position_tol=" +
-       short_number(sqp.position_tol) + " normal_tol_deg=1\n";
+  std::string s = "Planner specs:\n";
+  for (const PlannerKind& kind : planner_kinds()) {
+    std::string form = kind.name;
+    if (!kind.positional.empty()) {
+      std::string upper;
+      for (const std::string& k : kind.positional) {
+        std::string u = k;
+        std::transform(u.begin(), u.end(), u.begin(), [](unsigned char c) { return std::toupper(c); });
+        upper += (upper.empty() ? "" : ",") + u;
+      }
+      form += " | " + kind.name + "(" + upper + ")";
+    }
+    form += " | " + kind.name + ":KEY=VALUE,...";
+    char line[160];
+    std::snprintf(line, sizeof line, "  %-38s %s\n", form.c_str(), kind.summary.c_str());
+    s += line;
+    std::string defaults = "    ";
+    for (const auto& [key, value] : kind.defaults()) defaults += " " + key + "=" + value;
+    for (const auto& [alias, targets] : kind.aliases) {
+      std::string to;
+      for (const std::string& t : targets) to += (to.empty() ? "" : " and ") + t;
+      defaults += " (" + alias + " sets " + to + ")";
+    }
+    s += defaults + "\n";
+  }
   return s;
 }
 

@@ -11,26 +11,25 @@
 
 namespace catchsim {
 
-void SqpParams::validate() const {
-  if (!std::isfinite(t_cap) || !(t_cap > 0.0))
-    throw InputError("sqp: t_cap must be finite and > 0, got " + format_value(t_cap));
-  if (!std::isfinite(t_init) || !(t_init > 0.0))
-    throw InputError("sqp: t_init must be finite and > 0, got " + format_value(t_init));
-  if (max_evals < 1) throw InputError("sqp: max_evals must be >= 1, got " + std::to_string(max_evals));
-  if (!std::isfinite(max_time_ms) || max_time_ms < 0.0)
-    throw InputError("sqp: max_time_ms must be finite and >= 0, got " + format_value(max_time_ms));
-  if (!std::isfinite(position_tol) || !(position_tol > 0.0))
-    throw InputError("sqp: position_tol must be finite and > 0, got " + format_value(position_tol));
-  if (!std::isfinite(normal_tol) || !(normal_tol > 0.0))
-    throw InputError("sqp: normal_tol must be finite and > 0, got " + format_value(normal_tol));
+void SqpParams::fields(fields::Archive& a) {
+  a.number("t_init", t_init, fields::positive());
+  a.number("t_cap", t_cap, fields::positive());
+  a.integer("max_evals", max_evals, 1, 1000000000);
+  a.number("max_time_ms", max_time_ms, fields::non_negative());
+  a.number("position_tol", position_tol, fields::positive());
+  a.number("normal_tol_deg", normal_tol, fields::positive(), fields::Need::Required, kPi / 180.0);
 }
+
+void SqpParams::validate() const { fields::validate(fields::of(*this), "sqp"); }
 
 SqpPlanner::SqpPlanner(const RobotModel& model, const SqpParams& params)
     : model_(model), params_(params) {
   params_.validate();
 }
 
-std::string SqpPlanner::name() const { return "SQP"; }
+std::string SqpPlanner::name() const {
+  return planner_name("SQP", {}, fields::of(params_), fields::of(SqpParams::defaults(model_)));
+}
 
 namespace {
 
@@ -162,18 +161,11 @@ struct OptDeleter {
 
 }  // namespace
 
-PlanResult SqpPlanner::plan(const CatchProblem& problem) {
-  const auto start = std::chrono::steady_clock::now();
-  validate_problem(problem);
+PlanResult SqpPlanner::solve(const CatchProblem& problem) {
   PlanResult result;
   result.status = PlanStatus::NoSolution;
-  auto finish = [&]() {
-    result.stats.compute_ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    return result;
-  };
   const double horizon = catch_horizon(problem, params_.t_cap);
-  if (!std::isfinite(horizon) || horizon < kMinCatchTime) return finish();
+  if (!std::isfinite(horizon) || horizon < kMinCatchTime) return result;
 
   Evaluation ev(model_, problem);
 
@@ -216,13 +208,13 @@ PlanResult SqpPlanner::plan(const CatchProblem& problem) {
       verify_catch(model_, problem, q_f, t_f, params_.position_tol, params_.normal_tol);
   if (!q_f.allFinite() || !check.ok || !check_feasibility(model_, problem, q_f, t_f).ok()) {
     result.status = PlanStatus::NotConverged;
-    return finish();
+    return result;
   }
   result.status = PlanStatus::Success;
   result.q_f = q_f;
   result.t_f = t_f;
   result.cost = catch_cost(problem, q_f);
-  return finish();
+  return result;
 }
 
 }  // namespace catchsim

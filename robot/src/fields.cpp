@@ -69,6 +69,7 @@ class Writer final : public Archive {
     fields(w);
     put(key, std::move(sub));
   }
+  void patch(std::string_view key, const FieldList& fields) override { nested(key, fields, Need::Required, nullptr); }
   void sequence(std::string_view key, std::size_t& size, std::size_t, std::size_t,
                 const std::function<void(std::size_t, Archive&)>& element, Need) override {
     ordered_json list = ordered_json::array();
@@ -163,6 +164,12 @@ class Reader final : public Archive {
     if (j == nullptr) return;
     visit(*j, join_key(path_, key), fields);
   }
+  void patch(std::string_view key, const FieldList& fields) override {
+    const json* j = find(key, Need::Optional);
+    if (j == nullptr) return;
+    Reader patching(node_, where_, path_, Mode::Overrides);
+    patching.visit(*j, join_key(path_, key), fields);
+  }
   void sequence(std::string_view key, std::size_t& size, std::size_t min_size, std::size_t max_size,
                 const std::function<void(std::size_t, Archive&)>& element, Need need) override {
     const json* j = find(key, need);
@@ -208,7 +215,8 @@ class Reader final : public Archive {
     const std::string k(key);
     seen_.insert(k);
     const auto it = node_.find(k);
-    if (it != node_.end()) return &*it;
+    // JSON has no NaN: an optional field written as null is absent.
+    if (it != node_.end() && !(it->is_null() && need == Need::Optional)) return &*it;
     if (need == Need::Required && mode_ == Mode::Strict && missing_.empty()) missing_ = join_key(path_, key);
     return nullptr;
   }
@@ -259,6 +267,7 @@ class Validator final : public Archive {
     Validator v(what_, join_key(path_, key));
     fields(v);
   }
+  void patch(std::string_view key, const FieldList& fields) override { nested(key, fields, Need::Required, nullptr); }
   void sequence(std::string_view key, std::size_t& size, std::size_t min_size, std::size_t max_size,
                 const std::function<void(std::size_t, Archive&)>& element, Need) override {
     const std::string p = join_key(path_, key);
@@ -310,6 +319,7 @@ class Flattener final : public Archive {
     Flattener f(out_, join_key(path_, key));
     fields(f);
   }
+  void patch(std::string_view key, const FieldList& fields) override { nested(key, fields, Need::Required, nullptr); }
   void sequence(std::string_view key, std::size_t& size, std::size_t, std::size_t,
                 const std::function<void(std::size_t, Archive&)>& element, Need) override {
     const std::string p = join_key(path_, key);
@@ -375,20 +385,26 @@ Flat flatten(const FieldList& fields) {
   return out;
 }
 
-std::optional<Difference> first_difference(const Flat& a, const Flat& b) {
-  const std::size_t n = std::max(a.size(), b.size());
-  for (std::size_t i = 0; i < n; ++i) {
-    if (i >= a.size()) return Difference{b[i].first, "(absent)", b[i].second};
-    if (i >= b.size()) return Difference{a[i].first, a[i].second, "(absent)"};
-    if (a[i].first != b[i].first) {
-      // The lists took different branches (another kind): report the field that one side lacks.
-      for (const auto& [path, value] : b)
-        if (path == a[i].first) return Difference{a[i].first, a[i].second, value};
-      return Difference{a[i].first, a[i].second, "(absent)"};
-    }
-    if (a[i].second != b[i].second) return Difference{a[i].first, a[i].second, b[i].second};
+std::vector<Difference> differences(const Flat& a, const Flat& b) {
+  std::vector<Difference> out;
+  auto value_in = [](const Flat& f, const std::string& path) -> std::string {
+    for (const auto& [p, v] : f)
+      if (p == path) return v;
+    return "(absent)";
+  };
+  for (const auto& [path, value] : a) {
+    const std::string other = value_in(b, path);
+    if (other != value) out.push_back({path, value, other});
   }
-  return std::nullopt;
+  for (const auto& [path, value] : b)
+    if (value_in(a, path) == "(absent)") out.push_back({path, "(absent)", value});
+  return out;
+}
+
+std::optional<Difference> first_difference(const Flat& a, const Flat& b) {
+  const std::vector<Difference> all = differences(a, b);
+  if (all.empty()) return std::nullopt;
+  return all.front();
 }
 
 std::string read_file(const std::string& path, const std::string& what, std::uint64_t max_bytes) {

@@ -15,13 +15,13 @@ int main(int argc, char** argv) {
   const catchsim::RobotModel model = catchsim::load_robot_model(assets + "/robot/ur10_ridgeback.json");
   const catchsim::RobotDescription description = catchsim::load_robot_description(assets + "/robot/ur10_ridgeback.urdf");
   catchsim::CampaignConfig c;
-  c.throws = 2;
-  c.planners = {"ds"};
+  c.scenario.campaign.throws = 2;
+  c.scenario.campaign.planners = {"ds"};
   c.jobs = 1;
   c.out_dir = (std::filesystem::temp_directory_path() / "catchsim_campaign_without_viz").string();
   std::filesystem::remove_all(c.out_dir);
-  c.trial.world.ball = catchsim::load_ball_params(assets + "/ball.json");
-  c.trial.cup = catchsim::load_cup_geometry(assets + "/robot/links.json", model);
+  c.scenario.trial.world.ball = catchsim::load_ball_params(assets + "/ball.json");
+  c.scenario.trial.cup = catchsim::load_cup_geometry(assets + "/robot/links.json", model);
   const catchsim::CampaignSummary s = catchsim::run_campaign(
       model, description, catchsim::load_throw_distribution(assets + "/throws/fig5.json", model), c, nullptr);
   catchsim::print_campaign_summary(s, std::cout);

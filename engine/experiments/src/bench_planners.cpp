@@ -1,6 +1,7 @@
 #include "catchsim/experiments/bench_planners.hpp"
 
 #include "catchsim/experiments/random.hpp"
+#include "catchsim/experiments/stats.hpp"
 #include "catchsim/planners/planner.hpp"
 
 #include <nlohmann/json.hpp>
@@ -11,20 +12,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
-#include <numeric>
 #include <ostream>
 #include <sstream>
 
 namespace catchsim {
 namespace {
-
-/// Nearest-rank percentile of sorted values.
-double percentile(const std::vector<double>& sorted, double p) {
-  if (sorted.empty()) return 0.0;
-  const double rank = std::ceil(p * static_cast<double>(sorted.size()));
-  const auto i = static_cast<std::size_t>(std::clamp(rank, 1.0, static_cast<double>(sorted.size()))) - 1;
-  return sorted[i];
-}
 
 struct PaperRow {
   const char* planner;
@@ -149,10 +141,8 @@ BenchReport run_bench_planners(const RobotModel& model, const BenchConfig& confi
         cost_sum += r.cost;
       }
     }
-    const double sum = std::accumulate(times.begin(), times.end(), 0.0);
     row.success_rate = static_cast<double>(row.successes) / static_cast<double>(row.throws);
-    row.mean_ms = sum / static_cast<double>(times.size());
-    std::sort(times.begin(), times.end());
+    row.mean_ms = mean(times);
     row.median_ms = percentile(times, 0.5);
     row.p99_ms = percentile(times, 0.99);
     row.mean_cost = row.successes > 0 ? cost_sum / row.successes : 0.0;

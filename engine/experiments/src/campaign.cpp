@@ -1,29 +1,23 @@
 #include "catchsim/experiments/campaign.hpp"
 
-
+#include "catchsim/experiments/stats.hpp"
 #include "catchsim/planners/planner.hpp"
 
-#include <fcntl.h>
 #include <nlohmann/json.hpp>
-#include <sys/file.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cctype>
-#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
 #include <optional>
 #include <ostream>
 #include <set>
-#include <sstream>
 #include <thread>
 
 namespace catchsim {
@@ -31,99 +25,112 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using Clock = std::chrono::steady_clock;
 
-/// One campaign per output directory at a time: two writing one results.jsonl would run trials
-/// twice. An flock, so a killed campaign leaves no stale lock behind.
-class DirectoryLock {
+/// Everything that can be wrong with a campaign is checked before its first trial.
+void validate_campaign(const RobotModel& model, const CampaignConfig& config) {
+  const CampaignSettings& c = config.scenario.campaign;
+  if (c.throws < 1) throw InputError("campaign: --throws must be >= 1, got " + std::to_string(c.throws));
+  if (c.planners.empty()) throw InputError("campaign: at least one --planner is needed");
+  if (config.jobs < 0) throw InputError("campaign: --jobs must be >= 0, got " + std::to_string(config.jobs));
+  if (c.shard_count < 1 || c.shard_index < 0 || c.shard_index >= c.shard_count)
+    throw InputError("campaign: shard " + std::to_string(c.shard_index) + "/" + std::to_string(c.shard_count) +
+                     " is not one of 0..N-1 of N");
+  for (const std::string& p : c.planners) make_planner(parse_campaign_planner(p).spec, model);
+  config.scenario.trial.validate();
+}
+
+/// The campaign's trials in this run: this shard's indices, every planner, none already done.
+struct Item {
+  int index;
+  std::string planner;
+};
+std::vector<Item> pending_items(const CampaignSettings& c, const std::set<std::pair<int, std::string>>& done) {
+  std::vector<Item> items;
+  for (int i = c.shard_index; i < c.throws; i += c.shard_count)
+    for (const std::string& p : c.planners)
+      if (!done.count({i, p})) items.push_back({i, p});
+  return items;
+}
+
+/// Runs one trial of the campaign with what the factories make to watch it.
+TrialRecord run_item(const RobotModel& model, const RobotDescription& description, const ThrowDistribution& distribution,
+                     const CampaignConfig& config, const Item& item, const std::vector<ObserverFactory>& factories) {
+  const ResolvedThrow t = resolve_throw(distribution, config.scenario.campaign.seed, static_cast<std::uint64_t>(item.index));
+  TrialConfig tc = config.scenario.trial;
+  const CampaignPlanner planner = parse_campaign_planner(item.planner);
+  tc.planner = planner.spec;
+  tc.oracle = planner.oracle;
+  tc.seed = config.scenario.campaign.seed;
+  tc.index = static_cast<std::uint64_t>(item.index);
+  const CampaignTrial spec{item.index, item.planner, tc, t};
+  std::vector<std::unique_ptr<TrialObserver>> owned;
+  std::vector<TrialObserver*> observers;
+  for (const ObserverFactory& make : factories)
+    if (std::unique_ptr<TrialObserver> o = make(spec)) {
+      observers.push_back(o.get());
+      owned.push_back(std::move(o));
+    }
+  TrialObservers all(observers);
+  const TrialResult res = run_trial(model, description, tc, t.release, observers.empty() ? nullptr : &all);
+  TrialRecord r;
+  r.index = item.index;
+  r.planner = item.planner;
+  r.outcome = to_string(res.outcome);
+  r.catch_time = res.catch_time;
+  r.closest_distance = res.closest_distance;
+  r.cost = res.cost;
+  r.plans = res.plans;
+  r.release = t.release;
+  r.flight_time = t.flight_time;
+  r.mean_plan_ms = res.mean_plan_ms;
+  r.max_plan_ms = res.max_plan_ms;
+  return r;
+}
+
+/// The progress of one run of a campaign: trials finished, each planner's tally, and the display.
+class Progress {
  public:
-  explicit DirectoryLock(const fs::path& dir) {
-    const std::string path = (dir / ".lock").string();
-    fd_ = ::open(path.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw InputError(path + ": cannot create the campaign lock: " + std::strerror(errno));
-    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-      ::close(fd_);
-      throw InputError(dir.string() + ": another catchsim campaign is running in this directory");
+  Progress(std::ostream* out, ProgressStyle style, std::size_t total)
+      : out_(out), style_(style), total_(total), start_(Clock::now()), last_(start_) {}
+  /// Under the caller's lock.
+  void finished(const std::string& planner, bool caught) {
+    ++done_;
+    auto& [caught_n, run_n] = tally_[planner];
+    caught_n += caught;
+    ++run_n;
+    const auto now = Clock::now();
+    const auto every = style_ == ProgressStyle::Bar ? std::chrono::milliseconds(200) : std::chrono::milliseconds(2000);
+    if (out_ != nullptr && now - last_ > every) {
+      last_ = now;
+      *out_ << format_progress(snapshot(now), style_) << std::flush;
     }
   }
-  ~DirectoryLock() { ::close(fd_); }
-  DirectoryLock(const DirectoryLock&) = delete;
-  DirectoryLock& operator=(const DirectoryLock&) = delete;
+  /// The final state, whatever the last report showed.
+  void close() {
+    if (out_ == nullptr || total_ == 0) return;
+    *out_ << format_progress(snapshot(Clock::now()), style_);
+    if (style_ == ProgressStyle::Bar) *out_ << "\n";
+    *out_ << std::flush;
+  }
 
  private:
-  int fd_ = -1;
+  ProgressSnapshot snapshot(Clock::time_point now) const {
+    return {done_, total_, std::chrono::duration<double>(now - start_).count(), tally_};
+  }
+  std::ostream* out_;
+  ProgressStyle style_;
+  std::size_t total_, done_ = 0;
+  std::map<std::string, std::pair<int, int>> tally_;
+  Clock::time_point start_, last_;
 };
-
-json manifest_of(const ThrowDistribution& d, const CampaignConfig& c) {
-  return {{"format", "catchsim-campaign-1"},
-          {"distribution", d.name},
-          {"distribution_file", d.source},
-          {"throws", c.throws},
-          {"planners", c.planners},
-          {"seed", c.seed},
-          {"mocap", {{"rate_hz", c.trial.mocap.rate_hz}, {"noise_sigma", c.trial.mocap.noise_sigma},
-                     {"latency", c.trial.mocap.latency}, {"dropout", c.trial.mocap.dropout},
-                     {"bias", {c.trial.mocap.bias_W.x(), c.trial.mocap.bias_W.y(), c.trial.mocap.bias_W.z()}}}},
-          {"drag", c.trial.world.ball.drag},
-          {"estimator", to_string(c.trial.estimator.model)},
-          {"plan_latency", c.trial.plan_latency},
-          {"shard", std::to_string(c.shard_index) + "/" + std::to_string(c.shard_count)}};
-}
-
-std::string record_line(const TrialRecord& r, const ResolvedThrow& t) {
-  const json j = {{"index", r.index},
-                  {"planner", r.planner},
-                  {"outcome", r.outcome},
-                  {"catch_time", r.catch_time},
-                  {"closest_distance", r.closest_distance},
-                  {"plans", r.plans},
-                  {"mean_plan_ms", r.mean_plan_ms},
-                  {"max_plan_ms", r.max_plan_ms},
-                  {"cost", r.cost},
-                  {"throw", {{"p", {t.release.p.x(), t.release.p.y(), t.release.p.z()}},
-                             {"v", {t.release.v.x(), t.release.v.y(), t.release.v.z()}},
-                             {"flight_time", t.flight_time}}}};
-  return j.dump() + "\n";
-}
-
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const double rank = std::ceil(p * static_cast<double>(v.size()));
-  return v[static_cast<std::size_t>(std::clamp(rank, 1.0, static_cast<double>(v.size()))) - 1];
-}
 
 }  // namespace
 
-std::vector<TrialRecord> read_results(const std::string& path) {
-  std::vector<TrialRecord> out;
-  std::ifstream in(path);
-  if (!in) return out;
-  std::string line;
-  int line_no = 0;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (line.empty()) continue;
-    json j;
-    try {
-      j = json::parse(line);
-      TrialRecord r;
-      r.index = j.at("index").get<int>();
-      r.planner = j.at("planner").get<std::string>();
-      r.outcome = j.at("outcome").get<std::string>();
-      r.catch_time = j.at("catch_time").get<double>();
-      r.closest_distance = j.at("closest_distance").get<double>();
-      r.plans = j.at("plans").get<int>();
-      r.mean_plan_ms = j.at("mean_plan_ms").get<double>();
-      r.max_plan_ms = j.at("max_plan_ms").get<double>();
-      r.cost = j.at("cost").get<double>();
-      out.push_back(r);
-    } catch (const json::exception& e) {
-      // A line cut short by a kill is the last one; anything else is damage to report.
-      if (in.peek() == EOF) break;
-      throw InputError(path + ":" + std::to_string(line_no) + ": unreadable result line: " + e.what());
-    }
-  }
-  return out;
+CampaignPlanner parse_campaign_planner(const std::string& entry) {
+  static const std::string kOracle = "oracle:";
+  if (entry.compare(0, kOracle.size(), kOracle) == 0) return {entry.substr(kOracle.size()), true};
+  return {entry, false};
 }
 
 CampaignSummary summarize_results(const std::vector<TrialRecord>& records, const std::vector<std::string>& planners) {
@@ -146,18 +153,11 @@ CampaignSummary summarize_results(const std::vector<TrialRecord>& records, const
       if (ok) cost_sum += r.cost;
       if (r.plans > 0) ms.push_back(r.mean_plan_ms);
     }
-    if (ps.trials > 0) {
-      const double n = ps.trials, phat = ps.caught / n, z = 1.959963984540054;
-      ps.rate = phat;
-      const double denom = 1 + z * z / n;
-      const double centre = (phat + z * z / (2 * n)) / denom;
-      const double half = z * std::sqrt(phat * (1 - phat) / n + z * z / (4 * n * n)) / denom;
-      ps.ci_low = std::max(0.0, centre - half);
-      ps.ci_high = std::min(1.0, centre + half);
-    }
-    double sum = 0;
-    for (double x : ms) sum += x;
-    ps.plan_ms_mean = ms.empty() ? 0.0 : sum / static_cast<double>(ms.size());
+    const Proportion rate = wilson_interval(ps.caught, ps.trials);
+    ps.rate = rate.rate;
+    ps.ci_low = rate.low;
+    ps.ci_high = rate.high;
+    ps.plan_ms_mean = mean(ms);
     ps.plan_ms_p50 = percentile(ms, 0.5);
     ps.plan_ms_p99 = percentile(ms, 0.99);
     ps.cost_mean = ps.caught > 0 ? cost_sum / ps.caught : 0.0;
@@ -176,147 +176,50 @@ CampaignSummary summarize_results(const std::vector<TrialRecord>& records, const
   return s;
 }
 
+CampaignSummary summarize_campaign(const std::string& dir) {
+  const Scenario manifest = read_manifest(dir);
+  return summarize_results(read_results(dir + "/results.jsonl"), manifest.campaign.planners);
+}
+
 CampaignSummary run_campaign(const RobotModel& model, const RobotDescription& description,
                              const ThrowDistribution& distribution, const CampaignConfig& config,
                              std::ostream* progress, const std::vector<ObserverFactory>& observer_factories) {
-  // Everything that can be wrong is checked before the first trial.
-  if (config.throws < 1) throw InputError("campaign: --throws must be >= 1, got " + std::to_string(config.throws));
-  if (config.planners.empty()) throw InputError("campaign: at least one --planner is needed");
-  if (config.jobs < 0) throw InputError("campaign: --jobs must be >= 0, got " + std::to_string(config.jobs));
-  if (config.shard_count < 1 || config.shard_index < 0 || config.shard_index >= config.shard_count)
-    throw InputError("campaign: shard " + std::to_string(config.shard_index) + "/" + std::to_string(config.shard_count) +
-                     " is not one of 0..N-1 of N");
-  for (const std::string& p : config.planners) make_planner(p.rfind("oracle:", 0) == 0 ? p.substr(7) : p, model);
-  config.trial.validate();
-  const json manifest = manifest_of(distribution, config);
-  const fs::path dir = config.out_dir;
-  const fs::path results_path = dir / "results.jsonl", manifest_path = dir / "manifest.json";
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw InputError(dir.string() + ": cannot create the output directory: " + ec.message());
-  const DirectoryLock dir_lock(dir);
-  std::set<std::pair<int, std::string>> done;
-  if (fs::exists(results_path)) {
-    if (!config.resume)
-      throw InputError(results_path.string() + " exists: pass --resume to continue that campaign, or another --out");
-    std::ifstream mf(manifest_path);
-    json old;
-    try {
-      old = json::parse(mf);
-    } catch (const json::exception&) {
-      throw InputError(manifest_path.string() + ": missing or unreadable; cannot resume");
-    }
-    if (old != manifest)
-      throw InputError(manifest_path.string() + ": the campaign there was run with other settings; cannot resume it with these");
-    // Drop a line cut short by a kill, so that appending starts on a line boundary.
-    std::string text;
-    {
-      std::ifstream in(results_path, std::ios::binary);
-      std::stringstream ss;
-      ss << in.rdbuf();
-      text = ss.str();
-    }
-    const auto last_newline = text.find_last_of('\n');
-    const std::size_t keep = last_newline == std::string::npos ? 0 : last_newline + 1;
-    if (keep != text.size()) fs::resize_file(results_path, keep);
-    for (const TrialRecord& r : read_results(results_path.string())) done.insert({r.index, r.planner});
-  } else {
-    std::ofstream mf(manifest_path);
-    mf << manifest.dump(2) << "\n";
-    if (!mf.flush()) throw InputError(manifest_path.string() + ": cannot write");
-  }
-  std::FILE* out = std::fopen(results_path.string().c_str(), "ab");
-  if (out == nullptr) throw InputError(results_path.string() + ": cannot open for writing");
-
-  struct Item {
-    int index;
-    std::string planner;
-  };
-  std::vector<Item> items;
-  for (int i = config.shard_index; i < config.throws; i += config.shard_count)
-    for (const std::string& p : config.planners)
-      if (!done.count({i, p})) items.push_back({i, p});
-
-  const int jobs = config.jobs > 0 ? config.jobs : std::max(1u, std::thread::hardware_concurrency());
+  validate_campaign(model, config);
+  CampaignStore store(config.out_dir, config.scenario, config.resume);
+  const std::vector<Item> items = pending_items(config.scenario.campaign, store.done());
+  const int jobs = config.jobs > 0 ? config.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::atomic<std::size_t> next{0};
-  std::mutex write_mutex;
-  std::atomic<int> finished{0};
-  std::map<std::string, std::pair<int, int>> tally;  // per planner: caught, run (under write_mutex)
+  std::mutex mutex;  // guards the store, the progress and the error
+  Progress shown(progress, config.progress_style, items.size());
   std::string error;
-  const auto start = std::chrono::steady_clock::now();
-  auto last_report = start;
-  const auto report_every = config.progress_style == ProgressStyle::Bar ? std::chrono::milliseconds(200)
-                                                                        : std::chrono::milliseconds(2000);
-  auto snapshot = [&](std::chrono::steady_clock::time_point now) {  // under write_mutex
-    ProgressSnapshot snap;
-    snap.done = static_cast<std::size_t>(finished.load());
-    snap.total = items.size();
-    snap.elapsed_s = std::chrono::duration<double>(now - start).count();
-    snap.tally = tally;
-    return snap;
+  auto fail = [&](const std::string& what) {
+    const std::lock_guard<std::mutex> lock(mutex);
+    if (error.empty()) error = what;
+    next = items.size();
   };
   auto worker = [&]() {
     for (std::size_t k = next++; k < items.size(); k = next++) {
-      const Item& item = items[k];
-      const ResolvedThrow t = resolve_throw(distribution, config.seed, static_cast<std::uint64_t>(item.index));
-      TrialConfig tc = config.trial;
-      tc.oracle = item.planner.rfind("oracle:", 0) == 0;
-      tc.planner = tc.oracle ? item.planner.substr(7) : item.planner;
-      tc.seed = config.seed;
-      tc.index = static_cast<std::uint64_t>(item.index);
-      TrialRecord r;
-      r.index = item.index;
-      r.planner = item.planner;
-      TrialResult res;
-      {
-        const CampaignTrial spec{item.index, item.planner, tc, t};
-        std::vector<std::unique_ptr<TrialObserver>> owned;
-        std::vector<TrialObserver*> observers;
-        for (const ObserverFactory& make : observer_factories)
-          if (std::unique_ptr<TrialObserver> o = make(spec)) {
-            observers.push_back(o.get());
-            owned.push_back(std::move(o));
-          }
-        TrialObservers all(observers);
-        res = run_trial(model, description, tc, t.release, observers.empty() ? nullptr : &all);
-      }
-      r.outcome = to_string(res.outcome);
-      r.catch_time = res.catch_time;
-      r.closest_distance = res.closest_distance;
-      r.plans = res.plans;
-      r.mean_plan_ms = res.mean_plan_ms;
-      r.max_plan_ms = res.max_plan_ms;
-      r.cost = res.cost;
-      const std::string line = record_line(r, t);
-      const std::lock_guard<std::mutex> lock(write_mutex);
-      if (std::fwrite(line.data(), 1, line.size(), out) != line.size() || std::fflush(out) != 0) {
-        if (error.empty()) error = results_path.string() + ": write failed (disk full or read-only?)";
-        next = items.size();
+      try {
+        const TrialRecord r = run_item(model, description, distribution, config, items[k], observer_factories);
+        const std::lock_guard<std::mutex> lock(mutex);
+        if (!store.append(r)) {
+          if (error.empty()) error = store.results_path() + ": write failed (disk full or read-only?)";
+          next = items.size();
+          return;
+        }
+        shown.finished(r.planner, r.outcome == "caught");
+      } catch (const std::exception& e) {
+        fail("trial " + std::to_string(items[k].index) + " (" + items[k].planner + "): " + e.what());
         return;
-      }
-      ++finished;
-      auto& [caught_n, run_n] = tally[item.planner];
-      caught_n += res.outcome == Outcome::Caught;
-      ++run_n;
-      const auto now = std::chrono::steady_clock::now();
-      if (progress != nullptr && now - last_report > report_every) {
-        last_report = now;
-        *progress << format_progress(snapshot(now), config.progress_style) << std::flush;
       }
     }
   };
   std::vector<std::thread> pool;
   for (int j = 0; j < jobs; ++j) pool.emplace_back(worker);
   for (std::thread& th : pool) th.join();
-  std::fclose(out);
-  if (progress != nullptr && !items.empty()) {  // the final state, whatever the last report showed
-    *progress << format_progress(snapshot(std::chrono::steady_clock::now()), config.progress_style);
-    if (config.progress_style == ProgressStyle::Bar) *progress << "\n";
-    *progress << std::flush;
-  }
+  shown.close();
   if (!error.empty()) throw InputError(error + "; completed trials are kept, rerun with --resume");
-  const std::vector<TrialRecord> records = read_results(results_path.string());
-  const CampaignSummary summary = summarize_results(records, config.planners);
+  const CampaignSummary summary = summarize_results(read_results(store.results_path()), config.scenario.campaign.planners);
   write_campaign_summary(summary, config.out_dir);
   return summary;
 }
@@ -392,64 +295,42 @@ void parse_shard(const std::string& text, int& index, int& count) {
 
 CampaignSummary merge_campaigns(const std::vector<std::string>& shard_dirs, const std::string& out_dir) {
   if (shard_dirs.empty()) throw InputError("merge: no shard directories given");
-  json base;
-  std::vector<TrialRecord> all;
-  std::vector<std::string> lines;
+  std::optional<Scenario> base;
   std::set<int> shards_seen;
-  int shard_count = 0;
+  std::vector<TrialRecord> all;
   for (const std::string& dir : shard_dirs) {
-    std::ifstream mf(dir + "/manifest.json");
-    json m = json::parse(mf, nullptr, false);
-    if (!mf || m.is_discarded() || !m.contains("shard"))
-      throw InputError(dir + "/manifest.json: missing or unreadable (not a campaign directory?)");
-    int index = 0, count = 1;
-    parse_shard(m["shard"].get<std::string>(), index, count);
-    if (!shards_seen.insert(index).second) throw InputError(dir + ": shard " + std::to_string(index) + " given twice");
-    m.erase("shard");
-    if (base.is_null()) {
+    const Scenario m = read_manifest(dir);
+    if (!shards_seen.insert(m.campaign.shard_index).second)
+      throw InputError(dir + ": shard " + std::to_string(m.campaign.shard_index) + " given twice");
+    if (!base) {
       base = m;
-      shard_count = count;
-    } else if (m != base || count != shard_count) {
-      throw InputError(dir + "/manifest.json: not a shard of the same campaign as " + shard_dirs.front());
+    } else if (const auto d = campaign_difference(*base, m, true)) {
+      throw InputError(dir + "/manifest.json: not a shard of the same campaign as " + shard_dirs.front() + ": " +
+                       d->path + " = " + d->a + " there, " + d->b + " here");
+    } else if (m.campaign.shard_count != base->campaign.shard_count || m.campaign.throws != base->campaign.throws) {
+      throw InputError(dir + "/manifest.json: not a shard of the same campaign as " + shard_dirs.front() +
+                       ": shards or throws differ");
     }
-    std::ifstream in(dir + "/results.jsonl");
-    for (std::string l; std::getline(in, l);)
-      if (!l.empty()) lines.push_back(l);
-    const std::vector<TrialRecord> recs = read_results(dir + "/results.jsonl");
-    all.insert(all.end(), recs.begin(), recs.end());
+    const std::vector<TrialRecord> records = read_results(dir + "/results.jsonl");
+    all.insert(all.end(), records.begin(), records.end());
   }
-  if (static_cast<int>(shards_seen.size()) != shard_count)
-    throw InputError("merge: " + std::to_string(shards_seen.size()) + " of " + std::to_string(shard_count) +
-                     " shards given");
-  const int throws = base["throws"].get<int>();
-  const auto planners = base["planners"].get<std::vector<std::string>>();
+  if (static_cast<int>(shards_seen.size()) != base->campaign.shard_count)
+    throw InputError("merge: " + std::to_string(shards_seen.size()) + " of " +
+                     std::to_string(base->campaign.shard_count) + " shards given");
   std::map<std::pair<int, std::string>, int> seen;
   for (const TrialRecord& r : all) ++seen[{r.index, r.planner}];
-  for (int i = 0; i < throws; ++i)
-    for (const std::string& p : planners) {
+  for (int i = 0; i < base->campaign.throws; ++i)
+    for (const std::string& p : base->campaign.planners) {
       const int n = seen[{i, p}];
       if (n != 1)
         throw InputError("merge: trial " + std::to_string(i) + " of planner " + p + " is present " + std::to_string(n) +
                          " times (expected exactly once; resume the shard that holds it)");
     }
-  std::error_code ec;
-  fs::create_directories(out_dir, ec);
-  if (ec) throw InputError(out_dir + ": cannot create the output directory: " + ec.message());
-  if (fs::exists(fs::path(out_dir) / "results.jsonl")) throw InputError(out_dir + "/results.jsonl exists: merge into a new directory");
-  // Sorted by (index, planner), the order an unsharded single-worker run would not guarantee either.
-  std::sort(lines.begin(), lines.end(), [](const std::string& a, const std::string& b) {
-    const json ja = json::parse(a), jb = json::parse(b);
-    return std::make_pair(ja["index"].get<int>(), ja["planner"].get<std::string>()) <
-           std::make_pair(jb["index"].get<int>(), jb["planner"].get<std::string>());
-  });
-  {
-    std::ofstream out(fs::path(out_dir) / "results.jsonl");
-    for (const std::string& l : lines) out << l << "\n";
-    base["shard"] = "0/1";
-    std::ofstream(fs::path(out_dir) / "manifest.json") << base.dump(2) << "\n";
-    if (!out.flush()) throw InputError(out_dir + "/results.jsonl: write failed");
-  }
-  const CampaignSummary summary = summarize_results(all, planners);
+  Scenario merged = *base;
+  merged.campaign.shard_index = 0;
+  merged.campaign.shard_count = 1;
+  write_campaign(out_dir, merged, all);
+  const CampaignSummary summary = summarize_results(all, merged.campaign.planners);
   write_campaign_summary(summary, out_dir);
   return summary;
 }
@@ -492,7 +373,7 @@ void print_campaign_summary(const CampaignSummary& s, std::ostream& out) {
   if (s.planners.size() >= 2)
     out << "paired on the same throws: both caught " << s.both << ", only " << s.planners[0].planner << " "
         << s.only_first << ", only " << s.planners[1].planner << " " << s.only_second << "\n";
-  out << "paper, Table III (real robot, 75 throws each): DS(0.05,0.05,0.05) 76.00 % / 6.08 ms; SQP 69.33 % / 6.57 ms\n";
+  out << kPaperTableIII << "\n";
 }
 
 }  // namespace catchsim

@@ -1,20 +1,17 @@
 #include "catchsim/record/recorder.hpp"
 
-#include <nlohmann/json.hpp>
-
 #include <charconv>
+#include <cmath>
 #include <filesystem>
 #include <mutex>
-#include <cmath>
 #include <string_view>
 
 #include "catchsim/planners/planner.hpp"
+#include "catchsim/record/messages.hpp"
 #include "catchsim/robot/kinematics.hpp"
 
 namespace catchsim {
 namespace {
-
-using nlohmann::json;
 
 /// JSON text built directly: the per-step channels are written hundreds of times per trial, and
 /// building nlohmann trees for them cost more than the trial's planning. Exact numbers are the
@@ -424,19 +421,7 @@ void ReplayRecorder::step(long step, const StepRecord& s, const World& world) {
 }
 
 void ReplayRecorder::finish(const TrialResult& r) {
-  writer_.json(replay::Topic::Outcome, r.end_time,
-               json{{"outcome", to_string(r.outcome)},
-                    {"catch_time", r.catch_time},
-                    {"closest_distance", r.closest_distance},
-                    {"closest_time", r.closest_time},
-                    {"end_time", r.end_time},
-                    {"plans", r.plans},
-                    {"plan_failures", r.plan_failures},
-                    {"cost", r.cost},
-                    {"max_tracking_error", r.max_tracking_error},
-                    {"mean_plan_ms", r.mean_plan_ms},
-                    {"max_plan_ms", r.max_plan_ms}}
-                   .dump());
+  writer_.json(replay::Topic::Outcome, r.end_time, fields::to_json(OutcomeMessage::of(r)));
   writer_.close();
 }
 

@@ -1,9 +1,5 @@
 #include "catchsim/record/replay_tools.hpp"
 
-#include <nlohmann/json.hpp>
-
-#include "catchsim/record/json_fields.hpp"
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,12 +8,10 @@
 #include <ostream>
 
 #include "catchsim/experiments/throws.hpp"
+#include "catchsim/record/messages.hpp"
 
 namespace catchsim {
 namespace {
-
-using nlohmann::json;
-namespace jf = json_fields;
 
 /// Collects what verification compares, sampled exactly as the recorder samples.
 class StateCollector : public TrialObserver {
@@ -35,11 +29,6 @@ std::string full(double v) {
 }
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
-
-json outcome_of(const replay::Replay& r) {
-  if (r.of(replay::Topic::Outcome).empty()) return nullptr;
-  return json::parse(r.of(replay::Topic::Outcome)[0].second, nullptr, false);
-}
 
 /// The first difference between two state streams, bitwise or within a tolerance.
 std::optional<Divergence> compare_states(const std::vector<replay::State>& a, const std::vector<replay::State>& b,
@@ -81,17 +70,17 @@ VerifyReport verify_replay(const replay::Replay& r, const std::string& mesh_dir,
   const TrialResult result = run_trial(in.model, in.description, in.config, in.ball_throw, &now);
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   rep.outcome = to_string(result.outcome);
-  const json recorded = outcome_of(r);
-  rep.recorded_outcome = jf::string(recorded, "outcome", "");
+  const std::optional<OutcomeMessage> recorded = recorded_outcome(r);
+  if (recorded) rep.recorded_outcome = recorded->outcome;
   rep.divergence = compare_states(r.states, now.states, rep.bitwise, rep.tolerance, rep.samples_compared, !r.complete);
-  if (!rep.divergence && recorded.is_object()) {
-    if (rep.recorded_outcome != rep.outcome) {
-      rep.divergence = Divergence{result.end_time, "/catchsim/outcome", "outcome", rep.recorded_outcome, rep.outcome};
-    } else if (jf::integer(recorded, "plans", -1) != result.plans) {
-      rep.divergence = Divergence{result.end_time, "/catchsim/outcome", "plans",
-                                  std::to_string(jf::integer(recorded, "plans", -1)), std::to_string(result.plans)};
+  if (!rep.divergence && recorded) {
+    if (recorded->outcome != rep.outcome) {
+      rep.divergence = Divergence{result.end_time, "/catchsim/outcome", "outcome", recorded->outcome, rep.outcome};
+    } else if (recorded->plans != result.plans) {
+      rep.divergence = Divergence{result.end_time, "/catchsim/outcome", "plans", std::to_string(recorded->plans),
+                                  std::to_string(result.plans)};
     } else {
-      const double ct = jf::number(recorded, "catch_time", -1.0);
+      const double ct = recorded->catch_time;
       if (rep.bitwise ? !same_bits(ct, result.catch_time) : std::abs(ct - result.catch_time) > rep.tolerance)
         rep.divergence = Divergence{result.end_time, "/catchsim/outcome", "catch_time", full(ct), full(result.catch_time)};
     }
@@ -127,44 +116,38 @@ void print_verify_report(const replay::Replay& r, const VerifyReport& rep, std::
 }
 
 void print_replay_info(const replay::Replay& r, std::ostream& out) {
-  const json config = json::parse(r.header.config_json, nullptr, false);
-  const json t = json::parse(r.header.throw_json, nullptr, false);
+  const TrialConfig config = trial_config_from_json(r.header.config_json, r.path + ": catchsim.header config");
+  const Throw t = throw_from_json(r.header.throw_json, r.path + ": catchsim.header throw");
   out << "replay " << r.path << (r.complete ? "" : " (salvaged: " + r.salvage_note + ")") << "\n";
   out << "  recorded by catchsim " << r.header.catchsim_version << "; " << r.header.fingerprint << "\n";
-  out << "  planner " << r.header.planner << ", seed " << r.header.seed << ", index " << r.header.index;
-  if (config.is_object())
-    out << ", estimator " << jf::string(jf::object(config, "estimator"), "model", "?") << ", noise "
-        << jf::number(jf::object(config, "mocap"), "noise_sigma", 0.0) << " m, drag "
-        << (jf::boolean(jf::object(jf::object(config, "world"), "ball"), "drag", false) ? "on" : "off")
-        << ", plan latency " << jf::number(config, "plan_latency", 0.0) << " s";
-  out << "\n";
-  if (const json* p = jf::field(t, "p"), *v = jf::field(t, "v"); p != nullptr && v != nullptr)
-    out << "  throw: p = " << p->dump() << " m, v = " << v->dump() << " m/s\n";
+  out << "  planner " << r.header.planner << ", seed " << r.header.seed << ", index " << r.header.index
+      << ", estimator " << to_string(config.estimator.model) << ", noise " << format_value(config.mocap.noise_sigma)
+      << " m, drag " << (config.world.ball.drag ? "on" : "off") << ", plan latency "
+      << format_value(config.plan_latency) << " s\n";
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "  throw: p = (%.3f, %.3f, %.3f) m, v = (%.3f, %.3f, %.3f) m/s\n", t.p.x(), t.p.y(),
+                t.p.z(), t.v.x(), t.v.y(), t.v.z());
+  out << buf;
   int accepted = 0;
   double compute = 0.0, t_f = -1.0;
-  for (const auto& [time, payload] : r.of(replay::Topic::Plan)) {
-    const json p = json::parse(payload, nullptr, false);
-    if (!p.is_object()) continue;
-    compute += jf::number(p, "compute_ms", 0.0);
-    if (jf::boolean(p, "accepted", false)) {
+  const auto plans = read_messages<PlanMessage>(r, replay::Topic::Plan);
+  for (const auto& [time, p] : plans) {
+    compute += p.compute_ms;
+    if (p.accepted) {
       ++accepted;
-      t_f = time + jf::number(p, "t_f", 0.0);
+      t_f = time + p.t_f;
     }
   }
-  const std::size_t calls = r.of(replay::Topic::Plan).size();
-  char buf[200];
   std::snprintf(buf, sizeof buf, "  plans: %zu planner calls, %d accepted; last planned catch at %.3f s; compute %.3f ms in all\n",
-                calls, accepted, t_f, compute);
+                plans.size(), accepted, t_f, compute);
   out << buf;
   std::snprintf(buf, sizeof buf, "  recorded: %zu state samples over %.3f s, %zu observations, %zu estimates\n",
                 r.states.size(), r.states.empty() ? 0.0 : r.states.back()[0], r.of(replay::Topic::Observation).size(),
                 r.of(replay::Topic::Estimate).size());
   out << buf;
-  const json o = outcome_of(r);
-  if (o.is_object()) {
+  if (const std::optional<OutcomeMessage> o = recorded_outcome(r)) {
     std::snprintf(buf, sizeof buf, "  outcome: %s; closest approach %.1f mm at %.3f s; trial ended at %.3f s\n",
-                  jf::string(o, "outcome", "?").c_str(), 1e3 * jf::number(o, "closest_distance", -1.0),
-                  jf::number(o, "closest_time", -1.0), jf::number(o, "end_time", -1.0));
+                  o->outcome.c_str(), 1e3 * o->closest_distance, o->closest_time, o->end_time);
     out << buf;
   } else {
     out << "  outcome: not recorded (the file was cut short)\n";
@@ -174,33 +157,27 @@ void print_replay_info(const replay::Replay& r, std::ostream& out) {
 bool diff_replays(const replay::Replay& a, const replay::Replay& b, std::ostream& out) {
   bool same = true;
   out << "diff " << a.path << " " << b.path << "\n";
-  const json ca = json::parse(a.header.config_json, nullptr, false), cb = json::parse(b.header.config_json, nullptr, false);
-  const json patch = json::diff(ca, cb);
-  for (const json& op : patch) {
+  const TrialConfig ca = trial_config_from_json(a.header.config_json, a.path + ": catchsim.header config");
+  const TrialConfig cb = trial_config_from_json(b.header.config_json, b.path + ": catchsim.header config");
+  for (const fields::Difference& d : fields::differences(fields::flatten(fields::of(ca)), fields::flatten(fields::of(cb)))) {
     same = false;
-    const std::string path = jf::string(op, "path", "");
-    json va = nullptr;
-    try {
-      va = ca.at(json::json_pointer(path));
-    } catch (const json::exception&) {
-      // added in b: nothing in a
-    }
-    out << "  config " << path << ": " << va.dump() << " -> " << op.value("value", json(nullptr)).dump() << "\n";
+    out << "  config " << d.path << ": " << d.a << " -> " << d.b << "\n";
   }
-  if (a.header.throw_json != b.header.throw_json) {
+  const Throw ta = throw_from_json(a.header.throw_json, a.path + ": catchsim.header throw");
+  const Throw tb = throw_from_json(b.header.throw_json, b.path + ": catchsim.header throw");
+  for (const fields::Difference& d : fields::differences(fields::flatten(fields::of(ta)), fields::flatten(fields::of(tb)))) {
     same = false;
-    out << "  throw: " << a.header.throw_json << " -> " << b.header.throw_json << "\n";
+    out << "  throw " << d.path << ": " << d.a << " -> " << d.b << "\n";
   }
   if (a.header.fingerprint != b.header.fingerprint)
     out << "  build: " << a.header.fingerprint << " -> " << b.header.fingerprint << "\n";
-  const json oa = outcome_of(a), ob = outcome_of(b);
-  for (const char* key : {"outcome", "plans", "catch_time", "closest_distance", "end_time"}) {
-    const json x = oa.is_object() ? oa.value(key, json(nullptr)) : json(nullptr);
-    const json y = ob.is_object() ? ob.value(key, json(nullptr)) : json(nullptr);
-    if (x != y) {
-      same = false;
-      out << "  outcome " << key << ": " << x.dump() << " -> " << y.dump() << "\n";
-    }
+  const std::optional<OutcomeMessage> oa = recorded_outcome(a), ob = recorded_outcome(b);
+  const fields::Flat fa = oa ? fields::flatten(fields::of(*oa)) : fields::Flat{};
+  const fields::Flat fb = ob ? fields::flatten(fields::of(*ob)) : fields::Flat{};
+  for (const fields::Difference& d : fields::differences(fa, fb)) {
+    if (d.path == "mean_plan_ms" || d.path == "max_plan_ms") continue;  // measured, not simulated
+    same = false;
+    out << "  outcome " << d.path << ": " << d.a << " -> " << d.b << "\n";
   }
   std::size_t compared = 0;
   const auto d = compare_states(a.states, b.states, true, 0.0, compared, false);
@@ -217,51 +194,63 @@ bool diff_replays(const replay::Replay& a, const replay::Replay& b, std::ostream
   return same;
 }
 
-std::vector<GoldenCase> load_golden_cases(const std::string& path, const RobotModel& model,
-                                          const std::string& assets_dir) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open the golden cases");
-  const json root = json::parse(in, nullptr, false);
-  if (root.is_discarded() || !root.is_array()) throw InputError(path + ": must be a JSON array of cases");
-  std::vector<GoldenCase> cases;
-  for (std::size_t i = 0; i < root.size(); ++i) {
-    const json& c = root[i];
-    const std::string where = path + ": case " + std::to_string(i);
-    if (!c.is_object() || !c.contains("name") || !c["name"].is_string() || !c.contains("why") || !c["why"].is_string())
-      throw InputError(where + ": needs \"name\" and \"why\"");
-    GoldenCase g;
-    g.name = c["name"].get<std::string>();
-    g.why = c["why"].get<std::string>();
-    if (c.contains("config") && !c["config"].is_object()) throw InputError(where + ": \"config\" must be an object");
-    g.config_patch = jf::object(c, "config").dump();
-    if (c.contains("throw")) {
-      g.ball_throw = throw_from_json(c["throw"].dump(), where);
-    } else if (c.contains("distribution")) {
-      if (!c["distribution"].is_string()) throw InputError(where + ": \"distribution\" must be a string");
-      const ThrowDistribution d = find_throw_distribution(assets_dir, c["distribution"].get<std::string>(), model);
-      const json patch = json::parse(g.config_patch);
-      g.ball_throw = resolve_throw(d, static_cast<std::uint64_t>(jf::integer(patch, "seed", 1)),
-                                   static_cast<std::uint64_t>(jf::integer(patch, "index", 0)))
-                         .release;
-    } else {
-      g.ball_throw = nominal_throw(model);
-    }
-    cases.push_back(g);
-  }
-  return cases;
+void GoldenCase::fields(fields::Archive& a) {
+  a.text("name", name);
+  a.text("why", why);
+  a.text("distribution", distribution, fields::Need::Optional);
+  a.nested("throw", [&](fields::Archive& t) { ball_throw.fields(t); }, fields::Need::Optional, &has_throw);
+  a.patch("config", [&](fields::Archive& c) { config.fields(c); });
 }
 
-void update_golden(const std::vector<GoldenCase>& cases, const TrialConfig& defaults, const RobotModel& model,
-                   const RobotDescription& description, const std::string& dir, std::ostream& out) {
+namespace {
+
+/// replays/golden/cases.json: {"cases": [...]}, each case's configuration over the defaults.
+struct GoldenCaseFile {
+  TrialConfig defaults;
+  std::vector<GoldenCase> cases;
+  void fields(fields::Archive& a) {
+    std::size_t n = cases.size();
+    a.sequence("cases", n, 1, 1000, [&](std::size_t i, fields::Archive& c) {
+      if (cases.size() <= i) cases.resize(i + 1, GoldenCase{{}, {}, defaults, false, {}, {}});
+      cases[i].fields(c);
+    });
+    cases.resize(n);
+  }
+};
+
+}  // namespace
+
+std::vector<GoldenCase> load_golden_cases(const std::string& path, const TrialConfig& defaults, const RobotModel& model,
+                                          const std::string& assets_dir) {
+  GoldenCaseFile file{defaults, {}};
+  fields::from_json(fields::read_file(path, "golden cases"), path, file);
+  for (std::size_t i = 0; i < file.cases.size(); ++i) {
+    GoldenCase& g = file.cases[i];
+    const std::string where = path + ": cases[" + std::to_string(i) + "] (" + g.name + ")";
+    try {
+      g.config.validate();
+    } catch (const InputError& e) {
+      throw InputError(where + ": " + e.what());
+    }
+    if (g.has_throw && !g.distribution.empty()) throw InputError(where + ": give a throw or a distribution, not both");
+    if (!g.distribution.empty())
+      g.ball_throw = resolve_throw(find_throw_distribution(assets_dir, g.distribution, model), g.config.seed,
+                                   g.config.index)
+                         .release;
+    else if (!g.has_throw)
+      g.ball_throw = nominal_throw(model);
+  }
+  return file.cases;
+}
+
+void update_golden(const std::vector<GoldenCase>& cases, const RobotModel& model, const RobotDescription& description,
+                   const std::string& dir, std::ostream& out) {
   for (const GoldenCase& g : cases) {
-    json config = json::parse(trial_config_json(defaults));
-    config.merge_patch(json::parse(g.config_patch));
-    const TrialConfig c = trial_config_from_json(config.dump(), "golden case " + g.name);
     const std::string path = dir + "/" + g.name + ".mcap";
     TrialResult r;
     {
-      ReplayRecorder recorder(path, model, description, c, g.ball_throw);
-      r = run_trial(model, description, c, g.ball_throw, &recorder);
+      ReplayRecorder recorder(path, model, description, g.config, g.ball_throw);
+      r = run_trial(model, description, g.config, g.ball_throw, &recorder);
     }
     char buf[200];
     std::snprintf(buf, sizeof buf, "  %-22s %-12s %s\n", g.name.c_str(), to_string(r.outcome), g.why.c_str());

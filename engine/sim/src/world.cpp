@@ -285,9 +285,7 @@ void World::Impl::add_floor() {
 World::World(const RobotDescription& d, const RobotModel& model, const WorldParams& params)
     : impl_(std::make_unique<Impl>()) {
   Impl& w = *impl_;
-  params.ball.validate();
-  if (!std::isfinite(params.dt) || !(params.dt > 0.0))
-    throw InputError("world: dt must be finite and > 0, got " + format_value(params.dt));
+  params.validate();
   w.params = params;
   w.world.setGravity(btVector3(0, 0, -kGravity));
   w.world.getDispatchInfo().m_deterministicOverlappingPairs = true;

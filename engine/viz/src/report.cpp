@@ -1,9 +1,5 @@
 #include "catchsim/viz/report.hpp"
 
-#include <nlohmann/json.hpp>
-
-#include "catchsim/record/json_fields.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -21,8 +17,6 @@ namespace catchsim {
 namespace {
 
 namespace fs = std::filesystem;
-using nlohmann::json;
-namespace jf = json_fields;
 
 constexpr double kRadToDeg = 180.0 / kPi;
 
@@ -49,39 +43,11 @@ std::string fmt(const char* f, double v) {
   return buf;
 }
 
-/// One results.jsonl line with the throw it was run on.
-struct Row {
-  int index = 0;
-  std::string planner, outcome;
-  double mean_plan_ms = 0.0;
-  Eigen::Vector3d p = Eigen::Vector3d::Zero(), v = Eigen::Vector3d::Zero();
-  double flight_time = 0.0;
-};
-
-std::vector<Row> read_rows(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open (not a campaign directory?)");
-  std::vector<Row> rows;
-  std::string line;
-  while (std::getline(in, line)) {
-    const json j = json::parse(line, nullptr, false);
-    if (!j.is_object() || !j.contains("throw")) continue;  // a torn last line
-    Row r;
-    r.index = static_cast<int>(jf::integer(j, "index", -1));
-    r.planner = jf::string(j, "planner", "");
-    r.outcome = jf::string(j, "outcome", "");
-    r.mean_plan_ms = jf::number(j, "mean_plan_ms", 0.0);
-    const json& t = jf::object(j, "throw");
-    for (int i = 0; i < 3; ++i) {
-      r.p[i] = jf::element(t, "p", static_cast<std::size_t>(i), std::nan(""));
-      r.v[i] = jf::element(t, "v", static_cast<std::size_t>(i), std::nan(""));
-    }
-    r.flight_time = jf::number(t, "flight_time", 1.0);
-    if (r.index < 0 || r.planner.empty() || !r.p.allFinite() || !r.v.allFinite())
-      throw InputError(path + ": line " + std::to_string(rows.size() + 1) + " is not a trial record: " + line);
-    rows.push_back(r);
-  }
-  return rows;
+/// The command that reruns one trial of the campaign exactly: its manifest holds every setting.
+std::string rerun_command(const std::string& dir, const TrialRecord& r) {
+  const CampaignPlanner p = parse_campaign_planner(r.planner);
+  return "catchsim run --config " + (fs::path(dir) / "manifest.json").string() + " --index " + std::to_string(r.index) +
+         " --planner '" + p.spec + "'" + (p.oracle ? " --oracle" : "");
 }
 
 Rgb outcome_color(const std::string& outcome) {
@@ -135,20 +101,15 @@ Image joint_tracking_plot(const replay::Replay& r, int panel_width, int panel_he
                        ", index " + std::to_string(r.header.index) + ")");
 }
 
-ReportSummary write_campaign_report(const std::string& dir, const std::string& assets_dir) {
+ReportSummary write_campaign_report(const std::string& dir, const std::string& out_path, const std::string& assets_dir) {
   ReportSummary out;
-  out.path = (fs::path(dir) / "report.html").string();
-  std::ifstream mf(fs::path(dir) / "manifest.json");
-  const json manifest = json::parse(mf, nullptr, false);
-  if (manifest.is_discarded() || !manifest.contains("planners"))
-    throw InputError((fs::path(dir) / "manifest.json").string() + ": missing or unreadable (not a campaign directory?)");
-  std::vector<std::string> planners;
-  for (const json& p : manifest["planners"])
-    if (p.is_string()) planners.push_back(p.get<std::string>());
+  out.path = out_path.empty() ? (fs::path(dir) / "report.html").string() : out_path;
+  const Scenario manifest = read_manifest(dir);
+  const std::vector<std::string>& planners = manifest.campaign.planners;
   if (planners.empty()) throw InputError((fs::path(dir) / "manifest.json").string() + ": no planners");
-  const std::vector<Row> rows = read_rows((fs::path(dir) / "results.jsonl").string());
+  const std::vector<TrialRecord> rows = read_results((fs::path(dir) / "results.jsonl").string());
   if (rows.empty()) throw InputError((fs::path(dir) / "results.jsonl").string() + ": no trials yet");
-  const CampaignSummary summary = summarize_results(read_results((fs::path(dir) / "results.jsonl").string()), planners);
+  const CampaignSummary summary = summarize_results(rows, planners);
 
   std::string html;
   auto add = [&](const std::string& s) { html += s; };
@@ -162,11 +123,10 @@ ReportSummary write_campaign_report(const std::string& dir, const std::string& a
       "th{background:#eef}td:first-child,th:first-child{text-align:left}figure{display:inline-block;margin:6px}"
       "figcaption{font-size:12px;color:#555}img{border:1px solid #ddd}</style></head><body>\n");
   add("<h1>catchsim campaign report</h1>\n<p>" + html_escape(dir) + ": distribution <b>" +
-      html_escape(jf::string(manifest, "distribution", "?")) + "</b>, " + std::to_string(summary.throws) +
-      " throws, seed " + std::to_string(jf::integer(manifest, "seed", 0)) + ", drag " +
-      (jf::boolean(manifest, "drag", false) ? "on" : "off") + ", estimator " +
-      html_escape(jf::string(manifest, "estimator", "parabola")) + ", mocap noise " +
-      fmt("%.4g", jf::number(jf::object(manifest, "mocap"), "noise_sigma", 0.0)) + " m.</p>\n");
+      html_escape(manifest.campaign.distribution) + "</b>, " + std::to_string(summary.throws) + " throws, seed " +
+      std::to_string(manifest.campaign.seed) + ", drag " + (manifest.trial.world.ball.drag ? "on" : "off") +
+      ", estimator " + to_string(manifest.trial.estimator.model) + ", mocap noise " +
+      fmt("%.4g", manifest.trial.mocap.noise_sigma) + " m.</p>\n");
 
   // Summary table, with the paper's Table III beside it.
   add("<h2>Summary</h2>\n<table><tr><th>planner</th><th>trials</th><th>caught</th><th>95 % interval</th>"
@@ -185,13 +145,12 @@ ReportSummary write_campaign_report(const std::string& dir, const std::string& a
     add("<p>Paired on the same throws: both caught " + std::to_string(summary.both) + ", only " +
         html_escape(summary.planners[0].planner) + " " + std::to_string(summary.only_first) + ", only " +
         html_escape(summary.planners[1].planner) + " " + std::to_string(summary.only_second) + ".</p>\n");
-  add("<p>The paper's Table III (real robot, 75 throws each): DS(0.05,0.05,0.05) 76.00 % / 6.08 ms; SQP 69.33 % / "
-      "6.57 ms.</p>\n");
+  add("<p>" + html_escape(kPaperTableIII) + ".</p>\n");
 
   // The throws in 3D, coloured by the first planner's outcome.
   add("<h2>The throws (Fig. 5)</h2>\n");
   std::map<int, std::string> first_outcome;
-  for (const Row& r : rows)
+  for (const TrialRecord& r : rows)
     if (r.planner == planners.front()) first_outcome[r.index] = r.outcome;
   try {
     const RobotModel model = load_robot_model(assets_dir + "/robot/ur10_ridgeback.json");
@@ -206,15 +165,15 @@ ReportSummary write_campaign_report(const std::string& dir, const std::string& a
     scene.lines.clear();
     std::vector<Eigen::Vector3d> frame_points;
     int drawn = 0;
-    for (const Row& r : rows) {
+    for (const TrialRecord& r : rows) {
       if (r.planner != planners.front() || drawn >= 400) continue;
       ++drawn;
-      const BallParabola b = BallParabola::ballistic(r.p, r.v);
+      const BallParabola b = BallParabola::ballistic(r.release.p, r.release.v);
       RenderLine line{{}, 0.006, outcome_color(r.outcome), false};
       for (int k = 0; k <= 24; ++k) line.points.push_back(b.position(r.flight_time * k / 24.0));
       frame_points.insert(frame_points.end(), line.points.begin(), line.points.end());
       scene.lines.push_back(line);
-      scene.spheres.push_back({r.p, 0.03, {90, 90, 200}});
+      scene.spheres.push_back({r.release.p, 0.03, {90, 90, 200}});
     }
     for (const RenderMesh& m : scene.meshes) frame_points.push_back(m.pose.translation());
     frame_points.emplace_back(0, 0, 0);
@@ -232,17 +191,17 @@ ReportSummary write_campaign_report(const std::string& dir, const std::string& a
   // Success rate against release speed, per planner.
   add("<h2>Success rate against throw speed</h2>\n");
   double vmin = 1e9, vmax = -1e9;
-  for (const Row& r : rows) {
-    vmin = std::min(vmin, r.v.norm());
-    vmax = std::max(vmax, r.v.norm());
+  for (const TrialRecord& r : rows) {
+    vmin = std::min(vmin, r.release.v.norm());
+    vmax = std::max(vmax, r.release.v.norm());
   }
   constexpr int kBins = 6;
   const double width = std::max((vmax - vmin) / kBins, 1e-6);
   for (const std::string& planner : planners) {
     std::vector<int> caught(kBins, 0), total(kBins, 0);
-    for (const Row& r : rows) {
+    for (const TrialRecord& r : rows) {
       if (r.planner != planner) continue;
-      const int bin = std::clamp(static_cast<int>((r.v.norm() - vmin) / width), 0, kBins - 1);
+      const int bin = std::clamp(static_cast<int>((r.release.v.norm() - vmin) / width), 0, kBins - 1);
       ++total[static_cast<std::size_t>(bin)];
       caught[static_cast<std::size_t>(bin)] += r.outcome == "caught";
     }
@@ -268,9 +227,9 @@ ReportSummary write_campaign_report(const std::string& dir, const std::string& a
   for (const std::string& planner : planners) {
     Series ok{"caught", {}, {}, outcome_color("caught"), Series::Style::Points, 1.5};
     Series bad{"not caught", {}, {}, outcome_color("missed"), Series::Style::Points, 2.0};
-    for (const Row& r : rows) {
+    for (const TrialRecord& r : rows) {
       if (r.planner != planner) continue;
-      const BallParabola b = BallParabola::ballistic(r.p, r.v);
+      const BallParabola b = BallParabola::ballistic(r.release.p, r.release.v);
       const Eigen::Vector3d aim = b.position(r.flight_time);
       Series& s = r.outcome == "caught" ? ok : bad;
       s.x.push_back(aim.x());
@@ -290,7 +249,7 @@ ReportSummary write_campaign_report(const std::string& dir, const std::string& a
   std::vector<std::pair<std::string, std::vector<double>>> groups;
   for (const std::string& planner : planners) {
     std::vector<double> ms;
-    for (const Row& r : rows)
+    for (const TrialRecord& r : rows)
       if (r.planner == planner && r.mean_plan_ms > 0.0) ms.push_back(r.mean_plan_ms);
     groups.push_back({planner, ms});
   }
@@ -300,7 +259,7 @@ ReportSummary write_campaign_report(const std::string& dir, const std::string& a
   // The failures, as the campaign drew them.
   add("<h2>Failures</h2>\n");
   int failures = 0;
-  for (const Row& r : rows) {
+  for (const TrialRecord& r : rows) {
     if (r.outcome == "caught") continue;
     ++failures;
     const std::string png = thumbnail_path(dir, r.index, r.planner);
@@ -310,12 +269,7 @@ ReportSummary write_campaign_report(const std::string& dir, const std::string& a
     image(read_png(png), r.planner + " " + std::to_string(r.index));
     // How to look closer: the replay when the campaign kept one, else the command that reruns it.
     const std::string replay_file = replay_path(dir, r.index, r.planner);
-    const std::string rerun =
-        fs::exists(replay_file, ec)
-            ? "catchsim replay " + replay_file
-            : "catchsim run --distribution " + jf::string(manifest, "distribution", "?") + " --seed " +
-                  std::to_string(jf::integer(manifest, "seed", 0)) + " --index " + std::to_string(r.index) + " --planner " +
-                  (r.planner.rfind("oracle:", 0) == 0 ? r.planner.substr(7) : r.planner);
+    const std::string rerun = fs::exists(replay_file, ec) ? "catchsim replay " + replay_file : rerun_command(dir, r);
     add("<figcaption>#" + std::to_string(r.index) + " " + html_escape(r.planner) + ": " + html_escape(r.outcome) +
         " &mdash; <code>" + html_escape(rerun) + "</code></figcaption></figure>\n");
     ++out.failure_thumbnails;

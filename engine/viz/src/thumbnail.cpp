@@ -1,9 +1,5 @@
 #include "catchsim/viz/thumbnail.hpp"
 
-#include <nlohmann/json.hpp>
-
-#include "catchsim/record/json_fields.hpp"
-
 #include <algorithm>
 #include <atomic>
 #include <filesystem>
@@ -14,14 +10,12 @@
 #include <memory>
 #include <mutex>
 
+#include "catchsim/record/messages.hpp"
 #include "catchsim/robot/kinematics.hpp"
 #include "catchsim/viz/plot.hpp"
 
 namespace catchsim {
 namespace {
-
-using nlohmann::json;
-namespace jf = json_fields;
 
 /// Visual meshes are read once per process; campaigns render from several threads.
 std::shared_ptr<const Mesh> cached_mesh(const std::string& path) {
@@ -36,12 +30,6 @@ std::shared_ptr<const Mesh> cached_mesh(const std::string& path) {
 Rgb rgb_of(const Eigen::Vector4d& rgba) {
   auto c = [](double v) { return static_cast<std::uint8_t>(std::lround(255.0 * std::clamp(v, 0.0, 1.0))); };
   return {c(rgba[0]), c(rgba[1]), c(rgba[2])};
-}
-
-Eigen::Vector3d vec3(const json& a) {
-  if (!a.is_array() || a.size() != 3 || !a[0].is_number() || !a[1].is_number() || !a[2].is_number())
-    throw InputError("replay: expected 3 numbers, got " + a.dump());
-  return {a[0].get<double>(), a[1].get<double>(), a[2].get<double>()};
 }
 
 }  // namespace
@@ -67,34 +55,13 @@ TrialTrace trace_of(const replay::Replay& r, const TrialConfig& config) {
   TrialTrace tr;
   tr.ball_radius = config.world.ball.radius;
   tr.states = r.states;
-  for (const auto& [t, payload] : r.of(replay::Topic::Observation)) {
-    const json o = json::parse(payload, nullptr, false);
-    if (const json* p = jf::field(o, "p")) tr.observations.push_back({jf::number(o, "t_measured", t), vec3(*p)});
-  }
-  for (const auto& [t, payload] : r.of(replay::Topic::Estimate)) {
-    const json e = json::parse(payload, nullptr, false);
-    const json& fit = jf::object(e, "fit");
-    if (fit.empty()) continue;
-    BallParabola b;
-    b.a0 = vec3(fit.value("a0", json()));
-    b.a1 = vec3(fit.value("a1", json()));
-    b.a2 = vec3(fit.value("a2", json()));
-    tr.predictions.push_back({t, b});
-  }
-  for (const auto& [t, payload] : r.of(replay::Topic::Plan)) {
-    const json p = json::parse(payload, nullptr, false);
-    if (!jf::boolean(p, "accepted", false)) continue;
-    JointVector q_f;
-    for (int k = 0; k < kDof; ++k) {
-      q_f[k] = jf::element(p, "q_f", static_cast<std::size_t>(k), std::nan(""));
-      if (!std::isfinite(q_f[k])) throw InputError("replay: a plan's q_f is not 8 finite numbers: " + payload);
-    }
-    tr.accepted_plans.push_back({t, q_f});
-  }
-  if (!r.of(replay::Topic::Outcome).empty()) {
-    const json o = json::parse(r.of(replay::Topic::Outcome)[0].second, nullptr, false);
-    tr.closest_time = jf::number(o, "closest_time", -1.0);
-  }
+  for (const auto& [t, o] : read_messages<ObservationMessage>(r, replay::Topic::Observation))
+    tr.observations.push_back({o.t_measured, o.p});
+  for (const auto& [t, e] : read_messages<EstimateMessage>(r, replay::Topic::Estimate))
+    if (e.has_fit) tr.predictions.push_back({t, e.fit});
+  for (const auto& [t, p] : read_messages<PlanMessage>(r, replay::Topic::Plan))
+    if (p.accepted) tr.accepted_plans.push_back({t, p.q_f});
+  if (const std::optional<OutcomeMessage> o = recorded_outcome(r)) tr.closest_time = o->closest_time;
   return tr;
 }
 

@@ -18,18 +18,24 @@ struct DiscreteSearchParams {
   double range_x = 0.35;  ///< half-width of the base x window around the current base, m
   double range_y = 0.35;
   double t_cap = 1.0;     ///< cap on T_max (Eqn 10), s
-  double q6 = 1.5707963267948966;  ///< the fixed sixth joint, rad
+  double q6 = 1.5707963267948966;  ///< the fixed sixth joint, rad (q6_deg in a spec)
 
+  /// The spec's parameters: dx, dy, dt (also positional), range_x, range_y, t_cap, q6_deg.
+  void fields(fields::Archive& a);
   /// Throws InputError naming a step <= 0, a negative range, a cap <= 0 or an oversized grid.
   void validate() const;
+  /// The defaults for a robot: q6 is its q6_fixed.
+  static DiscreteSearchParams defaults(const RobotModel& model);
 };
 
 class DiscreteSearchPlanner final : public Planner {
  public:
   DiscreteSearchPlanner(const RobotModel& model, const DiscreteSearchParams& params);
   std::string name() const override;
-  PlanResult plan(const CatchProblem& problem) override;
   const DiscreteSearchParams& params() const { return params_; }
+
+ protected:
+  PlanResult solve(const CatchProblem& problem) override;
 
  private:
   struct BaseOffset {

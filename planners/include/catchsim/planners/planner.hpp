@@ -3,9 +3,11 @@
 /// "ds:dx=0.05,dt=0.01" or "sqp:max_evals=200".
 
 #include "catchsim/planners/catch_problem.hpp"
+#include "catchsim/robot/fields.hpp"
 
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace catchsim {
 
@@ -37,11 +39,17 @@ struct PlanResult {
 class Planner {
  public:
   virtual ~Planner() = default;
-  /// Canonical name with parameters, e.g. "DS(0.05,0.05,0.05)" or "SQP".
+  /// Canonical name with parameters, e.g. "DS(0.05,0.05,0.05)", "DS(0.05,0.05,0.05 range_x=0.7)"
+  /// or "SQP"; the parameters left at their defaults are left out.
   virtual std::string name() const = 0;
-  /// Plans from the problem's current state. Throws InputError for invalid problems.
-  /// Not const: planners keep scratch space so that a plan allocates nothing.
-  virtual PlanResult plan(const CatchProblem& problem) = 0;
+  /// Validates the problem (InputError when it is not finite or not within the robot's limits),
+  /// then plans from its current state with solve() and measures the time that took. Not const:
+  /// planners keep scratch space so that a plan allocates nothing.
+  PlanResult plan(const CatchProblem& problem);
+
+ protected:
+  /// Plans from a validated problem: the outcome is in the status, nothing is thrown.
+  virtual PlanResult solve(const CatchProblem& problem) = 0;
 };
 
 /// Builds a planner from its spec; throws InputError naming the unknown name or bad parameter.
@@ -49,5 +57,10 @@ std::unique_ptr<Planner> make_planner(const std::string& spec, const RobotModel&
 
 /// Help text listing the planner specs and their parameters with defaults.
 std::string planner_spec_help();
+
+/// `label(p1,p2,p3 key=value ...)`: the positional parameters, then every other one that differs
+/// from its default; `label` alone when there is nothing to show. For Planner::name().
+std::string planner_name(const std::string& label, const std::vector<std::string>& positional,
+                         const fields::FieldList& params, const fields::FieldList& defaults);
 
 }  // namespace catchsim

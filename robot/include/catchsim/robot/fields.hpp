@@ -47,7 +47,11 @@ inline Range closed(double lo, double hi) { return {lo, hi, false, false}; }
 inline Range above_up_to(double lo, double hi) { return {lo, hi, true, false}; }
 
 /// Whether a reader requires the field. In an overriding read (Mode::Overrides) none is required.
+/// An optional field given as JSON null is absent.
 enum class Need { Required, Optional };
+
+class Archive;
+using FieldList = std::function<void(Archive&)>;
 
 /// The visitor a field list is walked with. An empty key inside a list element means the element
 /// itself (a list of number pairs: `numbers("", xy, 2)`).
@@ -71,8 +75,11 @@ class Archive {
   virtual void texts(std::string_view key, std::vector<std::string>& v, Need need = Need::Required) = 0;
   /// A nested object. With `present`: a reader sets it to whether the object was there, a writer
   /// writes the object only when it is true, and the other archives visit it only then.
-  virtual void nested(std::string_view key, const std::function<void(Archive&)>& fields, Need need = Need::Required,
+  virtual void nested(std::string_view key, const FieldList& fields, Need need = Need::Required,
                       bool* present = nullptr) = 0;
+  /// A nested object read as a patch: every field in it is optional, whatever the mode (a partial
+  /// configuration inside a strict file). Writers, validators and flatteners treat it as nested().
+  virtual void patch(std::string_view key, const FieldList& fields) = 0;
   /// A list of between min_size and max_size elements; a reader sets `size` from the file before
   /// visiting element 0.
   virtual void sequence(std::string_view key, std::size_t& size, std::size_t min_size, std::size_t max_size,
@@ -121,8 +128,6 @@ class Archive {
   }
 };
 
-using FieldList = std::function<void(Archive&)>;
-
 /// How a reader treats fields the file leaves out.
 enum class Mode {
   Strict,     ///< every Required field must be present
@@ -144,7 +149,9 @@ Flat flatten(const FieldList& fields);
 struct Difference {
   std::string path, a, b;  ///< "(absent)" for a field only one side has
 };
-/// The first field whose value differs, in field-list order.
+/// Every field whose value differs, in field-list order; a field only one side has counts.
+std::vector<Difference> differences(const Flat& a, const Flat& b);
+/// The first of them.
 std::optional<Difference> first_difference(const Flat& a, const Flat& b);
 
 /// A file's bytes; InputError naming it when it cannot be read or exceeds max_bytes.

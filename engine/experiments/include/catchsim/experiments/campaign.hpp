@@ -4,6 +4,7 @@
 /// results do not depend on the number of workers or their order; one JSON line per trial is
 /// appended to DIR/results.jsonl as it finishes, and --resume continues an interrupted campaign.
 
+#include "catchsim/experiments/store.hpp"
 #include "catchsim/experiments/throws.hpp"
 #include "catchsim/sim/trial.hpp"
 
@@ -23,19 +24,25 @@ enum class ProgressStyle {
 };
 
 struct CampaignConfig {
-  std::string distribution = "fig5";
-  int throws = 300;
-  /// Planner specs; "oracle:SPEC" plans with SPEC from the true ball state (TrialConfig::oracle).
-  std::vector<std::string> planners = {"ds", "sqp"};
-  std::uint64_t seed = 1;
+  /// What decides the results, written to OUT/manifest.json: a --resume or merge must match it.
+  Scenario scenario;
+  // How it runs, which changes no result:
   int jobs = 0;  ///< 0 = all cores
   std::string out_dir = "campaign";
   bool resume = false;
-  int shard_index = 0;  ///< this run takes the trial indices i with i % shard_count == shard_index
-  int shard_count = 1;
-  TrialConfig trial;  ///< shared settings; planner, seed and index are set per trial
   ProgressStyle progress_style = ProgressStyle::Lines;
 };
+
+/// A campaign's planner entry: "oracle:SPEC" plans with SPEC from the true ball state.
+struct CampaignPlanner {
+  std::string spec;
+  bool oracle = false;
+};
+CampaignPlanner parse_campaign_planner(const std::string& entry);
+
+/// The paper's Table III, printed beside every campaign summary.
+inline constexpr const char* kPaperTableIII =
+    "paper, Table III (real robot, 75 throws each): DS(0.05,0.05,0.05) 76.00 % / 6.08 ms; SQP 69.33 % / 6.57 ms";
 
 /// One trial of a campaign, as its observers see it before it runs.
 struct CampaignTrial {
@@ -64,15 +71,6 @@ struct ProgressSnapshot {
 /// columns wide, the counts, and an erase-to-end-of-line, with no newline.
 std::string format_progress(const ProgressSnapshot& s, ProgressStyle style, int width = 24);
 
-/// One finished trial as stored in results.jsonl.
-struct TrialRecord {
-  int index = 0;
-  std::string planner;
-  std::string outcome;
-  double catch_time = -1, closest_distance = -1, mean_plan_ms = 0, max_plan_ms = 0, cost = -1;
-  int plans = 0;
-};
-
 /// OUT/thumbnails/INDEX-PLANNER.png.
 std::string thumbnail_path(const std::string& out_dir, int index, const std::string& planner);
 
@@ -100,9 +98,10 @@ CampaignSummary run_campaign(const RobotModel& model, const RobotDescription& de
                              const ThrowDistribution& distribution, const CampaignConfig& config,
                              std::ostream* progress, const std::vector<ObserverFactory>& observer_factories = {});
 
-/// Reads DIR/results.jsonl (a truncated last line is ignored) and summarises it.
+/// Summarises a campaign's records, its planners in the given order.
 CampaignSummary summarize_results(const std::vector<TrialRecord>& records, const std::vector<std::string>& planners);
-std::vector<TrialRecord> read_results(const std::string& path);
+/// DIR's summary, from its manifest and results (summarize, report).
+CampaignSummary summarize_campaign(const std::string& dir);
 void print_campaign_summary(const CampaignSummary& s, std::ostream& out);
 /// Writes DIR/summary.txt, summary.json and summary.csv.
 void write_campaign_summary(const CampaignSummary& s, const std::string& dir);

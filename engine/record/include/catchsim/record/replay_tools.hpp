@@ -57,17 +57,22 @@ void print_replay_info(const replay::Replay& r, std::ostream& out);
 /// Returns true when the two are the same trial with the same result.
 bool diff_replays(const replay::Replay& a, const replay::Replay& b, std::ostream& out);
 
-/// One golden case: a partial trial configuration (JSON merge patch over the defaults) and a
-/// throw, from replays/golden/cases.json.
+/// One golden case of replays/golden/cases.json: a name, why it is kept, the trial configuration
+/// (the defaults with the case's "config" patch applied), and its throw: given, drawn from a
+/// distribution with the configuration's seed and index, or else the nominal throw.
 struct GoldenCase {
   std::string name, why;
-  std::string config_patch;  ///< JSON object
+  TrialConfig config;
+  bool has_throw = false;
   Throw ball_throw;
+  std::string distribution;
+  void fields(fields::Archive& a);
 };
-std::vector<GoldenCase> load_golden_cases(const std::string& path, const RobotModel& model,
+/// Reads the cases over `defaults` and resolves their throws.
+std::vector<GoldenCase> load_golden_cases(const std::string& path, const TrialConfig& defaults, const RobotModel& model,
                                           const std::string& assets_dir);
 /// Records every case into dir/NAME.mcap and prints one line each.
-void update_golden(const std::vector<GoldenCase>& cases, const TrialConfig& defaults, const RobotModel& model,
-                   const RobotDescription& description, const std::string& dir, std::ostream& out);
+void update_golden(const std::vector<GoldenCase>& cases, const RobotModel& model, const RobotDescription& description,
+                   const std::string& dir, std::ostream& out);
 
 }  // namespace catchsim

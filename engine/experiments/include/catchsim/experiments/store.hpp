@@ -1,0 +1,120 @@
+#pragma once
+/// A campaign's directory, its one reader and one writer: OUT/manifest.json (the Scenario that
+/// decides every result), OUT/results.jsonl (one TrialRecord per line, appended as trials finish)
+/// and OUT/.lock (one campaign per directory). Campaigns, --resume, merge, summarize and the report
+/// all go through here.
+
+#include "catchsim/experiments/throws.hpp"
+#include "catchsim/robot/fields.hpp"
+#include "catchsim/sim/trial.hpp"
+
+#include <cstdio>
+#include <optional>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace catchsim {
+
+/// One input file: where it was read and what it held.
+struct InputFile {
+  std::string path;  ///< absolute
+  std::string hash;  ///< "fnv1a64:<16 hex digits>" of the contents; empty when not known
+  void fields(fields::Archive& a);
+};
+
+/// The files a scenario reads.
+struct InputFiles {
+  InputFile robot;         ///< the kinematic model (JSON)
+  InputFile urdf;          ///< the URDF; its hash covers the meshes it references too
+  InputFile links;         ///< links.json, for the cup's inside
+  InputFile ball;          ///< the ball description
+  InputFile distribution;  ///< the throw distribution
+  void fields(fields::Archive& a);
+};
+
+/// FNV-1a, 64 bits, of the bytes: "fnv1a64:0123456789abcdef".
+std::string content_hash(const std::string& bytes);
+/// The inputs at these paths with their hashes (the URDF's over it and every mesh of `description`).
+InputFiles hash_inputs(const std::string& robot, const std::string& urdf, const std::string& links,
+                       const std::string& ball, const std::string& distribution, const RobotDescription& description);
+/// Each file whose hash is known must still hold what it held: InputError naming the file otherwise.
+void check_inputs_unchanged(const InputFiles& recorded, const InputFiles& now, const std::string& where);
+
+/// What decides a campaign's results beside the trial configuration.
+struct CampaignSettings {
+  std::string distribution = "fig5";  ///< as given: a name under assets/throws/ or a file
+  int throws = 300;                   ///< trial indices 0..throws-1
+  /// Planner specs; "oracle:SPEC" plans with SPEC from the true ball state (TrialConfig::oracle).
+  std::vector<std::string> planners = {"ds", "sqp"};
+  std::uint64_t seed = 1;
+  int shard_index = 0;  ///< this run takes the trial indices i with i % shard_count == shard_index
+  int shard_count = 1;
+  void fields(fields::Archive& a);
+};
+
+/// A whole scenario: what `--config FILE` reads (any field may be left out) and what a campaign's
+/// manifest.json holds (every field), so a manifest is itself a valid --config.
+struct Scenario {
+  InputFiles inputs;
+  TrialConfig trial;  ///< the fields every trial shares; planner, seed and index come per trial
+  CampaignSettings campaign;
+  bool has_campaign = false;  ///< set by reading: the file had a "campaign" section
+  void fields(fields::Archive& a);
+};
+
+/// Reads a scenario file over `s` (Mode::Overrides: what the file leaves out keeps its value).
+void read_scenario(const std::string& path, Scenario& s);
+/// The first setting in which two campaigns differ, as "path: a there, b here"; file paths are not
+/// compared (their contents are, by hash), nor the throw count (a campaign may grow), nor, with
+/// `across_shards`, the shard.
+std::optional<fields::Difference> campaign_difference(const Scenario& a, const Scenario& b, bool across_shards);
+
+/// One finished trial, one line of results.jsonl.
+struct TrialRecord {
+  int index = 0;
+  std::string planner;  ///< as listed in the campaign
+  std::string outcome;
+  double catch_time = -1, closest_distance = -1, cost = -1;
+  int plans = 0;
+  Throw release;              ///< the resolved throw
+  double flight_time = 0.0;   ///< of the throw to its aim point, s
+  double mean_plan_ms = 0, max_plan_ms = 0;  ///< measured, never compared
+  void fields(fields::Archive& a);
+};
+
+/// Every record of a results file; a line cut short by a kill is ignored when it is the last one,
+/// anything else unreadable is an InputError naming the file and line. A missing file has none.
+std::vector<TrialRecord> read_results(const std::string& path);
+/// DIR/manifest.json; InputError naming the file when it is missing or not a manifest.
+Scenario read_manifest(const std::string& dir);
+
+/// An open campaign directory: created, locked against a second campaign, its manifest written or
+/// (on resume) checked, its results file ready for appending on a line boundary.
+class CampaignStore {
+ public:
+  /// InputError when the directory cannot be made or locked, when results exist without `resume`,
+  /// or when resuming a campaign run with other settings (naming the first one that differs).
+  CampaignStore(const std::string& dir, const Scenario& manifest, bool resume);
+  ~CampaignStore();
+  CampaignStore(const CampaignStore&) = delete;
+  CampaignStore& operator=(const CampaignStore&) = delete;
+
+  /// (index, planner) of every trial already recorded.
+  const std::set<std::pair<int, std::string>>& done() const { return done_; }
+  /// Appends one line and flushes it; false when the write failed (disk full, read-only).
+  bool append(const TrialRecord& record);
+  std::string results_path() const;
+
+ private:
+  std::string dir_;
+  int lock_fd_ = -1;
+  std::FILE* results_ = nullptr;
+  std::set<std::pair<int, std::string>> done_;
+};
+
+/// Writes a merged or new directory's manifest and results in one go (merge).
+void write_campaign(const std::string& dir, const Scenario& manifest, std::vector<TrialRecord> records);
+
+}  // namespace catchsim

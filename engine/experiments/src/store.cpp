@@ -1,0 +1,260 @@
+#include "catchsim/experiments/store.hpp"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <tuple>
+
+namespace catchsim {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kScenarioFormat = "catchsim-scenario-1";
+
+std::string absolute(const std::string& path) {
+  std::error_code ec;
+  const fs::path p = fs::absolute(path, ec);
+  return (ec ? fs::path(path) : p).lexically_normal().string();
+}
+
+InputFile input_file(const std::string& path, const std::string& what) {
+  return {absolute(path), content_hash(fields::read_file(path, what))};
+}
+
+/// Writes a file through a temporary beside it, so that a reader never sees half of it.
+void write_atomically(const fs::path& path, const std::string& text) {
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << text;
+    if (!out.flush()) throw InputError(tmp.string() + ": cannot write");
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) throw InputError(path.string() + ": cannot write: " + ec.message());
+}
+
+std::string manifest_text(const Scenario& s) { return fields::to_json(s, 2) + "\n"; }
+
+}  // namespace
+
+void InputFile::fields(fields::Archive& a) {
+  a.text("path", path);
+  a.text("hash", hash, fields::Need::Optional);
+}
+
+void InputFiles::fields(fields::Archive& a) {
+  a.object("robot", robot);
+  a.object("urdf", urdf);
+  a.object("links", links);
+  a.object("ball", ball);
+  a.object("distribution", distribution);
+}
+
+std::string content_hash(const std::string& bytes) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 0x100000001b3ull;
+  }
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "fnv1a64:%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+InputFiles hash_inputs(const std::string& robot, const std::string& urdf, const std::string& links,
+                       const std::string& ball, const std::string& distribution, const RobotDescription& description) {
+  InputFiles in;
+  in.robot = input_file(robot, "robot description");
+  std::string urdf_and_meshes = fields::read_file(urdf, "URDF");
+  for (const LinkDescription& link : description.links)
+    for (const std::vector<Shape>* shapes : {&link.visuals, &link.collisions})
+      for (const Shape& s : *shapes)
+        if (s.type == ShapeType::Mesh) urdf_and_meshes += fields::read_file(s.mesh_path, "mesh");
+  in.urdf = {absolute(urdf), content_hash(urdf_and_meshes)};
+  in.links = input_file(links, "links description");
+  in.ball = input_file(ball, "ball description");
+  in.distribution = input_file(distribution, "throw distribution");
+  return in;
+}
+
+void check_inputs_unchanged(const InputFiles& recorded, const InputFiles& now, const std::string& where) {
+  const std::pair<const char*, std::pair<const InputFile*, const InputFile*>> files[] = {
+      {"robot", {&recorded.robot, &now.robot}},
+      {"urdf", {&recorded.urdf, &now.urdf}},
+      {"links", {&recorded.links, &now.links}},
+      {"ball", {&recorded.ball, &now.ball}},
+      {"distribution", {&recorded.distribution, &now.distribution}}};
+  for (const auto& [name, pair] : files) {
+    const auto& [was, is] = pair;
+    if (!was->hash.empty() && was->hash != is->hash)
+      throw InputError(where + ": inputs." + name + ": " + is->path + " no longer holds what it held (hash " + was->hash +
+                       ", now " + is->hash + ")");
+  }
+}
+
+void CampaignSettings::fields(fields::Archive& a) {
+  a.text("distribution", distribution);
+  a.integer("throws", throws, 1, 100000000);
+  a.texts("planners", planners);
+  a.unsigned64("seed", seed);
+  a.integer("shard_index", shard_index, 0, 999999);
+  a.integer("shard_count", shard_count, 1, 1000000);
+}
+
+void Scenario::fields(fields::Archive& a) {
+  std::string format = kScenarioFormat;
+  a.text("format", format, fields::Need::Optional, {kScenarioFormat});
+  a.object("inputs", inputs);
+  a.nested("trial", [&](fields::Archive& t) { trial.shared_fields(t); });
+  a.nested("campaign", [&](fields::Archive& c) { campaign.fields(c); }, fields::Need::Required,
+           a.reading() ? &has_campaign : nullptr);
+}
+
+void read_scenario(const std::string& path, Scenario& s) {
+  fields::from_json(fields::read_file(path, "scenario", 1u << 20), path, s, fields::Mode::Overrides);
+}
+
+std::optional<fields::Difference> campaign_difference(const Scenario& a, const Scenario& b, bool across_shards) {
+  auto comparable = [&](const Scenario& s) {
+    fields::Flat out;
+    for (auto& [path, value] : fields::flatten(fields::of(s))) {
+      const bool is_path = path.size() > 5 && path.compare(path.size() - 5, 5, ".path") == 0;
+      const bool shard = path == "campaign.shard_index" || path == "campaign.shard_count";
+      if (is_path || path == "campaign.throws" || path == "campaign.distribution" || (across_shards && shard)) continue;
+      out.emplace_back(path, value);
+    }
+    return out;
+  };
+  return fields::first_difference(comparable(a), comparable(b));
+}
+
+void TrialRecord::fields(fields::Archive& a) {
+  a.integer("index", index, 0, 100000000);
+  a.text("planner", planner);
+  a.text("outcome", outcome);
+  a.number("catch_time", catch_time);
+  a.number("closest_distance", closest_distance);
+  a.number("cost", cost);
+  a.integer("plans", plans, 0, 1LL << 31);
+  a.nested("throw", [&](fields::Archive& t) {
+    release.fields(t);
+    t.number("flight_time", flight_time, fields::non_negative());
+  });
+  a.number("mean_plan_ms", mean_plan_ms, fields::non_negative());
+  a.number("max_plan_ms", max_plan_ms, fields::non_negative());
+}
+
+std::vector<TrialRecord> read_results(const std::string& path) {
+  std::vector<TrialRecord> out;
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return out;
+  const std::string text = fields::read_file(path, "results file", 1ull << 34);
+  std::size_t start = 0;
+  for (int line_no = 1; start < text.size(); ++line_no) {
+    const std::size_t end = text.find('\n', start);
+    const bool complete = end != std::string::npos;
+    const std::string line = text.substr(start, complete ? end - start : std::string::npos);
+    start = complete ? end + 1 : text.size();
+    if (line.empty()) continue;
+    TrialRecord r;
+    try {
+      fields::from_json(line, path + ":" + std::to_string(line_no), r);
+    } catch (const InputError&) {
+      if (!complete) break;  // a line cut short by a kill: the last one, without its newline
+      throw;
+    }
+    out.push_back(r);
+  }
+  return out;
+}
+
+Scenario read_manifest(const std::string& dir) {
+  const std::string path = (fs::path(dir) / "manifest.json").string();
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw InputError(path + ": missing (not a campaign directory?)");
+  Scenario s;
+  fields::from_json(fields::read_file(path, "campaign manifest", 1u << 20), path, s);
+  return s;
+}
+
+CampaignStore::CampaignStore(const std::string& dir, const Scenario& manifest, bool resume) : dir_(dir) {
+  const fs::path d = dir, results = d / "results.jsonl", manifest_path = d / "manifest.json";
+  std::error_code ec;
+  fs::create_directories(d, ec);
+  if (ec) throw InputError(dir + ": cannot create the output directory: " + ec.message());
+  // One campaign per directory: two appending to one results.jsonl would run trials twice. An
+  // flock, so a killed campaign leaves no stale lock behind.
+  const std::string lock = (d / ".lock").string();
+  lock_fd_ = ::open(lock.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
+  if (lock_fd_ < 0) throw InputError(lock + ": cannot create the campaign lock: " + std::strerror(errno));
+  if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
+    ::close(lock_fd_);
+    throw InputError(dir + ": another catchsim campaign is running in this directory");
+  }
+  try {
+    if (fs::exists(results, ec)) {
+      if (!resume)
+        throw InputError(results.string() + " exists: pass --resume to continue that campaign, or another --out");
+      const Scenario old = read_manifest(dir);
+      if (const auto diff = campaign_difference(old, manifest, false))
+        throw InputError(manifest_path.string() + ": cannot resume: the campaign there has " + diff->path + " = " + diff->a +
+                         ", this run " + diff->b + " (pass --config " + manifest_path.string() +
+                         " to continue it as it was)");
+      if (manifest.campaign.throws < old.campaign.throws)
+        throw InputError(manifest_path.string() + ": cannot resume: the campaign there has " +
+                         std::to_string(old.campaign.throws) + " throws; --throws " +
+                         std::to_string(manifest.campaign.throws) + " would leave some out (give at least that many)");
+      // Drop a line cut short by a kill, so that appending starts on a line boundary.
+      const std::string text = fields::read_file(results.string(), "results file", 1ull << 34);
+      const auto last_newline = text.find_last_of('\n');
+      const std::size_t keep = last_newline == std::string::npos ? 0 : last_newline + 1;
+      if (keep != text.size()) fs::resize_file(results, keep);
+      for (const TrialRecord& r : read_results(results.string())) done_.insert({r.index, r.planner});
+      if (manifest.campaign.throws > old.campaign.throws) write_atomically(manifest_path, manifest_text(manifest));
+    } else {
+      write_atomically(manifest_path, manifest_text(manifest));
+    }
+    results_ = std::fopen(results.string().c_str(), "ab");
+    if (results_ == nullptr) throw InputError(results.string() + ": cannot open for writing");
+  } catch (...) {
+    ::close(lock_fd_);
+    throw;
+  }
+}
+
+CampaignStore::~CampaignStore() {
+  if (results_ != nullptr) std::fclose(results_);
+  ::close(lock_fd_);
+}
+
+bool CampaignStore::append(const TrialRecord& record) {
+  const std::string line = fields::to_json(record) + "\n";
+  return std::fwrite(line.data(), 1, line.size(), results_) == line.size() && std::fflush(results_) == 0;
+}
+
+std::string CampaignStore::results_path() const { return (fs::path(dir_) / "results.jsonl").string(); }
+
+void write_campaign(const std::string& dir, const Scenario& manifest, std::vector<TrialRecord> records) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw InputError(dir + ": cannot create the output directory: " + ec.message());
+  const fs::path results = fs::path(dir) / "results.jsonl";
+  if (fs::exists(results, ec)) throw InputError(results.string() + " exists: write into a new directory");
+  std::sort(records.begin(), records.end(), [](const TrialRecord& a, const TrialRecord& b) {
+    return std::tie(a.index, a.planner) < std::tie(b.index, b.planner);
+  });
+  std::string text;
+  for (const TrialRecord& r : records) text += fields::to_json(r) + "\n";
+  write_atomically(fs::path(dir) / "manifest.json", manifest_text(manifest));
+  write_atomically(results, text);
+}
+
+}  // namespace catchsim

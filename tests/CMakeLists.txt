@@ -11,6 +11,7 @@ add_executable(catchsim_tests
   world_test.cpp
   urdf_validation_test.cpp
   trial_test.cpp
+  outcome_test.cpp
   campaign_test.cpp
   mcap_test.cpp
   plot_test.cpp

@@ -131,5 +131,60 @@ TEST(Trial, BadConfigurationIsAnInputError) {
   EXPECT_THROW(run_trial(m, testing::robot_description(), config("ds"), bad), InputError);
 }
 
+TEST(Trial, SteppedByHandEqualsRunToTheEnd) {
+  const RobotModel& m = testing::robot();
+  const TrialConfig c = config("ds");
+  const TrialResult whole = run_trial(m, testing::robot_description(), c, nominal_throw(m));
+  Trial trial(m, testing::robot_description(), c, nominal_throw(m));
+  long steps = 0;
+  double last = -1.0;
+  while (!trial.done()) {
+    EXPECT_GT(trial.time(), last);
+    last = trial.time();
+    const bool more = trial.step();
+    ++steps;
+    EXPECT_EQ(more, !trial.done());
+    if (more) {
+      EXPECT_NEAR(trial.time() - last, c.world.dt, 1e-12);
+    }
+  }
+  EXPECT_FALSE(trial.step()) << "a finished trial stays finished";
+  const TrialResult& r = trial.result();
+  EXPECT_EQ(r.outcome, whole.outcome);
+  EXPECT_EQ(r.catch_time, whole.catch_time);
+  EXPECT_EQ(r.closest_distance, whole.closest_distance);
+  EXPECT_EQ(r.end_time, whole.end_time);
+  EXPECT_EQ(r.plans, whole.plans);
+  EXPECT_EQ(r.timing.steps + 1, steps) << "every step but the caught one steps the physics";
+  EXPECT_TRUE(trial.facts().held);
+  EXPECT_TRUE(trial.facts().was_inside);
+  EXPECT_EQ(trial.facts().plans, r.plans);
+}
+
+TEST(Trial, TheCupIsTheLinkTheConfigurationNames) {
+  const RobotModel& m = testing::robot();
+  const RobotDescription& shipped = testing::robot_description();
+  // The shipped robot with its cup renamed: only a trial told the new name finds it.
+  std::string urdf = shipped.urdf;
+  for (const std::string& from : {std::string("<link name=\"cup\""), std::string("<child link=\"cup\"")}) {
+    const auto at = urdf.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    urdf.replace(at, from.size(), from.substr(0, from.size() - 4) + "mug\"");
+  }
+  const RobotDescription renamed =
+      parse_robot_description(urdf, "renamed.urdf", testing::asset("robot"));
+  TrialConfig c = config("ds");
+  try {
+    run_trial(m, renamed, c, nominal_throw(m));
+    ADD_FAILURE() << "a robot without the named cup link was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no link named 'cup' (world.cup_link)"), std::string::npos) << e.what();
+  }
+  c.world.cup_link = "mug";
+  const TrialResult r = run_trial(m, renamed, c, nominal_throw(m));
+  EXPECT_EQ(r.outcome, Outcome::Caught) << to_string(r.outcome);
+  EXPECT_EQ(r.closest_distance, run_trial(m, shipped, config("ds"), nominal_throw(m)).closest_distance);
+}
+
 }  // namespace
 }  // namespace catchsim

@@ -255,6 +255,7 @@ ReplayRecorder::ReplayRecorder(const std::string& path, const RobotModel& model,
     : model_(model),
       description_(description),
       ball_radius_(config.world.ball.radius),
+      cup_link_(description.link_index(config.world.cup_link)),
       writer_(path,
               replay::Header{replay::kFormatVersion, catchsim_version(), build_fingerprint(), trial_config_json(config),
                              throw_json(ball_throw), config.planner, config.seed, config.index},
@@ -372,7 +373,7 @@ void ReplayRecorder::step(long step, const StepRecord& s, const World& world) {
         quat(tf, "rotation", Eigen::Quaterniond(T.rotation()));
       });
       origins.push_back(T.translation());
-      if (description_.links[i].name == "cup") cup = T;
+      if (static_cast<int>(i) == cup_link_) cup = T;
     }
     tf.close(']');
   });

@@ -110,166 +110,187 @@ const char* to_string(Outcome outcome) {
   return "unknown";
 }
 
-TrialResult run_trial(const RobotModel& model, const RobotDescription& description,
-                      const TrialConfig& config, const Throw& ball_throw, TrialObserver* observer) {
-  config.validate();
-  if (!ball_throw.p.allFinite() || !ball_throw.v.allFinite())
-    throw InputError("trial: the throw's release state must be finite");
-  World world(description, model, config.world);
-  MocapSensor mocap(config.mocap, config.seed, config.index);
-  BallEstimator estimator(config.estimator);
-  const std::unique_ptr<Planner> planner = make_planner(config.planner, model);
-  const int cup_link = description.link_index("cup");
-  if (cup_link < 0) throw InputError(description.source + ": no link named 'cup'");
+Outcome classify_outcome(const OutcomeFacts& f, const CupGeometry& cup) {
+  if (f.held) return Outcome::Caught;
+  if (f.numerical_failure) return Outcome::NumericalFailure;
+  if (f.plans == 0) return Outcome::NoPlan;
+  if (f.was_inside) return Outcome::BouncedOut;
+  if (f.hit_cup_outside) return Outcome::HitRim;
+  // The references would have met the ball, but the robot had not got there.
+  if (f.closest_to_reference < cup.inner_radius && f.closest_distance >= cup.inner_radius) return Outcome::Late;
+  return Outcome::Missed;
+}
 
-  world.set_robot_state(model.q_start, JointVector::Zero());
-  world.set_ball_state(ball_throw.p, ball_throw.v);
+struct Trial::State {
+  State(const RobotModel& m, const RobotDescription& d, const TrialConfig& c, TrialObserver* o)
+      : model(m),
+        config(c),
+        observer(o),
+        world(d, m, c.world),
+        mocap(c.mocap, c.seed, c.index),
+        estimator(c.estimator),
+        planner(make_planner(c.planner, m)),
+        cup_link(d.link_index(c.world.cup_link)),
+        max_steps(static_cast<long>(std::ceil(c.max_time / c.world.dt))),
+        q_hold(m.q_start) {
+    if (cup_link < 0) throw InputError(d.source + ": no link named '" + c.world.cup_link + "' (world.cup_link)");
+  }
 
-  TrialResult result;
-  std::vector<MocapObservation> in_flight;  // measured, not yet available (latency)
+  bool sense(double t, const Eigen::Vector3d& ball, std::optional<BallParabola>& fit);
+  void replan(double t, const JointVector& q, const JointVector& qd, const Eigen::Vector3d& ball,
+              const std::optional<BallParabola>& fit);
+  void control(double t, const JointVector& q, const JointVector& qd, const Eigen::Vector3d& ball,
+               JointVector& q_ref);
+  bool score(double t, const JointVector& q, const JointVector& q_ref, const Eigen::Vector3d& ball);
+  bool physics();
+  void finish();
+
+  const RobotModel& model;
+  TrialConfig config;
+  TrialObserver* observer;
+  World world;
+  MocapSensor mocap;
+  BallEstimator estimator;
+  std::unique_ptr<Planner> planner;
+  int cup_link;
+  long max_steps;
+  JointVector q_hold;
+
+  long step = 0;
+  bool done = false;
+  std::vector<MocapObservation> in_flight;  ///< measured, not yet available (latency)
   std::optional<ActivePlan> active, pending;
-  const double dt = config.world.dt;
-  const long max_steps = static_cast<long>(std::ceil(config.max_time / dt));
-  bool was_inside = false, hit_cup_outside = false, numerical_failure = false;
-  double inside_since = -1.0, closest_ref = INFINITY;
-  result.closest_distance = INFINITY;
-  JointVector q_hold = model.q_start;
+  bool inside = false;  ///< the ball inside the cup at the last score, before its physics step
+  double inside_since = -1.0;
+  OutcomeFacts facts;
+  TrialResult result;
+  Clock::time_point start = Clock::now(), mark = start;
+};
 
-  TrialTiming& timing = result.timing;
-  const Clock::time_point start = Clock::now();
-  Clock::time_point mark = start;
-  for (long step = 0; step <= max_steps; ++step) {
-    const double t = world.time();
-    const JointVector q = world.joint_positions(), qd = world.joint_velocities();
-    const Eigen::Vector3d ball = world.ball_position();
-
-    // Sensing: sample, hold through the latency, hand to the estimator in order.
-    bool new_estimate = false;
-    std::optional<BallParabola> fit;  // the estimator's fit at t, when an observer already needed it
-    if (config.oracle) {
-      new_estimate = mocap.sample_due(t);
-      if (new_estimate) mocap.observe(ball, t);  // keeps the sample clock moving
-    } else if (mocap.sample_due(t)) {
-      if (auto obs = mocap.observe(ball, t)) {
-        in_flight.push_back(*obs);
-        if (observer != nullptr) observer->observation(*obs);
-      }
+/// Samples the ball when due, holds samples through the latency and hands them to the estimator
+/// in order; true when there is something new to plan from. `fit` is the estimator's parabola at
+/// t when an observer already needed it.
+bool Trial::State::sense(double t, const Eigen::Vector3d& ball, std::optional<BallParabola>& fit) {
+  bool new_estimate = false;
+  if (config.oracle) {
+    new_estimate = mocap.sample_due(t);
+    if (new_estimate) mocap.observe(ball, t);  // keeps the sample clock moving
+  } else if (mocap.sample_due(t)) {
+    if (auto obs = mocap.observe(ball, t)) {
+      in_flight.push_back(*obs);
+      if (observer != nullptr) observer->observation(*obs);
     }
-    while (!in_flight.empty() && in_flight.front().t_available <= t + 1e-12) {
-      const MocapObservation obs = in_flight.front();
-      in_flight.erase(in_flight.begin());
-      fit.reset();
-      const bool accepted = estimator.observe(obs.t_measured, obs.p_W) == ObserveStatus::Accepted;
-      if (accepted && observer != nullptr && estimator.has_state()) {
-        if (estimator.has_fit()) fit = estimator.fit(t);
-        observer->estimate(t, estimator, fit ? &*fit : nullptr);
-      }
-      new_estimate = accepted || new_estimate;
+  }
+  while (!in_flight.empty() && in_flight.front().t_available <= t + 1e-12) {
+    const MocapObservation obs = in_flight.front();
+    in_flight.erase(in_flight.begin());
+    fit.reset();
+    const bool accepted = estimator.observe(obs.t_measured, obs.p_W) == ObserveStatus::Accepted;
+    if (accepted && observer != nullptr && estimator.has_state()) {
+      if (estimator.has_fit()) fit = estimator.fit(t);
+      observer->estimate(t, estimator, fit ? &*fit : nullptr);
     }
+    new_estimate = accepted || new_estimate;
+  }
+  return new_estimate;
+}
 
-    lap(mark, timing.estimation);
-
-    // Re-planning on every new estimate, until the active plan's catch time has passed. The planner
-    // computes one plan at a time: while a plan is still being computed (pending), new estimates
-    // only update the estimator.
-    const bool catching = !active || t < active->t_catch;
-    if (new_estimate && (config.oracle || estimator.has_fit()) && catching && !pending) {
-      CatchProblem problem;
-      problem.ball = config.oracle ? BallParabola::ballistic(ball, world.ball_velocity())
-                     : fit        ? *fit
-                                  : estimator.fit(t);
-      problem.q0 = q;
-      problem.qd0 = qd;
-      PlanResult plan;
-      try {
-        plan = planner->plan(problem);
-      } catch (const InputError&) {
-        numerical_failure = true;
-        break;
-      }
-      result.plan_ms.push_back(plan.stats.compute_ms);
-      bool accepted = false;
-      if (plan.status == PlanStatus::Success) {
-        const CatchTrajectoryResult traj = plan_catch_trajectory(model, q, qd, plan.q_f, plan.t_f);
-        if (traj.status == RampStatus::Ok) {
-          ++result.plans;
-          accepted = true;
-          pending = ActivePlan{traj.trajectory, t, t + config.plan_latency, t + plan.t_f, plan.cost};
-        } else {
-          ++result.plan_failures;
-        }
-      } else {
-        ++result.plan_failures;
-      }
-      if (observer != nullptr) observer->plan(t, plan, accepted, t + config.plan_latency);
-    }
-    if (pending && t >= pending->t_active - 1e-12) {
-      active = pending;
-      pending.reset();
-      result.catch_time = active->t_catch;
-      result.cost = active->cost;
-    }
-
-    lap(mark, timing.planning);
-
-    // Control: follow the active plan's references, or hold the start pose.
-    JointVector q_ref = q_hold, qd_ref = JointVector::Zero(), qdd_ref;
-    if (active) active->trajectory.sample(t - active->t_start, q_ref, qd_ref, qdd_ref);
-    result.max_tracking_error =
-        std::max(result.max_tracking_error, (q - q_ref).head<kArmDof>().cwiseAbs().maxCoeff());
-    const JointVector cmd = pd_velocity_command(model, config.gains, q_ref, qd_ref, q, qd);
-    world.command_velocities(cmd);
-    if (observer != nullptr) observer->step(step, {t, ball, world.ball_velocity(), q, qd, q_ref, qd_ref, cmd}, world);
-
-    // Outcome bookkeeping on the state before the step.
-    const Eigen::Vector3d p_catch = forward_kinematics(model, q).p_WE;
-    const double d = (ball - p_catch).norm();
-    if (d < result.closest_distance) {
-      result.closest_distance = d;
-      result.closest_time = t;
-    }
-    closest_ref = std::min(closest_ref, (ball - forward_kinematics(model, q_ref).p_WE).norm());
-    const Eigen::Vector3d p_C = world.link_frame(cup_link).inverse() * ball;
-    const bool inside = std::hypot(p_C.x(), p_C.y()) < config.cup.inner_radius && p_C.z() > config.cup.bottom &&
-                        p_C.z() < config.cup.rim;
-    if (inside) {
-      if (inside_since < 0.0) inside_since = t;
-      was_inside = true;
-      if (t - inside_since >= config.hold_time) {
-        result.outcome = Outcome::Caught;
-        result.end_time = t;
-        break;
-      }
+/// Plans from the robot's current state, at most one plan in computation at a time, until the
+/// active plan's catch time has passed; then activates a computed plan once its modelled latency
+/// is over.
+void Trial::State::replan(double t, const JointVector& q, const JointVector& qd, const Eigen::Vector3d& ball,
+                          const std::optional<BallParabola>& fit) {
+  CatchProblem problem;
+  problem.ball = config.oracle ? BallParabola::ballistic(ball, world.ball_velocity())
+                 : fit        ? *fit
+                              : estimator.fit(t);
+  if (!problem.ball.a0.allFinite() || !problem.ball.a1.allFinite() || !problem.ball.a2.allFinite()) {
+    facts.numerical_failure = true;  // the estimate, not the input, stopped being finite
+    return;
+  }
+  problem.q0 = q;
+  problem.qd0 = qd;
+  PlanResult plan;
+  try {
+    plan = planner->plan(problem);
+  } catch (const InputError& e) {
+    throw InputError("trial: planner " + config.planner + " at t = " + format_value(t) + " s: " + e.what());
+  }
+  result.plan_ms.push_back(plan.stats.compute_ms);
+  bool accepted = false;
+  if (plan.status == PlanStatus::Success) {
+    const CatchTrajectoryResult traj = plan_catch_trajectory(model, q, qd, plan.q_f, plan.t_f);
+    if (traj.status == RampStatus::Ok) {
+      facts.plans = ++result.plans;
+      accepted = true;
+      pending = ActivePlan{traj.trajectory, t, t + config.plan_latency, t + plan.t_f, plan.cost};
     } else {
-      inside_since = -1.0;
+      ++result.plan_failures;
     }
-
-    lap(mark, timing.control);
-    world.step();
-    ++timing.steps;
-    lap(mark, timing.physics);
-    if (!world.state_finite()) {
-      numerical_failure = true;
-      break;
-    }
-    const BallContacts contacts = world.ball_contacts();
-    if (contacts.robot && contacts.robot_link == cup_link && !inside) hit_cup_outside = true;
-    result.end_time = world.time();
-    lap(mark, timing.control);
-    if (contacts.floor) break;
+  } else {
+    ++result.plan_failures;
   }
+  if (observer != nullptr) observer->plan(t, plan, accepted, t + config.plan_latency);
+}
 
-  timing.total = std::chrono::duration<double>(Clock::now() - start).count();
-  if (result.outcome != Outcome::Caught) {
-    if (numerical_failure) result.outcome = Outcome::NumericalFailure;
-    else if (result.plans == 0) result.outcome = Outcome::NoPlan;
-    else if (was_inside) result.outcome = Outcome::BouncedOut;
-    else if (hit_cup_outside) result.outcome = Outcome::HitRim;
-    // The reference would have met the ball but the robot had not got there.
-    else if (closest_ref < config.cup.inner_radius && result.closest_distance >= config.cup.inner_radius)
-      result.outcome = Outcome::Late;
-    else result.outcome = Outcome::Missed;
+/// The active plan's references (or the start pose held), PD, and the motor commands.
+void Trial::State::control(double t, const JointVector& q, const JointVector& qd, const Eigen::Vector3d& ball,
+                           JointVector& q_ref) {
+  q_ref = q_hold;
+  JointVector qd_ref = JointVector::Zero(), qdd_ref;
+  if (active) active->trajectory.sample(t - active->t_start, q_ref, qd_ref, qdd_ref);
+  result.max_tracking_error = std::max(result.max_tracking_error, (q - q_ref).head<kArmDof>().cwiseAbs().maxCoeff());
+  const JointVector cmd = pd_velocity_command(model, config.gains, q_ref, qd_ref, q, qd);
+  world.command_velocities(cmd);
+  if (observer != nullptr) observer->step(step, {t, ball, world.ball_velocity(), q, qd, q_ref, qd_ref, cmd}, world);
+}
+
+/// The outcome's facts on the state before the physics step; true once the ball has been held.
+bool Trial::State::score(double t, const JointVector& q, const JointVector& q_ref, const Eigen::Vector3d& ball) {
+  const Eigen::Vector3d p_catch = forward_kinematics(model, q).p_WE;
+  const double d = (ball - p_catch).norm();
+  if (d < facts.closest_distance) {
+    facts.closest_distance = result.closest_distance = d;
+    result.closest_time = t;
   }
+  facts.closest_to_reference =
+      std::min(facts.closest_to_reference, (ball - forward_kinematics(model, q_ref).p_WE).norm());
+  const Eigen::Vector3d p_C = world.link_frame(cup_link).inverse() * ball;
+  const CupGeometry& cup = config.cup;
+  inside = std::hypot(p_C.x(), p_C.y()) < cup.inner_radius && p_C.z() > cup.bottom && p_C.z() < cup.rim;
+  if (!inside) {
+    inside_since = -1.0;
+    return false;
+  }
+  if (inside_since < 0.0) inside_since = t;
+  facts.was_inside = true;
+  if (t - inside_since < config.hold_time) return false;
+  facts.held = true;
+  result.end_time = t;
+  return true;
+}
+
+/// One physics step; false when the trial ends with it (a non-finite state, the ball on the floor).
+bool Trial::State::physics() {
+  world.step();
+  ++result.timing.steps;
+  lap(mark, result.timing.physics);
+  if (!world.state_finite()) {
+    facts.numerical_failure = true;
+    return false;
+  }
+  const BallContacts contacts = world.ball_contacts();
+  if (contacts.robot && contacts.robot_link == cup_link && !inside) facts.hit_cup_outside = true;
+  result.end_time = world.time();
+  lap(mark, result.timing.control);
+  return !contacts.floor;
+}
+
+void Trial::State::finish() {
+  done = true;
+  result.timing.total = std::chrono::duration<double>(Clock::now() - start).count();
+  result.outcome = classify_outcome(facts, config.cup);
+  result.closest_distance = facts.closest_distance;
   if (!result.plan_ms.empty()) {
     double sum = 0.0;
     for (double ms : result.plan_ms) {
@@ -279,7 +300,72 @@ TrialResult run_trial(const RobotModel& model, const RobotDescription& descripti
     result.mean_plan_ms = sum / static_cast<double>(result.plan_ms.size());
   }
   if (observer != nullptr) observer->finish(result);
-  return result;
+}
+
+Trial::Trial(const RobotModel& model, const RobotDescription& description, const TrialConfig& config,
+             const Throw& ball_throw, TrialObserver* observer) {
+  config.validate();
+  if (!ball_throw.p.allFinite() || !ball_throw.v.allFinite())
+    throw InputError("trial: the throw's release state must be finite");
+  s_ = std::make_unique<State>(model, description, config, observer);
+  s_->world.set_robot_state(model.q_start, JointVector::Zero());
+  s_->world.set_ball_state(ball_throw.p, ball_throw.v);
+}
+
+Trial::~Trial() = default;
+
+bool Trial::step() {
+  State& s = *s_;
+  if (s.done) return false;
+  const double t = s.world.time();
+  const JointVector q = s.world.joint_positions(), qd = s.world.joint_velocities();
+  const Eigen::Vector3d ball = s.world.ball_position();
+
+  std::optional<BallParabola> fit;
+  const bool new_estimate = s.sense(t, ball, fit);
+  lap(s.mark, s.result.timing.estimation);
+
+  const bool catching = !s.active || t < s.active->t_catch;
+  if (new_estimate && (s.config.oracle || s.estimator.has_fit()) && catching && !s.pending) s.replan(t, q, qd, ball, fit);
+  if (s.facts.numerical_failure) {
+    s.finish();
+    return false;
+  }
+  if (s.pending && t >= s.pending->t_active - 1e-12) {
+    s.active = s.pending;
+    s.pending.reset();
+    s.result.catch_time = s.active->t_catch;
+    s.result.cost = s.active->cost;
+  }
+  lap(s.mark, s.result.timing.planning);
+
+  JointVector q_ref;
+  s.control(t, q, qd, ball, q_ref);
+  const bool held = s.score(t, q, q_ref, ball);
+  lap(s.mark, s.result.timing.control);
+  if (held || !s.physics() || ++s.step > s.max_steps) {
+    s.finish();
+    return false;
+  }
+  return true;
+}
+
+const TrialResult& Trial::run() {
+  while (step()) {
+  }
+  return s_->result;
+}
+
+bool Trial::done() const { return s_->done; }
+double Trial::time() const { return s_->world.time(); }
+const World& Trial::world() const { return s_->world; }
+const OutcomeFacts& Trial::facts() const { return s_->facts; }
+const TrialResult& Trial::result() const { return s_->result; }
+
+TrialResult run_trial(const RobotModel& model, const RobotDescription& description, const TrialConfig& config,
+                      const Throw& ball_throw, TrialObserver* observer) {
+  Trial trial(model, description, config, ball_throw, observer);
+  return trial.run();
 }
 
 }  // namespace catchsim

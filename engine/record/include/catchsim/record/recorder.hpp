@@ -46,6 +46,7 @@ class ReplayRecorder : public TrialObserver {
   const RobotModel& model_;
   const RobotDescription& description_;
   double ball_radius_;
+  int cup_link_;  ///< the description's index of config.world.cup_link
   replay::Writer writer_;
   std::vector<Eigen::Vector3d> new_observations_;
   std::string text_;  ///< the JSON of the message being written, its capacity kept

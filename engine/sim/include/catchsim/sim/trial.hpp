@@ -11,7 +11,9 @@
 #include "catchsim/planners/planner.hpp"
 #include "catchsim/robot/controller.hpp"
 
+#include <cmath>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -69,6 +71,22 @@ TrialConfig trial_config_from_json(const std::string& text, const std::string& w
 
 enum class Outcome { Caught, NoPlan, Late, HitRim, BouncedOut, Missed, NumericalFailure };
 const char* to_string(Outcome outcome);
+
+/// What a trial's outcome is decided from, gathered step by step as it runs.
+struct OutcomeFacts {
+  bool held = false;               ///< the ball stayed inside the cup for hold_time
+  bool numerical_failure = false;  ///< a state or an estimate stopped being finite
+  int plans = 0;                   ///< plans accepted
+  bool was_inside = false;         ///< the ball was inside the cup at some step
+  bool hit_cup_outside = false;    ///< it touched the cup while not inside
+  double closest_distance = INFINITY;   ///< of the ball to the catch point, m
+  double closest_to_reference = INFINITY;  ///< of the ball to the references' catch point, m
+};
+
+/// The outcome from the facts alone, the first that applies: caught (held), numerical_failure,
+/// no_plan, bounced_out (was inside), hit_rim (touched the cup from outside), late (the references
+/// met the ball within the cup's radius but the cup did not), missed.
+Outcome classify_outcome(const OutcomeFacts& facts, const CupGeometry& cup);
 
 /// Wall-clock seconds spent in each part of the loop: measured for benchmarks, never used.
 struct TrialTiming {
@@ -141,6 +159,38 @@ class TrialObservers : public TrialObserver {
 
  private:
   std::vector<TrialObserver*> list_;
+};
+
+/// One trial, stepped: each step() is one control step of config.world.dt, in the order sense
+/// (motion capture), estimate, replan, control (references, PD, motor commands), then the physics
+/// step and the score. Model and description are shared read-only; the world, sensor, estimator
+/// and planner are the trial's own.
+class Trial {
+ public:
+  /// InputError for a bad configuration, planner spec or throw, before anything runs.
+  Trial(const RobotModel& model, const RobotDescription& description, const TrialConfig& config,
+        const Throw& ball_throw, TrialObserver* observer = nullptr);
+  ~Trial();
+  Trial(const Trial&) = delete;
+  Trial& operator=(const Trial&) = delete;
+
+  /// Runs one control step; false once the trial has ended (the ball held in the cup, on the
+  /// floor, a non-finite state, or the time limit), when the result is final and the observer has
+  /// been told. InputError when the planner refuses its problem.
+  bool step();
+  /// Steps to the end.
+  const TrialResult& run();
+
+  bool done() const;
+  double time() const;
+  const World& world() const;
+  const OutcomeFacts& facts() const;
+  /// The result so far; final once done().
+  const TrialResult& result() const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> s_;
 };
 
 TrialResult run_trial(const RobotModel& model, const RobotDescription& description,

@@ -1,4 +1,4 @@
-add_library(catchsim_robot
+catchsim_add_library(catchsim_robot robot
   src/types.cpp
   src/fields.cpp
   src/robot_model.cpp
@@ -7,8 +7,6 @@ add_library(catchsim_robot
   src/ik.cpp
   src/trapezoid.cpp
   src/controller.cpp)
-add_library(catchsim::robot ALIAS catchsim_robot)
-target_include_directories(catchsim_robot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(catchsim_robot
-  PUBLIC Eigen3::Eigen catchsim::options
-  PRIVATE nlohmann_json::nlohmann_json)
+  PUBLIC Eigen3::Eigen
+  PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)

@@ -1,6 +1,6 @@
 find_package(GTest REQUIRED)
 
-add_executable(catchsim_tests
+catchsim_add_executable(catchsim_tests
   kinematics_test.cpp
   trapezoid_test.cpp
   catch_problem_test.cpp
@@ -52,7 +52,7 @@ set_tests_properties(slurm_job_array mcap_conformance PROPERTIES COST 30)
 set_tests_properties(cli_smoke report_in_chromium bad_inputs PROPERTIES COST 20)
 
 if(NOT CATCHSIM_SANITIZE)
-  add_executable(catchsim_no_alloc_test no_alloc_test.cpp)
+  catchsim_add_executable(catchsim_no_alloc_test no_alloc_test.cpp)
   target_compile_definitions(catchsim_no_alloc_test PRIVATE CATCHSIM_ASSETS_DIR="${CATCHSIM_ASSETS_DIR}")
   target_link_libraries(catchsim_no_alloc_test PRIVATE catchsim::viz GTest::gtest GTest::gtest_main)
   gtest_discover_tests(catchsim_no_alloc_test DISCOVERY_TIMEOUT 60)
@@ -60,13 +60,20 @@ endif()
 
 # Each engine target links only what its concern needs: a campaign without the viz target, and the
 # planner benchmark without the physics.
-add_executable(catchsim_campaign_without_viz links/campaign_without_viz.cpp)
+catchsim_add_executable(catchsim_campaign_without_viz links/campaign_without_viz.cpp)
 target_link_libraries(catchsim_campaign_without_viz PRIVATE catchsim::experiments)
 add_test(NAME campaign_links_without_viz
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/links/needed_libs.sh $<TARGET_FILE:catchsim_campaign_without_viz>
                  "libEGL|libGL|libOpenGL|libpng" ${CATCHSIM_ASSETS_DIR})
-add_executable(catchsim_planners_without_physics links/planners_without_physics.cpp)
+catchsim_add_executable(catchsim_planners_without_physics links/planners_without_physics.cpp)
 target_link_libraries(catchsim_planners_without_physics PRIVATE catchsim::throws)
 add_test(NAME planners_link_without_physics
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/links/needed_libs.sh $<TARGET_FILE:catchsim_planners_without_physics>
                  "libBullet|libLinearMath|liburdfdom|libassimp|libEGL|libGL|libpng" ${CATCHSIM_ASSETS_DIR})
+
+# The installed package consumed by a project outside catchsim, full and core-only. Not under the
+# sanitizers: a consumer of sanitized static libraries would need the sanitizer runtime itself.
+if(NOT CATCHSIM_SANITIZE)
+  add_test(NAME install_and_consume COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+  set_tests_properties(install_and_consume PROPERTIES TIMEOUT 900 COST 40)
+endif()

@@ -31,18 +31,22 @@
 
 #include <unistd.h>
 
-#ifndef CATCHSIM_ASSETS_DIR
-#error "CATCHSIM_ASSETS_DIR must be defined by the build"
-#endif
 #ifndef CATCHSIM_VERSION
 #error "CATCHSIM_VERSION must be defined by the build"
 #endif
 
 namespace {
 
+/// share/catchsim beside the program's bin/: the installed tree, and the build tree laid out alike.
+std::string data_dir() {
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return (exe.parent_path().parent_path() / "share" / "catchsim").string();
+}
+
 std::string assets_dir() {
   const char* env = std::getenv("CATCHSIM_ASSETS");
-  return env != nullptr && *env != '\0' ? env : CATCHSIM_ASSETS_DIR;
+  return env != nullptr && *env != '\0' ? env : data_dir() + "/assets";
 }
 
 std::string join(const std::vector<std::string>& v, const char* sep) {
@@ -322,7 +326,7 @@ int main(int argc, char** argv) {
   cmd_replay->add_option("--record", replay_record, "with --planner: record the new run here");
   cmd_replay->add_flag("--salvage", replay_salvage, "read what is intact of a damaged or cut-short file");
 
-  std::string golden_dir = (std::filesystem::path(assets_dir()) / ".." / "replays" / "golden").lexically_normal().string();
+  std::string golden_dir = data_dir() + "/golden";
   bool golden_update = false;
   auto* cmd_golden = app.add_subcommand(
       "golden", "Check that every golden replay (replays/golden/cases.json) reproduces; --update re-records them.");

@@ -1,13 +1,9 @@
-add_library(catchsim_record
+catchsim_add_library(catchsim_record record
   src/recorder.cpp
   src/messages.cpp
   src/replay_tools.cpp
   src/bench_replay.cpp)
-add_library(catchsim::record ALIAS catchsim_record)
-target_include_directories(catchsim_record PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(catchsim_record
-  PUBLIC catchsim::experiments catchsim::replays
-  PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(catchsim_record PUBLIC catchsim::experiments catchsim::replays)
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _catchsim_config)
 # The build fingerprint of a replay: what decides whether two builds reproduce bit for bit.
 target_compile_definitions(catchsim_record PRIVATE

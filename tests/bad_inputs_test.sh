@@ -95,10 +95,10 @@ check 2 "--throws" "throws" -- "$bin" campaign --throws abc
 check 2 "--jobs" "jobs must be >= 0, got -1" -- "$bin" campaign --jobs -1 --out "$tmp/j"
 check 2 "--shard" "expected I/N with 0 <= I < N" -- "$bin" campaign --shard 3/2 --out "$tmp/s"
 check 2 "ds(0.1)" "ds\(0.1\)" -- "$bin" run --planner "ds(0.1)"
-check 2 "noise_sigma" "noise_sigma: must be finite and >= 0, got -1" -- "$bin" run --noise -1
+check 2 "--noise" "--noise: trial: mocap.noise_sigma: must be finite and >= 0, got -1" -- "$bin" run --noise -1
 check 2 "--throw" "expected 6 comma-separated values" -- "$bin" run --throw 1,2,3
 check 2 "--width" "width" -- "$bin" thumbnail "$golden" --width 0
-check 2 "estimator: model" "model: must be \"parabola\" or \"drag\", got \"kalman\"" -- "$bin" campaign --estimator kalman --out "$tmp/e"
+check 2 "--estimator" "--estimator: kalman not in \{parabola,drag\}" -- "$bin" campaign --estimator kalman --out "$tmp/e"
 check 2 "nan" "nan' is not a finite number" -- "$bin" run --mocap-bias nan,0,0
 check 2 "unknown throw distribution" "unknown throw distribution 'nowhere'" -- "$bin" campaign --distribution nowhere --out "$tmp/d"
 mkdir -p "$tmp/ro" && touch "$tmp/ro/results.jsonl"

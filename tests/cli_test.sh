@@ -25,14 +25,14 @@ expect() {
 }
 
 expect 0 "bench-planners" -- "$bin" --help
-expect 0 "--throws INT:POSITIVE=9000" -- "$bin" bench-planners --help
+expect 0 "--throws INT:FLOAT in \[1 - 1e\+08\]=9000" -- "$bin" bench-planners --help
 expect 0 "--seed UINT=1" -- "$bin" bench-planners --help
 expect 0 "ds\(DX,DY,DT\)" -- "$bin" bench-planners --help
 expect 2 "" -- "$bin"
 expect 2 "--bogus" -- "$bin" bench-planners --bogus
 expect 2 "throws" -- "$bin" bench-planners --throws -5
-expect 2 "unknown planner 'rrt'" -- "$bin" bench-planners --throws 5 --planners "ds;rrt"
-expect 2 "cannot open robot description" -- "$bin" --robot "$tmp/none.json" bench-planners --throws 5
+expect 2 "unknown planner 'rrt'" -- "$bin" bench-planners --throws 5 --planner ds --planner rrt
+expect 2 "none.json: cannot open robot description" -- "$bin" bench-planners --robot "$tmp/none.json" --throws 5
 
 # The main job on a small set: a table with every planner and the paper's numbers beside them.
 expect 0 "DS\(0.05,0.05,0.05\) .*99.49 %" -- "$bin" bench-planners --throws 100 --json "$tmp/b.json"
@@ -41,33 +41,33 @@ expect 0 "\"throws\": 100" -- cat "$tmp/b.json"
 
 # The user's own throws; bad lines are reported by number and nothing is run.
 printf 'px,py,pz,vx,vy,vz\n2.0,2.2,1.4,-2.2,-2.4,3.3\n' >"$tmp/good.csv"
-expect 0 "1 throws" -- "$bin" bench-planners --throws-file "$tmp/good.csv" --planners ds
+expect 0 "bench-planners: 1 throw, from" -- "$bin" bench-planners --throws-file "$tmp/good.csv" --planner ds
 printf 'px,py,pz,vx,vy,vz\n2.0,2.2,1.4,-2.2,-2.4,3.3\n1,2,x,4,5,6\n1,2,3\n' >"$tmp/bad.csv"
 expect 2 "bad.csv:3: column pz: 'x' is not a finite number" -- "$bin" bench-planners --throws-file "$tmp/bad.csv"
 expect 2 "bad.csv:4: expected 6 values, got 3" -- "$bin" bench-planners --throws-file "$tmp/bad.csv"
 printf 'x,y,z\n' >"$tmp/hdr.csv"
 expect 2 "hdr.csv:1: expected the header" -- "$bin" bench-planners --throws-file "$tmp/hdr.csv"
-expect 2 "nan' is not a finite number" -- "$bin" bench-planners --throws-file "$tmp/good.csv" --planners "sqp:t_init=nan"
+expect 2 "nan' is not a finite number" -- "$bin" bench-planners --throws-file "$tmp/good.csv" --planner "sqp:t_init=nan"
 
 # A JSON path that cannot be written fails clearly and leaves nothing behind.
-expect 2 "cannot write" -- "$bin" bench-planners --throws 3 --planners ds --json "$tmp/no/such/dir/b.json"
+expect 2 "cannot write" -- "$bin" bench-planners --throws 3 --planner ds --json "$tmp/no/such/dir/b.json"
 
 # One closed-loop trial.
-expect 0 "--planner TEXT=ds" -- "$bin" run --help
+expect 0 "--planner TEXT=the configuration's first planner, else ds" -- "$bin" run --help
 expect 0 "outcome: caught" -- "$bin" run
 expect 0 "\"outcome\":\"caught\"" -- "$bin" run --planner sqp --json
 expect 0 "outcome: no_plan" -- "$bin" run --throw 6,-6,1.5,1,-1,2
 expect 2 "value 3 'x' is not a finite number" -- "$bin" run --throw 1,2,x,4,5,6
 expect 0 "outcome: caught \(planner ds, estimator drag" -- "$bin" run --drag --estimator drag
-expect 2 "model: must be \"parabola\" or \"drag\", got \"ekf\"" -- "$bin" run --estimator ekf
+expect 2 "--estimator: ekf not in \{parabola,drag\}" -- "$bin" run --estimator ekf
 expect 0 "outcome: hit_rim" -- "$bin" run --mocap-bias 0.04,0,0
 expect 2 "--mocap-bias: expected 3 comma-separated values" -- "$bin" run --mocap-bias 0.04,0
 expect 2 "mocap.bias\[0\]: must be in \[-1, 1\], got 5" -- "$bin" run --mocap-bias 5,0,0
 expect 2 "mocap.rate_hz: must be finite and > 0, got -5" -- "$bin" run --rate -5
-expect 2 "cannot open URDF" -- "$bin" run --urdf "$tmp/none.urdf"
+expect 2 "none.urdf: cannot open" -- "$bin" run --urdf "$tmp/none.urdf"
 
 # Throw distributions and campaigns.
-expect 0 "release speed   mean" -- "$bin" throws --count 100
+expect 0 "release speed   mean" -- "$bin" throws --throws 100
 expect 2 "unknown throw distribution 'nope'" -- "$bin" throws --distribution nope
 expect 0 "paired on the same throws" -- "$bin" campaign --throws 4 --out "$tmp/camp"
 expect 2 "exists: pass --resume" -- "$bin" campaign --throws 4 --out "$tmp/camp"
@@ -89,12 +89,12 @@ expect 2 "cut.mcap: offset [0-9]+: truncated" -- "$bin" replay "$tmp/cut.mcap"
 expect 0 "salvaged: .*complete chunk" -- "$bin" replay "$tmp/cut.mcap" --info --salvage
 printf 'not an mcap file at all' >"$tmp/junk.mcap"
 expect 2 "junk.mcap: offset 0: not an MCAP file \(bad magic\)" -- "$bin" replay "$tmp/junk.mcap"
-expect 2 "--record: expected all, failed or none, got 'some'" -- "$bin" campaign --throws 2 --record some --out "$tmp/rs"
+expect 2 "--record-replays: some not in \{all,failed,none\}" -- "$bin" campaign --throws 2 --record-replays some --out "$tmp/rs"
 # Campaigns record every trial, or only the failures (none of these three fig5 throws fails with DS).
-expect 0 "campaign summary: 3 throws" -- "$bin" campaign --throws 3 --planner ds --record all --out "$tmp/rec_all"
+expect 0 "campaign summary: 3 throws" -- "$bin" campaign --throws 3 --planner ds --record-replays all --out "$tmp/rec_all"
 expect 0 "^3$" -- sh -c "ls '$tmp/rec_all/replays' | grep -c '^00000[0-2]-ds.mcap$'"
 expect 0 "outcome caught matches" -- "$bin" replay "$tmp/rec_all/replays/000002-ds.mcap"
-expect 0 "campaign summary: 3 throws" -- "$bin" campaign --throws 3 --planner ds --record failed --out "$tmp/rec_failed"
+expect 0 "campaign summary: 3 throws" -- "$bin" campaign --throws 3 --planner ds --record-replays failed --out "$tmp/rec_failed"
 expect 0 "^0$" -- sh -c "ls '$tmp/rec_failed/replays' | wc -l"
 
 # Thumbnails through EGL, and a plain error where EGL cannot start.
@@ -103,6 +103,51 @@ expect 0 "^PNG$" -- sh -c "head -c 4 '$tmp/t.png' | tail -c 3"
 expect 0 "thumbnail .*at.png \(EGL" -- "$bin" thumbnail "$tmp/r.mcap" --at 0.4 --out "$tmp/at.png"
 expect 2 "rendering is unavailable: .*surfaceless" -- env __EGL_VENDOR_LIBRARY_DIRS=/nonexistent "$bin" thumbnail "$tmp/r.mcap" --out "$tmp/x.png"
 expect 2 "--at: expected 'catch' or a time" -- "$bin" thumbnail "$tmp/r.mcap" --at later
+
+# One grammar: every knob of run is a knob of campaign, and the manifest records it.
+expect 0 "campaign summary: 3 throws" -- "$bin" campaign --throws 3 --planner ds --latency 0.02 --dropout 0.1 --out "$tmp/lat"
+expect 0 '"latency": 0.02' -- cat "$tmp/lat/manifest.json"
+expect 0 '"dropout": 0.1' -- cat "$tmp/lat/manifest.json"
+# The manifest is a configuration: run --config reruns a campaign's trial exactly.
+line=$(grep '"index":2,' "$tmp/lat/results.jsonl" | sed -E 's/.*"outcome":"([a-z_]+)".*"closest_distance":([^,]+),.*/\1 \2/')
+expect 0 "\"closest_distance\":${line#* },.*\"outcome\":\"${line% *}\"" -- "$bin" run --config "$tmp/lat/manifest.json" --index 2 --json
+# Resuming with another setting names it; the manifest as --config resumes it as it was.
+expect 2 "cannot resume: the campaign there has trial.mocap.latency = 0.02, this run 0" -- "$bin" campaign --throws 3 --planner ds --out "$tmp/lat" --resume
+expect 0 "campaign summary: 4 throws" -- "$bin" campaign --config "$tmp/lat/manifest.json" --throws 4 --out "$tmp/lat" --resume
+# A scenario file needs only what it changes.
+printf '{"trial": {"mocap": {"latency": 0.03}}, "campaign": {"planners": ["sqp"]}}' >"$tmp/scenario.json"
+expect 0 "sqp +2 " -- "$bin" campaign --config "$tmp/scenario.json" --throws 2 --out "$tmp/scen"
+expect 0 '"latency": 0.03' -- cat "$tmp/scen/manifest.json"
+printf '{"trial": {"mocap": {"latncy": 0.03}}}' >"$tmp/typo.json"
+expect 2 "typo.json: trial.mocap.latncy: unknown field" -- "$bin" run --config "$tmp/typo.json"
+# Help belongs to its command.
+if "$bin" run --help | grep -q "lists the flags of each command"; then
+  echo "FAIL: run --help ends with the top-level hint"; fails=$((fails + 1))
+else passes=$((passes + 1)); fi
+# The CSV one command writes, the other reads.
+expect 0 "release speed" -- "$bin" throws --distribution table1 --throws 20 --out "$tmp/t.csv"
+expect 0 "bench-planners: 20 throws, from" -- "$bin" bench-planners --throws-file "$tmp/t.csv" --planner ds
+# Flags that would be ignored are refused.
+expect 2 "--record requires --planner" -- "$bin" replay "$tmp/r.mcap" --record "$tmp/never.mcap"
+expect 2 "--diff excludes --info|--info excludes --diff" -- "$bin" replay "$tmp/r.mcap" --info --diff "$tmp/r.mcap"
+expect 2 "run: one --planner at a time" -- "$bin" run --planner ds --planner sqp
+expect 2 "--at: 5 s is after the end of the recording \(1.49" -- "$bin" thumbnail "$tmp/r.mcap" --at 5
+# check knows what it is given.
+expect 2 "a directory, and not a campaign directory" -- "$bin" check "$tmp"
+expect 0 "ok: .*lat \(campaign directory, 4 trial records\)" -- "$bin" check "$tmp/lat"
+expect 0 "campaign results, 4 trial records" -- "$bin" check "$tmp/lat/results.jsonl"
+expect 0 "scenario \(a campaign manifest\)" -- "$bin" check "$tmp/lat/manifest.json"
+expect 2 "not a file catchsim knows \('.csv'" -- "$bin" check "$tmp/t.csv"
+# The report's rerun command reproduces a failure exactly, oracle and settings included.
+"$bin" campaign --throws 2 --planner oracle:ds --cup-restitution 1 --thumbnails --out "$tmp/fail" >/dev/null 2>&1
+expect 0 "report .*fail.html" -- "$bin" report "$tmp/fail" --out "$tmp/fail.html"
+rerun=$(grep -o "catchsim run --config [^<]* --oracle" "$tmp/fail.html" | head -n1 | sed "s/&#39;//g; s/'//g")
+recorded=$(grep -o "#[0-9]* oracle:ds: [a-z_]*" "$tmp/fail.html" | head -n1 | sed 's/.*: //')
+if [[ -n $rerun && -n $recorded ]] && eval "\"$bin\" ${rerun#catchsim }" | grep -q "outcome: $recorded (planner ds from the true ball state"; then
+  passes=$((passes + 1))
+else
+  echo "FAIL: the report's rerun command '$rerun' did not reproduce '$recorded'"; fails=$((fails + 1))
+fi
 
 # Progress: plain lines when stderr is not a terminal, a live bar on one (script gives a pty).
 expect 0 "campaign: 6/6 trials, .* trials/s, ETA .*; ds 100.0% sqp" -- "$bin" campaign --throws 3 --out "$tmp/lines"

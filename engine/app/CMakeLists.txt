@@ -1,6 +1,25 @@
-catchsim_add_executable(catchsim main.cpp)
+catchsim_add_executable(catchsim
+  main.cpp
+  cli.cpp
+  scenario_flags.cpp
+  commands/run.cpp
+  commands/campaign.cpp
+  commands/summarize.cpp
+  commands/merge.cpp
+  commands/report.cpp
+  commands/throws.cpp
+  commands/bench_planners.cpp
+  commands/bench_trial.cpp
+  commands/bench_replay.cpp
+  commands/bench_render.cpp
+  commands/replay.cpp
+  commands/golden.cpp
+  commands/thumbnail.cpp
+  commands/plot.cpp
+  commands/check.cpp
+  commands/mcap_dump.cpp)
 target_compile_definitions(catchsim PRIVATE CATCHSIM_VERSION="${PROJECT_VERSION}")
-target_link_libraries(catchsim PRIVATE catchsim::viz CLI11::CLI11)
+target_link_libraries(catchsim PRIVATE catchsim::viz CLI11::CLI11 nlohmann_json::nlohmann_json)
 # bin/ beside share/ in the build tree as in an installed tree, so the program finds its data the same
 # way in both (relative to itself).
 set_target_properties(catchsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -373,6 +373,19 @@ void read_json(const std::string& text, const std::string& where, const FieldLis
   top.visit(root, "", fields);
 }
 
+std::vector<std::string> top_level_keys(const std::string& text, const std::string& where) {
+  json root;
+  try {
+    root = json::parse(text);
+  } catch (const json::exception& e) {
+    throw InputError(where + ": malformed JSON: " + e.what());
+  }
+  if (!root.is_object()) throw InputError(where + ": must be a JSON object");
+  std::vector<std::string> keys;
+  for (auto it = root.begin(); it != root.end(); ++it) keys.push_back(it.key());
+  return keys;
+}
+
 void validate(const FieldList& fields, const std::string& what) {
   Validator v(what, "");
   fields(v);

@@ -2,6 +2,7 @@
 
 #include "catchsim/experiments/random.hpp"
 #include "catchsim/experiments/stats.hpp"
+#include "catchsim/experiments/throws_csv.hpp"
 #include "catchsim/planners/planner.hpp"
 
 #include <nlohmann/json.hpp>
@@ -37,69 +38,6 @@ const char* paper_text(const std::string& planner) {
 }
 
 }  // namespace
-
-std::vector<Throw> read_throws_csv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open throws file");
-  std::vector<Throw> out;
-  std::string line, errors;
-  int line_no = 0, bad = 0;
-  bool header = false;
-  auto report = [&](const std::string& what) {
-    if (++bad <= 20) errors += "\n  " + path + ":" + std::to_string(line_no) + ": " + what;
-  };
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    const auto first = line.find_first_not_of(" \t");
-    if (first == std::string::npos || line[first] == '#') continue;
-    if (!header) {
-      std::string h;
-      for (char c : line)
-        if (c != ' ' && c != '\t') h += c;
-      if (h != "px,py,pz,vx,vy,vz") {
-        report("expected the header 'px,py,pz,vx,vy,vz', got '" + line + "'");
-        break;
-      }
-      header = true;
-      continue;
-    }
-    std::vector<double> values;
-    std::stringstream ss(line);
-    std::string cell;
-    bool ok = true;
-    int col = 0;
-    static const char* kCols[] = {"px", "py", "pz", "vx", "vy", "vz"};
-    while (std::getline(ss, cell, ',')) {
-      errno = 0;
-      char* end = nullptr;
-      const auto b = cell.find_first_not_of(" \t");
-      const auto e = cell.find_last_not_of(" \t");
-      const std::string c = b == std::string::npos ? "" : cell.substr(b, e - b + 1);
-      const double v = std::strtod(c.c_str(), &end);
-      if (c.empty() || end != c.c_str() + c.size() || errno == ERANGE || !std::isfinite(v)) {
-        report(std::string("column ") + (col < 6 ? kCols[col] : "?") + ": '" + c +
-               "' is not a finite number");
-        ok = false;
-        break;
-      }
-      values.push_back(v);
-      ++col;
-    }
-    if (!ok) continue;
-    if (values.size() != 6) {
-      report("expected 6 values, got " + std::to_string(values.size()));
-      continue;
-    }
-    out.push_back({Eigen::Vector3d(values[0], values[1], values[2]),
-                   Eigen::Vector3d(values[3], values[4], values[5])});
-  }
-  if (!header && bad == 0) throw InputError(path + ": no header line 'px,py,pz,vx,vy,vz'");
-  if (bad > 0)
-    throw InputError(path + ": " + std::to_string(bad) + " bad line" + (bad > 1 ? "s" : "") + errors);
-  if (out.empty()) throw InputError(path + ": no throws after the header");
-  return out;
-}
 
 BenchReport run_bench_planners(const RobotModel& model, const BenchConfig& config,
                                std::ostream* progress) {
@@ -157,7 +95,7 @@ BenchReport run_bench_planners(const RobotModel& model, const BenchConfig& confi
 void print_bench_table(const BenchReport& report, std::ostream& out) {
   const BenchConfig& c = report.config;
   char buf[256];
-  out << "bench-planners: " << report.throws << " throws, "
+  out << "bench-planners: " << report.throws << (report.throws == 1 ? " throw, " : " throws, ")
       << (c.throws_file.empty() ? "seed " + std::to_string(c.seed) : "from " + c.throws_file)
       << ", robot at its start state, one thread, threshold " << format_value(c.threshold_ms)
       << " ms\n";
@@ -183,8 +121,8 @@ void print_bench_table(const BenchReport& report, std::ostream& out) {
         only_ds += r.success[i] && !sqp->success[i];
         only_sqp += !r.success[i] && sqp->success[i];
       }
-      out << "paired: " << r.planner << " caught " << only_ds << " throws SQP missed; SQP caught "
-          << only_sqp << " that it missed\n";
+      out << "paired: " << r.planner << " caught " << only_ds << (only_ds == 1 ? " throw" : " throws")
+          << " SQP missed; SQP caught " << only_sqp << " that it missed\n";
     }
   }
 }

@@ -430,7 +430,7 @@ RecordMode parse_record_mode(const std::string& text) {
   if (text == "none") return RecordMode::None;
   if (text == "failed") return RecordMode::Failed;
   if (text == "all") return RecordMode::All;
-  throw InputError("--record: expected all, failed or none, got '" + text + "'");
+  throw InputError("--record-replays: expected all, failed or none, got '" + text + "'");
 }
 
 namespace {

@@ -88,6 +88,9 @@ double parse_moment(const TrialTrace& tr, const std::string& at) {
   const double t = std::strtod(at.c_str(), &end);
   if (at.empty() || end != at.c_str() + at.size() || !std::isfinite(t) || t < 0.0)
     throw InputError("--at: expected 'catch' or a time >= 0 in seconds, got '" + at + "'");
+  const double last = tr.states.empty() ? 0.0 : tr.states.back()[0];
+  if (t > last + 1e-9)
+    throw InputError("--at: " + at + " s is after the end of the recording (" + format_value(last) + " s)");
   return t;
 }
 

@@ -154,6 +154,10 @@ std::vector<Difference> differences(const Flat& a, const Flat& b);
 /// The first of them.
 std::optional<Difference> first_difference(const Flat& a, const Flat& b);
 
+/// The keys of a JSON object (text), to tell what kind of file it is; InputError "where: ..." when
+/// it is not valid JSON or not an object.
+std::vector<std::string> top_level_keys(const std::string& text, const std::string& where);
+
 /// A file's bytes; InputError naming it when it cannot be read or exceeds max_bytes.
 std::string read_file(const std::string& path, const std::string& what, std::uint64_t max_bytes = 64ull << 20);
 

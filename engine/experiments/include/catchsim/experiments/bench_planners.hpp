@@ -13,10 +13,6 @@
 
 namespace catchsim {
 
-/// Reads a CSV with header px,py,pz,vx,vy,vz. Throws InputError listing bad lines by number.
-/// The states are the ball at the planning instant t = 0.
-std::vector<Throw> read_throws_csv(const std::string& path);
-
 struct BenchRow {
   std::string planner;
   int throws = 0;
@@ -32,7 +28,7 @@ struct BenchRow {
 struct BenchConfig {
   int throws = 9000;
   std::uint64_t seed = 1;
-  std::string throws_file;        ///< when set, replaces the generated throws
+  std::string throws_file;        ///< when set, replaces the generated throws (throws_csv.hpp)
   /// The throws' distribution (assets/throws/table1.json in the CLI); a thrower's release state
   /// is the planning instant.
   ThrowDistribution distribution;

@@ -45,7 +45,7 @@ std::vector<Eigen::Isometry3d> link_frames_at(const RobotDescription& descriptio
 
 /// The moment a thumbnail shows by default: when the ball came closest to the catch point.
 double catch_moment(const TrialTrace& trace);
-/// "catch" or a time in seconds; InputError naming the value otherwise.
+/// "catch" or a time in seconds within the recording; InputError naming the value otherwise.
 double parse_moment(const TrialTrace& trace, const std::string& at);
 
 /// The scene at time t (the nearest recorded state), framed on the robot and the throw for a

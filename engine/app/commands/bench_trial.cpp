@@ -1,0 +1,45 @@
+// catchsim bench-trial: what a closed-loop trial costs against its physics alone.
+
+#include "commands.hpp"
+
+#include "../scenario_flags.hpp"
+
+#include "catchsim/planners/planner.hpp"
+#include "catchsim/sim/bench_trial.hpp"
+
+namespace catchsim::app {
+namespace {
+
+class BenchTrialCommand final : public Command {
+ public:
+  explicit BenchTrialCommand(const Context& context) : flags_(context) {}
+  const char* name() const override { return "bench-trial"; }
+  const char* summary() const override {
+    return "Cost of a closed-loop trial against its bare physics steps, with the breakdown (physics, estimation, "
+           "planning, control) and the real-time factor, over nominal throws.";
+  }
+  void define(Options& o) override {
+    o.option("--throws", throws_, "nominal throws to run (trial indices 0..N-1)").range(1, 1000000).group("Throws");
+    o.option("--planner", planner_, "planner spec").group("Planning");
+    flags_.define(o, ScenarioFlags::kSimulation);
+    o.footer(planner_spec_help());
+  }
+  int run(const Context& ctx, const Options& o) override {
+    const ScenarioFlags::Setup setup = flags_.resolve(o);
+    TrialConfig c = setup.scenario.trial;
+    c.planner = planner_;
+    print_bench_trial(run_bench_trial(setup.model, setup.description, c, throws_), c, ctx.out);
+    return 0;
+  }
+
+ private:
+  int throws_ = 50;
+  std::string planner_ = "ds";
+  ScenarioFlags flags_;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> bench_trial_command(const Context& context) { return std::make_unique<BenchTrialCommand>(context); }
+
+}  // namespace catchsim::app

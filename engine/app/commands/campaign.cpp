@@ -1,0 +1,100 @@
+// catchsim campaign: the main job.
+
+#include "commands.hpp"
+
+#include "../scenario_flags.hpp"
+
+#include "catchsim/experiments/campaign.hpp"
+#include "catchsim/planners/planner.hpp"
+#include "catchsim/record/recorder.hpp"
+#include "catchsim/viz/thumbnail.hpp"
+
+namespace catchsim::app {
+namespace {
+
+struct CampaignOptions {
+  int throws = CampaignSettings{}.throws;
+  std::vector<std::string> planners;
+  int jobs = 0;
+  std::string out = "campaign";
+  bool resume = false;
+  std::string progress = "auto";
+  std::string shard;
+  std::string record_replays = "none";
+  bool thumbnails = false;
+};
+
+class CampaignCommand final : public Command {
+ public:
+  explicit CampaignCommand(const Context& context) : flags_(context) {}
+  const char* name() const override { return "campaign"; }
+  const char* summary() const override {
+    return "Many throws of a distribution, every planner on the same throws, on all cores. One JSON line per trial "
+           "in OUT/results.jsonl, the full configuration in OUT/manifest.json, and a summary at the end.";
+  }
+  void define(Options& o) override {
+    o.option("--throws", opt_.throws, "throws: trial indices 0..N-1 (more than a campaign has, with --resume, grows it)")
+        .group("Throws");
+    o.option("--planner", opt_.planners, "planner spec, repeat for several; oracle:SPEC plans from the true ball state")
+        .shown_default("ds and sqp")
+        .group("Planning");
+    flags_.define(o, ScenarioFlags::kSimulation | ScenarioFlags::kDistribution);
+    o.option("--jobs", opt_.jobs, "worker threads (0 = all cores); results do not depend on it").group("Running");
+    o.option("--out", opt_.out, "output directory").group("Running");
+    o.flag("--resume", opt_.resume, "continue the campaign in --out: no trial lost, none run twice; every setting "
+                                    "must be the campaign's (--config OUT/manifest.json gives them)")
+        .group("Running");
+    o.option("--shard", opt_.shard, "run only trial indices i with i % N == I, as I/N; auto/N takes I from "
+                                    "SLURM_ARRAY_TASK_ID or JOB_COMPLETION_INDEX")
+        .shown_default("0/1")
+        .group("Running");
+    o.option("--progress", opt_.progress, "progress on stderr: bar (live, for a terminal), lines (periodic), none, "
+                                          "or auto (bar on a terminal, lines otherwise)")
+        .choices({"auto", "bar", "lines", "none"})
+        .group("Running");
+    o.option("--record-replays", opt_.record_replays, "replay files in OUT/replays/: all trials, the failed ones, or none")
+        .choices({"all", "failed", "none"})
+        .group("Output");
+    o.flag("--thumbnails", opt_.thumbnails, "a PNG of every trial's catch moment in OUT/thumbnails/, and OUT/failures.png")
+        .group("Output");
+    o.footer(planner_spec_help());
+  }
+  int run(const Context& ctx, const Options& o) override {
+    ScenarioFlags::Setup setup = flags_.resolve(o);
+    CampaignSettings& c = setup.scenario.campaign;
+    if (o.given("--throws")) c.throws = opt_.throws;
+    if (!opt_.planners.empty()) c.planners = opt_.planners;
+    if (o.given("--shard")) parse_shard(opt_.shard, c.shard_index, c.shard_count);
+    const ThrowDistribution distribution = flags_.distribution(setup);
+    flags_.hash_inputs(setup);
+
+    CampaignConfig config;
+    config.scenario = setup.scenario;
+    config.jobs = opt_.jobs;
+    config.out_dir = opt_.out;
+    config.resume = opt_.resume;
+    const bool bar = opt_.progress == "bar" || (opt_.progress == "auto" && ctx.err_is_terminal);
+    config.progress_style = bar ? ProgressStyle::Bar : ProgressStyle::Lines;
+    std::ostream* progress = opt_.progress == "none" ? nullptr : &ctx.err;
+    std::vector<ObserverFactory> observers;
+    const RecordMode record = parse_record_mode(opt_.record_replays);
+    if (record != RecordMode::None)
+      observers.push_back(campaign_recorders(record, config.out_dir, setup.model, setup.description));
+    if (opt_.thumbnails)
+      observers.push_back(campaign_thumbnails(config.out_dir, setup.model, setup.description, progress));
+    const CampaignSummary summary = run_campaign(setup.model, setup.description, distribution, config, progress, observers);
+    if (opt_.thumbnails) write_contact_sheet(read_results(config.out_dir + "/results.jsonl"), config.out_dir);
+    print_campaign_summary(summary, ctx.out);
+    return 0;
+  }
+
+ private:
+  CampaignOptions opt_;
+  ScenarioFlags flags_;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> campaign_command(const Context& context) { return std::make_unique<CampaignCommand>(context); }
+
+}  // namespace catchsim::app

@@ -1,0 +1,100 @@
+// catchsim check: validate input files without running anything.
+
+#include "commands.hpp"
+
+#include "../scenario_flags.hpp"
+
+#include "catchsim/experiments/store.hpp"
+#include "catchsim/record/replay_tools.hpp"
+#include "catchsim/robot/links_spec.hpp"
+#include "catchsim/sim/mesh.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <ostream>
+
+namespace catchsim::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+bool has(const std::vector<std::string>& keys, const char* key) {
+  return std::find(keys.begin(), keys.end(), key) != keys.end();
+}
+
+class CheckCommand final : public Command {
+ public:
+  explicit CheckCommand(const Context& context) : flags_(context) {}
+  const char* name() const override { return "check"; }
+  const char* summary() const override {
+    return "Validate input files without running anything: URDFs (with their meshes), meshes (.obj .stl), robot "
+           "models, links.json, throw distributions, ball files, scenarios and manifests (.json), golden cases, "
+           "campaign results (.jsonl) and directories, replays (.mcap). Exit 2 at the first bad one.";
+  }
+  void define(Options& o) override {
+    o.positional("FILE", files_, "files or campaign directories to check").required();
+    flags_.define(o, ScenarioFlags::kRobot);
+  }
+  int run(const Context& ctx, const Options& o) override {
+    const ScenarioFlags::Setup setup = flags_.resolve(o);
+    for (const std::string& f : files_) ctx.out << "ok: " << f << " (" << check(ctx, f, setup.model) << ")\n";
+    return 0;
+  }
+
+ private:
+  /// The file's kind, once it has been read as that kind; InputError naming the problem otherwise.
+  static std::string check(const Context& ctx, const std::string& path, const RobotModel& model) {
+    std::error_code ec;
+    if (fs::is_directory(path, ec)) {
+      if (!fs::exists(fs::path(path) / "manifest.json", ec))
+        throw InputError(path + ": a directory, and not a campaign directory (no manifest.json)");
+      (void)read_manifest(path);
+      return "campaign directory, " + std::to_string(read_results(path + "/results.jsonl").size()) + " trial records";
+    }
+    const std::string ext = fs::path(path).extension().string();
+    if (ext == ".urdf") {
+      const RobotDescription d = load_robot_description(path);
+      return "URDF, " + std::to_string(d.links.size()) + " links, " + std::to_string(d.joints.size()) + " joints";
+    }
+    if (ext == ".mcap") {
+      const replay::Replay r = replay::read(path);
+      (void)trial_config_from_json(r.header.config_json, path + ": catchsim.header config");
+      return "replay, " + std::to_string(r.states.size()) + " state samples";
+    }
+    if (ext == ".jsonl") return "campaign results, " + std::to_string(read_results(path).size()) + " trial records";
+    if (ext == ".json") return check_json(ctx, path, model);
+    for (const char* mesh : {".obj", ".stl", ".ply", ".dae", ".fbx", ".gltf", ".glb", ".3ds"})
+      if (ext == mesh) return "mesh, " + std::to_string(load_mesh(path).indices.size() / 3) + " triangles";
+    throw InputError(path + ": not a file catchsim knows ('" + ext +
+                     "'; it checks .urdf, .obj, .stl, .json, .jsonl, .mcap and campaign directories)");
+  }
+
+  static std::string check_json(const Context& ctx, const std::string& path, const RobotModel& model) {
+    const std::vector<std::string> keys = fields::top_level_keys(fields::read_file(path, "file"), path);
+    if (has(keys, "ur10_dh")) return (void)load_robot_model(path), "robot model";
+    if (has(keys, "cases")) {
+      TrialConfig defaults;
+      return "golden cases, " + std::to_string(load_golden_cases(path, defaults, model, ctx.assets).size()) + " cases";
+    }
+    if (has(keys, "format") || has(keys, "inputs") || has(keys, "trial") || has(keys, "campaign")) {
+      Scenario s;
+      read_scenario(path, s);
+      s.trial.validate();
+      return has(keys, "format") && s.has_campaign ? "scenario (a campaign manifest)" : "scenario";
+    }
+    if (has(keys, "cup") && has(keys, "arm")) return (void)load_links_spec(path, model), "links description";
+    if (has(keys, "release") || has(keys, "kind")) return (void)load_throw_distribution(path, model), "throw distribution";
+    if (has(keys, "radius") && has(keys, "mass")) return (void)load_ball_params(path), "ball";
+    throw InputError(path + ": not a config catchsim knows (robot model, links, throw distribution, ball, scenario or "
+                     "golden cases)");
+  }
+
+  std::vector<std::string> files_;
+  ScenarioFlags flags_;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> check_command(const Context& context) { return std::make_unique<CheckCommand>(context); }
+
+}  // namespace catchsim::app

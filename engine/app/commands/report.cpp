@@ -1,0 +1,39 @@
+// catchsim report: a campaign's self-contained HTML page.
+
+#include "commands.hpp"
+
+#include "catchsim/viz/report.hpp"
+
+#include <ostream>
+
+namespace catchsim::app {
+namespace {
+
+class ReportCommand final : public Command {
+ public:
+  const char* name() const override { return "report"; }
+  const char* summary() const override {
+    return "Write a campaign's report: summary table, the throws in 3D, success against speed and arrival point, "
+           "compute time per planner, the failures' thumbnails with the commands that rerun them; one "
+           "self-contained page.";
+  }
+  void define(Options& o) override {
+    o.positional("DIR", dir_, "campaign output directory").required();
+    o.option("--out", out_, "HTML file to write").shown_default("DIR/report.html");
+  }
+  int run(const Context& ctx, const Options&) override {
+    const ReportSummary rep = write_campaign_report(dir_, out_, ctx.assets);
+    ctx.out << "report " << rep.path << ": " << rep.images << " images, " << rep.failure_thumbnails
+            << " failure thumbnails" << (rep.rendered_3d ? "" : "; no 3D picture: " + rep.note) << "\n";
+    return 0;
+  }
+
+ private:
+  std::string dir_, out_;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> report_command(const Context&) { return std::make_unique<ReportCommand>(); }
+
+}  // namespace catchsim::app

@@ -1,0 +1,173 @@
+// catchsim run: one closed-loop catch.
+
+#include "commands.hpp"
+
+#include "../scenario_flags.hpp"
+
+#include "catchsim/experiments/campaign.hpp"
+#include "catchsim/planners/planner.hpp"
+#include "catchsim/record/recorder.hpp"
+#include "catchsim/viz/thumbnail.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <optional>
+#include <ostream>
+
+namespace catchsim::app {
+namespace {
+
+Throw parse_throw(const std::string& text) {
+  double v[6];
+  std::size_t start = 0;
+  for (int i = 0; i < 6; ++i) {
+    const std::size_t comma = text.find(',', start);
+    const std::string cell = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    char* end = nullptr;
+    v[i] = std::strtod(cell.c_str(), &end);
+    if (cell.empty() || end != cell.c_str() + cell.size() || !std::isfinite(v[i]))
+      throw InputError("--throw: value " + std::to_string(i + 1) + " '" + cell +
+                       "' is not a finite number (expected px,py,pz,vx,vy,vz)");
+    if ((comma == std::string::npos) != (i == 5))
+      throw InputError("--throw: expected 6 comma-separated values, got '" + text + "'");
+    start = comma + 1;
+  }
+  return {Eigen::Vector3d(v[0], v[1], v[2]), Eigen::Vector3d(v[3], v[4], v[5])};
+}
+
+struct RunOptions {
+  std::vector<std::string> planner;
+  bool oracle = false;
+  std::string throw_text;
+  std::uint64_t index = 0;
+  std::string record, thumbnail;
+  bool json = false;
+};
+
+class RunCommand final : public Command {
+ public:
+  explicit RunCommand(const Context& context) : flags_(context) {}
+  const char* name() const override { return "run"; }
+  const char* summary() const override {
+    return "One closed-loop catch in the Bullet world: motion capture, Kalman filter and parabola fit, re-planning "
+           "on every estimate, PD through the joint motors; prints the outcome.";
+  }
+  void define(Options& o) override {
+    o.option("--planner", opt_.planner, "planner spec (see below); oracle:SPEC is --oracle with SPEC")
+        .shown_default("the configuration's first planner, else ds")
+        .group("Planning");
+    o.flag("--oracle", opt_.oracle, "plan from the true ball state: no sensing or estimation error").group("Planning");
+    o.option("--throw", opt_.throw_text, "release state px,py,pz,vx,vy,vz in the world (default: the nominal "
+                                         "fig5-like throw, or throw --index of --distribution)")
+        .group("Throws");
+    o.option("--index", opt_.index, "trial index: with --seed, selects the sensor noise and the throw of "
+                                    "--distribution (or of a campaign manifest given as --config)")
+        .group("Throws");
+    flags_.define(o, ScenarioFlags::kSimulation | ScenarioFlags::kDistribution);
+    o.option("--record", opt_.record, "write the trial's replay file (MCAP) here").group("Output");
+    o.option("--thumbnail", opt_.thumbnail, "write a 320x240 PNG of the catch moment here").group("Output");
+    o.flag("--json", opt_.json, "print the result as one JSON object").group("Output");
+    o.footer(planner_spec_help());
+  }
+  int run(const Context& ctx, const Options& o) override {
+    ScenarioFlags::Setup setup = flags_.resolve(o);
+    const Scenario& s = setup.scenario;
+    if (opt_.planner.size() > 1) throw InputError("run: one --planner at a time, got " + std::to_string(opt_.planner.size()));
+    TrialConfig trial = s.trial;
+    const CampaignPlanner planner =
+        parse_campaign_planner(!opt_.planner.empty() ? opt_.planner.front()
+                               : s.has_campaign && !s.campaign.planners.empty() ? s.campaign.planners.front()
+                                                                                 : std::string("ds"));
+    trial.planner = planner.spec;
+    trial.oracle = planner.oracle || opt_.oracle;
+    trial.seed = s.campaign.seed;
+    trial.index = opt_.index;
+    const bool drawn = o.given("--distribution") || (s.has_campaign && !o.given("--throw"));
+    if (!opt_.throw_text.empty() && o.given("--distribution"))
+      throw InputError("run: --throw and --distribution exclude each other");
+    Throw t = nominal_throw(setup.model);
+    if (!opt_.throw_text.empty()) t = parse_throw(opt_.throw_text);
+    if (drawn) t = resolve_throw(flags_.distribution(setup), trial.seed, trial.index).release;
+    if (s.has_campaign) flags_.hash_inputs(setup);
+
+    std::optional<ReplayRecorder> recorder;
+    if (!opt_.record.empty()) recorder.emplace(opt_.record, setup.model, setup.description, trial, t);
+    TraceObserver trace(trial.world.ball.radius);
+    std::vector<TrialObserver*> observers;
+    if (recorder) observers.push_back(&*recorder);
+    if (!opt_.thumbnail.empty()) observers.push_back(&trace);
+    TrialObservers all(observers);
+    const TrialResult r = run_trial(setup.model, setup.description, trial, t, &all);
+    print_trial(ctx.out, r, t, trial, opt_.json);
+    if (recorder) ctx.err << "catchsim: recorded " << opt_.record << " (" << recorder->bytes_written() << " bytes)\n";
+    if (!opt_.thumbnail.empty()) {
+      const auto renderer = make_renderer();
+      write_png(thumbnail(*renderer, trace.trace, setup.model, setup.description, catch_moment(trace.trace)),
+                opt_.thumbnail);
+      ctx.err << "catchsim: thumbnail " << opt_.thumbnail << "\n";
+    }
+    return 0;
+  }
+
+ private:
+  RunOptions opt_;
+  ScenarioFlags flags_;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> run_command(const Context& context) { return std::make_unique<RunCommand>(context); }
+
+void print_trial(std::ostream& out, const TrialResult& r, const Throw& t, const TrialConfig& c, bool as_json) {
+  if (as_json) {
+    nlohmann::json j;
+    j["outcome"] = to_string(r.outcome);
+    j["planner"] = c.planner;
+    j["oracle"] = c.oracle;
+    j["estimator"] = to_string(c.estimator.model);
+    j["seed"] = c.seed;
+    j["index"] = c.index;
+    j["throw"] = {{"p", {t.p.x(), t.p.y(), t.p.z()}}, {"v", {t.v.x(), t.v.y(), t.v.z()}}};
+    j["catch_time"] = r.catch_time;
+    j["closest_distance"] = r.closest_distance;
+    j["closest_time"] = r.closest_time;
+    j["end_time"] = r.end_time;
+    j["plans"] = r.plans;
+    j["plan_failures"] = r.plan_failures;
+    j["mean_plan_ms"] = r.mean_plan_ms;
+    j["max_plan_ms"] = r.max_plan_ms;
+    j["max_tracking_error"] = r.max_tracking_error;
+    out << j.dump() << "\n";
+    return;
+  }
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "outcome: %s (planner %s%s, estimator %s, seed %llu, index %llu)\n",
+                to_string(r.outcome), c.planner.c_str(), c.oracle ? " from the true ball state" : "",
+                to_string(c.estimator.model), static_cast<unsigned long long>(c.seed),
+                static_cast<unsigned long long>(c.index));
+  out << buf;
+  std::snprintf(buf, sizeof buf, "throw: p = (%.3f, %.3f, %.3f) m, v = (%.3f, %.3f, %.3f) m/s\n", t.p.x(), t.p.y(),
+                t.p.z(), t.v.x(), t.v.y(), t.v.z());
+  out << buf;
+  if (r.catch_time >= 0.0) {
+    std::snprintf(buf, sizeof buf, "planned catch time: %.3f s after release\n", r.catch_time);
+    out << buf;
+  }
+  std::snprintf(buf, sizeof buf, "closest approach of ball and catch point: %.1f mm at %.3f s\n",
+                1e3 * r.closest_distance, r.closest_time);
+  out << buf;
+  std::snprintf(buf, sizeof buf, "plans: %d (%d re-plans found nothing and kept the previous plan)\n", r.plans,
+                r.plan_failures);
+  out << buf;
+  std::snprintf(buf, sizeof buf, "planner compute: mean %.3f ms, max %.3f ms (measured; the loop models %.1f ms)\n",
+                r.mean_plan_ms, r.max_plan_ms, 1e3 * c.plan_latency);
+  out << buf;
+  std::snprintf(buf, sizeof buf, "arm tracking error: max %.4f rad; trial ended at %.3f s\n", r.max_tracking_error,
+                r.end_time);
+  out << buf;
+}
+
+}  // namespace catchsim::app

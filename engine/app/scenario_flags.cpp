@@ -1,0 +1,197 @@
+#include "scenario_flags.hpp"
+
+#include "catchsim/sim/trial.hpp"
+
+#include <cmath>
+#include <cstdlib>
+
+namespace catchsim::app {
+namespace {
+
+/// A number flag and the scenario field it sets.
+struct NumberFlag {
+  const char* name;
+  const char* path;  ///< of the field in the trial configuration, as validation names it
+  const char* heading;
+  const char* help;
+  double& (*field)(Scenario&);
+};
+
+const NumberFlag kNumbers[] = {
+    {"--noise", "mocap.noise_sigma", "Motion capture", "position noise sigma, m (the estimator assumes it unless --estimator-noise)",
+     [](Scenario& s) -> double& { return s.trial.mocap.noise_sigma; }},
+    {"--rate", "mocap.rate_hz", "Motion capture", "sample rate, Hz", [](Scenario& s) -> double& { return s.trial.mocap.rate_hz; }},
+    {"--latency", "mocap.latency", "Motion capture", "delay from measurement to availability, s",
+     [](Scenario& s) -> double& { return s.trial.mocap.latency; }},
+    {"--dropout", "mocap.dropout", "Motion capture", "probability that a sample is lost",
+     [](Scenario& s) -> double& { return s.trial.mocap.dropout; }},
+    {"--estimator-noise", "estimator.noise_sigma", "Estimator", "the measurement noise sigma the estimator assumes, m",
+     [](Scenario& s) -> double& { return s.trial.estimator.noise_sigma; }},
+    {"--dt", "world.dt", "Physics", "physics and control step, s", [](Scenario& s) -> double& { return s.trial.world.dt; }},
+    {"--max-time", "max_time", "Physics", "simulated time limit after release, s",
+     [](Scenario& s) -> double& { return s.trial.max_time; }},
+    {"--hold-time", "hold_time", "Physics", "the ball must stay in the cup this long to count as caught, s",
+     [](Scenario& s) -> double& { return s.trial.hold_time; }},
+    {"--plan-latency", "plan_latency", "Planning", "modelled planning time before a plan drives the robot, s",
+     [](Scenario& s) -> double& { return s.trial.plan_latency; }},
+    {"--cup-restitution", "world.cup_restitution", "Cup", "restitution of the cup's lining (Bullet multiplies it by the ball's)",
+     [](Scenario& s) -> double& { return s.trial.world.cup_restitution; }},
+    {"--cup-friction", "world.cup_friction", "Cup", "friction of the cup's lining",
+     [](Scenario& s) -> double& { return s.trial.world.cup_friction; }},
+};
+
+/// Exactly three comma-separated finite numbers.
+Eigen::Vector3d parse_vector3(const std::string& flag, const std::string& text) {
+  Eigen::Vector3d v;
+  std::size_t start = 0;
+  for (int i = 0; i < 3; ++i) {
+    const std::size_t comma = text.find(',', start);
+    const std::string cell = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    char* end = nullptr;
+    v[i] = std::strtod(cell.c_str(), &end);
+    if (cell.empty() || end != cell.c_str() + cell.size() || !std::isfinite(v[i]))
+      throw InputError(flag + ": value " + std::to_string(i + 1) + " '" + cell + "' is not a finite number (expected x,y,z)");
+    if ((comma == std::string::npos) != (i == 2))
+      throw InputError(flag + ": expected 3 comma-separated values, got '" + text + "'");
+    start = comma + 1;
+  }
+  return v;
+}
+
+}  // namespace
+
+ScenarioFlags::ScenarioFlags(const Context& context, const std::string& distribution)
+    : context_(context),
+      robot_(context.assets + "/robot/ur10_ridgeback.json"),
+      urdf_(context.assets + "/robot/ur10_ridgeback.urdf"),
+      links_(context.assets + "/robot/links.json"),
+      ball_(context.assets + "/ball.json"),
+      distribution_(distribution) {
+  Scenario s;
+  for (const NumberFlag& f : kNumbers) numbers_[f.name] = f.field(s);
+}
+
+void ScenarioFlags::define(Options& o, unsigned groups) {
+  groups_ = groups;
+  if (groups & (kRobot | kSimulation))
+    o.option("--robot", robot_, "the robot's kinematic model (JSON); CATCHSIM_ASSETS moves the assets")
+        .shown_default("ASSETS/robot/ur10_ridgeback.json")
+        .group("Robot");
+  if (groups & kDistribution) {
+    o.option("--distribution", distribution_, "throw distribution: a name under assets/throws/ or a file").group("Throws");
+    o.option("--seed", seed_, "seed of the throws (and of the sensor noise)").group("Throws");
+  }
+  if (!(groups & kSimulation)) return;
+  o.option("--config", config_, "a scenario file (JSON; a campaign's manifest.json is one): the defaults, then it, then the flags")
+      .group("Scenario");
+  o.option("--urdf", urdf_, "the robot's URDF, for the physics").shown_default("ASSETS/robot/ur10_ridgeback.urdf").group("Robot");
+  o.option("--links", links_, "the robot's physical data, for the cup's inside")
+      .shown_default("ASSETS/robot/links.json")
+      .group("Robot");
+  o.option("--ball", ball_, "ball description (JSON)").shown_default("ASSETS/ball.json").group("Ball");
+  o.flag("--drag", drag_, "quadratic air drag on the ball (overrides the ball file)").group("Ball");
+  o.option("--mocap-bias", bias_, "calibration error bx,by,bz added to every sample, m").shown_default("0,0,0").group("Motion capture");
+  o.option("--estimator", estimator_, "ball model: parabola (the paper's fit over the last 30 states) or drag (EKF "
+                                      "with air drag, parabola fitted to the predicted flight)")
+      .choices({"parabola", "drag"})
+      .group("Estimator");
+  for (const NumberFlag& f : kNumbers) o.option(f.name, numbers_[f.name], f.help).group(f.heading);
+}
+
+Scenario ScenarioFlags::defaults() const {
+  Scenario s;
+  s.inputs.robot.path = robot_;
+  s.inputs.urdf.path = urdf_;
+  s.inputs.links.path = links_;
+  s.inputs.ball.path = ball_;
+  s.campaign.distribution = distribution_;
+  return s;
+}
+
+void ScenarioFlags::read_config(Scenario& s) const {
+  if (!config_.empty()) read_scenario(config_, s);
+}
+
+void ScenarioFlags::apply_paths(const Options& o, Scenario& s) const {
+  auto path = [&](const char* flag, const std::string& value, InputFile& file) {
+    if (!o.given(flag)) return;
+    file.path = value;
+    file.hash.clear();  // another file than the configuration's: nothing to hold it to
+  };
+  if (groups_ & (kRobot | kSimulation)) path("--robot", robot_, s.inputs.robot);
+  if (groups_ & kSimulation) {
+    path("--urdf", urdf_, s.inputs.urdf);
+    path("--links", links_, s.inputs.links);
+    path("--ball", ball_, s.inputs.ball);
+  }
+  if (groups_ & kDistribution) {
+    if (o.given("--distribution")) {
+      s.campaign.distribution = distribution_;
+      s.inputs.distribution.hash.clear();
+    }
+    if (o.given("--seed")) s.campaign.seed = seed_;
+  }
+}
+
+void ScenarioFlags::apply_values(const Options& o, Scenario& s) const {
+  if (!(groups_ & kSimulation)) return;
+  for (const NumberFlag& f : kNumbers)
+    if (o.given(f.name)) f.field(s) = numbers_.at(f.name);
+  // The estimator assumes the sensor's noise; the floor keeps its filter well posed for a
+  // noise-free sensor.
+  if (o.given("--noise") && !o.given("--estimator-noise"))
+    s.trial.estimator.noise_sigma = std::max(s.trial.mocap.noise_sigma, 1e-4);
+  if (o.given("--mocap-bias")) s.trial.mocap.bias_W = parse_vector3("--mocap-bias", bias_);
+  if (o.given("--estimator")) s.trial.estimator.model = estimator_ == "drag" ? BallModel::Drag : BallModel::Parabola;
+  if (drag_) s.trial.world.ball.drag = true;
+}
+
+ScenarioFlags::Setup ScenarioFlags::resolve(const Options& o) const {
+  Setup setup;
+  Scenario& s = setup.scenario;
+  s = defaults();
+  read_config(s);
+  apply_paths(o, s);
+  setup.model = load_robot_model(s.inputs.robot.path);
+  if (groups_ & kSimulation) {
+    // The asset files first, then what the configuration says over them, then the flags.
+    Scenario base = defaults();
+    base.inputs = s.inputs;
+    base.trial.world.ball = load_ball_params(s.inputs.ball.path);
+    base.trial.cup = load_cup_geometry(s.inputs.links.path, setup.model);
+    read_config(base);
+    apply_paths(o, base);
+    s = base;
+    setup.description = load_robot_description(s.inputs.urdf.path);
+  }
+  apply_values(o, s);
+  try {
+    s.trial.validate();
+  } catch (const InputError& e) {
+    // Name the flag when a value given on the command line is the one refused.
+    const std::string what = e.what();
+    for (const NumberFlag& f : kNumbers)
+      if (o.given(f.name) && what.find(std::string(" ") + f.path + ":") != std::string::npos)
+        throw InputError(std::string(f.name) + ": " + what);
+    if (o.given("--mocap-bias") && what.find(" mocap.bias[") != std::string::npos)
+      throw InputError("--mocap-bias: " + what);
+    throw;
+  }
+  return setup;
+}
+
+ThrowDistribution ScenarioFlags::distribution(Setup& setup) const {
+  ThrowDistribution d = find_throw_distribution(context_.assets, setup.scenario.campaign.distribution, setup.model);
+  setup.scenario.inputs.distribution.path = d.source;
+  return d;
+}
+
+void ScenarioFlags::hash_inputs(Setup& setup) const {
+  Scenario& s = setup.scenario;
+  const InputFiles now = catchsim::hash_inputs(s.inputs.robot.path, s.inputs.urdf.path, s.inputs.links.path,
+                                               s.inputs.ball.path, s.inputs.distribution.path, setup.description);
+  check_inputs_unchanged(s.inputs, now, config_);
+  s.inputs = now;
+}
+
+}  // namespace catchsim::app

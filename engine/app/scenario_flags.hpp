@@ -1,0 +1,61 @@
+#pragma once
+// The option groups every command that builds a scenario shares, so that each knob has one flag
+// meaning one thing everywhere: the robot's files, the ball, motion capture, the estimator, the
+// physics, the planning latency and the cup, the throws, and --config. A scenario is resolved as
+// the defaults, then the --config file, then the flags given.
+
+#include "cli.hpp"
+
+#include "catchsim/experiments/store.hpp"
+#include "catchsim/experiments/throws.hpp"
+#include "catchsim/sim/robot_description.hpp"
+
+#include <map>
+#include <optional>
+#include <string>
+
+namespace catchsim::app {
+
+class ScenarioFlags {
+ public:
+  enum Groups : unsigned {
+    kRobot = 1,         ///< --robot
+    kSimulation = 2,    ///< --config, --urdf, --links, the ball, mocap, estimator, physics, latency, cup
+    kDistribution = 4,  ///< --distribution, --seed
+  };
+  /// The defaults: the assets' files, and `distribution` for the throws.
+  explicit ScenarioFlags(const Context& context, const std::string& distribution = "fig5");
+  ScenarioFlags(const ScenarioFlags&) = delete;
+  ScenarioFlags& operator=(const ScenarioFlags&) = delete;
+
+  void define(Options& options, unsigned groups);
+
+  /// The scenario with its robot loaded (the description only for kSimulation).
+  struct Setup {
+    Scenario scenario;
+    RobotModel model;
+    RobotDescription description;
+  };
+  Setup resolve(const Options& options) const;
+  /// The scenario's throw distribution (recording its file in scenario.inputs.distribution).
+  ThrowDistribution distribution(Setup& setup) const;
+  /// The input files' hashes; when the --config file recorded hashes, each file must still match.
+  void hash_inputs(Setup& setup) const;
+
+ private:
+  Scenario defaults() const;
+  void read_config(Scenario& s) const;
+  void apply_paths(const Options& options, Scenario& s) const;
+  void apply_values(const Options& options, Scenario& s) const;
+
+  const Context& context_;
+  unsigned groups_ = 0;
+  std::string config_;
+  std::string robot_, urdf_, links_, ball_, distribution_;
+  std::uint64_t seed_ = 1;
+  std::map<std::string, double> numbers_;  ///< by flag; nodes stay put, so the options can bind to them
+  std::string bias_, estimator_ = "parabola";
+  bool drag_ = false;
+};
+
+}  // namespace catchsim::app

@@ -22,7 +22,7 @@ class ReportCommand final : public Command {
     o.option("--out", out_, "HTML file to write").shown_default("DIR/report.html");
   }
   int run(const Context& ctx, const Options&) override {
-    const ReportSummary rep = write_campaign_report(dir_, out_, ctx.assets);
+    const ReportSummary rep = write_campaign_report(dir_, out_);
     ctx.out << "report " << rep.path << ": " << rep.images << " images, " << rep.failure_thumbnails
             << " failure thumbnails" << (rep.rendered_3d ? "" : "; no 3D picture: " + rep.note) << "\n";
     return 0;

@@ -353,8 +353,10 @@ void ReplayRecorder::step(long step, const StepRecord& s, const World& world) {
     joints(j, "cmd", s.cmd);
   });
   writer_.json(replay::Topic::Joints, s.t, j.s);
-  if (step % kSceneEvery != 0) return;
+  if (step % kSceneEvery == 0) scene(s, world);
+}
 
+void ReplayRecorder::scene(const StepRecord& s, const World& world) {
   // 3D: every link's frame, and a scene of the ball, the robot as a stick figure through its link
   // origins, the cup, the observed samples, the predicted flight and the planned catch point.
   std::vector<Eigen::Vector3d> origins;

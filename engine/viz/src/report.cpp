@@ -54,6 +54,204 @@ Rgb outcome_color(const std::string& outcome) {
   return outcome == "caught" ? Rgb{40, 160, 70} : Rgb{210, 50, 40};
 }
 
+/// The report page, written section by section.
+struct Page {
+  const std::string& dir;
+  const Scenario& manifest;
+  const std::vector<TrialRecord>& rows;
+  const CampaignSummary& summary;
+  ReportSummary& out;
+  std::string html;
+
+  const std::vector<std::string>& planners() const { return manifest.campaign.planners; }
+  void add(const std::string& s) { html += s; }
+  void image(const Image& img, const std::string& alt) {
+    add(img_tag(img, alt));
+    ++out.images;
+  }
+
+  void header() {
+    add("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>catchsim report</title>\n"
+        "<style>body{font-family:sans-serif;margin:24px;color:#222;max-width:1400px}"
+        "table{border-collapse:collapse;margin:8px 0}td,th{border:1px solid #bbb;padding:4px 10px;text-align:right}"
+        "th{background:#eef}td:first-child,th:first-child{text-align:left}figure{display:inline-block;margin:6px}"
+        "figcaption{font-size:12px;color:#555}img{border:1px solid #ddd}</style></head><body>\n");
+    add("<h1>catchsim campaign report</h1>\n<p>" + html_escape(dir) + ": distribution <b>" +
+        html_escape(manifest.campaign.distribution) + "</b>, " + std::to_string(summary.throws) + " throws, seed " +
+        std::to_string(manifest.campaign.seed) + ", drag " + (manifest.trial.world.ball.drag ? "on" : "off") +
+        ", estimator " + to_string(manifest.trial.estimator.model) + ", mocap noise " +
+        fmt("%.4g", manifest.trial.mocap.noise_sigma) + " m.</p>\n");
+  }
+
+  void summary_table() {
+    // Summary table, with the paper's Table III beside it.
+    add("<h2>Summary</h2>\n<table><tr><th>planner</th><th>trials</th><th>caught</th><th>95 % interval</th>"
+        "<th>plan ms mean</th><th>p50</th><th>p99</th><th>cost</th><th>failures</th></tr>\n");
+    for (const PlannerSummary& p : summary.planners) {
+      std::string reasons;
+      for (const auto& [reason, n] : p.reasons) reasons += (reasons.empty() ? "" : ", ") + reason + " " + std::to_string(n);
+      add("<tr><td>" + html_escape(p.planner) + "</td><td>" + std::to_string(p.trials) + "</td><td>" +
+          fmt("%.2f %%", 100.0 * p.rate) + "</td><td>" + fmt("%.2f", 100.0 * p.ci_low) + "&ndash;" +
+          fmt("%.2f %%", 100.0 * p.ci_high) + "</td><td>" + fmt("%.3f", p.plan_ms_mean) + "</td><td>" +
+          fmt("%.3f", p.plan_ms_p50) + "</td><td>" + fmt("%.3f", p.plan_ms_p99) + "</td><td>" + fmt("%.4f", p.cost_mean) +
+          "</td><td>" + (reasons.empty() ? "&ndash;" : html_escape(reasons)) + "</td></tr>\n");
+    }
+    add("</table>\n");
+    if (summary.planners.size() >= 2)
+      add("<p>Paired on the same throws: both caught " + std::to_string(summary.both) + ", only " +
+          html_escape(summary.planners[0].planner) + " " + std::to_string(summary.only_first) + ", only " +
+          html_escape(summary.planners[1].planner) + " " + std::to_string(summary.only_second) + ".</p>\n");
+    add("<p>" + html_escape(kPaperTableIII) + ".</p>\n");
+  }
+
+  void throws_3d() {
+    // The throws in 3D, coloured by the first planner's outcome, beside the campaign's robot.
+    add("<h2>The throws (Fig. 5)</h2>\n");
+    try {
+      const RobotModel model = load_robot_model(manifest.inputs.robot.path);
+      const RobotDescription description = load_robot_description(manifest.inputs.urdf.path);
+      TrialTrace start;
+      replay::State s{};
+      for (int k = 0; k < kDof; ++k) s[static_cast<std::size_t>(7 + k)] = model.q_start[k];
+      s[3] = -10.0;  // the ball out of sight
+      start.states.push_back(s);
+      RenderScene scene = trial_scene(start, model, description, 0.0, 900, 560);
+      scene.spheres.clear();
+      scene.lines.clear();
+      std::vector<Eigen::Vector3d> frame_points;
+      int drawn = 0;
+      for (const TrialRecord& r : rows) {
+        if (r.planner != planners().front() || drawn >= 400) continue;
+        ++drawn;
+        const BallParabola b = BallParabola::ballistic(r.release.p, r.release.v);
+        RenderLine line{{}, 0.006, outcome_color(r.outcome), false};
+        for (int k = 0; k <= 24; ++k) line.points.push_back(b.position(r.flight_time * k / 24.0));
+        frame_points.insert(frame_points.end(), line.points.begin(), line.points.end());
+        scene.lines.push_back(line);
+        scene.spheres.push_back({r.release.p, 0.03, {90, 90, 200}});
+      }
+      for (const RenderMesh& m : scene.meshes) frame_points.push_back(m.pose.translation());
+      frame_points.emplace_back(0, 0, 0);
+      scene.camera = Camera::framing(frame_points, -115.0, 28.0, 900, 560);
+      const auto renderer = make_renderer();
+      image(renderer->render(scene, 900, 560), "throws in 3D");
+      out.rendered_3d = true;
+      add("<p>" + std::to_string(drawn) + " throws of " + html_escape(planners().front()) +
+          ": green caught, red not; blue dots are the release points.</p>\n");
+    } catch (const InputError& e) {  // no EGL here, or the campaign's robot files are gone
+      out.note = e.what();
+      add("<p><i>No 3D picture: " + html_escape(e.what()) + "</i></p>\n");
+    }
+  }
+
+  void success_by_speed() {
+    // Success rate against release speed, per planner.
+    add("<h2>Success rate against throw speed</h2>\n");
+    double vmin = 1e9, vmax = -1e9;
+    for (const TrialRecord& r : rows) {
+      vmin = std::min(vmin, r.release.v.norm());
+      vmax = std::max(vmax, r.release.v.norm());
+    }
+    constexpr int kBins = 6;
+    const double width = std::max((vmax - vmin) / kBins, 1e-6);
+    for (const std::string& planner : planners()) {
+      std::vector<int> caught(kBins, 0), total(kBins, 0);
+      for (const TrialRecord& r : rows) {
+        if (r.planner != planner) continue;
+        const int bin = std::clamp(static_cast<int>((r.release.v.norm() - vmin) / width), 0, kBins - 1);
+        ++total[static_cast<std::size_t>(bin)];
+        caught[static_cast<std::size_t>(bin)] += r.outcome == "caught";
+      }
+      Bars bars;
+      bars.title = planner;
+      bars.x_label = "release speed [m/s]";
+      bars.y_label = "caught [%]";
+      bars.y_max = 100.0;
+      for (int b = 0; b < kBins; ++b) {
+        bars.categories.push_back(fmt("%.1f", vmin + width * b) + "-" + fmt("%.1f", vmin + width * (b + 1)));
+        const auto n = static_cast<std::size_t>(b);
+        bars.values.push_back(total[n] > 0 ? 100.0 * caught[n] / total[n] : std::nan(""));
+        bars.annotations.push_back(std::to_string(caught[n]) + "/" + std::to_string(total[n]));
+      }
+      add("<figure>");
+      image(bar_chart(bars, 560, 300), "success against speed, " + planner);
+      add("</figure>\n");
+    }
+  }
+
+  void arrival_points() {
+    // Where the throws arrived (their aim point), by outcome, per planner.
+    add("<h2>Success against arrival point</h2>\n");
+    std::vector<Axes> scatter;
+    for (const std::string& planner : planners()) {
+      Series ok{"caught", {}, {}, outcome_color("caught"), Series::Style::Points, 1.5};
+      Series bad{"not caught", {}, {}, outcome_color("missed"), Series::Style::Points, 2.0};
+      for (const TrialRecord& r : rows) {
+        if (r.planner != planner) continue;
+        const BallParabola b = BallParabola::ballistic(r.release.p, r.release.v);
+        const Eigen::Vector3d aim = b.position(r.flight_time);
+        Series& s = r.outcome == "caught" ? ok : bad;
+        s.x.push_back(aim.x());
+        s.y.push_back(aim.y());
+      }
+      Axes a;
+      a.title = planner + ": arrival point (world x, y)";
+      a.x_label = "x [m]";
+      a.y_label = "y [m]";
+      a.series = {ok, bad};
+      scatter.push_back(a);
+    }
+    image(plot_grid(scatter, std::min<int>(2, static_cast<int>(scatter.size())), 460, 380), "arrival points");
+  }
+
+  void compute_time() {
+    // Planner compute time per planner.
+    add("<h2>Planner compute time</h2>\n");
+    std::vector<std::pair<std::string, std::vector<double>>> groups;
+    for (const std::string& planner : planners()) {
+      std::vector<double> ms;
+      for (const TrialRecord& r : rows)
+        if (r.planner == planner && r.mean_plan_ms > 0.0) ms.push_back(r.mean_plan_ms);
+      groups.push_back({planner, ms});
+    }
+    image(histogram("mean compute time per plan, per trial", "ms (log scale)", groups, 30, 760, 320, true),
+          "compute time");
+  }
+
+  void failure_thumbnails() {
+    // The failures, as the campaign drew them.
+    add("<h2>Failures</h2>\n");
+    int failures = 0;
+    for (const TrialRecord& r : rows) {
+      if (r.outcome == "caught") continue;
+      ++failures;
+      const std::string png = thumbnail_path(dir, r.index, r.planner);
+      std::error_code ec;
+      if (!fs::exists(png, ec) || out.failure_thumbnails >= 60) continue;
+      add("<figure>");
+      image(read_png(png), r.planner + " " + std::to_string(r.index));
+      // How to look closer: the replay when the campaign kept one, else the command that reruns it.
+      const std::string replay_file = replay_path(dir, r.index, r.planner);
+      const std::string rerun = fs::exists(replay_file, ec) ? "catchsim replay " + replay_file : rerun_command(dir, r);
+      add("<figcaption>#" + std::to_string(r.index) + " " + html_escape(r.planner) + ": " + html_escape(r.outcome) +
+          " &mdash; <code>" + html_escape(rerun) + "</code></figcaption></figure>\n");
+      ++out.failure_thumbnails;
+    }
+    if (failures == 0) add("<p>None.</p>\n");
+    else if (out.failure_thumbnails == 0)
+      add("<p>" + std::to_string(failures) +
+          " failures; run the campaign with <code>--thumbnails</code> (and <code>--record-replays failed</code>) to see them "
+          "here.</p>\n");
+  }
+
+  void closing() {
+    // Lets a headless browser check the page: the title counts the images that decoded.
+    add("<script>window.addEventListener('load',function(){var im=document.images,ok=0;for(var i=0;i<im.length;i++)"
+        "if(im[i].complete&&im[i].naturalWidth>0)ok++;document.title='catchsim report: '+ok+' of '+im.length+"
+        "' images loaded';});</script>\n</body></html>\n");
+  }
+};
+
 }  // namespace
 
 std::string base64(const std::string& bytes) {
@@ -101,192 +299,26 @@ Image joint_tracking_plot(const replay::Replay& r, int panel_width, int panel_he
                        ", index " + std::to_string(r.header.index) + ")");
 }
 
-ReportSummary write_campaign_report(const std::string& dir, const std::string& out_path, const std::string& assets_dir) {
+ReportSummary write_campaign_report(const std::string& dir, const std::string& out_path) {
   ReportSummary out;
   out.path = out_path.empty() ? (fs::path(dir) / "report.html").string() : out_path;
   const Scenario manifest = read_manifest(dir);
-  const std::vector<std::string>& planners = manifest.campaign.planners;
-  if (planners.empty()) throw InputError((fs::path(dir) / "manifest.json").string() + ": no planners");
+  if (manifest.campaign.planners.empty()) throw InputError((fs::path(dir) / "manifest.json").string() + ": no planners");
   const std::vector<TrialRecord> rows = read_results((fs::path(dir) / "results.jsonl").string());
   if (rows.empty()) throw InputError((fs::path(dir) / "results.jsonl").string() + ": no trials yet");
-  const CampaignSummary summary = summarize_results(rows, planners);
-
-  std::string html;
-  auto add = [&](const std::string& s) { html += s; };
-  auto image = [&](const Image& img, const std::string& alt) {
-    add(img_tag(img, alt));
-    ++out.images;
-  };
-  add("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>catchsim report</title>\n"
-      "<style>body{font-family:sans-serif;margin:24px;color:#222;max-width:1400px}"
-      "table{border-collapse:collapse;margin:8px 0}td,th{border:1px solid #bbb;padding:4px 10px;text-align:right}"
-      "th{background:#eef}td:first-child,th:first-child{text-align:left}figure{display:inline-block;margin:6px}"
-      "figcaption{font-size:12px;color:#555}img{border:1px solid #ddd}</style></head><body>\n");
-  add("<h1>catchsim campaign report</h1>\n<p>" + html_escape(dir) + ": distribution <b>" +
-      html_escape(manifest.campaign.distribution) + "</b>, " + std::to_string(summary.throws) + " throws, seed " +
-      std::to_string(manifest.campaign.seed) + ", drag " + (manifest.trial.world.ball.drag ? "on" : "off") +
-      ", estimator " + to_string(manifest.trial.estimator.model) + ", mocap noise " +
-      fmt("%.4g", manifest.trial.mocap.noise_sigma) + " m.</p>\n");
-
-  // Summary table, with the paper's Table III beside it.
-  add("<h2>Summary</h2>\n<table><tr><th>planner</th><th>trials</th><th>caught</th><th>95 % interval</th>"
-      "<th>plan ms mean</th><th>p50</th><th>p99</th><th>cost</th><th>failures</th></tr>\n");
-  for (const PlannerSummary& p : summary.planners) {
-    std::string reasons;
-    for (const auto& [reason, n] : p.reasons) reasons += (reasons.empty() ? "" : ", ") + reason + " " + std::to_string(n);
-    add("<tr><td>" + html_escape(p.planner) + "</td><td>" + std::to_string(p.trials) + "</td><td>" +
-        fmt("%.2f %%", 100.0 * p.rate) + "</td><td>" + fmt("%.2f", 100.0 * p.ci_low) + "&ndash;" +
-        fmt("%.2f %%", 100.0 * p.ci_high) + "</td><td>" + fmt("%.3f", p.plan_ms_mean) + "</td><td>" +
-        fmt("%.3f", p.plan_ms_p50) + "</td><td>" + fmt("%.3f", p.plan_ms_p99) + "</td><td>" + fmt("%.4f", p.cost_mean) +
-        "</td><td>" + (reasons.empty() ? "&ndash;" : html_escape(reasons)) + "</td></tr>\n");
-  }
-  add("</table>\n");
-  if (summary.planners.size() >= 2)
-    add("<p>Paired on the same throws: both caught " + std::to_string(summary.both) + ", only " +
-        html_escape(summary.planners[0].planner) + " " + std::to_string(summary.only_first) + ", only " +
-        html_escape(summary.planners[1].planner) + " " + std::to_string(summary.only_second) + ".</p>\n");
-  add("<p>" + html_escape(kPaperTableIII) + ".</p>\n");
-
-  // The throws in 3D, coloured by the first planner's outcome.
-  add("<h2>The throws (Fig. 5)</h2>\n");
-  std::map<int, std::string> first_outcome;
-  for (const TrialRecord& r : rows)
-    if (r.planner == planners.front()) first_outcome[r.index] = r.outcome;
-  try {
-    const RobotModel model = load_robot_model(assets_dir + "/robot/ur10_ridgeback.json");
-    const RobotDescription description = load_robot_description(assets_dir + "/robot/ur10_ridgeback.urdf");
-    TrialTrace start;
-    replay::State s{};
-    for (int k = 0; k < kDof; ++k) s[static_cast<std::size_t>(7 + k)] = model.q_start[k];
-    s[3] = -10.0;  // the ball out of sight
-    start.states.push_back(s);
-    RenderScene scene = trial_scene(start, model, description, 0.0, 900, 560);
-    scene.spheres.clear();
-    scene.lines.clear();
-    std::vector<Eigen::Vector3d> frame_points;
-    int drawn = 0;
-    for (const TrialRecord& r : rows) {
-      if (r.planner != planners.front() || drawn >= 400) continue;
-      ++drawn;
-      const BallParabola b = BallParabola::ballistic(r.release.p, r.release.v);
-      RenderLine line{{}, 0.006, outcome_color(r.outcome), false};
-      for (int k = 0; k <= 24; ++k) line.points.push_back(b.position(r.flight_time * k / 24.0));
-      frame_points.insert(frame_points.end(), line.points.begin(), line.points.end());
-      scene.lines.push_back(line);
-      scene.spheres.push_back({r.release.p, 0.03, {90, 90, 200}});
-    }
-    for (const RenderMesh& m : scene.meshes) frame_points.push_back(m.pose.translation());
-    frame_points.emplace_back(0, 0, 0);
-    scene.camera = Camera::framing(frame_points, -115.0, 28.0, 900, 560);
-    const auto renderer = make_renderer();
-    image(renderer->render(scene, 900, 560), "throws in 3D");
-    out.rendered_3d = true;
-    add("<p>" + std::to_string(drawn) + " throws of " + html_escape(planners.front()) +
-        ": green caught, red not; blue dots are the release points.</p>\n");
-  } catch (const RenderUnavailable& e) {
-    out.note = e.what();
-    add("<p><i>No 3D picture: " + html_escape(e.what()) + "</i></p>\n");
-  }
-
-  // Success rate against release speed, per planner.
-  add("<h2>Success rate against throw speed</h2>\n");
-  double vmin = 1e9, vmax = -1e9;
-  for (const TrialRecord& r : rows) {
-    vmin = std::min(vmin, r.release.v.norm());
-    vmax = std::max(vmax, r.release.v.norm());
-  }
-  constexpr int kBins = 6;
-  const double width = std::max((vmax - vmin) / kBins, 1e-6);
-  for (const std::string& planner : planners) {
-    std::vector<int> caught(kBins, 0), total(kBins, 0);
-    for (const TrialRecord& r : rows) {
-      if (r.planner != planner) continue;
-      const int bin = std::clamp(static_cast<int>((r.release.v.norm() - vmin) / width), 0, kBins - 1);
-      ++total[static_cast<std::size_t>(bin)];
-      caught[static_cast<std::size_t>(bin)] += r.outcome == "caught";
-    }
-    Bars bars;
-    bars.title = planner;
-    bars.x_label = "release speed [m/s]";
-    bars.y_label = "caught [%]";
-    bars.y_max = 100.0;
-    for (int b = 0; b < kBins; ++b) {
-      bars.categories.push_back(fmt("%.1f", vmin + width * b) + "-" + fmt("%.1f", vmin + width * (b + 1)));
-      const auto n = static_cast<std::size_t>(b);
-      bars.values.push_back(total[n] > 0 ? 100.0 * caught[n] / total[n] : std::nan(""));
-      bars.annotations.push_back(std::to_string(caught[n]) + "/" + std::to_string(total[n]));
-    }
-    add("<figure>");
-    image(bar_chart(bars, 560, 300), "success against speed, " + planner);
-    add("</figure>\n");
-  }
-
-  // Where the throws arrived (their aim point), by outcome, per planner.
-  add("<h2>Success against arrival point</h2>\n");
-  std::vector<Axes> scatter;
-  for (const std::string& planner : planners) {
-    Series ok{"caught", {}, {}, outcome_color("caught"), Series::Style::Points, 1.5};
-    Series bad{"not caught", {}, {}, outcome_color("missed"), Series::Style::Points, 2.0};
-    for (const TrialRecord& r : rows) {
-      if (r.planner != planner) continue;
-      const BallParabola b = BallParabola::ballistic(r.release.p, r.release.v);
-      const Eigen::Vector3d aim = b.position(r.flight_time);
-      Series& s = r.outcome == "caught" ? ok : bad;
-      s.x.push_back(aim.x());
-      s.y.push_back(aim.y());
-    }
-    Axes a;
-    a.title = planner + ": arrival point (world x, y)";
-    a.x_label = "x [m]";
-    a.y_label = "y [m]";
-    a.series = {ok, bad};
-    scatter.push_back(a);
-  }
-  image(plot_grid(scatter, std::min<int>(2, static_cast<int>(scatter.size())), 460, 380), "arrival points");
-
-  // Planner compute time per planner.
-  add("<h2>Planner compute time</h2>\n");
-  std::vector<std::pair<std::string, std::vector<double>>> groups;
-  for (const std::string& planner : planners) {
-    std::vector<double> ms;
-    for (const TrialRecord& r : rows)
-      if (r.planner == planner && r.mean_plan_ms > 0.0) ms.push_back(r.mean_plan_ms);
-    groups.push_back({planner, ms});
-  }
-  image(histogram("mean compute time per plan, per trial", "ms (log scale)", groups, 30, 760, 320, true),
-        "compute time");
-
-  // The failures, as the campaign drew them.
-  add("<h2>Failures</h2>\n");
-  int failures = 0;
-  for (const TrialRecord& r : rows) {
-    if (r.outcome == "caught") continue;
-    ++failures;
-    const std::string png = thumbnail_path(dir, r.index, r.planner);
-    std::error_code ec;
-    if (!fs::exists(png, ec) || out.failure_thumbnails >= 60) continue;
-    add("<figure>");
-    image(read_png(png), r.planner + " " + std::to_string(r.index));
-    // How to look closer: the replay when the campaign kept one, else the command that reruns it.
-    const std::string replay_file = replay_path(dir, r.index, r.planner);
-    const std::string rerun = fs::exists(replay_file, ec) ? "catchsim replay " + replay_file : rerun_command(dir, r);
-    add("<figcaption>#" + std::to_string(r.index) + " " + html_escape(r.planner) + ": " + html_escape(r.outcome) +
-        " &mdash; <code>" + html_escape(rerun) + "</code></figcaption></figure>\n");
-    ++out.failure_thumbnails;
-  }
-  if (failures == 0) add("<p>None.</p>\n");
-  else if (out.failure_thumbnails == 0)
-    add("<p>" + std::to_string(failures) +
-        " failures; run the campaign with <code>--thumbnails</code> (and <code>--record failed</code>) to see them "
-        "here.</p>\n");
-
-  // Lets a headless browser check the page: the title counts the images that decoded.
-  add("<script>window.addEventListener('load',function(){var im=document.images,ok=0;for(var i=0;i<im.length;i++)"
-      "if(im[i].complete&&im[i].naturalWidth>0)ok++;document.title='catchsim report: '+ok+' of '+im.length+"
-      "' images loaded';});</script>\n</body></html>\n");
+  const CampaignSummary summary = summarize_results(rows, manifest.campaign.planners);
+  Page page{dir, manifest, rows, summary, out, {}};
+  page.header();
+  page.summary_table();
+  page.throws_3d();
+  page.success_by_speed();
+  page.arrival_points();
+  page.compute_time();
+  page.failure_thumbnails();
+  page.closing();
   std::ofstream f(out.path, std::ios::trunc);
   if (!f) throw InputError(out.path + ": cannot write the report");
-  f << html;
+  f << page.html;
   if (!f.flush()) throw InputError(out.path + ": write failed");
   return out;
 }

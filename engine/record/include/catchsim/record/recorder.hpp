@@ -43,6 +43,9 @@ class ReplayRecorder : public TrialObserver {
   std::uint64_t bytes_written() const { return writer_.bytes_written(); }
 
  private:
+  /// The 3D channels (/tf and /scene) of one step.
+  void scene(const StepRecord& s, const World& world);
+
   const RobotModel& model_;
   const RobotDescription& description_;
   double ball_radius_;

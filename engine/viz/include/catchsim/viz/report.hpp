@@ -23,10 +23,10 @@ struct ReportSummary {
   std::string note;           ///< why something is missing, if it is
 };
 
-/// Writes the report of campaign DIR (from DIR/manifest.json, DIR/results.jsonl and DIR/thumbnails/
-/// when the campaign drew them) to out_path, or DIR/report.html when that is empty. Every image is
-/// embedded, so the page is one self-contained file.
-ReportSummary write_campaign_report(const std::string& dir, const std::string& out_path, const std::string& assets_dir);
+/// Writes the report of campaign DIR (from DIR/manifest.json, DIR/results.jsonl, the robot files the
+/// manifest names, and DIR/thumbnails/ when the campaign drew them) to out_path, or DIR/report.html
+/// when that is empty. Every image is embedded, so the page is one self-contained file.
+ReportSummary write_campaign_report(const std::string& dir, const std::string& out_path);
 
 /// Standard base64 (RFC 4648), for data: URIs.
 std::string base64(const std::string& bytes);

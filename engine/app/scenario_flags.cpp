@@ -40,25 +40,25 @@ const NumberFlag kNumbers[] = {
      [](Scenario& s) -> double& { return s.trial.world.cup_friction; }},
 };
 
-/// Exactly three comma-separated finite numbers.
-Eigen::Vector3d parse_vector3(const std::string& flag, const std::string& text) {
-  Eigen::Vector3d v;
+}  // namespace
+
+std::vector<double> parse_numbers(const std::string& flag, const std::string& text, int n, const std::string& layout) {
+  std::vector<double> v;
   std::size_t start = 0;
-  for (int i = 0; i < 3; ++i) {
+  for (int i = 0; i < n; ++i) {
     const std::size_t comma = text.find(',', start);
     const std::string cell = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
     char* end = nullptr;
-    v[i] = std::strtod(cell.c_str(), &end);
-    if (cell.empty() || end != cell.c_str() + cell.size() || !std::isfinite(v[i]))
-      throw InputError(flag + ": value " + std::to_string(i + 1) + " '" + cell + "' is not a finite number (expected x,y,z)");
-    if ((comma == std::string::npos) != (i == 2))
-      throw InputError(flag + ": expected 3 comma-separated values, got '" + text + "'");
+    v.push_back(std::strtod(cell.c_str(), &end));
+    if (cell.empty() || end != cell.c_str() + cell.size() || !std::isfinite(v.back()))
+      throw InputError(flag + ": value " + std::to_string(i + 1) + " '" + cell + "' is not a finite number (expected " +
+                       layout + ")");
+    if ((comma == std::string::npos) != (i == n - 1))
+      throw InputError(flag + ": expected " + std::to_string(n) + " comma-separated values, got '" + text + "'");
     start = comma + 1;
   }
   return v;
 }
-
-}  // namespace
 
 ScenarioFlags::ScenarioFlags(const Context& context, const std::string& distribution)
     : context_(context),
@@ -141,7 +141,10 @@ void ScenarioFlags::apply_values(const Options& o, Scenario& s) const {
   // noise-free sensor.
   if (o.given("--noise") && !o.given("--estimator-noise"))
     s.trial.estimator.noise_sigma = std::max(s.trial.mocap.noise_sigma, 1e-4);
-  if (o.given("--mocap-bias")) s.trial.mocap.bias_W = parse_vector3("--mocap-bias", bias_);
+  if (o.given("--mocap-bias")) {
+    const std::vector<double> b = parse_numbers("--mocap-bias", bias_, 3, "x,y,z");
+    s.trial.mocap.bias_W = Eigen::Vector3d(b[0], b[1], b[2]);
+  }
   if (o.given("--estimator")) s.trial.estimator.model = estimator_ == "drag" ? BallModel::Drag : BallModel::Parabola;
   if (drag_) s.trial.world.ball.drag = true;
 }

@@ -13,8 +13,12 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace catchsim::app {
+
+/// Exactly n comma-separated finite numbers given to `flag`, `layout` naming them ("x,y,z").
+std::vector<double> parse_numbers(const std::string& flag, const std::string& text, int n, const std::string& layout);
 
 class ScenarioFlags {
  public:

@@ -11,9 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <optional>
 #include <ostream>
 
@@ -21,20 +19,7 @@ namespace catchsim::app {
 namespace {
 
 Throw parse_throw(const std::string& text) {
-  double v[6];
-  std::size_t start = 0;
-  for (int i = 0; i < 6; ++i) {
-    const std::size_t comma = text.find(',', start);
-    const std::string cell = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    char* end = nullptr;
-    v[i] = std::strtod(cell.c_str(), &end);
-    if (cell.empty() || end != cell.c_str() + cell.size() || !std::isfinite(v[i]))
-      throw InputError("--throw: value " + std::to_string(i + 1) + " '" + cell +
-                       "' is not a finite number (expected px,py,pz,vx,vy,vz)");
-    if ((comma == std::string::npos) != (i == 5))
-      throw InputError("--throw: expected 6 comma-separated values, got '" + text + "'");
-    start = comma + 1;
-  }
+  const std::vector<double> v = parse_numbers("--throw", text, 6, "px,py,pz,vx,vy,vz");
   return {Eigen::Vector3d(v[0], v[1], v[2]), Eigen::Vector3d(v[3], v[4], v[5])};
 }
 

@@ -1,17 +1,20 @@
-// fuzz_config: the configuration parsers. The first input byte selects the parser ('0'..'5';
-// every other byte value maps onto these, counted from '0' modulo 6), the rest is the input:
+// fuzz_config: the configuration parsers. The first input byte selects the parser ('0'..'7';
+// every other byte value maps onto these, counted from '0' modulo 8), the rest is the input:
 //   '0' catchsim::parse_robot_model            (assets/robot/*.json)
 //   '1' catchsim::trial_config_from_json       (a replay header's "config")
 //   '2' catchsim::throw_from_json              (a replay header's "throw")
 //   '3' catchsim::load_throw_distribution      (assets/throws/*.json; from a file, for the shipped robot)
 //   '4' catchsim::load_ball_params             (assets/ball.json; from a file)
 //   '5' catchsim::make_planner                 (a planner spec, "ds(0.05,0.05,0.05)", "sqp:max_evals=50")
+//   '6' catchsim::read_scenario                (a --config file or a campaign's manifest.json; from a file)
+//   '7' a catchsim::TrialRecord                (a line of a campaign's results.jsonl)
 //
 // Findings: any crash, sanitizer report, leak, hang, or exception other than InputError. Also
-// invariants: a trial configuration or throw that parses writes back (trial_config_json,
-// throw_json) to JSON that parses to the same JSON, as replay files rely on; a distribution that
-// loads resolves and describes a throw.
+// invariants: a trial configuration, throw, scenario or trial record that parses writes back to
+// JSON that parses to the same JSON, as replay files, manifests and --resume rely on; a
+// distribution that loads resolves and describes a throw.
 
+#include "catchsim/experiments/store.hpp"
 #include "catchsim/experiments/throws.hpp"
 #include "catchsim/sim/trial.hpp"
 #include "catchsim/planners/planner.hpp"
@@ -50,6 +53,14 @@ void round_trip(const char* what, const std::string& written, Parse parse, Write
                                                   "\nsecond: " + again);
 }
 
+/// Any struct with a field list, read strictly from JSON text.
+template <typename T>
+T parse_as(const std::string& text, const std::string& where) {
+  T v;
+  catchsim::fields::from_json(text, where, v);
+  return v;
+}
+
 void run(unsigned which, const std::uint8_t* data, std::size_t size) {
   const std::string text = catchsim::fuzz::as_string(data, size);
   switch (which) {
@@ -80,9 +91,22 @@ void run(unsigned which, const std::uint8_t* data, std::size_t size) {
       (void)catchsim::load_ball_params(path);
       break;
     }
-    default:
+    case 5:
       (void)catchsim::make_planner(text, robot());
       break;
+    case 6: {
+      catchsim::Scenario s;
+      catchsim::read_scenario(catchsim::fuzz::write_scratch("scenario.json", data, size), s);
+      round_trip("scenario", catchsim::fields::to_json(s), parse_as<catchsim::Scenario>,
+                 [](const catchsim::Scenario& x) { return catchsim::fields::to_json(x); });
+      break;
+    }
+    default: {
+      const catchsim::TrialRecord r = parse_as<catchsim::TrialRecord>(text, "fuzz");
+      round_trip("trial record", catchsim::fields::to_json(r), parse_as<catchsim::TrialRecord>,
+                 [](const catchsim::TrialRecord& x) { return catchsim::fields::to_json(x); });
+      break;
+    }
   }
 }
 
@@ -96,7 +120,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return 0;
   try {
-    run(catchsim::fuzz::selector(data[0], 6), data + 1, size - 1);
+    run(catchsim::fuzz::selector(data[0], 8), data + 1, size - 1);
   } catch (const InputError&) {
   }
   return 0;

@@ -24,6 +24,8 @@ class BenchPlannersCommand final : public Command {
     o.option("--throws-file", config_.throws_file, "throws from this CSV instead (as `catchsim throws --out` writes: "
                                                    "px,py,pz,vx,vy,vz in the world at t = 0)")
         .excludes("--distribution")
+        .excludes("--throws")
+        .excludes("--seed")
         .group("Throws");
     o.option("--planner", planners_, "planner spec, repeat for several (see below)")
         .shown_default("DS at the paper's three grids, and SQP")

@@ -30,10 +30,10 @@ using Clock = std::chrono::steady_clock;
 /// Everything that can be wrong with a campaign is checked before its first trial.
 void validate_campaign(const RobotModel& model, const CampaignConfig& config) {
   const CampaignSettings& c = config.scenario.campaign;
-  if (c.throws < 1) throw InputError("campaign: --throws must be >= 1, got " + std::to_string(c.throws));
+  fields::validate(fields::of(c), "campaign");
   if (c.planners.empty()) throw InputError("campaign: at least one --planner is needed");
   if (config.jobs < 0) throw InputError("campaign: --jobs must be >= 0, got " + std::to_string(config.jobs));
-  if (c.shard_count < 1 || c.shard_index < 0 || c.shard_index >= c.shard_count)
+  if (c.shard_index >= c.shard_count)
     throw InputError("campaign: shard " + std::to_string(c.shard_index) + "/" + std::to_string(c.shard_count) +
                      " is not one of 0..N-1 of N");
   for (const std::string& p : c.planners) make_planner(parse_campaign_planner(p).spec, model);

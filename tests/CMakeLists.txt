@@ -19,6 +19,10 @@ catchsim_add_executable(catchsim_tests
   render_test.cpp)
 target_compile_definitions(catchsim_tests PRIVATE CATCHSIM_ASSETS_DIR="${CATCHSIM_ASSETS_DIR}")
 target_link_libraries(catchsim_tests PRIVATE catchsim::viz catchsim::assetgen GTest::gtest GTest::gmock GTest::gtest_main)
+# GoogleTest, Eigen and the test helpers parsed once for the suite's files, not in each.
+target_precompile_headers(catchsim_tests PRIVATE
+  <gtest/gtest.h> <gmock/gmock.h> <Eigen/Core> <Eigen/Geometry> <cmath> <filesystem> <fstream> <sstream> <string>
+  <vector> test_support.hpp)
 
 include(GoogleTest)
 gtest_discover_tests(catchsim_tests DISCOVERY_TIMEOUT 60)

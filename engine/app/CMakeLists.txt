@@ -19,6 +19,10 @@ catchsim_add_executable(catchsim
   commands/check.cpp
   commands/mcap_dump.cpp)
 target_compile_definitions(catchsim PRIVATE CATCHSIM_VERSION="${PROJECT_VERSION}")
+# The engine's headers (Eigen most of all) parsed once for the program's 19 files, not in each.
+target_precompile_headers(catchsim PRIVATE
+  <Eigen/Core> <Eigen/Geometry> <memory> <string> <vector>
+  "${PROJECT_SOURCE_DIR}/engine/experiments/include/catchsim/experiments/campaign.hpp")
 target_link_libraries(catchsim PRIVATE catchsim::viz CLI11::CLI11 nlohmann_json::nlohmann_json)
 # bin/ beside share/ in the build tree as in an installed tree, so the program finds its data the same
 # way in both (relative to itself).

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -11,7 +12,6 @@ namespace catchsim::fields {
 namespace {
 
 using nlohmann::json;
-using nlohmann::ordered_json;
 
 std::string join_key(const std::string& path, std::string_view key) {
   if (key.empty()) return path;
@@ -45,49 +45,97 @@ std::string size_bounds(std::size_t lo, std::size_t hi) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Writing: an ordered JSON tree, in field-list order.
+// Writing: JSON text in field-list order, straight into a string (objects one key a line when
+// indented, lists of scalars on one line).
+
+std::string json_string(const std::string& v) {
+  std::string out = "\"";
+  for (const char c : v) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(c));
+      out += buf;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+/// A double as JSON: its shortest round-trip decimal; JSON has no NaN or infinity, so null.
+std::string number_text(double v) { return std::isfinite(v) ? format_value(v) : "null"; }
 
 class Writer final : public Archive {
  public:
-  explicit Writer(ordered_json& node) : node_(node) {}
+  Writer(std::string& out, int indent, int depth) : out_(out), indent_(indent), depth_(depth) {}
 
-  void number(std::string_view key, double& v, const Range&, Need, double scale) override { put(key, v / scale); }
-  void numbers(std::string_view key, double* v, std::size_t n, const Range&, Need, double scale) override {
-    ordered_json a = ordered_json::array();
-    for (std::size_t i = 0; i < n; ++i) a.push_back(v[i] / scale);
-    put(key, std::move(a));
+  void number(std::string_view key, double& v, const Range&, Need, double scale) override {
+    put(key, number_text(v / scale));
   }
-  void integer64(std::string_view key, long long& v, long long, long long, Need) override { put(key, v); }
-  void unsigned64(std::string_view key, std::uint64_t& v, Need) override { put(key, v); }
-  void boolean(std::string_view key, bool& v, Need) override { put(key, v); }
-  void text(std::string_view key, std::string& v, Need, const std::vector<std::string>&) override { put(key, v); }
-  void texts(std::string_view key, std::vector<std::string>& v, Need) override { put(key, v); }
+  void numbers(std::string_view key, double* v, std::size_t n, const Range&, Need, double scale) override {
+    std::string a = "[";
+    for (std::size_t i = 0; i < n; ++i) a += (i > 0 ? separator() : "") + number_text(v[i] / scale);
+    put(key, a + "]");
+  }
+  void integer64(std::string_view key, long long& v, long long, long long, Need) override { put(key, std::to_string(v)); }
+  void unsigned64(std::string_view key, std::uint64_t& v, Need) override { put(key, std::to_string(v)); }
+  void boolean(std::string_view key, bool& v, Need) override { put(key, v ? "true" : "false"); }
+  void text(std::string_view key, std::string& v, Need, const std::vector<std::string>&) override { put(key, json_string(v)); }
+  void texts(std::string_view key, std::vector<std::string>& v, Need) override {
+    std::string a = "[";
+    for (std::size_t i = 0; i < v.size(); ++i) a += (i > 0 ? separator() : "") + json_string(v[i]);
+    put(key, a + "]");
+  }
   void nested(std::string_view key, const FieldList& fields, Need, bool* present) override {
     if (present != nullptr && !*present) return;
-    ordered_json sub = ordered_json::object();
-    Writer w(sub);
-    fields(w);
-    put(key, std::move(sub));
+    put(key, object_text(fields));
   }
   void patch(std::string_view key, const FieldList& fields) override { nested(key, fields, Need::Required, nullptr); }
   void sequence(std::string_view key, std::size_t& size, std::size_t, std::size_t,
                 const std::function<void(std::size_t, Archive&)>& element, Need) override {
-    ordered_json list = ordered_json::array();
+    std::string list = "[";
     for (std::size_t i = 0; i < size; ++i) {
-      ordered_json e = ordered_json::object();
-      Writer w(e);
-      element(i, w);
-      list.push_back(std::move(e));
+      list += (i > 0 ? "," : "") + newline(depth_ + 1);
+      list += element_text([&](Archive& a) { element(i, a); });
     }
-    put(key, std::move(list));
+    put(key, list + (size > 0 ? newline(depth_) : "") + "]");
+  }
+
+  /// `{...}` of the fields, one level deeper.
+  std::string object_text(const FieldList& fields) const {
+    std::string body;
+    Writer w(body, indent_, depth_ + 1);
+    fields(w);
+    return "{" + body + (body.empty() ? "" : newline(depth_)) + "}";
   }
 
  private:
-  void put(std::string_view key, ordered_json value) {
-    if (key.empty()) node_ = std::move(value);
-    else node_[std::string(key)] = std::move(value);
+  /// A list element: an object of its fields, or the value its empty key names.
+  std::string element_text(const FieldList& fields) const {
+    std::string body;
+    Writer w(body, indent_, depth_ + 1);
+    w.element_ = true;
+    fields(w);
+    return w.value_.empty() ? "{" + body + (body.empty() ? "" : newline(depth_ + 1)) + "}" : w.value_;
   }
-  ordered_json& node_;
+  std::string newline(int depth) const {
+    return indent_ < 0 ? "" : "\n" + std::string(static_cast<std::size_t>(indent_ * depth), ' ');
+  }
+  std::string separator() const { return indent_ < 0 ? "," : ", "; }
+  void put(std::string_view key, const std::string& value) {
+    if (key.empty() && element_) {
+      value_ = value;
+      return;
+    }
+    out_ += (out_.empty() ? "" : ",") + newline(depth_) + json_string(std::string(key)) + (indent_ < 0 ? ":" : ": ") + value;
+  }
+  std::string& out_;
+  int indent_, depth_;
+  bool element_ = false;
+  std::string value_;
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -355,10 +403,8 @@ std::string Range::describe() const {
 }
 
 std::string write_json(const FieldList& fields, int indent) {
-  ordered_json root = ordered_json::object();
-  Writer w(root);
-  fields(w);
-  return root.dump(indent);
+  std::string unused;
+  return Writer(unused, indent, 0).object_text(fields);
 }
 
 void read_json(const std::string& text, const std::string& where, const FieldList& fields, Mode mode) {

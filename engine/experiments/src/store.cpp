@@ -18,9 +18,10 @@ namespace fs = std::filesystem;
 
 constexpr const char* kScenarioFormat = "catchsim-scenario-1";
 
+/// The file's path with links resolved, so that it names the file wherever the program ran from.
 std::string absolute(const std::string& path) {
   std::error_code ec;
-  const fs::path p = fs::absolute(path, ec);
+  const fs::path p = fs::weakly_canonical(path, ec);
   return (ec ? fs::path(path) : p).lexically_normal().string();
 }
 

@@ -110,7 +110,7 @@ expect 0 '"latency": 0.02' -- cat "$tmp/lat/manifest.json"
 expect 0 '"dropout": 0.1' -- cat "$tmp/lat/manifest.json"
 # The manifest is a configuration: run --config reruns a campaign's trial exactly.
 line=$(grep '"index":2,' "$tmp/lat/results.jsonl" | sed -E 's/.*"outcome":"([a-z_]+)".*"closest_distance":([^,]+),.*/\1 \2/')
-expect 0 "\"closest_distance\":${line#* },.*\"outcome\":\"${line% *}\"" -- "$bin" run --config "$tmp/lat/manifest.json" --index 2 --json
+expect 0 "\"outcome\":\"${line% *}\".*\"closest_distance\":${line#* }," -- "$bin" run --config "$tmp/lat/manifest.json" --index 2 --json
 # Resuming with another setting names it; the manifest as --config resumes it as it was.
 expect 2 "cannot resume: the campaign there has trial.mocap.latency = 0.02, this run 0" -- "$bin" campaign --throws 3 --planner ds --out "$tmp/lat" --resume
 expect 0 "campaign summary: 4 throws" -- "$bin" campaign --config "$tmp/lat/manifest.json" --throws 4 --out "$tmp/lat" --resume

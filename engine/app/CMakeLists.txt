@@ -23,7 +23,7 @@ target_compile_definitions(catchsim PRIVATE CATCHSIM_VERSION="${PROJECT_VERSION}
 target_precompile_headers(catchsim PRIVATE
   <Eigen/Core> <Eigen/Geometry> <memory> <string> <vector>
   "${PROJECT_SOURCE_DIR}/engine/experiments/include/catchsim/experiments/campaign.hpp")
-target_link_libraries(catchsim PRIVATE catchsim::viz CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(catchsim PRIVATE catchsim::viz CLI11::CLI11)
 # bin/ beside share/ in the build tree as in an installed tree, so the program finds its data the same
 # way in both (relative to itself).
 set_target_properties(catchsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -52,7 +52,7 @@ class ReplayCommand final : public Command {
     std::optional<ReplayRecorder> recorder;
     if (!record_.empty()) recorder.emplace(record_, in.model, in.description, in.config, in.ball_throw);
     const TrialResult res = run_trial(in.model, in.description, in.config, in.ball_throw, recorder ? &*recorder : nullptr);
-    const std::optional<OutcomeMessage> recorded = recorded_outcome(r);
+    const std::optional<TrialSummary> recorded = recorded_outcome(r);
     ctx.out << "recorded: " << r.header.planner << " -> " << (recorded ? recorded->outcome : "(no outcome)") << "\n";
     print_trial(ctx.out, res, in.ball_throw, in.config, false);
     if (recorder) ctx.err << "catchsim: recorded " << record_ << "\n";

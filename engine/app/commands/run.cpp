@@ -9,8 +9,6 @@
 #include "catchsim/record/recorder.hpp"
 #include "catchsim/viz/thumbnail.hpp"
 
-#include <nlohmann/json.hpp>
-
 #include <cstdio>
 #include <optional>
 #include <ostream>
@@ -102,30 +100,34 @@ class RunCommand final : public Command {
   ScenarioFlags flags_;
 };
 
+/// `run --json`: which trial, its throw, and what it came to, in one JSON object.
+struct RunLine {
+  std::string planner;
+  bool oracle;
+  std::string estimator;
+  std::uint64_t seed, index;
+  Throw ball_throw;
+  TrialSummary summary;
+  void fields(fields::Archive& a) {
+    a.text("planner", planner);
+    a.boolean("oracle", oracle);
+    a.text("estimator", estimator);
+    a.unsigned64("seed", seed);
+    a.unsigned64("index", index);
+    a.object("throw", ball_throw);
+    summary.fields(a);
+  }
+};
+
 }  // namespace
 
 std::unique_ptr<Command> run_command(const Context& context) { return std::make_unique<RunCommand>(context); }
 
 void print_trial(std::ostream& out, const TrialResult& r, const Throw& t, const TrialConfig& c, bool as_json) {
   if (as_json) {
-    nlohmann::json j;
-    j["outcome"] = to_string(r.outcome);
-    j["planner"] = c.planner;
-    j["oracle"] = c.oracle;
-    j["estimator"] = to_string(c.estimator.model);
-    j["seed"] = c.seed;
-    j["index"] = c.index;
-    j["throw"] = {{"p", {t.p.x(), t.p.y(), t.p.z()}}, {"v", {t.v.x(), t.v.y(), t.v.z()}}};
-    j["catch_time"] = r.catch_time;
-    j["closest_distance"] = r.closest_distance;
-    j["closest_time"] = r.closest_time;
-    j["end_time"] = r.end_time;
-    j["plans"] = r.plans;
-    j["plan_failures"] = r.plan_failures;
-    j["mean_plan_ms"] = r.mean_plan_ms;
-    j["max_plan_ms"] = r.max_plan_ms;
-    j["max_tracking_error"] = r.max_tracking_error;
-    out << j.dump() << "\n";
+    out << fields::to_json(RunLine{c.planner, c.oracle, to_string(c.estimator.model), c.seed, c.index, t,
+                                   TrialSummary::of(r)})
+        << "\n";
     return;
   }
   char buf[256];

@@ -73,19 +73,7 @@ TrialRecord run_item(const RobotModel& model, const RobotDescription& descriptio
     }
   TrialObservers all(observers);
   const TrialResult res = run_trial(model, description, tc, t.release, observers.empty() ? nullptr : &all);
-  TrialRecord r;
-  r.index = item.index;
-  r.planner = item.planner;
-  r.outcome = to_string(res.outcome);
-  r.catch_time = res.catch_time;
-  r.closest_distance = res.closest_distance;
-  r.cost = res.cost;
-  r.plans = res.plans;
-  r.release = t.release;
-  r.flight_time = t.flight_time;
-  r.mean_plan_ms = res.mean_plan_ms;
-  r.max_plan_ms = res.max_plan_ms;
-  return r;
+  return {item.index, item.planner, t.release, t.flight_time, TrialSummary::of(res)};
 }
 
 /// The progress of one run of a campaign: trials finished, each planner's tally, and the display.
@@ -146,12 +134,12 @@ CampaignSummary summarize_results(const std::vector<TrialRecord>& records, const
       if (r.planner != p) continue;
       ++ps.trials;
       indices.insert(r.index);
-      const bool ok = r.outcome == "caught";
+      const bool ok = r.result.outcome == "caught";
       ps.caught += ok;
       caught[{p, r.index}] = ok;
-      if (!ok) ++ps.reasons[r.outcome];
-      if (ok) cost_sum += r.cost;
-      if (r.plans > 0) ms.push_back(r.mean_plan_ms);
+      if (!ok) ++ps.reasons[r.result.outcome];
+      if (ok) cost_sum += r.result.cost;
+      if (r.result.plans > 0) ms.push_back(r.result.mean_plan_ms);
     }
     const Proportion rate = wilson_interval(ps.caught, ps.trials);
     ps.rate = rate.rate;
@@ -207,7 +195,7 @@ CampaignSummary run_campaign(const RobotModel& model, const RobotDescription& de
           next = items.size();
           return;
         }
-        shown.finished(r.planner, r.outcome == "caught");
+        shown.finished(r.planner, r.result.outcome == "caught");
       } catch (const std::exception& e) {
         fail("trial " + std::to_string(items[k].index) + " (" + items[k].planner + "): " + e.what());
         return;

@@ -140,17 +140,11 @@ std::optional<fields::Difference> campaign_difference(const Scenario& a, const S
 void TrialRecord::fields(fields::Archive& a) {
   a.integer("index", index, 0, 100000000);
   a.text("planner", planner);
-  a.text("outcome", outcome);
-  a.number("catch_time", catch_time);
-  a.number("closest_distance", closest_distance);
-  a.number("cost", cost);
-  a.integer("plans", plans, 0, 1LL << 31);
   a.nested("throw", [&](fields::Archive& t) {
     release.fields(t);
     t.number("flight_time", flight_time, fields::non_negative());
   });
-  a.number("mean_plan_ms", mean_plan_ms, fields::non_negative());
-  a.number("max_plan_ms", max_plan_ms, fields::non_negative());
+  result.fields(a);
 }
 
 std::vector<TrialRecord> read_results(const std::string& path) {

@@ -41,39 +41,8 @@ void PlanMessage::fields(fields::Archive& a) {
   a.number("t_active", t_active);
 }
 
-void OutcomeMessage::fields(fields::Archive& a) {
-  a.text("outcome", outcome, Need::Required,
-         {"caught", "no_plan", "late", "hit_rim", "bounced_out", "missed", "numerical_failure"});
-  a.number("catch_time", catch_time);
-  a.number("closest_distance", closest_distance);
-  a.number("closest_time", closest_time);
-  a.number("end_time", end_time);
-  a.integer("plans", plans, 0, 1LL << 31);
-  a.integer("plan_failures", plan_failures, 0, 1LL << 31);
-  a.number("cost", cost);
-  a.number("max_tracking_error", max_tracking_error);
-  a.number("mean_plan_ms", mean_plan_ms);
-  a.number("max_plan_ms", max_plan_ms);
-}
-
-OutcomeMessage OutcomeMessage::of(const TrialResult& r) {
-  OutcomeMessage m;
-  m.outcome = to_string(r.outcome);
-  m.catch_time = r.catch_time;
-  m.closest_distance = r.closest_distance;
-  m.closest_time = r.closest_time;
-  m.end_time = r.end_time;
-  m.plans = r.plans;
-  m.plan_failures = r.plan_failures;
-  m.cost = r.cost;
-  m.max_tracking_error = r.max_tracking_error;
-  m.mean_plan_ms = r.mean_plan_ms;
-  m.max_plan_ms = r.max_plan_ms;
-  return m;
-}
-
-std::optional<OutcomeMessage> recorded_outcome(const replay::Replay& r) {
-  const auto list = read_messages<OutcomeMessage>(r, replay::Topic::Outcome);
+std::optional<TrialSummary> recorded_outcome(const replay::Replay& r) {
+  const auto list = read_messages<TrialSummary>(r, replay::Topic::Outcome);
   if (list.empty()) return std::nullopt;
   return list.front().second;
 }

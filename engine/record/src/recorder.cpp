@@ -424,7 +424,7 @@ void ReplayRecorder::scene(const StepRecord& s, const World& world) {
 }
 
 void ReplayRecorder::finish(const TrialResult& r) {
-  writer_.json(replay::Topic::Outcome, r.end_time, fields::to_json(OutcomeMessage::of(r)));
+  writer_.json(replay::Topic::Outcome, r.end_time, fields::to_json(TrialSummary::of(r)));
   writer_.close();
 }
 

@@ -70,7 +70,7 @@ VerifyReport verify_replay(const replay::Replay& r, const std::string& mesh_dir,
   const TrialResult result = run_trial(in.model, in.description, in.config, in.ball_throw, &now);
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   rep.outcome = to_string(result.outcome);
-  const std::optional<OutcomeMessage> recorded = recorded_outcome(r);
+  const std::optional<TrialSummary> recorded = recorded_outcome(r);
   if (recorded) rep.recorded_outcome = recorded->outcome;
   rep.divergence = compare_states(r.states, now.states, rep.bitwise, rep.tolerance, rep.samples_compared, !r.complete);
   if (!rep.divergence && recorded) {
@@ -145,7 +145,7 @@ void print_replay_info(const replay::Replay& r, std::ostream& out) {
                 r.states.size(), r.states.empty() ? 0.0 : r.states.back()[0], r.of(replay::Topic::Observation).size(),
                 r.of(replay::Topic::Estimate).size());
   out << buf;
-  if (const std::optional<OutcomeMessage> o = recorded_outcome(r)) {
+  if (const std::optional<TrialSummary> o = recorded_outcome(r)) {
     std::snprintf(buf, sizeof buf, "  outcome: %s; closest approach %.1f mm at %.3f s; trial ended at %.3f s\n",
                   o->outcome.c_str(), 1e3 * o->closest_distance, o->closest_time, o->end_time);
     out << buf;
@@ -171,7 +171,7 @@ bool diff_replays(const replay::Replay& a, const replay::Replay& b, std::ostream
   }
   if (a.header.fingerprint != b.header.fingerprint)
     out << "  build: " << a.header.fingerprint << " -> " << b.header.fingerprint << "\n";
-  const std::optional<OutcomeMessage> oa = recorded_outcome(a), ob = recorded_outcome(b);
+  const std::optional<TrialSummary> oa = recorded_outcome(a), ob = recorded_outcome(b);
   const fields::Flat fa = oa ? fields::flatten(fields::of(*oa)) : fields::Flat{};
   const fields::Flat fb = ob ? fields::flatten(fields::of(*ob)) : fields::Flat{};
   for (const fields::Difference& d : fields::differences(fa, fb)) {

@@ -97,6 +97,37 @@ TrialConfig trial_config_from_json(const std::string& text, const std::string& w
   return c;
 }
 
+void TrialSummary::fields(fields::Archive& a) {
+  a.text("outcome", outcome, fields::Need::Required,
+         {"caught", "no_plan", "late", "hit_rim", "bounced_out", "missed", "numerical_failure"});
+  a.number("catch_time", catch_time);
+  a.number("closest_distance", closest_distance);
+  a.number("closest_time", closest_time);
+  a.number("end_time", end_time);
+  a.integer("plans", plans, 0, 1LL << 31);
+  a.integer("plan_failures", plan_failures, 0, 1LL << 31);
+  a.number("cost", cost);
+  a.number("max_tracking_error", max_tracking_error, fields::non_negative());
+  a.number("mean_plan_ms", mean_plan_ms, fields::non_negative());
+  a.number("max_plan_ms", max_plan_ms, fields::non_negative());
+}
+
+TrialSummary TrialSummary::of(const TrialResult& r) {
+  TrialSummary s;
+  s.outcome = to_string(r.outcome);
+  s.catch_time = r.catch_time;
+  s.closest_distance = r.closest_distance;
+  s.closest_time = r.closest_time;
+  s.end_time = r.end_time;
+  s.plans = r.plans;
+  s.plan_failures = r.plan_failures;
+  s.cost = r.cost;
+  s.max_tracking_error = r.max_tracking_error;
+  s.mean_plan_ms = r.mean_plan_ms;
+  s.max_plan_ms = r.max_plan_ms;
+  return s;
+}
+
 const char* to_string(Outcome outcome) {
   switch (outcome) {
     case Outcome::Caught: return "caught";

@@ -124,7 +124,7 @@ struct Page {
         if (r.planner != planners().front() || drawn >= 400) continue;
         ++drawn;
         const BallParabola b = BallParabola::ballistic(r.release.p, r.release.v);
-        RenderLine line{{}, 0.006, outcome_color(r.outcome), false};
+        RenderLine line{{}, 0.006, outcome_color(r.result.outcome), false};
         for (int k = 0; k <= 24; ++k) line.points.push_back(b.position(r.flight_time * k / 24.0));
         frame_points.insert(frame_points.end(), line.points.begin(), line.points.end());
         scene.lines.push_back(line);
@@ -160,7 +160,7 @@ struct Page {
         if (r.planner != planner) continue;
         const int bin = std::clamp(static_cast<int>((r.release.v.norm() - vmin) / width), 0, kBins - 1);
         ++total[static_cast<std::size_t>(bin)];
-        caught[static_cast<std::size_t>(bin)] += r.outcome == "caught";
+        caught[static_cast<std::size_t>(bin)] += r.result.outcome == "caught";
       }
       Bars bars;
       bars.title = planner;
@@ -190,7 +190,7 @@ struct Page {
         if (r.planner != planner) continue;
         const BallParabola b = BallParabola::ballistic(r.release.p, r.release.v);
         const Eigen::Vector3d aim = b.position(r.flight_time);
-        Series& s = r.outcome == "caught" ? ok : bad;
+        Series& s = r.result.outcome == "caught" ? ok : bad;
         s.x.push_back(aim.x());
         s.y.push_back(aim.y());
       }
@@ -211,7 +211,7 @@ struct Page {
     for (const std::string& planner : planners()) {
       std::vector<double> ms;
       for (const TrialRecord& r : rows)
-        if (r.planner == planner && r.mean_plan_ms > 0.0) ms.push_back(r.mean_plan_ms);
+        if (r.planner == planner && r.result.mean_plan_ms > 0.0) ms.push_back(r.result.mean_plan_ms);
       groups.push_back({planner, ms});
     }
     image(histogram("mean compute time per plan, per trial", "ms (log scale)", groups, 30, 760, 320, true),
@@ -223,7 +223,7 @@ struct Page {
     add("<h2>Failures</h2>\n");
     int failures = 0;
     for (const TrialRecord& r : rows) {
-      if (r.outcome == "caught") continue;
+      if (r.result.outcome == "caught") continue;
       ++failures;
       const std::string png = thumbnail_path(dir, r.index, r.planner);
       std::error_code ec;
@@ -233,7 +233,7 @@ struct Page {
       // How to look closer: the replay when the campaign kept one, else the command that reruns it.
       const std::string replay_file = replay_path(dir, r.index, r.planner);
       const std::string rerun = fs::exists(replay_file, ec) ? "catchsim replay " + replay_file : rerun_command(dir, r);
-      add("<figcaption>#" + std::to_string(r.index) + " " + html_escape(r.planner) + ": " + html_escape(r.outcome) +
+      add("<figcaption>#" + std::to_string(r.index) + " " + html_escape(r.planner) + ": " + html_escape(r.result.outcome) +
           " &mdash; <code>" + html_escape(rerun) + "</code></figcaption></figure>\n");
       ++out.failure_thumbnails;
     }

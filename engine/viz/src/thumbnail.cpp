@@ -61,7 +61,7 @@ TrialTrace trace_of(const replay::Replay& r, const TrialConfig& config) {
     if (e.has_fit) tr.predictions.push_back({t, e.fit});
   for (const auto& [t, p] : read_messages<PlanMessage>(r, replay::Topic::Plan))
     if (p.accepted) tr.accepted_plans.push_back({t, p.q_f});
-  if (const std::optional<OutcomeMessage> o = recorded_outcome(r)) tr.closest_time = o->closest_time;
+  if (const std::optional<TrialSummary> o = recorded_outcome(r)) tr.closest_time = o->closest_time;
   return tr;
 }
 
@@ -230,8 +230,8 @@ void write_contact_sheet(const std::vector<TrialRecord>& records, const std::str
   for (const TrialRecord& r : records) {
     const std::string path = thumbnail_path(out_dir, r.index, r.planner);
     std::error_code ec;
-    if (r.outcome != "caught" && fs::exists(path, ec))
-      failed.push_back({path, "#" + std::to_string(r.index) + " " + r.planner + ": " + r.outcome});
+    if (r.result.outcome != "caught" && fs::exists(path, ec))
+      failed.push_back({path, "#" + std::to_string(r.index) + " " + r.planner + ": " + r.result.outcome});
   }
   std::sort(failed.begin(), failed.end());
   if (failed.empty()) return;

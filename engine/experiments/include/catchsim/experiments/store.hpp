@@ -71,16 +71,13 @@ void read_scenario(const std::string& path, Scenario& s);
 /// `across_shards`, the shard.
 std::optional<fields::Difference> campaign_difference(const Scenario& a, const Scenario& b, bool across_shards);
 
-/// One finished trial, one line of results.jsonl.
+/// One finished trial, one line of results.jsonl: which trial, its throw, and what it came to.
 struct TrialRecord {
   int index = 0;
-  std::string planner;  ///< as listed in the campaign
-  std::string outcome;
-  double catch_time = -1, closest_distance = -1, cost = -1;
-  int plans = 0;
-  Throw release;              ///< the resolved throw
-  double flight_time = 0.0;   ///< of the throw to its aim point, s
-  double mean_plan_ms = 0, max_plan_ms = 0;  ///< measured, never compared
+  std::string planner;       ///< as listed in the campaign
+  Throw release;             ///< the resolved throw
+  double flight_time = 0.0;  ///< of the throw to its aim point, s
+  TrialSummary result;
   void fields(fields::Archive& a);
 };
 

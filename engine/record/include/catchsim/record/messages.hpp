@@ -1,6 +1,6 @@
 #pragma once
 /// The replay file's JSON messages, each with its field list: what the recorder writes on
-/// /catchsim/observation, /catchsim/estimate, /catchsim/plan and /catchsim/outcome, and how every
+/// /catchsim/observation, /catchsim/estimate, /catchsim/plan and /catchsim/outcome (a TrialSummary), and how every
 /// reader of a replay (verification, --info, thumbnails, plots) reads it back, strictly. A JSON null
 /// stands for an absent optional field (a plan without a solution has no q_f).
 
@@ -41,15 +41,6 @@ struct PlanMessage {
   void fields(fields::Archive& a);
 };
 
-struct OutcomeMessage {
-  std::string outcome;
-  double catch_time = -1.0, closest_distance = -1.0, closest_time = -1.0, end_time = 0.0;
-  int plans = 0, plan_failures = 0;
-  double cost = -1.0, max_tracking_error = 0.0, mean_plan_ms = 0.0, max_plan_ms = 0.0;
-  void fields(fields::Archive& a);
-  static OutcomeMessage of(const TrialResult& r);
-};
-
 /// Every message of one channel, read strictly: InputError naming the file, channel and message.
 template <class Message>
 std::vector<std::pair<double, Message>> read_messages(const replay::Replay& r, replay::Topic topic) {
@@ -63,7 +54,7 @@ std::vector<std::pair<double, Message>> read_messages(const replay::Replay& r, r
   return out;
 }
 
-/// The recorded outcome, or nothing when the file (cut short) holds none.
-std::optional<OutcomeMessage> recorded_outcome(const replay::Replay& r);
+/// The recorded outcome (/catchsim/outcome), or nothing when the file (cut short) holds none.
+std::optional<TrialSummary> recorded_outcome(const replay::Replay& r);
 
 }  // namespace catchsim

@@ -114,6 +114,19 @@ struct TrialResult {
   TrialTiming timing;
 };
 
+/// What a finished trial comes to, as the replay's /catchsim/outcome message and each line of a
+/// campaign's results.jsonl hold it; the measured compute times come last.
+struct TrialSummary {
+  std::string outcome = "missed";
+  double catch_time = -1.0, closest_distance = -1.0, closest_time = -1.0, end_time = 0.0;
+  int plans = 0, plan_failures = 0;
+  double cost = -1.0, max_tracking_error = 0.0;
+  double mean_plan_ms = 0.0, max_plan_ms = 0.0;  ///< measured, never compared
+
+  void fields(fields::Archive& a);
+  static TrialSummary of(const TrialResult& r);
+};
+
 /// The state of one control step, before the physics step: what a recorder writes.
 struct StepRecord {
   double t = 0.0;

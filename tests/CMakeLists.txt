@@ -2,6 +2,7 @@ find_package(GTest REQUIRED)
 
 catchsim_add_executable(catchsim_tests
   kinematics_test.cpp
+  fields_test.cpp
   trapezoid_test.cpp
   catch_problem_test.cpp
   planners_test.cpp

@@ -65,8 +65,13 @@ std::string json_string(const std::string& v) {
   return out + "\"";
 }
 
-/// A double as JSON: its shortest round-trip decimal; JSON has no NaN or infinity, so null.
-std::string number_text(double v) { return std::isfinite(v) ? format_value(v) : "null"; }
+/// A double as JSON: its shortest round-trip decimal, and "-0.0" for negative zero (a reader takes
+/// "-0" for the integer 0); JSON has no NaN or infinity, so null.
+std::string number_text(double v) {
+  if (!std::isfinite(v)) return "null";
+  if (v == 0.0 && std::signbit(v)) return "-0.0";
+  return format_value(v);
+}
 
 class Writer final : public Archive {
  public:

@@ -1,0 +1,201 @@
+// The field-list vocabulary on its own: one list writes JSON, reads it strictly or as a patch,
+// validates, and flattens for comparisons.
+#include "catchsim/robot/fields.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+namespace catchsim {
+namespace {
+
+using ::testing::HasSubstr;
+
+struct Inner {
+  double gain = 2.0;
+  Eigen::Vector3d offset = Eigen::Vector3d(0.0, -0.0, 1.5);
+  void fields(fields::Archive& a) {
+    a.number("gain", gain, fields::positive());
+    a.vector3("offset", offset, fields::closed(-2.0, 2.0));
+  }
+};
+
+enum class Mode2 { Fast, Slow };
+
+struct Sample {
+  std::string name = "a \"quoted\" \\ name";
+  int count = 3;
+  std::uint64_t seed = 18446744073709551615ull;
+  bool on = true;
+  Mode2 mode = Mode2::Slow;
+  std::vector<std::string> tags = {"x", "y"};
+  double angle = 0.5;  ///< rad; degrees in the file
+  double tiny = -0.0;
+  Inner inner;
+  bool has_extra = false;
+  Inner extra;
+  std::vector<Inner> list = {Inner{}, Inner{1e-300, Eigen::Vector3d(1, 2, -2)}};
+  std::string note;
+
+  void fields(fields::Archive& a) {
+    a.text("name", name);
+    a.integer("count", count, 1, 10);
+    a.unsigned64("seed", seed);
+    a.boolean("on", on);
+    a.enumeration("mode", mode, {{"fast", Mode2::Fast}, {"slow", Mode2::Slow}});
+    a.texts("tags", tags);
+    a.number("angle_deg", angle, fields::finite(), fields::Need::Required, 3.14159265358979323846 / 180.0);
+    a.number("tiny", tiny);
+    a.object("inner", inner);
+    a.nested("extra", [&](fields::Archive& e) { extra.fields(e); }, fields::Need::Optional, &has_extra);
+    a.objects("list", list, 1, 4);
+    a.text("note", note, fields::Need::Optional);
+  }
+};
+
+std::string error_of(const std::string& text, fields::Mode mode = fields::Mode::Strict) {
+  Sample s;
+  try {
+    fields::from_json(text, "f.json", s, mode);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(accepted)";
+}
+
+TEST(Fields, WhatIsWrittenReadsBackToTheSameBits) {
+  Sample s;
+  s.angle = 0.1;  // not a round number of degrees
+  const std::string text = fields::to_json(s);
+  Sample back;
+  back.count = 7;
+  back.list.clear();
+  fields::from_json(text, "round trip", back);
+  EXPECT_EQ(fields::to_json(back), text);
+  EXPECT_EQ(back.name, s.name);
+  EXPECT_EQ(back.seed, s.seed);
+  EXPECT_EQ(back.mode, Mode2::Slow);
+  EXPECT_TRUE(std::signbit(back.tiny)) << "negative zero survives: " << text;
+  EXPECT_TRUE(std::signbit(back.inner.offset.y()));
+  EXPECT_EQ(back.list.size(), 2u);
+  EXPECT_EQ(back.list[1].gain, 1e-300);
+  EXPECT_FALSE(back.has_extra) << "an absent optional object stays absent";
+  EXPECT_THAT(text, HasSubstr("\"name\":\"a \\\"quoted\\\" \\\\ name\""));
+  // Indented, objects take a line a key and number lists stay on one line.
+  EXPECT_THAT(fields::to_json(s, 2), HasSubstr("\n  \"inner\": {\n    \"gain\": 2,\n    \"offset\": [0, -0.0, 1.5]\n  },"));
+}
+
+TEST(Fields, StrictReadingNamesTheFileFieldAndValue) {
+  const std::string ok = fields::to_json(Sample{});
+  auto with = [&](const std::string& from, const std::string& to) {
+    std::string t = ok;
+    const auto at = t.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return t.replace(at, from.size(), to);
+  };
+  EXPECT_EQ(error_of(ok), "(accepted)");
+  EXPECT_EQ(error_of(with("\"count\":3", "\"count\":11")), "f.json: count: must be an integer in [1, 10], got 11");
+  EXPECT_EQ(error_of(with("\"count\":3", "\"count\":3.5")), "f.json: count: must be an integer in [1, 10], got 3.5");
+  EXPECT_EQ(error_of(with("\"on\":true", "\"on\":1")), "f.json: on: must be true or false, got 1");
+  EXPECT_EQ(error_of(with("\"mode\":\"slow\"", "\"mode\":\"medium\"")),
+            "f.json: mode: must be \"fast\" or \"slow\", got \"medium\"");
+  EXPECT_EQ(error_of(with("\"gain\":2,", "\"gain\":-1,")), "f.json: inner.gain: must be finite and > 0, got -1");
+  EXPECT_EQ(error_of(with("[0,-0.0,1.5]", "[0,-0.0,3]")), "f.json: inner.offset[2]: must be in [-2, 2], got 3");
+  EXPECT_EQ(error_of(with("[0,-0.0,1.5]", "[0,1]")), "f.json: inner.offset: must be an array of 3 numbers, got [0,1]");
+  EXPECT_EQ(error_of(with("\"seed\":18446744073709551615", "\"seed\":-1")),
+            "f.json: seed: must be a non-negative integer, got -1");
+  EXPECT_EQ(error_of(with("\"tags\":[\"x\",\"y\"]", "\"tags\":[\"x\",2]")), "f.json: tags[1]: must be a string, got 2");
+  // A misspelt key is named before the field it left missing.
+  EXPECT_EQ(error_of(with("\"gain\":2,", "\"gian\":2,")), "f.json: inner.gian: unknown field");
+  EXPECT_EQ(error_of(with("\"count\":3,", "")), "f.json: count: missing");
+  EXPECT_EQ(error_of("{\"list\": []}", fields::Mode::Overrides),
+            "f.json: list: must be a list of between 1 and 4 entries, got 0");
+  EXPECT_THAT(error_of("{\"count\": 3"), HasSubstr("f.json: malformed JSON: "));
+  EXPECT_THAT(error_of("[1, 2]"), HasSubstr("f.json: (top level): must be an object"));
+  // JSON null is an absent optional field, and a wrong type for a required one.
+  EXPECT_EQ(error_of(with("\"count\":3", "\"note\":null,\"count\":3")), "(accepted)");
+  EXPECT_EQ(error_of(with("\"count\":3", "\"count\":null")), "f.json: count: must be an integer in [1, 10], got null");
+}
+
+TEST(Fields, AnOverridingReadChangesOnlyWhatTheFileNames) {
+  Sample s;
+  s.count = 5;
+  fields::from_json("{\"inner\": {\"gain\": 4}, \"extra\": {\"gain\": 1}}", "patch.json", s, fields::Mode::Overrides);
+  EXPECT_EQ(s.count, 5);
+  EXPECT_EQ(s.inner.gain, 4.0);
+  EXPECT_EQ(s.inner.offset.z(), 1.5);
+  EXPECT_TRUE(s.has_extra);
+  EXPECT_EQ(s.extra.gain, 1.0);
+  EXPECT_EQ(error_of("{\"inner\": {\"gian\": 4}}", fields::Mode::Overrides), "f.json: inner.gian: unknown field");
+}
+
+struct WithPatch {
+  std::string name;
+  Inner config;
+  void fields(fields::Archive& a) {
+    a.text("name", name);
+    a.patch("config", [&](fields::Archive& c) { config.fields(c); });
+  }
+};
+
+TEST(Fields, APatchInsideAStrictFileIsPartialWhileTheRestIsRequired) {
+  WithPatch w;
+  fields::from_json("{\"name\": \"n\", \"config\": {\"gain\": 7}}", "w.json", w);
+  EXPECT_EQ(w.config.gain, 7.0);
+  EXPECT_EQ(w.config.offset.z(), 1.5);
+  WithPatch missing;
+  EXPECT_THROW(fields::from_json("{\"config\": {}}", "w.json", missing), InputError);
+}
+
+TEST(Fields, ValidationWalksTheSameRanges) {
+  Sample s;
+  EXPECT_NO_THROW(fields::validate(fields::of(s), "sample"));
+  s.inner.gain = std::nan("");
+  try {
+    fields::validate(fields::of(s), "sample");
+    ADD_FAILURE() << "NaN accepted";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "sample: inner.gain: must be finite and > 0, got nan");
+  }
+  s = Sample{};
+  s.list[1].offset.x() = 2.5;
+  EXPECT_THROW(fields::validate(fields::of(s), "sample"), InputError);
+  s = Sample{};
+  s.list.clear();
+  EXPECT_THROW(fields::validate(fields::of(s), "sample"), InputError);
+}
+
+TEST(Fields, FlatteningNamesEveryDifference) {
+  Sample a, b;
+  b.inner.offset.y() = 0.25;
+  b.tags.push_back("z");
+  b.has_extra = true;
+  const auto diffs = fields::differences(fields::flatten(fields::of(a)), fields::flatten(fields::of(b)));
+  ASSERT_EQ(diffs.size(), 6u);  // tags, inner.offset[1], and the four values of extra
+  EXPECT_EQ(diffs[0].path, "tags");
+  EXPECT_EQ(diffs[1].path, "inner.offset[1]");
+  EXPECT_EQ(diffs[1].a, "-0");
+  EXPECT_EQ(diffs[1].b, "0.25");
+  EXPECT_EQ(diffs[2].path, "extra.gain");
+  EXPECT_EQ(diffs[2].a, "(absent)");
+  const auto first = fields::first_difference(fields::flatten(fields::of(a)), fields::flatten(fields::of(b)));
+  ASSERT_TRUE(first.has_value());
+  EXPECT_EQ(first->path, "tags");
+  EXPECT_FALSE(fields::first_difference(fields::flatten(fields::of(a)), fields::flatten(fields::of(a))));
+}
+
+TEST(Fields, RangesDescribeThemselves) {
+  EXPECT_EQ(fields::finite().describe(), "finite");
+  EXPECT_EQ(fields::positive().describe(), "finite and > 0");
+  EXPECT_EQ(fields::non_negative().describe(), "finite and >= 0");
+  EXPECT_EQ(fields::closed(0, 1).describe(), "in [0, 1]");
+  EXPECT_EQ(fields::above_up_to(0, 10).describe(), "in (0, 10]");
+  EXPECT_FALSE(fields::finite().contains(std::numeric_limits<double>::infinity()));
+  EXPECT_FALSE(fields::positive().contains(0.0));
+  EXPECT_TRUE(fields::non_negative().contains(0.0));
+}
+
+}  // namespace
+}  // namespace catchsim

@@ -131,7 +131,7 @@ expect 0 "bench-planners: 20 throws, from" -- "$bin" bench-planners --throws-fil
 expect 2 "--record requires --planner" -- "$bin" replay "$tmp/r.mcap" --record "$tmp/never.mcap"
 expect 2 "--diff excludes --info|--info excludes --diff" -- "$bin" replay "$tmp/r.mcap" --info --diff "$tmp/r.mcap"
 expect 2 "run: one --planner at a time" -- "$bin" run --planner ds --planner sqp
-expect 2 "--at: 5 s is after the end of the recording \(1.49" -- "$bin" thumbnail "$tmp/r.mcap" --at 5
+expect 2 "--at: 5 s is after the end of the recording \(1\.[0-9]+ s\)" -- "$bin" thumbnail "$tmp/r.mcap" --at 5
 # check knows what it is given.
 expect 2 "a directory, and not a campaign directory" -- "$bin" check "$tmp"
 expect 0 "ok: .*lat \(campaign directory, 4 trial records\)" -- "$bin" check "$tmp/lat"

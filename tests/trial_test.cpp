@@ -88,19 +88,36 @@ TEST(Trial, DragEstimatorCatchesADragThrow) {
   EXPECT_LT(r.closest_distance, 0.01);
 }
 
-TEST(Trial, PlanThatActivatesTooLateEndsLate) {
-  // With 0.9 s of modelled planning time the first plan drives the robot only 0.1 s before the catch.
-  // Noise-free sensing makes that early plan right, so the robot, not the plan, is what is late.
+TEST(Trial, ARobotTooWeakToFollowItsReferencesEndsLate) {
+  // The shipped robot with a tenth of every joint's effort: the references meet the ball, the
+  // motors cannot get the cup there in time.
   const RobotModel& m = testing::robot();
+  std::string urdf = testing::robot_description().urdf;
+  int scaled = 0;
+  for (std::size_t at = urdf.find("effort=\""); at != std::string::npos; at = urdf.find("effort=\"", at + 1)) {
+    const std::size_t begin = at + 8, end = urdf.find('"', begin);
+    urdf.replace(begin, end - begin, format_value(std::stod(urdf.substr(begin, end - begin)) / 10.0));
+    ++scaled;
+  }
+  ASSERT_EQ(scaled, 8);
+  const RobotDescription weak = parse_robot_description(urdf, "weak.urdf", testing::asset("robot"));
   TrialConfig c = config("ds");
-  c.plan_latency = 0.9;
   c.mocap.noise_sigma = 0.0;
-  // The nominal throw, moved so that it arrives 0.3 m from the start catch point after 1 s.
-  Throw t = nominal_throw(m);
-  t.v.x() += 0.3;
-  const TrialResult r = run_trial(m, testing::robot_description(), c, t);
+  const TrialResult r = run_trial(m, weak, c, nominal_throw(m));
   EXPECT_GT(r.plans, 0);
   EXPECT_EQ(r.outcome, Outcome::Late) << to_string(r.outcome);
+}
+
+TEST(Trial, EachPlanContinuesTheReferencesItTakesOverFrom) {
+  // A plan starts from where the references will be when it takes over, so the hand-over keeps
+  // the joints within their limits (it used to step the velocity: 1.96x the acceleration limit).
+  const RobotModel& m = testing::robot();
+  const TrialResult r = run_trial(m, testing::robot_description(), config("sqp"), nominal_throw(m));
+  EXPECT_EQ(r.outcome, Outcome::Caught);
+  EXPECT_GT(r.plans, 10);
+  EXPECT_LE(r.max_qd_ratio, 1.01);
+  EXPECT_LE(r.max_qdd_ratio, 1.1);
+  EXPECT_GT(r.max_qdd_ratio, 0.5) << "the arm accelerates at most of its limit: the measurement sees it";
 }
 
 TEST(Trial, IsAPureFunctionOfConfigSeedAndIndex) {

@@ -13,6 +13,14 @@ BallParabola BallParabola::ballistic(const Eigen::Vector3d& p, const Eigen::Vect
   return b;
 }
 
+BallParabola BallParabola::shifted(double dt) const {
+  BallParabola b;
+  b.a0 = a0;
+  b.a1 = 2.0 * a0 * dt + a1;
+  b.a2 = (a0 * dt + a1) * dt + a2;
+  return b;
+}
+
 double BallParabola::time_to_height(double z) const {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   const double a = a0.z(), b = a1.z(), c = a2.z() - z;

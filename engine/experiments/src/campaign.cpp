@@ -139,6 +139,8 @@ CampaignSummary summarize_results(const std::vector<TrialRecord>& records, const
       caught[{p, r.index}] = ok;
       if (!ok) ++ps.reasons[r.result.outcome];
       if (ok) cost_sum += r.result.cost;
+      ps.max_qd_ratio = std::max(ps.max_qd_ratio, r.result.max_qd_ratio);
+      ps.max_qdd_ratio = std::max(ps.max_qdd_ratio, r.result.max_qdd_ratio);
       if (r.result.plans > 0) ms.push_back(r.result.mean_plan_ms);
     }
     const Proportion rate = wilson_interval(ps.caught, ps.trials);
@@ -333,13 +335,16 @@ void write_campaign_summary(const CampaignSummary& s, const std::string& dir) {
   j["throws"] = s.throws;
   j["paired"] = {{"both", s.both}, {"only_first", s.only_first}, {"only_second", s.only_second}};
   std::ofstream csv(d / "summary.csv");
-  csv << "planner,trials,caught,rate,ci_low,ci_high,plan_ms_mean,plan_ms_p50,plan_ms_p99,cost_mean\n";
+  csv << "planner,trials,caught,rate,ci_low,ci_high,plan_ms_mean,plan_ms_p50,plan_ms_p99,cost_mean,max_qd_ratio,"
+         "max_qdd_ratio\n";
   for (const PlannerSummary& p : s.planners) {
     j["planners"].push_back({{"planner", p.planner}, {"trials", p.trials}, {"caught", p.caught}, {"rate", p.rate},
                              {"ci95", {p.ci_low, p.ci_high}}, {"reasons", p.reasons}, {"cost_mean", p.cost_mean},
+                             {"max_qd_ratio", p.max_qd_ratio}, {"max_qdd_ratio", p.max_qdd_ratio},
                              {"plan_ms", {{"mean", p.plan_ms_mean}, {"p50", p.plan_ms_p50}, {"p99", p.plan_ms_p99}}}});
     csv << p.planner << "," << p.trials << "," << p.caught << "," << p.rate << "," << p.ci_low << "," << p.ci_high << ","
-        << p.plan_ms_mean << "," << p.plan_ms_p50 << "," << p.plan_ms_p99 << "," << p.cost_mean << "\n";
+        << p.plan_ms_mean << "," << p.plan_ms_p50 << "," << p.plan_ms_p99 << "," << p.cost_mean << ","
+        << p.max_qd_ratio << "," << p.max_qdd_ratio << "\n";
   }
   std::ofstream(d / "summary.json") << j.dump(2) << "\n";
 }
@@ -358,6 +363,15 @@ void print_campaign_summary(const CampaignSummary& s, std::ostream& out) {
                   p.plan_ms_p50, p.plan_ms_p99, p.cost_mean, reasons.empty() ? "-" : reasons.c_str());
     out << buf;
   }
+  std::string limits;
+  for (const PlannerSummary& p : s.planners) {
+    std::snprintf(buf, sizeof buf, "%s%s %.3f / %.3f", limits.empty() ? "" : ", ", p.planner.c_str(), p.max_qd_ratio,
+                  p.max_qdd_ratio);
+    limits += buf;
+  }
+  out << "joint limits in closed loop, the largest of any trial (speed / Table II, acceleration over 10 ms / "
+         "Table II): "
+      << limits << "\n";
   if (s.planners.size() >= 2)
     out << "paired on the same throws: both caught " << s.both << ", only " << s.planners[0].planner << " "
         << s.only_first << ", only " << s.planners[1].planner << " " << s.only_second << "\n";

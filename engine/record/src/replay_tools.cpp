@@ -131,11 +131,12 @@ void print_replay_info(const replay::Replay& r, std::ostream& out) {
   int accepted = 0;
   double compute = 0.0, t_f = -1.0;
   const auto plans = read_messages<PlanMessage>(r, replay::Topic::Plan);
-  for (const auto& [time, p] : plans) {
+  for (const auto& entry : plans) {
+    const PlanMessage& p = entry.second;
     compute += p.compute_ms;
     if (p.accepted) {
       ++accepted;
-      t_f = time + p.t_f;
+      t_f = p.t_active + p.t_f;  // a plan's catch time counts from its activation
     }
   }
   std::snprintf(buf, sizeof buf, "  plans: %zu planner calls, %d accepted; last planned catch at %.3f s; compute %.3f ms in all\n",
@@ -208,7 +209,9 @@ namespace {
 struct GoldenCaseFile {
   TrialConfig defaults;
   std::vector<GoldenCase> cases;
+  std::string recorded;  ///< why the files were last re-recorded
   void fields(fields::Archive& a) {
+    a.text("recorded", recorded, fields::Need::Optional);
     std::size_t n = cases.size();
     a.sequence("cases", n, 1, 1000, [&](std::size_t i, fields::Archive& c) {
       if (cases.size() <= i) cases.resize(i + 1, GoldenCase{{}, {}, defaults, false, {}, {}});
@@ -222,7 +225,7 @@ struct GoldenCaseFile {
 
 std::vector<GoldenCase> load_golden_cases(const std::string& path, const TrialConfig& defaults, const RobotModel& model,
                                           const std::string& assets_dir) {
-  GoldenCaseFile file{defaults, {}};
+  GoldenCaseFile file{defaults, {}, {}};
   fields::from_json(fields::read_file(path, "golden cases"), path, file);
   for (std::size_t i = 0; i < file.cases.size(); ++i) {
     GoldenCase& g = file.cases[i];

@@ -108,6 +108,8 @@ void TrialSummary::fields(fields::Archive& a) {
   a.integer("plan_failures", plan_failures, 0, 1LL << 31);
   a.number("cost", cost);
   a.number("max_tracking_error", max_tracking_error, fields::non_negative());
+  a.number("max_qd_ratio", max_qd_ratio, fields::non_negative(), fields::Need::Optional);
+  a.number("max_qdd_ratio", max_qdd_ratio, fields::non_negative(), fields::Need::Optional);
   a.number("mean_plan_ms", mean_plan_ms, fields::non_negative());
   a.number("max_plan_ms", max_plan_ms, fields::non_negative());
 }
@@ -123,6 +125,8 @@ TrialSummary TrialSummary::of(const TrialResult& r) {
   s.plan_failures = r.plan_failures;
   s.cost = r.cost;
   s.max_tracking_error = r.max_tracking_error;
+  s.max_qd_ratio = r.max_qd_ratio;
+  s.max_qdd_ratio = r.max_qdd_ratio;
   s.mean_plan_ms = r.mean_plan_ms;
   s.max_plan_ms = r.max_plan_ms;
   return s;
@@ -163,16 +167,19 @@ struct Trial::State {
         planner(make_planner(c.planner, m)),
         cup_link(d.link_index(c.world.cup_link)),
         max_steps(static_cast<long>(std::ceil(c.max_time / c.world.dt))),
-        q_hold(m.q_start) {
+        q_hold(m.q_start),
+        window_steps(std::max(1L, std::lround(kAccelerationWindow / c.world.dt))),
+        qd_history(static_cast<std::size_t>(window_steps + 1)) {
     if (cup_link < 0) throw InputError(d.source + ": no link named '" + c.world.cup_link + "' (world.cup_link)");
   }
 
   bool sense(double t, const Eigen::Vector3d& ball, std::optional<BallParabola>& fit);
-  void replan(double t, const JointVector& q, const JointVector& qd, const Eigen::Vector3d& ball,
-              const std::optional<BallParabola>& fit);
+  void replan(double t, const Eigen::Vector3d& ball, const std::optional<BallParabola>& fit);
+  void reference(double t, JointVector& q_ref, JointVector& qd_ref) const;
   void control(double t, const JointVector& q, const JointVector& qd, const Eigen::Vector3d& ball,
                JointVector& q_ref);
   bool score(double t, const JointVector& q, const JointVector& q_ref, const Eigen::Vector3d& ball);
+  void measure_limits(const JointVector& qd);
   bool physics();
   void finish();
 
@@ -186,6 +193,12 @@ struct Trial::State {
   int cup_link;
   long max_steps;
   JointVector q_hold;
+  /// Accelerations are measured over this window: a velocity's change over one 1 ms step is
+  /// dominated by the motors' discrete response, not by what the joint does.
+  static constexpr double kAccelerationWindow = 0.010;
+  long window_steps;
+  std::vector<JointVector> qd_history;  ///< the last window_steps + 1 measured velocities, by step
+  long last_ball_contact = -1;          ///< the last step whose physics step had the ball push on the robot
 
   long step = 0;
   bool done = false;
@@ -226,21 +239,30 @@ bool Trial::State::sense(double t, const Eigen::Vector3d& ball, std::optional<Ba
   return new_estimate;
 }
 
-/// Plans from the robot's current state, at most one plan in computation at a time, until the
-/// active plan's catch time has passed; then activates a computed plan once its modelled latency
-/// is over.
-void Trial::State::replan(double t, const JointVector& q, const JointVector& qd, const Eigen::Vector3d& ball,
-                          const std::optional<BallParabola>& fit) {
+/// The references at time t: the active plan's, or the start pose held.
+void Trial::State::reference(double t, JointVector& q_ref, JointVector& qd_ref) const {
+  q_ref = q_hold;
+  qd_ref = JointVector::Zero();
+  JointVector qdd_ref;
+  if (active) active->trajectory.sample(t - active->t_start, q_ref, qd_ref, qdd_ref);
+}
+
+/// Plans, at most one plan in computation at a time, from the state the references will be in
+/// when the plan takes over after its modelled latency, with the ball as predicted for then: the
+/// new references continue the old ones in position and velocity, so the hand-over keeps every
+/// joint within its limits.
+void Trial::State::replan(double t, const Eigen::Vector3d& ball, const std::optional<BallParabola>& fit) {
+  const double t_active = t + config.plan_latency;
   CatchProblem problem;
-  problem.ball = config.oracle ? BallParabola::ballistic(ball, world.ball_velocity())
-                 : fit        ? *fit
-                              : estimator.fit(t);
+  const BallParabola now = config.oracle ? BallParabola::ballistic(ball, world.ball_velocity())
+                           : fit        ? *fit
+                                        : estimator.fit(t);
+  problem.ball = now.shifted(config.plan_latency);
   if (!problem.ball.a0.allFinite() || !problem.ball.a1.allFinite() || !problem.ball.a2.allFinite()) {
     facts.numerical_failure = true;  // the estimate, not the input, stopped being finite
     return;
   }
-  problem.q0 = q;
-  problem.qd0 = qd;
+  reference(t_active, problem.q0, problem.qd0);
   PlanResult plan;
   try {
     plan = planner->plan(problem);
@@ -250,30 +272,51 @@ void Trial::State::replan(double t, const JointVector& q, const JointVector& qd,
   result.plan_ms.push_back(plan.stats.compute_ms);
   bool accepted = false;
   if (plan.status == PlanStatus::Success) {
-    const CatchTrajectoryResult traj = plan_catch_trajectory(model, q, qd, plan.q_f, plan.t_f);
+    const CatchTrajectoryResult traj = plan_catch_trajectory(model, problem.q0, problem.qd0, plan.q_f, plan.t_f);
     if (traj.status == RampStatus::Ok) {
       facts.plans = ++result.plans;
       accepted = true;
-      pending = ActivePlan{traj.trajectory, t, t + config.plan_latency, t + plan.t_f, plan.cost};
+      pending = ActivePlan{traj.trajectory, t_active, t_active, t_active + plan.t_f, plan.cost};
     } else {
       ++result.plan_failures;
     }
   } else {
     ++result.plan_failures;
   }
-  if (observer != nullptr) observer->plan(t, plan, accepted, t + config.plan_latency);
+  if (observer != nullptr) observer->plan(t, plan, accepted, t_active);
 }
 
 /// The active plan's references (or the start pose held), PD, and the motor commands.
 void Trial::State::control(double t, const JointVector& q, const JointVector& qd, const Eigen::Vector3d& ball,
                            JointVector& q_ref) {
-  q_ref = q_hold;
-  JointVector qd_ref = JointVector::Zero(), qdd_ref;
-  if (active) active->trajectory.sample(t - active->t_start, q_ref, qd_ref, qdd_ref);
+  JointVector qd_ref;
+  reference(t, q_ref, qd_ref);
   result.max_tracking_error = std::max(result.max_tracking_error, (q - q_ref).head<kArmDof>().cwiseAbs().maxCoeff());
   const JointVector cmd = pd_velocity_command(model, config.gains, q_ref, qd_ref, q, qd);
   world.command_velocities(cmd);
   if (observer != nullptr) observer->step(step, {t, ball, world.ball_velocity(), q, qd, q_ref, qd_ref, cmd}, world);
+  measure_limits(qd);
+}
+
+/// The measured joint speeds, and accelerations over the window, against each joint's limits. A
+/// window in which the ball struck the robot is left out of the accelerations: the impact's
+/// impulse is the ball's doing, not the robot's motion (a 57 g ball at 6 m/s changes the elbow's
+/// speed by ~0.03 rad/s in one step, 0.4 of its limit over 10 ms).
+void Trial::State::measure_limits(const JointVector& qd) {
+  const std::size_t n = qd_history.size();
+  // The window's first velocity too must come after the impact, and the motors' step to recover.
+  const bool struck = last_ball_contact >= 0 && last_ball_contact >= step - window_steps - 2;
+  const JointVector* past =
+      step >= window_steps && !struck ? &qd_history[static_cast<std::size_t>(step - window_steps) % n] : nullptr;
+  for (int i = 0; i < kDof; ++i) {
+    const JointLimits& l = model.limits(i);
+    result.max_qd_ratio = std::max(result.max_qd_ratio, std::abs(qd[i]) / l.qd_max);
+    if (past != nullptr) {
+      const double qdd = (qd[i] - (*past)[i]) / (static_cast<double>(window_steps) * config.world.dt);
+      result.max_qdd_ratio = std::max(result.max_qdd_ratio, std::abs(qdd) / l.qdd_max);
+    }
+  }
+  qd_history[static_cast<std::size_t>(step) % n] = qd;
 }
 
 /// The outcome's facts on the state before the physics step; true once the ball has been held.
@@ -311,6 +354,7 @@ bool Trial::State::physics() {
     return false;
   }
   const BallContacts contacts = world.ball_contacts();
+  if (contacts.robot || contacts.robot_impulse) last_ball_contact = step;
   if (contacts.robot && contacts.robot_link == cup_link && !inside) facts.hit_cup_outside = true;
   result.end_time = world.time();
   lap(mark, result.timing.control);
@@ -357,7 +401,7 @@ bool Trial::step() {
   lap(s.mark, s.result.timing.estimation);
 
   const bool catching = !s.active || t < s.active->t_catch;
-  if (new_estimate && (s.config.oracle || s.estimator.has_fit()) && catching && !s.pending) s.replan(t, q, qd, ball, fit);
+  if (new_estimate && (s.config.oracle || s.estimator.has_fit()) && catching && !s.pending) s.replan(t, ball, fit);
   if (s.facts.numerical_failure) {
     s.finish();
     return false;

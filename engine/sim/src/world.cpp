@@ -377,8 +377,12 @@ BallContacts World::ball_contacts() const {
     const btCollisionObject* b = man->getBody1();
     if (a != w.ball.get() && b != w.ball.get()) continue;
     const btCollisionObject* other = a == w.ball.get() ? b : a;
-    bool touching = false;
-    for (int p = 0; p < man->getNumContacts(); ++p) touching = touching || man->getContactPoint(p).getDistance() <= 1e-4;
+    bool touching = false, pushed = false;
+    for (int p = 0; p < man->getNumContacts(); ++p) {
+      touching = touching || man->getContactPoint(p).getDistance() <= 1e-4;
+      pushed = pushed || man->getContactPoint(p).getAppliedImpulse() > 0.0;
+    }
+    if (pushed && other != w.floor.get()) c.robot_impulse = true;
     if (!touching) continue;
     if (other == w.floor.get()) {
       c.floor = true;

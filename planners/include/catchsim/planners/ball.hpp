@@ -17,6 +17,9 @@ struct BallParabola {
   static BallParabola ballistic(const Eigen::Vector3d& p, const Eigen::Vector3d& v,
                                 double g = kGravity);
 
+  /// The same flight seen from dt later: shifted(dt).position(t) == position(t + dt).
+  BallParabola shifted(double dt) const;
+
   Eigen::Vector3d position(double t) const { return (a0 * t + a1) * t + a2; }
   Eigen::Vector3d velocity(double t) const { return 2.0 * a0 * t + a1; }
   Eigen::Vector3d acceleration() const { return 2.0 * a0; }

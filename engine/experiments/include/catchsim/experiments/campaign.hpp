@@ -82,6 +82,8 @@ struct PlannerSummary {
   std::map<std::string, int> reasons;
   double plan_ms_mean = 0, plan_ms_p50 = 0, plan_ms_p99 = 0;
   double cost_mean = 0;  ///< Eqn 9 cost of the last active plan, over caught throws
+  /// The largest measured joint speed and 10 ms acceleration of any trial, over its limit.
+  double max_qd_ratio = 0, max_qdd_ratio = 0;
 };
 
 struct CampaignSummary {

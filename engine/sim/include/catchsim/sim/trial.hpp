@@ -111,6 +111,10 @@ struct TrialResult {
   double mean_plan_ms = 0.0;
   double max_plan_ms = 0.0;
   double max_tracking_error = 0.0;  ///< largest |q - q_ref| over the arm joints, rad
+  /// The largest measured joint speed, and acceleration over a 10 ms window, over every joint and
+  /// the whole trial, each divided by that joint's limit (Table II): above 1 breaks the limit.
+  /// Windows in which the ball struck the robot do not count for the acceleration.
+  double max_qd_ratio = 0.0, max_qdd_ratio = 0.0;
   TrialTiming timing;
 };
 
@@ -121,7 +125,8 @@ struct TrialSummary {
   double catch_time = -1.0, closest_distance = -1.0, closest_time = -1.0, end_time = 0.0;
   int plans = 0, plan_failures = 0;
   double cost = -1.0, max_tracking_error = 0.0;
-  double mean_plan_ms = 0.0, max_plan_ms = 0.0;  ///< measured, never compared
+  double max_qd_ratio = 0.0, max_qdd_ratio = 0.0;  ///< absent from recordings made before they were
+  double mean_plan_ms = 0.0, max_plan_ms = 0.0;    ///< measured, never compared
 
   void fields(fields::Archive& a);
   static TrialSummary of(const TrialResult& r);

@@ -52,6 +52,9 @@ struct BallContacts {
   bool floor = false;
   bool robot = false;  ///< any robot link
   int robot_link = -1; ///< description link index of one touched link
+  /// The solver pushed between the ball and the robot, touching or not: a speculative contact
+  /// (within about a millimetre) stops an arriving ball while a gap remains.
+  bool robot_impulse = false;
 };
 
 /// The physics engine as it affects results, e.g. "bullet 325 double" (for build fingerprints).

@@ -15,6 +15,7 @@ catchsim_add_executable(catchsim_tests
   actuation_test.cpp
   odometry_test.cpp
   recording_test.cpp
+  recorded_trial_test.cpp
   outcome_test.cpp
   campaign_test.cpp
   mcap_test.cpp

@@ -181,7 +181,7 @@ TEST(Replay, ACutShortFileIsAnErrorAndSalvageVerifiesWhatIsIntact) {
 
 TEST(Replay, UnknownVersionMissingChannelAndNaNAreNamed) {
   const std::string urdf = testing::robot_description().urdf, robot = testing::robot().text;
-  replay::Header h{replay::kFormatVersion, "0", "fp", trial_config_json(config()), throw_json(nominal_throw(testing::robot())),
+  replay::Header h{replay::kFormatVersion, "0", "fp", trial_config_json(config()), throw_json(nominal_throw(testing::robot())), "",
                    "ds", 1, 0};
   {
     replay::Header v2 = h;

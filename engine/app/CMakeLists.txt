@@ -2,6 +2,7 @@ catchsim_add_executable(catchsim
   main.cpp
   cli.cpp
   scenario_flags.cpp
+  recording_flags.cpp
   commands/run.cpp
   commands/campaign.cpp
   commands/summarize.cpp
@@ -11,6 +12,7 @@ catchsim_add_executable(catchsim
   commands/recording.cpp
   commands/bench_planners.cpp
   commands/bench_trial.cpp
+  commands/bench_recorded.cpp
   commands/bench_replay.cpp
   commands/bench_render.cpp
   commands/replay.cpp

@@ -3,6 +3,7 @@ catchsim_add_library(catchsim_throws throws
   src/stats.cpp
   src/throws_csv.cpp
   src/recording.cpp
+  src/recorded_flight.cpp
   src/bench_planners.cpp)
 target_link_libraries(catchsim_throws
   PUBLIC catchsim::planners
@@ -10,7 +11,8 @@ target_link_libraries(catchsim_throws
 
 catchsim_add_library(catchsim_experiments experiments
   src/campaign.cpp
-  src/store.cpp)
+  src/store.cpp
+  src/bench_recorded.cpp)
 target_link_libraries(catchsim_experiments
   PUBLIC catchsim::sim catchsim::throws Threads::Threads
   PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)

@@ -65,15 +65,16 @@ Writer::Writer(const std::string& path, const Header& h, const std::string& urdf
         o.library = "catchsim";
         return o;
       }()) {
-  mcap_.add_metadata({kHeaderName,
-                      {{"format_version", std::to_string(h.format_version)},
-                       {"catchsim_version", h.catchsim_version},
-                       {"fingerprint", h.fingerprint},
-                       {"config", h.config_json},
-                       {"throw", h.throw_json},
-                       {"planner", h.planner},
-                       {"seed", std::to_string(h.seed)},
-                       {"index", std::to_string(h.index)}}});
+  mcap::KeyValues values{{"format_version", std::to_string(h.format_version)},
+                         {"catchsim_version", h.catchsim_version},
+                         {"fingerprint", h.fingerprint},
+                         {"config", h.config_json},
+                         {"throw", h.throw_json},
+                         {"planner", h.planner},
+                         {"seed", std::to_string(h.seed)},
+                         {"index", std::to_string(h.index)}};
+  if (!h.recorded_json.empty()) values["recorded"] = h.recorded_json;
+  mcap_.add_metadata({kHeaderName, values});
   mcap_.add_attachment({0, 0, "robot.urdf", "application/xml", urdf});
   mcap_.add_attachment({0, 0, "robot.json", "application/json", robot_json});
   state_channel_ = mcap_.add_channel(0, kStateTopic, kStateEncoding, {{"layout", layout()}});
@@ -143,6 +144,10 @@ Replay parse(mcap::File file, const std::string& path) {
   r.header.fingerprint = field("fingerprint");
   r.header.config_json = field("config");
   r.header.throw_json = field("throw");
+  if (const auto it = header->values.find("recorded"); it != header->values.end()) {
+    if (it->second.empty()) throw InputError(path + ": " + kHeaderName + ": field 'recorded' is empty");
+    r.header.recorded_json = it->second;
+  }
   r.header.planner = field("planner");
   r.header.seed = integer("seed");
   r.header.index = integer("index");

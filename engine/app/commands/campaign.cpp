@@ -2,6 +2,7 @@
 
 #include "commands.hpp"
 
+#include "../recording_flags.hpp"
 #include "../scenario_flags.hpp"
 
 #include "catchsim/experiments/campaign.hpp"
@@ -22,6 +23,7 @@ struct CampaignOptions {
   std::string shard;
   std::string record_replays = "none";
   bool thumbnails = false;
+  std::vector<std::string> recorded;
 };
 
 class CampaignCommand final : public Command {
@@ -39,6 +41,11 @@ class CampaignCommand final : public Command {
         .shown_default("ds and sqp")
         .group("Planning");
     flags_.define(o, ScenarioFlags::kSimulation | ScenarioFlags::kDistribution);
+    o.option("--recorded", opt_.recorded, "recorded throws instead of the distribution: a recording (CSV or ROS 2 "
+                                          "bag) or a directory of them, repeat for several; one trial per throw "
+                                          "found and planner")
+        .group("Throws");
+    recording_.define(o);
     o.option("--jobs", opt_.jobs, "worker threads (0 = all cores); results do not depend on it").group("Running");
     o.option("--out", opt_.out, "output directory").group("Running");
     o.flag("--resume", opt_.resume, "continue the campaign in --out: no trial lost, none run twice; every setting "
@@ -62,6 +69,20 @@ class CampaignCommand final : public Command {
     if (o.given("--throws")) c.throws = opt_.throws;
     if (!opt_.planners.empty()) c.planners = opt_.planners;
     if (o.given("--shard")) parse_shard(opt_.shard, c.shard_index, c.shard_count);
+    RecordedSource& recorded = setup.scenario.recorded;
+    if (!opt_.recorded.empty()) {
+      recorded = recording_.apply(o, recorded);
+      resolve_recordings(opt_.recorded, recorded);
+    } else if (recorded.files.empty() && !recording_.any_given(o).empty()) {
+      throw InputError("campaign: " + recording_.any_given(o) + " applies to recorded throws (--recorded)");
+    }
+    std::vector<RecordedFlight> flights;
+    if (!recorded.files.empty()) {
+      if (o.given("--distribution")) throw InputError("campaign: --recorded and --distribution exclude each other");
+      if (o.given("--throws")) throw InputError("campaign: --throws: a recorded campaign runs every throw recorded");
+      flights = load_recorded_flights(recorded, &ctx.err);
+      c.throws = static_cast<int>(flights.size());
+    }
     const ThrowDistribution distribution = flags_.distribution(setup);
     flags_.hash_inputs(setup);
 
@@ -77,7 +98,9 @@ class CampaignCommand final : public Command {
       observers.push_back(campaign_recorders(record, config.out_dir, setup.model, setup.description));
     if (opt_.thumbnails)
       observers.push_back(campaign_thumbnails(config.out_dir, setup.model, setup.description, progress));
-    const CampaignSummary summary = run_campaign(setup.model, setup.description, distribution, config, progress, observers);
+    const CampaignSummary summary =
+        flights.empty() ? run_campaign(setup.model, setup.description, distribution, config, progress, observers)
+                        : run_campaign(setup.model, setup.description, flights, config, progress, observers);
     if (opt_.thumbnails) write_contact_sheet(read_results(config.out_dir + "/results.jsonl"), config.out_dir);
     print_campaign_summary(summary, ctx.out);
     return 0;
@@ -86,6 +109,7 @@ class CampaignCommand final : public Command {
  private:
   CampaignOptions opt_;
   ScenarioFlags flags_;
+  RecordingFlags recording_;
 };
 
 }  // namespace

@@ -21,6 +21,7 @@ std::unique_ptr<Command> throws_command(const Context& context);
 std::unique_ptr<Command> recording_command(const Context& context);
 std::unique_ptr<Command> bench_planners_command(const Context& context);
 std::unique_ptr<Command> bench_trial_command(const Context& context);
+std::unique_ptr<Command> bench_recorded_command(const Context& context);
 std::unique_ptr<Command> bench_replay_command(const Context& context);
 std::unique_ptr<Command> bench_render_command(const Context& context);
 std::unique_ptr<Command> replay_command(const Context& context);

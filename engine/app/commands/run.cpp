@@ -2,6 +2,7 @@
 
 #include "commands.hpp"
 
+#include "../recording_flags.hpp"
 #include "../scenario_flags.hpp"
 
 #include "catchsim/experiments/campaign.hpp"
@@ -28,6 +29,8 @@ struct RunOptions {
   std::uint64_t index = 0;
   std::string record, thumbnail;
   bool json = false;
+  std::string recorded;
+  std::string throw_id;
 };
 
 class RunCommand final : public Command {
@@ -50,6 +53,14 @@ class RunCommand final : public Command {
                                     "--distribution (or of a campaign manifest given as --config)")
         .group("Throws");
     flags_.define(o, ScenarioFlags::kSimulation | ScenarioFlags::kDistribution);
+    o.option("--recorded", opt_.recorded, "a recorded throw instead: the recording (CSV or ROS 2 bag) it is cut from")
+        .excludes("--throw")
+        .group("Throws");
+    o.option("--throw-id", opt_.throw_id, "which throw of --recorded (its throw_id, or its number in the file from 0)")
+        .shown_default("the first")
+        .needs("--recorded")
+        .group("Throws");
+    recording_.define(o);
     o.option("--record", opt_.record, "write the trial's replay file (MCAP) here").group("Output");
     o.option("--thumbnail", opt_.thumbnail, "write a 320x240 PNG of the catch moment here").group("Output");
     o.flag("--json", opt_.json, "print the result as one JSON object").group("Output");
@@ -75,15 +86,28 @@ class RunCommand final : public Command {
     if (!opt_.throw_text.empty()) t = parse_throw(opt_.throw_text);
     if (drawn) t = resolve_throw(flags_.distribution(setup), trial.seed, trial.index).release;
     if (s.has_campaign) flags_.hash_inputs(setup);
+    std::optional<RecordedFlight> flight;
+    if (!opt_.recorded.empty()) {
+      if (o.given("--distribution")) throw InputError("run: --recorded and --distribution exclude each other");
+      flight = recorded_throw(o);
+      FlightPath(*flight, kGravity).state(0.0, t.p, t.v);
+    } else if (!recording_.any_given(o).empty()) {
+      throw InputError("run: " + recording_.any_given(o) + " applies to a recorded throw (--recorded)");
+    }
 
     std::optional<ReplayRecorder> recorder;
-    if (!opt_.record.empty()) recorder.emplace(opt_.record, setup.model, setup.description, trial, t);
+    if (!opt_.record.empty())
+      recorder.emplace(opt_.record, setup.model, setup.description, trial, t, flight ? &*flight : nullptr);
     TraceObserver trace(trial.world.ball.radius);
     std::vector<TrialObserver*> observers;
     if (recorder) observers.push_back(&*recorder);
     if (!opt_.thumbnail.empty()) observers.push_back(&trace);
     TrialObservers all(observers);
-    const TrialResult r = run_trial(setup.model, setup.description, trial, t, &all);
+    const TrialResult r = flight ? run_trial(setup.model, setup.description, trial, *flight, &all)
+                                 : run_trial(setup.model, setup.description, trial, t, &all);
+    if (flight && !opt_.json)
+      ctx.out << "recorded throw " << flight->throw_id << " of " << flight->recording << " (" << flight->hash << "), "
+              << flight->t.size() << " samples over " << format_value(flight->duration()) << " s\n";
     print_trial(ctx.out, r, t, trial, opt_.json);
     if (recorder) ctx.err << "catchsim: recorded " << opt_.record << " (" << recorder->bytes_written() << " bytes)\n";
     if (!opt_.thumbnail.empty()) {
@@ -96,8 +120,23 @@ class RunCommand final : public Command {
   }
 
  private:
+  /// The throw of --recorded that --throw-id names, or its first.
+  RecordedFlight recorded_throw(const Options& o) const {
+    RecordedSource source = recording_.apply(o, RecordedSource{});
+    resolve_recordings({opt_.recorded}, source);
+    std::vector<RecordedFlight> flights = load_recorded_flights(source, nullptr);
+    if (opt_.throw_id.empty()) return flights.front();
+    std::string ids;
+    for (RecordedFlight& f : flights) {
+      if (std::to_string(f.throw_id) == opt_.throw_id) return f;
+      ids += (ids.empty() ? "" : ", ") + std::to_string(f.throw_id);
+    }
+    throw InputError("--throw-id: " + opt_.recorded + " has no throw " + opt_.throw_id + " (it has " + ids + ")");
+  }
+
   RunOptions opt_;
   ScenarioFlags flags_;
+  RecordingFlags recording_;
 };
 
 /// `run --json`: which trial, its throw, and what it came to, in one JSON object.

@@ -5,6 +5,7 @@
 #include "../scenario_flags.hpp"
 
 #include "catchsim/experiments/throws_csv.hpp"
+#include "catchsim/sim/synthetic_recording.hpp"
 
 namespace catchsim::app {
 namespace {
@@ -15,25 +16,55 @@ class ThrowsCommand final : public Command {
   const char* name() const override { return "throws"; }
   const char* summary() const override {
     return "Sample a throw distribution and print its statistics (speed, flight time, release and arrival spread); "
-           "optionally write the throws as the CSV bench-planners --throws-file reads.";
+           "optionally write the throws as the CSV bench-planners --throws-file reads, or as motion-capture "
+           "recordings (CSV or a ROS 2 bag) of what a campaign's motion capture would see of them.";
   }
   void define(Options& o) override {
     o.option("--throws", throws_, "throws to sample").range(1, 100000000).group("Throws");
-    flags_.define(o, ScenarioFlags::kRobot | ScenarioFlags::kDistribution);
-    o.option("--out", out_, "write index,px,py,pz,vx,vy,vz,aim_x,aim_y,aim_z,flight_time to this CSV").group("Output");
+    flags_.define(o, ScenarioFlags::kSimulation | ScenarioFlags::kDistribution);
+    o.option("--out", out_, "write the throws here, as --format says").group("Output");
+    o.option("--format", format_, "what --out holds: throws (index,px,py,pz,vx,vy,vz,aim_x,aim_y,aim_z,flight_time, "
+                                  "for bench-planners --throws-file); csv or ros2-mcap (a motion-capture recording: "
+                                  "each throw as trial INDEX's motion capture samples it, with the profile's rate, "
+                                  "noise, dropouts and ghosts, until the ball lands; throw i starts at i * --spacing s)")
+        .choices({"throws", "csv", "ros2-mcap"})
+        .needs("--out")
+        .group("Output");
+    o.option("--spacing", spacing_, "recordings: seconds between one throw's release and the next's")
+        .range(0.1, 1e6)
+        .group("Output");
   }
   int run(const Context& ctx, const Options& o) override {
     ScenarioFlags::Setup setup = flags_.resolve(o);
     const ThrowDistribution d = flags_.distribution(setup);
     const std::uint64_t seed = setup.scenario.campaign.seed;
     print_throw_statistics(d, throw_statistics(d, seed, throws_), seed, ctx.out);
-    if (!out_.empty()) write_throws_csv(out_, d, seed, throws_);
+    if (out_.empty()) return 0;
+    if (format_ == "throws") {
+      write_throws_csv(out_, d, seed, throws_);
+      return 0;
+    }
+    TrialConfig config = setup.scenario.trial;
+    config.seed = seed;
+    if (!(spacing_ > config.max_time))
+      throw InputError("--spacing: must exceed the trial's max_time (" + format_value(config.max_time) +
+                       " s) so that throws do not overlap, got " + format_value(spacing_));
+    std::vector<RecordedSample> samples;
+    for (int i = 0; i < throws_; ++i) {
+      config.index = static_cast<std::uint64_t>(i);
+      const std::vector<RecordedSample> one =
+          synthetic_recording(resolve_throw(d, seed, config.index).release, config, spacing_ * i, i);
+      samples.insert(samples.end(), one.begin(), one.end());
+    }
+    if (format_ == "csv") write_recording_csv(out_, samples);
+    ctx.err << "catchsim: wrote " << samples.size() << " samples of " << throws_ << " throws to " << out_ << "\n";
     return 0;
   }
 
  private:
   int throws_ = 1000;
-  std::string out_;
+  std::string out_, format_ = "throws";
+  double spacing_ = 5.0;
   ScenarioFlags flags_;
 };
 

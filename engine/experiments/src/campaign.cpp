@@ -53,17 +53,37 @@ std::vector<Item> pending_items(const CampaignSettings& c, const std::set<std::p
   return items;
 }
 
+/// Where a campaign's throws come from: drawn from a distribution, or cut from recordings.
+struct ThrowSource {
+  const ThrowDistribution* distribution = nullptr;
+  const std::vector<RecordedFlight>* flights = nullptr;
+};
+
+/// Throw `index` of the source: a recorded flight's state at its first sample, its last sample as
+/// the aim, and its duration.
+ResolvedThrow source_throw(const ThrowSource& source, std::uint64_t seed, int index) {
+  if (source.flights == nullptr) return resolve_throw(*source.distribution, seed, static_cast<std::uint64_t>(index));
+  const RecordedFlight& f = (*source.flights)[static_cast<std::size_t>(index)];
+  ResolvedThrow t;
+  FlightPath(f, kGravity).state(0.0, t.release.p, t.release.v);
+  t.aim = f.p_W.back();
+  t.flight_time = f.duration();
+  return t;
+}
+
 /// Runs one trial of the campaign with what the factories make to watch it.
-TrialRecord run_item(const RobotModel& model, const RobotDescription& description, const ThrowDistribution& distribution,
+TrialRecord run_item(const RobotModel& model, const RobotDescription& description, const ThrowSource& source,
                      const CampaignConfig& config, const Item& item, const std::vector<ObserverFactory>& factories) {
-  const ResolvedThrow t = resolve_throw(distribution, config.scenario.campaign.seed, static_cast<std::uint64_t>(item.index));
+  const ResolvedThrow t = source_throw(source, config.scenario.campaign.seed, item.index);
+  const RecordedFlight* flight =
+      source.flights != nullptr ? &(*source.flights)[static_cast<std::size_t>(item.index)] : nullptr;
   TrialConfig tc = config.scenario.trial;
   const CampaignPlanner planner = parse_campaign_planner(item.planner);
   tc.planner = planner.spec;
   tc.oracle = planner.oracle;
   tc.seed = config.scenario.campaign.seed;
   tc.index = static_cast<std::uint64_t>(item.index);
-  const CampaignTrial spec{item.index, item.planner, tc, t};
+  const CampaignTrial spec{item.index, item.planner, tc, t, flight};
   std::vector<std::unique_ptr<TrialObserver>> owned;
   std::vector<TrialObserver*> observers;
   for (const ObserverFactory& make : factories)
@@ -72,8 +92,15 @@ TrialRecord run_item(const RobotModel& model, const RobotDescription& descriptio
       owned.push_back(std::move(o));
     }
   TrialObservers all(observers);
-  const TrialResult res = run_trial(model, description, tc, t.release, observers.empty() ? nullptr : &all);
-  return {item.index, item.planner, t.release, t.flight_time, TrialSummary::of(res)};
+  TrialObserver* watch = observers.empty() ? nullptr : &all;
+  const TrialResult res = flight != nullptr ? run_trial(model, description, tc, *flight, watch)
+                                            : run_trial(model, description, tc, t.release, watch);
+  TrialRecord record{item.index, item.planner, t.release, t.flight_time, "", -1, TrialSummary::of(res)};
+  if (flight != nullptr) {
+    record.recording = flight->recording;
+    record.throw_id = flight->throw_id;
+  }
+  return record;
 }
 
 /// The progress of one run of a campaign: trials finished, each planner's tally, and the display.
@@ -171,9 +198,11 @@ CampaignSummary summarize_campaign(const std::string& dir) {
   return summarize_results(read_results(dir + "/results.jsonl"), manifest.campaign.planners);
 }
 
-CampaignSummary run_campaign(const RobotModel& model, const RobotDescription& description,
-                             const ThrowDistribution& distribution, const CampaignConfig& config,
-                             std::ostream* progress, const std::vector<ObserverFactory>& observer_factories) {
+namespace {
+
+CampaignSummary run_source(const RobotModel& model, const RobotDescription& description, const ThrowSource& source,
+                           const CampaignConfig& config, std::ostream* progress,
+                           const std::vector<ObserverFactory>& observer_factories) {
   validate_campaign(model, config);
   CampaignStore store(config.out_dir, config.scenario, config.resume);
   const std::vector<Item> items = pending_items(config.scenario.campaign, store.done());
@@ -190,7 +219,7 @@ CampaignSummary run_campaign(const RobotModel& model, const RobotDescription& de
   auto worker = [&]() {
     for (std::size_t k = next++; k < items.size(); k = next++) {
       try {
-        const TrialRecord r = run_item(model, description, distribution, config, items[k], observer_factories);
+        const TrialRecord r = run_item(model, description, source, config, items[k], observer_factories);
         const std::lock_guard<std::mutex> lock(mutex);
         if (!store.append(r)) {
           if (error.empty()) error = store.results_path() + ": write failed (disk full or read-only?)";
@@ -212,6 +241,26 @@ CampaignSummary run_campaign(const RobotModel& model, const RobotDescription& de
   const CampaignSummary summary = summarize_results(read_results(store.results_path()), config.scenario.campaign.planners);
   write_campaign_summary(summary, config.out_dir);
   return summary;
+}
+
+}  // namespace
+
+CampaignSummary run_campaign(const RobotModel& model, const RobotDescription& description,
+                             const ThrowDistribution& distribution, const CampaignConfig& config,
+                             std::ostream* progress, const std::vector<ObserverFactory>& observer_factories) {
+  if (!config.scenario.recorded.files.empty())
+    throw InputError("campaign: the scenario's throws are recorded; run it with its recorded flights");
+  return run_source(model, description, ThrowSource{&distribution, nullptr}, config, progress, observer_factories);
+}
+
+CampaignSummary run_campaign(const RobotModel& model, const RobotDescription& description,
+                             const std::vector<RecordedFlight>& flights, const CampaignConfig& config,
+                             std::ostream* progress, const std::vector<ObserverFactory>& observer_factories) {
+  if (flights.empty()) throw InputError("campaign: no recorded throws");
+  if (config.scenario.campaign.throws != static_cast<int>(flights.size()))
+    throw InputError("campaign: the scenario has " + std::to_string(config.scenario.campaign.throws) +
+                     " throws, the recordings " + std::to_string(flights.size()));
+  return run_source(model, description, ThrowSource{nullptr, &flights}, config, progress, observer_factories);
 }
 
 std::string format_progress(const ProgressSnapshot& s, ProgressStyle style, int width) {

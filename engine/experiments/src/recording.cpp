@@ -4,6 +4,7 @@
 #include "csv.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 namespace catchsim {
 namespace {
@@ -58,6 +59,17 @@ RecordingFrame with_placement(RecordingFrame frame, const std::string& text, con
   frame.offset = Eigen::Vector3d(v[0], v[1], v[2]);
   frame.yaw_deg = v[3];
   return frame;
+}
+
+void write_recording_csv(const std::string& path, const std::vector<RecordedSample>& samples) {
+  std::string text = "t,x,y,z,throw_id\n";
+  char line[160];
+  for (const RecordedSample& s : samples) {
+    std::snprintf(line, sizeof line, "%.17g,%.17g,%.17g,%.17g,%lld\n", s.t, s.p_W.x(), s.p_W.y(), s.p_W.z(),
+                  static_cast<long long>(s.throw_id));
+    text += line;
+  }
+  fields::write_file(path, text);
 }
 
 Recording read_recording_csv(const std::string& path, const RecordingFrame& frame) {

@@ -8,6 +8,7 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <ostream>
 #include <tuple>
 
 namespace catchsim {
@@ -26,6 +27,13 @@ std::string absolute(const std::string& path) {
 
 InputFile input_file(const std::string& path, const std::string& what) {
   return {absolute(path), content_hash(fields::read_file(path, what))};
+}
+
+/// A recording larger than this is refused before it is read: an hour at 250 Hz is 32 MB.
+constexpr std::uint64_t kMaxRecordingBytes = 1ull << 30;
+
+InputFile recording_file(const std::string& path) {
+  return {absolute(path), content_hash(fields::read_file(path, "recording", kMaxRecordingBytes))};
 }
 
 std::string manifest_text(const Scenario& s) { return fields::to_json(s, 2) + "\n"; }
@@ -96,6 +104,68 @@ void CampaignSettings::fields(fields::Archive& a) {
   a.integer("shard_count", shard_count, 1, 1000000);
 }
 
+void RecordedSource::fields(fields::Archive& a) {
+  a.objects("files", files, 1, 100000);
+  a.number("unit", frame.unit, fields::closed(1e-6, 1e6));
+  a.boolean("y_up", frame.y_up);
+  a.vector3("offset", frame.offset, fields::closed(-1e4, 1e4));
+  a.number("yaw_deg", frame.yaw_deg, fields::closed(-360.0, 360.0));
+  a.text("frame", frame.frame);
+  a.number("max_gap", frame.max_gap, fields::closed(1e-6, 3600.0));
+  a.number("noise_sigma", segment.noise_sigma, fields::closed(1e-6, 1.0));
+  a.number("window", segment.window, fields::closed(1e-3, 10.0));
+  a.number("min_speed", segment.min_speed, fields::closed(0.0, 100.0));
+  a.number("min_duration", segment.min_duration, fields::closed(0.0, 100.0));
+  a.number("segment_max_gap", segment.max_gap, fields::closed(1e-6, 3600.0));
+  a.number("floor_z", segment.floor_z, fields::closed(-1e4, 1e4));
+  a.text("topic", topic);
+  a.text("child_frame", child_frame);
+  a.boolean("log_time", log_time);
+}
+
+void resolve_recordings(const std::vector<std::string>& given, RecordedSource& source) {
+  source.files.clear();
+  for (const std::string& g : given) {
+    std::error_code ec;
+    if (fs::is_directory(g, ec)) {
+      std::vector<std::string> found;
+      for (const fs::directory_entry& e : fs::directory_iterator(g, ec)) {
+        const std::string ext = e.path().extension().string();
+        if (e.is_regular_file(ec) && (ext == ".csv" || ext == ".mcap")) found.push_back(e.path().string());
+      }
+      if (ec) throw InputError(g + ": cannot list the directory: " + ec.message());
+      if (found.empty()) throw InputError(g + ": the directory holds no recording (.csv or .mcap)");
+      std::sort(found.begin(), found.end());
+      for (const std::string& f : found) source.files.push_back(recording_file(f));
+    } else {
+      source.files.push_back(recording_file(g));
+    }
+  }
+  if (source.files.empty()) throw InputError("--recorded: no recording given");
+}
+
+Recording read_source_recording(const std::string& path, const RecordedSource& source) {
+  return read_recording_csv(path, source.frame);
+}
+
+std::vector<RecordedFlight> load_recorded_flights(const RecordedSource& source, std::ostream* report) {
+  std::vector<RecordedFlight> out;
+  for (const InputFile& f : source.files) {
+    const std::string bytes = fields::read_file(f.path, "recording", kMaxRecordingBytes);
+    const std::string hash = content_hash(bytes);
+    if (!f.hash.empty() && hash != f.hash)
+      throw InputError(f.path + ": the recording changed: it hashes to " + hash + ", the campaign recorded " + f.hash);
+    const Recording r = read_source_recording(f.path, source);
+    const Segmentation seg = segment_throws(r, source.segment);
+    if (report != nullptr)
+      for (const SkippedStretch& s : seg.skipped)
+        *report << f.path << ": skipped " << format_value(s.t0) << " to " << format_value(s.t1) << " s: " << s.why << "\n";
+    if (seg.throws.empty()) throw InputError(f.path + ": no throw found in the recording");
+    for (const RecordedThrow& t : seg.throws) out.push_back(recorded_flight(r, t, hash));
+  }
+  return out;
+}
+
 void Scenario::fields(fields::Archive& a) {
   std::string format = kScenarioFormat;
   a.text("format", format, fields::Need::Optional, {kScenarioFormat});
@@ -103,6 +173,8 @@ void Scenario::fields(fields::Archive& a) {
   a.nested("trial", [&](fields::Archive& t) { trial.shared_fields(t); });
   a.nested("campaign", [&](fields::Archive& c) { campaign.fields(c); }, fields::Need::Required,
            a.reading() ? &has_campaign : nullptr);
+  bool has_recorded = !recorded.files.empty();
+  a.nested("recorded", [&](fields::Archive& r) { recorded.fields(r); }, fields::Need::Optional, &has_recorded);
 }
 
 void read_scenario(const std::string& path, Scenario& s) {
@@ -130,6 +202,11 @@ void TrialRecord::fields(fields::Archive& a) {
     release.fields(t);
     t.number("flight_time", flight_time, fields::non_negative());
   });
+  bool has_recording = !recording.empty();
+  a.nested("recorded", [&](fields::Archive& r) {
+    r.text("file", recording);
+    r.integer("throw_id", throw_id, -(1LL << 62), 1LL << 62);
+  }, fields::Need::Optional, &has_recording);
   result.fields(a);
 }
 

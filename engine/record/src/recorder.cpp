@@ -251,14 +251,15 @@ std::string build_fingerprint() {
 }
 
 ReplayRecorder::ReplayRecorder(const std::string& path, const RobotModel& model, const RobotDescription& description,
-                               const TrialConfig& config, const Throw& ball_throw)
+                               const TrialConfig& config, const Throw& ball_throw, const RecordedFlight* recorded)
     : model_(model),
       description_(description),
       ball_radius_(config.world.ball.radius),
       cup_link_(description.link_index(config.world.cup_link)),
       writer_(path,
               replay::Header{replay::kFormatVersion, catchsim_version(), build_fingerprint(), trial_config_json(config),
-                             throw_json(ball_throw), config.planner, config.seed, config.index},
+                             throw_json(ball_throw), recorded != nullptr ? recorded_flight_json(*recorded) : "",
+                             config.planner, config.seed, config.index},
               description.urdf, model.text) {
   if (description.urdf.empty() || model.text.empty())
     throw InputError(path + ": cannot record: the robot was not loaded from files (no URDF or model text)");
@@ -441,8 +442,9 @@ namespace {
 class CampaignRecorder final : public ReplayRecorder {
  public:
   CampaignRecorder(const std::string& path, bool keep_caught, const RobotModel& model,
-                   const RobotDescription& description, const TrialConfig& config, const Throw& ball_throw)
-      : ReplayRecorder(path, model, description, config, ball_throw), path_(path), keep_caught_(keep_caught) {}
+                   const RobotDescription& description, const TrialConfig& config, const Throw& ball_throw,
+                   const RecordedFlight* recorded)
+      : ReplayRecorder(path, model, description, config, ball_throw, recorded), path_(path), keep_caught_(keep_caught) {}
   void finish(const TrialResult& result) override {
     ReplayRecorder::finish(result);
     std::error_code ec;
@@ -468,7 +470,8 @@ ObserverFactory campaign_recorders(RecordMode mode, const std::string& out_dir, 
       if (ec) throw InputError(dir.string() + ": cannot create the replay directory: " + ec.message());
     });
     return std::make_unique<CampaignRecorder>(replay_path(out_dir, trial.index, trial.planner), mode == RecordMode::All,
-                                              model, description, trial.config, trial.ball_throw.release);
+                                              model, description, trial.config, trial.ball_throw.release,
+                                              trial.recorded);
   };
 }
 

@@ -56,7 +56,10 @@ ReplayInputs replay_inputs(const replay::Replay& r, const std::string& mesh_dir,
                       ? *loaded
                       : parse_robot_description(r.urdf, r.path + ": attachment robot.urdf", mesh_dir),
                   trial_config_from_json(r.header.config_json, r.path + ": catchsim.header config"),
-                  throw_from_json(r.header.throw_json, r.path + ": catchsim.header")};
+                  throw_from_json(r.header.throw_json, r.path + ": catchsim.header"),
+                  std::nullopt};
+  if (!r.header.recorded_json.empty())
+    in.recorded = recorded_flight_from_json(r.header.recorded_json, r.path + ": catchsim.header recorded");
   return in;
 }
 
@@ -67,7 +70,8 @@ VerifyReport verify_replay(const replay::Replay& r, const std::string& mesh_dir,
   rep.tolerance = rep.bitwise ? 0.0 : kCrossBuildTolerance;
   StateCollector now;
   const auto start = std::chrono::steady_clock::now();
-  const TrialResult result = run_trial(in.model, in.description, in.config, in.ball_throw, &now);
+  const TrialResult result = in.recorded ? run_trial(in.model, in.description, in.config, *in.recorded, &now)
+                                         : run_trial(in.model, in.description, in.config, in.ball_throw, &now);
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   rep.outcome = to_string(result.outcome);
   const std::optional<TrialSummary> recorded = recorded_outcome(r);
@@ -128,6 +132,12 @@ void print_replay_info(const replay::Replay& r, std::ostream& out) {
   std::snprintf(buf, sizeof buf, "  throw: p = (%.3f, %.3f, %.3f) m, v = (%.3f, %.3f, %.3f) m/s\n", t.p.x(), t.p.y(),
                 t.p.z(), t.v.x(), t.v.y(), t.v.z());
   out << buf;
+  if (!r.header.recorded_json.empty()) {
+    const RecordedFlight f = recorded_flight_from_json(r.header.recorded_json, r.path + ": catchsim.header recorded");
+    out << "  recorded throw " << f.throw_id << " of " << f.recording << " (" << f.hash << "): " << f.t.size()
+        << " samples over " << format_value(f.duration()) << " s from its stamp " << format_value(f.t_origin) << " s"
+        << (config.recorded_sensing_errors ? ", with the motion capture's errors added" : "") << "\n";
+  }
   int accepted = 0;
   double compute = 0.0, t_f = -1.0;
   const auto plans = read_messages<PlanMessage>(r, replay::Topic::Plan);

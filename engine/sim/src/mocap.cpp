@@ -81,10 +81,30 @@ std::optional<MocapObservation> MocapSensor::observe(const Eigen::Vector3d& p_tr
     (void)stamp_rng_.normal();
     (void)lost(u_dropout);
   }
+  return take(p_true_W, t_s, cup_distance);
+}
+
+std::optional<MocapObservation> MocapSensor::observe_recorded(const Eigen::Vector3d& p_W, double t_s,
+                                                              double cup_distance) {
+  if (!std::isfinite(t_s) || !p_W.allFinite())
+    throw InputError("mocap: a recorded sample must be finite, got t = " + format_value(t_s));
+  if (std::isnan(cup_distance)) throw InputError("mocap: the ball's cup distance must not be NaN");
+  if (!(t_s > last_recorded_))
+    throw InputError("mocap: recorded sample at t = " + format_value(t_s) + " s does not follow " +
+                     format_value(last_recorded_) + " s");
+  last_recorded_ = t_s;
+  return take(p_W, t_s, cup_distance);
+}
+
+std::optional<MocapObservation> MocapSensor::take(const Eigen::Vector3d& p_W, double t_s, double cup_distance) {
+  double u_dropout = 0.0;
+  Eigen::Vector3d noise;
+  double u_ghost = 0.0;
+  Eigen::Vector3d dir;
   draw_sample(u_dropout, noise);
   draw_ghost(u_ghost, dir);
   const double stamp_error = params_.timestamp_jitter * stamp_rng_.normal();
-  next_k_ = k_due + 1;
+  ++next_k_;
   // The chain steps through occluded samples too: occlusion hides the ball whatever the burst state.
   const bool dropped = lost(u_dropout);
   if (dropped || t_s < params_.occlusion_after_release - kDueTolerance || cup_distance < params_.occlusion_near_cup)
@@ -94,7 +114,7 @@ std::optional<MocapObservation> MocapSensor::observe(const Eigen::Vector3d& p_tr
   const double bound = 0.45 / params_.rate_hz;
   obs.t_measured = params_.timestamp_jitter > 0.0 ? t_s + std::clamp(stamp_error, -bound, bound) : t_s;
   obs.t_available = t_s + params_.latency;
-  obs.p_W = p_true_W + params_.bias_W + noise;
+  obs.p_W = p_W + params_.bias_W + noise;
   if (u_ghost < params_.outlier_rate && dir.norm() > 0.0) obs.p_W += params_.outlier_distance * dir.normalized();
   return obs;
 }

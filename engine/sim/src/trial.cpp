@@ -78,6 +78,7 @@ void TrialConfig::shared_fields(fields::Archive& a) {
   a.number("max_time", max_time, fields::positive());
   a.number("hold_time", hold_time, fields::non_negative());
   a.number("windup", windup, fields::closed(0.0, 1.0), fields::Need::Optional);
+  a.boolean("recorded_sensing_errors", recorded_sensing_errors, fields::Need::Optional);
 }
 
 void TrialConfig::fields(fields::Archive& a) {
@@ -190,6 +191,10 @@ struct Trial::State {
   }
 
   bool sense(double t, const Eigen::Vector3d& ball, std::optional<BallParabola>& fit);
+  /// The recorded samples due by t, into the latency queue; true when any was due.
+  bool sense_recorded(double t, const Eigen::Vector3d& ball);
+  /// Puts the ball on the recorded path at t, until it has touched the robot.
+  void fly_recorded(double t);
   void replan(double t, const Eigen::Vector3d& ball, const std::optional<BallParabola>& fit);
   void reference(double t, JointVector& q_ref, JointVector& qd_ref) const;
   void control(double t, const JointVector& q, const JointVector& qd, const Eigen::Vector3d& ball,
@@ -224,6 +229,11 @@ struct Trial::State {
   long step = 0;
   bool done = false;
   std::vector<MocapObservation> in_flight;  ///< measured, not yet available (latency)
+  // A trial from a recording: its samples, the path the ball flies, and whether it flies free.
+  std::optional<RecordedFlight> recorded;
+  std::optional<FlightPath> path;
+  std::size_t next_recorded = 0;
+  bool ball_free = false;
   std::optional<ActivePlan> active, pending;
   bool inside = false;  ///< the ball inside the cup at the last score, before its physics step
   double inside_since = -1.0;
@@ -237,7 +247,9 @@ struct Trial::State {
 /// t when an observer already needed it.
 bool Trial::State::sense(double t, const Eigen::Vector3d& ball, std::optional<BallParabola>& fit) {
   bool new_estimate = false;
-  if (config.oracle) {
+  if (recorded) {
+    new_estimate = sense_recorded(t, ball);
+  } else if (config.oracle) {
     new_estimate = mocap.sample_due(t);
     if (new_estimate) mocap.observe(ball, t);  // keeps the sample clock moving
   } else if (mocap.sample_due(t)) {
@@ -261,6 +273,33 @@ bool Trial::State::sense(double t, const Eigen::Vector3d& ball, std::optional<Ba
   return new_estimate;
 }
 
+bool Trial::State::sense_recorded(double t, const Eigen::Vector3d& ball) {
+  bool due = false;
+  double cup_distance = -1.0;  // the cup's pose is costly: found once a sample needs it
+  for (; next_recorded < recorded->t.size() && recorded->t[next_recorded] <= t + 1e-9; ++next_recorded) {
+    due = true;
+    if (config.oracle) continue;
+    if (cup_distance < 0.0) cup_distance = (ball - world.link_frame(cup_link).translation()).norm();
+    const double stamp = recorded->t[next_recorded];
+    const Eigen::Vector3d& p = recorded->p_W[next_recorded];
+    std::optional<MocapObservation> obs;
+    if (config.recorded_sensing_errors) obs = mocap.observe_recorded(p, stamp, cup_distance);
+    else obs = MocapObservation{stamp, stamp + config.mocap.latency, p};
+    if (obs) {
+      in_flight.push_back(*obs);
+      if (observer != nullptr) observer->observation(*obs);
+    }
+  }
+  return due;
+}
+
+void Trial::State::fly_recorded(double t) {
+  if (!path || ball_free) return;
+  Eigen::Vector3d p, v;
+  path->state(t, p, v);
+  world.set_ball_state(p, v, config.world.ball.spin);
+}
+
 /// The references at time t: the active plan's, or the start pose held.
 void Trial::State::reference(double t, JointVector& q_ref, JointVector& qd_ref) const {
   q_ref = q_hold;
@@ -276,9 +315,10 @@ void Trial::State::reference(double t, JointVector& q_ref, JointVector& qd_ref) 
 void Trial::State::replan(double t, const Eigen::Vector3d& ball, const std::optional<BallParabola>& fit) {
   const double t_active = t + config.plan_latency;
   CatchProblem problem;
-  const BallParabola now = config.oracle ? BallParabola::ballistic(ball, world.ball_velocity())
-                           : fit        ? *fit
-                                        : estimator.fit(t);
+  const BallParabola now = config.oracle && path ? path->future(t)
+                           : config.oracle        ? BallParabola::ballistic(ball, world.ball_velocity())
+                           : fit                  ? *fit
+                                                  : estimator.fit(t);
   problem.ball = now.shifted(config.plan_latency);
   if (!problem.ball.a0.allFinite() || !problem.ball.a1.allFinite() || !problem.ball.a2.allFinite()) {
     facts.numerical_failure = true;  // the estimate, not the input, stopped being finite
@@ -394,7 +434,10 @@ bool Trial::State::physics() {
     return false;
   }
   const BallContacts contacts = world.ball_contacts();
-  if (contacts.robot || contacts.robot_impulse) last_ball_contact = step;
+  if (contacts.robot || contacts.robot_impulse) {
+    last_ball_contact = step;
+    ball_free = true;
+  }
   if (contacts.robot && contacts.robot_link == cup_link && !inside) facts.hit_cup_outside = true;
   result.end_time = world.time();
   lap(mark, result.timing.control);
@@ -436,12 +479,24 @@ Trial::Trial(const RobotModel& model, const RobotDescription& description, const
   }
 }
 
+Trial::Trial(const RobotModel& model, const RobotDescription& description, const TrialConfig& config,
+             const RecordedFlight& flight, TrialObserver* observer) {
+  config.validate();
+  flight.validate("trial: recorded flight");
+  s_ = std::make_unique<State>(model, description, config, observer);
+  s_->recorded = flight;
+  s_->path.emplace(flight, kGravity);
+  s_->world.set_robot_state(model.q_start, JointVector::Zero());
+  s_->fly_recorded(0.0);
+}
+
 Trial::~Trial() = default;
 
 bool Trial::step() {
   State& s = *s_;
   if (s.done) return false;
   const double t = s.world.time();
+  s.fly_recorded(t);
   const JointVector q = s.world.joint_positions(), qd = s.world.joint_velocities();
   const Eigen::Vector3d ball = s.world.ball_position();
 
@@ -489,6 +544,12 @@ const TrialResult& Trial::result() const { return s_->result; }
 TrialResult run_trial(const RobotModel& model, const RobotDescription& description, const TrialConfig& config,
                       const Throw& ball_throw, TrialObserver* observer) {
   Trial trial(model, description, config, ball_throw, observer);
+  return trial.run();
+}
+
+TrialResult run_trial(const RobotModel& model, const RobotDescription& description, const TrialConfig& config,
+                      const RecordedFlight& flight, TrialObserver* observer) {
+  Trial trial(model, description, config, flight, observer);
   return trial.run();
 }
 

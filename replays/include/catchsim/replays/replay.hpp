@@ -2,7 +2,8 @@
 /// The catchsim replay file: an MCAP file (profile "catchsim") holding one trial.
 ///
 /// - Metadata "catchsim.header": format_version, catchsim_version, build fingerprint, the full
-///   resolved trial configuration (JSON), seed, index, planner and the throw (JSON).
+///   resolved trial configuration (JSON), seed, index, planner and the throw (JSON); for a trial
+///   from a recording, also "recorded": its flight (JSON).
 /// - Attachments: the robot's URDF ("robot.urdf") and its kinematic config ("robot.json"), the
 ///   recorded inputs a replay re-simulates from.
 /// - /catchsim/state: the exact simulation state every 10 ms as kStateDoubles little-endian
@@ -44,6 +45,9 @@ struct Header {
   std::string fingerprint;
   std::string config_json;
   std::string throw_json;
+  /// A trial from a recording: its flight (samples, the file's hash, the throw id) as JSON, which
+  /// the replay re-simulates from; empty for a synthetic throw (and no "recorded" key written).
+  std::string recorded_json;
   std::string planner;
   std::uint64_t seed = 0, index = 0;
 };

@@ -50,6 +50,7 @@ struct CampaignTrial {
   const std::string& planner;  ///< as listed in the campaign, "oracle:" prefix included
   const TrialConfig& config;
   const ResolvedThrow& ball_throw;
+  const RecordedFlight* recorded = nullptr;  ///< a recorded throw's flight, which the trial flies
 };
 
 /// Makes what watches one trial (a replay recorder, a thumbnail tracer), or nullptr. Called from
@@ -98,6 +99,11 @@ struct CampaignSummary {
 /// a bad distribution, impossible flags or an unwritable output directory.
 CampaignSummary run_campaign(const RobotModel& model, const RobotDescription& description,
                              const ThrowDistribution& distribution, const CampaignConfig& config,
+                             std::ostream* progress, const std::vector<ObserverFactory>& observer_factories = {});
+/// The same over recorded throws: trial index i flies flights[i] (the scenario's `recorded`
+/// source, with campaign.throws equal to their number).
+CampaignSummary run_campaign(const RobotModel& model, const RobotDescription& description,
+                             const std::vector<RecordedFlight>& flights, const CampaignConfig& config,
                              std::ostream* progress, const std::vector<ObserverFactory>& observer_factories = {});
 
 /// Summarises a campaign's records, its planners in the given order.

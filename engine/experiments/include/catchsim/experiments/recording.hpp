@@ -51,6 +51,10 @@ struct Recording {
 /// finite number", "F:40: t = 0.5 s does not follow 0.51 s", a gap, a frame, a missing column).
 Recording read_recording_csv(const std::string& path, const RecordingFrame& frame);
 
+/// Writes samples as a CSV recording (t,x,y,z,throw_id, every digit kept) that
+/// read_recording_csv reads back exactly; InputError naming the file on a failed write.
+void write_recording_csv(const std::string& path, const std::vector<RecordedSample>& samples);
+
 struct SegmentParams {
   double noise_sigma = 0.002;  ///< of the recording's positions, m: the free-flight test's scale
   double gravity = 9.81;

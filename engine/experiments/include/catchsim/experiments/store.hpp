@@ -4,6 +4,8 @@
 /// and OUT/.lock (one campaign per directory). Campaigns, --resume, merge, summarize and the report
 /// all go through here.
 
+#include "catchsim/experiments/recorded_flight.hpp"
+#include "catchsim/experiments/recording.hpp"
 #include "catchsim/experiments/throws.hpp"
 #include "catchsim/robot/fields.hpp"
 #include "catchsim/sim/trial.hpp"
@@ -42,6 +44,27 @@ InputFiles hash_inputs(const std::string& robot, const std::string& urdf, const 
 /// Each file whose hash is known must still hold what it held: InputError naming the file otherwise.
 void check_inputs_unchanged(const InputFiles& recorded, const InputFiles& now, const std::string& where);
 
+/// A campaign's recorded throws: the recordings, each with its hash (directories expanded), and
+/// how they are read and cut. No files: the throws come from the distribution.
+struct RecordedSource {
+  std::vector<InputFile> files;
+  RecordingFrame frame;
+  SegmentParams segment;
+  std::string topic, child_frame;  ///< ROS 2 bags: the topic, and the child frame of transforms
+  bool log_time = false;           ///< ROS 2 bags: stamps from the log times, not the headers
+  void fields(fields::Archive& a);
+};
+
+/// The given files and directories (a directory: its .csv and .mcap files, sorted by name) as
+/// source.files with their hashes; InputError naming a path that is missing or holds none.
+void resolve_recordings(const std::vector<std::string>& given, RecordedSource& source);
+/// Reads one recording as the source says (CSV, or a ROS 2 bag).
+Recording read_source_recording(const std::string& path, const RecordedSource& source);
+/// Every throw of every recording, in file order then time order; what segmentation skipped is
+/// written to `report` when given. InputError naming the file when one cannot be read, holds no
+/// throw, or no longer has the hash recorded for it.
+std::vector<RecordedFlight> load_recorded_flights(const RecordedSource& source, std::ostream* report);
+
 /// What decides a campaign's results beside the trial configuration.
 struct CampaignSettings {
   std::string distribution = "fig5";  ///< as given: a name under assets/throws/ or a file
@@ -61,6 +84,7 @@ struct Scenario {
   TrialConfig trial;  ///< the fields every trial shares; planner, seed and index come per trial
   CampaignSettings campaign;
   bool has_campaign = false;  ///< set by reading: the file had a "campaign" section
+  RecordedSource recorded;    ///< "recorded", written only when it has files
   void fields(fields::Archive& a);
 };
 
@@ -76,7 +100,9 @@ struct TrialRecord {
   int index = 0;
   std::string planner;       ///< as listed in the campaign
   Throw release;             ///< the resolved throw
-  double flight_time = 0.0;  ///< of the throw to its aim point, s
+  double flight_time = 0.0;  ///< of the throw to its aim point, s (a recorded flight's duration)
+  std::string recording;     ///< a recorded throw's file ("recorded" object, absent for a drawn throw)
+  std::int64_t throw_id = -1;
   TrialSummary result;
   void fields(fields::Archive& a);
 };

@@ -31,8 +31,10 @@ class ReplayRecorder : public TrialObserver {
   static constexpr long kPlotEvery = 20;
   static constexpr long kSceneEvery = 40;
 
+  /// For a trial from a recording, `recorded` is its flight (written to the header) and
+  /// `ball_throw` the flight's state at its first sample.
   ReplayRecorder(const std::string& path, const RobotModel& model, const RobotDescription& description,
-                 const TrialConfig& config, const Throw& ball_throw);
+                 const TrialConfig& config, const Throw& ball_throw, const RecordedFlight* recorded = nullptr);
 
   void observation(const MocapObservation& obs) override;
   void estimate(double t, const BallEstimator& estimator, const BallParabola* fit) override;

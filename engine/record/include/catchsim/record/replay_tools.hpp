@@ -18,6 +18,7 @@ struct ReplayInputs {
   RobotDescription description;
   TrialConfig config;
   Throw ball_throw;
+  std::optional<RecordedFlight> recorded;  ///< a trial from a recording flies this instead
 };
 /// Meshes referenced by the recorded URDF resolve in mesh_dir (the assets' robot directory). When
 /// `loaded` was parsed from the very URDF text recorded, it is used instead of parsing again.

@@ -78,6 +78,12 @@ class MocapSensor {
   std::optional<MocapObservation> observe(const Eigen::Vector3d& p_true_W, double t_s,
                                           double cup_distance = std::numeric_limits<double>::infinity());
 
+  /// A recorded sample stamped t_s (after the last one), with this sensor's errors added as to any
+  /// sample: it consumes the next sample's draws. std::nullopt when that sample is lost.
+  /// InputError for a non-finite input or a stamp not after the last.
+  std::optional<MocapObservation> observe_recorded(const Eigen::Vector3d& p_W, double t_s,
+                                                   double cup_distance = std::numeric_limits<double>::infinity());
+
   /// A sample of the ball in the thrower's hand at time t_s < 0 (before release): noise and bias
   /// as any sample, drawn from Rng(seed, trial_index, 5) in the order of the calls, so the samples
   /// after release keep their draws. InputError for a non-finite input or t_s >= 0.
@@ -88,6 +94,8 @@ class MocapSensor {
  private:
   static constexpr double kDueTolerance = 1e-9;  ///< s
 
+  /// Sample next_k_ with the ball at p_W, stamped t_s: its draws, then what the sensor reports.
+  std::optional<MocapObservation> take(const Eigen::Vector3d& p_W, double t_s, double cup_distance);
   void draw_sample(double& u_dropout, Eigen::Vector3d& noise);
   void draw_ghost(double& u_ghost, Eigen::Vector3d& direction);
   /// Whether sample k is lost, given its draw: independent, or a two-state burst chain.
@@ -100,6 +108,7 @@ class MocapSensor {
   Rng hand_rng_;         ///< and the samples before release
   bool in_burst_ = false;
   std::uint64_t next_k_ = 0;  ///< index of the next sample not yet taken
+  double last_recorded_ = -std::numeric_limits<double>::infinity();  ///< stamp of the last recorded sample
 };
 
 }  // namespace catchsim

@@ -3,6 +3,7 @@
 /// estimate) -> trapezoidal references -> PD -> joint motors -> outcome. A trial is a pure function
 /// of its configuration, seed and trial index: wall-clock time is measured, never used.
 
+#include "catchsim/experiments/recorded_flight.hpp"
 #include "catchsim/experiments/throw.hpp"
 #include "catchsim/sim/mocap.hpp"
 #include "catchsim/sim/odometry.hpp"
@@ -66,6 +67,10 @@ struct TrialConfig {
   /// catches free of sensing and estimation error. Not an upper bound on outcomes: whether the
   /// ball stays in the cup also depends on how the cup moves at the catch.
   bool oracle = false;
+  /// In a trial from a recording, also add the motion capture's errors (noise, bias, dropouts,
+  /// ghosts, stamp jitter, occlusion) to the recorded samples, which already carry the lab's own.
+  /// Its latency applies either way: a recording's stamps are when each sample was taken.
+  bool recorded_sensing_errors = false;
 
   /// Every field: the planner, what every trial of a campaign shares, then seed, index and oracle.
   /// Replay headers hold this list, and a replay re-simulates from it.
@@ -201,6 +206,13 @@ class Trial {
   /// InputError for a bad configuration, planner spec or throw, before anything runs.
   Trial(const RobotModel& model, const RobotDescription& description, const TrialConfig& config,
         const Throw& ball_throw, TrialObserver* observer = nullptr);
+  /// A trial from a recorded throw: the motion capture delivers the recording's samples at their
+  /// own times (t = 0 at the first), and the ball flies the flight's smooth path (ballistic past the
+  /// last sample) until it first touches the robot, then is Bullet's from the path's state then.
+  /// An oracle plans from the path's fit of the rest of the flight. Wind-up does not apply: a
+  /// recording holds its own samples of the hand, which its segmentation cut off.
+  Trial(const RobotModel& model, const RobotDescription& description, const TrialConfig& config,
+        const RecordedFlight& flight, TrialObserver* observer = nullptr);
   ~Trial();
   Trial(const Trial&) = delete;
   Trial& operator=(const Trial&) = delete;
@@ -226,5 +238,7 @@ class Trial {
 
 TrialResult run_trial(const RobotModel& model, const RobotDescription& description,
                       const TrialConfig& config, const Throw& ball_throw, TrialObserver* observer = nullptr);
+TrialResult run_trial(const RobotModel& model, const RobotDescription& description,
+                      const TrialConfig& config, const RecordedFlight& flight, TrialObserver* observer = nullptr);
 
 }  // namespace catchsim

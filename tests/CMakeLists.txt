@@ -16,6 +16,7 @@ catchsim_add_executable(catchsim_tests
   odometry_test.cpp
   recording_test.cpp
   recorded_trial_test.cpp
+  recording_ros2_test.cpp
   outcome_test.cpp
   campaign_test.cpp
   mcap_test.cpp
@@ -37,6 +38,7 @@ add_test(NAME slurm_job_array COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh 
 set_tests_properties(slurm_job_array PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
 
 add_test(NAME recording_csv_from_python COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/recording_csv_test.sh $<TARGET_FILE:catchsim>)
+add_test(NAME recorded_round_trip COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/recorded_round_trip_test.sh $<TARGET_FILE:catchsim>)
 add_test(NAME bad_inputs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs_test.sh $<TARGET_FILE:catchsim>
          ${PROJECT_SOURCE_DIR}/replays/golden/ds_nominal_caught.mcap)
 set_tests_properties(bad_inputs PROPERTIES TIMEOUT 900)
@@ -70,6 +72,8 @@ add_test(NAME converge_rim_strikes COMMAND sh -c "rm -rf converge_rim && $<TARGE
 add_test(NAME mcap_conformance COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mcap_conformance.sh $<TARGET_FILE:catchsim>
          ${CMAKE_BINARY_DIR} ${CATCHSIM_GOLDEN_REPLAYS})
 set_tests_properties(mcap_conformance PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+add_test(NAME ros2_bag_foreign_writers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros2_bag_test.sh $<TARGET_FILE:catchsim> ${CMAKE_BINARY_DIR})
+set_tests_properties(ros2_bag_foreign_writers PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 # The long tests first, so that a fresh checkout (no CTest timing history) keeps both cores busy.
 set_tests_properties(slurm_job_array mcap_conformance PROPERTIES COST 30)
 set_tests_properties(cli_smoke report_in_chromium bad_inputs PROPERTIES COST 20)

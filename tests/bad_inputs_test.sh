@@ -28,11 +28,17 @@ check() {
   fi
 }
 
-# The committed corpus.
+# The committed corpus: recording/ files through `catchsim recording FILE FLAGS...` (FLAGS from
+# an optional third column), the others through `catchsim check FILE`.
 cd "$corpus" || exit 1
-while IFS=$'\t' read -r file pattern; do
+while IFS=$'\t' read -r file pattern flags; do
   [[ -z "$file" || "$file" == \#* ]] && continue
-  check 2 "$file" "$pattern" -- "$bin" check "$file"
+  if [[ $file == recording/* ]]; then
+    read -r -a extra <<<"$flags"
+    check 2 "$file" "$pattern" -- "$bin" recording "$file" "${extra[@]}"
+  else
+    check 2 "$file" "$pattern" -- "$bin" check "$file"
+  fi
 done <"$corpus/expected.tsv"
 
 # Oversized inputs, made here rather than committed: a 200 MB mesh (sparse) and a 5 MB URDF.

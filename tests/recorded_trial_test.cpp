@@ -174,6 +174,19 @@ std::vector<RecordedFlight> exported_flights(const TrialConfig& c, int throws, c
   return load_recorded_flights(source, nullptr);
 }
 
+TEST(RecordedTrial, FlightsWithATennisBallsDragAreCutWhole) {
+  // Over a whole 1.2 s flight drag leaves gravity's parabola by ~9 mm rms: the cut must not need it.
+  TrialConfig c = config("ds");
+  c.world.ball.drag = true;
+  c.mocap.rate_hz = 250;
+  const std::vector<RecordedFlight> flights = exported_flights(c, 6, "drag.csv");
+  ASSERT_EQ(flights.size(), 6u);
+  for (std::size_t i = 0; i < flights.size(); ++i) {
+    EXPECT_EQ(flights[i].t_origin, 5.0 * static_cast<double>(i)) << "the flight starts at its release";
+    EXPECT_GT(flights[i].duration(), 0.9) << i;
+  }
+}
+
 TEST(RecordedTrial, TheSyntheticSamplesReadBackGiveTheSyntheticTrial) {
   const RobotModel& m = testing::robot();
   TrialConfig c = config("ds");

@@ -108,13 +108,13 @@ TEST(Recording, CutsASessionIntoItsThrowsWithTheirReleaseStates) {
 
 TEST(Recording, AWindowRefusedByChanceRarelyCutsAFlightInTwo) {
   // At 250 Hz a flight spans about 190 windows, each refused by chance 1 in 1000 times. Without
-  // joining the runs around such a window, 6 of these 200 flights were cut in two (3 %); joined,
-  // 2 of 1,800 over nine seeds (0.1 %) still are: the rest, a hand sample the join cannot shed.
+  // joining the runs around such a window, 6 of these 200 flights were cut in two (3 %). Joined
+  // where the fits either side meet, none of 1,800 over seeds 1 to 9 was.
   const Session s = session(200, testing::test_seed() + 2, 250.0);
   const Segmentation seg = segment_throws(read_recording_csv(temp_file("fast.csv", s.csv), {}), SegmentParams{});
   std::printf("200 throws at 250 Hz: %zu found\n", seg.throws.size());
   EXPECT_GE(seg.throws.size(), 200u);
-  EXPECT_LE(seg.throws.size(), 202u);
+  EXPECT_LE(seg.throws.size(), 201u);
   EXPECT_TRUE(seg.skipped.empty());
 }
 

@@ -10,7 +10,7 @@ void RecordingFlags::define(Options& o) {
       .group("Recording");
   o.option("--frame", frame_, "every sample's frame (CSV frame column, bag header frame_id) must be this one")
       .group("Recording");
-  o.option("--max-gap", max_gap_, "longest gap between samples of one throw, s").range(1e-6, 3600).group("Recording");
+  o.option("--max-gap", max_gap_, "longest gap between samples of one throw_id (CSV), s").range(1e-6, 3600).group("Recording");
   o.option("--topic", topic_, "ROS 2 bags: the topic holding the ball").group("Recording");
   o.option("--child-frame", child_frame_, "ROS 2 bags of transforms: the ball's child frame").group("Recording");
   o.flag("--log-time", log_time_, "ROS 2 bags: stamp samples with the log times instead of the header stamps")

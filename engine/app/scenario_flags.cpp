@@ -156,6 +156,10 @@ void ScenarioFlags::define(Options& o, unsigned groups) {
                                       "with air drag, parabola fitted to the predicted flight)")
       .choices({"parabola", "drag"})
       .group("Estimator");
+  o.flag("--recorded-sensing-errors", recorded_errors_,
+         "recorded throws: add the motion capture's noise, bias, dropouts, ghosts, stamp jitter and occlusion to the "
+         "recorded samples (its latency applies anyway)")
+      .group("Motion capture");
   for (const NumberFlag& f : kNumbers) o.option(f.name, numbers_[f.name], f.help).group(f.heading);
 }
 
@@ -214,6 +218,7 @@ void ScenarioFlags::apply_values(const Options& o, Scenario& s) const {
   }
   if (o.given("--estimator")) s.trial.estimator.model = estimator_ == "drag" ? BallModel::Drag : BallModel::Parabola;
   if (drag_) s.trial.world.ball.drag = true;
+  if (recorded_errors_) s.trial.recorded_sensing_errors = true;
   if (o.given("--spin")) {
     const std::vector<double> w = parse_numbers("--spin", spin_, 3, "x,y,z");
     s.trial.world.ball.spin = Eigen::Vector3d(w[0], w[1], w[2]);

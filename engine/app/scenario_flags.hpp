@@ -59,7 +59,7 @@ class ScenarioFlags {
   std::uint64_t seed_ = 1;
   std::map<std::string, double> numbers_;  ///< by flag; nodes stay put, so the options can bind to them
   std::string bias_, spin_, estimator_ = "parabola";
-  bool drag_ = false;
+  bool drag_ = false, recorded_errors_ = false;
 };
 
 }  // namespace catchsim::app

@@ -1,8 +1,11 @@
-// catchsim recording: a lab's motion-capture recording read into the world and cut into throws.
+// catchsim recording: a lab's motion-capture recording (CSV or ROS 2 bag) read into the world and cut
+// into throws.
 
 #include "commands.hpp"
 
-#include "catchsim/experiments/recording.hpp"
+#include "../recording_flags.hpp"
+
+#include "catchsim/experiments/recording_ros2.hpp"
 
 #include <cstdio>
 #include <fstream>
@@ -14,39 +17,41 @@ class RecordingCommand final : public Command {
  public:
   const char* name() const override { return "recording"; }
   const char* summary() const override {
-    return "Read a motion-capture recording of thrown balls (CSV: t,x,y,z, optional frame and throw_id) into the "
-           "world, cut it into throws where the ball flies free, and print each throw's fitted release state and "
-           "what was skipped and why; optionally write the throws as the CSV bench-planners --throws-file reads.";
+    return "Read a motion-capture recording of thrown balls (CSV: t,x,y,z, optional frame and throw_id; or a topic "
+           "of a ROS 2 bag (MCAP, CDR): PointStamped, PoseStamped, TransformStamped or TFMessage) into the world, "
+           "cut it into throws where the ball flies free, and print each throw's fitted release state and what was "
+           "skipped and why; optionally write the throws as the CSV bench-planners --throws-file reads, and the "
+           "samples as CSV or as a ROS 2 bag.";
   }
   void define(Options& o) override {
-    o.positional("FILE", file_, "the recording (.csv)").required();
-    o.option("--unit", unit_, "the recording's length unit").choices({"m", "mm"}).group("Recording");
-    o.flag("--y-up", y_up_, "the recording's y axis points up (x, y, z) -> (x, -z, y)").group("Recording");
-    o.option("--recording-transform", placement_, "where the recording's origin is in the world: x,y,z,yaw_deg")
-        .shown_default("0,0,0,0")
-        .group("Recording");
-    o.option("--frame", frame_, "every row's frame column must name this frame").group("Recording");
-    o.option("--max-gap", max_gap_, "longest gap inside one throw_id, s").range(1e-6, 3600).group("Recording");
-    o.option("--noise", segment_.noise_sigma, "the recording's position noise sigma, m (the free-flight test's scale)")
-        .range(1e-6, 1.0)
-        .group("Segmentation");
-    o.option("--window", segment_.window, "how long one free-flight test spans, s").range(1e-3, 10.0).group("Segmentation");
-    o.option("--min-speed", segment_.min_speed, "slower fits are the ball in the hand, m/s").range(0.0, 100.0).group("Segmentation");
-    o.option("--min-duration", segment_.min_duration, "shorter free flights are skipped, s")
-        .range(0.0, 100.0)
-        .group("Segmentation");
+    o.positional("FILE", file_, "the recording: a ROS 2 bag (.mcap, or MCAP content), else CSV").required();
+    recording_.define(o);
     o.option("--out", out_, "write index,px,py,pz,vx,vy,vz of each throw (its fitted release) to this CSV")
+        .group("Output");
+    o.option("--samples-out", samples_out_, "write every sample read as t,x,y,z[,throw_id] (world, m, %.17g) to this CSV")
+        .group("Output");
+    o.option("--bag-out", bag_out_, "write every sample read (world, m) to this ROS 2 bag").group("Output");
+    o.option("--bag-type", bag_.type, "the message type of --bag-out")
+        .choices({"geometry_msgs/msg/PointStamped", "geometry_msgs/msg/PoseStamped",
+                  "geometry_msgs/msg/TransformStamped", "tf2_msgs/msg/TFMessage"})
+        .needs("--bag-out")
+        .group("Output");
+    o.option("--bag-topic", bag_.topic, "the topic of --bag-out").needs("--bag-out").group("Output");
+    o.option("--bag-frame-id", bag_.frame_id, "the header.frame_id of --bag-out").needs("--bag-out").group("Output");
+    o.option("--bag-child-frame", bag_.child_frame, "the child_frame_id of --bag-out's TF types")
+        .needs("--bag-out")
+        .group("Output");
+    o.option("--bag-t-offset", bag_.t_offset, "added to each sample's t for its --bag-out stamp, s")
+        .range(-2147483648.0, 2147483648.0)
+        .needs("--bag-out")
         .group("Output");
   }
   int run(const Context& ctx, const Options& o) override {
-    RecordingFrame frame;
-    frame.unit = unit_ == "mm" ? 0.001 : 1.0;
-    frame.y_up = y_up_;
-    frame.frame = frame_;
-    frame.max_gap = max_gap_;
-    if (o.given("--recording-transform")) frame = with_placement(frame, placement_, "--recording-transform");
-    const Recording r = read_recording_csv(file_, frame);
-    const Segmentation seg = segment_throws(r, segment_);
+    const RecordedSource source = recording_.apply(o, RecordedSource{});
+    const Recording r = read_source_recording(file_, source);
+    if (!samples_out_.empty()) write_recording_csv(samples_out_, r.samples, r.has_throw_ids);
+    if (!bag_out_.empty()) write_recording_ros2(bag_out_, r.samples, bag_);
+    const Segmentation seg = segment_throws(r, source.segment);
     char line[256];
     ctx.out << "recording " << file_ << ": " << r.samples.size() << " samples, " << r.samples.front().t << " to "
             << r.samples.back().t << " s; " << seg.throws.size() << " throws, " << seg.skipped.size()
@@ -78,10 +83,9 @@ class RecordingCommand final : public Command {
   }
 
  private:
-  std::string file_, unit_ = "m", placement_, frame_, out_;
-  bool y_up_ = false;
-  double max_gap_ = 0.5;
-  SegmentParams segment_;
+  std::string file_, out_, samples_out_, bag_out_;
+  RecordingFlags recording_;
+  Ros2WriteOptions bag_;
 };
 
 }  // namespace

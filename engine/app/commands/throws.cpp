@@ -4,6 +4,7 @@
 
 #include "../scenario_flags.hpp"
 
+#include "catchsim/experiments/recording_ros2.hpp"
 #include "catchsim/experiments/throws_csv.hpp"
 #include "catchsim/sim/synthetic_recording.hpp"
 
@@ -26,7 +27,8 @@ class ThrowsCommand final : public Command {
     o.option("--format", format_, "what --out holds: throws (index,px,py,pz,vx,vy,vz,aim_x,aim_y,aim_z,flight_time, "
                                   "for bench-planners --throws-file); csv or ros2-mcap (a motion-capture recording: "
                                   "each throw as trial INDEX's motion capture samples it, with the profile's rate, "
-                                  "noise, dropouts and ghosts, until the ball lands; throw i starts at i * --spacing s)")
+                                  "noise, dropouts and ghosts, until the ball lands; throw i starts at i * --spacing s; "
+                                  "the bag's topic /ball holds geometry_msgs/msg/PointStamped in frame world)")
         .choices({"throws", "csv", "ros2-mcap"})
         .needs("--out")
         .group("Output");
@@ -57,6 +59,7 @@ class ThrowsCommand final : public Command {
       samples.insert(samples.end(), one.begin(), one.end());
     }
     if (format_ == "csv") write_recording_csv(out_, samples);
+    else write_recording_ros2(out_, samples, Ros2WriteOptions{});
     ctx.err << "catchsim: wrote " << samples.size() << " samples of " << throws_ << " throws to " << out_ << "\n";
     return 0;
   }

@@ -3,6 +3,7 @@
 #include "catchsim/planners/estimation.hpp"
 #include "csv.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -41,6 +42,17 @@ std::string parse_header(const std::vector<std::string>& names, Columns& c) {
   return "";
 }
 
+/// The free flight fitted under gravity alone to n points, as position and velocity at time t.
+void flight_at(const TimedPoint* points, int n, const SegmentParams& params, double t, Eigen::Vector3d& p,
+               Eigen::Vector3d& v) {
+  Eigen::Vector3d p0, v0;
+  (void)free_flight_chi2(points, n, params.gravity, params.noise_sigma, &p0, &v0);
+  const double tau = t - points[0].first;
+  const Eigen::Vector3d g(0.0, 0.0, -params.gravity);
+  p = p0 + v0 * tau + 0.5 * g * tau * tau;
+  v = v0 + g * tau;
+}
+
 }  // namespace
 
 Eigen::Vector3d RecordingFrame::to_world(const Eigen::Vector3d& p) const {
@@ -61,13 +73,14 @@ RecordingFrame with_placement(RecordingFrame frame, const std::string& text, con
   return frame;
 }
 
-void write_recording_csv(const std::string& path, const std::vector<RecordedSample>& samples) {
-  std::string text = "t,x,y,z,throw_id\n";
+void write_recording_csv(const std::string& path, const std::vector<RecordedSample>& samples, bool throw_ids) {
+  std::string text = throw_ids ? "t,x,y,z,throw_id\n" : "t,x,y,z\n";
   char line[160];
   for (const RecordedSample& s : samples) {
-    std::snprintf(line, sizeof line, "%.17g,%.17g,%.17g,%.17g,%lld\n", s.t, s.p_W.x(), s.p_W.y(), s.p_W.z(),
-                  static_cast<long long>(s.throw_id));
-    text += line;
+    const int n = std::snprintf(line, sizeof line, "%.17g,%.17g,%.17g,%.17g", s.t, s.p_W.x(), s.p_W.y(), s.p_W.z());
+    text.append(line, static_cast<std::size_t>(n));
+    if (throw_ids) text += "," + std::to_string(s.throw_id);
+    text += "\n";
   }
   fields::write_file(path, text);
 }
@@ -187,9 +200,13 @@ Segmentation segment_throws(const Recording& recording, const SegmentParams& par
     // fit refuses (beyond the 99.9 % point of one sample's chi-square): start after them.
     auto trim = [&](std::size_t from, std::size_t to) {
       while (to - from + 1 > 4) {
+        // Against the first window's fit (drag bends a whole flight away from gravity's parabola).
         // The fit's state is at its first sample, so that sample's residual is its distance from p0.
+        std::size_t end = from;
+        while (end < to && s[end + 1].t - s[from].t <= params.window) ++end;
         Eigen::Vector3d p0;
-        (void)free_flight_chi2(&points[from], static_cast<int>(to - from + 1), params.gravity, params.noise_sigma, &p0);
+        (void)free_flight_chi2(&points[from], static_cast<int>(std::max<std::size_t>(end - from + 1, 4)),
+                               params.gravity, params.noise_sigma, &p0);
         const double r2 = (s[from].p_W - p0).squaredNorm() / (params.noise_sigma * params.noise_sigma);
         if (r2 <= kOneSampleChi2) break;
         ++from;
@@ -198,7 +215,7 @@ Segmentation segment_throws(const Recording& recording, const SegmentParams& par
     };
     first = trim(first, last);
     // A window refused by chance inside a flight (each is, 1 in 1000) must not cut it in two: a
-    // run that resumes within a window's time and fits one flight with this one joins it.
+    // run that resumes within a window's time joins this one when the two are one flight.
     while (true) {
       std::size_t resume = last + 1;
       while (resume < s.size() && s[resume].t - s[last].t <= params.window && free_window(resume) == 0) ++resume;
@@ -210,15 +227,18 @@ Segmentation segment_throws(const Recording& recording, const SegmentParams& par
         if (end == 0) break;
         joined = std::max(joined, end);
       }
-      // The union may still hold a hand sample that a window took in: start up to kHandSlack later.
-      std::size_t start = first;
-      auto fits = [&](std::size_t from) {
-        const int count = static_cast<int>(joined - from + 1);
-        return free_flight_accepts(free_flight_chi2(&points[from], count, params.gravity, params.noise_sigma), count);
-      };
-      while (!fits(start) && start + 1 < joined && s[start + 1].t - s[first].t <= kHandSlack) ++start;
-      if (!fits(start)) break;
-      first = start;
+      // The flights fitted to the window before the joint and the one after must meet: in
+      // position and velocity at the joint's middle, within what noise and drag over the gap allow.
+      std::size_t from = last, to = resume;
+      while (from > first && s[last].t - s[from - 1].t <= params.window) --from;
+      while (to < joined && s[to + 1].t - s[resume].t <= params.window) ++to;
+      const double t_mid = 0.5 * (s[last].t + s[resume].t), reach = s[resume].t - s[from].t;
+      Eigen::Vector3d pa, va, pb, vb;
+      flight_at(&points[from], static_cast<int>(last - from + 1), params, t_mid, pa, va);
+      flight_at(&points[resume], static_cast<int>(to - resume + 1), params, t_mid, pb, vb);
+      if ((pa - pb).norm() > 5.0 * params.noise_sigma + 0.5 * params.max_drag * reach * reach ||
+          (va - vb).norm() > 0.05 + params.max_drag * reach)
+        break;
       last = joined;
     }
     const double t0 = s[first].t, t1 = s[last].t;
@@ -234,9 +254,15 @@ Segmentation segment_throws(const Recording& recording, const SegmentParams& par
       rt.last = last;
       rt.t0 = t0;
       rt.t1 = t1;
-      const int count = static_cast<int>(last - first + 1);
-      const double chi2 =
+      // The release from the longest stretch from the first sample that gravity alone explains:
+      // the whole flight without drag; with a tennis ball's, a fraction of a second.
+      int count = static_cast<int>(last - first + 1);
+      double chi2 =
           free_flight_chi2(&points[first], count, params.gravity, params.noise_sigma, &rt.release.p, &rt.release.v);
+      while (!free_flight_accepts(chi2, count) && count > 8) {
+        count /= 2;
+        chi2 = free_flight_chi2(&points[first], count, params.gravity, params.noise_sigma, &rt.release.p, &rt.release.v);
+      }
       rt.rms_residual = params.noise_sigma * std::sqrt(chi2 / (3.0 * count));
       out.throws.push_back(rt);
       ++next_id;

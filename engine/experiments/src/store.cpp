@@ -1,5 +1,7 @@
 #include "catchsim/experiments/store.hpp"
 
+#include "catchsim/experiments/recording_ros2.hpp"
+
 #include <fcntl.h>
 #include <sys/file.h>
 #include <unistd.h>
@@ -118,6 +120,7 @@ void RecordedSource::fields(fields::Archive& a) {
   a.number("min_duration", segment.min_duration, fields::closed(0.0, 100.0));
   a.number("segment_max_gap", segment.max_gap, fields::closed(1e-6, 3600.0));
   a.number("floor_z", segment.floor_z, fields::closed(-1e4, 1e4));
+  a.number("max_drag", segment.max_drag, fields::closed(0.0, 100.0));
   a.text("topic", topic);
   a.text("child_frame", child_frame);
   a.boolean("log_time", log_time);
@@ -145,7 +148,7 @@ void resolve_recordings(const std::vector<std::string>& given, RecordedSource& s
 }
 
 Recording read_source_recording(const std::string& path, const RecordedSource& source) {
-  return read_recording_csv(path, source.frame);
+  return read_recording(path, source.frame, Ros2Options{source.topic, source.child_frame, source.log_time});
 }
 
 std::vector<RecordedFlight> load_recorded_flights(const RecordedSource& source, std::ostream* report) {

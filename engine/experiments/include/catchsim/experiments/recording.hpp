@@ -51,9 +51,9 @@ struct Recording {
 /// finite number", "F:40: t = 0.5 s does not follow 0.51 s", a gap, a frame, a missing column).
 Recording read_recording_csv(const std::string& path, const RecordingFrame& frame);
 
-/// Writes samples as a CSV recording (t,x,y,z,throw_id, every digit kept) that
-/// read_recording_csv reads back exactly; InputError naming the file on a failed write.
-void write_recording_csv(const std::string& path, const std::vector<RecordedSample>& samples);
+/// Writes samples as a CSV recording (t,x,y,z, and throw_id with `throw_ids`; every digit kept)
+/// that read_recording_csv reads back exactly; InputError naming the file on a failed write.
+void write_recording_csv(const std::string& path, const std::vector<RecordedSample>& samples, bool throw_ids = true);
 
 struct SegmentParams {
   double noise_sigma = 0.002;  ///< of the recording's positions, m: the free-flight test's scale
@@ -65,6 +65,10 @@ struct SegmentParams {
   double min_duration = 0.2;   ///< s: shorter free flights are skipped
   double max_gap = 0.1;        ///< s: a window does not span a longer gap (the ball out of view)
   double floor_z = 0.0;        ///< m: a ball at or below it has landed
+  /// m/s^2: how far air drag may pull a flight from gravity's parabola where runs are joined (the
+  /// two sides' fits must meet). A tennis ball's drag (C_D 0.507, Cross and Lindsey 2014) is
+  /// 1.8 m/s^2 at 10 m/s.
+  double max_drag = 3.0;
 };
 
 /// One throw cut from a recording: samples [first, last] of the recording, and the free flight
@@ -90,8 +94,10 @@ struct Segmentation {
 };
 
 /// Free flight is where every window of `window` seconds of samples (no gap beyond max_gap, all
-/// above the floor) fits a flight under gravity alone (chi-square at 99.9 %) at min_speed or more;
-/// a throw is a run of such windows lasting min_duration or more. Throws do not cross throw_ids.
+/// above the floor) fits a flight under gravity alone (chi-square at 99.9 %) at min_speed or more
+/// (over 0.15 s a tennis ball's drag bends it by a quarter of a millimetre); a throw is a run of
+/// such windows lasting min_duration or more. Throws do not cross throw_ids. The release state is
+/// fitted under gravity alone to the longest stretch from the first sample that it explains.
 Segmentation segment_throws(const Recording& recording, const SegmentParams& params);
 
 }  // namespace catchsim

@@ -1,0 +1,105 @@
+#!/bin/bash
+# Round trip: catchsim's throws exported as motion-capture recordings (CSV, and a ROS 2 bag when
+# the build reads them), then run as a recorded campaign, come to the same outcomes, plan counts
+# and catch times as the synthetic campaign of the same throws: the estimator sees the same samples.
+# Also the command line around recorded throws: run --recorded, --throw-id, replay of a recorded
+# trial, and the misuses that must exit 2 with a message naming the flag.
+set -u
+bin=$1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+pass=0
+fail=0
+ok() { pass=$((pass + 1)); }
+bad() { echo "FAIL: $*"; fail=$((fail + 1)); }
+
+# expect CODE REGEX -- CMD...: the exit code, and the regex somewhere in stdout+stderr.
+expect() {
+  local code=$1 regex=$2
+  shift 3
+  local out rc
+  out=$("$@" 2>&1)
+  rc=$?
+  if [[ $rc -ne $code ]]; then bad "exit $rc (want $code): $*"; echo "$out" | sed 's/^/    /' | tail -5; return; fi
+  if [[ -n $regex ]] && ! grep -Eq -- "$regex" <<<"$out"; then bad "no /$regex/ in: $*"; echo "$out" | sed 's/^/    /' | tail -5; return; fi
+  ok
+}
+
+# same_trials A B TOL: the two campaigns' trials came to the same outcomes and plan counts, and catch
+# times within TOL s; else prints the trials that differ.
+same_trials() {
+  python3 - "$1/results.jsonl" "$2/results.jsonl" "$3" <<'PY'
+import json, sys
+def load(path):
+    return {(r["index"], r["planner"]): r for r in map(json.loads, open(path))}
+a, b, tol = load(sys.argv[1]), load(sys.argv[2]), float(sys.argv[3])
+bad = [k for k in sorted(a.keys() | b.keys())
+       if k not in a or k not in b or a[k]["outcome"] != b[k]["outcome"] or a[k]["plans"] != b[k]["plans"]
+       or abs(a[k]["catch_time"] - b[k]["catch_time"]) > tol]
+for k in bad:
+    show = lambda r: "missing" if r is None else f'{r["outcome"]}, {r["plans"]} plans, catch at {r["catch_time"]:.9f} s'
+    print(f"    trial {k[0]} {k[1]}: synthetic {show(a.get(k))}; recorded {show(b.get(k))}")
+print(f"    {len(a)} trials compared")
+sys.exit(1 if bad or not a else 0)
+PY
+}
+
+formats=(csv ros2-mcap)
+# Without drag the exported samples are the campaign's to the bit, so its plans are; with drag the
+# exporter flies the ball by RK4 and Bullet by its own steps (under 0.1 mm apart), which moves an
+# SQP catch time by ~3e-5 s and no outcome.
+for profile in ideal lab; do
+  tol=1e-9
+  [[ $profile == lab ]] && tol=1e-3
+  "$bin" campaign --profile "$profile" --throws 6 --out "$tmp/syn_$profile" --progress none >/dev/null 2>&1 ||
+    bad "synthetic campaign ($profile)"
+  for format in "${formats[@]}"; do
+    ext=csv topic=()
+    [[ $format == ros2-mcap ]] && ext=mcap topic=(--topic /ball)
+    rec="$tmp/throws_$profile.$ext"
+    expect 0 "wrote [0-9]+ samples of 6 throws" -- "$bin" throws --profile "$profile" --throws 6 --format "$format" --out "$rec"
+    expect 0 "campaign summary: 6 throws" -- "$bin" campaign --profile "$profile" --recorded "$rec" "${topic[@]}" --out "$tmp/rec_${profile}_$format" --progress none
+    if same_trials "$tmp/syn_$profile" "$tmp/rec_${profile}_$format" "$tol" >"$tmp/diff.txt"; then
+      ok
+    else
+      bad "$profile, $format: the recorded campaign differs from the synthetic one:"
+      cat "$tmp/diff.txt"
+    fi
+  done
+done
+
+# The shipped samples are what the exporter writes, and run as the README says.
+assets=$(cd "$(dirname "${BASH_SOURCE[0]}")/../assets" && pwd)
+for ext in csv mcap; do
+  format=csv
+  [[ $ext == mcap ]] && format=ros2-mcap
+  "$bin" throws --throws 10 --format "$format" --out "$tmp/sample.$ext" >/dev/null 2>&1
+  if cmp -s "$tmp/sample.$ext" "$assets/recordings/synthetic_fig5_10throws.$ext"; then ok; else
+    bad "assets/recordings/synthetic_fig5_10throws.$ext is not what throws --format $format writes now"
+  fi
+done
+expect 0 "campaign summary: 10 throws" -- "$bin" campaign --recorded "$assets/recordings/synthetic_fig5_10throws.mcap" --topic /ball --out "$tmp/readme" --progress none
+
+rec="$tmp/throws_ideal.csv"
+expect 0 "recorded throw 2 of .*throws_ideal.csv \(fnv1a64:[0-9a-f]{16}\)" -- "$bin" run --recorded "$rec" --throw-id 2 --record "$tmp/r2.mcap"
+expect 0 "outcome caught matches; the state stream matches" -- "$bin" replay "$tmp/r2.mcap"
+expect 0 "recorded throw 2 of .*throws_ideal.csv" -- "$bin" replay --info "$tmp/r2.mcap"
+expect 2 "--throw-id: .*has no throw 9 \(it has 0, 1, 2, 3, 4, 5\)" -- "$bin" run --recorded "$rec" --throw-id 9
+expect 2 "--unit applies to a recorded throw \(--recorded\)" -- "$bin" run --unit mm
+expect 2 "--throws: a recorded campaign runs every throw recorded" -- "$bin" campaign --recorded "$rec" --throws 3 --out "$tmp/c1"
+expect 2 "--recorded and --distribution exclude each other" -- "$bin" campaign --recorded "$rec" --distribution fig5 --out "$tmp/c2"
+expect 2 "no_such.csv" -- "$bin" campaign --recorded "$tmp/no_such.csv" --out "$tmp/c3"
+mkdir -p "$tmp/empty"
+expect 2 "the directory holds no recording" -- "$bin" campaign --recorded "$tmp/empty" --out "$tmp/c4"
+expect 2 "--spacing: must exceed the trial's max_time" -- "$bin" throws --throws 2 --format csv --out "$tmp/x.csv" --spacing 1
+# A directory of recordings, resumed from its manifest; a changed recording is refused by name.
+mkdir -p "$tmp/dir"
+cp "$rec" "$tmp/dir/a.csv"
+cp "$rec" "$tmp/dir/b.csv"
+expect 0 "campaign summary: 12 throws" -- "$bin" campaign --recorded "$tmp/dir" --planner ds --out "$tmp/c5" --progress none
+expect 0 "campaign summary: 12 throws" -- "$bin" campaign --config "$tmp/c5/manifest.json" --resume --out "$tmp/c5" --progress none
+echo "0.5,0,0,0,99" >>"$tmp/dir/b.csv"
+expect 2 "b.csv: the recording changed: it hashes to fnv1a64:[0-9a-f]+, the campaign recorded" -- "$bin" campaign --config "$tmp/c5/manifest.json" --resume --out "$tmp/c5"
+
+echo "recorded round trip: ${formats[*]}; $pass passed, $fail failed"
+[[ $fail -eq 0 ]]

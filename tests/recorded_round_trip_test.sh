@@ -101,5 +101,19 @@ expect 0 "campaign summary: 12 throws" -- "$bin" campaign --config "$tmp/c5/mani
 echo "0.5,0,0,0,99" >>"$tmp/dir/b.csv"
 expect 2 "b.csv: the recording changed: it hashes to fnv1a64:[0-9a-f]+, the campaign recorded" -- "$bin" campaign --config "$tmp/c5/manifest.json" --resume --out "$tmp/c5"
 
+# Shards of a recorded campaign merge to the unsharded one.
+for i in 0 1; do
+  expect 0 "campaign summary" -- "$bin" campaign --recorded "$rec" --shard "$i/2" --out "$tmp/shard$i" --progress none
+done
+expect 0 "" -- "$bin" merge --out "$tmp/merged" "$tmp/shard0" "$tmp/shard1"
+if same_trials "$tmp/rec_ideal_csv" "$tmp/merged" 0 >"$tmp/diff.txt"; then ok; else bad "merged shards differ:"; cat "$tmp/diff.txt"; fi
+# A calibration file for --recording-transform places the samples as the same numbers inline do.
+printf '# lab calibration\n1,2,0,90\n' >"$tmp/calibration.txt"
+"$bin" recording "$rec" --recording-transform 1,2,0,90 >"$tmp/inline.txt" 2>&1
+"$bin" recording "$rec" --recording-transform "$tmp/calibration.txt" >"$tmp/file.txt" 2>&1
+if diff <(tail -n +2 "$tmp/inline.txt") <(tail -n +2 "$tmp/file.txt") >/dev/null; then ok; else bad "--recording-transform FILE differs from inline"; fi
+printf '# nothing\n' >"$tmp/empty_calibration.txt"
+expect 2 "--recording-transform .*empty_calibration.txt: the file holds no x,y,z,yaw_deg line" -- "$bin" recording "$rec" --recording-transform "$tmp/empty_calibration.txt"
+
 echo "recorded round trip: ${formats[*]}; $pass passed, $fail failed"
 [[ $fail -eq 0 ]]

@@ -5,7 +5,7 @@ namespace catchsim::app {
 void RecordingFlags::define(Options& o) {
   o.option("--unit", unit_, "the recording's length unit").choices({"m", "mm"}).group("Recording");
   o.flag("--y-up", y_up_, "the recording's y axis points up (x, y, z) -> (x, -z, y)").group("Recording");
-  o.option("--recording-transform", placement_, "where the recording's origin is in the world: x,y,z,yaw_deg")
+  o.option("--recording-transform", placement_, "where the recording's origin is in the world: x,y,z,yaw_deg, or a file holding that line")
       .shown_default("0,0,0,0")
       .group("Recording");
   o.option("--frame", frame_, "every sample's frame (CSV frame column, bag header frame_id) must be this one")

@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <sstream>
 
 namespace catchsim {
 namespace {
@@ -63,6 +65,17 @@ Eigen::Vector3d RecordingFrame::to_world(const Eigen::Vector3d& p) const {
 }
 
 RecordingFrame with_placement(RecordingFrame frame, const std::string& text, const std::string& flag) {
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(text, ec)) {
+    // A calibration file: its first line that is not blank or a # comment holds x,y,z,yaw_deg.
+    std::istringstream in(fields::read_file(text, "recording transform", 1u << 16));
+    for (std::string line; std::getline(in, line);) {
+      line = csv::trim(line);
+      if (line.empty() || line[0] == '#') continue;
+      return with_placement(frame, line, flag + " " + text);
+    }
+    throw InputError(flag + " " + text + ": the file holds no x,y,z,yaw_deg line");
+  }
   const std::vector<std::string> parts = csv::cells(text);
   double v[4];
   bool ok = parts.size() == 4;

@@ -209,6 +209,8 @@ void GoldenCase::fields(fields::Archive& a) {
   a.text("name", name);
   a.text("why", why);
   a.text("distribution", distribution, fields::Need::Optional);
+  a.text("recorded", recorded, fields::Need::Optional);
+  a.integer("throw_id", throw_id, -(1LL << 62), 1LL << 62, fields::Need::Optional);
   a.nested("throw", [&](fields::Archive& t) { ball_throw.fields(t); }, fields::Need::Optional, &has_throw);
   a.patch("config", [&](fields::Archive& c) { config.fields(c); });
 }
@@ -224,7 +226,7 @@ struct GoldenCaseFile {
     a.text("recorded", recorded, fields::Need::Optional);
     std::size_t n = cases.size();
     a.sequence("cases", n, 1, 1000, [&](std::size_t i, fields::Archive& c) {
-      if (cases.size() <= i) cases.resize(i + 1, GoldenCase{{}, {}, defaults, false, {}, {}});
+      if (cases.size() <= i) cases.resize(i + 1, GoldenCase{{}, {}, defaults, false, {}, {}, {}, 0, std::nullopt});
       cases[i].fields(c);
     });
     cases.resize(n);
@@ -245,8 +247,17 @@ std::vector<GoldenCase> load_golden_cases(const std::string& path, const TrialCo
     } catch (const InputError& e) {
       throw InputError(where + ": " + e.what());
     }
-    if (g.has_throw && !g.distribution.empty()) throw InputError(where + ": give a throw or a distribution, not both");
-    if (!g.distribution.empty())
+    if (g.has_throw + !g.distribution.empty() + !g.recorded.empty() > 1)
+      throw InputError(where + ": give one of a throw, a distribution and a recording");
+    if (!g.recorded.empty()) {
+      RecordedSource source;
+      resolve_recordings({assets_dir + "/" + g.recorded}, source);
+      for (RecordedFlight& f : load_recorded_flights(source, nullptr))
+        if (f.throw_id == g.throw_id) g.flight = std::move(f);
+      if (!g.flight) throw InputError(where + ": " + g.recorded + " has no throw " + std::to_string(g.throw_id));
+      g.flight->recording = g.recorded;  // the file as the assets name it, not this machine's path
+      FlightPath(*g.flight, kGravity).state(0.0, g.ball_throw.p, g.ball_throw.v);
+    } else if (!g.distribution.empty())
       g.ball_throw = resolve_throw(find_throw_distribution(assets_dir, g.distribution, model), g.config.seed,
                                    g.config.index)
                          .release;
@@ -262,8 +273,10 @@ void update_golden(const std::vector<GoldenCase>& cases, const RobotModel& model
     const std::string path = dir + "/" + g.name + ".mcap";
     TrialResult r;
     {
-      ReplayRecorder recorder(path, model, description, g.config, g.ball_throw);
-      r = run_trial(model, description, g.config, g.ball_throw, &recorder);
+      const RecordedFlight* flight = g.flight ? &*g.flight : nullptr;
+      ReplayRecorder recorder(path, model, description, g.config, g.ball_throw, flight);
+      r = flight != nullptr ? run_trial(model, description, g.config, *flight, &recorder)
+                            : run_trial(model, description, g.config, g.ball_throw, &recorder);
     }
     char buf[200];
     std::snprintf(buf, sizeof buf, "  %-22s %-12s %s\n", g.name.c_str(), to_string(r.outcome), g.why.c_str());

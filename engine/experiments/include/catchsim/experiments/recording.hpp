@@ -30,8 +30,8 @@ struct RecordingFrame {
   Eigen::Vector3d to_world(const Eigen::Vector3d& p) const;
 };
 
-/// Parses "x,y,z,yaw_deg" (m, m, m, degrees) into the placement of `frame`; InputError naming
-/// `flag` otherwise.
+/// Parses "x,y,z,yaw_deg" (m, m, m, degrees), or the first line of the file `text` names that is
+/// not blank or a # comment, into the placement of `frame`; InputError naming `flag` otherwise.
 RecordingFrame with_placement(RecordingFrame frame, const std::string& text, const std::string& flag);
 
 struct RecordedSample {

@@ -60,13 +60,17 @@ bool diff_replays(const replay::Replay& a, const replay::Replay& b, std::ostream
 
 /// One golden case of replays/golden/cases.json: a name, why it is kept, the trial configuration
 /// (the defaults with the case's "config" patch applied), and its throw: given, drawn from a
-/// distribution with the configuration's seed and index, or else the nominal throw.
+/// distribution with the configuration's seed and index, a recorded throw (a recording under the
+/// assets and its throw_id), or else the nominal throw.
 struct GoldenCase {
   std::string name, why;
   TrialConfig config;
   bool has_throw = false;
   Throw ball_throw;
   std::string distribution;
+  std::string recorded;  ///< relative to the assets directory
+  std::int64_t throw_id = 0;
+  std::optional<RecordedFlight> flight;  ///< resolved from `recorded`
   void fields(fields::Archive& a);
 };
 /// Reads the cases over `defaults` and resolves their throws.

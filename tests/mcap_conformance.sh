@@ -19,16 +19,8 @@ build_dir=$2
 shift 2
 src="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/mcap_conformance"
 
-for tool in node npm; do
-  if ! command -v "$tool" >/dev/null 2>&1; then
-    if [[ ${CATCHSIM_REQUIRE_NODE:-0} == 1 ]]; then
-      echo "mcap_conformance: $tool is not installed, and CATCHSIM_REQUIRE_NODE=1" >&2
-      exit 1
-    fi
-    echo "mcap_conformance: skipped: $tool is not installed (set CATCHSIM_REQUIRE_NODE=1 to fail instead)"
-    exit 77
-  fi
-done
+source "$(dirname "${BASH_SOURCE[0]}")/npm_harness.sh"
+need_node mcap_conformance
 if [[ ! -x $bin ]]; then
   echo "mcap_conformance: $bin is not an executable" >&2
   exit 1
@@ -36,21 +28,7 @@ fi
 
 # The harness and its node_modules live in the build directory.
 dest="$build_dir/mcap_conformance"
-mkdir -p "$dest" || exit 1
-cp "$src/package.json" "$src/package-lock.json" "$src/structure.mjs" "$src/read.mjs" "$src/write.mjs" "$dest/" || exit 1
-stamp="$dest/node_modules/.catchsim-installed-lock"
-if [[ -d $dest/node_modules && -f $stamp ]] && cmp -s "$stamp" <(cat "$src/package.json" "$src/package-lock.json"); then
-  :  # installed from this very lock: nothing to do
-else
-  rm -rf "$dest/node_modules"
-  if ! npm ci --prefix "$dest" --ignore-scripts --no-audit --no-fund --prefer-offline --loglevel=error \
-    >"$dest/npm-ci.log" 2>&1; then
-    echo "mcap_conformance: npm ci --prefix $dest failed:" >&2
-    sed 's/^/    /' "$dest/npm-ci.log" >&2
-    exit 1
-  fi
-  cat "$src/package.json" "$src/package-lock.json" >"$stamp"
-fi
+install_harness mcap_conformance "$src" "$dest"
 
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT

@@ -101,6 +101,9 @@ expect 0 "campaign summary: 12 throws" -- "$bin" campaign --config "$tmp/c5/mani
 echo "0.5,0,0,0,99" >>"$tmp/dir/b.csv"
 expect 2 "b.csv: the recording changed: it hashes to fnv1a64:[0-9a-f]+, the campaign recorded" -- "$bin" campaign --config "$tmp/c5/manifest.json" --resume --out "$tmp/c5"
 
+# Recorded trials' outcomes survive a 4x finer physics step, as drawn ones must.
+expect 0 "converged: every planner needs" -- "$bin" converge --recorded "$rec" --planner ds --out "$tmp/conv" --progress none
+
 # Shards of a recorded campaign merge to the unsharded one.
 for i in 0 1; do
   expect 0 "campaign summary" -- "$bin" campaign --recorded "$rec" --shard "$i/2" --out "$tmp/shard$i" --progress none

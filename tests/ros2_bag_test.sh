@@ -21,16 +21,8 @@ bin=$1
 build_dir=$2
 src="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/ros2_bag"
 
-for tool in node npm; do
-  if ! command -v "$tool" >/dev/null 2>&1; then
-    if [[ ${CATCHSIM_REQUIRE_NODE:-0} == 1 ]]; then
-      echo "ros2_bag: $tool is not installed, and CATCHSIM_REQUIRE_NODE=1" >&2
-      exit 1
-    fi
-    echo "ros2_bag: skipped: $tool is not installed (set CATCHSIM_REQUIRE_NODE=1 to fail instead)"
-    exit 77
-  fi
-done
+source "$(dirname "${BASH_SOURCE[0]}")/npm_harness.sh"
+need_node ros2_bag
 if [[ ! -x $bin ]]; then
   echo "ros2_bag: $bin is not an executable" >&2
   exit 1
@@ -38,21 +30,7 @@ fi
 
 # The harness and its node_modules live in the build directory.
 dest="$build_dir/ros2_bag"
-mkdir -p "$dest" || exit 1
-cp "$src/package.json" "$src/package-lock.json" "$src"/*.mjs "$dest/" || exit 1
-stamp="$dest/node_modules/.catchsim-installed-lock"
-if [[ -d $dest/node_modules && -f $stamp ]] && cmp -s "$stamp" <(cat "$src/package.json" "$src/package-lock.json"); then
-  :  # installed from this very lock: nothing to do
-else
-  rm -rf "$dest/node_modules"
-  if ! npm ci --prefix "$dest" --ignore-scripts --no-audit --no-fund --prefer-offline --loglevel=error \
-    >"$dest/npm-ci.log" 2>&1; then
-    echo "ros2_bag: npm ci --prefix $dest failed:" >&2
-    sed 's/^/    /' "$dest/npm-ci.log" >&2
-    exit 1
-  fi
-  cat "$src/package.json" "$src/package-lock.json" >"$stamp"
-fi
+install_harness ros2_bag "$src" "$dest"
 
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT

@@ -35,6 +35,24 @@ std::string RecordingFlags::any_given(const Options& o) const {
   return "";
 }
 
+std::vector<RecordedFlight> RecordingFlags::campaign_flights(const Options& o, const std::vector<std::string>& given,
+                                                             Scenario& scenario, const std::string& command,
+                                                             std::ostream& report) const {
+  RecordedSource& recorded = scenario.recorded;
+  if (!given.empty()) {
+    recorded = apply(o, recorded);
+    resolve_recordings(given, recorded);
+  } else if (recorded.files.empty() && !any_given(o).empty()) {
+    throw InputError(command + ": " + any_given(o) + " applies to recorded throws (--recorded)");
+  }
+  if (recorded.files.empty()) return {};
+  if (o.given("--distribution")) throw InputError(command + ": --recorded and --distribution exclude each other");
+  if (o.given("--throws")) throw InputError(command + ": --throws: a recorded campaign runs every throw recorded");
+  std::vector<RecordedFlight> flights = load_recorded_flights(recorded, &report);
+  scenario.campaign.throws = static_cast<int>(flights.size());
+  return flights;
+}
+
 RecordedSource RecordingFlags::apply(const Options& o, RecordedSource s) const {
   if (o.given("--unit")) s.frame.unit = unit_ == "mm" ? 0.001 : 1.0;
   if (o.given("--y-up")) s.frame.y_up = y_up_;

@@ -6,7 +6,9 @@
 
 #include "catchsim/experiments/store.hpp"
 
+#include <iosfwd>
 #include <string>
+#include <vector>
 
 namespace catchsim::app {
 
@@ -17,6 +19,12 @@ class RecordingFlags {
   RecordedSource apply(const Options& o, RecordedSource base) const;
   /// The first of these flags given, or "".
   std::string any_given(const Options& o) const;
+  /// A campaign's recorded throws: from `given` (--recorded) with these flags, or from the
+  /// scenario's own recorded source (a manifest); none when neither names any. Sets the scenario's
+  /// source and throw count. InputError naming `command` for flags that do not go together.
+  std::vector<RecordedFlight> campaign_flights(const Options& o, const std::vector<std::string>& given,
+                                               Scenario& scenario, const std::string& command,
+                                               std::ostream& report) const;
 
  private:
   std::string unit_ = "m", placement_, frame_, topic_, child_frame_;

@@ -69,20 +69,8 @@ class CampaignCommand final : public Command {
     if (o.given("--throws")) c.throws = opt_.throws;
     if (!opt_.planners.empty()) c.planners = opt_.planners;
     if (o.given("--shard")) parse_shard(opt_.shard, c.shard_index, c.shard_count);
-    RecordedSource& recorded = setup.scenario.recorded;
-    if (!opt_.recorded.empty()) {
-      recorded = recording_.apply(o, recorded);
-      resolve_recordings(opt_.recorded, recorded);
-    } else if (recorded.files.empty() && !recording_.any_given(o).empty()) {
-      throw InputError("campaign: " + recording_.any_given(o) + " applies to recorded throws (--recorded)");
-    }
-    std::vector<RecordedFlight> flights;
-    if (!recorded.files.empty()) {
-      if (o.given("--distribution")) throw InputError("campaign: --recorded and --distribution exclude each other");
-      if (o.given("--throws")) throw InputError("campaign: --throws: a recorded campaign runs every throw recorded");
-      flights = load_recorded_flights(recorded, &ctx.err);
-      c.throws = static_cast<int>(flights.size());
-    }
+    const std::vector<RecordedFlight> flights =
+        recording_.campaign_flights(o, opt_.recorded, setup.scenario, "campaign", ctx.err);
     const ThrowDistribution distribution = flags_.distribution(setup);
     flags_.hash_inputs(setup);
 

@@ -2,6 +2,7 @@
 
 #include "commands.hpp"
 
+#include "../recording_flags.hpp"
 #include "../scenario_flags.hpp"
 
 #include "catchsim/experiments/campaign.hpp"
@@ -26,6 +27,7 @@ struct ConvergeOptions {
   std::string out = "convergence";
   bool resume = false;
   std::string progress = "auto";
+  std::vector<std::string> recorded;
 };
 
 /// One planner's trials compared between the two steps.
@@ -58,6 +60,10 @@ class ConvergeCommand final : public Command {
     o.option("--throws", opt_.throws, "throws: trial indices 0..N-1").group("Throws");
     o.option("--planner", opt_.planners, "planner spec, repeat for several").shown_default("ds and sqp").group("Planning");
     flags_.define(o, ScenarioFlags::kSimulation | ScenarioFlags::kDistribution);
+    o.option("--recorded", opt_.recorded, "recorded throws instead of the distribution: a recording (CSV or ROS 2 "
+                                          "bag) or a directory of them, repeat for several")
+        .group("Throws");
+    recording_.define(o);
     o.option("--refine", opt_.refine, "how many times finer every physics step (and the penetration budget) is")
         .range(2, 16)
         .group("Convergence");
@@ -75,6 +81,8 @@ class ConvergeCommand final : public Command {
     CampaignSettings& c = setup.scenario.campaign;
     if (o.given("--throws")) c.throws = opt_.throws;
     if (!opt_.planners.empty()) c.planners = opt_.planners;
+    const std::vector<RecordedFlight> flights =
+        recording_.campaign_flights(o, opt_.recorded, setup.scenario, "converge", ctx.err);
     const ThrowDistribution distribution = flags_.distribution(setup);
     flags_.hash_inputs(setup);
 
@@ -88,8 +96,10 @@ class ConvergeCommand final : public Command {
     fine.out_dir = opt_.out + "/fine";
     fine.scenario.trial.world.contact = coarse.scenario.trial.world.contact.refined(opt_.refine);
     fine.scenario.trial.validate();
-    run_campaign(setup.model, setup.description, distribution, coarse, progress);
-    run_campaign(setup.model, setup.description, distribution, fine, progress);
+    for (const CampaignConfig* run : {&coarse, &fine}) {
+      if (flights.empty()) run_campaign(setup.model, setup.description, distribution, *run, progress);
+      else run_campaign(setup.model, setup.description, flights, *run, progress);
+    }
     return report(ctx, coarse, fine);
   }
 
@@ -140,6 +150,7 @@ class ConvergeCommand final : public Command {
 
   ConvergeOptions opt_;
   ScenarioFlags flags_;
+  RecordingFlags recording_;
 };
 
 }  // namespace

@@ -1,6 +1,7 @@
 #!/bin/bash
 # Reading and cutting a one-hour motion-capture session at 250 Hz: prints the samples, the throws
-# found against the flights written, the wall time and the peak memory of `catchsim recording`.
+# found against the flights written, the wall time and the peak memory of `catchsim recording`,
+# for the session as CSV and as ROS 2 bags of PointStamped and of TFMessage (`recording --bag-out`).
 # Usage: bench/recording_hour.sh CATCHSIM_BINARY [MINUTES]   (60 by default)
 set -eu
 bin=$1
@@ -44,8 +45,22 @@ with open(path, "w") as f:
 print(flights, file=open(path + ".flights", "w"))
 PY
 samples=$(($(wc -l <"$tmp/session.csv") - 1))
-/usr/bin/time -v "$bin" recording "$tmp/session.csv" --out "$tmp/throws.csv" >"$tmp/out.txt" 2>"$tmp/time.txt"
-found=$(($(wc -l <"$tmp/throws.csv") - 1))
-wall=$(grep "Elapsed (wall clock)" "$tmp/time.txt" | awk '{print $NF}')
-rss=$(grep "Maximum resident set size" "$tmp/time.txt" | awk '{print $NF}')
-echo "recording_hour: $minutes min at 250 Hz, $samples samples ($(du -h "$tmp/session.csv" | cut -f1)); $found throws found of $(cat "$tmp/session.csv.flights") flights; $wall wall, $((rss / 1024)) MB peak (targets: <= 2 s and <= 200 MB for an hour)"
+flights=$(cat "$tmp/session.csv.flights")
+"$bin" recording "$tmp/session.csv" --bag-out "$tmp/point.mcap" >/dev/null
+"$bin" recording "$tmp/session.csv" --bag-out "$tmp/tf.mcap" --bag-type tf2_msgs/msg/TFMessage >/dev/null
+echo "recording_hour: $minutes min at 250 Hz, $samples samples, $flights flights (targets: <= 2 s and <= 200 MB for an hour)"
+# measure LABEL FILE FLAGS...: the throws found, wall time and peak memory of reading and cutting FILE.
+measure() {
+  local label=$1 file=$2
+  shift 2
+  /usr/bin/time -v "$bin" recording "$file" "$@" --out "$tmp/throws.csv" >"$tmp/out.txt" 2>"$tmp/time.txt"
+  local found=$(($(wc -l <"$tmp/throws.csv") - 1))
+  local wall rss
+  wall=$(grep "Elapsed (wall clock)" "$tmp/time.txt" | awk '{print $NF}')
+  rss=$(grep "Maximum resident set size" "$tmp/time.txt" | awk '{print $NF}')
+  printf '  %-24s %5s  %5d throws found, %s wall, %d MB peak\n' "$label" "$(du -h "$file" | cut -f1)" "$found" "$wall" \
+    $((rss / 1024))
+}
+measure "CSV" "$tmp/session.csv"
+measure "bag, PointStamped" "$tmp/point.mcap" --topic /ball
+measure "bag, TFMessage" "$tmp/tf.mcap" --topic /ball --child-frame ball

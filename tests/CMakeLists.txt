@@ -16,6 +16,7 @@ catchsim_add_executable(catchsim_tests
   odometry_test.cpp
   recording_test.cpp
   recorded_trial_test.cpp
+  sweep_test.cpp
   recording_ros2_test.cpp
   outcome_test.cpp
   campaign_test.cpp
@@ -39,6 +40,7 @@ set_tests_properties(slurm_job_array PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
 
 add_test(NAME recording_csv_from_python COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/recording_csv_test.sh $<TARGET_FILE:catchsim>)
 add_test(NAME recorded_round_trip COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/recorded_round_trip_test.sh $<TARGET_FILE:catchsim>)
+add_test(NAME sweep_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:catchsim>)
 add_test(NAME bad_inputs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs_test.sh $<TARGET_FILE:catchsim>
          ${PROJECT_SOURCE_DIR}/replays/golden/ds_nominal_caught.mcap)
 set_tests_properties(bad_inputs PROPERTIES TIMEOUT 900)

@@ -66,6 +66,42 @@ TEST(Mcap, RoundTripsMessagesSchemasChannelsAttachmentsAndMetadata) {
   }
 }
 
+TEST(Mcap, MessagesHandedOverAsTheyAreReadAreTheMessagesKept) {
+  for (Compression c : {Compression::None, Compression::Zstd}) {
+    const std::string path = write_sample("stream.mcap", c);
+    const File kept = read_file(path);
+    std::vector<Message> handed;
+    std::vector<std::string> topics;
+    ReadOptions o;
+    o.on_message = [&](const Message& m, const File& so_far) {
+      handed.push_back(m);
+      topics.push_back(so_far.channels.at(m.channel_id).topic);  // its channel is known by then
+    };
+    const File streamed = read_file(path, o);
+    EXPECT_TRUE(streamed.messages.empty());
+    EXPECT_EQ(streamed.message_count, 800u);
+    EXPECT_EQ(kept.message_count, 800u);
+    ASSERT_EQ(handed.size(), kept.messages.size());
+    for (std::size_t i = 0; i < handed.size(); ++i) {
+      EXPECT_EQ(handed[i].data, kept.messages[i].data) << i;
+      EXPECT_EQ(handed[i].log_time, kept.messages[i].log_time) << i;
+      EXPECT_EQ(topics[i], i % 2 == 0 ? "/a" : "/b") << i;
+    }
+  }
+  // Statistics are still held to what was read: a cut file salvaged counts what it handed over.
+  const std::string cut = ::testing::TempDir() + "stream_cut.mcap";
+  const std::string bytes = slurp(write_sample("stream_full.mcap", Compression::Zstd));
+  std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  std::size_t n = 0;
+  ReadOptions o;
+  o.salvage = true;
+  o.on_message = [&](const Message&, const File&) { ++n; };
+  const File f = read_file(cut, o);
+  EXPECT_FALSE(f.complete);
+  EXPECT_EQ(f.message_count, n);
+  EXPECT_GT(n, 0u);
+}
+
 TEST(Mcap, Crc32MatchesTheStandardCheckValue) {
   EXPECT_EQ(crc32("123456789", 9), 0xCBF43926u);
   EXPECT_EQ(crc32("6789", 4, crc32("12345", 5)), 0xCBF43926u);

@@ -1,6 +1,6 @@
 #!/bin/bash
-# Round trip: catchsim's throws exported as motion-capture recordings (CSV, and a ROS 2 bag when
-# the build reads them), then run as a recorded campaign, come to the same outcomes, plan counts
+# Round trip: catchsim's throws exported as motion-capture recordings (CSV and a ROS 2 bag), then
+# run as a recorded campaign, come to the same outcomes, plan counts
 # and catch times as the synthetic campaign of the same throws: the estimator sees the same samples.
 # Also the command line around recorded throws: run --recorded, --throw-id, replay of a recorded
 # trial, and the misuses that must exit 2 with a message naming the flag.
@@ -8,22 +8,7 @@ set -u
 bin=$1
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-pass=0
-fail=0
-ok() { pass=$((pass + 1)); }
-bad() { echo "FAIL: $*"; fail=$((fail + 1)); }
-
-# expect CODE REGEX -- CMD...: the exit code, and the regex somewhere in stdout+stderr.
-expect() {
-  local code=$1 regex=$2
-  shift 3
-  local out rc
-  out=$("$@" 2>&1)
-  rc=$?
-  if [[ $rc -ne $code ]]; then bad "exit $rc (want $code): $*"; echo "$out" | sed 's/^/    /' | tail -5; return; fi
-  if [[ -n $regex ]] && ! grep -Eq -- "$regex" <<<"$out"; then bad "no /$regex/ in: $*"; echo "$out" | sed 's/^/    /' | tail -5; return; fi
-  ok
-}
+source "$(dirname "$0")/expect_lib.sh"
 
 # same_trials A B TOL: the two campaigns' trials came to the same outcomes and plan counts, and catch
 # times within TOL s; else prints the trials that differ.
@@ -84,6 +69,10 @@ rec="$tmp/throws_ideal.csv"
 expect 0 "recorded throw 2 of .*throws_ideal.csv \(fnv1a64:[0-9a-f]{16}\)" -- "$bin" run --recorded "$rec" --throw-id 2 --record "$tmp/r2.mcap"
 expect 0 "outcome caught matches; the state stream matches" -- "$bin" replay "$tmp/r2.mcap"
 expect 0 "recorded throw 2 of .*throws_ideal.csv" -- "$bin" replay --info "$tmp/r2.mcap"
+expect 0 "\"recorded\":\\{\"file\":\"[^\"]*throws_ideal.csv\",\"hash\":\"fnv1a64:[0-9a-f]{16}\",\"throw_id\":2\\}" -- "$bin" run --recorded "$rec" --throw-id 2 --json
+# Another planner on the recorded throw flies the same recorded flight.
+expect 0 "outcome: caught \(planner sqp" -- "$bin" replay "$tmp/r2.mcap" --planner sqp --record "$tmp/r2_sqp.mcap"
+expect 0 "recorded throw 2 of .*throws_ideal.csv" -- "$bin" replay --info "$tmp/r2_sqp.mcap"
 expect 2 "--throw-id: .*has no throw 9 \(it has 0, 1, 2, 3, 4, 5\)" -- "$bin" run --recorded "$rec" --throw-id 9
 expect 2 "--unit applies to a recorded throw \(--recorded\)" -- "$bin" run --unit mm
 expect 2 "--throws: a recorded campaign runs every throw recorded" -- "$bin" campaign --recorded "$rec" --throws 3 --out "$tmp/c1"

@@ -5,6 +5,7 @@ catchsim_add_executable(catchsim
   recording_flags.cpp
   commands/run.cpp
   commands/campaign.cpp
+  commands/sweep.cpp
   commands/summarize.cpp
   commands/merge.cpp
   commands/report.cpp

@@ -590,6 +590,12 @@ struct Parser {
   File f;
   int chunk_count = 0;
 
+  void keep(Message&& m) {
+    ++f.message_count;
+    if (options.on_message) options.on_message(m, f);
+    else f.messages.push_back(std::move(m));
+  }
+
   // One record at [pos, pos + 9 + len) of buf; returns its opcode and content bounds.
   struct Rec {
     std::uint8_t op;
@@ -708,7 +714,7 @@ struct Parser {
     }
     f.schemas = std::move(schemas);
     f.channels = std::move(channels);
-    for (Message& m : messages) f.messages.push_back(std::move(m));
+    for (Message& m : messages) keep(std::move(m));
     ++chunk_count;
   }
 
@@ -768,7 +774,7 @@ struct Parser {
         case kChannel: define(f.channels, f.schemas, channel(in), in); break;
         case kMessage:
           if (data_end) in.fail("message in the summary section");
-          f.messages.push_back(message(in, f.channels));
+          keep(message(in, f.channels));
           break;
         case kChunk:
           if (data_end) in.fail("chunk in the summary section");
@@ -824,9 +830,9 @@ struct Parser {
     f.chunks = chunk_count;
     if (!f.has_statistics) return;
     const Statistics& s = f.statistics;
-    if (s.message_count != f.messages.size())
+    if (s.message_count != f.message_count)
       throw FormatError(name, at, "Statistics say " + std::to_string(s.message_count) + " messages, the file holds " +
-                                      std::to_string(f.messages.size()));
+                                      std::to_string(f.message_count));
     if (s.chunk_count != static_cast<std::uint32_t>(chunk_count))
       throw FormatError(name, at, "Statistics say " + std::to_string(s.chunk_count) + " chunks, the file holds " +
                                       std::to_string(chunk_count));
@@ -847,7 +853,7 @@ File read_bytes(const std::string& bytes, const std::string& name, const ReadOpt
     p.f.complete = false;
     p.f.chunks = p.chunk_count;
     p.f.salvage_note = std::string(e.what()) + "; kept the " + std::to_string(p.chunk_count) +
-                       " complete chunk(s) and " + std::to_string(p.f.messages.size()) + " message(s) before it";
+                       " complete chunk(s) and " + std::to_string(p.f.message_count) + " message(s) before it";
   }
   return std::move(p.f);
 }

@@ -14,6 +14,7 @@ namespace catchsim::app {
 
 std::unique_ptr<Command> run_command(const Context& context);
 std::unique_ptr<Command> campaign_command(const Context& context);
+std::unique_ptr<Command> sweep_command(const Context& context);
 std::unique_ptr<Command> summarize_command(const Context& context);
 std::unique_ptr<Command> merge_command(const Context& context);
 std::unique_ptr<Command> report_command(const Context& context);
@@ -36,7 +37,9 @@ std::unique_ptr<Command> converge_command(const Context& context);
 void define_progress(Options& o, std::string& progress);
 std::ostream* progress_stream(const Context& ctx, const std::string& progress, ProgressStyle& style);
 
-/// A trial's result as `run` prints it: a few lines, or one JSON object.
-void print_trial(std::ostream& out, const TrialResult& r, const Throw& t, const TrialConfig& c, bool as_json);
+/// A trial's result as `run` prints it: a few lines, or one JSON object (naming the recorded
+/// throw, when it flew one).
+void print_trial(std::ostream& out, const TrialResult& r, const Throw& t, const TrialConfig& c, bool as_json,
+                 const RecordedFlight* recorded = nullptr);
 
 }  // namespace catchsim::app

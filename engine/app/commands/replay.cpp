@@ -50,11 +50,14 @@ class ReplayCommand final : public Command {
     ReplayInputs in = replay_inputs(r, mesh_dir);
     in.config.planner = planner_;
     std::optional<ReplayRecorder> recorder;
-    if (!record_.empty()) recorder.emplace(record_, in.model, in.description, in.config, in.ball_throw);
-    const TrialResult res = run_trial(in.model, in.description, in.config, in.ball_throw, recorder ? &*recorder : nullptr);
+    const RecordedFlight* flight = in.recorded ? &*in.recorded : nullptr;
+    if (!record_.empty()) recorder.emplace(record_, in.model, in.description, in.config, in.ball_throw, flight);
+    TrialObserver* watch = recorder ? &*recorder : nullptr;
+    const TrialResult res = flight != nullptr ? run_trial(in.model, in.description, in.config, *flight, watch)
+                                              : run_trial(in.model, in.description, in.config, in.ball_throw, watch);
     const std::optional<TrialSummary> recorded = recorded_outcome(r);
     ctx.out << "recorded: " << r.header.planner << " -> " << (recorded ? recorded->outcome : "(no outcome)") << "\n";
-    print_trial(ctx.out, res, in.ball_throw, in.config, false);
+    print_trial(ctx.out, res, in.ball_throw, in.config, false, flight);
     if (recorder) ctx.err << "catchsim: recorded " << record_ << "\n";
     return 0;
   }

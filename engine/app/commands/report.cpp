@@ -4,6 +4,7 @@
 
 #include "catchsim/viz/report.hpp"
 
+#include <filesystem>
 #include <ostream>
 
 namespace catchsim::app {
@@ -15,14 +16,16 @@ class ReportCommand final : public Command {
   const char* summary() const override {
     return "Write a campaign's report: summary table, the throws in 3D, success against speed and arrival point, "
            "compute time per planner, the failures' thumbnails with the commands that rerun them; one "
-           "self-contained page.";
+           "self-contained page. Of a sweep directory: its table and figure.";
   }
   void define(Options& o) override {
-    o.positional("DIR", dir_, "campaign output directory").required();
+    o.positional("DIR", dir_, "campaign (or sweep) output directory").required();
     o.option("--out", out_, "HTML file to write").shown_default("DIR/report.html");
   }
   int run(const Context& ctx, const Options&) override {
-    const ReportSummary rep = write_campaign_report(dir_, out_);
+    std::error_code ec;
+    const bool sweep = std::filesystem::exists(std::filesystem::path(dir_) / "sweep.json", ec);
+    const ReportSummary rep = sweep ? write_sweep_report(dir_, out_) : write_campaign_report(dir_, out_);
     ctx.out << "report " << rep.path << ": " << rep.images << " images, " << rep.failure_thumbnails
             << " failure thumbnails" << (rep.rendered_3d ? "" : "; no 3D picture: " + rep.note) << "\n";
     return 0;

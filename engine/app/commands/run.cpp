@@ -105,10 +105,7 @@ class RunCommand final : public Command {
     TrialObservers all(observers);
     const TrialResult r = flight ? run_trial(setup.model, setup.description, trial, *flight, &all)
                                  : run_trial(setup.model, setup.description, trial, t, &all);
-    if (flight && !opt_.json)
-      ctx.out << "recorded throw " << flight->throw_id << " of " << flight->recording << " (" << flight->hash << "), "
-              << flight->t.size() << " samples over " << format_value(flight->duration()) << " s\n";
-    print_trial(ctx.out, r, t, trial, opt_.json);
+    print_trial(ctx.out, r, t, trial, opt_.json, flight ? &*flight : nullptr);
     if (recorder) ctx.err << "catchsim: recorded " << opt_.record << " (" << recorder->bytes_written() << " bytes)\n";
     if (!opt_.thumbnail.empty()) {
       const auto renderer = make_renderer();
@@ -146,6 +143,7 @@ struct RunLine {
   std::string estimator;
   std::uint64_t seed, index;
   Throw ball_throw;
+  const RecordedFlight* recorded;
   TrialSummary summary;
   void fields(fields::Archive& a) {
     a.text("planner", planner);
@@ -154,6 +152,14 @@ struct RunLine {
     a.unsigned64("seed", seed);
     a.unsigned64("index", index);
     a.object("throw", ball_throw);
+    bool has_recorded = recorded != nullptr;
+    std::string file = recorded != nullptr ? recorded->recording : "", hash = recorded != nullptr ? recorded->hash : "";
+    std::int64_t id = recorded != nullptr ? recorded->throw_id : -1;
+    a.nested("recorded", [&](fields::Archive& r) {
+      r.text("file", file);
+      r.text("hash", hash);
+      r.integer("throw_id", id, -(1LL << 62), 1LL << 62);
+    }, fields::Need::Optional, &has_recorded);
     summary.fields(a);
   }
 };
@@ -162,13 +168,17 @@ struct RunLine {
 
 std::unique_ptr<Command> run_command(const Context& context) { return std::make_unique<RunCommand>(context); }
 
-void print_trial(std::ostream& out, const TrialResult& r, const Throw& t, const TrialConfig& c, bool as_json) {
+void print_trial(std::ostream& out, const TrialResult& r, const Throw& t, const TrialConfig& c, bool as_json,
+                 const RecordedFlight* recorded) {
   if (as_json) {
-    out << fields::to_json(RunLine{c.planner, c.oracle, to_string(c.estimator.model), c.seed, c.index, t,
+    out << fields::to_json(RunLine{c.planner, c.oracle, to_string(c.estimator.model), c.seed, c.index, t, recorded,
                                    TrialSummary::of(r)})
         << "\n";
     return;
   }
+  if (recorded != nullptr)
+    out << "recorded throw " << recorded->throw_id << " of " << recorded->recording << " (" << recorded->hash << "), "
+        << recorded->t.size() << " samples over " << format_value(recorded->duration()) << " s\n";
   char buf[256];
   std::snprintf(buf, sizeof buf, "outcome: %s (planner %s%s, estimator %s, seed %llu, index %llu)\n",
                 to_string(r.outcome), c.planner.c_str(), c.oracle ? " from the true ball state" : "",

@@ -47,9 +47,7 @@ std::string type_of(const mcap::File& f, const mcap::Channel& c) {
 }
 
 /// "/a (pkg/msg/T, 12 messages), /b (...)", for the messages naming a missing topic.
-std::string topics_of(const mcap::File& f) {
-  std::map<std::uint16_t, std::size_t> counts;
-  for (const mcap::Message& m : f.messages) ++counts[m.channel_id];
+std::string topics_of(const mcap::File& f, std::map<std::uint16_t, std::size_t>& counts) {
   std::string s;
   for (const auto& [id, c] : f.channels) {
     const std::string type = type_of(f, c);
@@ -143,9 +141,27 @@ std::string check_position(const Position& pos, const RecordingFrame& frame) {
 Recording read_recording_ros2(const std::string& path, const RecordingFrame& frame, const Ros2Options& options) {
   if (!(frame.unit > 0.0) || !std::isfinite(frame.unit))
     throw InputError(path + ": the length unit must be finite and > 0, got " + format_value(frame.unit));
-  const mcap::File f = mcap::read_file(path);
+  // The topic's payloads only, in one buffer as they are read: held as messages, a one-hour
+  // 250 Hz bag took ~260 MB at its peak.
+  struct Kept {
+    std::uint64_t log_time;
+    std::size_t offset, size;
+  };
+  std::vector<Kept> kept;
+  std::string payloads;
+  std::map<std::uint16_t, std::size_t> counts;
+  mcap::ReadOptions read;
+  read.on_message = [&](const mcap::Message& m, const mcap::File& so_far) {
+    ++counts[m.channel_id];
+    const auto c = so_far.channels.find(m.channel_id);
+    if (c == so_far.channels.end() || c->second.topic != options.topic) return;
+    kept.push_back({m.log_time, payloads.size(), m.data.size()});
+    payloads += m.data;
+  };
+  const mcap::File f = mcap::read_file(path, read);
   if (options.topic.empty())
-    throw InputError(path + ": a ROS 2 bag needs --topic naming the ball's topic; the bag has " + topics_of(f));
+    throw InputError(path + ": a ROS 2 bag needs --topic naming the ball's topic; the bag has " +
+                     topics_of(f, counts));
 
   std::set<std::uint16_t> channels;
   std::string type;
@@ -164,18 +180,14 @@ Recording read_recording_ros2(const std::string& path, const RecordingFrame& fra
     channels.insert(id);
   }
   if (channels.empty())
-    throw InputError(path + ": no topic '" + options.topic + "' in the bag; it has " + topics_of(f));
+    throw InputError(path + ": no topic '" + options.topic + "' in the bag; it has " + topics_of(f, counts));
   if (!is_tf(type) && !options.child_frame.empty())
     throw InputError(path + ": --child-frame ('" + options.child_frame + "') applies to TF topics; " + options.topic +
                      " is " + type);
 
   // Log-time order (file order among equal log times): the order the recorder received them in.
-  std::vector<const mcap::Message*> messages;
-  for (const mcap::Message& m : f.messages)
-    if (channels.count(m.channel_id) != 0) messages.push_back(&m);
-  std::stable_sort(messages.begin(), messages.end(),
-                   [](const mcap::Message* a, const mcap::Message* b) { return a->log_time < b->log_time; });
-  if (messages.empty()) throw InputError(path + ": topic " + options.topic + " has no messages");
+  std::stable_sort(kept.begin(), kept.end(), [](const Kept& a, const Kept& b) { return a.log_time < b.log_time; });
+  if (kept.empty()) throw InputError(path + ": topic " + options.topic + " has no messages");
 
   Recording r;
   r.source = path;
@@ -183,12 +195,15 @@ Recording read_recording_ros2(const std::string& path, const RecordingFrame& fra
   std::set<std::string> children;
   Decoded d;
   std::size_t previous = 0;  // the message of the last sample kept
-  for (std::size_t k = 0; k < messages.size(); ++k) {
-    const mcap::Message& m = *messages[k];
+  r.samples.reserve(kept.size());
+  std::string data;
+  for (std::size_t k = 0; k < kept.size(); ++k) {
+    const Kept& m = kept[k];
     const std::size_t index = k + 1;
+    data.assign(payloads, m.offset, m.size);
     std::vector<Position> positions;
     try {
-      positions = d.decode(type, m.data, options.child_frame, children);
+      positions = d.decode(type, data, options.child_frame, children);
     } catch (const InputError& e) {
       bad.add(index, m.log_time, e.what());
       continue;

@@ -83,22 +83,29 @@ void ThrowDistribution::fields(fields::Archive& a) {
   });
 }
 
+void validate_distribution(const ThrowDistribution& d, const std::string& where) {
+  fields::validate(fields::of(d), where);
+  if (d.name.empty()) throw InputError(where + ": name: must be a non-empty string");
+  if (d.kind == ThrowDistribution::Kind::SphereArrival) {
+    require_ordered(where, "height", d.sphere.height_min, d.sphere.height_max);
+    require_ordered(where, "horizontal_speed", d.sphere.speed_min, d.sphere.speed_max);
+    return;
+  }
+  require_ordered(where, "flight_time", d.flight_min, d.flight_max);
+  if (d.release.mean.z() <= 0.0)
+    throw InputError(where + ": release.mean[2]: release height must be > 0, got " + format_value(d.release.mean.z()));
+}
+
 ThrowDistribution load_throw_distribution(const std::string& path, const RobotModel& model) {
   ThrowDistribution d;
   fields::from_json(fields::read_file(path, "throw distribution", 1u << 20), path, d);
   d.source = path;
-  if (d.name.empty()) throw InputError(path + ": name: must be a non-empty string");
+  validate_distribution(d, path);
   if (d.kind == ThrowDistribution::Kind::SphereArrival) {
-    require_ordered(path, "height", d.sphere.height_min, d.sphere.height_max);
-    require_ordered(path, "horizontal_speed", d.sphere.speed_min, d.sphere.speed_max);
     const EndEffector ee = forward_kinematics(model, model.q_start);
     d.sphere_center_W = ee.p_WE;
     d.approach_azimuth = std::atan2(ee.n_W.y(), ee.n_W.x());
-    return d;
   }
-  require_ordered(path, "flight_time", d.flight_min, d.flight_max);
-  if (d.release.mean.z() <= 0.0)
-    throw InputError(path + ": release.mean[2]: release height must be > 0, got " + format_value(d.release.mean.z()));
   return d;
 }
 

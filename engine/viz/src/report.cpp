@@ -1,8 +1,11 @@
 #include "catchsim/viz/report.hpp"
 
+#include "catchsim/experiments/sweep.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -48,6 +51,12 @@ std::string rerun_command(const std::string& dir, const TrialRecord& r) {
   const CampaignPlanner p = parse_campaign_planner(r.planner);
   return "catchsim run --config " + (fs::path(dir) / "manifest.json").string() + " --index " + std::to_string(r.index) +
          " --planner '" + p.spec + "'" + (p.oracle ? " --oracle" : "");
+}
+
+bool numeric(const std::string& s) {
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  return !s.empty() && end == s.c_str() + s.size() && std::isfinite(v);
 }
 
 Rgb outcome_color(const std::string& outcome) {
@@ -320,6 +329,98 @@ ReportSummary write_campaign_report(const std::string& dir, const std::string& o
   if (!f) throw InputError(out.path + ": cannot write the report");
   f << page.html;
   if (!f.flush()) throw InputError(out.path + ": write failed");
+  return out;
+}
+
+Image sweep_figure(const SweepSummary& s) {
+  bool all_numeric = true;
+  for (const SweepRow& r : s.rows) all_numeric = all_numeric && numeric(r.values[0]);
+  if (!all_numeric) {
+    Bars bars;
+    bars.title = "success per point";
+    bars.x_label = s.params[0];
+    bars.y_label = "caught, %";
+    bars.y_max = 100.0;
+    for (const SweepRow& r : s.rows) {
+      std::string label;
+      for (const std::string& v : r.values) label += (label.empty() ? "" : " ") + v;
+      bars.categories.push_back(label + " " + r.summary.planner);
+      bars.values.push_back(100.0 * r.summary.rate);
+      char a[48];
+      std::snprintf(a, sizeof a, "%d/%d", r.summary.caught, r.summary.trials);
+      bars.annotations.emplace_back(a);
+    }
+    return bar_chart(bars, 720, 360);
+  }
+  Axes axes;
+  axes.title = "success against " + s.params[0] + " (dashed: 95 % interval)";
+  axes.x_label = s.params[0];
+  axes.y_label = "caught, %";
+  axes.y_range = std::make_pair(0.0, 105.0);  // room above 100 % so that a line there shows
+  std::map<std::string, int> line_of;
+  std::vector<Series> mean, low, high;
+  for (const SweepRow& r : s.rows) {
+    std::string key = r.summary.planner;
+    for (std::size_t i = 1; i < r.values.size(); ++i) key += ", " + s.params[i] + "=" + r.values[i];
+    auto [it, fresh] = line_of.emplace(key, static_cast<int>(mean.size()));
+    if (fresh) {
+      const Rgb c = palette(it->second);
+      mean.push_back({key, {}, {}, c, Series::Style::Line, 2.0});
+      low.push_back({"", {}, {}, c, Series::Style::DashedLine, 1.0});
+      high.push_back({"", {}, {}, c, Series::Style::DashedLine, 1.0});
+    }
+    const double x = std::strtod(r.values[0].c_str(), nullptr);
+    const std::size_t k = static_cast<std::size_t>(it->second);
+    mean[k].x.push_back(x);
+    mean[k].y.push_back(100.0 * r.summary.rate);
+    low[k].x.push_back(x);
+    low[k].y.push_back(100.0 * r.summary.ci_low);
+    high[k].x.push_back(x);
+    high[k].y.push_back(100.0 * r.summary.ci_high);
+  }
+  for (std::size_t k = 0; k < mean.size(); ++k) {
+    axes.series.push_back(mean[k]);
+    Series dots = mean[k];  // each point marked, unlabelled
+    dots.label.clear();
+    dots.style = Series::Style::Points;
+    axes.series.push_back(dots);
+    axes.series.push_back(low[k]);
+    axes.series.push_back(high[k]);
+  }
+  return plot(axes, 720, 420);
+}
+
+ReportSummary write_sweep_report(const std::string& dir, const std::string& out_path) {
+  ReportSummary out;
+  out.path = out_path.empty() ? (fs::path(dir) / "report.html").string() : out_path;
+  const SweepSummary s = summarize_sweep(dir);
+  if (s.rows.empty()) throw InputError((fs::path(dir) / "sweep.json").string() + ": no point has trials yet");
+  std::string html = "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>catchsim sweep</title>\n"
+                     "<style>body{font-family:sans-serif;margin:2em}table{border-collapse:collapse}"
+                     "td,th{border:1px solid #ccc;padding:4px 8px;text-align:right}</style></head><body>\n";
+  html += "<h1>catchsim sweep report</h1>\n<p>" + html_escape(dir) + ": " + std::to_string(s.rows.size()) +
+          " rows. Each point is a campaign in <code>points/NNN/</code>; <code>catchsim report DIR/points/NNN</code> "
+          "writes its own report.</p>\n";
+  const Image figure = sweep_figure(s);
+  html += img_tag(figure, "success against " + s.params[0]) + "\n";
+  ++out.images;
+  html += "<table><tr>";
+  for (const std::string& p : s.params) html += "<th>" + html_escape(p) + "</th>";
+  html += "<th>planner</th><th>trials</th><th>caught</th><th>95 % interval</th><th>p50 plan ms</th><th>failures</th></tr>\n";
+  for (const SweepRow& row : s.rows) {
+    const PlannerSummary& p = row.summary;
+    html += "<tr>";
+    for (const std::string& v : row.values) html += "<td>" + html_escape(v) + "</td>";
+    std::string failures;
+    for (const auto& [why, n] : p.reasons) failures += (failures.empty() ? "" : ", ") + why + " " + std::to_string(n);
+    html += "<td>" + html_escape(p.planner) + "</td><td>" + std::to_string(p.trials) + "</td><td>" +
+            fmt("%.2f %%", 100.0 * p.rate) + "</td><td>" + fmt("%.2f", 100.0 * p.ci_low) + "&ndash;" +
+            fmt("%.2f %%", 100.0 * p.ci_high) + "</td><td>" + fmt("%.3f", p.plan_ms_p50) + "</td><td>" +
+            html_escape(failures.empty() ? "-" : failures) + "</td></tr>\n";
+  }
+  html += "</table>\n</body></html>\n";
+  fields::write_file(out.path, html);
+  out.rendered_3d = true;  // a sweep's report has no 3D picture to miss
   return out;
 }
 

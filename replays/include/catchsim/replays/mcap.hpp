@@ -14,6 +14,7 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -185,6 +186,7 @@ struct File {
   bool complete = true;
   /// With salvage, what was wrong and where reading stopped.
   std::string salvage_note;
+  std::uint64_t message_count = 0;  ///< messages read, kept in `messages` or handed to on_message
 
   const Channel* channel(const std::string& topic) const;  ///< nullptr when absent
 };
@@ -193,6 +195,10 @@ struct ReadOptions {
   bool salvage = false;
   std::uint64_t max_file_bytes = 1ull << 30;
   std::uint64_t max_chunk_bytes = 256ull << 20;  ///< uncompressed
+  /// When set, each message goes here as it is read (a chunk's once the whole chunk checks out),
+  /// with the file so far (its schemas and channels), instead of into File::messages, which stays
+  /// empty: reading then holds the file's bytes and one chunk, not every message at once.
+  std::function<void(const Message&, const File&)> on_message;
 };
 
 /// Reads and checks a whole file; FormatError naming the offset and record on any damage.

@@ -58,6 +58,10 @@ struct ThrowDistribution {
   void fields(fields::Archive& a);
 };
 
+/// Every field within its range, the min-max pairs ordered, a release above the floor; InputError
+/// "where: field: what".
+void validate_distribution(const ThrowDistribution& d, const std::string& where);
+
 /// Reads and validates a distribution file for `model`; throws InputError naming the file, field
 /// and value.
 ThrowDistribution load_throw_distribution(const std::string& path, const RobotModel& model);

@@ -11,6 +11,8 @@
 
 namespace catchsim {
 
+struct SweepSummary;
+
 /// Desired (dashed) against actual (solid) joint positions over the trial: the six arm joints in
 /// degrees and the base's x and y in metres, one panel each.
 Image joint_tracking_plot(const replay::Replay& r, int panel_width = 320, int panel_height = 220);
@@ -27,6 +29,13 @@ struct ReportSummary {
 /// manifest names, and DIR/thumbnails/ when the campaign drew them) to out_path, or DIR/report.html
 /// when that is empty. Every image is embedded, so the page is one self-contained file.
 ReportSummary write_campaign_report(const std::string& dir, const std::string& out_path);
+
+/// Success (%) against a sweep's first parameter, one line per planner and combination of the
+/// others, its 95 % interval dashed; a bar per point when the first parameter is not a number.
+Image sweep_figure(const SweepSummary& s);
+
+/// The report of sweep DIR (its table and figure) to out_path, or DIR/report.html.
+ReportSummary write_sweep_report(const std::string& dir, const std::string& out_path);
 
 /// Standard base64 (RFC 4648), for data: URIs.
 std::string base64(const std::string& bytes);

@@ -1,0 +1,68 @@
+#pragma once
+/// `catchsim sweep`: the same throws under each value (or grid of values) of configuration fields,
+/// one campaign per point in DIR/points/NNN/, each resumable and shardable as any campaign, and a
+/// table of success with its 95 % interval, failure modes and plan time per point and planner.
+
+#include "catchsim/experiments/campaign.hpp"
+
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace catchsim {
+
+/// One swept parameter: a field and its values, as given.
+struct SweepParam {
+  /// A field of the scenario's trial section ("mocap.latency", "world.cup_restitution"),
+  /// "planner" (the campaign's one planner), or "distribution.FIELD" (a field of the throw
+  /// distribution file, e.g. "distribution.flight_mean").
+  std::string name;
+  std::vector<std::string> values;
+  void fields(fields::Archive& a);
+};
+
+/// "NAME=V1,V2,..." (planner specs keep the commas inside their parentheses) or "NAME=LO:HI:N"
+/// (N values from LO to HI, evenly); InputError naming --param and what is wrong.
+SweepParam parse_sweep_param(const std::string& text);
+
+/// Every point of the grid, one value per parameter, the last parameter varying fastest; at most
+/// kMaxSweepPoints.
+inline constexpr std::size_t kMaxSweepPoints = 10000;
+std::vector<std::vector<std::string>> sweep_points(const std::vector<SweepParam>& params);
+
+/// The base scenario and distribution with one point's values applied; InputError "--param NAME:
+/// ..." naming the field when it is unknown or the value does not fit it.
+void apply_sweep_point(const std::vector<SweepParam>& params, const std::vector<std::string>& values,
+                       Scenario& scenario, ThrowDistribution& distribution);
+
+struct SweepConfig {
+  Scenario scenario;  ///< the base every point starts from
+  std::vector<SweepParam> params;
+  int jobs = 0;
+  std::string out_dir = "sweep";
+  bool resume = false;
+  ProgressStyle progress_style = ProgressStyle::Lines;
+};
+
+struct SweepRow {
+  std::vector<std::string> values;  ///< one per parameter
+  PlannerSummary summary;
+};
+
+struct SweepSummary {
+  std::vector<std::string> params;
+  std::vector<SweepRow> rows;  ///< point by point, planners in the campaign's order
+};
+
+/// Runs (or resumes) every point: DIR/sweep.json records the parameters (a --resume must give the
+/// same ones), and each point is a campaign in DIR/points/NNN/. Writes DIR/sweep.txt, sweep.csv and
+/// sweep_summary.json.
+SweepSummary run_sweep(const RobotModel& model, const RobotDescription& description,
+                       const ThrowDistribution& distribution, const SweepConfig& config, std::ostream* progress);
+
+/// DIR's summary, from its sweep.json and each point's results.
+SweepSummary summarize_sweep(const std::string& dir);
+void print_sweep_summary(const SweepSummary& s, std::ostream& out);
+void write_sweep_summary(const SweepSummary& s, const std::string& dir);
+
+}  // namespace catchsim

@@ -1,0 +1,327 @@
+#include "catchsim/experiments/sweep.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <ostream>
+#include <set>
+#include <sstream>
+
+namespace catchsim {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr const char* kSweepFormat = "catchsim-sweep-1";
+constexpr const char* kDistributionPrefix = "distribution.";
+
+std::string trim(const std::string& s) {
+  const auto a = s.find_first_not_of(" \t"), b = s.find_last_not_of(" \t");
+  return a == std::string::npos ? "" : s.substr(a, b - a + 1);
+}
+
+bool whole_number(const std::string& s, double& v) {
+  if (s.empty()) return false;
+  char* end = nullptr;
+  v = std::strtod(s.c_str(), &end);
+  return end == s.c_str() + s.size() && std::isfinite(v);
+}
+
+/// A value as JSON: a number or a boolean as such, anything else a string (so that a field of
+/// another type names the value it refused).
+std::string json_value(const std::string& v) {
+  double x = 0.0;
+  if (whole_number(v, x) || v == "true" || v == "false") return v;
+  return nlohmann::json(v).dump();
+}
+
+/// {"a":{"b":VALUE}} for the path "a.b".
+std::string nested_patch(const std::string& path, const std::string& value_json, const std::string& where) {
+  std::string open, close;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t dot = path.find('.', start);
+    const std::string key = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    if (key.empty()) throw InputError(where + ": '" + path + "' is not a field path (names joined by dots)");
+    open += "{" + nlohmann::json(key).dump() + ":";
+    close += "}";
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  return open + value_json + close;
+}
+
+struct SweepFile {
+  std::vector<SweepParam> params;
+  void fields(fields::Archive& a) {
+    std::string format = kSweepFormat;
+    a.text("format", format, fields::Need::Required, {kSweepFormat});
+    a.objects("params", params, 1, 64);
+  }
+};
+
+std::string point_dir(const std::string& dir, std::size_t k) {
+  char name[32];
+  std::snprintf(name, sizeof name, "%03zu", k);
+  return (fs::path(dir) / "points" / name).string();
+}
+
+std::string joined(const std::vector<std::string>& v) {
+  std::string s;
+  for (const std::string& x : v) s += (s.empty() ? "" : ",") + x;
+  return s;
+}
+
+}  // namespace
+
+void SweepParam::fields(fields::Archive& a) {
+  a.text("name", name);
+  a.texts("values", values);
+}
+
+SweepParam parse_sweep_param(const std::string& text) {
+  const std::string usage = "--param: expected NAME=V1,V2,... or NAME=LO:HI:N, got '" + text + "'";
+  const std::size_t eq = text.find('=');
+  if (eq == std::string::npos) throw InputError(usage);
+  SweepParam p;
+  p.name = trim(text.substr(0, eq));
+  const std::string rhs = trim(text.substr(eq + 1));
+  if (p.name.empty() || rhs.empty()) throw InputError(usage);
+  const std::string where = "--param " + p.name;
+
+  // LO:HI:N, when it is three numbers.
+  std::vector<std::string> parts;
+  for (std::size_t start = 0;;) {
+    const std::size_t colon = rhs.find(':', start);
+    parts.push_back(trim(rhs.substr(start, colon == std::string::npos ? std::string::npos : colon - start)));
+    if (colon == std::string::npos) break;
+    start = colon + 1;
+  }
+  double lo = 0.0, hi = 0.0, n = 0.0;
+  if (parts.size() == 3 && whole_number(parts[0], lo) && whole_number(parts[1], hi) && whole_number(parts[2], n)) {
+    if (n != std::floor(n) || n < 2 || n > 1000)
+      throw InputError(where + ": LO:HI:N needs N a whole number from 2 to 1000, got " + parts[2]);
+    if (!(hi > lo)) throw InputError(where + ": LO:HI:N needs HI above LO, got " + parts[0] + ":" + parts[1]);
+    for (int i = 0; i < static_cast<int>(n); ++i) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%.12g", lo + (hi - lo) * i / (n - 1.0));
+      p.values.emplace_back(buf);
+    }
+    return p;
+  }
+  // Values split at the commas outside parentheses, so that ds(0.05,0.05,0.05) stays one.
+  int depth = 0;
+  std::string value;
+  auto add = [&] {
+    const std::string v = trim(value);
+    if (v.empty()) throw InputError(where + ": an empty value in '" + rhs + "'");
+    for (const std::string& w : p.values)
+      if (w == v) throw InputError(where + ": the value " + v + " is given twice");
+    p.values.push_back(v);
+    value.clear();
+  };
+  for (char c : rhs) {
+    if (c == '(') ++depth;
+    if (c == ')') --depth;
+    if (c == ',' && depth == 0) add();
+    else value += c;
+  }
+  add();
+  return p;
+}
+
+std::vector<std::vector<std::string>> sweep_points(const std::vector<SweepParam>& params) {
+  if (params.empty()) throw InputError("sweep: at least one --param is needed");
+  std::size_t count = 1;
+  std::set<std::string> names;
+  for (const SweepParam& p : params) {
+    if (p.values.empty()) throw InputError("--param " + p.name + ": no values");
+    if (!names.insert(p.name).second) throw InputError("--param " + p.name + ": given twice");
+    if (count > kMaxSweepPoints / p.values.size())
+      throw InputError("sweep: more than " + std::to_string(kMaxSweepPoints) + " points in the grid");
+    count *= p.values.size();
+  }
+  std::vector<std::vector<std::string>> points;
+  for (std::size_t k = 0; k < count; ++k) {
+    std::vector<std::string> values(params.size());
+    std::size_t rest = k;
+    for (std::size_t i = params.size(); i-- > 0;) {
+      values[i] = params[i].values[rest % params[i].values.size()];
+      rest /= params[i].values.size();
+    }
+    points.push_back(values);
+  }
+  return points;
+}
+
+void apply_sweep_point(const std::vector<SweepParam>& params, const std::vector<std::string>& values,
+                       Scenario& scenario, ThrowDistribution& distribution) {
+  bool estimator_noise_swept = false;
+  for (const SweepParam& p : params) estimator_noise_swept = estimator_noise_swept || p.name == "estimator.noise_sigma";
+  for (std::size_t i = 0; i < params.size(); ++i) {
+    const std::string& name = params[i].name;
+    const std::string& v = values.at(i);
+    const std::string where = "--param " + name + "=" + v;
+    try {
+      if (name == "planner") {
+        scenario.campaign.planners = {v};
+      } else if (name.compare(0, std::strlen(kDistributionPrefix), kDistributionPrefix) == 0) {
+        const std::string field = name.substr(std::strlen(kDistributionPrefix));
+        fields::read_json(nested_patch(field, json_value(v), where), "distribution", fields::of(distribution),
+                          fields::Mode::Overrides);
+        validate_distribution(distribution, "distribution");
+      } else {
+        fields::read_json(nested_patch(name, json_value(v), where), "trial",
+                          [&](fields::Archive& a) { scenario.trial.shared_fields(a); }, fields::Mode::Overrides);
+        // As --noise does: the estimator assumes the sensor's noise unless it is swept itself.
+        if (name == "mocap.noise_sigma" && !estimator_noise_swept)
+          scenario.trial.estimator.noise_sigma = std::max(scenario.trial.mocap.noise_sigma, 1e-4);
+        scenario.trial.validate();
+      }
+    } catch (const InputError& e) {
+      throw InputError(where + ": " + e.what());
+    }
+  }
+}
+
+SweepSummary run_sweep(const RobotModel& model, const RobotDescription& description,
+                       const ThrowDistribution& distribution, const SweepConfig& config, std::ostream* progress) {
+  const std::vector<std::vector<std::string>> points = sweep_points(config.params);
+  // Every point is resolved before any runs: a bad value stops the sweep before its first trial.
+  std::vector<std::pair<Scenario, ThrowDistribution>> resolved;
+  for (const std::vector<std::string>& values : points) {
+    Scenario s = config.scenario;
+    ThrowDistribution d = distribution;
+    apply_sweep_point(config.params, values, s, d);
+    resolved.emplace_back(std::move(s), std::move(d));
+  }
+  const fs::path file = fs::path(config.out_dir) / "sweep.json";
+  std::error_code ec;
+  SweepFile mine{config.params};
+  if (fs::exists(file, ec)) {
+    if (!config.resume)
+      throw InputError(file.string() + " exists: pass --resume to continue that sweep, or another --out");
+    SweepFile old;
+    fields::from_json(fields::read_file(file.string(), "sweep"), file.string(), old);
+    for (std::size_t i = 0; i < std::max(old.params.size(), mine.params.size()); ++i) {
+      const std::string a = i < old.params.size() ? old.params[i].name + "=" + joined(old.params[i].values) : "(none)";
+      const std::string b = i < mine.params.size() ? mine.params[i].name + "=" + joined(mine.params[i].values) : "(none)";
+      if (a != b)
+        throw InputError(file.string() + ": cannot resume: the sweep there has --param " + a + ", this run " + b);
+    }
+  } else {
+    fs::create_directories(config.out_dir, ec);
+    if (ec) throw InputError(config.out_dir + ": cannot create the sweep directory: " + ec.message());
+    fields::write_file(file.string(), fields::to_json(mine, 2) + "\n");
+  }
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    if (progress != nullptr) {
+      *progress << "sweep: point " << k + 1 << "/" << points.size() << ":";
+      for (std::size_t i = 0; i < config.params.size(); ++i)
+        *progress << " " << config.params[i].name << "=" << points[k][i];
+      *progress << "\n";
+    }
+    CampaignConfig c;
+    c.scenario = resolved[k].first;
+    c.jobs = config.jobs;
+    c.out_dir = point_dir(config.out_dir, k);
+    c.resume = config.resume;
+    c.progress_style = config.progress_style;
+    run_campaign(model, description, resolved[k].second, c, progress);
+  }
+  const SweepSummary s = summarize_sweep(config.out_dir);
+  write_sweep_summary(s, config.out_dir);
+  return s;
+}
+
+SweepSummary summarize_sweep(const std::string& dir) {
+  const std::string file = (fs::path(dir) / "sweep.json").string();
+  SweepFile f;
+  fields::from_json(fields::read_file(file, "sweep"), file, f);
+  SweepSummary s;
+  for (const SweepParam& p : f.params) s.params.push_back(p.name);
+  const std::vector<std::vector<std::string>> points = sweep_points(f.params);
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const std::string d = point_dir(dir, k);
+    std::error_code ec;
+    if (!fs::exists(fs::path(d) / "manifest.json", ec)) continue;  // not reached yet
+    for (const PlannerSummary& p : summarize_campaign(d).planners) s.rows.push_back({points[k], p});
+  }
+  return s;
+}
+
+namespace {
+
+std::string reasons_text(const PlannerSummary& p, const char* sep) {
+  std::string r;
+  for (const auto& [why, n] : p.reasons) r += (r.empty() ? "" : sep) + why + " " + std::to_string(n);
+  return r.empty() ? "-" : r;
+}
+
+}  // namespace
+
+void print_sweep_summary(const SweepSummary& s, std::ostream& out) {
+  out << "sweep summary: " << s.rows.size() << " rows\n";
+  std::string head;
+  for (const std::string& p : s.params) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%-22s ", p.c_str());
+    head += buf;
+  }
+  char buf[320];
+  std::snprintf(buf, sizeof buf, "%-16s %6s %9s %17s %9s  %s\n", "planner", "trials", "caught", "95% interval",
+                "p50 ms", "failures");
+  out << head << buf;
+  for (const SweepRow& r : s.rows) {
+    std::string values;
+    for (const std::string& v : r.values) {
+      std::snprintf(buf, sizeof buf, "%-22s ", v.c_str());
+      values += buf;
+    }
+    const PlannerSummary& p = r.summary;
+    std::snprintf(buf, sizeof buf, "%-16s %6d %8.2f%% %7.2f-%6.2f %% %9.3f  %s\n", p.planner.c_str(), p.trials,
+                  100.0 * p.rate, 100.0 * p.ci_low, 100.0 * p.ci_high, p.plan_ms_p50, reasons_text(p, ", ").c_str());
+    out << values << buf;
+  }
+}
+
+void write_sweep_summary(const SweepSummary& s, const std::string& dir) {
+  std::string csv;
+  for (const std::string& p : s.params) csv += p + ",";
+  csv += "planner,trials,caught,rate,ci_low,ci_high,plan_ms_p50,plan_ms_p99,failures\n";
+  nlohmann::json rows = nlohmann::json::array();
+  for (const SweepRow& r : s.rows) {
+    const PlannerSummary& p = r.summary;
+    nlohmann::json values = nlohmann::json::object();
+    for (std::size_t i = 0; i < s.params.size(); ++i) {
+      csv += nlohmann::json(r.values[i]).dump() + ",";
+      values[s.params[i]] = r.values[i];
+    }
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "%d,%d,%.6f,%.6f,%.6f,%.6f,%.6f,", p.trials, p.caught, p.rate, p.ci_low, p.ci_high,
+                  p.plan_ms_p50, p.plan_ms_p99);
+    csv += nlohmann::json(p.planner).dump() + "," + buf + nlohmann::json(reasons_text(p, "; ")).dump() + "\n";
+    rows.push_back({{"values", values},
+                    {"planner", p.planner},
+                    {"trials", p.trials},
+                    {"caught", p.caught},
+                    {"rate", p.rate},
+                    {"ci_low", p.ci_low},
+                    {"ci_high", p.ci_high},
+                    {"plan_ms_p50", p.plan_ms_p50},
+                    {"plan_ms_p99", p.plan_ms_p99},
+                    {"failures", p.reasons}});
+  }
+  std::ostringstream text;
+  print_sweep_summary(s, text);
+  fields::write_file((fs::path(dir) / "sweep.txt").string(), text.str());
+  fields::write_file((fs::path(dir) / "sweep.csv").string(), csv);
+  fields::write_file((fs::path(dir) / "sweep_summary.json").string(),
+                     nlohmann::json{{"params", s.params}, {"rows", rows}}.dump(2) + "\n");
+}
+
+}  // namespace catchsim

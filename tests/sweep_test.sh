@@ -39,6 +39,18 @@ else
   bad "the killed and resumed sweep differs from the uninterrupted one"
 fi
 
+# Shards of a sweep merge point by point to the unsharded sweep.
+for i in 0 1; do
+  "$bin" "${args[@]}" --shard "$i/2" --out "$tmp/shard$i" >/dev/null 2>&1 || bad "sweep shard $i/2"
+done
+expect 0 "sweep summary: 4 rows" -- "$bin" merge --out "$tmp/merged" "$tmp/shard0" "$tmp/shard1"
+same=1
+for k in 000 001 002 003; do
+  [[ "$(strip_measured "$tmp/whole/points/$k/results.jsonl")" == "$(strip_measured "$tmp/merged/points/$k/results.jsonl")" ]] || same=0
+done
+if [[ $same == 1 ]]; then ok; else bad "the merged shards differ from the unsharded sweep"; fi
+expect 2 "not a shard of the same sweep" -- "$bin" merge --out "$tmp/merged2" "$tmp/shard0" "$tmp/s"
+
 # Misuse, each named.
 expect 2 "--param mocap.latncy=0: trial: mocap.latncy: unknown field" -- "$bin" sweep --param mocap.latncy=0,1 --throws 2 --out "$tmp/e1"
 expect 2 "--param: expected NAME=V1,V2,... or NAME=LO:HI:N, got 'mocap.latency='" -- "$bin" sweep --param mocap.latency= --throws 2 --out "$tmp/e2"

@@ -254,6 +254,37 @@ SweepSummary summarize_sweep(const std::string& dir) {
   return s;
 }
 
+SweepSummary merge_sweeps(const std::vector<std::string>& shard_dirs, const std::string& out_dir) {
+  if (shard_dirs.empty()) throw InputError("merge: no sweep shards given");
+  std::vector<SweepFile> files;
+  for (const std::string& d : shard_dirs) {
+    const std::string file = (fs::path(d) / "sweep.json").string();
+    SweepFile f;
+    fields::from_json(fields::read_file(file, "sweep"), file, f);
+    const SweepFile& first = files.empty() ? f : files.front();
+    for (std::size_t i = 0; i < std::max(first.params.size(), f.params.size()); ++i) {
+      const std::string a = i < first.params.size() ? first.params[i].name + "=" + joined(first.params[i].values) : "(none)";
+      const std::string b = i < f.params.size() ? f.params[i].name + "=" + joined(f.params[i].values) : "(none)";
+      if (a != b)
+        throw InputError(file + ": not a shard of the same sweep: --param " + b + " there, " + a + " in " +
+                         shard_dirs.front());
+    }
+    files.push_back(f);
+  }
+  std::error_code ec;
+  if (fs::exists(fs::path(out_dir) / "sweep.json", ec)) throw InputError(out_dir + ": a sweep is already there");
+  const std::vector<std::vector<std::string>> points = sweep_points(files.front().params);
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    std::vector<std::string> parts;
+    for (const std::string& d : shard_dirs) parts.push_back(point_dir(d, k));
+    merge_campaigns(parts, point_dir(out_dir, k));
+  }
+  fields::write_file((fs::path(out_dir) / "sweep.json").string(), fields::to_json(files.front(), 2) + "\n");
+  const SweepSummary s = summarize_sweep(out_dir);
+  write_sweep_summary(s, out_dir);
+  return s;
+}
+
 namespace {
 
 std::string reasons_text(const PlannerSummary& p, const char* sep) {

@@ -60,6 +60,10 @@ struct SweepSummary {
 SweepSummary run_sweep(const RobotModel& model, const RobotDescription& description,
                        const ThrowDistribution& distribution, const SweepConfig& config, std::ostream* progress);
 
+/// Joins the shards of one sweep point by point into out_dir (each as merge_campaigns checks
+/// campaign shards), after checking that they swept the same parameters.
+SweepSummary merge_sweeps(const std::vector<std::string>& shard_dirs, const std::string& out_dir);
+
 /// DIR's summary, from its sweep.json and each point's results.
 SweepSummary summarize_sweep(const std::string& dir);
 void print_sweep_summary(const SweepSummary& s, std::ostream& out);

@@ -15,9 +15,6 @@ namespace {
 constexpr const char* kPosition[] = {"t", "x", "y", "z"};
 /// The 99.9 % point of chi-square with 3 degrees of freedom: one sample's residual.
 constexpr double kOneSampleChi2 = 16.27;
-/// How long after a run's start a hand sample may still be, s: a 0.15 s window takes in a sample
-/// or two of the hand at 100 Hz, more at higher rates.
-constexpr double kHandSlack = 0.03;
 
 struct Columns {
   int at[4] = {-1, -1, -1, -1};  ///< t, x, y, z

@@ -59,6 +59,14 @@ bool numeric(const std::string& s) {
   return !s.empty() && end == s.c_str() + s.size() && std::isfinite(v);
 }
 
+/// The end of a report page: a script that lets a headless browser check it (the title counts the
+/// images that decoded), and the closing tags.
+std::string page_end() {
+  return "<script>window.addEventListener('load',function(){var im=document.images,ok=0;for(var i=0;i<im.length;i++)"
+         "if(im[i].complete&&im[i].naturalWidth>0)ok++;document.title='catchsim report: '+ok+' of '+im.length+"
+         "' images loaded';});</script>\n</body></html>\n";
+}
+
 Rgb outcome_color(const std::string& outcome) {
   return outcome == "caught" ? Rgb{40, 160, 70} : Rgb{210, 50, 40};
 }
@@ -253,12 +261,7 @@ struct Page {
           "here.</p>\n");
   }
 
-  void closing() {
-    // Lets a headless browser check the page: the title counts the images that decoded.
-    add("<script>window.addEventListener('load',function(){var im=document.images,ok=0;for(var i=0;i<im.length;i++)"
-        "if(im[i].complete&&im[i].naturalWidth>0)ok++;document.title='catchsim report: '+ok+' of '+im.length+"
-        "' images loaded';});</script>\n</body></html>\n");
-  }
+  void closing() { add(page_end()); }
 };
 
 }  // namespace
@@ -418,7 +421,7 @@ ReportSummary write_sweep_report(const std::string& dir, const std::string& out_
             fmt("%.2f %%", 100.0 * p.ci_high) + "</td><td>" + fmt("%.3f", p.plan_ms_p50) + "</td><td>" +
             html_escape(failures.empty() ? "-" : failures) + "</td></tr>\n";
   }
-  html += "</table>\n</body></html>\n";
+  html += "</table>\n" + page_end();
   fields::write_file(out.path, html);
   out.rendered_3d = true;  // a sweep's report has no 3D picture to miss
   return out;

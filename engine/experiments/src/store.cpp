@@ -27,15 +27,11 @@ std::string absolute(const std::string& path) {
   return (ec ? fs::path(path) : p).lexically_normal().string();
 }
 
-InputFile input_file(const std::string& path, const std::string& what) {
-  return {absolute(path), content_hash(fields::read_file(path, what))};
-}
-
 /// A recording larger than this is refused before it is read: an hour at 250 Hz is 32 MB.
 constexpr std::uint64_t kMaxRecordingBytes = 1ull << 30;
 
-InputFile recording_file(const std::string& path) {
-  return {absolute(path), content_hash(fields::read_file(path, "recording", kMaxRecordingBytes))};
+InputFile input_file(const std::string& path, const std::string& what, std::uint64_t max_bytes = 64ull << 20) {
+  return {absolute(path), content_hash(fields::read_file(path, what, max_bytes))};
 }
 
 std::string manifest_text(const Scenario& s) { return fields::to_json(s, 2) + "\n"; }
@@ -139,9 +135,9 @@ void resolve_recordings(const std::vector<std::string>& given, RecordedSource& s
       if (ec) throw InputError(g + ": cannot list the directory: " + ec.message());
       if (found.empty()) throw InputError(g + ": the directory holds no recording (.csv or .mcap)");
       std::sort(found.begin(), found.end());
-      for (const std::string& f : found) source.files.push_back(recording_file(f));
+      for (const std::string& f : found) source.files.push_back(input_file(f, "recording", kMaxRecordingBytes));
     } else {
-      source.files.push_back(recording_file(g));
+      source.files.push_back(input_file(g, "recording", kMaxRecordingBytes));
     }
   }
   if (source.files.empty()) throw InputError("--recorded: no recording given");

@@ -76,6 +76,8 @@ add_test(NAME mcap_conformance COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mcap_conforma
 set_tests_properties(mcap_conformance PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 add_test(NAME ros2_bag_foreign_writers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros2_bag_test.sh $<TARGET_FILE:catchsim> ${CMAKE_BINARY_DIR})
 set_tests_properties(ros2_bag_foreign_writers PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+add_test(NAME viewer_conformance COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/viewer_conformance.sh $<TARGET_FILE:catchsim> ${CMAKE_BINARY_DIR})
+set_tests_properties(viewer_conformance PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 # The long tests first, so that a fresh checkout (no CTest timing history) keeps both cores busy.
 set_tests_properties(slurm_job_array mcap_conformance PROPERTIES COST 30)
 set_tests_properties(cli_smoke report_in_chromium bad_inputs PROPERTIES COST 20)

@@ -5,6 +5,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <limits>
 
@@ -85,6 +87,33 @@ TEST(Fields, WhatIsWrittenReadsBackToTheSameBits) {
   EXPECT_THAT(text, HasSubstr("\"name\":\"a \\\"quoted\\\" \\\\ name\""));
   // Indented, objects take a line a key and number lists stay on one line.
   EXPECT_THAT(fields::to_json(s, 2), HasSubstr("\n  \"inner\": {\n    \"gain\": 2,\n    \"offset\": [0, -0.0, 1.5]\n  },"));
+}
+
+// The schema says what the strict reader accepts: types, ranges (in the file's unit), sizes,
+// choices, and which keys are required.
+TEST(Fields, TheJsonSchemaDescribesWhatTheStrictReaderAccepts) {
+  Sample s;
+  const nlohmann::json j = nlohmann::json::parse(fields::json_schema(fields::of(s), "test.Sample", "a sample"));
+  EXPECT_EQ(j["title"], "test.Sample");
+  EXPECT_EQ(j["type"], "object");
+  EXPECT_FALSE(j["additionalProperties"].get<bool>());
+  const nlohmann::json& p = j["properties"];
+  EXPECT_EQ(p["count"], nlohmann::json::parse(R"({"type":"integer","minimum":1,"maximum":10})"));
+  EXPECT_EQ(p["mode"]["enum"], nlohmann::json::parse(R"(["fast","slow"])"));
+  EXPECT_EQ(p["tags"]["items"]["type"], "string");
+  EXPECT_EQ(p["inner"]["properties"]["gain"]["exclusiveMinimum"], 0.0);
+  EXPECT_EQ(p["inner"]["properties"]["offset"]["items"]["maximum"], 2.0);
+  EXPECT_EQ(p["inner"]["properties"]["offset"]["minItems"], 3);
+  EXPECT_EQ(p["list"]["items"]["properties"]["gain"]["type"], "number");
+  EXPECT_EQ(p["list"]["minItems"], 1);
+  EXPECT_EQ(p["list"]["maxItems"], 4);
+  EXPECT_EQ(p["extra"]["type"], "object");
+  std::vector<std::string> required = j["required"];
+  EXPECT_THAT(required, ::testing::Contains("name"));
+  EXPECT_THAT(required, ::testing::Not(::testing::Contains("extra")));
+  EXPECT_THAT(required, ::testing::Not(::testing::Contains("note")));
+  // Every key the reader knows is in the schema, and nothing else.
+  EXPECT_EQ(p.size(), 12u);
 }
 
 TEST(Fields, StrictReadingNamesTheFileFieldAndValue) {

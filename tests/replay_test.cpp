@@ -1,6 +1,7 @@
 // Replay files: record, read back, re-simulate and compare; divergences named by time, channel and
 // field; what-if reruns; and damaged, cut-short, unknown-version, channel-less and NaN files.
 
+#include "catchsim/record/messages.hpp"
 #include "catchsim/record/replay_tools.hpp"
 #include "test_support.hpp"
 
@@ -72,9 +73,6 @@ TEST(Replay, RecordingDoesNotChangeTheTrialAndReplaysBitForBit) {
       const nlohmann::json j = nlohmann::json::parse(payload, nullptr, false);
       ASSERT_TRUE(j.is_object()) << replay::topic_name(static_cast<replay::Topic>(topic)) << " at " << t << ": " << payload;
     }
-  const nlohmann::json tf = nlohmann::json::parse(r.of(replay::Topic::FrameTransforms).back().second);
-  EXPECT_EQ(tf["transforms"].size(), testing::robot_description().links.size());
-  EXPECT_TRUE(tf["transforms"][0]["rotation"].contains("w"));
   const nlohmann::json scene = nlohmann::json::parse(r.of(replay::Topic::SceneUpdate).back().second);
   EXPECT_EQ(scene["entities"][0]["id"], "ball");
   EXPECT_EQ(scene["entities"][0]["spheres"].size(), 1u);
@@ -86,24 +84,33 @@ TEST(Replay, RecordingDoesNotChangeTheTrialAndReplaysBitForBit) {
   EXPECT_EQ(v.samples_compared, r.states.size());
 }
 
-// The JSON channels are the exact state rounded as documented: the plot channels to 1e-9, the 3D
-// ones to 1e-6, each reading back to exactly std::round(x * 10^n) / 10^n.
+// The JSON channels are the exact state rounded as documented: the joints and the 3D channels to
+// 1e-6, each reading back to exactly std::round(x * 10^n) / 10^n.
 TEST(Replay, TheJsonChannelsHoldTheStateRoundedAsDocumented) {
   const replay::Replay r = replay::read(record("rounding.mcap", config()));
   std::map<double, const replay::State*> at;
   for (const replay::State& s : r.states) at[s[0]] = &s;
   auto rounded = [](double x, double scale) { return std::round(x * scale) / scale; };
   std::size_t compared = 0;
+  // Every state sample has its joints message, each joint by the model's name.
+  ASSERT_EQ(r.of(replay::Topic::Joints).size(), r.states.size());
   for (const auto& [t, payload] : r.of(replay::Topic::Joints)) {
     const nlohmann::json j = nlohmann::json::parse(payload);
     ASSERT_EQ(at.count(j["t"].get<double>()), 1u) << payload;
     const replay::State& s = *at[j["t"].get<double>()];
-    int k = 7;
-    for (const char* field : {"q", "qd", "q_ref", "qd_ref", "cmd"})
-      for (int i = 0; i < kDof; ++i, ++compared) {
-        const double x = s[static_cast<std::size_t>(k++)];
-        ASSERT_EQ(j[field][static_cast<std::size_t>(i)].get<double>(), rounded(x, 1e9)) << field << i << " " << x;
+    ASSERT_EQ(j["joints"].size(), static_cast<std::size_t>(kDof));
+    for (int i = 0; i < kDof; ++i) {
+      const nlohmann::json& joint = j["joints"][static_cast<std::size_t>(i)];
+      EXPECT_EQ(joint["name"], testing::robot().joints[static_cast<std::size_t>(i)].name);
+      int k = 7 + i;
+      for (const char* field : {"q", "qd", "q_ref", "qd_ref"}) {
+        const double x = s[static_cast<std::size_t>(k)];
+        k += kDof;
+        ++compared;
+        ASSERT_EQ(joint[field].get<double>(), rounded(x, 1e6)) << field << i << " " << x;
       }
+      ASSERT_EQ(joint["error"].get<double>(), rounded(s[static_cast<std::size_t>(7 + i)] - s[static_cast<std::size_t>(23 + i)], 1e6));
+    }
   }
   for (const auto& [t, payload] : r.of(replay::Topic::SceneUpdate)) {
     const nlohmann::json j = nlohmann::json::parse(payload);
@@ -115,6 +122,64 @@ TEST(Replay, TheJsonChannelsHoldTheStateRoundedAsDocumented) {
       ASSERT_EQ(p[std::string(1, "xyz"[i])].get<double>(), rounded(s[static_cast<std::size_t>(1 + i)], 1e6)) << i;
   }
   EXPECT_GT(compared, 3000u);
+}
+
+// What a viewer needs (tests/viewer_conformance.sh checks it with the viewers' own code): /tf is
+// the URDF's tree under "world", /robot draws every link's visuals locked to its frame, and every
+// catchsim message reads back strictly with the field list its embedded schema was made from.
+TEST(Replay, TheViewerChannelsFollowTheRobotsTreeAndTheirSchemas) {
+  const replay::Replay r = replay::read(record("viewer.mcap", config()));
+  EXPECT_EQ(r.header.format_version, replay::kFormatVersion);
+  const RobotDescription& d = testing::robot_description();
+  const nlohmann::json tf = nlohmann::json::parse(r.of(replay::Topic::FrameTransforms).back().second);
+  ASSERT_EQ(tf["transforms"].size(), d.links.size() - 1);  // the root is "world" itself
+  ASSERT_EQ(d.links[0].name, "world");
+  for (const nlohmann::json& t : tf["transforms"]) {
+    const int child = d.link_index(t["child_frame_id"]);
+    ASSERT_GT(child, 0) << t;
+    const JointDescription& joint = d.joints[static_cast<std::size_t>(d.links[static_cast<std::size_t>(child)].parent_joint)];
+    EXPECT_EQ(t["parent_frame_id"], d.links[static_cast<std::size_t>(joint.parent_link)].name);
+    // A fixed joint's transform is its URDF origin.
+    if (joint.kind == JointKind::Fixed) {
+      EXPECT_NEAR(t["translation"]["z"].get<double>(), joint.X_PJ.translation().z(), 1e-6) << t;
+    }
+  }
+
+  ASSERT_EQ(r.of(replay::Topic::Robot).size(), 1u);
+  EXPECT_EQ(r.of(replay::Topic::Robot)[0].first, 0.0);
+  const nlohmann::json robot = nlohmann::json::parse(r.of(replay::Topic::Robot)[0].second);
+  std::size_t models = 0, visual_meshes = 0;
+  for (const LinkDescription& l : d.links)
+    for (const Shape& v : l.visuals) visual_meshes += v.type == ShapeType::Mesh;
+  for (const nlohmann::json& e : robot["entities"]) {
+    EXPECT_TRUE(e["frame_locked"].get<bool>());
+    EXPECT_GE(d.link_index(e["frame_id"]), 0) << e["frame_id"];
+    for (const nlohmann::json& m : e["models"]) {
+      EXPECT_EQ(m["media_type"], "model/obj");
+      EXPECT_GT(m["data"].get<std::string>().size(), 1000u);
+      ++models;
+    }
+  }
+  EXPECT_EQ(models, visual_meshes);
+
+  EXPECT_NO_THROW(read_messages<BallMessage>(r, replay::Topic::Ball));
+  EXPECT_NO_THROW(read_messages<JointsMessage>(r, replay::Topic::Joints));
+  EXPECT_NO_THROW(read_messages<ObservationMessage>(r, replay::Topic::Observation));
+  EXPECT_NO_THROW(read_messages<EstimateMessage>(r, replay::Topic::Estimate));
+  EXPECT_NO_THROW(read_messages<PlanMessage>(r, replay::Topic::Plan));
+  EXPECT_NO_THROW(recorded_outcome(r));
+  const nlohmann::json joints_schema =
+      nlohmann::json::parse(r.file.schemas.at(r.file.channel("/catchsim/joints")->schema_id).data);
+  EXPECT_EQ(joints_schema["properties"]["joints"]["items"]["properties"]["error"]["type"], "number");
+}
+
+// Version 1 files (stub schemas, a flat /tf, no /robot) still read and re-simulate.
+TEST(Replay, VersionOneFilesStillReadAndVerify) {
+  const replay::Replay r = replay::read(testing::asset("../replays/legacy/ds_nominal_caught_before_contact_model.mcap"));
+  EXPECT_EQ(r.header.format_version, 1);
+  EXPECT_TRUE(r.of(replay::Topic::Robot).empty());
+  EXPECT_NO_THROW(read_messages<PlanMessage>(r, replay::Topic::Plan));
+  EXPECT_NO_THROW(read_messages<EstimateMessage>(r, replay::Topic::Estimate));
 }
 
 TEST(Replay, TheFirstDivergenceIsNamedByTimeChannelAndField) {
@@ -184,15 +249,15 @@ TEST(Replay, UnknownVersionMissingChannelAndNaNAreNamed) {
   replay::Header h{replay::kFormatVersion, "0", "fp", trial_config_json(config()), throw_json(nominal_throw(testing::robot())), "",
                    "ds", 1, 0};
   {
-    replay::Header v2 = h;
-    v2.format_version = 2;
-    replay::Writer w(::testing::TempDir() + "v2.mcap", v2, urdf, robot);
+    replay::Header v3 = h;
+    v3.format_version = 3;
+    replay::Writer w(::testing::TempDir() + "v3.mcap", v3, urdf, robot, channel_schemas());
     w.state(replay::State{});
     w.json(replay::Topic::Outcome, 0.0, R"({"outcome":"caught"})");
     w.close();
   }
-  EXPECT_THAT(error_of([] { (void)replay::read(::testing::TempDir() + "v2.mcap"); }),
-              HasSubstr("unknown format_version 2 (this catchsim reads 1)"));
+  EXPECT_THAT(error_of([] { (void)replay::read(::testing::TempDir() + "v3.mcap"); }),
+              HasSubstr("unknown format_version 3 (this catchsim reads 1 to 2)"));
   {
     mcap::Writer::Options o;
     o.profile = replay::kProfile;
@@ -207,7 +272,7 @@ TEST(Replay, UnknownVersionMissingChannelAndNaNAreNamed) {
   EXPECT_THAT(error_of([] { (void)replay::read(::testing::TempDir() + "nochannel.mcap"); }),
               HasSubstr("missing channel /catchsim/state"));
   {
-    replay::Writer w(::testing::TempDir() + "nan.mcap", h, urdf, robot);
+    replay::Writer w(::testing::TempDir() + "nan.mcap", h, urdf, robot, channel_schemas());
     replay::State s{};
     s[1] = std::numeric_limits<double>::quiet_NaN();
     w.state(s);

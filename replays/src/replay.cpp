@@ -6,34 +6,33 @@
 #include <cstring>
 #include <map>
 
+#include "foxglove_schemas.hpp"
+
 namespace catchsim::replay {
 namespace {
 
 struct TopicInfo {
   const char* topic;
-  const char* schema;
-  const char* schema_json;
+  const char* schema;  ///< the schema's name; Foxglove keys its 3D panel on the foxglove.* names
 };
 
-// Own JSON schemas, brief; Foxglove keys its 3D panel on the foxglove.* schema names.
 constexpr TopicInfo kTopics[] = {
-    {"/catchsim/ball", "catchsim.Ball",
-     R"({"title":"catchsim.Ball","description":"true ball state","type":"object","properties":{"t":{"type":"number"},"p":{"type":"array"},"v":{"type":"array"}}})"},
-    {"/catchsim/observation", "catchsim.Observation",
-     R"({"title":"catchsim.Observation","description":"a motion-capture sample","type":"object","properties":{"t_measured":{"type":"number"},"t_available":{"type":"number"},"p":{"type":"array"}}})"},
-    {"/catchsim/estimate", "catchsim.Estimate",
-     R"({"title":"catchsim.Estimate","description":"the estimator's state and Eqn 2 fit","type":"object","properties":{"t":{"type":"number"},"p":{"type":"array"},"v":{"type":"array"},"fit":{"type":"object"},"k_drag":{"type":"number"}}})"},
-    {"/catchsim/plan", "catchsim.Plan",
-     R"({"title":"catchsim.Plan","description":"one planner call","type":"object","properties":{"t":{"type":"number"},"status":{"type":"string"},"q_f":{"type":"array"},"t_f":{"type":"number"},"cost":{"type":"number"},"compute_ms":{"type":"number"},"accepted":{"type":"boolean"},"t_active":{"type":"number"}}})"},
-    {"/catchsim/joints", "catchsim.Joints",
-     R"({"title":"catchsim.Joints","description":"desired and actual joint state, motor velocity command","type":"object","properties":{"t":{"type":"number"},"q":{"type":"array"},"qd":{"type":"array"},"q_ref":{"type":"array"},"qd_ref":{"type":"array"},"cmd":{"type":"array"}}})"},
-    {"/catchsim/outcome", "catchsim.Outcome",
-     R"({"title":"catchsim.Outcome","type":"object","properties":{"outcome":{"type":"string"},"catch_time":{"type":"number"},"plans":{"type":"integer"}}})"},
-    {"/tf", "foxglove.FrameTransforms",
-     R"({"title":"foxglove.FrameTransforms","type":"object","properties":{"transforms":{"type":"array"}}})"},
-    {"/scene", "foxglove.SceneUpdate",
-     R"({"title":"foxglove.SceneUpdate","type":"object","properties":{"deletions":{"type":"array"},"entities":{"type":"array"}}})"},
+    {"/catchsim/ball", "catchsim.Ball"},
+    {"/catchsim/observation", "catchsim.Observation"},
+    {"/catchsim/estimate", "catchsim.Estimate"},
+    {"/catchsim/plan", "catchsim.Plan"},
+    {"/catchsim/joints", "catchsim.Joints"},
+    {"/catchsim/outcome", "catchsim.Outcome"},
+    {"/tf", "foxglove.FrameTransforms"},
+    {"/scene", "foxglove.SceneUpdate"},
+    {"/robot", "foxglove.SceneUpdate"},
 };
+static_assert(sizeof(kTopics) / sizeof(kTopics[0]) == kJsonTopics);
+
+const char* schema_text(std::size_t i, const ChannelSchemas& own) {
+  if (i < kOwnTopics) return own[i].c_str();
+  return static_cast<Topic>(i) == Topic::FrameTransforms ? kFrameTransformsSchema : kSceneUpdateSchema;
+}
 constexpr const char* kStateTopic = "/catchsim/state";
 constexpr const char* kStateEncoding = "catchsim.f64le";
 
@@ -58,7 +57,8 @@ const char* topic_name(Topic topic) { return kTopics[static_cast<int>(topic)].to
 
 std::uint64_t to_ns(double t) { return t <= 0.0 ? 0 : static_cast<std::uint64_t>(std::llround(t * 1e9)); }
 
-Writer::Writer(const std::string& path, const Header& h, const std::string& urdf, const std::string& robot_json)
+Writer::Writer(const std::string& path, const Header& h, const std::string& urdf, const std::string& robot_json,
+               const ChannelSchemas& schemas)
     : mcap_(path, [] {
         mcap::Writer::Options o;
         o.profile = kProfile;
@@ -78,8 +78,13 @@ Writer::Writer(const std::string& path, const Header& h, const std::string& urdf
   mcap_.add_attachment({0, 0, "robot.urdf", "application/xml", urdf});
   mcap_.add_attachment({0, 0, "robot.json", "application/json", robot_json});
   state_channel_ = mcap_.add_channel(0, kStateTopic, kStateEncoding, {{"layout", layout()}});
+  std::uint16_t scene_schema = 0;
   for (std::size_t i = 0; i < json_channels_.size(); ++i) {
-    const std::uint16_t schema = mcap_.add_schema(kTopics[i].schema, "jsonschema", kTopics[i].schema_json);
+    // /scene and /robot share one schema record.
+    const bool robot = static_cast<Topic>(i) == Topic::Robot;
+    const std::uint16_t schema =
+        robot ? scene_schema : mcap_.add_schema(kTopics[i].schema, "jsonschema", schema_text(i, schemas));
+    if (static_cast<Topic>(i) == Topic::SceneUpdate) scene_schema = schema;
     json_channels_[i] = mcap_.add_channel(schema, kTopics[i].topic, "json");
   }
 }
@@ -136,10 +141,11 @@ Replay parse(mcap::File file, const std::string& path) {
     return static_cast<std::uint64_t>(v);
   };
   const std::uint64_t version = integer("format_version");
-  if (version != static_cast<std::uint64_t>(kFormatVersion))
+  if (version < static_cast<std::uint64_t>(kOldestFormatVersion) || version > static_cast<std::uint64_t>(kFormatVersion))
     throw InputError(path + ": " + kHeaderName + ": unknown format_version " + std::to_string(version) +
-                     " (this catchsim reads " + std::to_string(kFormatVersion) + ")");
-  r.header.format_version = kFormatVersion;
+                     " (this catchsim reads " + std::to_string(kOldestFormatVersion) + " to " +
+                     std::to_string(kFormatVersion) + ")");
+  r.header.format_version = static_cast<int>(version);
   r.header.catchsim_version = field("catchsim_version");
   r.header.fingerprint = field("fingerprint");
   r.header.config_json = field("config");
@@ -164,14 +170,15 @@ Replay parse(mcap::File file, const std::string& path) {
       state->metadata.at("layout") != layout())
     throw InputError(path + ": channel " + kStateTopic + ": unknown encoding or layout");
   std::map<std::uint16_t, int> json_topic;
-  for (int i = 0; i < 8; ++i) {
+  for (std::size_t i = 0; i < kJsonTopics; ++i) {
     const mcap::Channel* c = f.channel(kTopics[i].topic);
     if (c == nullptr) {
-      // The outcome is written last: a salvaged file may lack it.
+      // The outcome is written last: a salvaged file may lack it. Version 1 had no /robot.
       if (static_cast<Topic>(i) == Topic::Outcome && !f.complete) continue;
+      if (static_cast<Topic>(i) == Topic::Robot && version < 2) continue;
       throw InputError(path + ": missing channel " + kTopics[i].topic);
     }
-    json_topic[c->id] = i;
+    json_topic[c->id] = static_cast<int>(i);
   }
   std::size_t n = 0;
   for (const mcap::Message& m : f.messages) {

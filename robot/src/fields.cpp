@@ -12,6 +12,7 @@ namespace catchsim::fields {
 namespace {
 
 using nlohmann::json;
+using nlohmann::ordered_json;
 
 std::string join_key(const std::string& path, std::string_view key) {
   if (key.empty()) return path;
@@ -390,6 +391,87 @@ class Flattener final : public Archive {
   std::string path_;
 };
 
+
+// ---------------------------------------------------------------------------------------------
+// JSON Schema (draft 2020-12 keywords that every draft since 4 shares): what the strict reader
+// accepts, so that viewers and validators know each field's type, range and whether it is required.
+
+class SchemaWriter final : public Archive {
+ public:
+  explicit SchemaWriter(bool element = false) : element_(element) {}
+
+  void number(std::string_view key, double&, const Range& range, Need need, double scale) override {
+    put(key, number_schema(range, scale), need);
+  }
+  void numbers(std::string_view key, double*, std::size_t n, const Range& range, Need need, double scale) override {
+    put(key, {{"type", "array"}, {"items", number_schema(range, scale)}, {"minItems", n}, {"maxItems", n}}, need);
+  }
+  void integer64(std::string_view key, long long&, long long lo, long long hi, Need need) override {
+    ordered_json s{{"type", "integer"}};
+    if (lo != std::numeric_limits<long long>::min()) s["minimum"] = lo;
+    if (hi != std::numeric_limits<long long>::max()) s["maximum"] = hi;
+    put(key, s, need);
+  }
+  void unsigned64(std::string_view key, std::uint64_t&, Need need) override {
+    put(key, {{"type", "integer"}, {"minimum", 0}}, need);
+  }
+  void boolean(std::string_view key, bool&, Need need) override { put(key, {{"type", "boolean"}}, need); }
+  void text(std::string_view key, std::string&, Need need, const std::vector<std::string>& allowed) override {
+    ordered_json s{{"type", "string"}};
+    if (!allowed.empty()) s["enum"] = allowed;
+    put(key, s, need);
+  }
+  void texts(std::string_view key, std::vector<std::string>&, Need need) override {
+    put(key, {{"type", "array"}, {"items", {{"type", "string"}}}}, need);
+  }
+  void nested(std::string_view key, const FieldList& fields, Need need, bool*) override {
+    put(key, object_schema(fields), need);
+  }
+  void patch(std::string_view key, const FieldList& fields) override { put(key, object_schema(fields), Need::Optional); }
+  void sequence(std::string_view key, std::size_t&, std::size_t min_size, std::size_t max_size,
+                const std::function<void(std::size_t, Archive&)>& element, Need need) override {
+    SchemaWriter item(true);
+    element(0, item);
+    ordered_json s{{"type", "array"}, {"items", item.value_.is_null() ? item.object() : item.value_}};
+    if (min_size > 0) s["minItems"] = min_size;
+    if (max_size != std::numeric_limits<std::size_t>::max()) s["maxItems"] = max_size;
+    put(key, s, need);
+  }
+
+  static ordered_json object_schema(const FieldList& fields) {
+    SchemaWriter w;
+    fields(w);
+    return w.object();
+  }
+  ordered_json object() const {
+    ordered_json s{{"type", "object"}, {"properties", properties_}};
+    if (!required_.empty()) s["required"] = required_;
+    s["additionalProperties"] = false;
+    return s;
+  }
+
+ private:
+  static ordered_json number_schema(const Range& r, double scale) {
+    ordered_json s{{"type", "number"}};
+    // The file holds value / scale (scale > 0 for every field that has one).
+    if (std::isfinite(r.lo)) s[r.lo_open ? "exclusiveMinimum" : "minimum"] = r.lo / scale;
+    if (std::isfinite(r.hi)) s[r.hi_open ? "exclusiveMaximum" : "maximum"] = r.hi / scale;
+    return s;
+  }
+  void put(std::string_view key, ordered_json schema, Need need) {
+    if (key.empty() && element_) {
+      value_ = std::move(schema);
+      return;
+    }
+    properties_[std::string(key)] = std::move(schema);
+    if (need == Need::Required) required_.push_back(std::string(key));
+  }
+  bool element_;
+  ordered_json properties_ = ordered_json::object();
+  ordered_json required_ = ordered_json::array();
+  ordered_json value_;
+};
+
 }  // namespace
 
 bool Range::contains(double v) const {
@@ -436,6 +518,14 @@ std::vector<std::string> top_level_keys(const std::string& text, const std::stri
   std::vector<std::string> keys;
   for (auto it = root.begin(); it != root.end(); ++it) keys.push_back(it.key());
   return keys;
+}
+
+std::string json_schema(const FieldList& fields, const std::string& title, const std::string& description) {
+  ordered_json s{{"$schema", "https://json-schema.org/draft/2020-12/schema"}, {"title", title}};
+  if (!description.empty()) s["description"] = description;
+  const ordered_json body = SchemaWriter::object_schema(fields);
+  for (const auto& [k, v] : body.items()) s[k] = v;
+  return s.dump();
 }
 
 void validate(const FieldList& fields, const std::string& what) {

@@ -20,6 +20,15 @@ ReplayBenchReport run_bench_replay(const RobotModel& model, const RobotDescripti
   auto seconds = [](Clock::time_point a) { return std::chrono::duration<double>(Clock::now() - a).count(); };
   ReplayBenchReport r;
   r.trials = trials;
+  {
+    const std::string path = dir + "/bench-empty.mcap";
+    {
+      ReplayRecorder empty(path, model, description, config, resolve_throw(distribution, config.seed, 0).release);
+      empty.finish(TrialResult{});
+    }
+    r.fixed_bytes = static_cast<double>(std::filesystem::file_size(path));
+    std::filesystem::remove(path, ec);
+  }
   for (int i = 0; i < trials; ++i) {
     TrialConfig c = config;
     c.index = static_cast<std::uint64_t>(i);
@@ -40,7 +49,7 @@ ReplayBenchReport run_bench_replay(const RobotModel& model, const RobotDescripti
     const double bytes = static_cast<double>(std::filesystem::file_size(path));
     r.bytes += bytes;
     r.max_bytes = std::max(r.max_bytes, bytes);
-    r.max_bytes_per_simulated_s = std::max(r.max_bytes_per_simulated_s, bytes / plain.end_time);
+    r.max_bytes_per_simulated_s = std::max(r.max_bytes_per_simulated_s, (bytes - r.fixed_bytes) / plain.end_time);
 
     start = Clock::now();
     const VerifyReport v = verify_replay(replay::read(path), mesh_dir, &description);
@@ -67,9 +76,10 @@ void print_bench_replay(const ReplayBenchReport& r, std::ostream& out) {
                 1e3 * r.verify_s / n, r.verify_s / r.plain_s);
   out << buf;
   std::snprintf(buf, sizeof buf,
-                "  replay size          mean %.0f KB, max %.0f KB; at most %.0f KB per simulated second, so a 2 s trial "
-                "takes <= %.0f KB (target <= 300 KB)\n",
-                r.bytes / n / 1e3, r.max_bytes / 1e3, r.max_bytes_per_simulated_s / 1e3, 2.0 * r.max_bytes_per_simulated_s / 1e3);
+                "  replay size          mean %.0f KB, max %.0f KB; %.0f KB in every file and at most %.0f KB per simulated "
+                "second, so a 2 s trial takes <= %.0f KB (target <= 300 KB)\n",
+                r.bytes / n / 1e3, r.max_bytes / 1e3, r.fixed_bytes / 1e3, r.max_bytes_per_simulated_s / 1e3,
+                (r.fixed_bytes + 2.0 * r.max_bytes_per_simulated_s) / 1e3);
   out << buf;
   std::snprintf(buf, sizeof buf, "  verification mismatches: %d\n", r.mismatches);
   out << buf;

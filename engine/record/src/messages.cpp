@@ -4,6 +4,26 @@ namespace catchsim {
 
 using fields::Need;
 
+void BallMessage::fields(fields::Archive& a) {
+  a.number("t", t);
+  a.vector3("p", p);
+  a.vector3("v", v);
+}
+
+void JointSample::fields(fields::Archive& a) {
+  a.text("name", name);
+  a.number("q", q);
+  a.number("qd", qd);
+  a.number("q_ref", q_ref);
+  a.number("qd_ref", qd_ref);
+  a.number("error", error);
+}
+
+void JointsMessage::fields(fields::Archive& a) {
+  a.number("t", t);
+  a.objects("joints", joints, 1, 64);
+}
+
 void ObservationMessage::fields(fields::Archive& a) {
   a.number("t_measured", t_measured);
   a.number("t_available", t_available);
@@ -45,6 +65,41 @@ std::optional<TrialSummary> recorded_outcome(const replay::Replay& r) {
   const auto list = read_messages<TrialSummary>(r, replay::Topic::Outcome);
   if (list.empty()) return std::nullopt;
   return list.front().second;
+}
+
+const replay::ChannelSchemas& channel_schemas() {
+  static const replay::ChannelSchemas schemas = [] {
+    // Walked on fresh messages: a list's element schema is taken from a first element it adds.
+    BallMessage ball;
+    ObservationMessage observation;
+    EstimateMessage estimate;
+    PlanMessage plan;
+    JointsMessage joints;
+    TrialSummary outcome;
+    replay::ChannelSchemas s;
+    auto at = [&](replay::Topic t) -> std::string& { return s[static_cast<std::size_t>(t)]; };
+    at(replay::Topic::Ball) = fields::json_schema(fields::of(ball), "catchsim.Ball",
+                                                  "the simulated ball: t (s), position p (m) and velocity v (m/s) in the world frame");
+    at(replay::Topic::Observation) = fields::json_schema(
+        fields::of(observation), "catchsim.Observation",
+        "a motion-capture sample: measured at t_measured, available to the estimator at t_available (s), position p (m, world)");
+    at(replay::Topic::Estimate) = fields::json_schema(
+        fields::of(estimate), "catchsim.Estimate",
+        "the ball estimator at t (s): state at t_state, p (m), v (m/s), variances var_p (m^2) and var_v (m^2/s^2), drag "
+        "coefficient k_drag (1/m), and the Eqn 2 parabola fit p(t) = a0 t^2 + a1 t + a2 (t in s from the estimate) when it has one");
+    at(replay::Topic::Plan) = fields::json_schema(
+        fields::of(plan), "catchsim.Plan",
+        "one planner call at t (s): status, the catch configuration q_f (rad; m for the base), catch time t_f (s), cost, "
+        "compute time, search counts, and whether its trajectory was accepted (active from t_active, s)");
+    at(replay::Topic::Joints) = fields::json_schema(
+        fields::of(joints), "catchsim.Joints",
+        "every joint by name every 10 ms: measured q and qd, reference q_ref and qd_ref, error = q - q_ref (rad, "
+        "rad/s; m, m/s for the base's prismatic joints), to 1e-6");
+    at(replay::Topic::Outcome) = fields::json_schema(fields::of(outcome), "catchsim.Outcome",
+                                                     "how the trial ended (times in s, distances in m)");
+    return s;
+  }();
+  return schemas;
 }
 
 }  // namespace catchsim

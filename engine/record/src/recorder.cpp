@@ -3,11 +3,15 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
+#include <map>
+#include <memory>
 #include <mutex>
+#include <strings.h>
 #include <string_view>
 
 #include "catchsim/planners/planner.hpp"
 #include "catchsim/record/messages.hpp"
+#include "catchsim/replays/base64.hpp"
 #include "catchsim/robot/kinematics.hpp"
 
 namespace catchsim {
@@ -18,7 +22,7 @@ namespace {
 /// shortest text that reads back to the same double (std::to_chars); rounded ones (a channel's
 /// decimal places, std::round) are written as the decimal they are, which reads back to the same
 /// double as to_chars of the rounded value would, in about half the time.
-enum Places : int { kExact = -1, kMicro = 6, kNano = 9 };
+enum Places : int { kExact = -1, kTenthMm = 4, kMicro = 6, kNano = 9 };
 
 struct Json {
   std::string& s;  ///< the recorder's buffer, reused message after message
@@ -112,9 +116,10 @@ struct Json {
   }
 };
 
-// The plot channels (ball, joints, estimate) keep kNano: the exact values are in /catchsim/state.
-// Observations and plans are written exactly. The 3D channels are for eyes: a micrometre (kMicro)
-// is plenty, and short numbers keep files small.
+// The plot channels keep kNano (ball, estimate) or kMicro (the joints, 100 messages a second):
+// the exact values are in /catchsim/state. Observations and plans are
+// written exactly. The 3D channels are for eyes: a micrometre (kMicro) is plenty, a tenth of a
+// millimetre for the observation trail every scene repeats, and short numbers keep files small.
 
 void vec(Json& j, const char* k, const double* v, int n, int places) {
   j.key(k);
@@ -123,7 +128,6 @@ void vec(Json& j, const char* k, const double* v, int n, int places) {
   j.close(']');
 }
 void vec3(Json& j, const char* k, const Eigen::Vector3d& v, int places = kNano) { vec(j, k, v.data(), 3, places); }
-void joints(Json& j, const char* k, const JointVector& v) { vec(j, k, v.data(), kDof, kNano); }
 
 void xyz(Json& j, const char* k, const Eigen::Vector3d& v) {
   j.key(k);
@@ -178,24 +182,40 @@ void size3(Json& j, double d) {
   });
 }
 
-/// A foxglove.SceneEntity in world coordinates that stays until replaced; `fill` writes the lists
-/// named in `filled` ("spheres", "lines", "cylinders"). Fields at their defaults (lifetime 0,
-/// frame_locked false, empty lists) are left out: Foxglove and Lichtblick fill them in, and the
-/// 3D channels are a third of a replay.
+Rgba rgba_of(const Eigen::Vector4d& c) { return {c[0], c[1], c[2], c[3]}; }
+
+void zero_duration(Json& j, const char* k) {
+  j.key(k);
+  j.object([&] {
+    j.key("sec"), j.integer(0);
+    j.key("nsec"), j.integer(0);
+  });
+}
+
+/// A foxglove.SceneEntity that stays until replaced (lifetime 0), in `frame` (moving with it when
+/// `locked`); `fill` writes the primitive lists named in `filled` ("spheres", "lines", ...), and
+/// every other list the schema requires is written empty.
 template <typename F>
-void entity(Json& j, double t, const std::string& id, const std::string& filled, F&& fill) {
+void entity(Json& j, double t, const std::string& frame, bool locked, const std::string& id, const std::string& filled,
+            F&& fill) {
   j.object([&] {
     stamp(j, t);
-    j.key("frame_id"), j.str("world");
+    j.key("frame_id"), j.str(frame);
     j.key("id"), j.str(id);
-    for (const char* list : {"spheres", "cylinders", "lines"}) {
-      if (filled.find(list) == std::string::npos) continue;
+    zero_duration(j, "lifetime");
+    j.key("frame_locked"), j.literal(locked ? "true" : "false");
+    j.key("metadata"), j.open('['), j.close(']');
+    for (const char* list : {"arrows", "cubes", "spheres", "cylinders", "lines", "triangles", "texts", "models"}) {
       j.key(list);
       j.open('[');
-      fill(std::string(list));
+      if (filled.find(list) != std::string::npos) fill(std::string(list));
       j.close(']');
     }
   });
+}
+template <typename F>
+void world_entity(Json& j, double t, const std::string& id, const std::string& filled, F&& fill) {
+  entity(j, t, "world", false, id, filled, std::forward<F>(fill));
 }
 void sphere(Json& j, const Eigen::Vector3d& p, double d, const Rgba& c) {
   j.object([&] {
@@ -204,21 +224,107 @@ void sphere(Json& j, const Eigen::Vector3d& p, double d, const Rgba& c) {
     color(j, c);
   });
 }
-void line_strip(Json& j, const std::vector<Eigen::Vector3d>& points, double thickness, const Rgba& c) {
+void line_strip(Json& j, const std::vector<Eigen::Vector3d>& points, double thickness, const Rgba& c,
+                int places = kMicro) {
   j.object([&] {
-    j.key("type"), j.integer(0);
+    j.key("type"), j.integer(0);  // LINE_STRIP
     pose(j, Eigen::Vector3d::Zero());
     j.key("thickness"), j.num(thickness);
+    j.key("scale_invariant"), j.literal("false");
     j.key("points");
     j.open('[');
     for (const Eigen::Vector3d& p : points) j.object([&] {
-        j.key("x"), j.num(p.x(), kMicro);
-        j.key("y"), j.num(p.y(), kMicro);
-        j.key("z"), j.num(p.z(), kMicro);
+        j.key("x"), j.num(p.x(), places);
+        j.key("y"), j.num(p.y(), places);
+        j.key("z"), j.num(p.z(), places);
       });
     j.close(']');
     color(j, c);
+    j.key("colors"), j.open('['), j.close(']');
+    j.key("indices"), j.open('['), j.close(']');
   });
+}
+
+const char* media_type(const std::string& path) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  auto is = [&](const char* e) { return strcasecmp(ext.c_str(), e) == 0; };
+  if (is(".obj")) return "model/obj";
+  if (is(".stl")) return "model/stl";
+  if (is(".dae")) return "model/vnd.collada+xml";
+  if (is(".glb")) return "model/gltf-binary";
+  if (is(".gltf")) return "model/gltf+json";
+  return "";
+}
+
+/// A mesh file as base64, read once per process (a campaign records many trials of one robot).
+std::shared_ptr<const std::string> mesh_base64(const std::string& path) {
+  static std::mutex mutex;
+  static std::map<std::string, std::shared_ptr<const std::string>> cache;
+  const std::lock_guard<std::mutex> lock(mutex);
+  auto& slot = cache[path];
+  if (!slot) slot = std::make_shared<const std::string>(replay::base64(fields::read_file(path, "visual mesh")));
+  return slot;
+}
+
+/// The /robot message: every link's visuals as primitives locked to the link's /tf frame, meshes
+/// embedded (ModelPrimitive data) with the URDF's colour.
+std::string robot_scene(const RobotDescription& d) {
+  std::string text;
+  Json j(text);
+  j.object([&] {
+    j.key("deletions"), j.open('['), j.close(']');
+    j.key("entities");
+    j.open('[');
+    for (const LinkDescription& link : d.links) {
+      if (link.visuals.empty()) continue;
+      std::string filled;
+      for (const Shape& v : link.visuals) {
+        if (v.type == ShapeType::Box) filled += " cubes";
+        if (v.type == ShapeType::Sphere) filled += " spheres";
+        if (v.type == ShapeType::Cylinder) filled += " cylinders";
+        // A mesh type no viewer loads (assimp reads more) is left undrawn.
+        if (v.type == ShapeType::Mesh && *media_type(v.mesh_path) != '\0') filled += " models";
+      }
+      entity(j, 0.0, link.name, true, "robot/" + link.name, filled, [&](const std::string& list) {
+        for (const Shape& v : link.visuals) {
+          const Eigen::Vector3d p = v.X_LS.translation();
+          const Eigen::Quaterniond q(v.X_LS.rotation());
+          if (list == "cubes" && v.type == ShapeType::Box) j.object([&] {
+              pose(j, p, q);
+              xyz(j, "size", v.box_size);
+              color(j, rgba_of(v.rgba));
+            });
+          if (list == "spheres" && v.type == ShapeType::Sphere) j.object([&] {
+              pose(j, p, q);
+              size3(j, 2.0 * v.radius);
+              color(j, rgba_of(v.rgba));
+            });
+          if (list == "cylinders" && v.type == ShapeType::Cylinder) j.object([&] {
+              pose(j, p, q);
+              xyz(j, "size", Eigen::Vector3d(2.0 * v.radius, 2.0 * v.radius, v.length));
+              j.key("bottom_scale"), j.num(1.0);
+              j.key("top_scale"), j.num(1.0);
+              color(j, rgba_of(v.rgba));
+            });
+          if (list == "models" && v.type == ShapeType::Mesh && *media_type(v.mesh_path) != '\0') j.object([&] {
+              pose(j, p, q);
+              xyz(j, "scale", v.mesh_scale);
+              color(j, rgba_of(v.rgba));
+              j.key("override_color"), j.literal("true");
+              j.key("url"), j.str("");
+              j.key("media_type"), j.str(media_type(v.mesh_path));
+              j.key("data");
+              j.sep();
+              j.s += '"';
+              j.s += *mesh_base64(v.mesh_path);
+              j.s += '"';
+            });
+        }
+      });
+    }
+    j.close(']');
+  });
+  return text;
 }
 
 }  // namespace
@@ -255,14 +361,14 @@ ReplayRecorder::ReplayRecorder(const std::string& path, const RobotModel& model,
     : model_(model),
       description_(description),
       ball_radius_(config.world.ball.radius),
-      cup_link_(description.link_index(config.world.cup_link)),
       writer_(path,
               replay::Header{replay::kFormatVersion, catchsim_version(), build_fingerprint(), trial_config_json(config),
                              throw_json(ball_throw), recorded != nullptr ? recorded_flight_json(*recorded) : "",
                              config.planner, config.seed, config.index},
-              description.urdf, model.text) {
+              description.urdf, model.text, channel_schemas()) {
   if (description.urdf.empty() || model.text.empty())
     throw InputError(path + ": cannot record: the robot was not loaded from files (no URDF or model text)");
+  writer_.json(replay::Topic::Robot, 0.0, robot_scene(description));
 }
 
 void ReplayRecorder::observation(const MocapObservation& obs) {
@@ -273,7 +379,7 @@ void ReplayRecorder::observation(const MocapObservation& obs) {
     vec(j, "p", obs.p_W.data(), 3, kExact);
   });
   writer_.json(replay::Topic::Observation, obs.t_measured, j.s);
-  new_observations_.push_back(obs.p_W);
+  observations_.push_back(obs.p_W);
 }
 
 void ReplayRecorder::estimate(double t, const BallEstimator& est, const BallParabola* fit) {
@@ -287,18 +393,16 @@ void ReplayRecorder::estimate(double t, const BallEstimator& est, const BallPara
     j.key("var_p"), j.num(s.var_p);
     j.key("var_v"), j.num(s.var_v);
     j.key("k_drag"), j.num(est.drag_estimate(), kNano);
-    j.key("fit");
     if (fit != nullptr) {
       prediction_ = *fit;
       prediction_t_ = t;
       have_prediction_ = true;
+      j.key("fit");
       j.object([&] {
         vec3(j, "a0", prediction_.a0);
         vec3(j, "a1", prediction_.a1);
         vec3(j, "a2", prediction_.a2);
       });
-    } else {
-      j.literal("null");
     }
   });
   writer_.json(replay::Topic::Estimate, t, j.s);
@@ -312,11 +416,9 @@ void ReplayRecorder::plan(double t, const PlanResult& p, bool accepted, double t
     j.key("status"), j.str(to_string(p.status));
     if (success) {
       vec(j, "q_f", p.q_f.data(), kDof, kExact);
-    } else {
-      j.key("q_f"), j.literal("null");
+      j.key("t_f"), j.num(p.t_f);
+      j.key("cost"), j.num(p.cost);
     }
-    j.key("t_f"), success ? j.num(p.t_f) : j.literal("null");
-    j.key("cost"), success ? j.num(p.cost) : j.literal("null");
     j.key("compute_ms"), j.num(p.stats.compute_ms);
     j.key("grid_samples"), j.integer(p.stats.grid_samples);
     j.key("evaluated_samples"), j.integer(p.stats.evaluated_samples);
@@ -336,6 +438,22 @@ void ReplayRecorder::plan(double t, const PlanResult& p, bool accepted, double t
 void ReplayRecorder::step(long step, const StepRecord& s, const World& world) {
   if (step % kStateEvery != 0) return;
   writer_.state(state_of(s));
+  Json j(text_);
+  j.object([&] {
+    j.key("t"), j.num(s.t);
+    j.key("joints");
+    j.open('[');
+    for (int k = 0; k < kDof; ++k) j.object([&] {
+        j.key("name"), j.str(model_.joints[static_cast<std::size_t>(k)].name);
+        j.key("q"), j.num(s.q[k], kMicro);
+        j.key("qd"), j.num(s.qd[k], kMicro);
+        j.key("q_ref"), j.num(s.q_ref[k], kMicro);
+        j.key("qd_ref"), j.num(s.qd_ref[k], kMicro);
+        j.key("error"), j.num(s.q[k] - s.q_ref[k], kMicro);
+      });
+    j.close(']');
+  });
+  writer_.json(replay::Topic::Joints, s.t, j.s);
   if (step % kPlotEvery != 0) return;
   Json ball(text_);
   ball.object([&] {
@@ -344,81 +462,70 @@ void ReplayRecorder::step(long step, const StepRecord& s, const World& world) {
     vec3(ball, "v", s.ball_v);
   });
   writer_.json(replay::Topic::Ball, s.t, ball.s);
-  Json j(text_);
-  j.object([&] {
-    j.key("t"), j.num(s.t);
-    joints(j, "q", s.q);
-    joints(j, "qd", s.qd);
-    joints(j, "q_ref", s.q_ref);
-    joints(j, "qd_ref", s.qd_ref);
-    joints(j, "cmd", s.cmd);
-  });
-  writer_.json(replay::Topic::Joints, s.t, j.s);
   if (step % kSceneEvery == 0) scene(s, world);
 }
 
 void ReplayRecorder::scene(const StepRecord& s, const World& world) {
-  // 3D: every link's frame, and a scene of the ball, the robot as a stick figure through its link
-  // origins, the cup, the observed samples, the predicted flight and the planned catch point.
-  std::vector<Eigen::Vector3d> origins;
-  Eigen::Isometry3d cup = Eigen::Isometry3d::Identity();
+  // /tf: each link in its parent link (the URDF's tree), its root under "world".
   Json tf(text_);
   tf.object([&] {
     tf.key("transforms");
     tf.open('[');
-    for (std::size_t i = 0; i < description_.links.size(); ++i) {
-      const Eigen::Isometry3d T = world.link_frame(static_cast<int>(i));
+    auto transform = [&](const std::string& parent, const std::string& child, const Eigen::Isometry3d& T) {
       tf.object([&] {
         stamp(tf, s.t);
-        tf.key("parent_frame_id"), tf.str("world");
-        tf.key("child_frame_id"), tf.str(description_.links[i].name);
+        tf.key("parent_frame_id"), tf.str(parent);
+        tf.key("child_frame_id"), tf.str(child);
         xyz(tf, "translation", T.translation());
         quat(tf, "rotation", Eigen::Quaterniond(T.rotation()));
       });
-      origins.push_back(T.translation());
-      if (static_cast<int>(i) == cup_link_) cup = T;
+    };
+    std::vector<Eigen::Isometry3d>& frames = frames_;
+    frames.resize(description_.links.size());
+    for (std::size_t i = 0; i < description_.links.size(); ++i) {
+      frames[i] = world.link_frame(static_cast<int>(i));
+      const LinkDescription& link = description_.links[i];
+      if (link.parent_joint < 0) {
+        if (link.name != kWorldFrame) transform(kWorldFrame, link.name, frames[i]);
+        continue;
+      }
+      const auto parent = static_cast<std::size_t>(description_.joints[static_cast<std::size_t>(link.parent_joint)].parent_link);
+      transform(description_.links[parent].name, link.name, frames[parent].inverse() * frames[i]);
     }
     tf.close(']');
   });
   writer_.json(replay::Topic::FrameTransforms, s.t, tf.s);
 
+  // /scene: every entity in every message, so that the last message before a seek shows it all.
   Json sc(text_);
   sc.object([&] {
     sc.key("deletions"), sc.open('['), sc.close(']');
     sc.key("entities");
     sc.open('[');
-    entity(sc, s.t, "ball", "spheres", [&](const std::string&) {
+    world_entity(sc, s.t, "ball", "spheres", [&](const std::string&) {
       sphere(sc, s.ball_p, 2.0 * ball_radius_, {0.8, 0.9, 0.1, 1.0});
     });
-    entity(sc, s.t, "robot", "lines cylinders", [&](const std::string& list) {
-      if (list == "lines") {
-        line_strip(sc, origins, 0.03, {0.3, 0.4, 0.9, 1.0});
-        return;
-      }
-      sc.object([&] {
-        pose(sc, cup * Eigen::Vector3d(0, 0, 0.05), Eigen::Quaterniond(cup.rotation()));
-        size3(sc, 0.1);
-        sc.key("bottom_scale"), sc.num(1.0);
-        sc.key("top_scale"), sc.num(1.0);
-        color(sc, {0.9, 0.5, 0.2, 0.6});
-      });
-    });
-    // The samples since the last scene, as one entity that stays (lifetime 0) so the trail builds up.
-    if (!new_observations_.empty()) {
-      entity(sc, s.t, "observations/" + std::to_string(observation_batches_++), "spheres", [&](const std::string&) {
-        for (const Eigen::Vector3d& p : new_observations_) sphere(sc, p, 0.015, {0.9, 0.2, 0.2, 0.8});
+    // The observations so far as a trail, and the ones since the last scene as dots.
+    if (!observations_.empty()) {
+      world_entity(sc, s.t, "observations", "lines spheres", [&](const std::string& list) {
+        if (list == "lines") {
+          line_strip(sc, observations_, 0.006, {0.9, 0.2, 0.2, 0.8}, kTenthMm);
+          return;
+        }
+        for (std::size_t k = new_observations_from_; k < observations_.size(); ++k)
+          sphere(sc, observations_[k], 0.015, {0.9, 0.2, 0.2, 0.9});
       });
     }
-    new_observations_.clear();
+    new_observations_from_ = observations_.size();
     if (have_prediction_) {
       std::vector<Eigen::Vector3d> path;
       for (int k = 0; k <= 20; ++k) path.push_back(prediction_.position(s.t - prediction_t_ + 0.05 * k));
-      entity(sc, s.t, "prediction", "lines",
-             [&](const std::string&) { line_strip(sc, path, 0.01, {0.2, 0.8, 0.3, 1.0}); });
+      world_entity(sc, s.t, "prediction", "lines",
+                   [&](const std::string&) { line_strip(sc, path, 0.01, {0.2, 0.8, 0.3, 1.0}); });
     }
     if (have_catch_point_)
-      entity(sc, s.t, "catch_point", "spheres",
-             [&](const std::string&) { sphere(sc, catch_point_, 0.04, {1.0, 0.1, 0.6, 0.7}); });
+      world_entity(sc, s.t, "catch_point", "spheres",
+                   [&](const std::string&) { sphere(sc, catch_point_, 0.04, {1.0, 0.1, 0.6, 0.7}); });
     sc.close(']');
   });
   writer_.json(replay::Topic::SceneUpdate, s.t, sc.s);

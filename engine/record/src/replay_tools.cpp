@@ -28,6 +28,12 @@ std::string full(double v) {
   return buf;
 }
 
+std::string old_format_note(const replay::Replay& r) {
+  return "  format version " + std::to_string(r.header.format_version) + " (this catchsim writes " +
+         std::to_string(replay::kFormatVersion) + "): it re-simulates, but Foxglove and Lichtblick drop its channels; " +
+         "`catchsim replay FILE --planner " + r.header.planner + " --record NEW` writes the trial in the current format\n";
+}
+
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
 /// The first difference between two state streams, bitwise or within a tolerance.
@@ -96,6 +102,7 @@ void print_verify_report(const replay::Replay& r, const VerifyReport& rep, std::
   out << "replay " << r.path << ": " << r.header.planner << ", seed " << r.header.seed << ", index " << r.header.index
       << "\n";
   if (!r.complete) out << "  salvaged: " << r.salvage_note << "\n";
+  if (r.header.format_version < replay::kFormatVersion) out << old_format_note(r);
   out << "  comparison: "
       << (rep.bitwise ? "bit for bit (the build fingerprint matches)"
                       : "within " + full(rep.tolerance) + " (the recording's build differs: " + r.header.fingerprint + ")")
@@ -124,6 +131,7 @@ void print_replay_info(const replay::Replay& r, std::ostream& out) {
   const Throw t = throw_from_json(r.header.throw_json, r.path + ": catchsim.header throw");
   out << "replay " << r.path << (r.complete ? "" : " (salvaged: " + r.salvage_note + ")") << "\n";
   out << "  recorded by catchsim " << r.header.catchsim_version << "; " << r.header.fingerprint << "\n";
+  if (r.header.format_version < replay::kFormatVersion) out << old_format_note(r);
   out << "  planner " << r.header.planner << ", seed " << r.header.seed << ", index " << r.header.index
       << ", estimator " << to_string(config.estimator.model) << ", noise " << format_value(config.mocap.noise_sigma)
       << " m, drag " << (config.world.ball.drag ? "on" : "off") << ", plan latency "

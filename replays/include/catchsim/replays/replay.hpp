@@ -8,9 +8,17 @@
 ///   recorded inputs a replay re-simulates from.
 /// - /catchsim/state: the exact simulation state every 10 ms as kStateDoubles little-endian
 ///   doubles (JSON cannot carry NaN or every bit); the layout is in the channel's metadata.
-/// - JSON channels: /catchsim/ball, /catchsim/observation, /catchsim/estimate, /catchsim/plan,
-///   /catchsim/joints, /catchsim/outcome; and Foxglove's /tf (foxglove.FrameTransforms) and
-///   /scene (foxglove.SceneUpdate), so a trial plays in 3D in Foxglove or Lichtblick.
+/// - JSON channels, each with its JSON schema: /catchsim/ball, /catchsim/observation,
+///   /catchsim/estimate, /catchsim/plan, /catchsim/joints (every joint by name, every 10 ms, to
+///   plot), /catchsim/outcome; and Foxglove's /tf (foxglove.FrameTransforms: the robot's link
+///   tree under "world"), /scene (foxglove.SceneUpdate: ball, observation trail, prediction, catch
+///   point; each message whole, so a seek shows everything) and /robot (foxglove.SceneUpdate, one
+///   message: the links' visuals, meshes embedded, locked to their /tf frames), with Foxglove's
+///   published schemas, so a trial plays in 3D in Foxglove or Lichtblick.
+///
+/// Format versions: 2 (this one); 1 had stub schemas for /tf and /scene, a flat /tf, no /robot and
+/// /catchsim/joints as arrays at 50 Hz. Version 1 files are still read and verified (their state
+/// channel and header are the same); only their viewing differs.
 ///
 /// This layer knows the format, not the physics: payloads arrive serialised.
 
@@ -24,7 +32,9 @@
 
 namespace catchsim::replay {
 
-inline constexpr int kFormatVersion = 1;
+inline constexpr int kFormatVersion = 2;
+/// The oldest version this reader reads.
+inline constexpr int kOldestFormatVersion = 1;
 inline constexpr const char* kProfile = "catchsim";
 inline constexpr const char* kHeaderName = "catchsim.header";
 
@@ -35,9 +45,14 @@ using State = std::array<double, kStateDoubles>;
 /// "t", "ball_p[0]", ..., "cmd[7]": the field at position i of a State.
 std::string state_field(int i);
 
-/// JSON channels, in the order they are registered.
-enum class Topic { Ball, Observation, Estimate, Plan, Joints, Outcome, FrameTransforms, SceneUpdate };
+/// JSON channels, in the order they are registered: catchsim's own (kOwnTopics), then Foxglove's.
+enum class Topic { Ball, Observation, Estimate, Plan, Joints, Outcome, FrameTransforms, SceneUpdate, Robot };
+inline constexpr std::size_t kJsonTopics = 9;
+inline constexpr std::size_t kOwnTopics = 6;
 const char* topic_name(Topic topic);
+/// The JSON schema of each of catchsim's own channels (Ball to Outcome), from the layer that
+/// knows their messages; Foxglove's channels get Foxglove's published schemas.
+using ChannelSchemas = std::array<std::string, kOwnTopics>;
 
 struct Header {
   int format_version = kFormatVersion;
@@ -54,8 +69,9 @@ struct Header {
 
 class Writer {
  public:
-  /// Creates the file and writes the header and the two robot attachments.
-  Writer(const std::string& path, const Header& header, const std::string& urdf, const std::string& robot_json);
+  /// Creates the file and writes the header, the two robot attachments and the channels.
+  Writer(const std::string& path, const Header& header, const std::string& urdf, const std::string& robot_json,
+         const ChannelSchemas& schemas);
   void state(const State& s);
   void json(Topic topic, double t, const std::string& payload);
   /// Writes the summary; InputError naming the file on a failed write.
@@ -65,7 +81,7 @@ class Writer {
  private:
   mcap::Writer mcap_;
   std::uint16_t state_channel_ = 0;
-  std::array<std::uint16_t, 8> json_channels_{};
+  std::array<std::uint16_t, kJsonTopics> json_channels_{};
 };
 
 struct Replay {
@@ -74,7 +90,7 @@ struct Replay {
   std::string urdf, robot_json;
   std::vector<State> states;
   /// Each JSON channel's messages in order: (time s, payload).
-  std::array<std::vector<std::pair<double, std::string>>, 8> messages;
+  std::array<std::vector<std::pair<double, std::string>>, kJsonTopics> messages;
   bool complete = true;
   std::string salvage_note;
   mcap::File file;

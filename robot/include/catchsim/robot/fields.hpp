@@ -142,6 +142,10 @@ std::string write_json(const FieldList& fields, int indent = -1);
 /// Reads a JSON object (text) into the fields. A malformed document, an unknown key, a wrong type,
 /// a missing required field or a value outside its range is an InputError "where: path: what".
 void read_json(const std::string& text, const std::string& where, const FieldList& fields, Mode mode = Mode::Strict);
+/// The JSON Schema of what read_json accepts in Mode::Strict: each field's type, its range, array
+/// sizes, allowed strings, required keys, and no others. Walks the fields as a writer does; a
+/// sequence's element schema comes from element 0, so pass a struct its lists may grow in.
+std::string json_schema(const FieldList& fields, const std::string& title, const std::string& description = "");
 /// Checks every value against its field's range, bounds and choices: InputError
 /// "what: path: must be finite and > 0, got -1".
 void validate(const FieldList& fields, const std::string& what);

@@ -15,6 +15,10 @@ struct ReplayBenchReport {
   double plain_s = 0.0, recorded_s = 0.0, verify_s = 0.0;  ///< wall seconds summed over the trials
   double simulated_s = 0.0;                                ///< simulated seconds summed
   double bytes = 0.0, max_bytes = 0.0;
+  /// What every file holds whatever its length (header, robot attachments, schemas, /robot's
+  /// meshes, summary): the size of a recording of no time.
+  double fixed_bytes = 0.0;
+  /// The most any trial wrote per simulated second beyond the fixed part.
   double max_bytes_per_simulated_s = 0.0;
   int mismatches = 0;
 };

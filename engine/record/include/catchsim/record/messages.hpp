@@ -1,8 +1,9 @@
 #pragma once
 /// The replay file's JSON messages, each with its field list: what the recorder writes on
-/// /catchsim/observation, /catchsim/estimate, /catchsim/plan and /catchsim/outcome (a TrialSummary), and how every
-/// reader of a replay (verification, --info, thumbnails, plots) reads it back, strictly. A JSON null
-/// stands for an absent optional field (a plan without a solution has no q_f).
+/// catchsim's own channels (/catchsim/outcome holds a TrialSummary), how every reader of a replay
+/// (verification, --info, thumbnails, plots) reads it back, strictly, and the JSON schema the
+/// file carries for viewers (fields::json_schema of the same list). An absent optional field is
+/// left out (a plan without a solution has no q_f); version 1 files wrote it as JSON null.
 
 #include "catchsim/planners/ball.hpp"
 #include "catchsim/replays/replay.hpp"
@@ -13,6 +14,32 @@
 #include <vector>
 
 namespace catchsim {
+
+/// /catchsim/ball: the simulated ball, every 20 ms.
+struct BallMessage {
+  double t = 0.0;                               ///< s
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();  ///< position in the world, m
+  Eigen::Vector3d v = Eigen::Vector3d::Zero();  ///< velocity, m/s
+  void fields(fields::Archive& a);
+};
+
+/// One joint of /catchsim/joints: positions in rad (m for the base's prismatic joints).
+struct JointSample {
+  std::string name;  ///< the robot model's joint name
+  double q = 0.0, qd = 0.0;          ///< measured position and velocity (per s)
+  double q_ref = 0.0, qd_ref = 0.0;  ///< the trajectory's reference
+  double error = 0.0;                ///< q - q_ref
+  void fields(fields::Archive& a);
+};
+
+/// /catchsim/joints: every joint by name, every 10 ms, to 1e-6; for plots
+/// (`/catchsim/joints.joints[:]{name=="elbow"}.error`). The exact values, and the motors' velocity
+/// commands, are in /catchsim/state.
+struct JointsMessage {
+  double t = 0.0;  ///< s
+  std::vector<JointSample> joints;
+  void fields(fields::Archive& a);
+};
 
 struct ObservationMessage {
   double t_measured = 0.0, t_available = 0.0;  ///< s
@@ -53,6 +80,9 @@ std::vector<std::pair<double, Message>> read_messages(const replay::Replay& r, r
   }
   return out;
 }
+
+/// The JSON schemas of catchsim's own channels, made once from the field lists above.
+const replay::ChannelSchemas& channel_schemas();
 
 /// The recorded outcome (/catchsim/outcome), or nothing when the file (cut short) holds none.
 std::optional<TrialSummary> recorded_outcome(const replay::Replay& r);

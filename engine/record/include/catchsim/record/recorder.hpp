@@ -23,10 +23,10 @@ replay::State state_of(const StepRecord& s);
 /// finish() has run (run_trial calls it); a crash before that leaves a salvageable file.
 class ReplayRecorder : public TrialObserver {
  public:
-  /// The exact state every this many physics steps (100 Hz at 1 kHz, the mocap rate); the JSON
-  /// plot channels (/catchsim/ball, /catchsim/joints) every kPlotEvery (50 Hz); the 3D channels
-  /// (/tf, /scene) every kSceneEvery (25 Hz, smooth enough to watch). Fewer, larger messages keep
-  /// recording within 10 % of a trial's cost.
+  /// The exact state and /catchsim/joints every this many physics steps (100 Hz at 1 kHz, the
+  /// mocap rate); /catchsim/ball every kPlotEvery (50 Hz); the 3D channels (/tf, /scene) every
+  /// kSceneEvery (25 Hz, smooth enough to watch). Fewer, larger messages keep recording within
+  /// 10 % of a trial's cost.
   static constexpr long kStateEvery = 10;
   static constexpr long kPlotEvery = 20;
   static constexpr long kSceneEvery = 40;
@@ -45,17 +45,19 @@ class ReplayRecorder : public TrialObserver {
   std::uint64_t bytes_written() const { return writer_.bytes_written(); }
 
  private:
+  /// The frame /scene is drawn in and the root of /tf.
+  static constexpr const char* kWorldFrame = "world";
   /// The 3D channels (/tf and /scene) of one step.
   void scene(const StepRecord& s, const World& world);
 
   const RobotModel& model_;
   const RobotDescription& description_;
   double ball_radius_;
-  int cup_link_;  ///< the description's index of config.world.cup_link
   replay::Writer writer_;
-  std::vector<Eigen::Vector3d> new_observations_;
+  std::vector<Eigen::Vector3d> observations_;
+  std::size_t new_observations_from_ = 0;  ///< the first observation since the last scene
+  std::vector<Eigen::Isometry3d> frames_;   ///< every link's world frame, reused scene after scene
   std::string text_;  ///< the JSON of the message being written, its capacity kept
-  int observation_batches_ = 0;
   bool have_prediction_ = false;
   BallParabola prediction_;
   double prediction_t_ = 0.0;

@@ -3,7 +3,7 @@ CATCHSIM_PACKAGES=(
   cmake g++ make pkg-config
   libeigen3-dev libnlopt-dev nlohmann-json3-dev libcli11-dev
   libbullet-dev libassimp-dev liburdfdom-dev libconsole-bridge-dev libzstd-dev
-  libpng-dev libegl-dev libgl-dev libgl1-mesa-dri
+  libpng-dev libegl-dev libgl-dev libgl1-mesa-dri libcairo2-dev fonts-dejavu-core
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 

@@ -130,7 +130,7 @@ expect 0 "catchsim: thumbnail .*t.png" -- "$bin" run --thumbnail "$tmp/t.png"
 expect 0 "^PNG$" -- sh -c "head -c 4 '$tmp/t.png' | tail -c 3"
 expect 0 "thumbnail .*at.png \(EGL" -- "$bin" thumbnail "$tmp/r.mcap" --at 0.4 --out "$tmp/at.png"
 expect 2 "rendering is unavailable: .*surfaceless" -- env __EGL_VENDOR_LIBRARY_DIRS=/nonexistent "$bin" thumbnail "$tmp/r.mcap" --out "$tmp/x.png"
-expect 2 "--at: expected 'catch' or a time" -- "$bin" thumbnail "$tmp/r.mcap" --at later
+expect 2 "--at: expected 'outcome', 'catch' or a time" -- "$bin" thumbnail "$tmp/r.mcap" --at later
 
 # One grammar: every knob of run is a knob of campaign, and the manifest records it.
 expect 0 "campaign summary: 3 throws" -- "$bin" campaign --throws 3 --planner ds --latency 0.02 --dropout 0.1 --out "$tmp/lat"

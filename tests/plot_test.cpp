@@ -1,496 +1,455 @@
-// The raster plot library: the built-in font, lines, line/scatter plots, bar charts, histograms,
-// degenerate inputs and determinism. PLOT_SAMPLES (disabled) writes one of each to
-// /tmp/plot_samples for looking at: --gtest_also_run_disabled_tests --gtest_filter=*PlotSamples*
+// The figure library: the display list and its three back ends (SVG with real <text>, PNG and PDF
+// from cairo, all carrying the same drawing digest), the charts on it, degenerate inputs, and
+// determinism. FIGURE_SAMPLES (disabled) writes one of each chart to /tmp/figure_samples for
+// looking at: --gtest_also_run_disabled_tests --gtest_filter=*FigureSamples*
 
-#include "catchsim/viz/plot.hpp"
+#include "catchsim/viz/figure.hpp"
+#include "catchsim/viz/report.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <map>
-#include <optional>
 #include <set>
-#include <tuple>
+
+#include "test_support.hpp"
 
 namespace catchsim {
 namespace {
 
-const Rgb kWhite{255, 255, 255}, kBlack{0, 0, 0};
+const double kNan = std::nan(""), kInf = std::numeric_limits<double>::infinity();
 
-/// Every character the font has its own glyph for: printable ASCII and three UTF-8 extras.
-std::vector<std::string> supported_characters() {
-  std::vector<std::string> chars;
-  for (char c = 33; c < 127; ++c) chars.emplace_back(1, c);
-  for (const char* extra : {"\xC2\xB0", "\xC2\xB1", "\xC2\xB5"}) chars.emplace_back(extra);
-  return chars;
-}
-
-int count_not(const Image& img, Rgb background) {
-  int n = 0;
-  for (int y = 0; y < img.height; ++y)
-    for (int x = 0; x < img.width; ++x) n += img.at(x, y) == background ? 0 : 1;
-  return n;
-}
-
-bool dark(Rgb c) { return c.r < 128 && c.g < 128 && c.b < 128; }
-
-/// Bounding box of the pixels that differ from white: {x0, y0, x1, y1} inclusive, or all -1.
-std::array<int, 4> ink_box(const Image& img) {
-  std::array<int, 4> b{-1, -1, -1, -1};
-  for (int y = 0; y < img.height; ++y)
-    for (int x = 0; x < img.width; ++x) {
-      if (img.at(x, y) == kWhite) continue;
-      if (b[0] < 0) b = {x, y, x, y};
-      b = {std::min(b[0], x), std::min(b[1], y), std::max(b[2], x), std::max(b[3], y)};
-    }
-  return b;
-}
-
-TEST(PlotFont, EverySupportedCharacterDrawsAndGlyphsDiffer) {
-  std::map<std::vector<std::uint8_t>, std::string> seen;
-  for (const std::string& ch : supported_characters()) {
-    Image img(16, 16);
-    draw_text(img, 2, 2, ch, kBlack, 1);
-    EXPECT_GT(count_not(img, kWhite), 0) << "'" << ch << "' draws nothing";
-    EXPECT_GT(text_width(ch), 0) << ch;
-    EXPECT_LE(text_width(ch), 5) << ch;
-    const auto [it, inserted] = seen.emplace(img.rgb, ch);
-    EXPECT_TRUE(inserted) << "'" << ch << "' looks the same as '" << it->second << "'";
-  }
-  // A space draws nothing but takes room; a character the font lacks draws a box, not nothing.
-  Image space(16, 16);
-  draw_text(space, 2, 2, " ", kBlack);
-  EXPECT_EQ(count_not(space, kWhite), 0);
-  EXPECT_GT(text_width(" "), 0);
-  EXPECT_GT(text_width("a b"), text_width("ab"));
-  Image unknown(16, 16);
-  draw_text(unknown, 2, 2, "\xE2\x82\xAC", kBlack);  // the euro sign
-  EXPECT_GT(count_not(unknown, kWhite), 0);
-}
-
-TEST(PlotFont, ScaleAlignmentAndRotation) {
-  const std::string text = "Time [s]";
-  EXPECT_EQ(text_width(text, 3), 3 * text_width(text, 1));
-  EXPECT_EQ(text_height(text, 2), 18);
-  EXPECT_EQ(text_height("a\nb", 1), 20);
-  EXPECT_EQ(text_width("abc\nx"), text_width("abc"));
-
-  // Left, centred and right alignment put the same ink at different places.
-  const int w = text_width(text, 2);
-  for (int align : {-1, 0, 1}) {
-    Image img(200, 40);
-    draw_text(img, 100, 10, text, kBlack, 2, align);
-    const auto box = ink_box(img);
-    const int expected_left = align < 0 ? 100 : align == 0 ? 100 - w / 2 : 100 - w;
-    EXPECT_EQ(box[0], expected_left) << align;
-    EXPECT_EQ(box[2] - box[0] + 1, w) << align;
-    EXPECT_EQ(box[1], 10) << align;
-  }
-  // Vertical text is tall and narrow, reads upwards from y, and is the horizontal text turned.
-  Image h(100, 20), v(20, 100);
-  draw_text(h, 0, 0, text, kBlack);
-  draw_text(v, 0, 99, text, kBlack, 1, -1, true);
-  const auto hb = ink_box(h), vb = ink_box(v);
-  EXPECT_EQ(vb[3] - vb[1], hb[2] - hb[0]);
-  EXPECT_EQ(vb[2] - vb[0], hb[3] - hb[1]);
-  EXPECT_EQ(vb[3], 99);
-  for (int y = 0; y < h.height; ++y)
-    for (int x = 0; x < h.width; ++x) EXPECT_EQ(h.at(x, y) == kBlack, v.at(y, 99 - x) == kBlack) << x << "," << y;
-
-  // Drawing off the image edges is clipped, never out of bounds.
-  Image small(8, 8);
-  draw_text(small, -20, -3, "clipped text", kBlack, 4);
-  draw_text(small, 5, 5, "clipped text", kBlack, 4, 1, true);
-  draw_text(small, 1 << 30, -(1 << 30), "far away", kBlack, 64);
-  SUCCEED();
-}
-
-TEST(PlotLine, DrawsAntiAliasedAndClipsSafely) {
-  Image img(50, 50);
-  draw_line(img, 5.5, 25.5, 44.5, 25.5, kBlack, 1.0);
-  EXPECT_EQ(img.at(25, 25), kBlack);
-  EXPECT_EQ(img.at(25, 23), kWhite);
-  draw_line(img, 5, 5, 45, 45, {200, 0, 0}, 3.0);
-  EXPECT_FALSE(img.at(25, 25) == kWhite);
-
-  const double inf = std::numeric_limits<double>::infinity(), nan = std::nan("");
-  Image clip(40, 30);
-  draw_line(clip, -1e300, 15.5, 1e300, 15.5, kBlack, 2.0);  // across the whole image
-  EXPECT_FALSE(clip.at(0, 15) == kWhite);
-  EXPECT_FALSE(clip.at(39, 15) == kWhite);
-  const std::vector<std::uint8_t> before = clip.rgb;
-  draw_line(clip, nan, 1, 5, 5, kBlack);
-  draw_line(clip, 0, 0, inf, 5, kBlack);
-  draw_line(clip, 1e9, 1e9, 2e9, 2e9, kBlack, 5);
-  draw_line(clip, -1e308, -1e308, 1e308, 1e308, kBlack);
-  draw_line(clip, 5, 5, 10, 10, kBlack, nan);
-  EXPECT_EQ(clip.rgb, before);
-}
-
-/// The plot frame: the two columns and two rows with the longest runs of the frame color.
-struct Frame {
-  int left, right, top, bottom;
-};
-Frame find_frame(const Image& img) {
-  const Rgb frame{90, 90, 90};
-  std::vector<int> cols(static_cast<std::size_t>(img.width)), rows(static_cast<std::size_t>(img.height));
-  for (int y = 0; y < img.height; ++y)
-    for (int x = 0; x < img.width; ++x)
-      if (img.at(x, y) == frame) {
-        ++cols[static_cast<std::size_t>(x)];
-        ++rows[static_cast<std::size_t>(y)];
-      }
-  auto two_largest = [](const std::vector<int>& v) {
-    std::vector<int> idx(v.size());
-    for (std::size_t i = 0; i < v.size(); ++i) idx[i] = static_cast<int>(i);
-    std::stable_sort(idx.begin(), idx.end(), [&](int a, int b) { return v[static_cast<std::size_t>(a)] > v[static_cast<std::size_t>(b)]; });
-    return std::pair{std::min(idx[0], idx[1]), std::max(idx[0], idx[1])};
+/// A strict check that `xml` is one well-formed XML element: every tag closed in order, attribute
+/// values quoted, no attribute twice in a tag, only the predefined entities and character references,
+/// no '<' or '&' loose in text. Returns "" or what is wrong and where.
+std::string xml_error(const std::string& xml) {
+  std::vector<std::string> open;
+  std::size_t i = 0, roots = 0;
+  auto name_char = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == ':' || c == '.'; };
+  auto entity_ok = [&](std::size_t at) {
+    const std::size_t end = xml.find(';', at);
+    if (end == std::string::npos || end - at > 10) return false;
+    const std::string e = xml.substr(at + 1, end - at - 1);
+    if (e == "lt" || e == "gt" || e == "amp" || e == "quot" || e == "apos") return true;
+    return e.size() > 1 && e[0] == '#' && std::all_of(e.begin() + 1, e.end(), ::isdigit);
   };
-  const auto [l, r] = two_largest(cols);
-  const auto [t, b] = two_largest(rows);
-  return {l, r, t, b};
-}
-
-TEST(PlotAxes, LineOfYEqualsXRunsAlongTheDiagonal) {
-  Axes axes;
-  axes.title = "y = x";
-  axes.x_label = "x";
-  axes.y_label = "y";
-  axes.legend = false;
-  Series s{"y=x", {}, {}, kBlack};
-  for (int i = 0; i <= 100; ++i) {
-    s.x.push_back(i / 100.0);
-    s.y.push_back(i / 100.0);
-  }
-  axes.series = {s};
-  axes.x_range = std::pair{0.0, 1.0};
-  axes.y_range = std::pair{0.0, 1.0};
-  const Image img = plot(axes, 400, 300);
-  ASSERT_EQ(img.width, 400);
-  ASSERT_EQ(img.height, 300);
-  const Frame f = find_frame(img);
-  ASSERT_GT(f.right - f.left, 200);
-  ASSERT_GT(f.bottom - f.top, 150);
-  // Every interior column has a dark pixel within 3 px of the diagonal.
-  for (int x = f.left + 3; x <= f.right - 3; ++x) {
-    const double t = (x + 0.5 - f.left) / (f.right - f.left);
-    const int expected_y = static_cast<int>(std::lround(f.bottom - t * (f.bottom - f.top)));
-    bool found = false;
-    for (int y = expected_y - 3; y <= expected_y + 3; ++y) found = found || dark(img.at(x, y));
-    EXPECT_TRUE(found) << "no line near (" << x << ", " << expected_y << ")";
-  }
-  // Nothing dark in the far corners (top-left and bottom-right quarter-squares) of the plot area.
-  const int qw = (f.right - f.left) / 4, qh = (f.bottom - f.top) / 4;
-  for (int y = f.top + 2; y < f.top + qh; ++y)
-    for (int x = f.left + 2; x < f.left + qw; ++x) EXPECT_FALSE(dark(img.at(x, y))) << x << "," << y;
-  for (int y = f.bottom - qh; y < f.bottom - 1; ++y)
-    for (int x = f.right - qw; x < f.right - 1; ++x) EXPECT_FALSE(dark(img.at(x, y))) << x << "," << y;
-  // The labels and ticks are outside the frame: something is drawn left of it and below it.
-  int left_ink = 0, below_ink = 0;
-  for (int y = 0; y < img.height; ++y)
-    for (int x = 0; x < f.left - 5; ++x) left_ink += img.at(x, y) == kWhite ? 0 : 1;
-  for (int y = f.bottom + 5; y < img.height; ++y)
-    for (int x = 0; x < img.width; ++x) below_ink += img.at(x, y) == kWhite ? 0 : 1;
-  EXPECT_GT(left_ink, 50);
-  EXPECT_GT(below_ink, 50);
-}
-
-TEST(PlotAxes, ScatterAndDashedSeriesDrawInTheirColors) {
-  const Rgb red{220, 0, 0}, blue{0, 0, 220};
-  Axes axes;
-  axes.series = {Series{"points", {0, 1, 2, 3}, {3, 1, 2, 0}, red, Series::Style::Points},
-                 Series{"dashed", {0, 3}, {0, 3}, blue, Series::Style::DashedLine, 2.0}};
-  const Image img = plot(axes, 320, 240);
-  int reds = 0, blues = 0;
-  for (int y = 0; y < img.height; ++y)
-    for (int x = 0; x < img.width; ++x) {
-      reds += img.at(x, y) == red ? 1 : 0;
-      blues += img.at(x, y) == blue ? 1 : 0;
-    }
-  EXPECT_GT(reds, 4 * 5);  // four discs (and a legend marker)
-  EXPECT_GT(blues, 50);
-}
-
-TEST(PlotAxes, DegenerateInputsDrawWithoutCrashing) {
-  const double nan = std::nan(""), inf = std::numeric_limits<double>::infinity();
-  std::vector<Axes> cases;
-  auto add = [&](std::vector<double> x, std::vector<double> y, Series::Style style = Series::Style::Line) {
-    Axes a;
-    a.title = "degenerate";
-    a.x_label = "x";
-    a.y_label = "y";
-    a.series = {Series{"s", std::move(x), std::move(y), palette(0), style}};
-    cases.push_back(a);
-  };
-  add({}, {});
-  add({1.0}, {2.0});
-  add({1.0}, {2.0}, Series::Style::Points);
-  add({0, 1, 2, 3}, {5, 5, 5, 5});
-  add({2, 2, 2}, {1, 2, 3}, Series::Style::DashedLine);
-  add({0, 1, 2, 3, 4}, {1, nan, 3, inf, -inf});
-  add({nan, nan}, {nan, nan});
-  add({inf, -inf}, {1, 2});
-  add({0, 1, 2}, {0, 1e308, -1e308});
-  add({-1e308, 1e308}, {-1e308, 1e308});
-  add({0, 1e-300, 2e-300}, {1e-300, 0, 3e-300});
-  add({1e15, 1e15 + 1, 1e15 + 2}, {0.001, 0.002, 0.003});
-  add({0, 1, 2}, {1, 2});  // mismatched lengths
-  Axes no_series;
-  cases.push_back(no_series);
-  Axes fixed;
-  fixed.series = {Series{"", {0, 1}, {0, 1}, kBlack}};
-  fixed.x_range = std::pair{3.0, 3.0};
-  fixed.y_range = std::pair{nan, 1.0};
-  cases.push_back(fixed);
-  Axes reversed = fixed;
-  reversed.x_range = std::pair{1.0, 0.0};
-  reversed.y_range = std::pair{-inf, inf};
-  cases.push_back(reversed);
-  Axes wide;
-  wide.series = {Series{"thick", {0, 1, 2}, {0, 1, 0}, kBlack, Series::Style::DashedLine, 1e9},
-                 Series{"thin", {0, 1, 2}, {1, 0, 1}, kBlack, Series::Style::Line, nan}};
-  cases.push_back(wide);
-  Axes long_text;
-  long_text.title = std::string(500, 'W');
-  long_text.x_label = std::string(300, 'x') + "\xFF\xFE";
-  long_text.y_label = std::string(300, 'y');
-  for (int i = 0; i < 40; ++i) long_text.series.push_back(Series{"series " + std::to_string(i), {0, 1}, {0, 1.0 * i}, palette(i)});
-  cases.push_back(long_text);
-
-  for (std::size_t i = 0; i < cases.size(); ++i)
-    for (const auto& [w, h] : std::vector<std::pair<int, int>>{{640, 480}, {120, 90}, {30, 20}, {1, 1}, {0, -5}}) {
-      const Image img = plot(cases[i], w, h);
-      EXPECT_EQ(img.width, std::max(1, w)) << i;
-      EXPECT_EQ(img.height, std::max(1, h)) << i;
-      EXPECT_EQ(img.rgb.size(), static_cast<std::size_t>(img.width) * img.height * 3) << i;
-      if (w >= 120) {
-        EXPECT_GT(count_not(img, kWhite), 100) << "case " << i << " drew no axes";
-      }
-    }
-
-  EXPECT_EQ(plot_grid({}, 0, 100, 80).width, 100);
-  const Image grid = plot_grid(cases, 5, 200, 150, "all the degenerate cases");
-  EXPECT_EQ(grid.width, 1000);
-  EXPECT_GT(grid.height, 4 * 150);
-  EXPECT_EQ(plot_grid(cases, -3, -1, 0, "x").width, 1);
-
-  Bars empty;
-  EXPECT_EQ(bar_chart(empty, 200, 100).width, 200);
-  Bars odd;
-  odd.title = "odd bars";
-  odd.categories = {"a", "b", "c", "d", "e"};
-  odd.values = {nan, -2, inf, 0, 3};
-  odd.annotations = {"nan", "-2", "inf", "0", "3", "extra"};
-  for (const auto& ymax : std::vector<std::optional<double>>{std::nullopt, 1.0, -5.0, nan, 0.0})
-    for (int w : {640, 50, 1}) {
-      odd.y_max = ymax;
-      EXPECT_EQ(bar_chart(odd, w, w * 3 / 4 + 1).width, w);
-    }
-  Bars all_negative;
-  all_negative.values = {-1, -3};
-  all_negative.categories = {"a"};
-  EXPECT_EQ(bar_chart(all_negative, 300, 200).height, 200);
-
-  const std::vector<std::pair<std::string, std::vector<double>>> groups = {
-      {"empty", {}}, {"bad", {nan, inf, -inf}}, {"same", {2, 2, 2}}, {"mixed", {-1, 0, 1e-9, 5, nan, 1e300}}};
-  for (bool log_x : {false, true})
-    for (int bins : {0, 1, 7, 100000})
-      for (auto layout : {HistogramLayout::Overlay, HistogramLayout::SideBySide}) {
-        EXPECT_EQ(histogram("h", "x", groups, bins, 320, 240, log_x, layout).width, 320);
-        EXPECT_EQ(histogram("", "", {}, bins, 64, 48, log_x, layout).width, 64);
-        EXPECT_EQ(histogram("h", "x", {{"one", {3.0}}}, bins, 320, 240, log_x, layout).width, 320);
-      }
-}
-
-TEST(PlotAxes, OutputIsByteIdenticalAcrossCalls) {
-  Axes axes;
-  axes.title = "Joint 1";
-  axes.x_label = "time [s]";
-  axes.y_label = "q [rad]";
-  Series a{"desired", {}, {}, palette(0), Series::Style::DashedLine};
-  Series b{"actual", {}, {}, palette(1)};
-  for (int i = 0; i <= 150; ++i) {
-    a.x.push_back(i * 0.01);
-    a.y.push_back(std::sin(i * 0.03));
-    b.x.push_back(i * 0.01);
-    b.y.push_back(std::sin(i * 0.03 - 0.1));
-  }
-  axes.series = {a, b};
-  EXPECT_EQ(encode_png(plot(axes, 640, 480)), encode_png(plot(axes, 640, 480)));
-  EXPECT_EQ(plot_grid({axes, axes, axes}, 2, 300, 200, "grid").rgb, plot_grid({axes, axes, axes}, 2, 300, 200, "grid").rgb);
-
-  Bars bars;
-  bars.categories = {"slow", "medium", "fast"};
-  bars.values = {0.9, 0.7, 0.2};
-  bars.annotations = {"9/10", "7/10", "2/10"};
-  EXPECT_EQ(encode_png(bar_chart(bars, 640, 480)), encode_png(bar_chart(bars, 640, 480)));
-
-  std::vector<double> times;
-  for (int i = 1; i <= 200; ++i) times.push_back(std::exp(std::sin(i * 1.7) * 3.0));
-  const auto h1 = histogram("t", "ms", {{"a", times}}, 30, 640, 480, true);
-  const auto h2 = histogram("t", "ms", {{"a", times}}, 30, 640, 480, true);
-  EXPECT_EQ(h1.rgb, h2.rgb);
-}
-
-TEST(PlotBars, BarHeightsAreOrderedLikeTheValues) {
-  const Rgb bar{200, 30, 30};
-  Bars bars;
-  bars.title = "bars";
-  bars.y_label = "value";
-  bars.categories = {"a", "b", "c", "d", "e"};
-  bars.values = {3.0, 1.0, 4.0, 2.0, 0.5};
-  bars.color = bar;
-  const Image img = bar_chart(bars, 500, 400);
-  // The bars' columns: runs of bar-colored pixels along a row just above the baseline.
-  int base_row = -1;
-  for (int y = img.height - 1; y >= 0 && base_row < 0; --y)
-    for (int x = 0; x < img.width; ++x)
-      if (img.at(x, y) == bar) {
-        base_row = y;
-        break;
-      }
-  ASSERT_GE(base_row, 0);
-  std::vector<int> centers;
-  for (int x = 0; x < img.width;) {
-    if (!(img.at(x, base_row) == bar)) {
-      ++x;
+  while (i < xml.size()) {
+    if (xml[i] != '<') {
+      if (xml[i] == '&' && !entity_ok(i)) return "bad entity at " + std::to_string(i);
+      if (open.empty() && !std::isspace(static_cast<unsigned char>(xml[i]))) return "text outside the root at " + std::to_string(i);
+      ++i;
       continue;
     }
-    const int start = x;
-    while (x < img.width && img.at(x, base_row) == bar) ++x;
-    centers.push_back((start + x - 1) / 2);
-  }
-  ASSERT_EQ(centers.size(), bars.values.size());
-  std::vector<int> heights;
-  for (int cx : centers) {
-    int h = 0;
-    for (int y = 0; y < img.height; ++y) h += img.at(cx, y) == bar ? 1 : 0;
-    heights.push_back(h);
-  }
-  for (std::size_t i = 0; i < heights.size(); ++i)
-    for (std::size_t j = 0; j < heights.size(); ++j)
-      if (bars.values[i] < bars.values[j]) {
-        EXPECT_LT(heights[i], heights[j]) << i << " vs " << j;
-      }
-  // And roughly proportional: 4.0 is eight times 0.5.
-  EXPECT_NEAR(static_cast<double>(heights[2]) / heights[4], 8.0, 0.5);
-}
-
-TEST(PlotHistogram, CountsLandInTheirBins) {
-  // 10 values in the lower half and 30 in the upper: the right half has more ink of the group color.
-  std::vector<double> v;
-  for (int i = 0; i < 10; ++i) v.push_back(0.1 + 0.03 * i);
-  for (int i = 0; i < 30; ++i) v.push_back(0.6 + 0.01 * i);
-  v.push_back(0.0);
-  v.push_back(1.0);
-  const Image img = histogram("", "", {{"g", v}}, 2, 400, 300, false, HistogramLayout::SideBySide);
-  const Rgb c = palette(0);
-  const Frame f = find_frame(img);
-  int left = 0, right = 0;
-  for (int y = f.top; y <= f.bottom; ++y)
-    for (int x = f.left; x <= f.right; ++x)
-      if (img.at(x, y) == c) (x < (f.left + f.right) / 2 ? left : right) += 1;
-  EXPECT_GT(left, 0);
-  EXPECT_NEAR(static_cast<double>(right) / left, 31.0 / 11.0, 0.2);
-}
-
-TEST(PlotPalette, WrapsAndDiffers) {
-  EXPECT_EQ(palette(0), palette(8));
-  EXPECT_EQ(palette(-1), palette(7));
-  std::set<std::tuple<int, int, int>> colors;
-  for (int i = 0; i < 8; ++i) colors.insert({palette(i).r, palette(i).g, palette(i).b});
-  EXPECT_EQ(colors.size(), 8u);
-}
-
-/// One sample of each kind, for looking at; run explicitly (see the top of the file).
-TEST(PlotSamples, DISABLED_WriteSamples) {
-  const std::string dir = "/tmp/plot_samples";
-  std::filesystem::create_directories(dir);
-  // Joint tracking like the paper's Fig. 6: desired (dashed) and actual (solid) over 0..1.5 s.
-  const char* names[8] = {"base x", "base y", "shoulder pan", "shoulder lift", "elbow", "wrist 1", "wrist 2", "wrist 3"};
-  const char* units[8] = {"x [m]", "y [m]", "q1 [rad]", "q2 [rad]", "q3 [rad]", "q4 [rad]", "q5 [rad]", "q6 [rad]"};
-  const double q0[8] = {0, 0, 0.1, -1.6, 1.4, -1.2, -1.57, 0}, q1[8] = {0.45, -0.2, 0.9, -1.1, 0.6, -0.9, -1.2, 0.8};
-  auto min_jerk = [](double t) {
-    const double s = std::clamp(t / 0.9, 0.0, 1.0);
-    return s * s * s * (10 - 15 * s + 6 * s * s);
-  };
-  std::vector<Axes> panels;
-  for (int j = 0; j < 8; ++j) {
-    Axes a;
-    a.title = names[j];
-    a.x_label = "time [s]";
-    a.y_label = units[j];
-    Series desired{"desired", {}, {}, palette(0), Series::Style::DashedLine};
-    Series actual{"actual", {}, {}, palette(1)};
-    for (int i = 0; i <= 150; ++i) {
-      const double t = i * 0.01, settle = std::max(0.0, t - 0.9), d = q1[j] - q0[j];
-      desired.x.push_back(t);
-      desired.y.push_back(q0[j] + d * min_jerk(t));
-      actual.x.push_back(t);
-      actual.y.push_back(q0[j] + d * min_jerk(t - 0.06) + 0.06 * d * std::exp(-6 * settle) * std::sin(12 * settle));
+    const bool closing = i + 1 < xml.size() && xml[i + 1] == '/';
+    std::size_t j = i + (closing ? 2 : 1);
+    const std::size_t name_start = j;
+    while (j < xml.size() && name_char(xml[j])) ++j;
+    const std::string name = xml.substr(name_start, j - name_start);
+    if (name.empty()) return "tag without a name at " + std::to_string(i);
+    if (closing) {
+      if (open.empty() || open.back() != name) return "</" + name + "> closes " + (open.empty() ? "nothing" : open.back());
+      open.pop_back();
+      if (j >= xml.size() || xml[j] != '>') return "bad closing tag at " + std::to_string(i);
+      i = j + 1;
+      continue;
     }
-    a.series = {desired, actual};
-    a.x_range = std::pair{0.0, 1.5};
-    a.legend = j == 0;
-    panels.push_back(a);
+    std::set<std::string> attributes;
+    bool self_closing = false;
+    for (;;) {
+      while (j < xml.size() && std::isspace(static_cast<unsigned char>(xml[j]))) ++j;
+      if (j >= xml.size()) return "tag <" + name + "> not ended";
+      if (xml[j] == '>') break;
+      if (xml[j] == '/' && j + 1 < xml.size() && xml[j + 1] == '>') {
+        self_closing = true;
+        ++j;
+        break;
+      }
+      const std::size_t a = j;
+      while (j < xml.size() && name_char(xml[j])) ++j;
+      const std::string attribute = xml.substr(a, j - a);
+      if (attribute.empty() || j + 1 >= xml.size() || xml[j] != '=' || xml[j + 1] != '"')
+        return "attribute without a quoted value in <" + name + "> at " + std::to_string(a);
+      if (!attributes.insert(attribute).second) return "attribute " + attribute + " twice in <" + name + ">";
+      const std::size_t end = xml.find('"', j + 2);
+      if (end == std::string::npos) return "unterminated value of " + attribute;
+      for (std::size_t k = j + 2; k < end; ++k) {
+        if (xml[k] == '<') return "'<' in the value of " + attribute;
+        if (xml[k] == '&' && !entity_ok(k)) return "bad entity in the value of " + attribute;
+      }
+      j = end + 1;
+    }
+    if (open.empty() && ++roots > 1) return "a second root element <" + name + ">";
+    if (!self_closing) open.push_back(name);
+    i = j + 1;
   }
-  write_png(plot_grid(panels, 4, 160, 226, "Joint tracking, nominal throw"), dir + "/joint_tracking_grid.png");
-  write_png(plot_grid(panels, 4, 320, 300, "Joint tracking, nominal throw"), dir + "/joint_tracking_grid_large.png");
+  if (!open.empty()) return "<" + open.back() + "> never closed";
+  return roots == 1 ? "" : "no root element";
+}
 
-  Bars b;
-  b.title = "Success rate by throw speed";
-  b.x_label = "throw speed [m/s]";
-  b.y_label = "success rate";
-  b.categories = {"4-5", "5-6", "6-7", "7-8", "8-9", "9-10"};
-  const int caught[6] = {14, 13, 12, 9, 5, 1}, total[6] = {14, 14, 14, 13, 12, 10};
-  for (int i = 0; i < 6; ++i) {
-    b.values.push_back(static_cast<double>(caught[i]) / total[i]);
-    b.annotations.push_back(std::to_string(caught[i]) + "/" + std::to_string(total[i]));
+/// The text of every <text> element.
+std::vector<std::string> svg_texts(const std::string& svg) {
+  std::vector<std::string> out;
+  for (std::size_t at = svg.find("<text"); at != std::string::npos; at = svg.find("<text", at + 1)) {
+    const std::size_t start = svg.find('>', at) + 1, end = svg.find("</text>", start);
+    out.push_back(svg.substr(start, end - start));
   }
-  b.y_max = 1.0;
-  write_png(bar_chart(b, 640, 480), dir + "/success_by_speed.png");
+  return out;
+}
 
-  // Deterministic stand-ins for two planners' compute times (an R2 low-discrepancy sequence).
-  std::vector<double> ds, sqp;
+bool has_text(const std::string& svg, const std::string& text) {
+  const std::vector<std::string> all = svg_texts(svg);
+  return std::find(all.begin(), all.end(), text) != all.end();
+}
+
+/// The tEXt chunk `key` of PNG bytes, or "".
+std::string png_text(const std::string& png, const std::string& key) {
+  for (std::size_t at = 8; at + 12 <= png.size();) {
+    const auto* p = reinterpret_cast<const unsigned char*>(png.data() + at);
+    const std::size_t length = static_cast<std::size_t>(p[0]) << 24 | p[1] << 16 | p[2] << 8 | p[3];
+    const std::string type = png.substr(at + 4, 4);
+    if (type == "tEXt") {
+      const std::string body = png.substr(at + 8, length);
+      const std::size_t nul = body.find('\0');
+      if (body.substr(0, nul) == key) return body.substr(nul + 1);
+    }
+    at += 12 + length;
+  }
+  return "";
+}
+
+std::string read_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+Panel sine_panel() {
+  Panel p;
+  p.title = "A sine";
+  p.x_label = "time [s]";
+  p.y_label = "angle [deg]";
+  Series s{"measured", {}, {}, series_color(0), Series::Style::Line, 1.5, {}, {}, {}};
+  s.fill.alpha = 0.0;
+  for (int i = 0; i <= 100; ++i) {
+    s.x.push_back(i * 0.02);
+    s.y.push_back(90.0 * std::sin(i * 0.1));
+  }
+  p.series.push_back(s);
+  p.markers.push_back({1.0, "catch 1.000 s", {200, 30, 30}});
+  return p;
+}
+
+TEST(FigureCanvas, SvgIsWellFormedWithRealTextAndTheDigestOfTheDrawing) {
+  Drawing d(400, 300);
+  draw_panel(d, {0, 0, 400, 300}, sine_panel());
+  const std::string svg = render_svg(d);
+  EXPECT_EQ(xml_error(svg), "");
+  for (const char* label : {"A sine", "time [s]", "angle [deg]", "measured", "catch 1.000 s", "0.0", "1.0"})
+    EXPECT_TRUE(has_text(svg, label)) << label;
+  EXPECT_NE(svg.find("font-family=\"DejaVu Sans"), std::string::npos);
+  EXPECT_NE(svg.find("data-drawing=\"" + d.digest() + "\""), std::string::npos);
+  EXPECT_EQ(d.digest().rfind("fnv1a64:", 0), 0u);
+
+  // The checker itself rejects what is not XML.
+  EXPECT_NE(xml_error("<svg><g></svg>"), "");
+  EXPECT_NE(xml_error("<svg a=1/>"), "");
+  EXPECT_NE(xml_error("<svg>a & b</svg>"), "");
+  EXPECT_NE(xml_error("<svg/><svg/>"), "");
+  EXPECT_EQ(xml_error("<svg a=\"&lt;\"><t>x &amp; y</t></svg>"), "");
+}
+
+TEST(FigureCanvas, PngSvgAndPdfCarryTheSameDrawing) {
+  Figure f;
+  f.drawing = panel_grid({sine_panel(), sine_panel()}, 2, 320, 240, "Two sines");
+  f.data.columns = {"t [s]", "angle [deg]"};
+  f.data.add({"0", "0"});
+  const std::string dir = ::testing::TempDir() + "figure_formats";
+  std::filesystem::create_directories(dir);
+  const std::string svg = write_figure(f, dir + "/two");
+  const std::string digest = f.drawing.digest();
+  EXPECT_EQ(read_bytes(dir + "/two.svg"), svg);
+  EXPECT_NE(svg.find("data-drawing=\"" + digest + "\""), std::string::npos);
+  const std::string png = read_bytes(dir + "/two.png");
+  ASSERT_GT(png.size(), 8u);
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+  EXPECT_EQ(png_text(png, "drawing"), digest);
+  const std::string pdf = read_bytes(dir + "/two.pdf");
+  EXPECT_EQ(pdf.rfind("%PDF-", 0), 0u);
+  EXPECT_NE(pdf.find("/Keywords (drawing " + digest + ")"), std::string::npos);
+  EXPECT_EQ(read_bytes(dir + "/two.csv"), "t [s],angle [deg]\n0,0\n");
+  // The PNG is the drawing at 2 pixels per unit.
+  const Image img = read_png(dir + "/two.png");
+  EXPECT_EQ(img.width, 1280);
+  EXPECT_EQ(img.height, 2 * (30 + 240));
+
+  // Another drawing, another digest in every format.
+  Figure g = f;
+  g.drawing.text({10, 10}, "one more label", TextStyle{});
+  EXPECT_NE(g.drawing.digest(), digest);
+  EXPECT_EQ(png_text(render_png(g.drawing), "drawing"), g.drawing.digest());
+}
+
+TEST(FigureCanvas, OutputIsByteIdenticalAcrossCalls) {
+  auto make = [] {
+    Drawing d(500, 360);
+    draw_panel(d, {0, 0, 500, 360}, sine_panel());
+    return d;
+  };
+  const Drawing a = make(), b = make();
+  EXPECT_EQ(a.digest(), b.digest());
+  EXPECT_EQ(render_svg(a), render_svg(b));
+  EXPECT_EQ(render_png(a), render_png(b));
+  const std::string pdf = render_pdf(a);
+  EXPECT_EQ(pdf, render_pdf(b));
+  // The PDF's dates are fixed, not the time it was written.
+  EXPECT_NE(pdf.find("/CreationDate (20000101000000Z)"), std::string::npos);
+}
+
+TEST(FigureCanvas, PixelsFollowTheDrawing) {
+  Drawing d(100, 50);
+  d.polyline({{10, 25}, {90, 25}}, {{255, 0, 0}, 4.0, {}});
+  d.circle({50, 10}, 4, {0, 0, 255});
+  const Image img = render_image(d, 1.0);
+  ASSERT_EQ(img.width, 100);
+  EXPECT_EQ(img.at(50, 25), (Rgb{255, 0, 0}));
+  EXPECT_EQ(img.at(50, 10), (Rgb{0, 0, 255}));
+  EXPECT_EQ(img.at(5, 5), (Rgb{255, 255, 255}));
+  // Clipping hides what lies outside the clip rectangle.
+  Drawing c(100, 50);
+  c.clip({0, 0, 50, 50});
+  c.polyline({{10, 25}, {90, 25}}, {{255, 0, 0}, 4.0, {}});
+  c.unclip();
+  const Image clipped = render_image(c, 1.0);
+  EXPECT_EQ(clipped.at(20, 25), (Rgb{255, 0, 0}));
+  EXPECT_EQ(clipped.at(80, 25), (Rgb{255, 255, 255}));
+  // Text draws ink, measured by cairo: longer is wider, bold wider, width scales with size.
+  Drawing t(200, 40);
+  t.text({10, 30}, "Hg 123", TextStyle{});
+  const Image ti = render_image(t, 1.0);
+  int ink = 0;
+  for (int y = 0; y < ti.height; ++y)
+    for (int x = 0; x < ti.width; ++x) ink += ti.at(x, y).r < 128;
+  EXPECT_GT(ink, 20);
+  EXPECT_GT(text_width("abcd", 12), text_width("abc", 12));
+  EXPECT_GT(text_width("abc", 12, true), text_width("abc", 12));
+  EXPECT_NEAR(text_width("abc", 24), 2.0 * text_width("abc", 12), 1e-6);
+  EXPECT_EQ(text_width("", 12), 0.0);
+}
+
+TEST(FigureCanvas, AnyInputIsSafe) {
+  Drawing d(kNan, -5);  // sizes made sane
+  EXPECT_EQ(d.width(), 1.0);
+  EXPECT_EQ(d.height(), 1.0);
+  Drawing e(300, 200);
+  e.polyline({{kNan, 1}, {1e300, -1e300}, {5, 5}, {kInf, 0}, {10, 10}, {20, 20}}, {{0, 0, 0}, 1.0, {0, 0}});
+  e.polyline({{1, 1}, {2, 2}}, {{0, 0, 0}, kNan, {}});
+  e.polygon({{0, 0}, {kNan, 1}, {2, 2}}, {0, 0, 0});
+  e.circle({1, 1}, -3, {0, 0, 0});
+  e.circle({1, 1}, kInf, {0, 0, 0});
+  e.unclip();  // unmatched: ignored
+  e.clip({kNan, 0, -1, kInf});
+  e.text({10, 10}, std::string("bad \xff\xfe utf-8 \x01 & <tags> \xC3\xA9 \xE2\x82\xAC", 30), TextStyle{});
+  e.text({10, 10}, "huge", TextStyle{1e9, true, Anchor::End, kNan, {0, 0, 0, kNan}});
+  e.unclip();
+  const std::string svg = render_svg(e);
+  EXPECT_EQ(xml_error(svg), "");
+  EXPECT_NE(svg.find("\xC3\xA9 \xE2\x82\xAC"), std::string::npos);  // valid UTF-8 is kept
+  EXPECT_FALSE(render_pdf(e).empty());
+  EXPECT_EQ(render_image(e, 1.0).width, 300);
+  EXPECT_EQ(clean_text("a\xC0\x80z"), "a??z");  // an overlong NUL is not UTF-8
+  EXPECT_EQ(clean_text("\xED\xA0\x80"), "???");  // nor a surrogate
+}
+
+TEST(FigureTicks, NiceTicksAndLabels) {
+  auto expect_ticks = [](const std::vector<double>& got, const std::vector<double>& want) {
+    ASSERT_EQ(got.size(), want.size());
+    for (std::size_t i = 0; i < got.size(); ++i) EXPECT_NEAR(got[i], want[i], 1e-12) << i;
+  };
+  expect_ticks(nice_ticks(0, 1, 5), {0, 0.2, 0.4, 0.6, 0.8, 1.0});
+  expect_ticks(nice_ticks(-1.3, 1.3, 6), {-1, -0.5, 0, 0.5, 1});
+  expect_ticks(nice_ticks(-1.3, 1.3, 2), {0});  // a panel asks again for more when it gets one
+  expect_ticks(nice_ticks(0.013, 0.0171, 4), {0.014, 0.016});
+  EXPECT_EQ(nice_ticks(3, 3, 5), (std::vector<double>{3}));
+  EXPECT_TRUE(nice_ticks(kNan, 1, 5).empty());
+  EXPECT_LE(nice_ticks(-1e308, 1e308, 5).size(), 60u);
+  EXPECT_EQ(tick_label(0.25, 0.25), "0.25");
+  EXPECT_EQ(tick_label(0.5, 0.25), "0.50");
+  EXPECT_EQ(tick_label(20, 10), "20");
+  EXPECT_EQ(tick_label(-1e-17, 0.1), "0.0");
+  EXPECT_EQ(tick_label(2.5e7, 1e7), "2.5e+07");
+}
+
+TEST(FigureCharts, LogHistogramHasReadableDecadeAndMinorLabels) {
+  std::vector<double> ms;
+  for (int i = 0; i < 400; ++i) ms.push_back(std::pow(10.0, -2.0 + 4.0 * i / 399.0));  // 0.01 .. 100 ms
+  ms.insert(ms.end(), {0.0, -1.0, kNan, kInf});  // not on a log axis: skipped
+  Drawing d(800, 360);
+  draw_panel(d, {0, 0, 800, 360}, histogram_panel("compute time", "ms", {{"ds", ms, series_color(0)}}, 40, true, "ms"));
+  const std::string svg = render_svg(d);
+  EXPECT_EQ(xml_error(svg), "");
+  for (const char* label : {"0.01", "0.1", "1", "10", "100", "ds (n=400)", "trials"}) EXPECT_TRUE(has_text(svg, label)) << label;
+  // Over one decade the 2 and 5 between the decades are labelled too.
+  Drawing narrow(800, 360);
+  draw_panel(narrow, {0, 0, 800, 360}, histogram_panel("t", "ms", {{"a", {1.0, 3.0, 9.0}, series_color(1)}}, 10, true));
+  const std::string nsvg = render_svg(narrow);
+  for (const char* label : {"1", "2", "5"}) EXPECT_TRUE(has_text(nsvg, label)) << label;
+}
+
+TEST(FigureCharts, EqualAspectDrawsACircleRound) {
+  Panel p;
+  p.equal_aspect = true;
+  Series circle{"", {}, {}, {10, 20, 30}, Series::Style::Line, 1.0, {0, 0, 0, 0.0}, {}, {}};
+  for (int k = 0; k <= 64; ++k) {
+    circle.x.push_back(5.0 + std::cos(2 * kPi * k / 64));
+    circle.y.push_back(-2.0 + std::sin(2 * kPi * k / 64));
+  }
+  p.series = {circle};
+  for (const Rect cell : {Rect{0, 0, 700, 300}, Rect{0, 0, 300, 700}}) {
+    Drawing d(cell.w, cell.h);
+    draw_panel(d, cell, p);
+    bool found = false;
+    for (const Drawing::Item& it : d.items()) {
+      if (it.kind != Drawing::Item::Kind::Path || it.stroke.color.r != 10 || it.stroke.color.g != 20) continue;
+      double x0 = 1e9, x1 = -1e9, y0 = 1e9, y1 = -1e9;
+      for (const Point& q : it.points) {
+        x0 = std::min(x0, q.x);
+        x1 = std::max(x1, q.x);
+        y0 = std::min(y0, q.y);
+        y1 = std::max(y1, q.y);
+      }
+      EXPECT_NEAR(x1 - x0, y1 - y0, 0.5) << cell.w << "x" << cell.h;
+      found = true;
+    }
+    EXPECT_TRUE(found);
+  }
+}
+
+TEST(FigureCharts, GroupedBarsShowEveryGroupWithWhiskers) {
+  GroupedBars b;
+  b.title = "success";
+  b.x_label = "speed [m/s]";
+  b.y_label = "caught [%]";
+  b.y_max = 105;
+  b.categories = {"4.0-4.5", "4.5-5.0", "5.0-5.5"};
+  b.groups.push_back({"ds", series_color(0), {80, 90, kNan}, {70, 85, kNan}, {88, 95, kNan}, {"8/10", "9/10", ""}});
+  b.groups.push_back({"sqp", series_color(1), {60, 100, 50}, {50, 90, 20}, {70, 100, 80}, {"6/10", "10/10", "1/2"}});
+  Drawing d(700, 380);
+  draw_grouped_bars(d, {0, 0, 700, 380}, b);
+  const std::string svg = render_svg(d);
+  EXPECT_EQ(xml_error(svg), "");
+  for (const char* label : {"success", "speed [m/s]", "caught [%]", "ds", "sqp", "95 % interval", "4.5-5.0", "9/10", "100"})
+    EXPECT_TRUE(has_text(svg, label)) << label;
+  // Five bars (one value is missing), each a filled rectangle in its group's colour.
+  int bars = 0;
+  for (const Drawing::Item& it : d.items())
+    bars += it.kind == Drawing::Item::Kind::Path && it.closed && it.fill.alpha > 0.5 &&
+            (it.fill.r == series_color(0).r || it.fill.r == series_color(1).r) && it.points.size() == 4;
+  EXPECT_EQ(bars, 5 + 2);  // and the two legend swatches
+}
+
+TEST(FigureCharts, DegenerateInputsDrawWithoutFailing) {
+  std::vector<Panel> cases;
+  cases.emplace_back();  // nothing at all
+  Panel one;
+  one.series.push_back({"one point", {1.0}, {2.0}, series_color(0), Series::Style::Points, 3.0, {0, 0, 0, 0.0}, {}, {}});
+  cases.push_back(one);
+  Panel flat;
+  flat.series.push_back({"flat", {0, 1, 2}, {5, 5, 5}, series_color(1), Series::Style::Line, 1.5, {0, 0, 0, 0.0}, {}, {}});
+  cases.push_back(flat);
+  Panel bad;
+  bad.series.push_back({"bad", {kNan, kInf, 1, 2, 1e300}, {1, 2, kNan, -kInf, -1e300}, series_color(2),
+                        Series::Style::Dashed, 1.5, {0, 0, 0, 0.2}, {kNan}, {kInf}});
+  bad.markers.push_back({kNan, "nowhere", {0, 0, 0}});
+  bad.x_range = std::make_pair(kInf, kNan);
+  cases.push_back(bad);
+  Panel reversed = flat;
+  reversed.x_range = std::make_pair(3.0, -3.0);
+  reversed.y_range = std::make_pair(2.0, 2.0);
+  reversed.equal_aspect = true;
+  cases.push_back(reversed);
+  Panel log_bad;
+  log_bad.log_x = true;
+  log_bad.series.push_back({"non-positive", {-1, 0, kNan}, {1, 2, 3}, series_color(3), Series::Style::Points, 2.0,
+                            {0, 0, 0, 0.0}, {}, {}});
+  cases.push_back(log_bad);
+  Panel mismatched;
+  mismatched.series.push_back({"x longer", {1, 2, 3, 4}, {1}, series_color(4), Series::Style::Line, 1.0, {0, 0, 0, 0.0},
+                               {1, 2, 3}, {}});
+  cases.push_back(mismatched);
+  cases.push_back(histogram_panel("", "", {}, 0, true));
+  cases.push_back(histogram_panel("h", "x", {{"nan", {kNan, kNan}, series_color(0)}, {"one", {3.0}, series_color(1)}}, -4, false));
+  cases.push_back(histogram_panel("h", "x", {{"same", {2, 2, 2}, series_color(0)}}, 100000, true));
+  for (const double size : {300.0, 41.0, 5.0}) {
+    const Drawing d = panel_grid(cases, 3, size, size * 0.75, "every degenerate case");
+    const std::string svg = render_svg(d);
+    EXPECT_EQ(xml_error(svg), "") << size;
+    EXPECT_FALSE(render_pdf(d).empty());
+    EXPECT_GT(render_image(d, 1.0).width, 0);
+  }
+  EXPECT_EQ(panel_grid({}, 0, 100, 80).width(), 100);
+  EXPECT_EQ(panel_grid(cases, -3, kNan, -1).width(), 320.0);  // one column of the default size
+
+  GroupedBars empty;
+  Drawing db(200, 100);
+  draw_grouped_bars(db, {0, 0, 200, 100}, empty);
+  GroupedBars odd;
+  odd.categories = {"a very long category name indeed", "b", "c"};
+  odd.groups.push_back({"g", series_color(0), {-5, kInf, 1e300}, {}, {}, {"x"}});
+  odd.y_max = kNan;
+  draw_grouped_bars(db, {0, 0, 200, 100}, odd);
+  EXPECT_EQ(xml_error(render_svg(db)), "");
+}
+
+TEST(FigureTable, CsvQuotesWhatNeedsIt) {
+  Table t;
+  t.columns = {"name", "value [m]"};
+  t.add({"plain", cell(1.5)});
+  t.add({"a, b", cell(kNan)});
+  t.add({"say \"hi\"", cell(1e-12)});
+  EXPECT_EQ(t.csv(), "name,value [m]\nplain,1.5\n\"a, b\",\n\"say \"\"hi\"\"\",1e-12\n");
+}
+
+TEST(FigureJointTracking, FromAReplaysStatesWithErrorPanelsAndTheCatchTime) {
+  const replay::Replay r = replay::read(std::string(CATCHSIM_ASSETS_DIR) + "/../replays/golden/ds_nominal_caught.mcap");
+  const Figure f = joint_tracking_figure(r);
+  const std::string svg = render_svg(f.drawing);
+  EXPECT_EQ(xml_error(svg), "");
+  for (const char* label : {"q1 shoulder pan", "q6 wrist 3", "base y", "tracking error, arm (actual - desired)",
+                            "tracking error, base (actual - desired)", "actual", "desired", "deg", "mm", "t [s]"})
+    EXPECT_TRUE(has_text(svg, label)) << label;
+  bool catch_marked = false;
+  for (const std::string& t : svg_texts(svg)) catch_marked = catch_marked || t.rfind("catch ", 0) == 0;
+  EXPECT_TRUE(catch_marked);
+  ASSERT_EQ(f.data.columns.size(), 1u + 2u * kDof);
+  EXPECT_EQ(f.data.columns[1], "q1 actual [deg]");
+  EXPECT_EQ(f.data.columns[16], "base y desired [m]");
+  ASSERT_EQ(f.data.rows.size(), r.states.size());
+  // The CSV holds the exact states: q1 of the last state, in degrees.
+  EXPECT_NEAR(std::stod(f.data.rows.back()[1]), r.states.back()[7] * 180.0 / kPi, 1e-6);
+}
+
+/// One sample of each chart, for looking at; run explicitly (see the top of the file).
+TEST(FigureSamples, DISABLED_WriteSamples) {
+  const std::string dir = "/tmp/figure_samples";
+  std::filesystem::create_directories(dir);
+  Figure grid;
+  grid.drawing = panel_grid({sine_panel(), sine_panel(), sine_panel()}, 2, 360, 260, "Sines");
+  write_figure(grid, dir + "/grid");
+  std::vector<double> a, b;
   for (int i = 0; i < 300; ++i) {
-    const double u = std::fmod(0.5 + i * 0.7548776662, 1.0), v = std::fmod(0.5 + i * 0.5698402910, 1.0);
-    ds.push_back(0.08 * std::exp(1.2 * (u + v - 1.0)));
-    sqp.push_back(4.0 * std::exp(1.5 * (u + v - 1.0)) + 0.5 * u);
+    a.push_back(0.02 * std::exp(std::sin(i * 1.3)));
+    b.push_back(0.3 * std::exp(std::cos(i * 0.7)));
   }
-  write_png(histogram("Plan compute time", "compute time [ms]", {{"ds", ds}, {"sqp", sqp}}, 40, 640, 480, true),
-            dir + "/compute_time_hist.png");
-  write_png(histogram("Plan compute time", "compute time [ms]", {{"ds", ds}, {"sqp", sqp}}, 20, 640, 480, false,
-                      HistogramLayout::SideBySide),
-            dir + "/compute_time_hist_side_by_side.png");
-
-  Axes sc;
-  sc.title = "Ball arrival points";
-  sc.x_label = "arrival x [m]";
-  sc.y_label = "arrival y [m]";
-  Series ok{"caught", {}, {}, palette(2), Series::Style::Points};
-  Series miss{"missed", {}, {}, palette(1), Series::Style::Points};
-  for (int i = 0; i < 200; ++i) {
-    const double u = std::fmod(0.5 + i * 0.7548776662, 1.0), v = std::fmod(0.5 + i * 0.5698402910, 1.0);
-    const double x = 0.6 + 0.9 * (u + v) / 2 + 0.3 * (u - 0.5), y = -0.5 + v;
-    Series& s = std::hypot(x - 1.0, y * 1.3) < 0.3 ? ok : miss;
-    s.x.push_back(x);
-    s.y.push_back(y);
-  }
-  sc.series = {ok, miss};
-  write_png(plot(sc, 640, 480), dir + "/arrival_scatter.png");
-
-  Image font(560, 130);
-  draw_text(font, 8, 8, "ABCDEFGHIJKLMNOPQRSTUVWXYZ 0123456789", kBlack, 2);
-  draw_text(font, 8, 34, "abcdefghijklmnopqrstuvwxyz .,-+:%/()[]_=<>'", kBlack, 2);
-  draw_text(font, 8, 60, "!\"#$&*;?@\\^`{|}~ 90\xC2\xB0 \xC2\xB1" "5 \xC2\xB5s", kBlack, 2);
-  draw_text(font, 8, 88, "The quick brown fox jumps over the lazy dog: q1 = 0.25 rad, 12/14 (86%)", kBlack);
-  draw_text(font, 8, 104, "x\xC2\xB2 \xE2\x82\xAC (no glyph: box)", kBlack);
-  draw_text(font, 548, 122, "vertical", {200, 0, 0}, 1, -1, true);
-  write_png(font, dir + "/font.png");
+  Figure hist;
+  hist.drawing = Drawing(820, 360);
+  draw_panel(hist.drawing, {0, 0, 820, 360},
+             histogram_panel("compute time", "ms (log scale)", {{"ds", a, series_color(0)}, {"sqp", b, series_color(1)}},
+                             40, true, "ms"));
+  write_figure(hist, dir + "/histogram");
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 // The headless renderer and thumbnails: deterministic pixels, the ball and the cup where the camera
-// projects them, link frames equal to Bullet's, PNG round trips, and clear errors.
+// projects them, link frames equal to Bullet's, PNG round trips, and clear errors; the moment that
+// explains each outcome on the golden replays, the overlay, the close-up, the framing, and the
+// report's thumbnails drawn after the campaign.
 
 #include "catchsim/viz/thumbnail.hpp"
 #include "catchsim/sim/world.hpp"
@@ -9,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <filesystem>
 
 namespace catchsim {
 namespace {
@@ -32,10 +35,44 @@ Renderer* renderer(std::string* why = nullptr) {
   return r.get();
 }
 
+std::string golden_path(const std::string& name) {
+  return std::string(CATCHSIM_ASSETS_DIR) + "/../replays/golden/" + name + ".mcap";
+}
+
 const replay::Replay& golden() {
-  static const replay::Replay r = replay::read(std::string(CATCHSIM_ASSETS_DIR) + "/../replays/golden/ds_nominal_caught.mcap");
+  static const replay::Replay r = replay::read(golden_path("ds_nominal_caught"));
   return r;
 }
+
+/// A golden trial as a thumbnail sees it.
+struct GoldenTrial {
+  replay::Replay replay;
+  ReplayInputs in;
+  TrialTrace trace;
+  explicit GoldenTrial(const std::string& name)
+      : replay(replay::read(golden_path(name))),
+        in(replay_inputs(replay, testing::asset("robot"), &testing::robot_description())),
+        trace(trace_of(replay, in.config)) {}
+  /// The index of the recorded state at time t (the last one's when there is none, with a failure).
+  std::size_t index_at(double t) const {
+    for (std::size_t k = 0; k < trace.states.size(); ++k)
+      if (trace.states[k][0] == t) return k;
+    ADD_FAILURE() << "no recorded state at t = " << t;
+    return trace.states.size() - 1;
+  }
+  const replay::State& state_at(double t) const { return trace.states[index_at(t)]; }
+  Eigen::Vector3d ball_in_cup(const replay::State& s) const {
+    JointVector q;
+    for (int k = 0; k < kDof; ++k) q[k] = s[static_cast<std::size_t>(7 + k)];
+    const int cup = in.description.link_index(trace.cup_link);
+    return link_frames_at(in.description, in.model, q)[static_cast<std::size_t>(cup)].inverse() *
+           Eigen::Vector3d(s[1], s[2], s[3]);
+  }
+  bool inside_cup(const replay::State& s) const {
+    const Eigen::Vector3d p = ball_in_cup(s);
+    return std::hypot(p.x(), p.y()) < trace.cup.inner_radius && p.z() > trace.cup.bottom && p.z() < trace.cup.rim;
+  }
+};
 
 bool near_color(const Image& img, const Eigen::Vector2d& px, int radius, const std::function<bool(Rgb)>& match) {
   for (int dy = -radius; dy <= radius; ++dy)
@@ -103,7 +140,7 @@ TEST(Render, IsByteIdenticalRunToRun) {
   const Image a = thumbnail(*gl, trace, in.model, in.description, catch_moment(trace));
   const Image b = thumbnail(*gl, trace, in.model, in.description, catch_moment(trace));
   // A live trace of the same trial draws the same picture as its replay.
-  TraceObserver live(in.config.world.ball.radius);
+  TraceObserver live(in.config);
   run_trial(in.model, in.description, in.config, in.ball_throw, &live);
   // Up to the replay's rounding: the estimate channel keeps 9 decimals (recorder.cpp), which can
   // move the predicted path by a pixel's shade in a few places.
@@ -122,6 +159,223 @@ TEST(Render, IsByteIdenticalRunToRun) {
   EXPECT_GT(non_background, a.width * a.height / 2);
 }
 
+TEST(ExplainingMoment, CaughtIsTheBallAtTheCupsMouth) {
+  const GoldenTrial g("ds_nominal_caught");
+  ASSERT_EQ(g.trace.outcome, "caught");
+  const double t = explaining_moment(g.trace, g.in.model, g.in.description);
+  // The state before the first one inside: above the mouth, within a few centimetres of it.
+  const std::size_t k = g.index_at(t);
+  ASSERT_LT(k + 1, g.trace.states.size());
+  const replay::State& s = g.trace.states[k];
+  EXPECT_FALSE(g.inside_cup(s)) << "t = " << t;
+  EXPECT_TRUE(g.inside_cup(g.trace.states[k + 1])) << "t = " << t;
+  const Eigen::Vector3d p = g.ball_in_cup(s);
+  EXPECT_LT(std::hypot(p.x(), p.y()), g.trace.cup.inner_radius);
+  EXPECT_GT(p.z(), g.trace.cup.rim);
+  EXPECT_LT(p.z(), g.trace.cup.rim + 0.1);
+}
+
+TEST(ExplainingMoment, BouncedOutShowsTheBallOutsideTheCupGoingAway) {
+  const GoldenTrial g("unlined_cup_bounced_out");
+  ASSERT_EQ(g.trace.outcome, "bounced_out");
+  const double t = explaining_moment(g.trace, g.in.model, g.in.description);
+  const std::size_t k = g.index_at(t);
+  ASSERT_LT(k + 1, g.trace.states.size());
+  EXPECT_FALSE(g.inside_cup(g.trace.states[k])) << "t = " << t;
+  // After the catch moment, which alone would look like a catch.
+  EXPECT_GT(t, catch_moment(g.trace));
+  // Clear of the cup's mouth and moving away from it.
+  const Eigen::Vector3d mouth(0, 0, g.trace.cup.rim);
+  const Eigen::Vector3d p = g.ball_in_cup(g.trace.states[k]);
+  EXPECT_GT((p - mouth).norm(), 0.2) << p.transpose();
+  EXPECT_GT((g.ball_in_cup(g.trace.states[k + 1]) - mouth).norm(), (p - mouth).norm());
+}
+
+TEST(ExplainingMoment, HitRimShowsTheBallAtTheRim) {
+  const GoldenTrial g("hit_rim_calibration");
+  ASSERT_EQ(g.trace.outcome, "hit_rim");
+  const double t = explaining_moment(g.trace, g.in.model, g.in.description);
+  const Eigen::Vector3d p = g.ball_in_cup(g.state_at(t));
+  // Within a ball's diameter of the rim's circle, and not inside.
+  const double from_rim = std::hypot(std::hypot(p.x(), p.y()) - g.trace.cup.inner_radius, p.z() - g.trace.cup.rim);
+  EXPECT_LT(from_rim, 2.0 * g.trace.ball_radius) << "t = " << t << ", ball in the cup frame " << p.transpose();
+  EXPECT_FALSE(g.inside_cup(g.state_at(t)));
+}
+
+TEST(ExplainingMoment, MissedIsTheClosestApproach) {
+  const GoldenTrial g("missed_calibration");
+  ASSERT_EQ(g.trace.outcome, "missed");
+  ASSERT_GT(g.trace.closest_time, 0.0);
+  EXPECT_EQ(explaining_moment(g.trace, g.in.model, g.in.description), g.trace.closest_time);
+  EXPECT_EQ(parse_moment(g.trace, g.in.model, g.in.description, "outcome"), g.trace.closest_time);
+  EXPECT_EQ(parse_moment(g.trace, g.in.model, g.in.description, "catch"), g.trace.closest_time);
+}
+
+TEST(ExplainingMoment, ALiveTraceGivesTheReplaysMoment) {
+  const GoldenTrial g("unlined_cup_bounced_out");
+  TraceObserver live(g.in.config);
+  run_trial(g.in.model, g.in.description, g.in.config, g.in.ball_throw, &live);
+  EXPECT_EQ(live.trace.outcome, g.trace.outcome);
+  EXPECT_EQ(explaining_moment(live.trace, g.in.model, g.in.description),
+            explaining_moment(g.trace, g.in.model, g.in.description));
+}
+
+TEST(Render, OverlayDrawsTheTimeStampAndTheLegendDeterministically) {
+  std::string why;
+  Renderer* gl = renderer(&why);
+  ASSERT_NE(gl, nullptr) << why;
+  const GoldenTrial g("hit_rim_calibration");
+  const double t = explaining_moment(g.trace, g.in.model, g.in.description);
+  const Image plain = gl->render(trial_scene(g.trace, g.in.model, g.in.description, t, 320, 240), 320, 240);
+  Image shown = plain, again = plain;
+  draw_overlay(shown, g.trace, t);
+  draw_overlay(again, g.trace, t);
+  EXPECT_EQ(encode_png(again), encode_png(shown));
+  // Text and swatches in the top band (time stamp, outcome) and the bottom band (legend).
+  auto differing = [&](int y0, int y1) {
+    int n = 0;
+    for (int y = y0; y < y1; ++y)
+      for (int x = 0; x < 320; ++x) n += !(plain.at(x, y) == shown.at(x, y));
+    return n;
+  };
+  EXPECT_GT(differing(0, 16), 300);
+  EXPECT_GT(differing(224, 240), 300);
+  // Dark text pixels in both bands, not only the translucent band.
+  auto dark = [&](int y0, int y1) {
+    int n = 0;
+    for (int y = y0; y < y1; ++y)
+      for (int x = 0; x < 320; ++x) n += shown.at(x, y).r < 90 && shown.at(x, y).g < 90 && shown.at(x, y).b < 90;
+    return n;
+  };
+  EXPECT_GT(dark(0, 16), 40);
+  EXPECT_GT(dark(224, 240), 40);
+  // The outcome in red beside the time stamp.
+  int red = 0;
+  for (int y = 0; y < 16; ++y)
+    for (int x = 0; x < 200; ++x) red += shown.at(x, y).r > 150 && shown.at(x, y).g < 80 && shown.at(x, y).b < 80;
+  EXPECT_GT(red, 20);
+  // The middle of the picture is left as rendered.
+  EXPECT_EQ(differing(20, 220), 0);
+}
+
+TEST(Render, ThumbnailMagnifiesTheCupAndTheBallInACorner) {
+  std::string why;
+  Renderer* gl = renderer(&why);
+  ASSERT_NE(gl, nullptr) << why;
+  const GoldenTrial g("hit_rim_calibration");
+  const double t = explaining_moment(g.trace, g.in.model, g.in.description);
+  Image plain = gl->render(trial_scene(g.trace, g.in.model, g.in.description, t, 320, 240), 320, 240);
+  draw_overlay(plain, g.trace, t);
+  const Image shown = thumbnail(*gl, g.trace, g.in.model, g.in.description, t);
+  auto yellow = [](const Image& img) {
+    int n = 0;
+    for (int y = 0; y < img.height; ++y)
+      for (int x = 0; x < img.width; ++x) n += img.at(x, y).r > 140 && img.at(x, y).g > 140 && img.at(x, y).b < 90;
+    return n;
+  };
+  // The ball is a few pixels across in the whole picture, many times that in the close-up.
+  EXPECT_GT(yellow(shown), yellow(plain) + 150) << yellow(plain) << " ball pixels without the close-up";
+  // The ball far from the cup (out of reach): no close-up.
+  const GoldenTrial far("no_plan_out_of_reach");
+  const double t_far = explaining_moment(far.trace, far.in.model, far.in.description);
+  Image far_plain = gl->render(trial_scene(far.trace, far.in.model, far.in.description, t_far, 320, 240), 320, 240);
+  draw_overlay(far_plain, far.trace, t_far);
+  EXPECT_EQ(encode_png(thumbnail(*gl, far.trace, far.in.model, far.in.description, t_far)), encode_png(far_plain));
+}
+
+TEST(Render, FramingFillsThePictureWithTheRobotAndTheBallPath) {
+  std::string why;
+  Renderer* gl = renderer(&why);
+  ASSERT_NE(gl, nullptr) << why;
+  for (const char* name :
+       {"ds_nominal_caught", "unlined_cup_bounced_out", "hit_rim_calibration", "missed_calibration"}) {
+    const GoldenTrial g(name);
+    const double t = explaining_moment(g.trace, g.in.model, g.in.description);
+    RenderScene scene = trial_scene(g.trace, g.in.model, g.in.description, t, 320, 240);
+    scene.floor_grid = false;  // only the robot, the ball and its paths differ from the background
+    const Image img = gl->render(scene, 320, 240);
+    int x0 = 320, x1 = -1, y0 = 240, y1 = -1;
+    for (int y = 0; y < 240; ++y)
+      for (int x = 0; x < 320; ++x)
+        if (!(img.at(x, y) == scene.background)) {
+          x0 = std::min(x0, x);
+          x1 = std::max(x1, x);
+          y0 = std::min(y0, y);
+          y1 = std::max(y1, y);
+        }
+    const double w = (x1 - x0 + 1) / 320.0, h = (y1 - y0 + 1) / 240.0;
+    EXPECT_TRUE(w >= 0.6 || h >= 0.6) << name << ": drawn box " << w << " x " << h << " of the picture";
+    // The robot itself, not only the ball's paths crossing the picture: the cup and the base's
+    // far corner are apart by most of the height less the overlay's bands.
+    JointVector q;
+    const replay::State* s = &g.trace.states.front();
+    for (const replay::State& x : g.trace.states)
+      if (std::abs(x[0] - t) < std::abs((*s)[0] - t)) s = &x;
+    for (int k = 0; k < kDof; ++k) q[k] = (*s)[static_cast<std::size_t>(7 + k)];
+    const std::vector<Eigen::Isometry3d> frames = link_frames_at(g.in.description, g.in.model, q);
+    Eigen::Vector2d cup_px, base_px;
+    const int cup = g.in.description.link_index(g.trace.cup_link);
+    ASSERT_TRUE(scene.camera.project(frames[static_cast<std::size_t>(cup)].translation(), 320, 240, cup_px));
+    ASSERT_TRUE(scene.camera.project(frames[0].translation(), 320, 240, base_px));
+    EXPECT_GT(std::abs(base_px.y() - cup_px.y()), 0.4 * 240) << name;
+  }
+}
+
+TEST(Render, ReportTimeThumbnailsAreDrawnForMissingFailuresOnly) {
+  std::string why;
+  Renderer* gl = renderer(&why);
+  ASSERT_NE(gl, nullptr) << why;
+  namespace fs = std::filesystem;
+  const std::string dir = ::testing::TempDir() + "report_thumbnails";
+  fs::remove_all(dir);
+  Scenario manifest;
+  manifest.inputs.robot.path = testing::asset("robot/ur10_ridgeback.json");
+  manifest.inputs.urdf.path = testing::asset("robot/ur10_ridgeback.urdf");
+  std::vector<TrialRecord> records;
+  auto add = [&](int index, const std::string& outcome, const char* golden_name) {
+    TrialRecord r;
+    r.index = index;
+    r.planner = "ds";
+    r.result.outcome = outcome;
+    records.push_back(r);
+    if (golden_name == nullptr) return;
+    fs::create_directories(fs::path(replay_path(dir, index, "ds")).parent_path());
+    fs::copy_file(golden_path(golden_name), replay_path(dir, index, "ds"));
+  };
+  add(0, "caught", "ds_nominal_caught");            // not a failure: no picture
+  add(1, "bounced_out", "unlined_cup_bounced_out");  // drawn
+  add(2, "hit_rim", "hit_rim_calibration");          // has a thumbnail already: kept
+  add(3, "missed", nullptr);                         // no replay: nothing to draw from
+  add(4, "missed", "missed_calibration");            // drawn
+  write_campaign(dir, manifest, records);
+  fs::create_directories(dir + "/thumbnails");
+  const Image existing(7, 5, {1, 2, 3});
+  write_png(existing, thumbnail_path(dir, 2, "ds"));
+
+  // Without EGL: a note and no pictures, no exception.
+  ::setenv("CATCHSIM_EGL_PLATFORM", "none-such", 1);
+  std::string note;
+  EXPECT_EQ(render_missing_failure_thumbnails(dir, records, &note), 0);
+  ::unsetenv("CATCHSIM_EGL_PLATFORM");
+  EXPECT_THAT(note, HasSubstr("CATCHSIM_EGL_PLATFORM=none-such"));
+  EXPECT_FALSE(fs::exists(thumbnail_path(dir, 1, "ds")));
+
+  note.clear();
+  EXPECT_EQ(render_missing_failure_thumbnails(dir, records, &note), 2) << note;
+  EXPECT_EQ(note, "");
+  EXPECT_FALSE(fs::exists(thumbnail_path(dir, 0, "ds")));
+  EXPECT_FALSE(fs::exists(thumbnail_path(dir, 3, "ds")));
+  EXPECT_EQ(read_png(thumbnail_path(dir, 2, "ds")).rgb, existing.rgb);
+  // At the moment that explains the outcome, as `catchsim thumbnail` draws it.
+  const GoldenTrial g("unlined_cup_bounced_out");
+  const Image expected =
+      thumbnail(*gl, g.trace, g.in.model, g.in.description, explaining_moment(g.trace, g.in.model, g.in.description));
+  EXPECT_EQ(read_png(thumbnail_path(dir, 1, "ds")).rgb, expected.rgb);
+  EXPECT_EQ(read_png(thumbnail_path(dir, 4, "ds")).width, 320);
+  // Drawn once: a second call has nothing left to do.
+  EXPECT_EQ(render_missing_failure_thumbnails(dir, records, &note), 0);
+}
+
 TEST(Render, PngRoundTripsAndBadInputIsNamed) {
   Image img(7, 5, {10, 20, 30});
   img.set(3, 2, {200, 100, 50});
@@ -131,8 +385,9 @@ TEST(Render, PngRoundTripsAndBadInputIsNamed) {
   EXPECT_EQ(back.rgb, img.rgb);
   EXPECT_THAT([&] { write_png(img, "/nonexistent-dir/x.png"); },
               ::testing::ThrowsMessage<InputError>(HasSubstr("/nonexistent-dir/x.png: cannot write the PNG")));
-  EXPECT_THAT([&] { (void)parse_moment(TrialTrace{}, "soon"); },
-              ::testing::ThrowsMessage<InputError>(HasSubstr("expected 'catch' or a time >= 0 in seconds, got 'soon'")));
+  EXPECT_THAT([&] { (void)parse_moment(TrialTrace{}, testing::robot(), testing::robot_description(), "soon"); },
+              ::testing::ThrowsMessage<InputError>(
+                  HasSubstr("expected 'outcome', 'catch' or a time >= 0 in seconds, got 'soon'")));
   std::string why;
   if (Renderer* gl = renderer(&why)) {
     EXPECT_THROW(gl->render(RenderScene{}, 0, 10), InputError);

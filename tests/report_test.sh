@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# The campaign report, and a sweep's, opened in headless Chromium: each page loads and every image
-# in it decodes.
+# The campaign report, and a sweep's, opened in headless Chromium: each page loads, every image in
+# it decodes, and a screenshot of the page shows every inline SVG figure drawn (not blank). The
+# figures' files beside the report parse as XML and hold <text> labels.
 # Usage: report_test.sh CATCHSIM_BINARY
 # Exit 77 (CTest: skipped) without Chromium, unless CATCHSIM_REQUIRE_CHROMIUM=1 (CI).
 set -u
@@ -18,9 +19,10 @@ trap 'rm -rf "$tmp"' EXIT
 out=$("$bin" report "$tmp/c") || { echo "FAIL: catchsim report: $out"; exit 1; }
 echo "$out"
 written=$(sed -nE 's/.*: ([0-9]+) images,.*/\1/p' <<<"$out")
-# The page's own script writes how many images decoded into the title once it has loaded.
-dom=$(timeout 120 "$browser" --headless --no-sandbox --disable-gpu --virtual-time-budget=10000 --dump-dom \
-  "file://$tmp/c/report.html" 2>/dev/null)
+# The page's own script writes how many images decoded into the title once it has loaded, and each
+# figure's box into the body's data-figures. The screenshot below lays the page out at the same width.
+chrome=(timeout 120 "$browser" --headless --no-sandbox --disable-gpu --hide-scrollbars --force-device-scale-factor=1)
+dom=$("${chrome[@]}" --window-size=1400,1000 --virtual-time-budget=10000 --dump-dom "file://$tmp/c/report.html" 2>/dev/null)
 title=$(grep -o '<title>[^<]*</title>' <<<"$dom")
 echo "chromium: $title"
 if ! [[ "$title" =~ catchsim\ report:\ ([0-9]+)\ of\ ([0-9]+)\ images\ loaded ]] ||
@@ -30,11 +32,82 @@ if ! [[ "$title" =~ catchsim\ report:\ ([0-9]+)\ of\ ([0-9]+)\ images\ loaded ]]
 fi
 echo "report: all $written images load in $("$browser" --version 2>/dev/null)"
 
+boxes=$(sed -nE 's/.*<body[^>]* data-figures="([^"]*)".*/\1/p' <<<"$dom")
+height=$(sed -nE 's/.*<body[^>]* data-height="([0-9]+)".*/\1/p' <<<"$dom")
+if [[ -z "$boxes" || -z "$height" ]]; then
+  echo "FAIL: the page did not report its figures' boxes"
+  exit 1
+fi
+"${chrome[@]}" --window-size=1400,"$height" --virtual-time-budget=10000 --screenshot="$tmp/page.png" \
+  "file://$tmp/c/report.html" >/dev/null 2>&1
+python3 - "$tmp/page.png" "$boxes" "$tmp/c/figures" <<'PY' || exit 1
+import glob, struct, sys, zlib
+import xml.etree.ElementTree as ET
+
+def read_png(path):
+    """8-bit RGB or RGBA, not interlaced: the rows as bytes and the bytes per pixel."""
+    data = open(path, "rb").read()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n", "not a PNG"
+    at, idat = 8, b""
+    while at < len(data):
+        n, kind = struct.unpack(">I4s", data[at:at + 8])
+        body = data[at + 8:at + 8 + n]
+        if kind == b"IHDR":
+            w, h, depth, color, _, _, interlace = struct.unpack(">IIBBBBB", body)
+            assert depth == 8 and color in (2, 6) and interlace == 0, "unexpected PNG format"
+            bpp = 3 if color == 2 else 4
+        elif kind == b"IDAT":
+            idat += body
+        at += 12 + n
+    raw, stride, rows, prev = zlib.decompress(idat), w * bpp, [], bytearray(w * bpp)
+    for y in range(h):
+        f, line = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
+        for i in range(stride):
+            a = line[i - bpp] if i >= bpp else 0
+            b, c = prev[i], prev[i - bpp] if i >= bpp else 0
+            if f == 1: line[i] = (line[i] + a) & 255
+            elif f == 2: line[i] = (line[i] + b) & 255
+            elif f == 3: line[i] = (line[i] + (a + b) // 2) & 255
+            elif f == 4:
+                p = a + b - c
+                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+                line[i] = (line[i] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
+        rows.append(bytes(line))
+        prev = line
+    return w, h, bpp, rows
+
+w, h, bpp, rows = read_png(sys.argv[1])
+bad = 0
+boxes = [list(map(int, b.split(","))) for b in sys.argv[2].split(";")]
+for k, (x, y, bw, bh) in enumerate(boxes):
+    ink, colors, total = 0, set(), 0
+    for yy in range(max(y, 0), min(y + bh, h), 3):
+        row = rows[yy]
+        for xx in range(max(x, 0), min(x + bw, w), 3):
+            px = row[xx * bpp:xx * bpp + 3]
+            total += 1
+            colors.add(px)
+            ink += px != b"\xff\xff\xff"
+    share = ink / total if total else 0.0
+    print("figure %d at %d,%d %dx%d: %.1f %% ink, %d colours" % (k + 1, x, y, bw, bh, 100 * share, len(colors)))
+    if total == 0 or share < 0.01 or len(colors) < 3:
+        print("FAIL: figure %d looks blank in the screenshot" % (k + 1))
+        bad += 1
+for path in sorted(glob.glob(sys.argv[3] + "/*.svg")):
+    root = ET.parse(path).getroot()
+    texts = [t.text for t in root.iter("{http://www.w3.org/2000/svg}text") if t.text]
+    if len(texts) < 5:
+        print("FAIL: %s has %d <text> labels" % (path, len(texts)))
+        bad += 1
+print("screenshot: %d figures drawn; figure SVGs parse with their labels" % len(boxes))
+sys.exit(1 if bad else 0)
+PY
+
 # A sweep's page: its figure decodes.
 "$bin" sweep --param mocap.latency=0,0.5 --throws 3 --planner ds --progress none --out "$tmp/s" >/dev/null || exit 1
 "$bin" report "$tmp/s" >/dev/null || { echo "FAIL: catchsim report of a sweep"; exit 1; }
-title=$(timeout 120 "$browser" --headless --no-sandbox --disable-gpu --virtual-time-budget=10000 --dump-dom \
-  "file://$tmp/s/report.html" 2>/dev/null | grep -o '<title>[^<]*</title>')
+title=$("${chrome[@]}" --window-size=1400,1000 --virtual-time-budget=10000 --dump-dom "file://$tmp/s/report.html" \
+  2>/dev/null | grep -o '<title>[^<]*</title>')
 echo "chromium, sweep: $title"
 if [[ "$title" != "<title>catchsim report: 1 of 1 images loaded</title>" ]]; then
   echo "FAIL: expected the sweep page's figure to load, got '$title'"

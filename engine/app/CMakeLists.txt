@@ -16,6 +16,7 @@ catchsim_add_executable(catchsim
   commands/bench_recorded.cpp
   commands/bench_replay.cpp
   commands/bench_render.cpp
+  commands/bench_report.cpp
   commands/replay.cpp
   commands/golden.cpp
   commands/thumbnail.cpp

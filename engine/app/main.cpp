@@ -39,7 +39,8 @@ int main(int argc, char** argv) {
   for (auto make : {app::run_command, app::campaign_command, app::sweep_command, app::summarize_command,
                     app::merge_command, app::report_command, app::throws_command, app::recording_command,
                     app::bench_planners_command, app::bench_trial_command, app::bench_recorded_command,
-                    app::bench_replay_command, app::bench_render_command, app::replay_command, app::golden_command,
+                    app::bench_replay_command, app::bench_render_command, app::bench_report_command,
+                    app::replay_command, app::golden_command,
                     app::thumbnail_command, app::plot_command, app::check_command, app::mcap_dump_command,
                     app::converge_command})
     commands.push_back(make(context));

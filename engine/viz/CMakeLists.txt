@@ -1,12 +1,15 @@
 find_package(PNG REQUIRED)
 find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
+# Figures: cairo draws PNG and PDF, and measures text, with fontconfig/FreeType (DejaVu Sans).
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 catchsim_add_library(catchsim_viz viz
   src/image.cpp
-  src/plot.cpp
+  src/canvas.cpp
+  src/figure.cpp
   src/render_egl.cpp
   src/thumbnail.cpp
   src/report.cpp
   src/bench_render.cpp)
 target_link_libraries(catchsim_viz
   PUBLIC catchsim::record
-  PRIVATE PNG::PNG OpenGL::OpenGL OpenGL::EGL)
+  PRIVATE PNG::PNG OpenGL::OpenGL OpenGL::EGL PkgConfig::CAIRO)

@@ -59,7 +59,7 @@ class CampaignCommand final : public Command {
     o.option("--record-replays", opt_.record_replays, "replay files in OUT/replays/: all trials, the failed ones, or none")
         .choices({"all", "failed", "none"})
         .group("Output");
-    o.flag("--thumbnails", opt_.thumbnails, "a PNG of every trial's catch moment in OUT/thumbnails/, and OUT/failures.png")
+    o.flag("--thumbnails", opt_.thumbnails, "a PNG of every trial at the moment that explains its outcome in OUT/thumbnails/, and OUT/failures.png")
         .group("Output");
     o.footer(planner_spec_help());
   }

@@ -14,9 +14,10 @@ class ReportCommand final : public Command {
  public:
   const char* name() const override { return "report"; }
   const char* summary() const override {
-    return "Write a campaign's report: summary table, the throws in 3D, success against speed and arrival point, "
-           "compute time per planner, the failures' thumbnails with the commands that rerun them; one "
-           "self-contained page. Of a sweep directory: its table and figure.";
+    return "Write a campaign's report: summary table, the throws from above and from the side with the robot's reach, "
+           "success against speed and arrival point with 95 % intervals, compute time per planner, the failures' "
+           "thumbnails with the commands that rerun them; one self-contained page, its figures also as PNG, SVG, "
+           "PDF and CSV in DIR/figures/. Of a sweep directory: its table and figure.";
   }
   void define(Options& o) override {
     o.positional("DIR", dir_, "campaign (or sweep) output directory").required();
@@ -27,7 +28,8 @@ class ReportCommand final : public Command {
     const bool sweep = std::filesystem::exists(std::filesystem::path(dir_) / "sweep.json", ec);
     const ReportSummary rep = sweep ? write_sweep_report(dir_, out_) : write_campaign_report(dir_, out_);
     ctx.out << "report " << rep.path << ": " << rep.images << " images, " << rep.failure_thumbnails
-            << " failure thumbnails" << (rep.rendered_3d ? "" : "; no 3D picture: " + rep.note) << "\n";
+            << " failure thumbnails" << (rep.figures_dir.empty() ? "" : "; figures in " + rep.figures_dir)
+            << (rep.note.empty() ? "" : "; " + rep.note) << "\n";
     return 0;
   }
 

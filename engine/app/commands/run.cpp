@@ -62,7 +62,8 @@ class RunCommand final : public Command {
         .group("Throws");
     recording_.define(o);
     o.option("--record", opt_.record, "write the trial's replay file (MCAP) here").group("Output");
-    o.option("--thumbnail", opt_.thumbnail, "write a 320x240 PNG of the catch moment here").group("Output");
+    o.option("--thumbnail", opt_.thumbnail, "write a 320x240 PNG of the moment that explains the outcome here")
+        .group("Output");
     o.flag("--json", opt_.json, "print the result as one JSON object").group("Output");
     o.footer(planner_spec_help());
   }
@@ -98,7 +99,7 @@ class RunCommand final : public Command {
     std::optional<ReplayRecorder> recorder;
     if (!opt_.record.empty())
       recorder.emplace(opt_.record, setup.model, setup.description, trial, t, flight ? &*flight : nullptr);
-    TraceObserver trace(trial.world.ball.radius);
+    TraceObserver trace(trial);
     std::vector<TrialObserver*> observers;
     if (recorder) observers.push_back(&*recorder);
     if (!opt_.thumbnail.empty()) observers.push_back(&trace);
@@ -109,7 +110,8 @@ class RunCommand final : public Command {
     if (recorder) ctx.err << "catchsim: recorded " << opt_.record << " (" << recorder->bytes_written() << " bytes)\n";
     if (!opt_.thumbnail.empty()) {
       const auto renderer = make_renderer();
-      write_png(thumbnail(*renderer, trace.trace, setup.model, setup.description, catch_moment(trace.trace)),
+      write_png(thumbnail(*renderer, trace.trace, setup.model, setup.description,
+                          explaining_moment(trace.trace, setup.model, setup.description)),
                 opt_.thumbnail);
       ctx.err << "catchsim: thumbnail " << opt_.thumbnail << "\n";
     }

@@ -19,7 +19,8 @@ class SweepCommand final : public Command {
   const char* summary() const override {
     return "The same throws for each value (or grid of values) of configuration fields: one campaign per point in "
            "OUT/points/, resumable and shardable, and a table of success with its 95 % interval, failure modes and "
-           "plan time per point and planner (OUT/sweep.txt, .csv, sweep_summary.json) with its figure (OUT/sweep.png).";
+           "plan time per point and planner (OUT/sweep.txt, .csv, sweep_summary.json) with its figure (OUT/sweep.png, "
+           ".svg, .pdf; its data OUT/sweep_figure.csv).";
   }
   void define(Options& o) override {
     o.option("--param", params_, "NAME=V1,V2,... or NAME=LO:HI:N, repeat for a grid. NAME is a field of the "
@@ -59,7 +60,9 @@ class SweepCommand final : public Command {
     config.resume = resume_;
     std::ostream* progress = progress_stream(ctx, progress_, config.progress_style);
     const SweepSummary summary = run_sweep(setup.model, setup.description, distribution, config, progress);
-    write_png(sweep_figure(summary), out_ + "/sweep.png");
+    const Figure figure = sweep_figure(summary);
+    write_figure(figure, out_ + "/sweep", kPng | kSvg | kPdf);
+    fields::write_file(out_ + "/sweep_figure.csv", figure.data.csv());  // sweep.csv is the table's
     print_sweep_summary(summary, ctx.out);
     ctx.out << "figure: " << out_ << "/sweep.png\n";
     return 0;

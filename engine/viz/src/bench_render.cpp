@@ -36,11 +36,13 @@ RenderBenchReport run_bench_render(const RobotModel& model, const RobotDescripti
   r.renderer = renderer->description();
 
   const std::string png = dir + "/bench-render.png";
-  // As a campaign with --thumbnails does it: trace the trial, render its catch moment, write the PNG.
+  // As a campaign with --thumbnails does it: trace the trial, render the moment that explains its
+  // outcome, write the PNG.
   auto trial_with_thumbnail = [&](const TrialConfig& c, const Throw& t) {
-    TraceObserver trace(c.world.ball.radius);
+    TraceObserver trace(c);
     run_trial(model, description, c, t, &trace);
-    write_png(thumbnail(*renderer, trace.trace, model, description, catch_moment(trace.trace)), png);
+    write_png(thumbnail(*renderer, trace.trace, model, description, explaining_moment(trace.trace, model, description)),
+              png);
     return trace.trace;
   };
 
@@ -49,7 +51,7 @@ RenderBenchReport run_bench_render(const RobotModel& model, const RobotDescripti
   std::vector<double> render_ms, png_ms;
   for (int i = 0; i < renders; ++i) {
     start = Clock::now();
-    const Image img = thumbnail(*renderer, first, model, description, catch_moment(first));
+    const Image img = thumbnail(*renderer, first, model, description, explaining_moment(first, model, description));
     render_ms.push_back(1e3 * since(start));
     start = Clock::now();
     write_png(img, png);

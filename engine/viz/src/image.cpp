@@ -55,10 +55,9 @@ void read_from_string(png_structp png, png_bytep out, png_size_t length) {
   st->pos += length;
 }
 
-}  // namespace
-
-std::string encode_png(const Image& image) {
-  std::string out;
+/// The libpng part of encode_png, apart from it so that no object with a destructor lives in the
+/// frame that setjmp returns to.
+void encode_into(std::string& out, const Image& image, png_text* chunks, int chunk_count) {
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png != nullptr ? png_create_info_struct(png) : nullptr;
   if (png == nullptr || info == nullptr) {
@@ -77,11 +76,26 @@ std::string encode_png(const Image& image) {
   png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_NONE);
   png_set_IHDR(png, info, static_cast<png_uint_32>(image.width), static_cast<png_uint_32>(image.height), 8,
                PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  if (chunk_count > 0) png_set_text(png, info, chunks, chunk_count);
   png_write_info(png, info);
   for (int y = 0; y < image.height; ++y)
     png_write_row(png, const_cast<png_bytep>(image.rgb.data() + static_cast<std::size_t>(y) * image.width * 3));
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
+}
+
+}  // namespace
+
+std::string encode_png(const Image& image, const std::vector<std::pair<std::string, std::string>>& text) {
+  std::vector<png_text> chunks(text.size());
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    chunks[i].compression = PNG_TEXT_COMPRESSION_NONE;
+    chunks[i].key = const_cast<png_charp>(text[i].first.c_str());
+    chunks[i].text = const_cast<png_charp>(text[i].second.c_str());
+    chunks[i].text_length = text[i].second.size();
+  }
+  std::string out;
+  encode_into(out, image, chunks.data(), static_cast<int>(chunks.size()));
   return out;
 }
 

@@ -73,7 +73,7 @@ bool Camera::project(const Eigen::Vector3d& p_W, int width, int height, Eigen::V
 }
 
 Camera Camera::framing(const std::vector<Eigen::Vector3d>& points, double azimuth_deg, double elevation_deg,
-                       int width, int height) {
+                       int width, int height, const FrameMargins& margins) {
   Camera c;
   Eigen::Vector3d lo = points.empty() ? Eigen::Vector3d::Zero() : points.front(), hi = lo;
   for (const Eigen::Vector3d& p : points) {
@@ -84,8 +84,8 @@ Camera Camera::framing(const std::vector<Eigen::Vector3d>& points, double azimut
   const Eigen::Vector3d dir(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
   const double radius = std::max(0.5 * (hi - lo).norm(), 0.3);
   c.far = 20.0 * radius + 10.0;
-  // Bisect the distance at which every point lands inside the picture with a 6 % margin, then
-  // centre the points' projected extent.
+  // Bisect the distance at which every point lands inside the picture less the margins, then
+  // centre the points' projected extent there.
   auto fits = [&](const Camera& cam, Eigen::Vector2d& min_px, Eigen::Vector2d& max_px) {
     min_px = Eigen::Vector2d(1e9, 1e9);
     max_px = -min_px;
@@ -96,8 +96,8 @@ Camera Camera::framing(const std::vector<Eigen::Vector3d>& points, double azimut
       min_px = min_px.cwiseMin(px);
       max_px = max_px.cwiseMax(px);
     }
-    const double mx = 0.06 * width, my = 0.06 * height;
-    return min_px.x() >= mx && min_px.y() >= my && max_px.x() <= width - mx && max_px.y() <= height - my;
+    return min_px.x() >= margins.left * width && min_px.y() >= margins.top * height &&
+           max_px.x() <= (1.0 - margins.right) * width && max_px.y() <= (1.0 - margins.bottom) * height;
   };
   c.target = 0.5 * (lo + hi);
   Eigen::Vector2d min_px, max_px;
@@ -112,7 +112,9 @@ Camera Camera::framing(const std::vector<Eigen::Vector3d>& points, double azimut
     fits(c, min_px, max_px);
     if (pass == 1) break;
     // Move the target by the pixel offset of the extent's centre, converted at the target's depth.
-    const Eigen::Vector2d offset = 0.5 * (min_px + max_px) - Eigen::Vector2d(0.5 * width, 0.5 * height);
+    const Eigen::Vector2d centre((margins.left + 0.5 * (1.0 - margins.left - margins.right)) * width,
+                                 (margins.top + 0.5 * (1.0 - margins.top - margins.bottom)) * height);
+    const Eigen::Vector2d offset = 0.5 * (min_px + max_px) - centre;
     const Eigen::Vector3d forward = (c.target - c.eye).normalized();
     const Eigen::Vector3d right = forward.cross(c.up).normalized(), up = right.cross(forward);
     const double metres_per_px = 2.0 * far_d * std::tan(0.5 * c.fov_y_deg * kPi / 180.0) / height;
@@ -307,10 +309,10 @@ class EglRenderer final : public Renderer {
                        std::to_string(height));
     const DriverAllocations ignore;
     if (!eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_)) fail(egl_error("eglMakeCurrent"));
-    ensure_targets(width, height);
+    const Targets& targets = ensure_targets(width, height);
     const std::vector<Vertex> vertices = build(scene);
 
-    glBindFramebuffer(GL_FRAMEBUFFER, msaa_fbo_);
+    glBindFramebuffer(GL_FRAMEBUFFER, targets.msaa_fbo);
     glViewport(0, 0, width, height);
     glEnable(GL_DEPTH_TEST);
     glClearColor(scene.background.r / 255.0f, scene.background.g / 255.0f, scene.background.b / 255.0f, 1.0f);
@@ -326,10 +328,10 @@ class EglRenderer final : public Renderer {
                  GL_STREAM_DRAW);
     glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(vertices.size()));
 
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, msaa_fbo_);
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo_);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, targets.msaa_fbo);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, targets.resolve_fbo);
     glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, resolve_fbo_);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, targets.resolve_fbo);
     // RGBA, the framebuffer's own layout: Mesa converts to RGB on a slower path.
     std::vector<std::uint8_t> bottom_up(static_cast<std::size_t>(width) * height * 4);
     glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, bottom_up.data());
@@ -351,8 +353,12 @@ class EglRenderer final : public Renderer {
   EGLContext context_ = EGL_NO_CONTEXT;
   std::string platform_, renderer_, version_;
   GLuint program_ = 0, vao_ = 0, vbo_ = 0;
-  GLuint msaa_fbo_ = 0, msaa_color_ = 0, msaa_depth_ = 0, resolve_fbo_ = 0, resolve_color_ = 0;
-  int width_ = 0, height_ = 0;
+  /// Offscreen framebuffers of one size: multisampled colour and depth, resolved into plain colour.
+  struct Targets {
+    int width = 0, height = 0;
+    GLuint msaa_fbo = 0, msaa_color = 0, msaa_depth = 0, resolve_fbo = 0, resolve_color = 0;
+  };
+  std::vector<Targets> targets_;
 
   [[noreturn]] static void fail(const std::string& why) {
     throw RenderUnavailable("rendering is unavailable: " + why +
@@ -399,38 +405,58 @@ class EglRenderer final : public Renderer {
     return d;
   }
 
-  void release_targets() {
-    if (msaa_fbo_) glDeleteFramebuffers(1, &msaa_fbo_);
-    if (resolve_fbo_) glDeleteFramebuffers(1, &resolve_fbo_);
-    GLuint rbs[] = {msaa_color_, msaa_depth_, resolve_color_};
+  /// Deletes one size's framebuffers.
+  static void release(Targets& t) {
+    if (t.msaa_fbo) glDeleteFramebuffers(1, &t.msaa_fbo);
+    if (t.resolve_fbo) glDeleteFramebuffers(1, &t.resolve_fbo);
+    GLuint rbs[] = {t.msaa_color, t.msaa_depth, t.resolve_color};
     glDeleteRenderbuffers(3, rbs);
-    msaa_fbo_ = resolve_fbo_ = msaa_color_ = msaa_depth_ = resolve_color_ = 0;
+    t = Targets{};
   }
 
-  void ensure_targets(int width, int height) {
-    if (width == width_ && height == height_) return;
-    release_targets();
+  void release_targets() {
+    for (Targets& t : targets_) release(t);
+    targets_.clear();
+  }
+
+  /// The framebuffers for this size; a thumbnail and its close-up alternate between two sizes, so a
+  /// few are kept rather than rebuilt at every change.
+  const Targets& ensure_targets(int width, int height) {
+    for (const Targets& t : targets_)
+      if (t.width == width && t.height == height) return t;
+    constexpr std::size_t kKept = 4;
+    if (targets_.size() == kKept) {
+      release(targets_.front());
+      targets_.erase(targets_.begin());
+    }
+    Targets t;
+    t.width = width;
+    t.height = height;
     constexpr GLsizei kSamples = 4;
-    glGenRenderbuffers(1, &msaa_color_);
-    glBindRenderbuffer(GL_RENDERBUFFER, msaa_color_);
+    glGenRenderbuffers(1, &t.msaa_color);
+    glBindRenderbuffer(GL_RENDERBUFFER, t.msaa_color);
     glRenderbufferStorageMultisample(GL_RENDERBUFFER, kSamples, GL_RGBA8, width, height);
-    glGenRenderbuffers(1, &msaa_depth_);
-    glBindRenderbuffer(GL_RENDERBUFFER, msaa_depth_);
+    glGenRenderbuffers(1, &t.msaa_depth);
+    glBindRenderbuffer(GL_RENDERBUFFER, t.msaa_depth);
     glRenderbufferStorageMultisample(GL_RENDERBUFFER, kSamples, GL_DEPTH_COMPONENT24, width, height);
-    glGenFramebuffers(1, &msaa_fbo_);
-    glBindFramebuffer(GL_FRAMEBUFFER, msaa_fbo_);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, msaa_color_);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, msaa_depth_);
-    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) fail("the multisampled framebuffer is incomplete");
-    glGenRenderbuffers(1, &resolve_color_);
-    glBindRenderbuffer(GL_RENDERBUFFER, resolve_color_);
+    glGenFramebuffers(1, &t.msaa_fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, t.msaa_fbo);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, t.msaa_color);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, t.msaa_depth);
+    const bool msaa_complete = glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
+    glGenRenderbuffers(1, &t.resolve_color);
+    glBindRenderbuffer(GL_RENDERBUFFER, t.resolve_color);
     glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width, height);
-    glGenFramebuffers(1, &resolve_fbo_);
-    glBindFramebuffer(GL_FRAMEBUFFER, resolve_fbo_);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, resolve_color_);
-    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) fail("the resolve framebuffer is incomplete");
-    width_ = width;
-    height_ = height;
+    glGenFramebuffers(1, &t.resolve_fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, t.resolve_fbo);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, t.resolve_color);
+    const bool resolve_complete = glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
+    if (!msaa_complete || !resolve_complete) {
+      release(t);
+      fail(msaa_complete ? "the resolve framebuffer is incomplete" : "the multisampled framebuffer is incomplete");
+    }
+    targets_.push_back(t);
+    return targets_.back();
   }
 };
 

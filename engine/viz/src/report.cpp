@@ -7,12 +7,15 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
+#include <functional>
+#include <limits>
 #include <map>
-#include <set>
+#include <optional>
 
 #include "catchsim/experiments/campaign.hpp"
-#include "catchsim/viz/plot.hpp"
+#include "catchsim/experiments/stats.hpp"
+#include "catchsim/record/messages.hpp"
+#include "catchsim/replays/base64.hpp"
 #include "catchsim/viz/thumbnail.hpp"
 #include "catchsim/planners/ball.hpp"
 
@@ -35,11 +38,6 @@ std::string html_escape(const std::string& s) {
   return out;
 }
 
-std::string img_tag(const Image& img, const std::string& alt) {
-  return "<img alt=\"" + html_escape(alt) + "\" width=\"" + std::to_string(img.width) + "\" height=\"" +
-         std::to_string(img.height) + "\" src=\"data:image/png;base64," + base64(encode_png(img)) + "\">";
-}
-
 std::string fmt(const char* f, double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, f, v);
@@ -59,16 +57,317 @@ bool numeric(const std::string& s) {
   return !s.empty() && end == s.c_str() + s.size() && std::isfinite(v);
 }
 
-/// The end of a report page: a script that lets a headless browser check it (the title counts the
-/// images that decoded), and the closing tags.
+/// The end of a report page: a script that lets a headless browser check it, and the closing tags.
+/// Once loaded, the title counts the pictures that rendered (decoded images, laid-out inline SVG
+/// figures), and the body's data-figures lists each figure's box on the page (x,y,w,h;...) with
+/// data-height the page's height, so that a screenshot can be checked figure by figure.
 std::string page_end() {
-  return "<script>window.addEventListener('load',function(){var im=document.images,ok=0;for(var i=0;i<im.length;i++)"
-         "if(im[i].complete&&im[i].naturalWidth>0)ok++;document.title='catchsim report: '+ok+' of '+im.length+"
-         "' images loaded';});</script>\n</body></html>\n";
+  return "<script>window.addEventListener('load',function(){var im=document.images,ok=0,n=im.length;"
+         "for(var i=0;i<im.length;i++)if(im[i].complete&&im[i].naturalWidth>0)ok++;"
+         "var sv=document.querySelectorAll('figure > svg'),boxes=[];n+=sv.length;"
+         "for(var j=0;j<sv.length;j++){var r=sv[j].getBoundingClientRect();if(r.width>0&&r.height>0)ok++;"
+         "boxes.push([r.left+scrollX,r.top+scrollY,r.width,r.height].map(Math.round).join(','));}"
+         "document.body.setAttribute('data-figures',boxes.join(';'));"
+         "document.body.setAttribute('data-height',Math.ceil(document.documentElement.scrollHeight));"
+         "document.title='catchsim report: '+ok+' of '+n+' images loaded';});</script>\n</body></html>\n";
 }
 
-Rgb outcome_color(const std::string& outcome) {
-  return outcome == "caught" ? Rgb{40, 160, 70} : Rgb{210, 50, 40};
+constexpr Color kNoFill{0, 0, 0, 0.0};
+
+/// Each outcome's colour (Okabe and Ito), caught green.
+Color outcome_color(const std::string& outcome) {
+  static const std::map<std::string, Color> colors{
+      {"caught", {0, 158, 115}},  {"missed", {213, 94, 0}},        {"hit_rim", {204, 121, 167}},
+      {"late", {230, 159, 0}},    {"no_plan", {86, 180, 233}},     {"bounced_out", {0, 114, 178}},
+      {"numerical_failure", {0, 0, 0}}};
+  const auto it = colors.find(outcome);
+  return it != colors.end() ? it->second : Color{120, 120, 120};
+}
+
+/// The outcomes present, caught first, then by count.
+std::vector<std::string> outcomes_of(const std::vector<const TrialRecord*>& rows) {
+  std::map<std::string, int> n;
+  for (const TrialRecord* r : rows) ++n[r->result.outcome];
+  std::vector<std::string> out;
+  for (const auto& [o, k] : n) out.push_back(o);
+  std::stable_sort(out.begin(), out.end(), [&](const std::string& a, const std::string& b) {
+    if ((a == "caught") != (b == "caught")) return a == "caught";
+    return n[a] > n[b];
+  });
+  return out;
+}
+
+/// Where the robot can catch, in the world: its catch space (Eqn 7) about the arm's axis with the
+/// base at its start, and that space swept over the base's travel.
+struct Reach {
+  bool known = false;
+  double axis_x = 0, axis_y = 0;    ///< the arm's axis, base at start
+  double z0 = 0, z1 = 0;            ///< the catch space's floor and ceiling
+  double radius = 0;
+  double travel_x0 = 0, travel_x1 = 0, travel_y0 = 0, travel_y1 = 0;  ///< the arm's axis over the base's travel
+
+  Reach() = default;
+  explicit Reach(const RobotModel& m) : known(true) {
+    const double bx = m.q_start[kArmDof], by = m.q_start[kArmDof + 1];
+    axis_x = bx + m.p_BA.x();
+    axis_y = by + m.p_BA.y();
+    z0 = m.p_BA.z();
+    z1 = m.p_BA.z() + m.catch_space.height;
+    radius = m.catch_space.radius;
+    travel_x0 = m.limits(kArmDof).q_min + m.p_BA.x();
+    travel_x1 = m.limits(kArmDof).q_max + m.p_BA.x();
+    travel_y0 = m.limits(kArmDof + 1).q_min + m.p_BA.y();
+    travel_y1 = m.limits(kArmDof + 1).q_max + m.p_BA.y();
+  }
+
+  /// The outlines in a top (x-y) or side (x-z) view: the catch space solid, its sweep dashed.
+  std::vector<Series> outlines(bool top) const {
+    if (!known) return {};
+    const Color c{70, 70, 70};
+    Series space{"catch space, base at start", {}, {}, c, Series::Style::Line, 1.3, c.with_alpha(0.06), {}, {}};
+    Series swept{"reach over the base's travel", {}, {}, c, Series::Style::Dashed, 1.1, kNoFill, {}, {}};
+    if (top) {
+      for (int k = 0; k <= 72; ++k) {
+        const double a = 2.0 * kPi * k / 72.0;
+        space.x.push_back(axis_x + radius * std::cos(a));
+        space.y.push_back(axis_y + radius * std::sin(a));
+      }
+      // The travel rectangle grown by the radius: straight sides joined by quarter circles.
+      const double cx[4] = {travel_x1, travel_x0, travel_x0, travel_x1}, cy[4] = {travel_y1, travel_y1, travel_y0, travel_y0};
+      for (int q = 0; q <= 4; ++q)
+        for (int k = 0; k <= 12; ++k) {
+          const double a = kPi / 2.0 * (q % 4) + kPi / 2.0 * k / 12.0;
+          swept.x.push_back(cx[q % 4] + radius * std::cos(a));
+          swept.y.push_back(cy[q % 4] + radius * std::sin(a));
+          if (q == 4) break;
+        }
+    } else {
+      space.x = {axis_x - radius, axis_x + radius, axis_x + radius, axis_x - radius, axis_x - radius};
+      space.y = {z0, z0, z1, z1, z0};
+      swept.x = {travel_x0 - radius, travel_x1 + radius, travel_x1 + radius, travel_x0 - radius, travel_x0 - radius};
+      swept.y = {z0, z0, z1, z1, z0};
+    }
+    return {space, swept};
+  }
+};
+
+/// At most `limit` of the rows, spread evenly over them (deterministic): a figure of 20,000 throws
+/// draws a readable, fast sample of the caught ones; the data file holds them all.
+std::vector<const TrialRecord*> spread(const std::vector<const TrialRecord*>& rows, std::size_t limit) {
+  if (rows.size() <= limit) return rows;
+  std::vector<const TrialRecord*> out;
+  for (std::size_t i = 0; i < limit; ++i) out.push_back(rows[i * rows.size() / limit]);
+  return out;
+}
+
+Eigen::Vector3d arrival_point(const TrialRecord& r) {
+  return BallParabola::ballistic(r.release.p, r.release.v).position(r.flight_time);
+}
+
+struct Extent {
+  double lo = std::numeric_limits<double>::infinity(), hi = -std::numeric_limits<double>::infinity();
+  void add(double v) {
+    if (!std::isfinite(v)) return;
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+};
+
+std::string range_label(double a, double b, const char* f) { return fmt(f, a) + "\xE2\x80\x93" + fmt(f, b); }
+
+/// Success per bin of `key` (equal widths over its range), planners side by side, Wilson intervals.
+Figure success_bars(const std::vector<TrialRecord>& rows, const std::vector<std::string>& planners,
+                    const std::function<double(const TrialRecord&)>& key, const std::string& title, const std::string& x_label,
+                    const std::string& key_column) {
+  Extent range;
+  for (const TrialRecord& r : rows) range.add(key(r));
+  if (range.lo > range.hi) range = {0.0, 1.0};
+  constexpr int kBins = 8;
+  const double lo = range.lo, width = std::max((range.hi - range.lo) / kBins, 1e-6);
+  Figure fig;
+  fig.data.columns = {"planner", key_column + " from", key_column + " to", "trials", "caught", "rate [%]",
+                      "95 % low [%]", "95 % high [%]"};
+  GroupedBars bars;
+  bars.title = title;
+  bars.x_label = x_label;
+  bars.y_label = "caught [%]";
+  bars.y_max = 105.0;  // whisker caps at 100 % stay clear of the frame
+  for (int b = 0; b < kBins; ++b) bars.categories.push_back(range_label(lo + width * b, lo + width * (b + 1), "%.2f"));
+  for (std::size_t pi = 0; pi < planners.size(); ++pi) {
+    std::vector<int> caught(kBins, 0), total(kBins, 0);
+    for (const TrialRecord& r : rows) {
+      if (r.planner != planners[pi] || !std::isfinite(key(r))) continue;
+      const int bin = std::clamp(static_cast<int>((key(r) - lo) / width), 0, kBins - 1);
+      ++total[static_cast<std::size_t>(bin)];
+      caught[static_cast<std::size_t>(bin)] += r.result.outcome == "caught";
+    }
+    BarGroup g;
+    g.label = planners[pi];
+    g.color = series_color(static_cast<int>(pi));
+    for (int b = 0; b < kBins; ++b) {
+      const auto n = static_cast<std::size_t>(b);
+      const Proportion p = wilson_interval(caught[n], total[n]);
+      const bool any = total[n] > 0;
+      g.value.push_back(any ? 100.0 * p.rate : std::nan(""));
+      g.low.push_back(any ? 100.0 * p.low : std::nan(""));
+      g.high.push_back(any ? 100.0 * p.high : std::nan(""));
+      g.note.push_back(any ? std::to_string(caught[n]) + "/" + std::to_string(total[n]) : "");
+      fig.data.add({planners[pi], cell(lo + width * b), cell(lo + width * (b + 1)), std::to_string(total[n]),
+                    std::to_string(caught[n]), cell(g.value.back()), cell(g.low.back()), cell(g.high.back())});
+    }
+    bars.groups.push_back(g);
+  }
+  const double w = std::max(760.0, 120.0 + 30.0 * kBins * static_cast<double>(std::max<std::size_t>(planners.size(), 1)));
+  fig.drawing = Drawing(w, 380);
+  draw_grouped_bars(fig.drawing, {0, 0, w, 380}, bars);
+  return fig;
+}
+
+double release_speed(const TrialRecord& r) { return r.release.v.norm(); }
+
+constexpr std::size_t kMaxPathsPerOutcome = 400;  // per planner and view: enough to see the pattern
+constexpr std::size_t kMaxPointsPerOutcome = 3000;
+
+/// The rows of one planner, per outcome (caught first).
+std::vector<std::pair<std::string, std::vector<const TrialRecord*>>> by_outcome(const std::vector<TrialRecord>& rows,
+                                                                               const std::string& planner) {
+  std::vector<const TrialRecord*> mine;
+  for (const TrialRecord& r : rows)
+    if (r.planner == planner) mine.push_back(&r);
+  std::vector<std::pair<std::string, std::vector<const TrialRecord*>>> out;
+  for (const std::string& o : outcomes_of(mine)) {
+    out.push_back({o, {}});
+    for (const TrialRecord* r : mine)
+      if (r->result.outcome == o) out.back().second.push_back(r);
+  }
+  return out;
+}
+
+/// Fig. 5: every throw's path from release to its aim point, from above (x-y) and from the side
+/// (x-z), coloured by outcome, a row per planner, with the robot's reach drawn.
+Figure throws_figure(const std::vector<TrialRecord>& rows, const std::vector<std::string>& planners, const Reach& reach,
+                     std::string& caption) {
+  Figure fig;
+  fig.data.columns = {"planner", "index", "outcome", "release x [m]", "release y [m]", "release z [m]",
+                      "release vx [m/s]", "release vy [m/s]", "release vz [m/s]", "flight time [s]",
+                      "arrival x [m]", "arrival y [m]", "arrival z [m]"};
+  std::vector<Panel> panels;
+  bool sampled = false;
+  for (const std::string& planner : planners) {
+    Panel top, side;
+    top.title = planner + ": from above";
+    top.x_label = "world x [m]";
+    top.y_label = "world y [m]";
+    side.title = planner + ": from the side";
+    side.x_label = "world x [m]";
+    side.y_label = "world z [m]";
+    top.equal_aspect = side.equal_aspect = true;
+    for (bool t : {true, false})
+      for (const Series& s : reach.outlines(t)) (t ? top : side).series.push_back(s);
+    side.zero_line = true;  // the floor
+    for (const auto& [outcome, list] : by_outcome(rows, planner)) {
+      const bool caught = outcome == "caught";
+      const Color c = outcome_color(outcome);
+      const std::vector<const TrialRecord*> drawn = spread(list, kMaxPathsPerOutcome);
+      sampled = sampled || drawn.size() < list.size();
+      const std::string label = outcome + " (" + std::to_string(list.size()) + ")";
+      Series release{"", {}, {}, {60, 60, 60, 0.5}, Series::Style::Points, 1.3, kNoFill, {}, {}};
+      Series release_side = release;
+      for (const TrialRecord* r : drawn) {
+        const BallParabola b = BallParabola::ballistic(r->release.p, r->release.v);
+        Series path{label, {}, {}, c.with_alpha(caught ? 0.35 : 0.8), Series::Style::Line, caught ? 0.8 : 1.1, kNoFill, {}, {}};
+        Series path_side = path;
+        for (int k = 0; k <= 24; ++k) {
+          const Eigen::Vector3d p = b.position(r->flight_time * k / 24.0);
+          path.x.push_back(p.x());
+          path.y.push_back(p.y());
+          path_side.x.push_back(p.x());
+          path_side.y.push_back(p.z());
+        }
+        top.series.push_back(std::move(path));
+        side.series.push_back(std::move(path_side));
+        release.x.push_back(r->release.p.x());
+        release.y.push_back(r->release.p.y());
+        release_side.x.push_back(r->release.p.x());
+        release_side.y.push_back(r->release.p.z());
+      }
+      top.series.push_back(release);
+      side.series.push_back(release_side);
+      for (const TrialRecord* r : list) {
+        const Eigen::Vector3d a = arrival_point(*r);
+        fig.data.add({planner, std::to_string(r->index), outcome, cell(r->release.p.x()), cell(r->release.p.y()),
+                      cell(r->release.p.z()), cell(r->release.v.x()), cell(r->release.v.y()), cell(r->release.v.z()),
+                      cell(r->flight_time), cell(a.x()), cell(a.y()), cell(a.z())});
+      }
+    }
+    panels.push_back(std::move(top));
+    panels.push_back(std::move(side));
+  }
+  fig.drawing = panel_grid(panels, 2, 560, 440, "The throws (Fig. 5): paths from release (grey dots) to the aim point");
+  caption = "Each throw's path from its release (grey dot) to its aim point, coloured by outcome; the legend counts "
+            "each outcome. The solid outline is the catch space (Eqn 7) about the arm's axis with the base at its "
+            "start, the dashed one that space over the base's whole travel.";
+  if (sampled)
+    caption += " At most " + std::to_string(kMaxPathsPerOutcome) +
+               " paths per outcome and planner are drawn, spread evenly over the throws; the CSV holds every throw.";
+  return fig;
+}
+
+/// The arrival (aim) points from above, per planner, equal aspect, with the reach.
+Figure arrival_scatter(const std::vector<TrialRecord>& rows, const std::vector<std::string>& planners, const Reach& reach,
+                       bool& sampled) {
+  Figure fig;
+  fig.data.columns = {"planner", "index", "outcome", "arrival x [m]", "arrival y [m]", "arrival z [m]"};
+  std::vector<Panel> panels;
+  sampled = false;
+  for (const std::string& planner : planners) {
+    Panel p;
+    p.title = planner + ": arrival points from above";
+    p.x_label = "world x [m]";
+    p.y_label = "world y [m]";
+    p.equal_aspect = true;
+    p.series = reach.outlines(true);
+    for (const auto& [outcome, list] : by_outcome(rows, planner)) {
+      const bool caught = outcome == "caught";
+      const std::vector<const TrialRecord*> drawn = spread(list, kMaxPointsPerOutcome);
+      sampled = sampled || drawn.size() < list.size();
+      Series s{outcome + " (" + std::to_string(list.size()) + ")", {}, {}, outcome_color(outcome).with_alpha(caught ? 0.55 : 0.9),
+               Series::Style::Points, caught ? 1.8 : 2.6, kNoFill, {}, {}};
+      for (const TrialRecord* r : drawn) {
+        const Eigen::Vector3d a = arrival_point(*r);
+        s.x.push_back(a.x());
+        s.y.push_back(a.y());
+      }
+      p.series.push_back(std::move(s));
+      for (const TrialRecord* r : list) {
+        const Eigen::Vector3d a = arrival_point(*r);
+        fig.data.add({planner, std::to_string(r->index), outcome, cell(a.x()), cell(a.y()), cell(a.z())});
+      }
+    }
+    panels.push_back(std::move(p));
+  }
+  fig.drawing = panel_grid(panels, 2, 520, 460);
+  return fig;
+}
+
+Figure compute_time_figure(const std::vector<TrialRecord>& rows, const std::vector<std::string>& planners) {
+  Figure fig;
+  fig.data.columns = {"planner", "index", "mean compute time per plan [ms]", "max compute time per plan [ms]"};
+  std::vector<HistogramGroup> groups;
+  for (std::size_t i = 0; i < planners.size(); ++i) {
+    HistogramGroup g{planners[i], {}, series_color(static_cast<int>(i))};
+    for (const TrialRecord& r : rows)
+      if (r.planner == planners[i]) {
+        if (r.result.mean_plan_ms > 0.0) g.values.push_back(r.result.mean_plan_ms);
+        fig.data.add({r.planner, std::to_string(r.index), cell(r.result.mean_plan_ms), cell(r.result.max_plan_ms)});
+      }
+    groups.push_back(std::move(g));
+  }
+  const Panel p = histogram_panel("Mean compute time per plan, per trial", "compute time per plan [ms] (log scale)",
+                                  groups, 40, true, "ms");
+  fig.drawing = Drawing(820, 360);
+  draw_panel(fig.drawing, {0, 0, 820, 360}, p);
+  return fig;
 }
 
 /// The report page, written section by section.
@@ -78,21 +377,31 @@ struct Page {
   const std::vector<TrialRecord>& rows;
   const CampaignSummary& summary;
   ReportSummary& out;
+  const Reach& reach;
   std::string html;
 
   const std::vector<std::string>& planners() const { return manifest.campaign.planners; }
   void add(const std::string& s) { html += s; }
-  void image(const Image& img, const std::string& alt) {
-    add(img_tag(img, alt));
+
+  /// A figure inline, its files written beside the page and linked under it.
+  void figure(const Figure& f, const std::string& name, const std::string& caption) {
+    const std::string stem = (fs::path(out.figures_dir) / name).string();
+    const std::string svg = write_figure(f, stem);
+    const std::string rel = fs::path(out.figures_dir).filename().string() + "/" + name;
+    add("<figure>" + svg + "<figcaption>" + html_escape(caption) + " Files: <a href=\"" + rel + ".png\">PNG</a> "
+        "<a href=\"" + rel + ".svg\">SVG</a> <a href=\"" + rel + ".pdf\">PDF</a> <a href=\"" + rel +
+        ".csv\">CSV</a>.</figcaption></figure>\n");
     ++out.images;
+    ++out.figures;
   }
 
   void header() {
     add("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>catchsim report</title>\n"
-        "<style>body{font-family:sans-serif;margin:24px;color:#222;max-width:1400px}"
+        "<style>body{font-family:'DejaVu Sans',sans-serif;margin:24px;color:#222;max-width:1400px}"
         "table{border-collapse:collapse;margin:8px 0}td,th{border:1px solid #bbb;padding:4px 10px;text-align:right}"
-        "th{background:#eef}td:first-child,th:first-child{text-align:left}figure{display:inline-block;margin:6px}"
-        "figcaption{font-size:12px;color:#555}img{border:1px solid #ddd}</style></head><body>\n");
+        "th{background:#eef}td:first-child,th:first-child{text-align:left}figure{display:inline-block;margin:6px;"
+        "vertical-align:top}figure>svg{display:block;max-width:100%;height:auto}"
+        "figcaption{font-size:12px;color:#555;max-width:900px}img{border:1px solid #ddd}</style></head><body>\n");
     add("<h1>catchsim campaign report</h1>\n<p>" + html_escape(dir) + ": distribution <b>" +
         html_escape(manifest.campaign.distribution) + "</b>, " + std::to_string(summary.throws) + " throws, seed " +
         std::to_string(manifest.campaign.seed) + ", drag " + (manifest.trial.world.ball.drag ? "on" : "off") +
@@ -121,123 +430,64 @@ struct Page {
     add("<p>" + html_escape(kPaperTableIII) + ".</p>\n");
   }
 
-  void throws_3d() {
-    // The throws in 3D, coloured by the first planner's outcome, beside the campaign's robot.
+  void throws() {
     add("<h2>The throws (Fig. 5)</h2>\n");
-    try {
-      const RobotModel model = load_robot_model(manifest.inputs.robot.path);
-      const RobotDescription description = load_robot_description(manifest.inputs.urdf.path);
-      TrialTrace start;
-      replay::State s{};
-      for (int k = 0; k < kDof; ++k) s[static_cast<std::size_t>(7 + k)] = model.q_start[k];
-      s[3] = -10.0;  // the ball out of sight
-      start.states.push_back(s);
-      RenderScene scene = trial_scene(start, model, description, 0.0, 900, 560);
-      scene.spheres.clear();
-      scene.lines.clear();
-      std::vector<Eigen::Vector3d> frame_points;
-      int drawn = 0;
-      for (const TrialRecord& r : rows) {
-        if (r.planner != planners().front() || drawn >= 400) continue;
-        ++drawn;
-        const BallParabola b = BallParabola::ballistic(r.release.p, r.release.v);
-        RenderLine line{{}, 0.006, outcome_color(r.result.outcome), false};
-        for (int k = 0; k <= 24; ++k) line.points.push_back(b.position(r.flight_time * k / 24.0));
-        frame_points.insert(frame_points.end(), line.points.begin(), line.points.end());
-        scene.lines.push_back(line);
-        scene.spheres.push_back({r.release.p, 0.03, {90, 90, 200}});
-      }
-      for (const RenderMesh& m : scene.meshes) frame_points.push_back(m.pose.translation());
-      frame_points.emplace_back(0, 0, 0);
-      scene.camera = Camera::framing(frame_points, -115.0, 28.0, 900, 560);
-      const auto renderer = make_renderer();
-      image(renderer->render(scene, 900, 560), "throws in 3D");
-      out.rendered_3d = true;
-      add("<p>" + std::to_string(drawn) + " throws of " + html_escape(planners().front()) +
-          ": green caught, red not; blue dots are the release points.</p>\n");
-    } catch (const InputError& e) {  // no EGL here, or the campaign's robot files are gone
-      out.note = e.what();
-      add("<p><i>No 3D picture: " + html_escape(e.what()) + "</i></p>\n");
-    }
+    std::string caption;
+    const Figure f = throws_figure(rows, planners(), reach, caption);
+    if (!reach.known) caption += " No reach drawn: " + out.note;
+    figure(f, "fig5_throws", caption);
   }
 
   void success_by_speed() {
-    // Success rate against release speed, per planner.
     add("<h2>Success rate against throw speed</h2>\n");
-    double vmin = 1e9, vmax = -1e9;
-    for (const TrialRecord& r : rows) {
-      vmin = std::min(vmin, r.release.v.norm());
-      vmax = std::max(vmax, r.release.v.norm());
-    }
-    constexpr int kBins = 6;
-    const double width = std::max((vmax - vmin) / kBins, 1e-6);
-    for (const std::string& planner : planners()) {
-      std::vector<int> caught(kBins, 0), total(kBins, 0);
-      for (const TrialRecord& r : rows) {
-        if (r.planner != planner) continue;
-        const int bin = std::clamp(static_cast<int>((r.release.v.norm() - vmin) / width), 0, kBins - 1);
-        ++total[static_cast<std::size_t>(bin)];
-        caught[static_cast<std::size_t>(bin)] += r.result.outcome == "caught";
-      }
-      Bars bars;
-      bars.title = planner;
-      bars.x_label = "release speed [m/s]";
-      bars.y_label = "caught [%]";
-      bars.y_max = 100.0;
-      for (int b = 0; b < kBins; ++b) {
-        bars.categories.push_back(fmt("%.1f", vmin + width * b) + "-" + fmt("%.1f", vmin + width * (b + 1)));
-        const auto n = static_cast<std::size_t>(b);
-        bars.values.push_back(total[n] > 0 ? 100.0 * caught[n] / total[n] : std::nan(""));
-        bars.annotations.push_back(std::to_string(caught[n]) + "/" + std::to_string(total[n]));
-      }
-      add("<figure>");
-      image(bar_chart(bars, 560, 300), "success against speed, " + planner);
-      add("</figure>\n");
-    }
+    figure(success_bars(rows, planners(), release_speed, "Success against release speed", "release speed [m/s]",
+                        "release speed [m/s]"),
+           "success_by_speed",
+           "Caught per bin of release speed, planners side by side; whiskers: Wilson 95 % interval; in each bar: "
+           "caught/trials.");
   }
 
   void arrival_points() {
-    // Where the throws arrived (their aim point), by outcome, per planner.
     add("<h2>Success against arrival point</h2>\n");
-    std::vector<Axes> scatter;
-    for (const std::string& planner : planners()) {
-      Series ok{"caught", {}, {}, outcome_color("caught"), Series::Style::Points, 1.5};
-      Series bad{"not caught", {}, {}, outcome_color("missed"), Series::Style::Points, 2.0};
-      for (const TrialRecord& r : rows) {
-        if (r.planner != planner) continue;
-        const BallParabola b = BallParabola::ballistic(r.release.p, r.release.v);
-        const Eigen::Vector3d aim = b.position(r.flight_time);
-        Series& s = r.result.outcome == "caught" ? ok : bad;
-        s.x.push_back(aim.x());
-        s.y.push_back(aim.y());
-      }
-      Axes a;
-      a.title = planner + ": arrival point (world x, y)";
-      a.x_label = "x [m]";
-      a.y_label = "y [m]";
-      a.series = {ok, bad};
-      scatter.push_back(a);
+    if (reach.known) {
+      const double ax = reach.axis_x, ay = reach.axis_y;
+      figure(success_bars(rows, planners(),
+                          [ax, ay](const TrialRecord& r) {
+                            const Eigen::Vector3d a = arrival_point(r);
+                            return std::hypot(a.x() - ax, a.y() - ay);
+                          },
+                          "Success against the arrival point's distance from the arm's axis (base at start)",
+                          "horizontal distance of the aim point from the arm's axis [m]", "distance [m]"),
+             "success_by_arrival_distance",
+             "Caught per bin of the aim point's horizontal distance from the arm's axis with the base at its start "
+             "(the catch space's radius is " + fmt("%.2f", reach.radius) + " m); whiskers: Wilson 95 % interval.");
     }
-    image(plot_grid(scatter, std::min<int>(2, static_cast<int>(scatter.size())), 460, 380), "arrival points");
+    bool sampled = false;
+    const Figure f = arrival_scatter(rows, planners(), reach, sampled);
+    figure(f, "arrival_points",
+           std::string("Aim points from above, equal scale in x and y, coloured by outcome, with the catch space "
+                       "(solid) and the reach over the base's travel (dashed).") +
+               (sampled ? " At most " + std::to_string(kMaxPointsPerOutcome) +
+                              " points per outcome and planner are drawn; the CSV holds every throw."
+                        : ""));
   }
 
   void compute_time() {
-    // Planner compute time per planner.
     add("<h2>Planner compute time</h2>\n");
-    std::vector<std::pair<std::string, std::vector<double>>> groups;
-    for (const std::string& planner : planners()) {
-      std::vector<double> ms;
-      for (const TrialRecord& r : rows)
-        if (r.planner == planner && r.result.mean_plan_ms > 0.0) ms.push_back(r.result.mean_plan_ms);
-      groups.push_back({planner, ms});
-    }
-    image(histogram("mean compute time per plan, per trial", "ms (log scale)", groups, 30, 760, 320, true),
-          "compute time");
+    figure(compute_time_figure(rows, planners()), "compute_time",
+           "Distribution of each trial's mean compute time per planner call, log scale; dashed: medians.");
   }
 
   void failure_thumbnails() {
     // The failures, as the campaign drew them.
     add("<h2>Failures</h2>\n");
+    // Failures the campaign kept a replay of but drew no picture of get theirs now.
+    std::string why;
+    const int drawn = render_missing_failure_thumbnails(dir, rows, &why);
+    if (!why.empty()) out.note += (out.note.empty() ? "" : "; ") + why;
+    if (drawn > 0)
+      add("<p>" + std::to_string(drawn) + " of these thumbnails drawn now from the campaign's replays.</p>\n");
+    if (!why.empty()) add("<p><i>" + html_escape(why) + "</i></p>\n");
     int failures = 0;
     for (const TrialRecord& r : rows) {
       if (r.result.outcome == "caught") continue;
@@ -245,8 +495,11 @@ struct Page {
       const std::string png = thumbnail_path(dir, r.index, r.planner);
       std::error_code ec;
       if (!fs::exists(png, ec) || out.failure_thumbnails >= 60) continue;
-      add("<figure>");
-      image(read_png(png), r.planner + " " + std::to_string(r.index));
+      const Image img = read_png(png);
+      add("<figure><img alt=\"" + html_escape(r.planner + " " + std::to_string(r.index)) + "\" width=\"" +
+          std::to_string(img.width) + "\" height=\"" + std::to_string(img.height) + "\" src=\"data:image/png;base64," +
+          replay::base64(encode_png(img)) + "\">");
+      ++out.images;
       // How to look closer: the replay when the campaign kept one, else the command that reruns it.
       const std::string replay_file = replay_path(dir, r.index, r.planner);
       const std::string rerun = fs::exists(replay_file, ec) ? "catchsim replay " + replay_file : rerun_command(dir, r);
@@ -266,131 +519,221 @@ struct Page {
 
 }  // namespace
 
-std::string base64(const std::string& bytes) {
-  static const char* table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve((bytes.size() + 2) / 3 * 4);
-  for (std::size_t i = 0; i < bytes.size(); i += 3) {
-    const std::uint32_t b0 = static_cast<unsigned char>(bytes[i]);
-    const std::uint32_t b1 = i + 1 < bytes.size() ? static_cast<unsigned char>(bytes[i + 1]) : 0u;
-    const std::uint32_t b2 = i + 2 < bytes.size() ? static_cast<unsigned char>(bytes[i + 2]) : 0u;
-    const std::uint32_t n = b0 << 16 | b1 << 8 | b2;
-    out += table[(n >> 18) & 63];
-    out += table[(n >> 12) & 63];
-    out += i + 1 < bytes.size() ? table[(n >> 6) & 63] : '=';
-    out += i + 2 < bytes.size() ? table[n & 63] : '=';
-  }
-  return out;
-}
-
-Image joint_tracking_plot(const replay::Replay& r, int panel_width, int panel_height) {
+Figure joint_tracking_figure(const replay::Replay& r) {
   static const char* names[] = {"q1 shoulder pan", "q2 shoulder lift", "q3 elbow", "q4 wrist 1",
                                 "q5 wrist 2",      "q6 wrist 3",       "base x",   "base y"};
-  std::vector<Axes> panels;
+  static const char* short_names[] = {"q1", "q2", "q3", "q4", "q5", "q6", "base x", "base y"};
+  // Layout of replay::State: t, ball p and v, then q, qd, q_ref (see replay::state_field).
+  constexpr std::size_t kQ = 7, kQRef = 7 + 2 * kDof;
+  std::vector<Marker> markers;
+  if (const std::optional<TrialSummary> outcome = recorded_outcome(r)) {
+    if (outcome->catch_time >= 0.0)
+      markers.push_back({outcome->catch_time, "catch " + fmt("%.3f s", outcome->catch_time), {200, 30, 30}});
+    else if (outcome->closest_time >= 0.0)
+      markers.push_back({outcome->closest_time, "closest " + fmt("%.3f s", outcome->closest_time), {200, 30, 30}});
+  }
+  Figure fig;
+  fig.data.columns = {"t [s]"};
+  for (int k = 0; k < kDof; ++k) {
+    const std::string unit = k < kArmDof ? " [deg]" : " [m]";
+    fig.data.columns.push_back(std::string(short_names[k]) + " actual" + unit);
+    fig.data.columns.push_back(std::string(short_names[k]) + " desired" + unit);
+  }
+  for (const replay::State& s : r.states) {
+    std::vector<std::string> row{cell(s[0])};
+    for (int k = 0; k < kDof; ++k) {
+      const double scale = k < kArmDof ? kRadToDeg : 1.0;
+      row.push_back(cell(scale * s[kQ + static_cast<std::size_t>(k)]));
+      row.push_back(cell(scale * s[kQRef + static_cast<std::size_t>(k)]));
+    }
+    fig.data.add(std::move(row));
+  }
+
+  constexpr double kPanelW = 300, kPanelH = 215, kErrorH = 235, kTitle = 30;
+  fig.drawing = Drawing(4 * kPanelW, kTitle + 2 * kPanelH + kErrorH);
+  Drawing& d = fig.drawing;
+  TextStyle title;
+  title.size = 14;
+  title.bold = true;
+  title.anchor = Anchor::Middle;
+  d.text({d.width() / 2, 20},
+         "Desired and actual joint positions: " + r.header.planner + ", seed " + std::to_string(r.header.seed) +
+             ", index " + std::to_string(r.header.index) + (markers.empty() ? "" : " (red: " + markers[0].label + ")"),
+         title);
+  Panel arm_error, base_error;
+  arm_error.title = "tracking error, arm (actual - desired)";
+  arm_error.y_label = "deg";
+  base_error.title = "tracking error, base (actual - desired)";
+  base_error.y_label = "mm";
+  for (Panel* p : {&arm_error, &base_error}) {
+    p->x_label = "t [s]";
+    p->markers = markers;
+    p->zero_line = true;
+  }
   for (int k = 0; k < kDof; ++k) {
     const bool arm = k < kArmDof;
     const double scale = arm ? kRadToDeg : 1.0;
-    Series desired{"desired", {}, {}, palette(1), Series::Style::DashedLine, 1.5};
-    Series actual{"actual", {}, {}, palette(0), Series::Style::Line, 1.5};
+    Series actual{"actual", {}, {}, series_color(0), Series::Style::Line, 2.2, kNoFill, {}, {}};
+    Series desired{"desired", {}, {}, Color{20, 20, 20}, Series::Style::Dashed, 1.2, kNoFill, {}, {}};
+    Series error{short_names[k], {}, {}, series_color(arm ? k : k - kArmDof), Series::Style::Line, 1.3, kNoFill, {}, {}};
     for (const replay::State& s : r.states) {
-      desired.x.push_back(s[0]);
-      desired.y.push_back(scale * s[static_cast<std::size_t>(23 + k)]);
+      const double q = s[kQ + static_cast<std::size_t>(k)], q_ref = s[kQRef + static_cast<std::size_t>(k)];
       actual.x.push_back(s[0]);
-      actual.y.push_back(scale * s[static_cast<std::size_t>(7 + k)]);
+      actual.y.push_back(scale * q);
+      desired.x.push_back(s[0]);
+      desired.y.push_back(scale * q_ref);
+      error.x.push_back(s[0]);
+      error.y.push_back((arm ? kRadToDeg : 1000.0) * (q - q_ref));
     }
-    Axes a;
-    a.title = names[k];
-    a.x_label = "t [s]";
-    a.y_label = arm ? "deg" : "m";
-    a.series = {desired, actual};
-    a.legend = k == 0;
-    panels.push_back(a);
+    Panel p;
+    p.title = names[k];
+    p.x_label = "t [s]";
+    p.y_label = arm ? "deg" : "m";
+    p.series = {actual, desired};
+    p.markers = markers;
+    for (Marker& m : p.markers) m.label.clear();  // labelled in the wide error panels and the title
+    p.legend = k == 0;
+    d.clip({(k % 4) * kPanelW, kTitle + (k / 4) * kPanelH, kPanelW, kPanelH});
+    draw_panel(d, {(k % 4) * kPanelW, kTitle + (k / 4) * kPanelH, kPanelW, kPanelH}, p);
+    d.unclip();
+    (arm ? arm_error : base_error).series.push_back(std::move(error));
   }
-  return plot_grid(panels, 4, panel_width, panel_height,
-                   "Desired vs actual joint positions (" + r.header.planner + ", seed " + std::to_string(r.header.seed) +
-                       ", index " + std::to_string(r.header.index) + ")");
+  draw_panel(d, {0, kTitle + 2 * kPanelH, 2 * kPanelW, kErrorH}, arm_error);
+  draw_panel(d, {2 * kPanelW, kTitle + 2 * kPanelH, 2 * kPanelW, kErrorH}, base_error);
+  return fig;
 }
 
 ReportSummary write_campaign_report(const std::string& dir, const std::string& out_path) {
   ReportSummary out;
   out.path = out_path.empty() ? (fs::path(dir) / "report.html").string() : out_path;
+  const fs::path page_path(out.path);
+  out.figures_dir = out_path.empty() ? (fs::path(dir) / "figures").string()
+                                     : (page_path.parent_path() / (page_path.stem().string() + "-figures")).string();
   const Scenario manifest = read_manifest(dir);
   if (manifest.campaign.planners.empty()) throw InputError((fs::path(dir) / "manifest.json").string() + ": no planners");
   const std::vector<TrialRecord> rows = read_results((fs::path(dir) / "results.jsonl").string());
   if (rows.empty()) throw InputError((fs::path(dir) / "results.jsonl").string() + ": no trials yet");
   const CampaignSummary summary = summarize_results(rows, manifest.campaign.planners);
-  Page page{dir, manifest, rows, summary, out, {}};
+  std::error_code ec;
+  fs::create_directories(out.figures_dir, ec);
+  if (ec) throw InputError(out.figures_dir + ": cannot make the figures directory: " + ec.message());
+  Reach reach;
+  try {
+    reach = Reach(load_robot_model(manifest.inputs.robot.path));
+  } catch (const InputError& e) {  // the campaign's robot file is gone: figures without the reach
+    out.note = e.what();
+  }
+  Page page{dir, manifest, rows, summary, out, reach, {}};
   page.header();
   page.summary_table();
-  page.throws_3d();
+  page.throws();
   page.success_by_speed();
   page.arrival_points();
   page.compute_time();
   page.failure_thumbnails();
   page.closing();
-  std::ofstream f(out.path, std::ios::trunc);
-  if (!f) throw InputError(out.path + ": cannot write the report");
-  f << page.html;
-  if (!f.flush()) throw InputError(out.path + ": write failed");
+  fields::write_file(out.path, page.html);
   return out;
 }
 
-Image sweep_figure(const SweepSummary& s) {
-  bool all_numeric = true;
-  for (const SweepRow& r : s.rows) all_numeric = all_numeric && numeric(r.values[0]);
-  if (!all_numeric) {
-    Bars bars;
-    bars.title = "success per point";
-    bars.x_label = s.params[0];
-    bars.y_label = "caught, %";
-    bars.y_max = 100.0;
-    for (const SweepRow& r : s.rows) {
-      std::string label;
-      for (const std::string& v : r.values) label += (label.empty() ? "" : " ") + v;
-      bars.categories.push_back(label + " " + r.summary.planner);
-      bars.values.push_back(100.0 * r.summary.rate);
-      char a[48];
-      std::snprintf(a, sizeof a, "%d/%d", r.summary.caught, r.summary.trials);
-      bars.annotations.emplace_back(a);
-    }
-    return bar_chart(bars, 720, 360);
-  }
-  Axes axes;
-  axes.title = "success against " + s.params[0] + " (dashed: 95 % interval)";
-  axes.x_label = s.params[0];
-  axes.y_label = "caught, %";
-  axes.y_range = std::make_pair(0.0, 105.0);  // room above 100 % so that a line there shows
-  std::map<std::string, int> line_of;
-  std::vector<Series> mean, low, high;
+Figure sweep_figure(const SweepSummary& s) {
+  Figure fig;
+  fig.data.columns = s.params;
+  for (const char* c : {"planner", "trials", "caught", "rate [%]", "95 % low [%]", "95 % high [%]"}) fig.data.columns.push_back(c);
   for (const SweepRow& r : s.rows) {
-    std::string key = r.summary.planner;
-    for (std::size_t i = 1; i < r.values.size(); ++i) key += ", " + s.params[i] + "=" + r.values[i];
-    auto [it, fresh] = line_of.emplace(key, static_cast<int>(mean.size()));
-    if (fresh) {
-      const Rgb c = palette(it->second);
-      mean.push_back({key, {}, {}, c, Series::Style::Line, 2.0});
-      low.push_back({"", {}, {}, c, Series::Style::DashedLine, 1.0});
-      high.push_back({"", {}, {}, c, Series::Style::DashedLine, 1.0});
+    std::vector<std::string> row = r.values;
+    row.insert(row.end(), {r.summary.planner, std::to_string(r.summary.trials), std::to_string(r.summary.caught),
+                           cell(100.0 * r.summary.rate), cell(100.0 * r.summary.ci_low), cell(100.0 * r.summary.ci_high)});
+    fig.data.add(std::move(row));
+  }
+  const std::string first = s.params.empty() ? "point" : s.params[0];
+  bool all_numeric = !s.params.empty();
+  for (const SweepRow& r : s.rows) all_numeric = all_numeric && !r.values.empty() && numeric(r.values[0]);
+  if (!all_numeric) {
+    // A bar group per planner over the points, in the sweep's order; the planner, when it is swept,
+    // is the groups, not a category.
+    std::string category_params;
+    for (const std::string& p : s.params)
+      if (p != "planner") category_params += (category_params.empty() ? "" : ", ") + p;
+    auto category = [&](const SweepRow& r) {
+      std::string label;
+      for (std::size_t i = 0; i < r.values.size() && i < s.params.size(); ++i)
+        if (s.params[i] != "planner") label += (label.empty() ? "" : " ") + r.values[i];
+      return label.empty() ? std::string("all") : label;
+    };
+    GroupedBars bars;
+    bars.title = "Success per sweep point";
+    bars.x_label = category_params;
+    bars.y_label = "caught [%]";
+    bars.y_max = 105.0;  // whisker caps at 100 % stay clear of the frame
+    std::map<std::string, std::size_t> category_of;
+    std::vector<std::string> planners;
+    for (const SweepRow& r : s.rows) {
+      const std::string label = category(r);
+      if (category_of.emplace(label, bars.categories.size()).second) bars.categories.push_back(label);
+      if (std::find(planners.begin(), planners.end(), r.summary.planner) == planners.end())
+        planners.push_back(r.summary.planner);
     }
-    const double x = std::strtod(r.values[0].c_str(), nullptr);
-    const std::size_t k = static_cast<std::size_t>(it->second);
-    mean[k].x.push_back(x);
-    mean[k].y.push_back(100.0 * r.summary.rate);
-    low[k].x.push_back(x);
-    low[k].y.push_back(100.0 * r.summary.ci_low);
-    high[k].x.push_back(x);
-    high[k].y.push_back(100.0 * r.summary.ci_high);
+    for (std::size_t pi = 0; pi < planners.size(); ++pi) {
+      BarGroup g;
+      g.label = planners[pi];
+      g.color = series_color(static_cast<int>(pi));
+      const std::size_t n = bars.categories.size();
+      g.value.assign(n, std::nan(""));
+      g.low.assign(n, std::nan(""));
+      g.high.assign(n, std::nan(""));
+      g.note.assign(n, "");
+      for (const SweepRow& r : s.rows) {
+        if (r.summary.planner != planners[pi]) continue;
+        const std::size_t c = category_of[category(r)];
+        g.value[c] = 100.0 * r.summary.rate;
+        g.low[c] = 100.0 * r.summary.ci_low;
+        g.high[c] = 100.0 * r.summary.ci_high;
+        g.note[c] = std::to_string(r.summary.caught) + "/" + std::to_string(r.summary.trials);
+      }
+      bars.groups.push_back(std::move(g));
+    }
+    fig.drawing = Drawing(760, 400);
+    draw_grouped_bars(fig.drawing, {0, 0, 760, 400}, bars);
+    return fig;
   }
-  for (std::size_t k = 0; k < mean.size(); ++k) {
-    axes.series.push_back(mean[k]);
-    Series dots = mean[k];  // each point marked, unlabelled
-    dots.label.clear();
-    dots.style = Series::Style::Points;
-    axes.series.push_back(dots);
-    axes.series.push_back(low[k]);
-    axes.series.push_back(high[k]);
+  Panel p;
+  p.title = "Success against " + first + " (bars: 95 % interval; lines moved apart slightly)";
+  p.x_label = first;
+  p.y_label = "caught [%]";
+  p.y_range = std::make_pair(0.0, 105.0);  // room above 100 % so that a line there shows
+  // A line per planner and combination of the other parameters, in order of appearance.
+  auto line_key = [&](const SweepRow& r) {
+    std::string key = r.summary.planner;
+    for (std::size_t i = 1; i < r.values.size() && i < s.params.size(); ++i) key += ", " + s.params[i] + "=" + r.values[i];
+    return key;
+  };
+  std::map<std::string, std::size_t> line_of;
+  Extent xs;
+  for (const SweepRow& r : s.rows) {
+    if (line_of.emplace(line_key(r), line_of.size()).second) {
+      const Color c = series_color(static_cast<int>(line_of.size() - 1));
+      p.series.push_back({line_key(r), {}, {}, c, Series::Style::Line, 2.0, kNoFill, {}, {}});
+      p.series.push_back({"", {}, {}, c, Series::Style::Points, 3.0, kNoFill, {}, {}});
+    }
+    xs.add(std::strtod(r.values[0].c_str(), nullptr));
   }
-  return plot(axes, 720, 420);
+  // Each line moved sideways by a little, so that equal rates and their intervals do not hide each other.
+  const double dodge = xs.hi > xs.lo ? 0.008 * (xs.hi - xs.lo) : 0.0;
+  const double middle = 0.5 * (static_cast<double>(line_of.size()) - 1.0);
+  for (const SweepRow& r : s.rows) {
+    const std::size_t line = line_of[line_key(r)];
+    const double x = std::strtod(r.values[0].c_str(), nullptr) + dodge * (static_cast<double>(line) - middle);
+    for (std::size_t k : {2 * line, 2 * line + 1}) {
+      p.series[k].x.push_back(x);
+      p.series[k].y.push_back(100.0 * r.summary.rate);
+    }
+    p.series[2 * line + 1].low.push_back(100.0 * r.summary.ci_low);
+    p.series[2 * line + 1].high.push_back(100.0 * r.summary.ci_high);
+  }
+  fig.drawing = Drawing(760, 440);
+  draw_panel(fig.drawing, {0, 0, 760, 440}, p);
+  return fig;
 }
 
 ReportSummary write_sweep_report(const std::string& dir, const std::string& out_path) {
@@ -404,9 +747,12 @@ ReportSummary write_sweep_report(const std::string& dir, const std::string& out_
   html += "<h1>catchsim sweep report</h1>\n<p>" + html_escape(dir) + ": " + std::to_string(s.rows.size()) +
           " rows. Each point is a campaign in <code>points/NNN/</code>; <code>catchsim report DIR/points/NNN</code> "
           "writes its own report.</p>\n";
-  const Image figure = sweep_figure(s);
-  html += img_tag(figure, "success against " + s.params[0]) + "\n";
+  // The figure inline; its files are the ones `catchsim sweep` wrote (DIR/sweep.*, sweep_figure.csv).
+  html += "<figure>" + render_svg(sweep_figure(s).drawing) + "<figcaption>Files: <a href=\"sweep.png\">PNG</a> "
+          "<a href=\"sweep.svg\">SVG</a> <a href=\"sweep.pdf\">PDF</a> <a href=\"sweep_figure.csv\">CSV</a>.</figcaption>"
+          "</figure>\n";
   ++out.images;
+  ++out.figures;
   html += "<table><tr>";
   for (const std::string& p : s.params) html += "<th>" + html_escape(p) + "</th>";
   html += "<th>planner</th><th>trials</th><th>caught</th><th>95 % interval</th><th>p50 plan ms</th><th>failures</th></tr>\n";
@@ -423,7 +769,6 @@ ReportSummary write_sweep_report(const std::string& dir, const std::string& out_
   }
   html += "</table>\n" + page_end();
   fields::write_file(out.path, html);
-  out.rendered_3d = true;  // a sweep's report has no 3D picture to miss
   return out;
 }
 

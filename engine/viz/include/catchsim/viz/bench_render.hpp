@@ -18,8 +18,9 @@ struct RenderBenchReport {
   double trial_s = 0.0, with_thumbnail_s = 0.0;  ///< summed wall seconds, interleaved per throw
 };
 
-/// Renders the first throw's catch moment `renders` times, then runs `trials` fig5 throws alone and
-/// with a thumbnail (record to a scratch replay, read it, render, write the PNG), interleaved.
+/// Renders the first throw's thumbnail (its explaining moment, with the overlay) `renders` times,
+/// then runs `trials` fig5 throws alone and with a thumbnail (trace, render, write the PNG),
+/// interleaved.
 RenderBenchReport run_bench_render(const RobotModel& model, const RobotDescription& description,
                                    const ThrowDistribution& distribution, const TrialConfig& config, int renders,
                                    int trials, const std::string& dir);

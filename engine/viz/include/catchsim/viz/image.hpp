@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace catchsim {
@@ -26,8 +27,9 @@ struct Image {
   void blit(const Image& src, int x, int y);
 };
 
-/// PNG bytes of the image; deterministic for the same pixels.
-std::string encode_png(const Image& image);
+/// PNG bytes of the image, with a tEXt chunk per (keyword, text) pair (Latin-1, keyword 1-79
+/// characters); deterministic for the same pixels and text.
+std::string encode_png(const Image& image, const std::vector<std::pair<std::string, std::string>>& text = {});
 /// Writes the PNG; InputError naming the path when it cannot.
 void write_png(const Image& image, const std::string& path);
 /// Reads an 8-bit RGB or RGBA PNG (tests, contact sheets); InputError naming the path otherwise.

@@ -22,6 +22,11 @@ class RenderUnavailable : public InputError {
   using InputError::InputError;
 };
 
+/// Space framing leaves free on each side of a picture, as fractions of its width and height.
+struct FrameMargins {
+  double left = 0.06, right = 0.06, top = 0.06, bottom = 0.06;
+};
+
 struct Camera {
   Eigen::Vector3d eye = Eigen::Vector3d(4, -4, 3), target = Eigen::Vector3d::Zero(), up = Eigen::Vector3d::UnitZ();
   double fov_y_deg = 40.0;
@@ -32,9 +37,9 @@ struct Camera {
   /// Pixel (x right, y down from the top row) of a world point; false when behind the camera.
   bool project(const Eigen::Vector3d& p_W, int width, int height, Eigen::Vector2d& pixel) const;
   /// A camera looking from azimuth / elevation (degrees) at the points, as close as it can with
-  /// every point inside a width x height picture, the points' extent centred.
+  /// every point inside a width x height picture less the margins, the points' extent centred there.
   static Camera framing(const std::vector<Eigen::Vector3d>& points, double azimuth_deg, double elevation_deg,
-                        int width, int height);
+                        int width, int height, const FrameMargins& margins = {});
 };
 
 struct RenderMesh {

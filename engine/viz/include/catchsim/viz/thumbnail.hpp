@@ -19,8 +19,11 @@ struct TrialTrace {
   std::vector<std::pair<double, Eigen::Vector3d>> observations;  ///< (t measured, position)
   std::vector<std::pair<double, BallParabola>> predictions;      ///< (t, the estimator's fit then)
   std::vector<std::pair<double, JointVector>> accepted_plans;    ///< (t, q_f)
+  std::string outcome;  ///< as TrialSummary::outcome; empty when the recording holds none (cut short)
   double closest_time = -1.0;
   double ball_radius = 0.033;
+  CupGeometry cup;               ///< the cup's inside, in the cup link's frame
+  std::string cup_link = "cup";  ///< as WorldParams::cup_link
 };
 
 /// The trace of a replay file.
@@ -29,7 +32,11 @@ TrialTrace trace_of(const replay::Replay& r, const TrialConfig& config);
 /// Collects a TrialTrace while a trial runs, with none of a replay's encoding.
 class TraceObserver : public TrialObserver {
  public:
-  explicit TraceObserver(double ball_radius) { trace.ball_radius = ball_radius; }
+  explicit TraceObserver(const TrialConfig& config) {
+    trace.ball_radius = config.world.ball.radius;
+    trace.cup = config.cup;
+    trace.cup_link = config.world.cup_link;
+  }
   TrialTrace trace;
   void observation(const MocapObservation& obs) override;
   void estimate(double t, const BallEstimator& estimator, const BallParabola* fit) override;
@@ -43,20 +50,44 @@ class TraceObserver : public TrialObserver {
 std::vector<Eigen::Isometry3d> link_frames_at(const RobotDescription& description, const RobotModel& model,
                                               const JointVector& q);
 
-/// The moment a thumbnail shows by default: when the ball came closest to the catch point.
+/// When the ball came closest to the catch point (the end of the recording when not known).
 double catch_moment(const TrialTrace& trace);
-/// "catch" or a time in seconds within the recording; InputError naming the value otherwise.
-double parse_moment(const TrialTrace& trace, const std::string& at);
+
+/// The moment that explains trace.outcome, from the recorded states (the cup's frame at each from
+/// the joint positions, a contact from a change of the ball's velocity that gravity does not make):
+/// - caught: the last recorded state before the ball entered the cup, at its mouth (the catch;
+///   once inside, the cup's wall hides it);
+/// - bounced_out: after it left the cup for the last time, once it is 0.25 m from the cup's mouth
+///   (or 0.3 s later, or at the recording's end), so that it is seen going away;
+/// - hit_rim: the first contact within a few centimetres of the cup, the ball at the rim;
+/// - missed, late, no_plan: the closest approach to the catch point, where the catch was lost; when
+///   the ball never came within 1 m of the cup (thrown out of reach), the recording's end, the
+///   whole flight drawn;
+/// - numerical_failure: the last recorded state, where the simulation broke down;
+/// - anything else (no recorded outcome), or when the states show no such event: catch_moment.
+double explaining_moment(const TrialTrace& trace, const RobotModel& model, const RobotDescription& description);
+
+/// "outcome" (explaining_moment), "catch" (catch_moment) or a time in seconds within the
+/// recording; InputError naming the value otherwise.
+double parse_moment(const TrialTrace& trace, const RobotModel& model, const RobotDescription& description,
+                    const std::string& at);
 
 /// The scene at time t (the nearest recorded state), framed on the robot and the throw for a
 /// width x height picture.
 RenderScene trial_scene(const TrialTrace& trace, const RobotModel& model, const RobotDescription& description, double t,
                         int width, int height);
 
+/// Draws on a rendered picture of the trace at time t: the time stamp ("t = 0.84 s"), the outcome
+/// and a legend of the scene's colours, in DejaVu Sans through cairo; the same pixels for the same
+/// input.
+void draw_overlay(Image& image, const TrialTrace& trace, double t);
+
+/// The rendered scene (trial_scene) with its overlay and, while the ball is near the cup, a close-up
+/// of the cup and the ball from the same side in the corner where it hides the least.
 Image thumbnail(Renderer& renderer, const TrialTrace& trace, const RobotModel& model,
                 const RobotDescription& description, double t, int width = 320, int height = 240);
 
-/// A campaign's pictures: a 320x240 PNG of every trial's catch moment in OUT/thumbnails/, drawn as
+/// A campaign's pictures: a 320x240 PNG of every trial's explaining moment in OUT/thumbnails/, drawn as
 /// the trial ends by a renderer per worker thread (EGL contexts are per thread). Without EGL the
 /// first failure is noted once on `note` and the campaign runs on without pictures.
 ObserverFactory campaign_thumbnails(const std::string& out_dir, const RobotModel& model,
@@ -65,5 +96,15 @@ ObserverFactory campaign_thumbnails(const std::string& out_dir, const RobotModel
 /// OUT/failures.png from the failed trials' thumbnails (up to 48, in index order); nothing when no
 /// failure has one.
 void write_contact_sheet(const std::vector<TrialRecord>& records, const std::string& out_dir);
+
+/// The report's failures when the campaign drew no pictures. Of the failed records (outcome not
+/// caught), in the order given, the first 60 that have a DIR/thumbnails/ PNG or a DIR/replays/ file
+/// (those the report shows): each without the PNG gets it, the thumbnail at its explaining moment
+/// drawn from its replay with the robot files the manifest names. Existing PNGs are left alone.
+/// Returns how many were written. Never throws: without EGL, or without the manifest's robot files,
+/// *note (when given) says why and 0 is returned; a replay that cannot be read is skipped and named
+/// in *note.
+int render_missing_failure_thumbnails(const std::string& campaign_dir, const std::vector<TrialRecord>& records,
+                                      std::string* note);
 
 }  // namespace catchsim

@@ -525,7 +525,7 @@ std::pair<int, int> quietest_corner(const Image& image, Rgb sky, int side, int b
 }  // namespace
 
 Image thumbnail(Renderer& renderer, const TrialTrace& trace, const RobotModel& model,
-                const RobotDescription& description, double t, int width, int height) {
+                const RobotDescription& description, double t, int width, int height, bool with_closeup) {
   SceneParts parts = scene_parts(trace, model, description, t);
   RenderScene& scene = parts.scene;
   scene.camera = Camera::framing(parts.frame_points, parts.azimuth_deg, kElevationDeg, width, height, kOverlayMargins);
@@ -533,7 +533,7 @@ Image thumbnail(Renderer& renderer, const TrialTrace& trace, const RobotModel& m
   // The cup and the ball are a few pixels in the whole picture: a close-up of them, from the same
   // side, in the corner where it hides the least of the robot and the paths.
   const int side = std::min(width, height) * 2 / 5, band = static_cast<int>(std::ceil(overlay_band(width, height)));
-  if (parts.ball_near_cup && side >= 32 && height > 2 * band + side + 4) {
+  if (with_closeup && parts.ball_near_cup && side >= 32 && height > 2 * band + side + 4) {
     const auto [x, y] = quietest_corner(image, scene.background, side, band);
     RenderScene closeup = scene;
     closeup.camera = Camera::framing(parts.cup_points, parts.azimuth_deg, kElevationDeg, side, side,
@@ -584,7 +584,9 @@ class ThumbnailObserver final : public TraceObserver {
     try {
       if (!renderer) renderer = make_renderer();
       const double t = explaining_moment(trace, state_->model, state_->description);
-      write_png(thumbnail(*renderer, trace, state_->model, state_->description, t), path_);
+      write_png(thumbnail(*renderer, trace, state_->model, state_->description, t, 320, 240,
+                          result.outcome != Outcome::Caught),
+                path_);
     } catch (const RenderUnavailable& e) {
       const std::lock_guard<std::mutex> lock(state_->mutex);
       if (state_->available.exchange(false) && state_->note != nullptr)

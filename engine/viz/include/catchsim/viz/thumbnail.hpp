@@ -82,14 +82,16 @@ RenderScene trial_scene(const TrialTrace& trace, const RobotModel& model, const 
 /// input.
 void draw_overlay(Image& image, const TrialTrace& trace, double t);
 
-/// The rendered scene (trial_scene) with its overlay and, while the ball is near the cup, a close-up
-/// of the cup and the ball from the same side in the corner where it hides the least.
+/// The rendered scene (trial_scene) with its overlay and, `with_closeup` while the ball is near the
+/// cup, a close-up of the cup and the ball from the same side in the corner where it hides the least.
 Image thumbnail(Renderer& renderer, const TrialTrace& trace, const RobotModel& model,
-                const RobotDescription& description, double t, int width = 320, int height = 240);
+                const RobotDescription& description, double t, int width = 320, int height = 240,
+                bool with_closeup = true);
 
 /// A campaign's pictures: a 320x240 PNG of every trial's explaining moment in OUT/thumbnails/, drawn as
-/// the trial ends by a renderer per worker thread (EGL contexts are per thread). Without EGL the
-/// first failure is noted once on `note` and the campaign runs on without pictures.
+/// the trial ends by a renderer per worker thread (EGL contexts are per thread); the close-up only
+/// for the failures, which it explains (a second render costs a campaign about 7 % more). Without
+/// EGL the first failure is noted once on `note` and the campaign runs on without pictures.
 ObserverFactory campaign_thumbnails(const std::string& out_dir, const RobotModel& model,
                                     const RobotDescription& description, std::ostream* note);
 

@@ -67,17 +67,6 @@ std::string hex_color(Color c) {
   return buf;
 }
 
-std::string xml_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '&') out += "&amp;";
-    else if (c == '"') out += "&quot;";
-    else out += c;
-  }
-  return out;
-}
 
 /// The one font setup both measurement and drawing use: no hinting, so advances scale exactly.
 void set_font(cairo_t* cr, const TextStyle& style) {
@@ -485,6 +474,18 @@ Image render_image(const Drawing& d, double scale) {
 
 std::string render_png(const Drawing& d, double scale) {
   return encode_png(render_image(d, scale), {{"drawing", d.digest()}, {"Software", "catchsim"}});
+}
+
+std::string xml_escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '<') out += "&lt;";
+    else if (c == '>') out += "&gt;";
+    else if (c == '&') out += "&amp;";
+    else if (c == '"') out += "&quot;";
+    else out += c;
+  }
+  return out;
 }
 
 }  // namespace catchsim

@@ -186,6 +186,16 @@ void equalize(Frame& f) {
   }
 }
 
+/// The panel's frame over what was drawn in it, and the value axis' ticks and labels on its left.
+void frame_with_y_ticks(Drawing& d, const Frame& f, const Rect& box, const std::vector<Tick>& yt) {
+  d.rect(box, {0, 0, 0, 0.0}, {kFrame, 1.0, {}});
+  for (const Tick& t : yt) {
+    const double y = f.py(t.at);
+    d.polyline({{box.x - 4, y}, {box.x, y}}, {kFrame, 1.0, {}});
+    d.text({box.x - 6, y + kTickSize * kCapHeight * 0.5}, t.label, style(kTickSize, Anchor::End));
+  }
+}
+
 void draw_series(Drawing& d, const Frame& f, const Series& s) {
   const std::size_t n = std::min(s.x.size(), s.y.size());
   if (s.style == Series::Style::Points) {
@@ -365,13 +375,7 @@ void draw_panel(Drawing& d, const Rect& cell, const Panel& p) {
     }
   }
   d.unclip();
-  d.rect(box, {0, 0, 0, 0.0}, {kFrame, 1.0, {}});
-
-  for (const Tick& t : yt) {
-    const double y = f.py(t.at);
-    d.polyline({{box.x - 4, y}, {box.x, y}}, {kFrame, 1.0, {}});
-    d.text({box.x - 6, y + kTickSize * kCapHeight * 0.5}, t.label, style(kTickSize, Anchor::End));
-  }
+  frame_with_y_ticks(d, f, box, yt);
   for (const Tick& t : xt) {
     const double x = box.x + (t.at - f.x0) / (f.x1 - f.x0) * box.w;
     d.polyline({{x, box.y + box.h}, {x, box.y + box.h + (t.major || !t.label.empty() ? 4.0 : 2.5)}}, {kFrame, 1.0, {}});
@@ -467,12 +471,7 @@ void draw_grouped_bars(Drawing& d, const Rect& cell, const GroupedBars& b) {
     }
   }
   d.unclip();
-  d.rect(box, {0, 0, 0, 0.0}, {kFrame, 1.0, {}});
-  for (const Tick& t : yt) {
-    const double y = f.py(t.at);
-    d.polyline({{box.x - 4, y}, {box.x, y}}, {kFrame, 1.0, {}});
-    d.text({box.x - 6, y + kTickSize * kCapHeight * 0.5}, t.label, style(kTickSize, Anchor::End));
-  }
+  frame_with_y_ticks(d, f, box, yt);
   for (std::size_t c = 0; c < ncat; ++c) {
     const double x = box.x + slot * (static_cast<double>(c) + 0.5);
     const double y = box.y + box.h + 5.0 + kTickSize * kCapHeight;

@@ -26,18 +26,6 @@ namespace fs = std::filesystem;
 
 constexpr double kRadToDeg = 180.0 / kPi;
 
-std::string html_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '&') out += "&amp;";
-    else if (c == '"') out += "&quot;";
-    else out += c;
-  }
-  return out;
-}
-
 std::string fmt(const char* f, double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, f, v);
@@ -388,7 +376,7 @@ struct Page {
     const std::string stem = (fs::path(out.figures_dir) / name).string();
     const std::string svg = write_figure(f, stem);
     const std::string rel = fs::path(out.figures_dir).filename().string() + "/" + name;
-    add("<figure>" + svg + "<figcaption>" + html_escape(caption) + " Files: <a href=\"" + rel + ".png\">PNG</a> "
+    add("<figure>" + svg + "<figcaption>" + xml_escape(caption) + " Files: <a href=\"" + rel + ".png\">PNG</a> "
         "<a href=\"" + rel + ".svg\">SVG</a> <a href=\"" + rel + ".pdf\">PDF</a> <a href=\"" + rel +
         ".csv\">CSV</a>.</figcaption></figure>\n");
     ++out.images;
@@ -402,8 +390,8 @@ struct Page {
         "th{background:#eef}td:first-child,th:first-child{text-align:left}figure{display:inline-block;margin:6px;"
         "vertical-align:top}figure>svg{display:block;max-width:100%;height:auto}"
         "figcaption{font-size:12px;color:#555;max-width:900px}img{border:1px solid #ddd}</style></head><body>\n");
-    add("<h1>catchsim campaign report</h1>\n<p>" + html_escape(dir) + ": distribution <b>" +
-        html_escape(manifest.campaign.distribution) + "</b>, " + std::to_string(summary.throws) + " throws, seed " +
+    add("<h1>catchsim campaign report</h1>\n<p>" + xml_escape(dir) + ": distribution <b>" +
+        xml_escape(manifest.campaign.distribution) + "</b>, " + std::to_string(summary.throws) + " throws, seed " +
         std::to_string(manifest.campaign.seed) + ", drag " + (manifest.trial.world.ball.drag ? "on" : "off") +
         ", estimator " + to_string(manifest.trial.estimator.model) + ", mocap noise " +
         fmt("%.4g", manifest.trial.mocap.noise_sigma) + " m.</p>\n");
@@ -416,18 +404,18 @@ struct Page {
     for (const PlannerSummary& p : summary.planners) {
       std::string reasons;
       for (const auto& [reason, n] : p.reasons) reasons += (reasons.empty() ? "" : ", ") + reason + " " + std::to_string(n);
-      add("<tr><td>" + html_escape(p.planner) + "</td><td>" + std::to_string(p.trials) + "</td><td>" +
+      add("<tr><td>" + xml_escape(p.planner) + "</td><td>" + std::to_string(p.trials) + "</td><td>" +
           fmt("%.2f %%", 100.0 * p.rate) + "</td><td>" + fmt("%.2f", 100.0 * p.ci_low) + "&ndash;" +
           fmt("%.2f %%", 100.0 * p.ci_high) + "</td><td>" + fmt("%.3f", p.plan_ms_mean) + "</td><td>" +
           fmt("%.3f", p.plan_ms_p50) + "</td><td>" + fmt("%.3f", p.plan_ms_p99) + "</td><td>" + fmt("%.4f", p.cost_mean) +
-          "</td><td>" + (reasons.empty() ? "&ndash;" : html_escape(reasons)) + "</td></tr>\n");
+          "</td><td>" + (reasons.empty() ? "&ndash;" : xml_escape(reasons)) + "</td></tr>\n");
     }
     add("</table>\n");
     if (summary.planners.size() >= 2)
       add("<p>Paired on the same throws: both caught " + std::to_string(summary.both) + ", only " +
-          html_escape(summary.planners[0].planner) + " " + std::to_string(summary.only_first) + ", only " +
-          html_escape(summary.planners[1].planner) + " " + std::to_string(summary.only_second) + ".</p>\n");
-    add("<p>" + html_escape(kPaperTableIII) + ".</p>\n");
+          xml_escape(summary.planners[0].planner) + " " + std::to_string(summary.only_first) + ", only " +
+          xml_escape(summary.planners[1].planner) + " " + std::to_string(summary.only_second) + ".</p>\n");
+    add("<p>" + xml_escape(kPaperTableIII) + ".</p>\n");
   }
 
   void throws() {
@@ -487,7 +475,7 @@ struct Page {
     if (!why.empty()) out.note += (out.note.empty() ? "" : "; ") + why;
     if (drawn > 0)
       add("<p>" + std::to_string(drawn) + " of these thumbnails drawn now from the campaign's replays.</p>\n");
-    if (!why.empty()) add("<p><i>" + html_escape(why) + "</i></p>\n");
+    if (!why.empty()) add("<p><i>" + xml_escape(why) + "</i></p>\n");
     int failures = 0;
     for (const TrialRecord& r : rows) {
       if (r.result.outcome == "caught") continue;
@@ -496,15 +484,15 @@ struct Page {
       std::error_code ec;
       if (!fs::exists(png, ec) || out.failure_thumbnails >= 60) continue;
       const Image img = read_png(png);
-      add("<figure><img alt=\"" + html_escape(r.planner + " " + std::to_string(r.index)) + "\" width=\"" +
+      add("<figure><img alt=\"" + xml_escape(r.planner + " " + std::to_string(r.index)) + "\" width=\"" +
           std::to_string(img.width) + "\" height=\"" + std::to_string(img.height) + "\" src=\"data:image/png;base64," +
           replay::base64(encode_png(img)) + "\">");
       ++out.images;
       // How to look closer: the replay when the campaign kept one, else the command that reruns it.
       const std::string replay_file = replay_path(dir, r.index, r.planner);
       const std::string rerun = fs::exists(replay_file, ec) ? "catchsim replay " + replay_file : rerun_command(dir, r);
-      add("<figcaption>#" + std::to_string(r.index) + " " + html_escape(r.planner) + ": " + html_escape(r.result.outcome) +
-          " &mdash; <code>" + html_escape(rerun) + "</code></figcaption></figure>\n");
+      add("<figcaption>#" + std::to_string(r.index) + " " + xml_escape(r.planner) + ": " + xml_escape(r.result.outcome) +
+          " &mdash; <code>" + xml_escape(rerun) + "</code></figcaption></figure>\n");
       ++out.failure_thumbnails;
     }
     if (failures == 0) add("<p>None.</p>\n");
@@ -744,7 +732,7 @@ ReportSummary write_sweep_report(const std::string& dir, const std::string& out_
   std::string html = "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>catchsim sweep</title>\n"
                      "<style>body{font-family:sans-serif;margin:2em}table{border-collapse:collapse}"
                      "td,th{border:1px solid #ccc;padding:4px 8px;text-align:right}</style></head><body>\n";
-  html += "<h1>catchsim sweep report</h1>\n<p>" + html_escape(dir) + ": " + std::to_string(s.rows.size()) +
+  html += "<h1>catchsim sweep report</h1>\n<p>" + xml_escape(dir) + ": " + std::to_string(s.rows.size()) +
           " rows. Each point is a campaign in <code>points/NNN/</code>; <code>catchsim report DIR/points/NNN</code> "
           "writes its own report.</p>\n";
   // The figure inline; its files are the ones `catchsim sweep` wrote (DIR/sweep.*, sweep_figure.csv).
@@ -754,18 +742,18 @@ ReportSummary write_sweep_report(const std::string& dir, const std::string& out_
   ++out.images;
   ++out.figures;
   html += "<table><tr>";
-  for (const std::string& p : s.params) html += "<th>" + html_escape(p) + "</th>";
+  for (const std::string& p : s.params) html += "<th>" + xml_escape(p) + "</th>";
   html += "<th>planner</th><th>trials</th><th>caught</th><th>95 % interval</th><th>p50 plan ms</th><th>failures</th></tr>\n";
   for (const SweepRow& row : s.rows) {
     const PlannerSummary& p = row.summary;
     html += "<tr>";
-    for (const std::string& v : row.values) html += "<td>" + html_escape(v) + "</td>";
+    for (const std::string& v : row.values) html += "<td>" + xml_escape(v) + "</td>";
     std::string failures;
     for (const auto& [why, n] : p.reasons) failures += (failures.empty() ? "" : ", ") + why + " " + std::to_string(n);
-    html += "<td>" + html_escape(p.planner) + "</td><td>" + std::to_string(p.trials) + "</td><td>" +
+    html += "<td>" + xml_escape(p.planner) + "</td><td>" + std::to_string(p.trials) + "</td><td>" +
             fmt("%.2f %%", 100.0 * p.rate) + "</td><td>" + fmt("%.2f", 100.0 * p.ci_low) + "&ndash;" +
             fmt("%.2f %%", 100.0 * p.ci_high) + "</td><td>" + fmt("%.3f", p.plan_ms_p50) + "</td><td>" +
-            html_escape(failures.empty() ? "-" : failures) + "</td></tr>\n";
+            xml_escape(failures.empty() ? "-" : failures) + "</td></tr>\n";
   }
   html += "</table>\n" + page_end();
   fields::write_file(out.path, html);

@@ -94,6 +94,8 @@ class Drawing {
 double text_width(const std::string& text, double size, bool bold = false);
 /// `text` as valid UTF-8 without control characters (each bad byte becomes '?').
 std::string clean_text(const std::string& text);
+/// `s` with <, >, & and " as XML (and HTML) character references.
+std::string xml_escape(const std::string& s);
 
 /// The SVG document (standalone; also valid inline in HTML5).
 std::string render_svg(const Drawing& d);

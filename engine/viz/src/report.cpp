@@ -301,7 +301,8 @@ Figure throws_figure(const std::vector<TrialRecord>& rows, const std::vector<std
   return fig;
 }
 
-/// The arrival (aim) points from above, per planner, equal aspect, with the reach.
+/// The arrival (aim) points from above, per planner, equal aspect, framed on the catch space
+/// (with the base at its start) and the points.
 Figure arrival_scatter(const std::vector<TrialRecord>& rows, const std::vector<std::string>& planners, const Reach& reach,
                        bool& sampled) {
   Figure fig;
@@ -314,7 +315,9 @@ Figure arrival_scatter(const std::vector<TrialRecord>& rows, const std::vector<s
     p.x_label = "world x [m]";
     p.y_label = "world y [m]";
     p.equal_aspect = true;
+    // The catch space alone: the base's whole travel would shrink it and the points to a corner.
     p.series = reach.outlines(true);
+    if (!p.series.empty()) p.series.resize(1);
     for (const auto& [outcome, list] : by_outcome(rows, planner)) {
       const bool caught = outcome == "caught";
       const std::vector<const TrialRecord*> drawn = spread(list, kMaxPointsPerOutcome);
@@ -331,6 +334,19 @@ Figure arrival_scatter(const std::vector<TrialRecord>& rows, const std::vector<s
         const Eigen::Vector3d a = arrival_point(*r);
         fig.data.add({planner, std::to_string(r->index), outcome, cell(a.x()), cell(a.y()), cell(a.z())});
       }
+    }
+    // The view holds the catch space and the points.
+    if (reach.known) {
+      double x0 = reach.axis_x - reach.radius, x1 = reach.axis_x + reach.radius;
+      double y0 = reach.axis_y - reach.radius, y1 = reach.axis_y + reach.radius;
+      for (std::size_t k = 1; k < p.series.size(); ++k)
+        for (std::size_t i = 0; i < p.series[k].x.size() && i < p.series[k].y.size(); ++i) {
+          const double x = p.series[k].x[i], y = p.series[k].y[i];
+          if (!std::isfinite(x) || !std::isfinite(y)) continue;
+          x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+        }
+      p.x_range = std::make_pair(x0 - 0.15, x1 + 0.15);
+      p.y_range = std::make_pair(y0 - 0.15, y1 + 0.15);
     }
     panels.push_back(std::move(p));
   }
@@ -454,7 +470,7 @@ struct Page {
     const Figure f = arrival_scatter(rows, planners(), reach, sampled);
     figure(f, "arrival_points",
            std::string("Aim points from above, equal scale in x and y, coloured by outcome, with the catch space "
-                       "(solid) and the reach over the base's travel (dashed).") +
+                       "about the arm's axis with the base at its start.") +
                (sampled ? " At most " + std::to_string(kMaxPointsPerOutcome) +
                               " points per outcome and planner are drawn; the CSV holds every throw."
                         : ""));

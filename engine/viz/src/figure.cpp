@@ -505,8 +505,10 @@ Panel histogram_panel(const std::string& title, const std::string& x_label, cons
   for (const HistogramGroup& g : groups)
     for (double v : g.values)
       if (!log_x || v > 0.0) r.add(log_x ? std::log10(v) : v);
-  auto [lo, hi] = r.padded(0.0);
-  if (!(hi > lo)) hi = lo + 1.0;
+  // Named variables, not a structured binding: C++17 lambdas cannot capture those (clang refuses).
+  const std::pair<double, double> range = r.padded(0.0);
+  const double lo = range.first;
+  const double hi = range.second > lo ? range.second : lo + 1.0;
   double top = 0.0;
   for (std::size_t gi = 0; gi < groups.size(); ++gi) {
     const HistogramGroup& g = groups[gi];

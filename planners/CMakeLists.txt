@@ -4,6 +4,7 @@ catchsim_add_library(catchsim_planners planners
   src/planner.cpp
   src/discrete_search.cpp
   src/sqp.cpp
+  src/hybrid.cpp
   src/estimation.cpp)
 target_link_libraries(catchsim_planners
   PUBLIC catchsim::robot

@@ -6,6 +6,7 @@ catchsim_add_executable(catchsim_tests
   trapezoid_test.cpp
   catch_problem_test.cpp
   planners_test.cpp
+  sqp_oracle_test.cpp
   robot_model_test.cpp
   estimation_test.cpp
   assets_test.cpp
@@ -25,7 +26,7 @@ catchsim_add_executable(catchsim_tests
   replay_test.cpp
   render_test.cpp)
 target_compile_definitions(catchsim_tests PRIVATE CATCHSIM_ASSETS_DIR="${CATCHSIM_ASSETS_DIR}")
-target_link_libraries(catchsim_tests PRIVATE catchsim::viz catchsim::assetgen GTest::gtest GTest::gmock GTest::gtest_main)
+target_link_libraries(catchsim_tests PRIVATE catchsim::viz catchsim::assetgen NLopt::nlopt GTest::gtest GTest::gmock GTest::gtest_main)
 # GoogleTest, Eigen and the test helpers parsed once for the suite's files, not in each.
 target_precompile_headers(catchsim_tests PRIVATE
   <gtest/gtest.h> <gmock/gmock.h> <Eigen/Core> <Eigen/Geometry> <cmath> <filesystem> <fstream> <sstream> <string>

@@ -277,7 +277,7 @@ TEST(ThrowDistribution, BadFilesNameTheField) {
   expect_error(R"({"name": "x", "release": {"mean": [1,1,1], "sigma": [0,0,0]}, "aim": {"mean": [0,0,1], "sigma": [0,0,0]}, "flight_time": {"mean": 1, "sigma": 0, "min": 2, "max": 1}})",
                "min must be <= max");
   expect_error("{\"name\": ", "malformed JSON");
-  expect_error(R"({"name": "x", "kind": "sphere"})", "kind: must be \"thrower\" or \"sphere_arrival\", got \"sphere\"");
+  expect_error(R"({"name": "x", "kind": "sphere"})", "kind: must be \"thrower\", \"sphere_arrival\" or \"sphere_throw\", got \"sphere\"");
   const std::string sphere = R"({"name": "t", "kind": "sphere_arrival", "arrival_time": 0.7, "sphere_radius": 0.5, )";
   expect_error(sphere + R"("height": {"min": 2, "max": 1}, "horizontal_speed": {"min": 3, "max": 6}, "azimuth_spread_deg": 90})",
                "height: min must be <= max, got 2 > 1");

@@ -102,11 +102,17 @@ TEST_P(PlannerConformance, FittedParabolaWithHorizontalDrift) {
   ASSERT_EQ(r.status, PlanStatus::Success) << planner->name();
   const CatchVerification v = verify_catch(m, p, r.q_f, r.t_f);
   EXPECT_TRUE(v.ok) << v.failure;
-  EXPECT_LT(v.normal_error, 1e-6);
+  // The drift turns -b_v by ~7 deg from the drag-free direction, so the 1 deg cone still tells.
+  EXPECT_LE(v.normal_error, 0.99 * kPi / 180.0 * (1 + 1e-9));
 }
 
-INSTANTIATE_TEST_SUITE_P(AllPlanners, PlannerConformance, ::testing::Values("ds", "sqp"),
-                         [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });
+INSTANTIATE_TEST_SUITE_P(AllPlanners, PlannerConformance,
+                         ::testing::Values("ds", "ds:range=auto", "sqp", "sqp:approach=equalities", "ds+sqp"),
+                         [](const ::testing::TestParamInfo<std::string>& p) {
+                           std::string name;
+                           for (char c : p.param) name += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+                           return name;
+                         });
 
 // ---- DS against an exhaustive search over the same grid ----
 
@@ -176,6 +182,44 @@ TEST(DiscreteSearch, SameOptimumAsExhaustiveOnThePapersGrid) {
   expect_same_optimum(g, testing::scaled(60), testing::test_seed() + 1);
 }
 
+TEST(DiscreteSearch, AutoRangeSameOptimumAsExhaustiveOverTheReachableGrid) {
+  // The exhaustive search walks the whole window and lets check_feasibility's reach test drop
+  // what the base cannot reach by t_f; DS cuts it per time slice. They must agree.
+  DiscreteSearchParams g;
+  g.q6 = robot().q6_fixed;
+  g.dx = g.dy = 0.1;
+  g.auto_range = true;
+  g.range_x = robot().limits(kBaseX).qd_max * g.t_cap;
+  g.range_y = robot().limits(kBaseY).qd_max * g.t_cap;
+  expect_same_optimum(g, testing::scaled(60), testing::test_seed() + 2);
+}
+
+TEST(DiscreteSearch, AutoRangeFromAMovingBase) {
+  // From a base already moving, the reachable window is off-centre: the exhaustive search over
+  // the whole window must still agree with DS.
+  DiscreteSearchParams g;
+  g.q6 = robot().q6_fixed;
+  g.dx = g.dy = 0.1;
+  g.auto_range = true;
+  g.range_x = robot().limits(kBaseX).qd_max * g.t_cap;
+  g.range_y = robot().limits(kBaseY).qd_max * g.t_cap;
+  DiscreteSearchPlanner ds(robot(), g);
+  int solved = 0;
+  const int n = testing::scaled(40);
+  for (int i = 0; i < n; ++i) {
+    CatchProblem p = table1_problem(testing::test_seed() + 3, static_cast<std::uint64_t>(i));
+    p.qd0[kBaseX] = 0.6;
+    p.qd0[kBaseY] = -0.4;
+    const PlanResult r = ds.plan(p);
+    const Exhaustive e = exhaustive_search(p, g);
+    ASSERT_EQ(r.status == PlanStatus::Success, e.found) << "throw " << i;
+    if (!e.found) continue;
+    ++solved;
+    EXPECT_NEAR(r.cost, e.cost, 1e-12 * (1 + e.cost)) << "throw " << i;
+  }
+  EXPECT_GT(solved, n / 3);
+}
+
 TEST(DiscreteSearch, GridMatchesThePaper) {
   // [-0.35, 0.35]^2 at 0.05 is 15 x 15 offsets; t_f in (0, 1] at 0.05 is 20 times.
   DiscreteSearchPlanner ds(robot(), DiscreteSearchParams{});
@@ -203,7 +247,7 @@ TEST(PlannerSpec, BadSpecsAreClearErrors) {
   expect_input_error("ds:dt=2,t_cap=1", "empty sample space");
   expect_input_error("ds:range=-1", "ds: range_x: must be finite and >= 0, got -1");
   expect_input_error("ds:dx=abc", "'abc' is not a finite number");
-  expect_input_error("ds:dz=0.1", "unknown parameter 'dz' (known: dx, dy, dt, range_x, range_y, t_cap, q6_deg, range)");
+  expect_input_error("ds:dz=0.1", "unknown parameter 'dz' (known: dx, dy, dt, range_x, range_y, t_cap, q6_deg, auto_range, range)");
   expect_input_error("sqp:max_evals=1.5", "sqp: max_evals: must be an integer in [1, 1000000000], got '1.5'");
   expect_input_error("sqp(1,2)", "sqp: takes key=value parameters");
   expect_input_error("ds:dx=1e-6,dy=1e-6", "exceeds the cap");
@@ -213,6 +257,12 @@ TEST(PlannerSpec, BadSpecsAreClearErrors) {
   expect_input_error("rrt", "unknown planner 'rrt'");
   expect_input_error("sqp:max_evals=0", "max_evals");
   expect_input_error("sqp:t_init=nan", "'nan' is not a finite number");
+  expect_input_error("ds:range=wide", "ds: range_x: 'wide' is not a finite number");
+  expect_input_error("ds:auto_range=yes", "ds: auto_range: must be true or false, got 'yes'");
+  expect_input_error("sqp:approach=ring", "sqp: approach: must be one of cone, equalities, got 'ring'");
+  expect_input_error("ds+sqp:polish_evals=0", "ds+sqp: polish_evals");
+  expect_input_error("ds+sqp(0.1,0.1)", "expected ds+sqp(dx,dy,dt)");
+  expect_input_error("ds+sqp:dx=1e-6,dy=1e-6", "exceeds the cap");
 }
 
 TEST(PlannerSpec, ParsesNamesAndParameters) {
@@ -224,6 +274,20 @@ TEST(PlannerSpec, ParsesNamesAndParameters) {
   EXPECT_EQ(make_planner("sqp:max_evals=50", robot())->name(), "SQP(max_evals=50)");
   EXPECT_EQ(make_planner("ds:dt=0.005,range=0.7", robot())->name(), "DS(0.05,0.05,0.005 range_x=0.7 range_y=0.7)");
   EXPECT_EQ(make_planner("ds:q6_deg=90", robot())->name(), "DS(0.05,0.05,0.05)");
+  EXPECT_EQ(make_planner("ds:range=auto", robot())->name(), "DS(0.05,0.05,0.05 range=auto)");
+  EXPECT_EQ(make_planner("ds:auto_range=true", robot())->name(), "DS(0.05,0.05,0.05 range=auto)");
+  EXPECT_EQ(make_planner("sqp:approach=equalities", robot())->name(), "SQP(approach=equalities)");
+  EXPECT_EQ(make_planner("ds+sqp", robot())->name(), "DS+SQP(0.10,0.10,0.05)");
+  EXPECT_EQ(make_planner("ds+sqp:range=fixed", robot())->name(), "DS+SQP(0.10,0.10,0.05 auto_range=false)");
+}
+
+TEST(DiscreteSearch, AutoRangeCoversWhatTheBaseCanReach) {
+  // The base reaches qd_max * t_cap at most: 0.9 m in 1 s at 0.05 m, 18 steps a side.
+  const auto ds = make_planner("ds:range=auto", robot());
+  const auto* p = dynamic_cast<const DiscreteSearchPlanner*>(ds.get());
+  ASSERT_NE(p, nullptr);
+  EXPECT_DOUBLE_EQ(p->window_x(), robot().limits(kBaseX).qd_max * 1.0);
+  EXPECT_DOUBLE_EQ(p->window_y(), robot().limits(kBaseY).qd_max * 1.0);
 }
 
 }  // namespace

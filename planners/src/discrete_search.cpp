@@ -43,6 +43,7 @@ void DiscreteSearchParams::fields(fields::Archive& a) {
   a.number("range_y", range_y, fields::non_negative());
   a.number("t_cap", t_cap, fields::positive());
   a.number("q6_deg", q6, fields::finite(), fields::Need::Required, kPi / 180.0);
+  a.boolean("auto_range", auto_range);
 }
 
 DiscreteSearchParams DiscreteSearchParams::defaults(const RobotModel& model) {
@@ -74,8 +75,20 @@ DiscreteSearchPlanner::DiscreteSearchPlanner(const RobotModel& model,
     throw InputError("ds: q6 = " + format_value(params_.q6) + " rad is outside joint 6's limits");
   params_.q6 = q6;
   R_D0W_ = dh0_in_world(model_, 0.0, 0.0).linear().transpose();
-  const long nx = steps_within(params_.range_x, params_.dx);
-  const long ny = steps_within(params_.range_y, params_.dy);
+  window_x_ = params_.range_x;
+  window_y_ = params_.range_y;
+  if (params_.auto_range) {
+    // No base moves farther than its top speed for the whole horizon, nor beyond its travel.
+    const JointLimits &lx = model_.limits(kBaseX), &ly = model_.limits(kBaseY);
+    window_x_ = std::min(lx.qd_max * params_.t_cap, lx.q_max - lx.q_min);
+    window_y_ = std::min(ly.qd_max * params_.t_cap, ly.q_max - ly.q_min);
+    DiscreteSearchParams sized = params_;
+    sized.range_x = window_x_;
+    sized.range_y = window_y_;
+    sized.validate();
+  }
+  const long nx = steps_within(window_x_, params_.dx);
+  const long ny = steps_within(window_y_, params_.dy);
   for (long ix = -nx; ix <= nx; ++ix)
     for (long iy = -ny; iy <= ny; ++iy) {
       const double ox = static_cast<double>(ix) * params_.dx;
@@ -89,7 +102,12 @@ DiscreteSearchPlanner::DiscreteSearchPlanner(const RobotModel& model,
 }
 
 std::string DiscreteSearchPlanner::name() const {
-  return planner_name("DS", {"dx", "dy", "dt"}, fields::of(params_), fields::of(DiscreteSearchParams::defaults(model_)));
+  DiscreteSearchParams shown = params_;
+  shown.auto_range = false;  // shown as range=auto, the way a spec says it
+  std::string name =
+      planner_name("DS", {"dx", "dy", "dt"}, fields::of(shown), fields::of(DiscreteSearchParams::defaults(model_)));
+  if (params_.auto_range) name.insert(name.size() - 1, " range=auto");
+  return name;
 }
 
 namespace {
@@ -168,7 +186,6 @@ PlanResult DiscreteSearchPlanner::solve(const CatchProblem& problem) {
   // Per catch time: ball, normal and every joint's reach; times at which q6 cannot be held drop out.
   const CatchSpace& space = model_.catch_space;
   const Eigen::Vector3d d_base = R_D0W_ * Eigen::Vector3d(q0[kBaseX], q0[kBaseY], 0.0);
-  const double max_offset = std::hypot(params_.range_x, params_.range_y) * (1.0 + 1e-9);
   const double arm_reach = std::sqrt(geometry_.reach_sq) + geometry_.d6_tool;
   std::size_t used = 0;
   for (long k = 1; k <= nt; ++k) {
@@ -180,11 +197,18 @@ PlanResult DiscreteSearchPlanner::solve(const CatchProblem& problem) {
     for (int i = 0; i < kDof; ++i)
       s.reach[static_cast<std::size_t>(i)] = reach_interval(q0[i], problem.qd0[i], s.t, model_.limits(i));
     if (!joint_end_feasible(s.reach[5], model_.limits(5), params_.q6)) continue;
+    // The base moves horizontally by at most this much by s.t: its window, cut by its reach.
+    const ReachInterval &rx = s.reach[kBaseX], &ry = s.reach[kBaseY];
+    if (rx.lo > rx.hi || ry.lo > ry.hi) continue;
+    const double max_offset =
+        std::hypot(std::min(window_x_, std::max(rx.hi - q0[kBaseX], q0[kBaseX] - rx.lo)),
+                   std::min(window_y_, std::max(ry.hi - q0[kBaseY], q0[kBaseY] - ry.lo))) *
+        (1.0 + 1e-9);
     s.window_q1 = angular_window(s.reach[0], model_.limits(0));
     s.window_q5 = angular_window(s.reach[4], model_.limits(4));
     s.c_D0 = R_D0W_ * (problem.ball.position(s.t) - model_.p_BA);
     // Drop the whole slice when no base offset can bring the ball into Eqn 7's semi-cylinder or
-    // the arm's reach (the base moves horizontally by at most max_offset from the current base).
+    // the arm's reach.
     const double rho = std::hypot(s.c_D0.x() - d_base.x(), s.c_D0.y() - d_base.y());
     const double shoulder_dist = std::hypot(rho, s.c_D0.z() - geometry_.d1);
     if (s.c_D0.z() < 0.0 || s.c_D0.z() > space.height || rho > space.radius + max_offset ||

@@ -1,6 +1,7 @@
 #include "catchsim/planners/planner.hpp"
 
 #include "catchsim/planners/discrete_search.hpp"
+#include "catchsim/planners/hybrid.hpp"
 #include "catchsim/planners/sqp.hpp"
 
 #include <algorithm>
@@ -116,8 +117,23 @@ class SpecReader final : public fields::Archive {
   }
   void numbers(std::string_view, double*, std::size_t, const fields::Range&, fields::Need, double) override {}
   void unsigned64(std::string_view, std::uint64_t&, fields::Need) override {}
-  void boolean(std::string_view, bool&, fields::Need) override {}
-  void text(std::string_view, std::string&, fields::Need, const std::vector<std::string>&) override {}
+  void boolean(std::string_view key, bool& v, fields::Need) override {
+    const std::string* text = take(key);
+    if (text == nullptr) return;
+    if (*text != "true" && *text != "false")
+      throw InputError(planner_ + ": " + std::string(key) + ": must be true or false, got '" + *text + "'");
+    v = *text == "true";
+  }
+  void text(std::string_view key, std::string& v, fields::Need, const std::vector<std::string>& allowed) override {
+    const std::string* text = take(key);
+    if (text == nullptr) return;
+    if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), *text) == allowed.end()) {
+      std::string list;
+      for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      throw InputError(planner_ + ": " + std::string(key) + ": must be one of " + list + ", got '" + *text + "'");
+    }
+    v = *text;
+  }
   void texts(std::string_view, std::vector<std::string>&, fields::Need) override {}
   void nested(std::string_view, const fields::FieldList&, fields::Need, bool*) override {}
   void patch(std::string_view, const fields::FieldList&) override {}
@@ -144,6 +160,10 @@ struct PlannerKind {
   std::string summary;
   std::vector<std::string> positional;  ///< keys that name(a,b,c) sets, in order
   std::vector<std::pair<std::string, std::vector<std::string>>> aliases;  ///< one key setting several
+  struct Word {
+    std::string key, word, target, value;  ///< key=word in a spec sets target=value instead
+  };
+  std::vector<Word> words;
   std::unique_ptr<Planner> (*make)(const RobotModel&, const Spec&, const PlannerKind&, const std::string& text);
   Flat (*defaults)();  ///< the parameters' keys and defaults (for a default robot): help and "known:"
 };
@@ -167,6 +187,12 @@ std::map<std::string, std::string> spec_values(const PlannerKind& kind, const Sp
   for (const auto& [key, value] : kind.defaults()) known.push_back(key);
   for (const auto& [alias, targets] : kind.aliases) known.push_back(alias);
   for (const auto& [key, value] : spec.keyed) {
+    const auto word = std::find_if(kind.words.begin(), kind.words.end(),
+                                   [&](const PlannerKind::Word& w) { return w.key == key && w.word == value; });
+    if (word != kind.words.end()) {
+      values[word->target] = word->value;
+      continue;
+    }
     std::vector<std::string> targets{key};
     for (const auto& [alias, to] : kind.aliases)
       if (alias == key) targets = to;
@@ -202,12 +228,22 @@ const std::vector<PlannerKind>& planner_kinds() {
   static const std::vector<PlannerKind> kinds = [] {
     std::vector<PlannerKind> k;
     k.push_back({"ds", "discrete search (Algorithm 1)", {"dx", "dy", "dt"}, {{"range", {"range_x", "range_y"}}},
+                 {{"range", "auto", "auto_range", "true"}},
                  make_from_spec<DiscreteSearchParams, DiscreteSearchPlanner>, default_values<DiscreteSearchParams>});
-    k.push_back({"sqp", "SLSQP baseline (NLopt)", {}, {}, make_from_spec<SqpParams, SqpPlanner>,
+    k.push_back({"sqp", "SLSQP baseline (NLopt)", {}, {}, {}, make_from_spec<SqpParams, SqpPlanner>,
                  default_values<SqpParams>});
+    k.push_back({"ds+sqp", "DS polished by SQP; SLSQP when the grid has no catch",
+                 {"dx", "dy", "dt"}, {{"range", {"range_x", "range_y"}}},
+                 {{"range", "auto", "auto_range", "true"}, {"range", "fixed", "auto_range", "false"}},
+                 make_from_spec<HybridParams, HybridPlanner>, default_values<HybridParams>});
     return k;
   }();
   return kinds;
+}
+
+/// A flattened value as a spec writes it: text without its JSON quotes.
+std::string spec_value(const std::string& flat) {
+  return flat.size() >= 2 && flat.front() == '"' && flat.back() == '"' ? flat.substr(1, flat.size() - 2) : flat;
 }
 
 /// 0.05 -> "0.05", 0.1 -> "0.10" (the paper's two decimals where they are exact), 0.025 -> "0.025".
@@ -241,7 +277,8 @@ std::string planner_name(const std::string& label, const std::vector<std::string
       if (k == key) shown += (shown.empty() ? "" : ",") + positional_number(std::strtod(v.c_str(), nullptr));
   for (std::size_t i = 0; i < now.size() && i < base.size(); ++i) {
     const bool is_positional = std::find(positional.begin(), positional.end(), now[i].first) != positional.end();
-    if (!is_positional && now[i].second != base[i].second) others += " " + now[i].first + "=" + now[i].second;
+    if (!is_positional && now[i].second != base[i].second)
+      others += " " + now[i].first + "=" + spec_value(now[i].second);
   }
   if (shown.empty() && others.empty()) return label;
   if (shown.empty()) others.erase(0, 1);
@@ -275,12 +312,13 @@ std::string planner_spec_help() {
     std::snprintf(line, sizeof line, "  %-38s %s\n", form.c_str(), kind.summary.c_str());
     s += line;
     std::string defaults = "    ";
-    for (const auto& [key, value] : kind.defaults()) defaults += " " + key + "=" + value;
+    for (const auto& [key, value] : kind.defaults()) defaults += " " + key + "=" + spec_value(value);
     for (const auto& [alias, targets] : kind.aliases) {
       std::string to;
       for (const std::string& t : targets) to += (to.empty() ? "" : " and ") + t;
       defaults += " (" + alias + " sets " + to + ")";
     }
+    for (const PlannerKind::Word& w : kind.words) defaults += " (" + w.key + "=" + w.word + " sets " + w.target + "=" + w.value + ")";
     s += defaults + "\n";
   }
   return s;

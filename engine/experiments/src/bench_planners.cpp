@@ -69,10 +69,12 @@ BenchReport run_bench_planners(const RobotModel& model, const BenchConfig& confi
       problem.q0 = model.q_start;
       const PlanResult r = planner->plan(problem);
       times.push_back(r.stats.compute_ms);
+      row.mean_evaluations += r.stats.evaluations;
       // Success is judged here, not by the planner: FK against the ball, plan_ramp, every limit.
       const bool ok = r.status == PlanStatus::Success && r.stats.compute_ms <= config.threshold_ms &&
                       verify_catch(model, problem, r.q_f, r.t_f).ok;
       row.success.push_back(ok ? 1 : 0);
+      row.cost.push_back(ok ? r.cost : 0.0);
       if (ok) {
         ++row.successes;
         cost_sum += r.cost;
@@ -83,12 +85,38 @@ BenchReport run_bench_planners(const RobotModel& model, const BenchConfig& confi
     row.median_ms = percentile(times, 0.5);
     row.p99_ms = percentile(times, 0.99);
     row.mean_cost = row.successes > 0 ? cost_sum / row.successes : 0.0;
+    if (row.throws > 0) row.mean_evaluations /= row.throws;
     if (progress != nullptr)
       *progress << "bench-planners: " << row.planner << " done (" << row.successes << "/"
                 << row.throws << ")\n" << std::flush;
     report.rows.push_back(std::move(row));
   }
   return report;
+}
+
+BenchPair pair_rows(const BenchRow& a, const BenchRow& b) {
+  BenchPair p;
+  p.a = a.planner;
+  p.b = b.planner;
+  const std::size_t n = std::min(a.success.size(), b.success.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    p.only_a += a.success[i] && !b.success[i];
+    p.only_b += !a.success[i] && b.success[i];
+    if (a.success[i] && b.success[i]) {
+      ++p.both;
+      p.cost_a += a.cost[i];
+      p.cost_b += b.cost[i];
+      const double margin = 1e-6 * std::max(a.cost[i], b.cost[i]);
+      p.cheaper_a += a.cost[i] < b.cost[i] - margin;
+      p.cheaper_b += b.cost[i] < a.cost[i] - margin;
+    }
+  }
+  if (p.both > 0) {
+    p.cost_a /= p.both;
+    p.cost_b /= p.both;
+  }
+  if (n > 0) p.union_rate = static_cast<double>(p.only_a + p.only_b + p.both) / static_cast<double>(n);
+  return p;
 }
 
 void print_bench_table(const BenchReport& report, std::ostream& out) {
@@ -99,30 +127,30 @@ void print_bench_table(const BenchReport& report, std::ostream& out) {
       << ", robot at its start state, one thread, threshold " << format_value(c.threshold_ms)
       << " ms\n";
   if (c.throws_file.empty()) out << "throws: " << c.distribution.name << ", " << describe(c.distribution) << "\n";
-  std::snprintf(buf, sizeof buf, "%-20s %9s %9s %9s %9s %9s   %s\n", "planner", "success", "mean ms",
+  int width = 20;
+  for (const BenchRow& r : report.rows) width = std::max(width, static_cast<int>(r.planner.size()));
+  std::snprintf(buf, sizeof buf, "%-*s %9s %9s %9s %9s %9s   %s\n", width, "planner", "success", "mean ms",
                 "median ms", "p99 ms", "mean cost", "paper (Table I): success, time, cost");
   out << buf;
   for (const BenchRow& r : report.rows) {
-    std::snprintf(buf, sizeof buf, "%-20s %8.2f%% %9.3f %9.3f %9.3f %9.4f   %s\n", r.planner.c_str(),
+    std::snprintf(buf, sizeof buf, "%-*s %8.2f%% %9.3f %9.3f %9.3f %9.4f   %s\n", width, r.planner.c_str(),
                   100.0 * r.success_rate, r.mean_ms, r.median_ms, r.p99_ms, r.mean_cost,
                   paper_text(r.planner));
     out << buf;
   }
-  // Paired comparison of every DS row against SQP on the same throws.
+  // Every row paired with SQP on the same throws (the JSON has every pair).
   const BenchRow* sqp = nullptr;
   for (const BenchRow& r : report.rows)
     if (r.planner == "SQP") sqp = &r;
-  if (sqp != nullptr) {
-    for (const BenchRow& r : report.rows) {
-      if (&r == sqp) continue;
-      int only_ds = 0, only_sqp = 0;
-      for (std::size_t i = 0; i < r.success.size(); ++i) {
-        only_ds += r.success[i] && !sqp->success[i];
-        only_sqp += !r.success[i] && sqp->success[i];
-      }
-      out << "paired: " << r.planner << " caught " << only_ds << (only_ds == 1 ? " throw" : " throws")
-          << " SQP missed; SQP caught " << only_sqp << " that it missed\n";
-    }
+  if (sqp == nullptr) return;
+  for (const BenchRow& r : report.rows) {
+    if (&r == sqp) continue;
+    const BenchPair p = pair_rows(r, *sqp);
+    std::snprintf(buf, sizeof buf,
+                  "paired with SQP: %-*s caught %4d it missed, it caught %4d; either %6.2f%%; "
+                  "cost where both caught (%d) %.4f vs %.4f\n",
+                  width, r.planner.c_str(), p.only_a, p.only_b, 100.0 * p.union_rate, p.both, p.cost_a, p.cost_b);
+    out << buf;
   }
 }
 
@@ -140,7 +168,23 @@ void write_bench_json(const BenchReport& report, const std::string& path) {
                          {"mean_ms", r.mean_ms},
                          {"median_ms", r.median_ms},
                          {"p99_ms", r.p99_ms},
-                         {"mean_cost", r.mean_cost}});
+                         {"mean_cost", r.mean_cost},
+                         {"mean_evaluations", r.mean_evaluations}});
+  j["paired"] = nlohmann::json::array();
+  for (std::size_t a = 0; a < report.rows.size(); ++a)
+    for (std::size_t b = a + 1; b < report.rows.size(); ++b) {
+      const BenchPair p = pair_rows(report.rows[a], report.rows[b]);
+      j["paired"].push_back({{"a", p.a},
+                             {"b", p.b},
+                             {"only_a", p.only_a},
+                             {"only_b", p.only_b},
+                             {"both", p.both},
+                             {"union_rate", p.union_rate},
+                             {"mean_cost_a_both", p.cost_a},
+                             {"mean_cost_b_both", p.cost_b},
+                             {"cheaper_a", p.cheaper_a},
+                             {"cheaper_b", p.cheaper_b}});
+    }
   fields::write_file(path, j.dump(2) + "\n");
 }
 

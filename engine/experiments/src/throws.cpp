@@ -64,13 +64,33 @@ void SphereArrival::fields(fields::Archive& a) {
   a.number("azimuth_spread_deg", azimuth_spread_deg, fields::closed(0.0, 180.0));
 }
 
+void SphereThrow::fields(fields::Archive& a) {
+  a.number("arrival_time", arrival_time, fields::positive());
+  a.number("sphere_radius", sphere_radius, fields::non_negative());
+  a.nested("release_height", [&](fields::Archive& h) {
+    h.number("min", height_min, fields::positive());
+    h.number("max", height_max);
+  });
+  a.nested("release_distance", [&](fields::Archive& d) {
+    d.number("min", distance_min, fields::positive());
+    d.number("max", distance_max);
+  });
+  a.number("azimuth_deg", azimuth_deg, fields::closed(-360.0, 360.0));
+  a.number("azimuth_spread_deg", azimuth_spread_deg, fields::closed(0.0, 180.0));
+}
+
 void ThrowDistribution::fields(fields::Archive& a) {
   a.text("name", name);
   a.text("description", description, fields::Need::Optional);
-  a.enumeration("kind", kind, {{"thrower", Kind::Thrower}, {"sphere_arrival", Kind::SphereArrival}},
+  a.enumeration("kind", kind,
+                {{"thrower", Kind::Thrower}, {"sphere_arrival", Kind::SphereArrival}, {"sphere_throw", Kind::SphereThrow}},
                 fields::Need::Optional);
   if (kind == Kind::SphereArrival) {
     sphere.fields(a);
+    return;
+  }
+  if (kind == Kind::SphereThrow) {
+    sphere_throw.fields(a);
     return;
   }
   a.object("release", release);
@@ -91,6 +111,11 @@ void validate_distribution(const ThrowDistribution& d, const std::string& where)
     require_ordered(where, "horizontal_speed", d.sphere.speed_min, d.sphere.speed_max);
     return;
   }
+  if (d.kind == ThrowDistribution::Kind::SphereThrow) {
+    require_ordered(where, "release_height", d.sphere_throw.height_min, d.sphere_throw.height_max);
+    require_ordered(where, "release_distance", d.sphere_throw.distance_min, d.sphere_throw.distance_max);
+    return;
+  }
   require_ordered(where, "flight_time", d.flight_min, d.flight_max);
   if (d.release.mean.z() <= 0.0)
     throw InputError(where + ": release.mean[2]: release height must be > 0, got " + format_value(d.release.mean.z()));
@@ -101,7 +126,7 @@ ThrowDistribution load_throw_distribution(const std::string& path, const RobotMo
   fields::from_json(fields::read_file(path, "throw distribution", 1u << 20), path, d);
   d.source = path;
   validate_distribution(d, path);
-  if (d.kind == ThrowDistribution::Kind::SphereArrival) {
+  if (d.kind != ThrowDistribution::Kind::Thrower) {
     const EndEffector ee = forward_kinematics(model, model.q_start);
     d.sphere_center_W = ee.p_WE;
     d.approach_azimuth = std::atan2(ee.n_W.y(), ee.n_W.x());
@@ -148,6 +173,26 @@ ResolvedThrow resolve_sphere_arrival(const ThrowDistribution& d, std::uint64_t s
   return t;
 }
 
+ResolvedThrow resolve_sphere_throw(const ThrowDistribution& d, std::uint64_t seed, std::uint64_t index) {
+  Rng rng(seed, index, /*stream*/ 3);
+  const SphereThrow& p = d.sphere_throw;
+  Eigen::Vector3d u;
+  do {
+    u = Eigen::Vector3d(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+  } while (u.squaredNorm() > 1.0);
+  const Eigen::Vector3d c = d.sphere_center_W + p.sphere_radius * u;
+  const double az = (p.azimuth_deg + rng.uniform(-p.azimuth_spread_deg, p.azimuth_spread_deg)) * (kPi / 180.0);
+  const double distance = rng.uniform(p.distance_min, p.distance_max);
+  const double height = rng.uniform(p.height_min, p.height_max);
+  const double T = p.arrival_time;
+  ResolvedThrow t;
+  t.release.p = Eigen::Vector3d(c.x() + distance * std::cos(az), c.y() + distance * std::sin(az), height);
+  t.release.v = (c - t.release.p) / T + Eigen::Vector3d(0, 0, 0.5 * kGravity * T);
+  t.aim = c;
+  t.flight_time = T;
+  return t;
+}
+
 }  // namespace
 
 std::string describe(const ThrowDistribution& d) {
@@ -159,6 +204,13 @@ std::string describe(const ThrowDistribution& d) {
                   "horizontal speed %.1f-%.1f m/s, from the start normal's azimuth +-%.0f deg",
                   p.sphere_radius, p.arrival_time, p.height_min, p.height_max, p.speed_min, p.speed_max,
                   p.azimuth_spread_deg);
+  } else if (d.kind == ThrowDistribution::Kind::SphereThrow) {
+    const SphereThrow& p = d.sphere_throw;
+    std::snprintf(buf, sizeof buf,
+                  "released %.1f-%.1f m away at %.1f-%.1f m high, azimuth %.0f +-%.0f deg, through a %.2f m sphere "
+                  "around the start catch point after %.2f s",
+                  p.distance_min, p.distance_max, p.height_min, p.height_max, p.azimuth_deg, p.azimuth_spread_deg,
+                  p.sphere_radius, p.arrival_time);
   } else {
     std::snprintf(buf, sizeof buf,
                   "released around (%.2f, %.2f, %.2f) m, aimed at (%.2f, %.2f, %.2f) m, flight %.2f +- %.2f s",
@@ -170,6 +222,7 @@ std::string describe(const ThrowDistribution& d) {
 
 ResolvedThrow resolve_throw(const ThrowDistribution& d, std::uint64_t seed, std::uint64_t index) {
   if (d.kind == ThrowDistribution::Kind::SphereArrival) return resolve_sphere_arrival(d, seed, index);
+  if (d.kind == ThrowDistribution::Kind::SphereThrow) return resolve_sphere_throw(d, seed, index);
   Rng rng(seed, index, /*stream*/ 2);
   ResolvedThrow t;
   Eigen::Vector3d release, aim;

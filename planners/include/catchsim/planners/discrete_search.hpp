@@ -19,8 +19,12 @@ struct DiscreteSearchParams {
   double range_y = 0.35;
   double t_cap = 1.0;     ///< cap on T_max (Eqn 10), s
   double q6 = 1.5707963267948966;  ///< the fixed sixth joint, rad (q6_deg in a spec)
+  /// Size the base window by what the base can reach (`range=auto` in a spec): offsets up to
+  /// qd_max * t_cap per axis, and each time slice keeps those within its reach interval (Eqn 5)
+  /// from the current base position and velocity. Replaces range_x and range_y.
+  bool auto_range = false;
 
-  /// The spec's parameters: dx, dy, dt (also positional), range_x, range_y, t_cap, q6_deg.
+  /// The spec's parameters: dx, dy, dt (also positional), range_x, range_y, t_cap, q6_deg, auto_range.
   void fields(fields::Archive& a);
   /// Throws InputError naming a step <= 0, a negative range, a cap <= 0 or an oversized grid.
   void validate() const;
@@ -33,6 +37,9 @@ class DiscreteSearchPlanner final : public Planner {
   DiscreteSearchPlanner(const RobotModel& model, const DiscreteSearchParams& params);
   std::string name() const override;
   const DiscreteSearchParams& params() const { return params_; }
+  /// The base window searched: range_x and range_y, or with auto_range what the base can reach.
+  double window_x() const { return window_x_; }
+  double window_y() const { return window_y_; }
 
  protected:
   PlanResult solve(const CatchProblem& problem) override;
@@ -53,6 +60,7 @@ class DiscreteSearchPlanner final : public Planner {
 
   RobotModel model_;
   DiscreteSearchParams params_;
+  double window_x_ = 0.0, window_y_ = 0.0;
   detail::UrIkGeometry geometry_;
   Eigen::Matrix3d R_D0W_;
   std::vector<BaseOffset> offsets_;  ///< sorted by distance, built once

@@ -36,10 +36,25 @@ struct SphereArrival {
   void fields(fields::Archive& a);
 };
 
+/// Throws released from a ring of distances and heights around the robot's start catch point that
+/// pass a point drawn uniformly in a sphere around it at arrival_time (issue 16's hard planning
+/// set): the ball state at t = 0 is the release, so a planner sees the whole flight.
+struct SphereThrow {
+  double arrival_time = 0.0;   ///< s after release
+  double sphere_radius = 0.0;  ///< m
+  double height_min = 0.0, height_max = 0.0;      ///< release height, m
+  double distance_min = 0.0, distance_max = 0.0;  ///< horizontal distance from the arrival point, m
+  double azimuth_deg = 0.0;         ///< world azimuth of the release seen from the arrival point
+  double azimuth_spread_deg = 0.0;  ///< +- around azimuth_deg, uniform
+
+  void fields(fields::Archive& a);
+};
+
 struct ThrowDistribution {
   enum class Kind {
     Thrower,        ///< a release point, an aim point the ball passes after the flight time
     SphereArrival,  ///< the Table I set, relative to the robot's start catch point
+    SphereThrow,    ///< released around the robot, through a sphere at its start catch point
   };
   std::string name;
   std::string description;
@@ -51,6 +66,9 @@ struct ThrowDistribution {
   double flight_mean = 1.0, flight_sigma = 0.0, flight_min = 0.5, flight_max = 1.5;
   // Kind::SphereArrival, with the start catch point and normal azimuth of the robot it was loaded for
   SphereArrival sphere;
+  // Kind::SphereThrow
+  SphereThrow sphere_throw;
+  // Both sphere kinds
   Eigen::Vector3d sphere_center_W = Eigen::Vector3d::Zero();
   double approach_azimuth = 0.0;  ///< rad
 

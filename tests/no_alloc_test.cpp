@@ -43,7 +43,9 @@ namespace {
 
 TEST(DiscreteSearch, PlansWithoutHeapAllocation) {
   const RobotModel& m = testing::robot();
-  for (const char* spec : {"ds", "ds(0.10,0.10,0.05)", "ds(0.05,0.05,0.01)"}) {
+  // ds+sqp too: its grid and its own SQP polish allocate nothing; only NLopt's SLSQP, which runs
+  // when the grid has no catch (none of these throws), does.
+  for (const char* spec : {"ds", "ds(0.10,0.10,0.05)", "ds(0.05,0.05,0.01)", "ds:range=auto", "ds+sqp"}) {
     auto planner = make_planner(spec, m);
     std::vector<CatchProblem> problems;
     for (int i = 0; i < 50; ++i) {

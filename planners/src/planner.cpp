@@ -186,7 +186,9 @@ std::map<std::string, std::string> spec_values(const PlannerKind& kind, const Sp
   std::vector<std::string> known;
   for (const auto& [key, value] : kind.defaults()) known.push_back(key);
   for (const auto& [alias, targets] : kind.aliases) known.push_back(alias);
-  for (const auto& [key, value] : spec.keyed) {
+  for (const auto& kv : spec.keyed) {
+    const std::string& key = kv.first;
+    const std::string& value = kv.second;
     const auto word = std::find_if(kind.words.begin(), kind.words.end(),
                                    [&](const PlannerKind::Word& w) { return w.key == key && w.word == value; });
     if (word != kind.words.end()) {

@@ -107,7 +107,8 @@ TEST_P(PlannerConformance, FittedParabolaWithHorizontalDrift) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllPlanners, PlannerConformance,
-                         ::testing::Values("ds", "ds:range=auto", "sqp", "sqp:approach=equalities", "ds+sqp"),
+                         ::testing::Values("ds", "ds:range=auto", "ds:refine_t=4", "sqp", "sqp:approach=equalities",
+                                           "ds+sqp"),
                          [](const ::testing::TestParamInfo<std::string>& p) {
                            std::string name;
                            for (char c : p.param) name += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
@@ -182,27 +183,27 @@ TEST(DiscreteSearch, SameOptimumAsExhaustiveOnThePapersGrid) {
   expect_same_optimum(g, testing::scaled(60), testing::test_seed() + 1);
 }
 
-TEST(DiscreteSearch, AutoRangeSameOptimumAsExhaustiveOverTheReachableGrid) {
-  // The exhaustive search walks the whole window and lets check_feasibility's reach test drop
-  // what the base cannot reach by t_f; DS cuts it per time slice. They must agree.
+/// A 0.1 m grid sized by reach, with the exhaustive search's window set to what auto_range covers.
+DiscreteSearchParams auto_range_grid() {
   DiscreteSearchParams g;
   g.q6 = robot().q6_fixed;
   g.dx = g.dy = 0.1;
   g.auto_range = true;
   g.range_x = robot().limits(kBaseX).qd_max * g.t_cap;
   g.range_y = robot().limits(kBaseY).qd_max * g.t_cap;
-  expect_same_optimum(g, testing::scaled(60), testing::test_seed() + 2);
+  return g;
+}
+
+TEST(DiscreteSearch, AutoRangeSameOptimumAsExhaustiveOverTheReachableGrid) {
+  // The exhaustive search walks the whole window and lets check_feasibility's reach test drop
+  // what the base cannot reach by t_f; DS cuts it per time slice. They must agree.
+  expect_same_optimum(auto_range_grid(), testing::scaled(60), testing::test_seed() + 2);
 }
 
 TEST(DiscreteSearch, AutoRangeFromAMovingBase) {
   // From a base already moving, the reachable window is off-centre: the exhaustive search over
   // the whole window must still agree with DS.
-  DiscreteSearchParams g;
-  g.q6 = robot().q6_fixed;
-  g.dx = g.dy = 0.1;
-  g.auto_range = true;
-  g.range_x = robot().limits(kBaseX).qd_max * g.t_cap;
-  g.range_y = robot().limits(kBaseY).qd_max * g.t_cap;
+  const DiscreteSearchParams g = auto_range_grid();
   DiscreteSearchPlanner ds(robot(), g);
   int solved = 0;
   const int n = testing::scaled(40);
@@ -218,6 +219,34 @@ TEST(DiscreteSearch, AutoRangeFromAMovingBase) {
     EXPECT_NEAR(r.cost, e.cost, 1e-12 * (1 + e.cost)) << "throw " << i;
   }
   EXPECT_GT(solved, n / 3);
+}
+
+TEST(DiscreteSearch, RefinedTimesAddCatchesAndLieOnTheFinerGrid) {
+  // refine_t = 4 adds samples on the 0.01 s grid only where the ball enters or leaves a base's
+  // catch: it keeps every grid catch at no more cost, and can never beat DS at dt = 0.01.
+  auto coarse = make_planner("ds", robot());
+  auto refined = make_planner("ds:refine_t=4", robot());
+  auto fine = make_planner("ds(0.05,0.05,0.01)", robot());
+  const ThrowDistribution hard = load_throw_distribution(testing::asset("throws/hard_planning.json"), robot());
+  int gained = 0;
+  const int n = testing::scaled(300);
+  for (int i = 0; i < n; ++i) {
+    const Throw t = resolve_throw(hard, 1, static_cast<std::uint64_t>(i)).release;
+    CatchProblem p;
+    p.ball = BallParabola::ballistic(t.p, t.v);
+    p.q0 = robot().q_start;
+    const PlanResult c = coarse->plan(p), r = refined->plan(p), f = fine->plan(p);
+    if (c.status == PlanStatus::Success) {
+      ASSERT_EQ(r.status, PlanStatus::Success) << "throw " << i;
+      EXPECT_LE(r.cost, c.cost) << "throw " << i;
+    }
+    if (r.status != PlanStatus::Success) continue;
+    gained += c.status != PlanStatus::Success;
+    EXPECT_TRUE(verify_catch(robot(), p, r.q_f, r.t_f).ok) << "throw " << i;
+    ASSERT_EQ(f.status, PlanStatus::Success) << "throw " << i;
+    EXPECT_GE(r.cost, f.cost * (1.0 - 1e-9)) << "throw " << i;
+  }
+  EXPECT_GT(gained, 0);
 }
 
 TEST(DiscreteSearch, GridMatchesThePaper) {
@@ -247,7 +276,7 @@ TEST(PlannerSpec, BadSpecsAreClearErrors) {
   expect_input_error("ds:dt=2,t_cap=1", "empty sample space");
   expect_input_error("ds:range=-1", "ds: range_x: must be finite and >= 0, got -1");
   expect_input_error("ds:dx=abc", "'abc' is not a finite number");
-  expect_input_error("ds:dz=0.1", "unknown parameter 'dz' (known: dx, dy, dt, range_x, range_y, t_cap, q6_deg, auto_range, range)");
+  expect_input_error("ds:dz=0.1", "unknown parameter 'dz' (known: dx, dy, dt, range_x, range_y, t_cap, q6_deg, auto_range, refine_t, range)");
   expect_input_error("sqp:max_evals=1.5", "sqp: max_evals: must be an integer in [1, 1000000000], got '1.5'");
   expect_input_error("sqp(1,2)", "sqp: takes key=value parameters");
   expect_input_error("ds:dx=1e-6,dy=1e-6", "exceeds the cap");
@@ -260,7 +289,8 @@ TEST(PlannerSpec, BadSpecsAreClearErrors) {
   expect_input_error("ds:range=wide", "ds: range_x: 'wide' is not a finite number");
   expect_input_error("ds:auto_range=yes", "ds: auto_range: must be true or false, got 'yes'");
   expect_input_error("sqp:approach=ring", "sqp: approach: must be one of cone, equalities, got 'ring'");
-  expect_input_error("ds+sqp:polish_evals=0", "ds+sqp: polish_evals");
+  expect_input_error("ds+sqp:polish_iterations=0", "ds+sqp: polish_iterations");
+  expect_input_error("ds:refine_t=100", "ds: refine_t: must be an integer in [0, 99], got '100'");
   expect_input_error("ds+sqp(0.1,0.1)", "expected ds+sqp(dx,dy,dt)");
   expect_input_error("ds+sqp:dx=1e-6,dy=1e-6", "exceeds the cap");
 }
@@ -276,6 +306,7 @@ TEST(PlannerSpec, ParsesNamesAndParameters) {
   EXPECT_EQ(make_planner("ds:q6_deg=90", robot())->name(), "DS(0.05,0.05,0.05)");
   EXPECT_EQ(make_planner("ds:range=auto", robot())->name(), "DS(0.05,0.05,0.05 range=auto)");
   EXPECT_EQ(make_planner("ds:auto_range=true", robot())->name(), "DS(0.05,0.05,0.05 range=auto)");
+  EXPECT_EQ(make_planner("ds:range=auto,refine_t=4", robot())->name(), "DS(0.05,0.05,0.05 refine_t=4 range=auto)");
   EXPECT_EQ(make_planner("sqp:approach=equalities", robot())->name(), "SQP(approach=equalities)");
   EXPECT_EQ(make_planner("ds+sqp", robot())->name(), "DS+SQP(0.10,0.10,0.05)");
   EXPECT_EQ(make_planner("ds+sqp:range=fixed", robot())->name(), "DS+SQP(0.10,0.10,0.05 auto_range=false)");

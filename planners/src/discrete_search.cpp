@@ -44,6 +44,7 @@ void DiscreteSearchParams::fields(fields::Archive& a) {
   a.number("t_cap", t_cap, fields::positive());
   a.number("q6_deg", q6, fields::finite(), fields::Need::Required, kPi / 180.0);
   a.boolean("auto_range", auto_range);
+  a.integer("refine_t", refine_t, 0, 99);
 }
 
 DiscreteSearchParams DiscreteSearchParams::defaults(const RobotModel& model) {
@@ -99,6 +100,8 @@ DiscreteSearchPlanner::DiscreteSearchPlanner(const RobotModel& model,
   std::stable_sort(offsets_.begin(), offsets_.end(),
                    [](const BaseOffset& a, const BaseOffset& b) { return a.dist_sq < b.dist_sq; });
   slices_.resize(static_cast<std::size_t>(steps_within(params_.t_cap, params_.dt)));
+  between_.resize(slices_.size() * static_cast<std::size_t>(params_.refine_t));
+  between_built_.resize(slices_.size());
 }
 
 std::string DiscreteSearchPlanner::name() const {
@@ -173,6 +176,41 @@ struct BoundedVisitor {
 
 }  // namespace
 
+bool DiscreteSearchPlanner::build_slice(TimeSlice& s, double t, const CatchProblem& problem) const {
+  // Ball, normal and every joint's reach at one catch time; a time at which q6 cannot be held, or
+  // at which no base offset can bring the ball into Eqn 7's semi-cylinder or the arm's reach,
+  // drops out.
+  const JointVector& q0 = problem.q0;
+  s.t = t;
+  s.usable = false;
+  const Eigen::Vector3d v = problem.ball.velocity(t);
+  const double speed = v.norm();
+  if (!(speed > 0.0)) return false;
+  for (int i = 0; i < kDof; ++i)
+    s.reach[static_cast<std::size_t>(i)] = reach_interval(q0[i], problem.qd0[i], t, model_.limits(i));
+  if (!joint_end_feasible(s.reach[5], model_.limits(5), params_.q6)) return false;
+  // The base moves horizontally by at most this much by t: its window, cut by its reach.
+  const ReachInterval &rx = s.reach[kBaseX], &ry = s.reach[kBaseY];
+  if (rx.lo > rx.hi || ry.lo > ry.hi) return false;
+  const double max_offset = std::hypot(std::min(window_x_, std::max(rx.hi - q0[kBaseX], q0[kBaseX] - rx.lo)),
+                                       std::min(window_y_, std::max(ry.hi - q0[kBaseY], q0[kBaseY] - ry.lo))) *
+                            (1.0 + 1e-9);
+  s.window_q1 = angular_window(s.reach[0], model_.limits(0));
+  s.window_q5 = angular_window(s.reach[4], model_.limits(4));
+  s.c_D0 = R_D0W_ * (problem.ball.position(t) - model_.p_BA);
+  const CatchSpace& space = model_.catch_space;
+  const Eigen::Vector3d d_base = R_D0W_ * Eigen::Vector3d(q0[kBaseX], q0[kBaseY], 0.0);
+  const double arm_reach = std::sqrt(geometry_.reach_sq) + geometry_.d6_tool;
+  const double rho = std::hypot(s.c_D0.x() - d_base.x(), s.c_D0.y() - d_base.y());
+  const double shoulder_dist = std::hypot(rho, s.c_D0.z() - geometry_.d1);
+  if (s.c_D0.z() < 0.0 || s.c_D0.z() > space.height || rho > space.radius + max_offset ||
+      shoulder_dist > arm_reach + max_offset)
+    return false;
+  s.n_D0 = R_D0W_ * (-v / speed);
+  s.usable = true;
+  return true;
+}
+
 PlanResult DiscreteSearchPlanner::solve(const CatchProblem& problem) {
   PlanResult result;
   result.status = PlanStatus::NoSolution;
@@ -183,40 +221,14 @@ PlanResult DiscreteSearchPlanner::solve(const CatchProblem& problem) {
                       ? std::min<long>(steps_within(horizon, params_.dt), static_cast<long>(slices_.size()))
                       : 0;
   result.stats.grid_samples = static_cast<int>(offsets_.size() * static_cast<std::size_t>(nt));
-  // Per catch time: ball, normal and every joint's reach; times at which q6 cannot be held drop out.
-  const CatchSpace& space = model_.catch_space;
-  const Eigen::Vector3d d_base = R_D0W_ * Eigen::Vector3d(q0[kBaseX], q0[kBaseY], 0.0);
-  const double arm_reach = std::sqrt(geometry_.reach_sq) + geometry_.d6_tool;
+  // The grid's fast path keeps only the usable slices, in time order; refinement walks every slice
+  // in time order, so it keeps them all in place.
+  const int refine = params_.refine_t;
   std::size_t used = 0;
-  for (long k = 1; k <= nt; ++k) {
-    TimeSlice& s = slices_[used];
-    s.t = static_cast<double>(k) * params_.dt;
-    const Eigen::Vector3d v = problem.ball.velocity(s.t);
-    const double speed = v.norm();
-    if (!(speed > 0.0)) continue;
-    for (int i = 0; i < kDof; ++i)
-      s.reach[static_cast<std::size_t>(i)] = reach_interval(q0[i], problem.qd0[i], s.t, model_.limits(i));
-    if (!joint_end_feasible(s.reach[5], model_.limits(5), params_.q6)) continue;
-    // The base moves horizontally by at most this much by s.t: its window, cut by its reach.
-    const ReachInterval &rx = s.reach[kBaseX], &ry = s.reach[kBaseY];
-    if (rx.lo > rx.hi || ry.lo > ry.hi) continue;
-    const double max_offset =
-        std::hypot(std::min(window_x_, std::max(rx.hi - q0[kBaseX], q0[kBaseX] - rx.lo)),
-                   std::min(window_y_, std::max(ry.hi - q0[kBaseY], q0[kBaseY] - ry.lo))) *
-        (1.0 + 1e-9);
-    s.window_q1 = angular_window(s.reach[0], model_.limits(0));
-    s.window_q5 = angular_window(s.reach[4], model_.limits(4));
-    s.c_D0 = R_D0W_ * (problem.ball.position(s.t) - model_.p_BA);
-    // Drop the whole slice when no base offset can bring the ball into Eqn 7's semi-cylinder or
-    // the arm's reach.
-    const double rho = std::hypot(s.c_D0.x() - d_base.x(), s.c_D0.y() - d_base.y());
-    const double shoulder_dist = std::hypot(rho, s.c_D0.z() - geometry_.d1);
-    if (s.c_D0.z() < 0.0 || s.c_D0.z() > space.height || rho > space.radius + max_offset ||
-        shoulder_dist > arm_reach + max_offset)
-      continue;
-    s.n_D0 = R_D0W_ * (-v / speed);
-    ++used;
-  }
+  for (long k = 1; k <= nt; ++k)
+    if (build_slice(slices_[used], static_cast<double>(k) * params_.dt, problem) || refine > 0) ++used;
+  if (refine > 0) std::fill(between_built_.begin(), between_built_.end(), 0);
+  const CatchSpace& space = model_.catch_space;
 
   const double d6 = params_.q6 - q0[5];
   const double q6_cost = problem.weights.arm * d6 * d6;
@@ -238,16 +250,15 @@ PlanResult DiscreteSearchPlanner::solve(const CatchProblem& problem) {
     visitor.candidate[kBaseX] = x_b;
     visitor.candidate[kBaseY] = y_b;
     visitor.bound = base_cost;
-    for (std::size_t k = 0; k < used; ++k) {
-      const TimeSlice& s = slices_[k];
-      if (!joint_end_feasible(s.reach[kBaseX], model_.limits(kBaseX), x_b) ||
+    // One sample: the base's reach by then and Eqn 7 before the IK (the catch point must be the
+    // ball's position, so that is tested directly). True when the ball is within this base's catch.
+    const auto sample = [&](const TimeSlice& s) {
+      if (!s.usable || !joint_end_feasible(s.reach[kBaseX], model_.limits(kBaseX), x_b) ||
           !joint_end_feasible(s.reach[kBaseY], model_.limits(kBaseY), y_b))
-        continue;
-      // Eqn 7 before the IK: the catch point must be the ball position, so test that directly.
+        return false;
       const Eigen::Vector3d p_D0 = s.c_D0 - d_D0;
-      if (p_D0.x() * p_D0.x() + p_D0.y() * p_D0.y() > r_sq || p_D0.z() < 0.0 ||
-          p_D0.z() > space.height)
-        continue;
+      if (p_D0.x() * p_D0.x() + p_D0.y() * p_D0.y() > r_sq || p_D0.z() < 0.0 || p_D0.z() > space.height)
+        return false;
       ++result.stats.evaluated_samples;
       visitor.reach = &s.reach;
       visitor.window_q1 = &s.window_q1;
@@ -256,6 +267,29 @@ PlanResult DiscreteSearchPlanner::solve(const CatchProblem& problem) {
       visitor.sample_feasible = false;
       detail::enumerate_ik(geometry_, p_D0, s.n_D0, params_.q6, visitor);
       if (visitor.sample_feasible) ++result.stats.feasible_samples;
+      return true;
+    };
+    if (refine == 0) {
+      for (std::size_t k = 0; k < used; ++k) sample(slices_[k]);
+      continue;
+    }
+    bool was_in = false;
+    for (long k = 1; k <= nt; ++k) {
+      const bool in = sample(slices_[static_cast<std::size_t>(k - 1)]);
+      // Where the ball enters or leaves this base's catch between slices k - 1 and k.
+      if (k > 1 && in != was_in) {
+        const std::size_t gap = static_cast<std::size_t>(k - 2);
+        TimeSlice* between = &between_[gap * static_cast<std::size_t>(refine)];
+        if (!between_built_[gap]) {
+          const double step = params_.dt / static_cast<double>(refine + 1);
+          for (int j = 1; j <= refine; ++j)
+            build_slice(between[j - 1], static_cast<double>(k - 1) * params_.dt + static_cast<double>(j) * step,
+                        problem);
+          between_built_[gap] = 1;
+        }
+        for (int j = 0; j < refine; ++j) sample(between[j]);
+      }
+      was_in = in;
     }
   }
   result.stats.ik_solutions = visitor.ik_solutions;

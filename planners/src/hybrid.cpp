@@ -11,7 +11,7 @@ void HybridParams::fields(fields::Archive& a) {
   a.number("range_y", range_y, fields::non_negative());
   a.number("t_cap", t_cap, fields::positive());
   a.number("q6_deg", q6, fields::finite(), fields::Need::Required, kPi / 180.0);
-  a.integer("polish_evals", polish_evals, 1, 1000000000);
+  a.integer("polish_iterations", polish_iterations, 1, 1000000000);
   a.integer("max_evals", max_evals, 1, 1000000000);
   a.number("t_init", t_init, fields::positive());
 }
@@ -67,9 +67,9 @@ PlanResult HybridPlanner::solve(const CatchProblem& problem) {
     if (r.status == PlanStatus::Success && (best.status != PlanStatus::Success || r.cost < best.cost)) best = r;
   };
   if (grid.status == PlanStatus::Success) {
-    keep_cheaper(polish_catch(model_, sqp_, problem, grid.q_f, grid.t_f, params_.polish_evals));
+    keep_cheaper(polish_catch(model_, sqp_, problem, grid.q_f, grid.t_f, params_.polish_iterations));
     // And from where SQP starts, for a basin cheaper than the grid's best sample's.
-    keep_cheaper(polish_catch(model_, sqp_, problem, problem.q0, params_.t_init, params_.polish_evals));
+    keep_cheaper(polish_catch(model_, sqp_, problem, problem.q0, params_.t_init, params_.polish_iterations));
   } else {
     // No catch on the grid: SLSQP's robustness from afar, exactly as the SQP planner runs it.
     keep_cheaper(slsqp_catch(model_, sqp_, problem, problem.q0, params_.t_init, params_.max_evals));

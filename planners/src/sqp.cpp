@@ -218,6 +218,21 @@ struct OptDeleter {
   void operator()(nlopt_opt o) const { nlopt_destroy(o); }
 };
 
+/// The variables' bounds: joint limits, and t_f in [kMinCatchTime, horizon]. Returns false when no
+/// catch time is left before the ball is lost.
+bool catch_bounds(const RobotModel& model, const SqpParams& params, const CatchProblem& problem, double* lb,
+                  double* ub) {
+  const double horizon = catch_horizon(problem, params.t_cap);
+  if (!std::isfinite(horizon) || horizon < kMinCatchTime) return false;
+  for (int i = 0; i < kDof; ++i) {
+    lb[i] = model.limits(i).q_min;
+    ub[i] = model.limits(i).q_max;
+  }
+  lb[kDof] = kMinCatchTime;
+  ub[kDof] = horizon;
+  return true;
+}
+
 /// The answer of an optimiser at x, which may end a hair outside an active bound: projected onto
 /// the limits and the ramp reach, then accepted only if the shared checks accept it.
 PlanResult finish(const RobotModel& model, const SqpParams& params, const CatchProblem& problem, const double* x,
@@ -249,23 +264,18 @@ PlanResult slsqp_catch(const RobotModel& model, const SqpParams& params, const C
                        const JointVector& q_init, double t_init, int max_evals) {
   PlanResult result;
   result.status = PlanStatus::NoSolution;
-  const double horizon = catch_horizon(problem, params.t_cap);
-  if (!std::isfinite(horizon) || horizon < kMinCatchTime) return result;
+  double lb[kVars], ub[kVars], x[kVars];
+  if (!catch_bounds(model, params, problem, lb, ub)) return result;
 
   Evaluation ev(model, problem, params);
   const CostWeights& w = problem.weights;
   const double base_scale = w.arm > 0.0 && w.base > 0.0 ? std::sqrt(w.base / w.arm) : 1.0;
   std::unique_ptr<nlopt_opt_s, OptDeleter> opt(nlopt_create(NLOPT_LD_SLSQP, kVars));
-  double lb[kVars], ub[kVars], x[kVars];
   for (int i = 0; i < kDof; ++i) {
     ev.scale[i] = i < kArmDof ? 1.0 : base_scale;
-    lb[i] = model.limits(i).q_min;
-    ub[i] = model.limits(i).q_max;
     x[i] = std::clamp(q_init[i], lb[i], ub[i]);
   }
   ev.scale[kDof] = params.time_scale;
-  lb[kDof] = kMinCatchTime;
-  ub[kDof] = horizon;
   x[kDof] = std::clamp(t_init, lb[kDof], ub[kDof]);
   for (unsigned j = 0; j < kVars; ++j) {
     lb[j] *= ev.scale[j];
@@ -438,16 +448,9 @@ PlanResult polish_catch(const RobotModel& model, const SqpParams& params, const 
                         const JointVector& q_init, double t_init, int max_iterations) {
   PlanResult result;
   result.status = PlanStatus::NoSolution;
-  const double horizon = catch_horizon(problem, params.t_cap);
-  if (!std::isfinite(horizon) || horizon < kMinCatchTime) return result;
-  Evaluation ev(model, problem, params);
   double lb[kVars], ub[kVars];
-  for (int i = 0; i < kDof; ++i) {
-    lb[i] = model.limits(i).q_min;
-    ub[i] = model.limits(i).q_max;
-  }
-  lb[kDof] = kMinCatchTime;
-  ub[kDof] = horizon;
+  if (!catch_bounds(model, params, problem, lb, ub)) return result;
+  Evaluation ev(model, problem, params);
   Point cur, next;
   for (int i = 0; i < kDof; ++i) cur.x[i] = q_init[i];
   cur.x[kDof] = t_init;

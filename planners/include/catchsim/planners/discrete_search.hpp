@@ -23,8 +23,14 @@ struct DiscreteSearchParams {
   /// qd_max * t_cap per axis, and each time slice keeps those within its reach interval (Eqn 5)
   /// from the current base position and velocity. Replaces range_x and range_y.
   bool auto_range = false;
+  /// Catch times between slices: in every slice interval where, for a base offset, the ball enters
+  /// or leaves what that base can catch (its reach by then and Eqn 7's catch space), refine_t more
+  /// samples at equal spacing. 0 = the paper's grid. Catches that exist only between two slices,
+  /// a fast ball crossing the catch space, are what a coarse dt loses.
+  int refine_t = 0;
 
-  /// The spec's parameters: dx, dy, dt (also positional), range_x, range_y, t_cap, q6_deg, auto_range.
+  /// The spec's parameters: dx, dy, dt (also positional), range_x, range_y, t_cap, q6_deg,
+  /// auto_range, refine_t.
   void fields(fields::Archive& a);
   /// Throws InputError naming a step <= 0, a negative range, a cap <= 0 or an oversized grid.
   void validate() const;
@@ -50,6 +56,7 @@ class DiscreteSearchPlanner final : public Planner {
   };
   struct TimeSlice {
     double t;
+    bool usable;           ///< false: this catch time drops out for every base offset
     Eigen::Vector3d c_D0;  ///< ball position relative to the base-independent part of X_WD0
     Eigen::Vector3d n_D0;  ///< approach normal in DH frame 0
     std::array<ReachInterval, kDof> reach;
@@ -65,6 +72,12 @@ class DiscreteSearchPlanner final : public Planner {
   Eigen::Matrix3d R_D0W_;
   std::vector<BaseOffset> offsets_;  ///< sorted by distance, built once
   std::vector<TimeSlice> slices_;    ///< scratch, sized once for the largest horizon
+  /// refine_t > 0: the samples between slice k and k + 1 at slot k * refine_t, built the first
+  /// time an offset needs them in a plan.
+  std::vector<TimeSlice> between_;
+  std::vector<char> between_built_;
+
+  bool build_slice(TimeSlice& s, double t, const CatchProblem& problem) const;
 };
 
 }  // namespace catchsim

@@ -18,7 +18,7 @@ struct HybridParams {
   double range_x = 0.35, range_y = 0.35;   ///< the window when auto_range is false, m
   double t_cap = 1.0;                      ///< cap on T_max (Eqn 10), s
   double q6 = 1.5707963267948966;          ///< the grid's fixed sixth joint, rad (q6_deg in a spec)
-  int polish_evals = 40;                   ///< SLSQP budget from the grid's best sample
+  int polish_iterations = 40;  ///< polish_catch budget, QP steps, from each start
   int max_evals = 200;                     ///< SLSQP budget from the current configuration
   double t_init = 0.5;                     ///< that run's initial catch time, s
 

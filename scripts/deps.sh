@@ -5,6 +5,7 @@ CATCHSIM_PACKAGES=(
   libbullet-dev libassimp-dev liburdfdom-dev libconsole-bridge-dev libzstd-dev
   libpng-dev libegl-dev libgl-dev libgl1-mesa-dri libcairo2-dev fonts-dejavu-core
   libgtest-dev libgmock-dev libbenchmark-dev
+  pybind11-dev python3-dev python3-numpy python3-pytest
 )
 
 # What CI adds to run every test rather than skip some: a single-node Slurm for the job-array

@@ -1,0 +1,35 @@
+# The Python package: _catchsim (pybind11) beside catchsim/__init__.py, in build/python/catchsim so
+# that PYTHONPATH=<build>/python imports it, and installed into the prefix's site-packages.
+# Debian's python3, for which python3-numpy and python3-pytest are installed, unless told otherwise:
+# a pyenv or conda python first on PATH would have neither.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 3.9 COMPONENTS Interpreter Development.Module NumPy REQUIRED)
+find_package(pybind11 2.6 CONFIG REQUIRED)
+
+# A shared module links the static core: those libraries need position-independent code.
+set_target_properties(catchsim_robot catchsim_planners PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+set(CATCHSIM_PYTHON_DIR ${PROJECT_BINARY_DIR}/python/catchsim)
+# NO_EXTRAS: no LTO (its serial-LTRANS warning) and no stripping, as the rest of the build.
+pybind11_add_module(_catchsim MODULE NO_EXTRAS src/module.cpp)
+target_link_libraries(_catchsim PRIVATE catchsim::planners catchsim::warnings)
+set_target_properties(_catchsim PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CATCHSIM_PYTHON_DIR})
+foreach(file __init__.py __init__.pyi)
+  configure_file(catchsim/${file} ${CATCHSIM_PYTHON_DIR}/${file} COPYONLY)
+endforeach()
+file(TOUCH ${CATCHSIM_PYTHON_DIR}/py.typed)
+
+set(CATCHSIM_PYTHON_INSTALL_DIR
+    ${CMAKE_INSTALL_LIBDIR}/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages/catchsim)
+install(TARGETS _catchsim LIBRARY DESTINATION ${CATCHSIM_PYTHON_INSTALL_DIR})
+install(FILES catchsim/__init__.py catchsim/__init__.pyi ${CATCHSIM_PYTHON_DIR}/py.typed
+        DESTINATION ${CATCHSIM_PYTHON_INSTALL_DIR})
+
+if(CATCHSIM_BUILD_TESTS AND NOT CATCHSIM_SANITIZE)
+  add_test(NAME python_pytest
+           COMMAND Python3::Interpreter -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  set_tests_properties(python_pytest PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;CATCHSIM_BIN=$<TARGET_FILE:catchsim>;PYTHONDONTWRITEBYTECODE=1")
+endif()

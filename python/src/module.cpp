@@ -1,0 +1,214 @@
+// catchsim's Python binding (_catchsim): the robot model, FK and IK, the catch problem and the
+// planners, on NumPy arrays. The package in python/catchsim wraps it with docstrings and stubs.
+
+#include "catchsim/planners/planner.hpp"
+#include "catchsim/robot/ik.hpp"
+#include "catchsim/robot/kinematics.hpp"
+#include "catchsim/robot/robot_model.hpp"
+
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <string>
+
+namespace py = pybind11;
+using namespace catchsim;
+
+namespace {
+
+using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+/// The array's values as a flat view after checking its shape: (n,) for one, (N, n) for a batch.
+/// Returns the batch size (1 for a single vector); InputError names the argument and the shape.
+std::size_t rows_of(const Array& a, py::ssize_t n, const char* what) {
+  if (a.ndim() == 1 && a.shape(0) == n) return 1;
+  if (a.ndim() == 2 && a.shape(1) == n) return static_cast<std::size_t>(a.shape(0));
+  std::string shape = "(";
+  for (py::ssize_t i = 0; i < a.ndim(); ++i) shape += (i ? ", " : "") + std::to_string(a.shape(i));
+  shape += a.ndim() == 1 ? ",)" : ")";
+  throw InputError(std::string(what) + ": expected shape (" + std::to_string(n) + ",) or (N, " + std::to_string(n) +
+                   "), got " + shape);
+}
+
+template <int N>
+Eigen::Matrix<double, N, 1> vector_of(const Array& a, const char* what) {
+  if (rows_of(a, N, what) != 1 || a.ndim() != 1)
+    throw InputError(std::string(what) + ": expected shape (" + std::to_string(N) + ",)");
+  Eigen::Matrix<double, N, 1> v;
+  for (int i = 0; i < N; ++i) {
+    v[i] = a.data()[i];
+    if (!std::isfinite(v[i]))
+      throw InputError(std::string(what) + "[" + std::to_string(i) + "] must be finite, got " + format_value(v[i]));
+  }
+  return v;
+}
+
+CatchProblem make_problem(const RobotModel& model, const Array& position, const Array& velocity,
+                          std::optional<Array> q0, std::optional<Array> qd0, double w_arm, double w_base,
+                          double floor_z) {
+  CatchProblem p;
+  p.ball = BallParabola::ballistic(vector_of<3>(position, "position"), vector_of<3>(velocity, "velocity"));
+  p.q0 = q0 ? JointVector(vector_of<kDof>(*q0, "q0")) : model.q_start;
+  p.qd0 = qd0 ? JointVector(vector_of<kDof>(*qd0, "qd0")) : JointVector::Zero();
+  p.weights.arm = w_arm;
+  p.weights.base = w_base;
+  p.floor_z = floor_z;
+  validate_problem(p);
+  return p;
+}
+
+struct Plan {
+  std::string status;
+  bool success = false;
+  Eigen::Matrix<double, kDof, 1> q_f = Eigen::Matrix<double, kDof, 1>::Zero();
+  double t_f = 0.0, cost = 0.0, compute_ms = 0.0;
+  int evaluations = 0, grid_samples = 0;
+};
+
+Plan to_plan(const PlanResult& r) {
+  Plan p;
+  p.status = to_string(r.status);
+  p.success = r.status == PlanStatus::Success;
+  p.q_f = r.q_f;
+  p.t_f = r.t_f;
+  p.cost = r.cost;
+  p.compute_ms = r.stats.compute_ms;
+  p.evaluations = r.stats.evaluations;
+  p.grid_samples = r.stats.grid_samples;
+  return p;
+}
+
+/// One planner per spec and model, kept across calls so that a plan allocates nothing.
+class PlannerHandle {
+ public:
+  PlannerHandle(const RobotModel& model, const std::string& spec) : model_(model), planner_(make_planner(spec, model)) {}
+  std::string name() const { return planner_->name(); }
+  Plan plan(const CatchProblem& p) { return to_plan(planner_->plan(p)); }
+
+  py::dict plan_batch(const Array& states, std::optional<Array> q0) {
+    const std::size_t n = rows_of(states, 6, "states");
+    if (states.ndim() != 2) throw InputError("states: expected shape (N, 6)");
+    const JointVector start = q0 ? JointVector(vector_of<kDof>(*q0, "q0")) : model_.q_start;
+    py::array_t<bool> success(static_cast<py::ssize_t>(n));
+    Array t_f(static_cast<py::ssize_t>(n)), cost(static_cast<py::ssize_t>(n)), ms(static_cast<py::ssize_t>(n));
+    Array q_f({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(kDof)});
+    const double* in = states.data();
+    for (std::size_t i = 0; i < 6 * n; ++i)
+      if (!std::isfinite(in[i]))
+        throw InputError("states[" + std::to_string(i / 6) + ", " + std::to_string(i % 6) + "] must be finite, got " +
+                         format_value(in[i]));
+    bool* s = success.mutable_data();
+    double *t = t_f.mutable_data(), *c = cost.mutable_data(), *m = ms.mutable_data(), *q = q_f.mutable_data();
+    {
+      py::gil_scoped_release release;
+      CatchProblem p;
+      p.q0 = start;
+      for (std::size_t i = 0; i < n; ++i) {
+        const double* x = in + 6 * i;
+        p.ball = BallParabola::ballistic({x[0], x[1], x[2]}, {x[3], x[4], x[5]});
+        const PlanResult r = planner_->plan(p);
+        s[i] = r.status == PlanStatus::Success;
+        t[i] = s[i] ? r.t_f : NAN;
+        c[i] = s[i] ? r.cost : NAN;
+        m[i] = r.stats.compute_ms;
+        for (int j = 0; j < kDof; ++j) q[i * kDof + static_cast<std::size_t>(j)] = s[i] ? r.q_f[j] : NAN;
+      }
+    }
+    py::dict out;
+    out["success"] = success;
+    out["t_f"] = t_f;
+    out["q_f"] = q_f;
+    out["cost"] = cost;
+    out["compute_ms"] = ms;
+    return out;
+  }
+
+ private:
+  RobotModel model_;
+  std::unique_ptr<Planner> planner_;
+};
+
+}  // namespace
+
+PYBIND11_MODULE(_catchsim, m) {
+  m.doc() = "catchsim's C++ core: the robot model, kinematics and the catch planners";
+  py::register_exception<InputError>(m, "InputError", PyExc_ValueError);
+
+  py::class_<RobotModel>(m, "RobotModel")
+      .def_property_readonly("q_start", [](const RobotModel& r) { return Eigen::Matrix<double, kDof, 1>(r.q_start); })
+      .def_property_readonly("joint_names", [](const RobotModel& r) {
+        std::vector<std::string> names;
+        for (const auto& j : r.joints) names.push_back(j.name);
+        return names;
+      })
+      .def_property_readonly("limits", [](const RobotModel& r) {
+        Eigen::Matrix<double, kDof, 4> l;
+        for (int i = 0; i < kDof; ++i) l.row(i) << r.limits(i).q_min, r.limits(i).q_max, r.limits(i).qd_max, r.limits(i).qdd_max;
+        return l;
+      });
+  m.def("load_robot_model", &load_robot_model, py::arg("path"));
+
+  m.def("forward_kinematics", [](const RobotModel& model, const Array& q) {
+    const std::size_t n = rows_of(q, kDof, "q");
+    Array p({static_cast<py::ssize_t>(n), py::ssize_t{3}}), nrm({static_cast<py::ssize_t>(n), py::ssize_t{3}});
+    for (std::size_t i = 0; i < n; ++i) {
+      const JointVector qi = Eigen::Map<const JointVector>(q.data() + i * kDof);
+      if (!qi.allFinite()) throw InputError("q[" + std::to_string(i) + "] must be finite");
+      const EndEffector ee = forward_kinematics(model, qi);
+      for (int k = 0; k < 3; ++k) {
+        p.mutable_data()[i * 3 + static_cast<std::size_t>(k)] = ee.p_WE[k];
+        nrm.mutable_data()[i * 3 + static_cast<std::size_t>(k)] = ee.n_W[k];
+      }
+    }
+    if (q.ndim() == 1) return py::make_tuple(p.reshape({3}), nrm.reshape({3}));
+    return py::make_tuple(p, nrm);
+  }, py::arg("model"), py::arg("q"));
+
+  m.def("inverse_kinematics", [](const RobotModel& model, const Array& position, const Array& normal, double x_b,
+                                 double y_b, std::optional<double> q6) {
+    IkTarget target{vector_of<3>(position, "position"), vector_of<3>(normal, "normal"), x_b, y_b};
+    if (!std::isfinite(x_b) || !std::isfinite(y_b)) throw InputError("base position must be finite");
+    const IkSolutions s = q6 ? solve_ik(model, target, *q6) : solve_ik(model, target);
+    Array out({static_cast<py::ssize_t>(s.count), static_cast<py::ssize_t>(kArmDof)});
+    for (int b = 0; b < s.count; ++b)
+      for (int j = 0; j < kArmDof; ++j)
+        out.mutable_data()[b * kArmDof + j] = s.q[static_cast<std::size_t>(b)][j];
+    return out;
+  }, py::arg("model"), py::arg("position"), py::arg("normal"), py::arg("base_x") = 0.0, py::arg("base_y") = 0.0,
+     py::arg("q6") = py::none());
+
+  py::class_<CatchProblem>(m, "CatchProblem")
+      .def(py::init(&make_problem), py::arg("model"), py::arg("position"), py::arg("velocity"),
+           py::arg("q0") = py::none(), py::arg("qd0") = py::none(), py::arg("weight_arm") = 1.0,
+           py::arg("weight_base") = 5.0, py::arg("floor_z") = 0.0)
+      .def_property_readonly("q0", [](const CatchProblem& p) { return Eigen::Matrix<double, kDof, 1>(p.q0); })
+      .def("ball_position", [](const CatchProblem& p, double t) { return Eigen::Vector3d(p.ball.position(t)); })
+      .def("ball_velocity", [](const CatchProblem& p, double t) { return Eigen::Vector3d(p.ball.velocity(t)); })
+      .def("cost", [](const CatchProblem& p, const Array& q) { return catch_cost(p, vector_of<kDof>(q, "q_f")); });
+
+  py::class_<Plan>(m, "Plan")
+      .def_readonly("status", &Plan::status)
+      .def_readonly("success", &Plan::success)
+      .def_readonly("q_f", &Plan::q_f)
+      .def_readonly("t_f", &Plan::t_f)
+      .def_readonly("cost", &Plan::cost)
+      .def_readonly("compute_ms", &Plan::compute_ms)
+      .def_readonly("evaluations", &Plan::evaluations)
+      .def_readonly("grid_samples", &Plan::grid_samples)
+      .def("__repr__", [](const Plan& p) {
+        return "Plan(status='" + p.status + "', t_f=" + format_value(p.t_f) + ", cost=" + format_value(p.cost) + ")";
+      });
+
+  py::class_<PlannerHandle>(m, "Planner")
+      .def(py::init<const RobotModel&, const std::string&>(), py::arg("model"), py::arg("spec"))
+      .def_property_readonly("name", &PlannerHandle::name)
+      .def("plan", &PlannerHandle::plan, py::arg("problem"), py::call_guard<py::gil_scoped_release>())
+      .def("plan_batch", &PlannerHandle::plan_batch, py::arg("states"), py::arg("q0") = py::none());
+
+  m.def("planner_spec_help", &planner_spec_help);
+}

@@ -1,0 +1,88 @@
+"""catchsim's Python API against its C++ core and its command line."""
+
+import json
+import math
+import os
+import subprocess
+
+import numpy as np
+import pytest
+
+import catchsim
+
+
+def table1_states(tmp_path, n=300):
+    """Table I throws written by the CLI, and the CLI's own bench over them."""
+    csv = tmp_path / "throws.csv"
+    subprocess.run([os.environ["CATCHSIM_BIN"], "throws", "--distribution", "table1", "--throws", str(n),
+                    "--out", str(csv)], check=True, capture_output=True)
+    return csv
+
+
+def test_model_and_kinematics_round_trip():
+    model = catchsim.load_robot()
+    assert model.joint_names[-2:] == ["base_x", "base_y"]
+    assert model.limits.shape == (8, 4)
+    p, n = catchsim.forward_kinematics(model.q_start)
+    assert p.shape == (3,) and n.shape == (3,)
+    assert abs(np.linalg.norm(n) - 1.0) < 1e-12
+    branches = catchsim.inverse_kinematics(p, n, base_x=model.q_start[6], base_y=model.q_start[7])
+    assert 1 <= branches.shape[0] <= 8 and branches.shape[1] == 6
+    # Every branch puts the catch point back where it was, facing the same way.
+    q = np.tile(model.q_start, (branches.shape[0], 1))
+    q[:, :6] = branches
+    ps, ns = catchsim.forward_kinematics(q)
+    assert np.abs(ps - p).max() < 1e-9
+    assert np.abs(ns - n).max() < 1e-9
+
+
+def test_plan_returns_a_verified_catch():
+    p = catchsim.problem(position=[2.0, 2.0, 1.5], velocity=[-2.3, -2.3, 3.9])
+    for spec in ["ds", "ds(0.10,0.10,0.05)", "sqp", "ds+sqp"]:
+        plan = catchsim.plan(p, spec)
+        assert plan.success, (spec, plan)
+        assert plan.q_f.shape == (8,)
+        assert plan.cost == pytest.approx(p.cost(plan.q_f), abs=1e-12)
+        tip, _ = catchsim.forward_kinematics(plan.q_f)
+        assert np.linalg.norm(tip - p.ball_position(plan.t_f)) < 1e-3
+
+
+def test_batch_is_the_cli_bench_bit_for_bit(tmp_path):
+    csv = table1_states(tmp_path)
+    out = tmp_path / "bench.json"
+    subprocess.run([os.environ["CATCHSIM_BIN"], "bench-planners", "--throws-file", str(csv), "--planner", "ds",
+                    "--planner", "sqp", "--json", str(out)], check=True, capture_output=True)
+    rows = {r["planner"]: r for r in json.loads(out.read_text())["rows"]}
+    states = catchsim.read_throws_csv(csv)
+    for spec, name in [("ds", "DS(0.05,0.05,0.05)"), ("sqp", "SQP")]:
+        r = catchsim.plan_batch(states, spec)
+        assert r["q_f"].shape == (len(states), 8)
+        assert int(r["success"].sum()) == rows[name]["successes"]
+        total = 0.0
+        for c, ok in zip(r["cost"], r["success"]):
+            if ok:
+                total += float(c)  # in the CLI's order, so the mean is the same double
+        assert total / int(r["success"].sum()) == rows[name]["mean_cost"]
+        # One plan at a time gives exactly the batch's answer.
+        for i in range(0, len(states), 37):
+            one = catchsim.plan(catchsim.problem(states[i, :3], states[i, 3:]), spec)
+            assert one.success == r["success"][i]
+            if one.success:
+                assert one.t_f == r["t_f"][i] and np.array_equal(one.q_f, r["q_f"][i])
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda: catchsim.problem([0, 0], [1, 1, 1]), "position: expected shape (3,) or (N, 3), got (2,)"),
+    (lambda: catchsim.problem([0, 0, math.nan], [1, 1, 1]), "position[2] must be finite, got nan"),
+    (lambda: catchsim.plan(catchsim.problem([2, 2, 1.5], [-2, -2, 4]), "rrt"), "unknown planner 'rrt'"),
+    (lambda: catchsim.plan(catchsim.problem([2, 2, 1.5], [-2, -2, 4]), "ds:dx=-1"), "ds: dx: must be finite and > 0"),
+    (lambda: catchsim.plan_batch(np.zeros((4, 5))), "states: expected shape (6,) or (N, 6), got (4, 5)"),
+    (lambda: catchsim.plan_batch(np.array([[0, 0, 1, 1, 1, math.inf]])), "states[0, 5] must be finite, got inf"),
+    (lambda: catchsim.forward_kinematics(np.zeros(7)), "q: expected shape (8,) or (N, 8), got (7,)"),
+    (lambda: catchsim.load_robot("/nonexistent/robot.json"), "/nonexistent/robot.json"),
+])
+def test_bad_input_raises_input_error_with_the_cpp_message(call, message):
+    with pytest.raises(catchsim.InputError) as e:
+        call()
+    assert message in str(e.value)
+    assert isinstance(e.value, ValueError)

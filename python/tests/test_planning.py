@@ -50,8 +50,9 @@ def test_plan_returns_a_verified_catch():
 def test_batch_is_the_cli_bench_bit_for_bit(tmp_path):
     csv = table1_states(tmp_path)
     out = tmp_path / "bench.json"
+    # No computation threshold: a plan the machine's load stalls past 50 ms must not count as a miss.
     subprocess.run([os.environ["CATCHSIM_BIN"], "bench-planners", "--throws-file", str(csv), "--planner", "ds",
-                    "--planner", "sqp", "--json", str(out)], check=True, capture_output=True)
+                    "--planner", "sqp", "--threshold-ms", "1e9", "--json", str(out)], check=True, capture_output=True)
     rows = {r["planner"]: r for r in json.loads(out.read_text())["rows"]}
     states = catchsim.read_throws_csv(csv)
     for spec, name in [("ds", "DS(0.05,0.05,0.05)"), ("sqp", "SQP")]:

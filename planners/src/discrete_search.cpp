@@ -76,6 +76,7 @@ DiscreteSearchPlanner::DiscreteSearchPlanner(const RobotModel& model,
     throw InputError("ds: q6 = " + format_value(params_.q6) + " rad is outside joint 6's limits");
   params_.q6 = q6;
   R_D0W_ = dh0_in_world(model_, 0.0, 0.0).linear().transpose();
+  arm_reach_ = std::sqrt(geometry_.reach_sq) + geometry_.d6_tool;
   window_x_ = params_.range_x;
   window_y_ = params_.range_y;
   if (params_.auto_range) {
@@ -200,11 +201,10 @@ bool DiscreteSearchPlanner::build_slice(TimeSlice& s, double t, const CatchProbl
   s.c_D0 = R_D0W_ * (problem.ball.position(t) - model_.p_BA);
   const CatchSpace& space = model_.catch_space;
   const Eigen::Vector3d d_base = R_D0W_ * Eigen::Vector3d(q0[kBaseX], q0[kBaseY], 0.0);
-  const double arm_reach = std::sqrt(geometry_.reach_sq) + geometry_.d6_tool;
   const double rho = std::hypot(s.c_D0.x() - d_base.x(), s.c_D0.y() - d_base.y());
   const double shoulder_dist = std::hypot(rho, s.c_D0.z() - geometry_.d1);
   if (s.c_D0.z() < 0.0 || s.c_D0.z() > space.height || rho > space.radius + max_offset ||
-      shoulder_dist > arm_reach + max_offset)
+      shoulder_dist > arm_reach_ + max_offset)
     return false;
   s.n_D0 = R_D0W_ * (-v / speed);
   s.usable = true;

@@ -68,6 +68,7 @@ class DiscreteSearchPlanner final : public Planner {
   RobotModel model_;
   DiscreteSearchParams params_;
   double window_x_ = 0.0, window_y_ = 0.0;
+  double arm_reach_ = 0.0;  ///< farthest catch point from the shoulder, m
   detail::UrIkGeometry geometry_;
   Eigen::Matrix3d R_D0W_;
   std::vector<BaseOffset> offsets_;  ///< sorted by distance, built once

@@ -1,6 +1,7 @@
 """Prints what the Python binding costs over the C++ core (issue 17's targets; printed, not asserted):
-per-call overhead of catchsim.plan() over the C++ plan it wraps, and plan_batch() against
-`catchsim bench-planners` on the same 9000 Table I throws.
+per-call overhead of catchsim.plan() over the C++ plan it wraps, plan_batch() against
+`catchsim bench-planners` on the same 9000 Table I throws, read_replay() of every golden replay,
+and a trial run from Python against the same trial from `catchsim bench-trial`'s loop.
 
     PYTHONPATH=build/release/python python3 bench/python_bench.py build/release/bin/catchsim
 """
@@ -47,6 +48,23 @@ def main(cli):
             print(f"{'':22s} plan_batch of {len(states)} throws: {batch_ms:.1f} ms against bench-planners' "
                   f"{cli_ms:.1f} ms of planning, medians of 3 ({100 * (batch_ms / cli_ms - 1):+.1f} %; target within 10 %); "
                   f"{int(r['success'].sum())} caught, as the CLI's {row['successes']}")
+
+
+    golden = Path(__file__).resolve().parents[1] / "replays" / "golden"
+    for path in sorted(golden.glob("*.mcap")):
+        times = []
+        for _ in range(20):
+            start = time.perf_counter()
+            r = catchsim.read_replay(path)
+            times.append((time.perf_counter() - start) * 1e3)
+        print(f"read_replay {path.name:34s} {path.stat().st_size / 1024:6.0f} KiB, {len(r.state['t']):4d} states: "
+              f"median {statistics.median(times):.2f} ms, max {max(times):.2f} ms of 20 (target <= 20 ms)")
+    times = []
+    for _ in range(5):
+        start = time.perf_counter()
+        catchsim.run_trial(planner="ds")
+        times.append((time.perf_counter() - start) * 1e3)
+    print(f"run_trial(planner='ds') of the nominal throw, series kept: median {statistics.median(times):.1f} ms of 5")
 
 
 if __name__ == "__main__":

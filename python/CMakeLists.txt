@@ -8,15 +8,19 @@ endif()
 find_package(Python3 3.9 COMPONENTS Interpreter Development.Module NumPy REQUIRED)
 find_package(pybind11 2.6 CONFIG REQUIRED)
 
-# A shared module links the static core: those libraries need position-independent code.
-set_target_properties(catchsim_robot catchsim_planners PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# A shared module links the static libraries: they need position-independent code.
+set_target_properties(catchsim_robot catchsim_planners catchsim_replays catchsim_throws catchsim_experiments
+                      catchsim_sim catchsim_record catchsim_viz catchsim_app
+                      PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 set(CATCHSIM_PYTHON_DIR ${PROJECT_BINARY_DIR}/python/catchsim)
 # NO_EXTRAS: no LTO (its serial-LTRANS warning) and no stripping, as the rest of the build.
-pybind11_add_module(_catchsim MODULE NO_EXTRAS src/module.cpp)
-target_link_libraries(_catchsim PRIVATE catchsim::planners catchsim::warnings)
+pybind11_add_module(_catchsim MODULE NO_EXTRAS src/module.cpp src/engine.cpp src/keyword_options.cpp)
+# The commands' own headers (cli.hpp, commands/) live beside them in engine/app.
+target_include_directories(_catchsim PRIVATE ${PROJECT_SOURCE_DIR}/engine/app)
+target_link_libraries(_catchsim PRIVATE catchsim::app catchsim::warnings)
 set_target_properties(_catchsim PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CATCHSIM_PYTHON_DIR})
-foreach(file __init__.py __init__.pyi)
+foreach(file __init__.py _engine.py __init__.pyi)
   configure_file(catchsim/${file} ${CATCHSIM_PYTHON_DIR}/${file} COPYONLY)
 endforeach()
 file(TOUCH ${CATCHSIM_PYTHON_DIR}/py.typed)
@@ -24,7 +28,7 @@ file(TOUCH ${CATCHSIM_PYTHON_DIR}/py.typed)
 set(CATCHSIM_PYTHON_INSTALL_DIR
     ${CMAKE_INSTALL_LIBDIR}/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages/catchsim)
 install(TARGETS _catchsim LIBRARY DESTINATION ${CATCHSIM_PYTHON_INSTALL_DIR})
-install(FILES catchsim/__init__.py catchsim/__init__.pyi ${CATCHSIM_PYTHON_DIR}/py.typed
+install(FILES catchsim/__init__.py catchsim/_engine.py catchsim/__init__.pyi ${CATCHSIM_PYTHON_DIR}/py.typed
         DESTINATION ${CATCHSIM_PYTHON_INSTALL_DIR})
 
 if(CATCHSIM_BUILD_TESTS AND NOT CATCHSIM_SANITIZE)

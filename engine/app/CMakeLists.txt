@@ -1,6 +1,7 @@
-catchsim_add_executable(catchsim
-  main.cpp
-  cli.cpp
+# The commands, one file each, as a library: the catchsim program parses its command line into them
+# (cli.cpp, the one file that knows CLI11), and the Python package calls the same commands with
+# keyword arguments, so that both take the same options with the same meanings and checks.
+add_library(catchsim_app STATIC
   scenario_flags.cpp
   recording_flags.cpp
   commands/run.cpp
@@ -24,12 +25,17 @@ catchsim_add_executable(catchsim
   commands/check.cpp
   commands/mcap_dump.cpp
   commands/converge.cpp)
-target_compile_definitions(catchsim PRIVATE CATCHSIM_VERSION="${PROJECT_VERSION}")
-# The engine's headers (Eigen most of all) parsed once for the program's 20 files, not in each.
-target_precompile_headers(catchsim PRIVATE
+# The engine's headers (Eigen most of all) parsed once for the commands' 23 files, not in each.
+target_precompile_headers(catchsim_app PRIVATE
   <Eigen/Core> <Eigen/Geometry> <memory> <string> <vector>
   "${PROJECT_SOURCE_DIR}/engine/experiments/include/catchsim/experiments/campaign.hpp")
-target_link_libraries(catchsim PRIVATE catchsim::viz CLI11::CLI11)
+add_library(catchsim::app ALIAS catchsim_app)
+# Internal: not installed; the package's public face is its libraries and the Python module.
+target_link_libraries(catchsim_app PUBLIC catchsim::viz catchsim::fp PRIVATE catchsim::warnings)
+
+catchsim_add_executable(catchsim main.cpp cli.cpp)
+target_compile_definitions(catchsim PRIVATE CATCHSIM_VERSION="${PROJECT_VERSION}")
+target_link_libraries(catchsim PRIVATE catchsim::app CLI11::CLI11)
 # bin/ beside share/ in the build tree as in an installed tree, so the program finds its data the same
 # way in both (relative to itself).
 set_target_properties(catchsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

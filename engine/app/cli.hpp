@@ -4,10 +4,15 @@
 // that knows CLI11 (its header costs ~9 s of compile time per file).
 
 #include <cstdint>
+#include <functional>
 #include <iosfwd>
 #include <memory>
 #include <string>
 #include <vector>
+
+namespace catchsim {
+struct ProgressSnapshot;
+}
 
 namespace catchsim::app {
 
@@ -18,6 +23,9 @@ struct Context {
   std::ostream& out;
   std::ostream& err;
   bool err_is_terminal = false;
+  /// Told of a campaign's or sweep's progress after every finished trial (the Python package's
+  /// callback); returning false stops it, its finished trials kept for --resume. Empty: none.
+  std::function<bool(const ProgressSnapshot&)> on_progress;
 };
 
 /// One subcommand's flags, declared by the command; modifiers apply to the last one declared.

@@ -34,7 +34,7 @@ int main(int argc, char** argv) {
   const std::string data = data_dir();
   const char* assets = std::getenv("CATCHSIM_ASSETS");
   const app::Context context{assets != nullptr && *assets != '\0' ? assets : data + "/assets", data, std::cout,
-                             std::cerr, isatty(STDERR_FILENO) == 1};
+                             std::cerr, isatty(STDERR_FILENO) == 1, {}};
   std::vector<std::unique_ptr<app::Command>> commands;
   for (auto make : {app::run_command, app::campaign_command, app::sweep_command, app::summarize_command,
                     app::merge_command, app::report_command, app::throws_command, app::recording_command,

@@ -140,7 +140,8 @@ void ScenarioFlags::define(Options& o, unsigned groups) {
   o.option("--profile", profile_, "ideal (the paper's idealised world), lab (the real set-up as published; README), or "
                                   "a scenario file: the defaults, then it, then --config, then the flags")
       .group("Scenario");
-  o.option("--config", config_, "a scenario file (JSON; a campaign's manifest.json is one): the defaults, then it, then the flags")
+  o.option("--config", config_, "a scenario file (JSON; a campaign's manifest.json is one), or its JSON itself ({...}): the defaults, "
+                                "then it, then the flags")
       .group("Scenario");
   o.option("--urdf", urdf_, "the robot's URDF, for the physics").shown_default("ASSETS/robot/ur10_ridgeback.urdf").group("Robot");
   o.option("--links", links_, "the robot's physical data, for the cup's inside")
@@ -180,8 +181,14 @@ void ScenarioFlags::read_config(Scenario& s) const {
       throw InputError("--profile: '" + profile_ + "' is neither ideal, lab nor a .json file");
     read_scenario(named ? context_.assets + "/profiles/" + profile_ + ".json" : profile_, s);
   }
-  if (!config_.empty()) read_scenario(config_, s);
+  if (config_.empty()) return;
+  if (inline_config())
+    fields::from_json(config_, "--config", s, fields::Mode::Overrides);
+  else
+    read_scenario(config_, s);
 }
+
+bool ScenarioFlags::inline_config() const { return !config_.empty() && config_.front() == '{'; }
 
 void ScenarioFlags::apply_paths(const Options& o, Scenario& s) const {
   auto path = [&](const char* flag, const std::string& value, InputFile& file) {
@@ -274,7 +281,7 @@ void ScenarioFlags::hash_inputs(Setup& setup) const {
   Scenario& s = setup.scenario;
   const InputFiles now = catchsim::hash_inputs(s.inputs.robot.path, s.inputs.urdf.path, s.inputs.links.path,
                                                s.inputs.ball.path, s.inputs.distribution.path, setup.description);
-  check_inputs_unchanged(s.inputs, now, config_);
+  check_inputs_unchanged(s.inputs, now, inline_config() ? "--config" : config_);
   s.inputs = now;
 }
 

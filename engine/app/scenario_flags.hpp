@@ -49,6 +49,8 @@ class ScenarioFlags {
  private:
   Scenario defaults() const;
   void read_config(Scenario& s) const;
+  /// --config holds the scenario's JSON itself rather than a file's path.
+  bool inline_config() const;
   void apply_paths(const Options& options, Scenario& s) const;
   void apply_values(const Options& options, Scenario& s) const;
 

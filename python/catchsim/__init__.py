@@ -1,4 +1,5 @@
-"""catchsim from Python: the UR10-on-Ridgeback model, its kinematics and the catch planners.
+"""catchsim from Python: the UR10-on-Ridgeback model, its kinematics, the catch planners, closed-loop
+trials, campaigns, sweeps and replay files.
 
 Units are SI (m, s, rad) and every position is in the world frame W: z up, the floor at z = 0,
 the base at (x_b, y_b) on it. A joint vector is (q1..q6 of the UR10, base x, base y).
@@ -7,6 +8,8 @@ the base at (x_b, y_b) on it. A joint vector is (q1..q6 of the UR10, base x, bas
     p = catchsim.problem(position=[2.0, 2.0, 1.5], velocity=[-2.3, -2.3, 3.9])
     plan = catchsim.plan(p, "ds(0.05,0.05,0.05)")
     plan.success, plan.t_f, plan.q_f
+    trial = catchsim.run_trial(planner="sqp", distribution="fig5", index=3)
+    trial.outcome, trial.series()["ball_p"]
 
 Bad input raises catchsim.InputError (a ValueError) with the C++ message.
 """
@@ -17,10 +20,11 @@ from pathlib import Path
 
 from ._catchsim import CatchProblem, InputError, Plan, Planner, RobotModel, planner_spec_help
 from . import _catchsim
+from ._engine import Campaign, Replay, Sweep, Trial, campaign, read_replay, run_trial, sweep, throws
 
-__all__ = ["CatchProblem", "InputError", "Plan", "Planner", "RobotModel", "assets_dir", "forward_kinematics",
-           "inverse_kinematics", "load_robot", "plan", "plan_batch", "planner", "planner_spec_help", "problem",
-           "read_throws_csv"]
+__all__ = ["Campaign", "CatchProblem", "InputError", "Plan", "Planner", "Replay", "RobotModel", "Sweep", "Trial",
+           "assets_dir", "campaign", "forward_kinematics", "inverse_kinematics", "load_robot", "plan", "plan_batch",
+           "planner", "planner_spec_help", "problem", "read_replay", "read_throws_csv", "run_trial", "sweep", "throws"]
 
 
 def assets_dir():

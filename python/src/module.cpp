@@ -1,5 +1,7 @@
 // catchsim's Python binding (_catchsim): the robot model, FK and IK, the catch problem and the
-// planners, on NumPy arrays. The package in python/catchsim wraps it with docstrings and stubs.
+// planners, on NumPy arrays; engine.cpp adds trials, the commands and replays. The package in python/catchsim wraps it with docstrings and stubs.
+
+#include "engine.hpp"
 
 #include "catchsim/planners/planner.hpp"
 #include "catchsim/robot/ik.hpp"
@@ -211,4 +213,6 @@ PYBIND11_MODULE(_catchsim, m) {
       .def("plan_batch", &PlannerHandle::plan_batch, py::arg("states"), py::arg("q0") = py::none());
 
   m.def("planner_spec_help", &planner_spec_help);
+
+  python::register_engine(m);
 }

@@ -2,12 +2,15 @@
 // Every catchsim subcommand, one file each; the context gives their defaults (the assets).
 
 #include "../cli.hpp"
+#include "../recording_flags.hpp"
+#include "../scenario_flags.hpp"
 
 #include "catchsim/experiments/campaign.hpp"
 #include "catchsim/experiments/throw.hpp"
 #include "catchsim/sim/trial.hpp"
 
 #include <memory>
+#include <optional>
 #include <string>
 
 namespace catchsim::app {
@@ -33,6 +36,34 @@ std::unique_ptr<Command> plot_command(const Context& context);
 std::unique_ptr<Command> check_command(const Context& context);
 std::unique_ptr<Command> mcap_dump_command(const Context& context);
 std::unique_ptr<Command> converge_command(const Context& context);
+
+/// What `run` flies, from its flags: the robot, the trial's configuration and its throw or recorded
+/// flight. The Python package's trials take the same options through it, so that a trial there is
+/// the CLI's trial.
+class RunFlags {
+ public:
+  explicit RunFlags(const Context& context);
+  /// --planner, --oracle, --throw, --index, --recorded, --throw-id, the scenario's and the recording's flags.
+  void define(Options& o);
+  struct Resolved {
+    ScenarioFlags::Setup setup;
+    TrialConfig trial;
+    Throw ball_throw;  ///< a recorded flight's state at its first sample
+    std::optional<RecordedFlight> flight;
+  };
+  /// InputError naming the flag for a bad or contradictory request.
+  Resolved resolve(const Options& o) const;
+
+ private:
+  RecordedFlight recorded_throw(const Options& o) const;
+
+  ScenarioFlags scenario_;
+  RecordingFlags recording_;
+  std::vector<std::string> planner_;
+  bool oracle_ = false;
+  std::string throw_text_, recorded_, throw_id_;
+  std::uint64_t index_ = 0;
+};
 
 /// --progress (bar, lines, none or auto), and the stream and style it stands for.
 void define_progress(Options& o, std::string& progress);

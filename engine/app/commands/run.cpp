@@ -22,16 +22,76 @@ Throw parse_throw(const std::string& text) {
   return {Eigen::Vector3d(v[0], v[1], v[2]), Eigen::Vector3d(v[3], v[4], v[5])};
 }
 
-struct RunOptions {
-  std::vector<std::string> planner;
-  bool oracle = false;
-  std::string throw_text;
-  std::uint64_t index = 0;
-  std::string record, thumbnail;
-  bool json = false;
-  std::string recorded;
-  std::string throw_id;
-};
+}  // namespace
+
+RunFlags::RunFlags(const Context& context) : scenario_(context) {}
+
+void RunFlags::define(Options& o) {
+  o.option("--planner", planner_, "planner spec (see below); oracle:SPEC is --oracle with SPEC")
+      .shown_default("the configuration's first planner, else ds")
+      .group("Planning");
+  o.flag("--oracle", oracle_, "plan from the true ball state: no sensing or estimation error").group("Planning");
+  o.option("--throw", throw_text_, "release state px,py,pz,vx,vy,vz in the world (default: the nominal "
+                                   "fig5-like throw, or throw --index of --distribution)")
+      .group("Throws");
+  o.option("--index", index_, "trial index: with --seed, selects the sensor noise and the throw of "
+                              "--distribution (or of a campaign manifest given as --config)")
+      .group("Throws");
+  scenario_.define(o, ScenarioFlags::kSimulation | ScenarioFlags::kDistribution);
+  o.option("--recorded", recorded_, "a recorded throw instead: the recording (CSV or ROS 2 bag) it is cut from")
+      .excludes("--throw")
+      .group("Throws");
+  o.option("--throw-id", throw_id_, "which throw of --recorded (its throw_id, or its number in the file from 0)")
+      .shown_default("the first")
+      .needs("--recorded")
+      .group("Throws");
+  recording_.define(o);
+}
+
+RunFlags::Resolved RunFlags::resolve(const Options& o) const {
+  Resolved r{scenario_.resolve(o), {}, {}, std::nullopt};
+  const Scenario& s = r.setup.scenario;
+  if (planner_.size() > 1) throw InputError("run: one --planner at a time, got " + std::to_string(planner_.size()));
+  r.trial = s.trial;
+  const CampaignPlanner planner =
+      parse_campaign_planner(!planner_.empty() ? planner_.front()
+                             : s.has_campaign && !s.campaign.planners.empty() ? s.campaign.planners.front()
+                                                                               : std::string("ds"));
+  r.trial.planner = planner.spec;
+  r.trial.oracle = planner.oracle || oracle_;
+  r.trial.seed = s.campaign.seed;
+  r.trial.index = index_;
+  const bool drawn = o.given("--distribution") || (s.has_campaign && !o.given("--throw"));
+  if (!throw_text_.empty() && o.given("--distribution"))
+    throw InputError("run: --throw and --distribution exclude each other");
+  r.ball_throw = nominal_throw(r.setup.model);
+  if (!throw_text_.empty()) r.ball_throw = parse_throw(throw_text_);
+  if (drawn) r.ball_throw = resolve_throw(scenario_.distribution(r.setup), r.trial.seed, r.trial.index).release;
+  if (s.has_campaign) scenario_.hash_inputs(r.setup);
+  if (!recorded_.empty()) {
+    if (o.given("--distribution")) throw InputError("run: --recorded and --distribution exclude each other");
+    r.flight = recorded_throw(o);
+    FlightPath(*r.flight, kGravity).state(0.0, r.ball_throw.p, r.ball_throw.v);
+  } else if (!recording_.any_given(o).empty()) {
+    throw InputError("run: " + recording_.any_given(o) + " applies to a recorded throw (--recorded)");
+  }
+  return r;
+}
+
+RecordedFlight RunFlags::recorded_throw(const Options& o) const {
+  RecordedSource source = recording_.apply(o, RecordedSource{});
+  resolve_recordings({recorded_}, source);
+  std::vector<RecordedFlight> flights = load_recorded_flights(source, nullptr);
+  if (throw_id_.empty()) return flights.front();
+  std::string ids;
+  for (RecordedFlight& f : flights) {
+    if (std::to_string(f.throw_id) == throw_id_) return f;
+    ids += (ids.empty() ? "" : ", ") + std::to_string(f.throw_id);
+  }
+  throw InputError("--throw-id: " + recorded_ + " has no throw " + throw_id_ + " (it has " + ids + ")");
+}
+
+namespace {
 
 class RunCommand final : public Command {
  public:
@@ -42,100 +102,41 @@ class RunCommand final : public Command {
            "on every estimate, PD through the joint motors; prints the outcome.";
   }
   void define(Options& o) override {
-    o.option("--planner", opt_.planner, "planner spec (see below); oracle:SPEC is --oracle with SPEC")
-        .shown_default("the configuration's first planner, else ds")
-        .group("Planning");
-    o.flag("--oracle", opt_.oracle, "plan from the true ball state: no sensing or estimation error").group("Planning");
-    o.option("--throw", opt_.throw_text, "release state px,py,pz,vx,vy,vz in the world (default: the nominal "
-                                         "fig5-like throw, or throw --index of --distribution)")
-        .group("Throws");
-    o.option("--index", opt_.index, "trial index: with --seed, selects the sensor noise and the throw of "
-                                    "--distribution (or of a campaign manifest given as --config)")
-        .group("Throws");
-    flags_.define(o, ScenarioFlags::kSimulation | ScenarioFlags::kDistribution);
-    o.option("--recorded", opt_.recorded, "a recorded throw instead: the recording (CSV or ROS 2 bag) it is cut from")
-        .excludes("--throw")
-        .group("Throws");
-    o.option("--throw-id", opt_.throw_id, "which throw of --recorded (its throw_id, or its number in the file from 0)")
-        .shown_default("the first")
-        .needs("--recorded")
-        .group("Throws");
-    recording_.define(o);
-    o.option("--record", opt_.record, "write the trial's replay file (MCAP) here").group("Output");
-    o.option("--thumbnail", opt_.thumbnail, "write a 320x240 PNG of the moment that explains the outcome here")
+    flags_.define(o);
+    o.option("--record", record_, "write the trial's replay file (MCAP) here").group("Output");
+    o.option("--thumbnail", thumbnail_, "write a 320x240 PNG of the moment that explains the outcome here")
         .group("Output");
-    o.flag("--json", opt_.json, "print the result as one JSON object").group("Output");
+    o.flag("--json", json_, "print the result as one JSON object").group("Output");
     o.footer(planner_spec_help());
   }
   int run(const Context& ctx, const Options& o) override {
-    ScenarioFlags::Setup setup = flags_.resolve(o);
-    const Scenario& s = setup.scenario;
-    if (opt_.planner.size() > 1) throw InputError("run: one --planner at a time, got " + std::to_string(opt_.planner.size()));
-    TrialConfig trial = s.trial;
-    const CampaignPlanner planner =
-        parse_campaign_planner(!opt_.planner.empty() ? opt_.planner.front()
-                               : s.has_campaign && !s.campaign.planners.empty() ? s.campaign.planners.front()
-                                                                                 : std::string("ds"));
-    trial.planner = planner.spec;
-    trial.oracle = planner.oracle || opt_.oracle;
-    trial.seed = s.campaign.seed;
-    trial.index = opt_.index;
-    const bool drawn = o.given("--distribution") || (s.has_campaign && !o.given("--throw"));
-    if (!opt_.throw_text.empty() && o.given("--distribution"))
-      throw InputError("run: --throw and --distribution exclude each other");
-    Throw t = nominal_throw(setup.model);
-    if (!opt_.throw_text.empty()) t = parse_throw(opt_.throw_text);
-    if (drawn) t = resolve_throw(flags_.distribution(setup), trial.seed, trial.index).release;
-    if (s.has_campaign) flags_.hash_inputs(setup);
-    std::optional<RecordedFlight> flight;
-    if (!opt_.recorded.empty()) {
-      if (o.given("--distribution")) throw InputError("run: --recorded and --distribution exclude each other");
-      flight = recorded_throw(o);
-      FlightPath(*flight, kGravity).state(0.0, t.p, t.v);
-    } else if (!recording_.any_given(o).empty()) {
-      throw InputError("run: " + recording_.any_given(o) + " applies to a recorded throw (--recorded)");
-    }
-
+    const RunFlags::Resolved r = flags_.resolve(o);
+    const RecordedFlight* flight = r.flight ? &*r.flight : nullptr;
     std::optional<ReplayRecorder> recorder;
-    if (!opt_.record.empty())
-      recorder.emplace(opt_.record, setup.model, setup.description, trial, t, flight ? &*flight : nullptr);
-    TraceObserver trace(trial);
+    if (!record_.empty()) recorder.emplace(record_, r.setup.model, r.setup.description, r.trial, r.ball_throw, flight);
+    TraceObserver trace(r.trial);
     std::vector<TrialObserver*> observers;
     if (recorder) observers.push_back(&*recorder);
-    if (!opt_.thumbnail.empty()) observers.push_back(&trace);
+    if (!thumbnail_.empty()) observers.push_back(&trace);
     TrialObservers all(observers);
-    const TrialResult r = flight ? run_trial(setup.model, setup.description, trial, *flight, &all)
-                                 : run_trial(setup.model, setup.description, trial, t, &all);
-    print_trial(ctx.out, r, t, trial, opt_.json, flight ? &*flight : nullptr);
-    if (recorder) ctx.err << "catchsim: recorded " << opt_.record << " (" << recorder->bytes_written() << " bytes)\n";
-    if (!opt_.thumbnail.empty()) {
+    const TrialResult result = flight ? run_trial(r.setup.model, r.setup.description, r.trial, *flight, &all)
+                                      : run_trial(r.setup.model, r.setup.description, r.trial, r.ball_throw, &all);
+    print_trial(ctx.out, result, r.ball_throw, r.trial, json_, flight);
+    if (recorder) ctx.err << "catchsim: recorded " << record_ << " (" << recorder->bytes_written() << " bytes)\n";
+    if (!thumbnail_.empty()) {
       const auto renderer = make_renderer();
-      write_png(thumbnail(*renderer, trace.trace, setup.model, setup.description,
-                          explaining_moment(trace.trace, setup.model, setup.description)),
-                opt_.thumbnail);
-      ctx.err << "catchsim: thumbnail " << opt_.thumbnail << "\n";
+      write_png(thumbnail(*renderer, trace.trace, r.setup.model, r.setup.description,
+                          explaining_moment(trace.trace, r.setup.model, r.setup.description)),
+                thumbnail_);
+      ctx.err << "catchsim: thumbnail " << thumbnail_ << "\n";
     }
     return 0;
   }
 
  private:
-  /// The throw of --recorded that --throw-id names, or its first.
-  RecordedFlight recorded_throw(const Options& o) const {
-    RecordedSource source = recording_.apply(o, RecordedSource{});
-    resolve_recordings({opt_.recorded}, source);
-    std::vector<RecordedFlight> flights = load_recorded_flights(source, nullptr);
-    if (opt_.throw_id.empty()) return flights.front();
-    std::string ids;
-    for (RecordedFlight& f : flights) {
-      if (std::to_string(f.throw_id) == opt_.throw_id) return f;
-      ids += (ids.empty() ? "" : ", ") + std::to_string(f.throw_id);
-    }
-    throw InputError("--throw-id: " + opt_.recorded + " has no throw " + opt_.throw_id + " (it has " + ids + ")");
-  }
-
-  RunOptions opt_;
-  ScenarioFlags flags_;
-  RecordingFlags recording_;
+  RunFlags flags_;
+  std::string record_, thumbnail_;
+  bool json_ = false;
 };
 
 /// `run --json`: which trial, its throw, and what it came to, in one JSON object.

@@ -58,6 +58,7 @@ class SweepCommand final : public Command {
     config.jobs = jobs_;
     config.out_dir = out_;
     config.resume = resume_;
+    config.on_progress = ctx.on_progress;
     std::ostream* progress = progress_stream(ctx, progress_, config.progress_style);
     const SweepSummary summary = run_sweep(setup.model, setup.description, distribution, config, progress);
     const Figure figure = sweep_figure(summary);

@@ -121,6 +121,7 @@ class Progress {
       *out_ << format_progress(snapshot(now), style_) << std::flush;
     }
   }
+  ProgressSnapshot snapshot() const { return snapshot(Clock::now()); }
   /// The final state, whatever the last report showed.
   void close() {
     if (out_ == nullptr || total_ == 0) return;
@@ -227,6 +228,11 @@ CampaignSummary run_source(const RobotModel& model, const RobotDescription& desc
           return;
         }
         shown.finished(r.planner, r.result.outcome == "caught");
+        if (config.on_progress && !config.on_progress(shown.snapshot())) {
+          if (error.empty()) error = "stopped by the progress callback";
+          next = items.size();
+          return;
+        }
       } catch (const std::exception& e) {
         fail("trial " + std::to_string(items[k].index) + " (" + items[k].planner + "): " + e.what());
         return;

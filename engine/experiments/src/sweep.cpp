@@ -231,6 +231,13 @@ SweepSummary run_sweep(const RobotModel& model, const RobotDescription& descript
     c.out_dir = point_dir(config.out_dir, k);
     c.resume = config.resume;
     c.progress_style = config.progress_style;
+    if (config.on_progress)
+      c.on_progress = [&config, k, n = points.size()](const ProgressSnapshot& p) {
+        ProgressSnapshot at = p;
+        at.point = k;
+        at.points = n;
+        return config.on_progress(at);
+      };
     run_campaign(model, description, resolved[k].second, c, progress);
   }
   const SweepSummary s = summarize_sweep(config.out_dir);

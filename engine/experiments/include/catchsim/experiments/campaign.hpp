@@ -23,6 +23,11 @@ enum class ProgressStyle {
   Bar,    ///< one live line redrawn in place: a terminal
 };
 
+struct ProgressSnapshot;
+/// Told of the progress after every finished trial, under the campaign's lock; false stops the
+/// campaign (what finished is kept, and --resume goes on from there).
+using ProgressCallback = std::function<bool(const ProgressSnapshot&)>;
+
 struct CampaignConfig {
   /// What decides the results, written to OUT/manifest.json: a --resume or merge must match it.
   Scenario scenario;
@@ -31,6 +36,7 @@ struct CampaignConfig {
   std::string out_dir = "campaign";
   bool resume = false;
   ProgressStyle progress_style = ProgressStyle::Lines;
+  ProgressCallback on_progress;  ///< empty: none
 };
 
 /// A campaign's planner entry: "oracle:SPEC" plans with SPEC from the true ball state.
@@ -66,6 +72,7 @@ struct ProgressSnapshot {
   std::size_t done = 0, total = 0;  ///< trials finished and to run in this invocation
   double elapsed_s = 0.0;
   std::map<std::string, std::pair<int, int>> tally;  ///< per planner: caught, finished
+  std::size_t point = 0, points = 0;  ///< in a sweep, the point (from 0) and how many; else 0 and 0
 };
 
 /// The progress text: for Lines a line ending in '\n'; for Bar a carriage return, a bar `width`

@@ -42,6 +42,7 @@ struct SweepConfig {
   std::string out_dir = "sweep";
   bool resume = false;
   ProgressStyle progress_style = ProgressStyle::Lines;
+  ProgressCallback on_progress;  ///< every point's campaign's, with the point set; empty: none
 };
 
 struct SweepRow {

@@ -1,0 +1,386 @@
+"""Trials, campaigns, sweeps and replay files: the engine behind `catchsim run`, `campaign`, `sweep`
+and `replay`, with the same options under the same names as keyword arguments (a flag --foo-bar is
+foo_bar=...), so that a trial here is the command line's trial, bit for bit."""
+
+import json
+from pathlib import Path
+
+from . import _catchsim
+from ._catchsim import InputError
+
+# The replay file's state layout (replays/include/catchsim/replays/replay.hpp): t, the ball's
+# position and velocity, then for the 8 joints q, qd, q_ref, qd_ref and the motors' velocity commands.
+_STATE_COLUMNS = [("t", 0, 1), ("ball_p", 1, 4), ("ball_v", 4, 7), ("q", 7, 15), ("qd", 15, 23),
+                  ("q_ref", 23, 31), ("qd_ref", 31, 39), ("cmd", 39, 47)]
+
+
+def _assets():
+    from . import assets_dir
+
+    assets = assets_dir()
+    return str(assets), str(assets.parent)
+
+
+def _state_views(states):
+    """Named views of a (N, 47) state array: t (N,), ball_p (N, 3), ..., cmd (N, 8)."""
+    out = {"states": states}
+    for name, lo, hi in _STATE_COLUMNS:
+        out[name] = states[:, lo] if hi == lo + 1 else states[:, lo:hi]
+    return out
+
+
+def _command(name, options, progress=None):
+    assets, data = _assets()
+    return _catchsim.run_command(name, options, assets, data, progress)
+
+
+def _options_doc(command, skip=()):
+    """The command's options as a docstring section: keyword, type, default and help."""
+    lines = []
+    for keyword, flag, kind, default, help_text, _heading, choices in _catchsim.command_options(command):
+        if keyword in skip:
+            continue
+        shown = f" (default {default})" if default not in ("", "0") or kind != "str" else ""
+        allowed = f" One of {', '.join(choices)}." if choices else ""
+        lines.append(f"    {keyword} ({kind}, {flag}){shown}: {help_text}.{allowed}")
+    return "\n".join(lines)
+
+
+class Trial:
+    """One closed-loop catch, the way `catchsim run` flies it, to step from your own loop.
+
+    Keyword arguments are `catchsim run`'s options: planner="sqp", oracle=True, throw=[px, py, pz,
+    vx, vy, vz] (m, m/s, world), index=3 and distribution="fig5" (the throw drawn with seed=),
+    profile="lab", config={...} (a scenario as `--config` reads it, or its file), latency=0.1,
+    recorded="lab.csv", ... (the full list is below). InputError for bad options, before anything
+    runs.
+
+    Each step() is one control step (world.dt, 1 ms by default); `state` is the last one's, and
+    `series()` every step's so far.
+    """
+
+    def __init__(self, **options):
+        assets, data = _assets()
+        self._trial = _catchsim.Trial(options, assets, data)
+
+    def step(self):
+        """Runs one control step: sense, estimate, re-plan, control, physics. False once the trial
+        has ended (the result is then final)."""
+        return self._trial.step()
+
+    def run(self):
+        """Steps to the end without the GIL; returns self."""
+        self._trial.run()
+        return self
+
+    @property
+    def done(self):
+        return self._trial.done
+
+    @property
+    def time(self):
+        """Simulated time since release, s."""
+        return self._trial.time
+
+    @property
+    def state(self):
+        """The last control step: t (s), ball_p (3,) m and ball_v (3,) m/s in the world, and q, qd,
+        q_ref, qd_ref, cmd (8,) each (rad, rad/s; m, m/s for the base)."""
+        return self._trial.state
+
+    @property
+    def result(self):
+        """The outcome and its facts, as `catchsim run --json` prints them (final once done)."""
+        return self._trial.result
+
+    @property
+    def outcome(self):
+        """caught, no_plan, late, hit_rim, bounced_out, missed or numerical_failure."""
+        return self._trial.result["outcome"]
+
+    @property
+    def config(self):
+        """The trial's full configuration (what a replay's header holds)."""
+        return self._trial.config
+
+    @property
+    def ball_throw(self):
+        """The release state: p (3,) m, v (3,) m/s, world."""
+        return self._trial.ball_throw
+
+    def series(self):
+        """Every step so far, as arrays: states (N, 47) and its named views t, ball_p, ball_v, q, qd,
+        q_ref, qd_ref, cmd; observations (t_measured, t_available, p), estimates (t, t_state, p, v,
+        var_p, var_v, k_drag, fit (M, 9): a0, a1, a2 of the parabola, NaN before one), plans (t,
+        status, accepted, t_active, t_f, cost, q_f (K, 8), compute_ms, evaluations; NaN where a
+        plan found nothing)."""
+        raw = self._trial.series
+        out = _state_views(raw["states"])
+        out.update(observations=raw["observations"], estimates=raw["estimates"], plans=raw["plans"])
+        return out
+
+    def __repr__(self):
+        return f"Trial(t={self.time:.3f} s, {'done: ' + self.outcome if self.done else 'running'})"
+
+
+def run_trial(**options):
+    """Runs one trial to its end (see Trial for the options) and returns it: .outcome, .result,
+    .series()."""
+    return Trial(**options).run()
+
+
+def throws(distribution="fig5", count=300, seed=1):
+    """Release states (count, 6) = (px, py, pz, vx, vy, vz), world, of trial indices 0..count-1 of a
+    throw distribution (a name under assets/throws/, e.g. fig5, table1, hard_planning, or a file),
+    exactly as `catchsim throws` and bench-planners draw them."""
+    import tempfile
+
+    from . import read_throws_csv
+
+    with tempfile.TemporaryDirectory(prefix="catchsim-throws-") as d:
+        path = Path(d) / "throws.csv"
+        _command("throws", {"distribution": distribution, "throws": count, "seed": seed, "out": str(path)})
+        return read_throws_csv(path)
+
+
+def _read_records(path):
+    """results.jsonl's records; a last line cut short by a kill is left out, as the C++ reader does."""
+    records = []
+    text = Path(path).read_text() if Path(path).exists() else ""
+    lines = text.split("\n")
+    for i, line in enumerate(lines):
+        if not line:
+            continue
+        try:
+            records.append(json.loads(line))
+        except json.JSONDecodeError:
+            if i == len(lines) - 1:
+                break
+            raise InputError(f"{path}: line {i + 1}: not a JSON record") from None
+    return records
+
+
+def _flat(record, prefix=""):
+    """A record's nested fields as columns: throw.p becomes throw_px, throw_py, throw_pz."""
+    out = {}
+    for key, value in record.items():
+        name = prefix + key
+        if isinstance(value, dict):
+            out.update(_flat(value, name + "_"))
+        elif isinstance(value, list) and len(value) == 3 and all(isinstance(v, (int, float)) for v in value):
+            for axis, v in zip("xyz", value):
+                out[name + axis] = v
+        else:
+            out[name] = value
+    return out
+
+
+def _dataframe(rows):
+    try:
+        import pandas
+    except ImportError:
+        raise ImportError("catchsim: to_dataframe() needs pandas (apt-get install python3-pandas); "
+                          "records() gives the same rows as dicts") from None
+    return pandas.DataFrame([_flat(r) for r in rows])
+
+
+class Campaign:
+    """A campaign's directory: its manifest, one record per trial and the summary."""
+
+    def __init__(self, directory, stopped=False, text=""):
+        self.dir = Path(directory)
+        self.stopped = stopped  #: the progress callback stopped it; campaign(..., resume=True) goes on
+        self.text = text  #: the summary as the command line prints it
+
+    @property
+    def manifest(self):
+        """Everything that decides the results (a valid config= for another run)."""
+        return json.loads((self.dir / "manifest.json").read_text())
+
+    @property
+    def summary(self):
+        """Per planner: trials, caught, rate and its 95 % interval, failure reasons, plan times."""
+        path = self.dir / "summary.json"
+        if not path.exists():
+            raise InputError(f"{self.dir}: no summary.json (a stopped campaign: resume it to finish)")
+        return json.loads(path.read_text())
+
+    def records(self):
+        """One dict per finished trial, as results.jsonl holds it (index, planner, throw, outcome, ...)."""
+        return _read_records(self.dir / "results.jsonl")
+
+    def to_dataframe(self):
+        """records() as a pandas DataFrame, nested fields flattened (throw_px, ..., outcome, cost)."""
+        return _dataframe(self.records())
+
+    def __repr__(self):
+        return f"Campaign('{self.dir}'{', stopped' if self.stopped else ''})"
+
+
+def campaign(out="campaign", progress=None, **options):
+    """Runs (or with resume=True continues) a campaign into directory `out`, as `catchsim campaign`
+    does, and returns it as a Campaign. Every trial is a pure function of (configuration, seed,
+    index): the results do not depend on jobs=.
+
+    progress(snapshot) is called after every finished trial with a dict: done, total, elapsed_s and
+    tally {planner: (caught, finished)}; returning False stops the campaign (Campaign.stopped), and
+    an exception from it, or Ctrl-C, stops it and is raised. Finished trials are kept either way.
+
+    Options (the command line's flags):
+"""
+    r = _command("campaign", dict(options, out=out), progress)
+    return Campaign(out, stopped=r["stopped"], text=r["out"])
+
+
+class Sweep:
+    """A sweep's directory: one campaign per point, and the table of every point and planner."""
+
+    def __init__(self, directory, stopped=False, text=""):
+        self.dir = Path(directory)
+        self.stopped = stopped
+        self.text = text
+
+    @property
+    def params(self):
+        return json.loads((self.dir / "sweep_summary.json").read_text())["params"]
+
+    def rows(self):
+        """One dict per point and planner: values {param: value}, planner, trials, caught, rate,
+        ci_low, ci_high, failures, plan_ms_p50, plan_ms_p99."""
+        return json.loads((self.dir / "sweep_summary.json").read_text())["rows"]
+
+    def points(self):
+        """Each point's Campaign, in order."""
+        return [Campaign(p) for p in sorted((self.dir / "points").iterdir()) if p.is_dir()]
+
+    def to_dataframe(self):
+        """rows() as a pandas DataFrame: one column per swept parameter (its value as a number when
+        it is one), then the planner's figures."""
+        rows = []
+        for r in self.rows():
+            row = {}
+            for name, value in r["values"].items():
+                try:
+                    row[name] = float(value)
+                except ValueError:
+                    row[name] = value
+            row.update({k: v for k, v in r.items() if k != "values"})
+            rows.append(row)
+        return _dataframe(rows)
+
+    def __repr__(self):
+        return f"Sweep('{self.dir}'{', stopped' if self.stopped else ''})"
+
+
+def sweep(out="sweep", param=(), progress=None, **options):
+    """Runs (or with resume=True continues) a sweep into directory `out`, as `catchsim sweep` does:
+    param="mocap.latency=0:0.2:5" (or a list of them, for a grid) and the campaign's options.
+    progress is as campaign()'s, with point and points added to the dict.
+
+    Options (the command line's flags):
+"""
+    r = _command("sweep", dict(options, out=out, param=param), progress)
+    return Sweep(out, stopped=r["stopped"], text=r["out"])
+
+
+class Replay:
+    """A replay file: header, configuration, the exact state stream and every channel."""
+
+    def __init__(self, raw, salvage):
+        self._raw = raw
+        self._salvage = salvage
+        self.path = raw["path"]
+        self.complete = raw["complete"]  #: False for a cut-short file read with salvage=True
+        self.salvage_note = raw["salvage_note"]
+        self.header = {k: raw[k] for k in ("format_version", "catchsim_version", "fingerprint", "planner", "seed",
+                                           "index")}
+        self.config = json.loads(raw["config_json"])  #: the trial's full configuration
+        self.ball_throw = json.loads(raw["throw_json"])  #: the release state p, v
+        self.recorded = json.loads(raw["recorded_json"]) if raw["recorded_json"] else None
+        self.urdf = raw["urdf"]
+        self.robot_json = raw["robot_json"]
+        self.state_fields = raw["state_fields"]
+        self.state = _state_views(raw["states"])  #: every 10 ms: t, ball_p, ..., cmd, and states (N, 47)
+        self._channels = {}
+
+    @property
+    def topics(self):
+        return list(self._raw["channels"])
+
+    def messages(self, topic):
+        """Every message of a JSON channel as (t, dict), in order."""
+        times, payloads = self._raw["channels"][topic]
+        return [(float(t), json.loads(p)) for t, p in zip(times, payloads)]
+
+    def channel(self, topic):
+        """One of catchsim's own channels (/catchsim/ball, observation, estimate, plan, joints,
+        outcome) as arrays: log_time (N,), and each field stacked over the messages (numbers (N,),
+        vectors (N, k); fields a message leaves out are NaN). /catchsim/joints gives each joint's
+        q, qd, q_ref, qd_ref and error as (N, 8) in the model's joint order. Foxglove's channels
+        (/tf, /scene, /robot) are scenes, not series: read them with messages()."""
+        import numpy as np
+
+        if topic in self._channels:
+            return self._channels[topic]
+        if not topic.startswith("/catchsim/"):
+            raise InputError(f"{self.path}: {topic} is a Foxglove scene channel; use messages('{topic}')")
+        times, payloads = self._raw["channels"][topic]
+        rows = [json.loads(p) for p in payloads]
+        out = {"log_time": np.asarray(times)}
+        if topic == "/catchsim/joints":
+            out["names"] = [j["name"] for j in rows[0]["joints"]] if rows else []
+            out["t"] = np.array([r["t"] for r in rows])
+            for key in ("q", "qd", "q_ref", "qd_ref", "error"):
+                out[key] = np.array([[j[key] for j in r["joints"]] for r in rows]).reshape(len(rows), -1)
+        else:
+            keys = []
+            for r in rows:
+                keys += [k for k in r if k not in keys]
+            for key in keys:
+                values = [r.get(key) for r in rows]
+                sample = next(v for v in values if v is not None)
+                if isinstance(sample, dict):
+                    for sub in sample:
+                        width = len(sample[sub]) if isinstance(sample[sub], list) else 1
+                        out[f"{key}.{sub}"] = np.array([v[sub] if v is not None else [np.nan] * width
+                                                        for v in values])
+                elif isinstance(sample, bool) or isinstance(sample, str):
+                    out[key] = np.array(values)
+                elif isinstance(sample, list):
+                    out[key] = np.array([v if v is not None else [np.nan] * len(sample) for v in values])
+                else:
+                    out[key] = np.array([np.nan if v is None else v for v in values], dtype=float)
+        self._channels[topic] = out
+        return out
+
+    @property
+    def outcome(self):
+        """The recorded outcome (/catchsim/outcome), None when a cut-short file holds none."""
+        msgs = self.messages("/catchsim/outcome")
+        return msgs[-1][1] if msgs else None
+
+    def verify(self):
+        """Re-simulates the trial and compares it with the recording, as `catchsim replay` does: the
+        outcome exactly, the state stream bit for bit (same build) or within 1e-6 (another build).
+        Returns a dict: ok, bitwise, tolerance, samples_compared, recorded_outcome, outcome,
+        divergence (t, channel, field, recorded, now; None when it reproduces), seconds, text."""
+        from . import assets_dir
+
+        return _catchsim.verify_replay(self.path, str(assets_dir() / "robot"), self._salvage)
+
+    def __repr__(self):
+        return (f"Replay('{self.path}', planner={self.header['planner']!r}, {len(self.state['t'])} states, "
+                f"outcome={(self.outcome or {}).get('outcome')!r})")
+
+
+def read_replay(path, salvage=False):
+    """Reads a replay file (MCAP) whole, checking every record; with salvage=True a cut-short file
+    gives what is intact. InputError naming the file and what is wrong."""
+    from os import fspath
+
+    return Replay(_catchsim.read_replay(fspath(path), salvage), salvage)
+
+
+Trial.__doc__ += "\nOptions (the command line's flags):\n" + _options_doc("run", skip=("record", "thumbnail", "json"))
+campaign.__doc__ += _options_doc("campaign", skip=("out",))
+sweep.__doc__ += _options_doc("sweep", skip=("out", "param"))

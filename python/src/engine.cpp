@@ -1,0 +1,428 @@
+// The engine from Python: trials (run whole or stepped, with their time series), the commands
+// (campaign, sweep, ...) with keyword arguments for their flags, and replay files.
+
+#include "engine.hpp"
+
+#include "commands/commands.hpp"
+#include "keyword_options.hpp"
+
+#include "catchsim/experiments/campaign.hpp"
+#include "catchsim/record/messages.hpp"
+#include "catchsim/record/recorder.hpp"
+#include "catchsim/record/replay_tools.hpp"
+
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include <atomic>
+#include <csignal>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <sstream>
+
+namespace py = pybind11;
+
+namespace catchsim::python {
+namespace {
+
+using Array = py::array_t<double>;
+
+/// A (rows, cols) array of the flat row-major values.
+Array matrix(const std::vector<double>& flat, std::size_t cols) {
+  const std::size_t rows = cols == 0 ? 0 : flat.size() / cols;
+  Array a({static_cast<py::ssize_t>(rows), static_cast<py::ssize_t>(cols)});
+  std::copy(flat.begin(), flat.end(), a.mutable_data());
+  return a;
+}
+
+Array column(const std::vector<double>& v) {
+  Array a(static_cast<py::ssize_t>(v.size()));
+  std::copy(v.begin(), v.end(), a.mutable_data());
+  return a;
+}
+
+/// What the commands run with: the package's assets and data, and their output kept as text.
+struct CommandContext {
+  std::ostringstream out, err;
+  app::Context context;
+  CommandContext(const std::string& assets, const std::string& data)
+      : context{assets, data, out, err, false, {}} {}
+};
+
+/// Every command by name, made for one context.
+std::unique_ptr<app::Command> make_command(const std::string& name, const app::Context& c) {
+  using Make = std::unique_ptr<app::Command> (*)(const app::Context&);
+  static const std::map<std::string, Make> kCommands = {
+      {"campaign", app::campaign_command}, {"sweep", app::sweep_command},   {"summarize", app::summarize_command},
+      {"merge", app::merge_command},       {"report", app::report_command}, {"throws", app::throws_command},
+      {"replay", app::replay_command},     {"check", app::check_command},   {"run", app::run_command},
+  };
+  const auto it = kCommands.find(name);
+  if (it == kCommands.end()) throw InputError("catchsim: no command '" + name + "' for Python");
+  return it->second(c);
+}
+
+py::dict snapshot_dict(const ProgressSnapshot& s) {
+  py::dict d;
+  d["done"] = s.done;
+  d["total"] = s.total;
+  d["elapsed_s"] = s.elapsed_s;
+  py::dict tally;
+  for (const auto& [planner, counts] : s.tally) tally[py::str(planner)] = py::make_tuple(counts.first, counts.second);
+  d["tally"] = tally;
+  if (s.points > 0) {
+    d["point"] = s.point;
+    d["points"] = s.points;
+  }
+  return d;
+}
+
+/// Ctrl-C during a command: Python's own handler would only set a flag that Python code in the main
+/// thread checks, and that thread is inside the command; so the command's run catches SIGINT
+/// itself and the progress callback (on a worker) stops the run.
+std::atomic<bool> interrupted{false};
+
+extern "C" void on_interrupt(int) { interrupted = true; }
+
+class CatchInterrupt {
+ public:
+  CatchInterrupt() {
+    interrupted = false;
+    struct sigaction mine {};
+    mine.sa_handler = on_interrupt;
+    sigemptyset(&mine.sa_mask);
+    installed_ = sigaction(SIGINT, &mine, &previous_) == 0;
+  }
+  ~CatchInterrupt() {
+    if (installed_) sigaction(SIGINT, &previous_, nullptr);
+  }
+  CatchInterrupt(const CatchInterrupt&) = delete;
+  CatchInterrupt& operator=(const CatchInterrupt&) = delete;
+
+ private:
+  struct sigaction previous_ {};
+  bool installed_ = false;
+};
+
+/// Runs a command with keyword arguments for its flags, without the GIL. `progress` (or None) is
+/// called with a dict after every finished trial of a campaign or sweep; Ctrl-C and an exception
+/// from it stop the run (its finished trials kept), and the exception is raised here.
+py::dict run_command(const std::string& name, const py::dict& keywords, const std::string& assets,
+                     const std::string& data, const py::object& progress) {
+  CommandContext cc(assets, data);
+  bool stopped = false;
+  std::optional<py::error_already_set> raised;
+  cc.context.on_progress = [&](const ProgressSnapshot& s) -> bool {
+    py::gil_scoped_acquire gil;
+    try {
+      if (interrupted) {
+        PyErr_SetNone(PyExc_KeyboardInterrupt);
+        throw py::error_already_set();
+      }
+      if (progress.is_none()) return true;
+      const py::object r = progress(snapshot_dict(s));
+      if (!r.is_none() && !r.cast<bool>()) stopped = true;
+    } catch (py::error_already_set& e) {
+      raised = std::move(e);
+    }
+    return !stopped && !raised;
+  };
+  const std::unique_ptr<app::Command> command = make_command(name, cc.context);
+  KeywordOptions options(name);
+  command->define(options);
+  options.apply(keywords);
+  const py::module_ threading = py::module_::import("threading");
+  const bool main_thread = threading.attr("current_thread")().is(threading.attr("main_thread")());
+  int code = 0;
+  try {
+    std::optional<CatchInterrupt> ctrl_c;
+    if (main_thread) ctrl_c.emplace();
+    py::gil_scoped_release release;
+    code = command->run(cc.context, options);
+  } catch (const InputError&) {
+    if (raised) throw std::move(*raised);
+    if (!stopped) throw;
+  }
+  if (interrupted) {
+    // Ctrl-C after the last trial's callback: the run finished, but the user asked to stop.
+    PyErr_SetNone(PyExc_KeyboardInterrupt);
+    throw py::error_already_set();
+  }
+  py::dict r;
+  r["exit"] = code;
+  r["stopped"] = stopped;
+  r["out"] = cc.out.str();
+  r["err"] = cc.err.str();
+  return r;
+}
+
+/// Each declared flag of a command: (keyword, flag, kind, default, help, heading), for docstrings.
+py::list command_options(const std::string& name) {
+  CommandContext cc("", "");
+  const std::unique_ptr<app::Command> command = make_command(name, cc.context);
+  KeywordOptions options(name);
+  command->define(options);
+  static const char* kKinds[] = {"str", "float", "int", "int", "list[str]", "bool"};
+  py::list out;
+  for (const KeywordOptions::Definition& d : options.definitions())
+    out.append(py::make_tuple(d.keyword, d.flag, kKinds[static_cast<int>(d.kind)], d.shown_default, d.help, d.heading,
+                              d.choices));
+  return out;
+}
+
+/// A trial's time series, gathered as it runs: every control step's exact state (the replay
+/// file's 47-double layout), and every observation, estimate and plan.
+class Series final : public TrialObserver {
+ public:
+  void observation(const MocapObservation& o) override {
+    obs_t_.push_back(o.t_measured);
+    obs_available_.push_back(o.t_available);
+    for (int i = 0; i < 3; ++i) obs_p_.push_back(o.p_W[i]);
+  }
+  void estimate(double t, const BallEstimator& e, const BallParabola* fit) override {
+    const BallState& s = e.state();
+    est_t_.push_back(t);
+    est_t_state_.push_back(s.t);
+    for (int i = 0; i < 3; ++i) {
+      est_p_.push_back(s.p_W[i]);
+      est_v_.push_back(s.v_W[i]);
+    }
+    est_var_p_.push_back(s.var_p);
+    est_var_v_.push_back(s.var_v);
+    est_k_drag_.push_back(e.drag_estimate());
+    for (int k = 0; k < 9; ++k)
+      est_fit_.push_back(fit == nullptr ? NAN : (k < 3 ? fit->a0 : k < 6 ? fit->a1 : fit->a2)[k % 3]);
+  }
+  void plan(double t, const PlanResult& p, bool accepted, double t_active) override {
+    const bool ok = p.status == PlanStatus::Success;
+    plan_t_.push_back(t);
+    plan_status_.push_back(to_string(p.status));
+    plan_accepted_.push_back(accepted);
+    plan_t_active_.push_back(t_active);
+    plan_t_f_.push_back(ok ? p.t_f : NAN);
+    plan_cost_.push_back(ok ? p.cost : NAN);
+    for (int i = 0; i < kDof; ++i) plan_q_f_.push_back(ok ? p.q_f[i] : NAN);
+    plan_ms_.push_back(p.stats.compute_ms);
+    plan_evaluations_.push_back(p.stats.evaluations);
+  }
+  void step(long /*step*/, const StepRecord& s, const World& /*world*/) override {
+    last_ = s;
+    const replay::State state = state_of(s);
+    states_.insert(states_.end(), state.begin(), state.end());
+  }
+
+  const StepRecord& last() const { return last_; }
+
+  py::dict arrays() const {
+    py::dict d;
+    const Array states = matrix(states_, replay::kStateDoubles);
+    d["states"] = states;
+    py::dict obs;
+    obs["t_measured"] = column(obs_t_);
+    obs["t_available"] = column(obs_available_);
+    obs["p"] = matrix(obs_p_, 3);
+    d["observations"] = obs;
+    py::dict est;
+    est["t"] = column(est_t_);
+    est["t_state"] = column(est_t_state_);
+    est["p"] = matrix(est_p_, 3);
+    est["v"] = matrix(est_v_, 3);
+    est["var_p"] = column(est_var_p_);
+    est["var_v"] = column(est_var_v_);
+    est["k_drag"] = column(est_k_drag_);
+    est["fit"] = matrix(est_fit_, 9);
+    d["estimates"] = est;
+    py::dict plans;
+    plans["t"] = column(plan_t_);
+    plans["status"] = plan_status_;
+    py::array_t<bool> accepted(static_cast<py::ssize_t>(plan_accepted_.size()));
+    std::copy(plan_accepted_.begin(), plan_accepted_.end(), accepted.mutable_data());
+    plans["accepted"] = accepted;
+    plans["t_active"] = column(plan_t_active_);
+    plans["t_f"] = column(plan_t_f_);
+    plans["cost"] = column(plan_cost_);
+    plans["q_f"] = matrix(plan_q_f_, kDof);
+    plans["compute_ms"] = column(plan_ms_);
+    plans["evaluations"] = column(plan_evaluations_);
+    d["plans"] = plans;
+    return d;
+  }
+
+ private:
+  StepRecord last_;
+  std::vector<double> states_;
+  std::vector<double> obs_t_, obs_available_, obs_p_;
+  std::vector<double> est_t_, est_t_state_, est_p_, est_v_, est_var_p_, est_var_v_, est_k_drag_, est_fit_;
+  std::vector<double> plan_t_, plan_t_active_, plan_t_f_, plan_cost_, plan_q_f_, plan_ms_, plan_evaluations_;
+  std::vector<std::string> plan_status_;
+  std::vector<bool> plan_accepted_;
+};
+
+py::object json_loads(const std::string& text) { return py::module_::import("json").attr("loads")(text); }
+
+/// One closed-loop trial from `run`'s options, stepped from Python.
+class PyTrial {
+ public:
+  PyTrial(const py::dict& keywords, const std::string& assets, const std::string& data) {
+    CommandContext cc(assets, data);
+    app::RunFlags flags(cc.context);
+    KeywordOptions options("trial");
+    flags.define(options);
+    options.apply(keywords);
+    setup_ = std::make_unique<app::RunFlags::Resolved>(flags.resolve(options));
+    const app::RunFlags::Resolved& r = *setup_;
+    trial_ = r.flight ? std::make_unique<Trial>(r.setup.model, r.setup.description, r.trial, *r.flight, &series_)
+                      : std::make_unique<Trial>(r.setup.model, r.setup.description, r.trial, r.ball_throw, &series_);
+  }
+
+  bool step() { return trial_->step(); }
+  void run() {
+    py::gil_scoped_release release;
+    trial_->run();
+  }
+  bool done() const { return trial_->done(); }
+  double time() const { return trial_->time(); }
+
+  /// The last control step: t, the ball and every joint.
+  py::dict state() const {
+    const StepRecord& s = series_.last();
+    py::dict d;
+    d["t"] = s.t;
+    d["ball_p"] = Eigen::Vector3d(s.ball_p);
+    d["ball_v"] = Eigen::Vector3d(s.ball_v);
+    d["q"] = Eigen::Matrix<double, kDof, 1>(s.q);
+    d["qd"] = Eigen::Matrix<double, kDof, 1>(s.qd);
+    d["q_ref"] = Eigen::Matrix<double, kDof, 1>(s.q_ref);
+    d["qd_ref"] = Eigen::Matrix<double, kDof, 1>(s.qd_ref);
+    d["cmd"] = Eigen::Matrix<double, kDof, 1>(s.cmd);
+    return d;
+  }
+  /// The result so far as `run --json` prints it (final once done).
+  py::object result() const { return json_loads(fields::to_json(TrialSummary::of(trial_->result()))); }
+  py::dict series() const { return series_.arrays(); }
+  py::object config() const { return json_loads(trial_config_json(setup_->trial)); }
+  py::dict ball_throw() const {
+    py::dict d;
+    d["p"] = Eigen::Vector3d(setup_->ball_throw.p);
+    d["v"] = Eigen::Vector3d(setup_->ball_throw.v);
+    return d;
+  }
+
+ private:
+  std::unique_ptr<app::RunFlags::Resolved> setup_;
+  Series series_;
+  std::unique_ptr<Trial> trial_;  // after what it refers to, so destroyed first
+};
+
+/// A replay file's contents: header, configuration, robot files, states and every channel's
+/// messages as (t, JSON text), which the package turns into arrays.
+py::dict read_replay(const std::string& path, bool salvage) {
+  mcap::ReadOptions options;
+  options.salvage = salvage;
+  replay::Replay r;
+  {
+    py::gil_scoped_release release;
+    r = replay::read(path, options);
+  }
+  py::dict d;
+  d["path"] = r.path;
+  d["format_version"] = r.header.format_version;
+  d["catchsim_version"] = r.header.catchsim_version;
+  d["fingerprint"] = r.header.fingerprint;
+  d["config_json"] = r.header.config_json;
+  d["throw_json"] = r.header.throw_json;
+  d["recorded_json"] = r.header.recorded_json;
+  d["planner"] = r.header.planner;
+  d["seed"] = r.header.seed;
+  d["index"] = r.header.index;
+  d["urdf"] = r.urdf;
+  d["robot_json"] = r.robot_json;
+  d["complete"] = r.complete;
+  d["salvage_note"] = r.salvage_note;
+  Array states({static_cast<py::ssize_t>(r.states.size()), static_cast<py::ssize_t>(replay::kStateDoubles)});
+  for (std::size_t i = 0; i < r.states.size(); ++i)
+    std::copy(r.states[i].begin(), r.states[i].end(), states.mutable_data() + i * replay::kStateDoubles);
+  d["states"] = states;
+  py::dict channels;
+  for (std::size_t k = 0; k < replay::kJsonTopics; ++k) {
+    const auto& list = r.messages[k];
+    Array t(static_cast<py::ssize_t>(list.size()));
+    py::list payloads(list.size());
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      t.mutable_data()[i] = list[i].first;
+      payloads[i] = py::str(list[i].second);
+    }
+    channels[replay::topic_name(static_cast<replay::Topic>(k))] = py::make_tuple(t, payloads);
+  }
+  d["channels"] = channels;
+  py::list fields;
+  for (int i = 0; i < replay::kStateDoubles; ++i) fields.append(replay::state_field(i));
+  d["state_fields"] = fields;
+  return d;
+}
+
+/// Re-simulates a replay and compares it with the recording, as `catchsim replay` does.
+py::dict verify_replay_file(const std::string& path, const std::string& mesh_dir, bool salvage) {
+  mcap::ReadOptions options;
+  options.salvage = salvage;
+  VerifyReport v;
+  std::string text;
+  {
+    py::gil_scoped_release release;
+    const replay::Replay r = replay::read(path, options);
+    v = verify_replay(r, mesh_dir);
+    std::ostringstream out;
+    print_verify_report(r, v, out);
+    text = out.str();
+  }
+  py::dict d;
+  d["ok"] = v.ok();
+  d["bitwise"] = v.bitwise;
+  d["tolerance"] = v.tolerance;
+  d["samples_compared"] = v.samples_compared;
+  d["recorded_outcome"] = v.recorded_outcome;
+  d["outcome"] = v.outcome;
+  d["seconds"] = v.seconds;
+  if (v.divergence) {
+    py::dict div;
+    div["t"] = v.divergence->t;
+    div["channel"] = v.divergence->channel;
+    div["field"] = v.divergence->field;
+    div["recorded"] = v.divergence->recorded;
+    div["now"] = v.divergence->now;
+    d["divergence"] = div;
+  } else {
+    d["divergence"] = py::none();
+  }
+  d["text"] = text;
+  return d;
+}
+
+}  // namespace
+
+void register_engine(py::module_& m) {
+  m.def("run_command", &run_command, py::arg("name"), py::arg("keywords"), py::arg("assets"), py::arg("data"),
+        py::arg("progress") = py::none());
+  m.def("command_options", &command_options, py::arg("name"));
+
+  py::class_<PyTrial>(m, "Trial")
+      .def(py::init<const py::dict&, const std::string&, const std::string&>(), py::arg("keywords"),
+           py::arg("assets"), py::arg("data"))
+      .def("step", &PyTrial::step)
+      .def("run", &PyTrial::run)
+      .def_property_readonly("done", &PyTrial::done)
+      .def_property_readonly("time", &PyTrial::time)
+      .def_property_readonly("state", &PyTrial::state)
+      .def_property_readonly("result", &PyTrial::result)
+      .def_property_readonly("series", &PyTrial::series)
+      .def_property_readonly("config", &PyTrial::config)
+      .def_property_readonly("ball_throw", &PyTrial::ball_throw);
+
+  m.def("read_replay", &read_replay, py::arg("path"), py::arg("salvage") = false);
+  m.def("verify_replay", &verify_replay_file, py::arg("path"), py::arg("mesh_dir"), py::arg("salvage") = false);
+}
+
+}  // namespace catchsim::python

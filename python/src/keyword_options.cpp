@@ -1,0 +1,230 @@
+#include "keyword_options.hpp"
+
+#include "catchsim/robot/fields.hpp"
+
+#include <cctype>
+#include <cmath>
+#include <limits>
+
+namespace py = pybind11;
+
+namespace catchsim::python {
+namespace {
+
+/// "--record-replays" -> "record_replays"; "FILE" -> "file".
+std::string keyword_of(const std::string& name) {
+  std::string k = name.compare(0, 2, "--") == 0 ? name.substr(2) : name;
+  for (char& c : k) c = c == '-' ? '_' : static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return k;
+}
+
+/// The long name of "-o,--out" style names.
+std::string long_name(const std::string& names) {
+  std::size_t start = 0;
+  while (start <= names.size()) {
+    const std::size_t comma = names.find(',', start);
+    const std::string n = names.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    if (n.compare(0, 2, "--") == 0) return n;
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return names;
+}
+
+std::string shown(py::handle value) { return py::repr(value).cast<std::string>(); }
+
+bool is_bool(py::handle v) { return py::isinstance<py::bool_>(v); }
+bool is_int(py::handle v) { return py::isinstance<py::int_>(v) && !is_bool(v); }
+bool is_number(py::handle v) { return (py::isinstance<py::float_>(v) || is_int(v)) && !is_bool(v); }
+bool is_path(py::handle v) { return py::isinstance<py::str>(v) || py::hasattr(v, "__fspath__"); }
+
+std::string text_of(py::handle v) { return py::module_::import("os").attr("fspath")(v).cast<std::string>(); }
+
+/// A number as the command line would be given it: repr is Python's shortest round-trip form.
+std::string number_text(py::handle v) { return py::str(py::float_(py::reinterpret_borrow<py::object>(v))).cast<std::string>(); }
+
+}  // namespace
+
+app::Options& KeywordOptions::add(const std::string& names, Kind kind, void* target,
+                                               const std::string& help, bool positional, const std::string& shown) {
+  Definition d;
+  d.flag = positional ? names : long_name(names);
+  d.keyword = keyword_of(d.flag);
+  d.kind = kind;
+  d.target = target;
+  d.help = help;
+  d.positional = positional;
+  d.shown_default = shown;
+  defs_.push_back(std::move(d));
+  return *this;
+}
+
+app::Options& KeywordOptions::option(const std::string& names, std::string& v, const std::string& help) {
+  return add(names, Kind::Text, &v, help, false, v);
+}
+app::Options& KeywordOptions::option(const std::string& names, double& v, const std::string& help) {
+  return add(names, Kind::Number, &v, help, false, format_value(v));
+}
+app::Options& KeywordOptions::option(const std::string& names, int& v, const std::string& help) {
+  return add(names, Kind::Integer, &v, help, false, std::to_string(v));
+}
+app::Options& KeywordOptions::option(const std::string& names, std::uint64_t& v, const std::string& help) {
+  return add(names, Kind::Unsigned, &v, help, false, std::to_string(v));
+}
+app::Options& KeywordOptions::option(const std::string& names, std::vector<std::string>& v, const std::string& help) {
+  return add(names, Kind::List, &v, help, false, "");
+}
+app::Options& KeywordOptions::flag(const std::string& names, bool& v, const std::string& help) {
+  return add(names, Kind::Flag, &v, help, false, v ? "True" : "False");
+}
+app::Options& KeywordOptions::positional(const std::string& name, std::string& v, const std::string& help) {
+  return add(name, Kind::Text, &v, help, true, "");
+}
+app::Options& KeywordOptions::positional(const std::string& name, std::vector<std::string>& v,
+                                         const std::string& help) {
+  return add(name, Kind::List, &v, help, true, "");
+}
+app::Options& KeywordOptions::required() {
+  defs_.back().required = true;
+  return *this;
+}
+app::Options& KeywordOptions::choices(const std::vector<std::string>& allowed) {
+  defs_.back().choices = allowed;
+  return *this;
+}
+app::Options& KeywordOptions::range(double lo, double hi) {
+  defs_.back().has_range = true;
+  defs_.back().lo = lo;
+  defs_.back().hi = hi;
+  return *this;
+}
+app::Options& KeywordOptions::group(const std::string& heading) {
+  defs_.back().heading = heading;
+  return *this;
+}
+app::Options& KeywordOptions::excludes(const std::string& other) {
+  defs_.back().excludes.push_back(other);
+  return *this;
+}
+app::Options& KeywordOptions::needs(const std::string& other) {
+  defs_.back().needs.push_back(other);
+  return *this;
+}
+app::Options& KeywordOptions::shown_default(const std::string& text) {
+  defs_.back().shown_default = text;
+  return *this;
+}
+
+std::string KeywordOptions::where(const Definition& d) const {
+  return command_ + ": " + d.keyword + (d.positional ? "" : " (" + d.flag + ")");
+}
+
+void KeywordOptions::set(Definition& d, py::handle value) {
+  const std::string at = where(d);
+  switch (d.kind) {
+    case Kind::Flag:
+      if (!is_bool(value)) throw InputError(at + ": expected True or False, got " + shown(value));
+      *static_cast<bool*>(d.target) = value.cast<bool>();
+      return;
+    case Kind::Number: {
+      if (!is_number(value)) throw InputError(at + ": expected a number, got " + shown(value));
+      const double x = value.cast<double>();
+      if (!std::isfinite(x)) throw InputError(at + ": must be finite, got " + format_value(x));
+      if (d.has_range && (x < d.lo || x > d.hi))
+        throw InputError(at + ": " + format_value(x) + " is not in [" + format_value(d.lo) + ", " + format_value(d.hi) + "]");
+      *static_cast<double*>(d.target) = x;
+      return;
+    }
+    case Kind::Integer:
+    case Kind::Unsigned: {
+      if (!is_int(value)) throw InputError(at + ": expected an integer, got " + shown(value));
+      const py::int_ n = py::reinterpret_borrow<py::int_>(value);
+      const bool negative = n < py::int_(0);
+      const double lo = d.has_range ? d.lo : d.kind == Kind::Integer ? std::numeric_limits<int>::min() : 0.0;
+      const double hi = d.has_range ? d.hi
+                        : d.kind == Kind::Integer ? std::numeric_limits<int>::max()
+                                                  : static_cast<double>(std::numeric_limits<std::uint64_t>::max());
+      const double x = n.cast<double>();  // exact enough to compare with the bounds
+      if ((d.kind == Kind::Unsigned && negative) || x < lo || x > hi)
+        throw InputError(at + ": " + shown(value) + " is not in [" + format_value(lo) + ", " + format_value(hi) + "]");
+      if (d.kind == Kind::Integer)
+        *static_cast<int*>(d.target) = n.cast<int>();
+      else
+        *static_cast<std::uint64_t*>(d.target) = n.cast<std::uint64_t>();
+      return;
+    }
+    case Kind::Text: {
+      std::string text;
+      if (is_path(value)) {
+        text = text_of(value);
+      } else if (py::isinstance<py::dict>(value)) {
+        // A scenario given whole (--config {...}): its JSON, read by the same field list.
+        text = py::module_::import("json").attr("dumps")(value, py::arg("allow_nan") = false).cast<std::string>();
+      } else if (py::isinstance<py::list>(value) || py::isinstance<py::tuple>(value)) {
+        // "x,y,z" vectors (--mocap-bias, --throw) as a sequence of numbers.
+        for (py::handle item : value) {
+          if (!is_number(item)) throw InputError(at + ": expected numbers, got " + shown(item) + " in " + shown(value));
+          text += (text.empty() ? "" : ",") + number_text(item);
+        }
+      } else if (is_number(value)) {
+        text = is_int(value) ? py::str(value).cast<std::string>() : number_text(value);
+      } else {
+        throw InputError(at + ": expected a string or path, got " + shown(value));
+      }
+      if (!d.choices.empty()) {
+        bool ok = false;
+        std::string allowed;
+        for (const std::string& c : d.choices) {
+          ok = ok || c == text;
+          allowed += (allowed.empty() ? "" : ", ") + c;
+        }
+        if (!ok) throw InputError(at + ": '" + text + "' is not one of " + allowed);
+      }
+      *static_cast<std::string*>(d.target) = text;
+      return;
+    }
+    case Kind::List: {
+      std::vector<std::string> list;
+      if (is_path(value)) {
+        list.push_back(text_of(value));
+      } else if (py::isinstance<py::list>(value) || py::isinstance<py::tuple>(value)) {
+        for (py::handle item : value) {
+          if (!is_path(item)) throw InputError(at + ": expected strings, got " + shown(item) + " in " + shown(value));
+          list.push_back(text_of(item));
+        }
+      } else {
+        throw InputError(at + ": expected a string or a list of them, got " + shown(value));
+      }
+      *static_cast<std::vector<std::string>*>(d.target) = list;
+      return;
+    }
+  }
+}
+
+void KeywordOptions::apply(const py::dict& keywords) {
+  for (auto [key, value] : keywords) {
+    const std::string k = py::str(key).cast<std::string>();
+    Definition* d = nullptr;
+    for (Definition& def : defs_)
+      if (def.keyword == k && reserved_.count(k) == 0) d = &def;
+    if (d == nullptr) {
+      std::string known;
+      for (const Definition& def : defs_)
+        if (reserved_.count(def.keyword) == 0) known += (known.empty() ? "" : ", ") + def.keyword;
+      throw InputError(command_ + ": unknown option '" + k + "' (it takes " + known + ")");
+    }
+    if (value.is_none()) continue;  // None: the flag's default, as if not given
+    set(*d, value);
+    given_.insert(d->flag);
+  }
+  for (const Definition& d : defs_) {
+    if (d.required && !given(d.flag)) throw InputError(where(d) + ": required");
+    if (!given(d.flag)) continue;
+    for (const std::string& other : d.excludes)
+      if (given(other)) throw InputError(where(d) + ": excludes " + keyword_of(other) + " (" + other + ")");
+    for (const std::string& other : d.needs)
+      if (!given(other)) throw InputError(where(d) + ": needs " + keyword_of(other) + " (" + other + ")");
+  }
+}
+
+}  // namespace catchsim::python

@@ -1,0 +1,270 @@
+"""Trials, campaigns, sweeps and replays from Python, against the command line's own results."""
+
+import json
+import math
+import re
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import catchsim
+
+GOLDEN = Path(__file__).resolve().parents[2] / "replays" / "golden"
+# Measured compute times differ run to run; everything else must be the same bits.
+MEASURED = {"mean_plan_ms", "max_plan_ms"}
+
+
+def cli(*args):
+    return subprocess.run([os.environ["CATCHSIM_BIN"], *map(str, args)], check=True, capture_output=True, text=True)
+
+
+def decided(result):
+    return {k: v for k, v in result.items() if k not in MEASURED}
+
+
+# The same trial three ways: flags as the CLI takes them, and the keywords Python takes.
+TRIALS = [
+    (["--planner", "ds"], dict(planner="ds")),
+    (["--planner", "sqp", "--distribution", "fig5", "--index", "3", "--profile", "lab"],
+     dict(planner="sqp", distribution="fig5", index=3, profile="lab")),
+    (["--planner", "ds+sqp", "--oracle", "--throw", "2.8,2.6,1.5,-2.3,-2.2,4.7", "--latency", "0.05"],
+     dict(planner="ds+sqp", oracle=True, throw=[2.8, 2.6, 1.5, -2.3, -2.2, 4.7], latency=0.05)),
+]
+
+
+@pytest.mark.parametrize("flags, keywords", TRIALS)
+def test_trial_is_the_cli_trial_bit_for_bit(tmp_path, flags, keywords):
+    replay = tmp_path / "trial.mcap"
+    line = json.loads(cli("run", *flags, "--json", "--record", replay).stdout)
+    trial = catchsim.run_trial(**keywords)
+    assert trial.done
+    assert decided(trial.result) == {k: v for k, v in decided(line).items() if k in trial.result}
+    assert trial.outcome == line["outcome"]
+    assert np.array_equal(trial.ball_throw["p"], line["throw"]["p"])
+    # The state every 10 ms is the replay's exact state stream, and every plan the replay's plan.
+    recorded = catchsim.read_replay(replay)
+    mine = trial.series()
+    assert np.array_equal(mine["states"][::10], recorded.state["states"])
+    plans = recorded.channel("/catchsim/plan")
+    assert np.array_equal(mine["plans"]["t"], plans["t"])
+    assert list(mine["plans"]["status"]) == list(plans["status"])
+    assert np.array_equal(mine["plans"]["q_f"], plans["q_f"], equal_nan=True)
+    assert np.array_equal(mine["plans"]["t_f"], plans["t_f"], equal_nan=True)
+    assert np.array_equal(mine["plans"]["accepted"], plans["accepted"])
+    assert trial.config == recorded.config
+
+
+def test_config_dict_is_the_cli_config_file(tmp_path):
+    scenario = {"trial": {"mocap": {"latency": 0.08, "noise_sigma": 0.004}, "plan_latency": 0.01}}
+    path = tmp_path / "scenario.json"
+    path.write_text(json.dumps(scenario))
+    line = json.loads(cli("run", "--config", path, "--index", "5", "--distribution", "fig5", "--json").stdout)
+    for config in (scenario, path):
+        trial = catchsim.run_trial(config=config, index=5, distribution="fig5")
+        assert decided(trial.result) == {k: v for k, v in decided(line).items() if k in trial.result}
+        assert trial.config["mocap"]["latency"] == 0.08
+
+
+def test_stepping_is_running():
+    whole = catchsim.run_trial(planner="ds", distribution="fig5", index=7)
+    stepped = catchsim.Trial(planner="ds", distribution="fig5", index=7)
+    steps, last_t = 0, -1.0
+    while stepped.step():
+        steps += 1
+        s = stepped.state
+        assert s["t"] > last_t and s["q"].shape == (8,) and s["ball_p"].shape == (3,)
+        last_t = s["t"]
+    assert not stepped.step()  # an ended trial stays ended
+    assert decided(stepped.result) == decided(whole.result)
+    a, b = stepped.series(), whole.series()
+    assert np.array_equal(a["states"], b["states"])
+    assert a["states"].shape == (steps + 1, 47)
+    assert np.array_equal(a["q"], a["states"][:, 7:15]) and np.array_equal(a["t"], a["states"][:, 0])
+    est = a["estimates"]
+    assert est["p"].shape == (len(est["t"]), 3) and est["fit"].shape == (len(est["t"]), 9)
+    assert len(a["observations"]["t_measured"]) > 50
+
+
+def test_campaign_is_the_cli_campaign_and_resumes(tmp_path):
+    options = dict(throws=8, planner=["ds", "sqp"], distribution="fig5", seed=4)
+    cli("campaign", "--throws", 8, "--planner", "ds", "--planner", "sqp", "--distribution", "fig5", "--seed", 4,
+        "--out", tmp_path / "cli", "--progress", "none")
+    key = lambda r: (r["index"], r["planner"])  # noqa: E731
+    expected = sorted((decided(r) for r in catchsim.Campaign(tmp_path / "cli").records()), key=key)
+
+    seen = []
+    whole = catchsim.campaign(tmp_path / "py", jobs=2, progress=seen.append, **options)
+    assert not whole.stopped
+    assert sorted((decided(r) for r in whole.records()), key=key) == expected
+    assert [s["done"] for s in seen] == list(range(1, 17)) and seen[-1]["total"] == 16
+    assert sum(c for c, _ in seen[-1]["tally"].values()) == whole.summary["planners"][0]["caught"] + \
+        whole.summary["planners"][1]["caught"]
+
+    # Stopped by the callback after 5 trials, then resumed: the same records as the whole run.
+    part = catchsim.campaign(tmp_path / "stopped", jobs=1, progress=lambda s: s["done"] < 5, **options)
+    assert part.stopped and len(part.records()) == 5
+    done = catchsim.campaign(tmp_path / "stopped", jobs=1, resume=True, **options)
+    assert sorted((decided(r) for r in done.records()), key=key) == expected
+    assert done.manifest["campaign"]["throws"] == 8
+
+
+def test_an_exception_in_the_callback_stops_the_campaign_and_is_raised(tmp_path):
+    class Stop(Exception):
+        pass
+
+    def progress(s):
+        if s["done"] == 3:
+            raise Stop("enough")
+
+    with pytest.raises(Stop):
+        catchsim.campaign(tmp_path / "c", throws=6, planner="ds", jobs=1, progress=progress)
+    assert len(catchsim.Campaign(tmp_path / "c").records()) == 3
+    assert len(catchsim.campaign(tmp_path / "c", throws=6, planner="ds", resume=True).records()) == 6
+
+
+def test_ctrl_c_stops_a_campaign_that_resume_completes(tmp_path):
+    # SIGINT, as Ctrl-C sends it, once the first trial has finished.
+    script = f"""
+import os, signal, catchsim
+def progress(s):
+    if s["done"] == 1:
+        os.kill(os.getpid(), signal.SIGINT)
+try:
+    catchsim.campaign({str(tmp_path / "c")!r}, throws=60, planner="ds", jobs=1, progress=progress)
+    print("finished")
+except KeyboardInterrupt:
+    print("interrupted")
+"""
+    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300)
+    assert out.stdout.strip() == "interrupted", out.stderr
+    kept = len(catchsim.Campaign(tmp_path / "c").records())
+    assert 1 <= kept < 60
+    done = catchsim.campaign(tmp_path / "c", throws=60, planner="ds", resume=True)
+    assert len(done.records()) == 60 and not done.stopped
+
+
+def test_campaign_records_to_dataframe(tmp_path):
+    pandas = pytest.importorskip("pandas")
+    c = catchsim.campaign(tmp_path / "c", throws=4, planner="ds")
+    df = c.to_dataframe()
+    assert isinstance(df, pandas.DataFrame) and len(df) == 4
+    assert {"index", "planner", "outcome", "cost", "throw_px", "throw_vz", "throw_flight_time"} <= set(df.columns)
+    assert list(df["outcome"]) == [r["outcome"] for r in c.records()]
+
+
+def test_sweep_is_the_cli_sweep(tmp_path):
+    cli("sweep", "--param", "mocap.latency=0,0.15", "--throws", 5, "--planner", "ds", "--out", tmp_path / "cli",
+        "--progress", "none")
+    points = set()
+    s = catchsim.sweep(tmp_path / "py", param="mocap.latency=0,0.15", throws=5, planner="ds",
+                       progress=lambda p: points.add((p["point"], p["points"])))
+    assert points == {(0, 2), (1, 2)}
+    assert s.params == ["mocap.latency"]
+    mine = [{k: r[k] for k in ("values", "planner", "trials", "caught", "rate", "ci_low", "ci_high", "failures")}
+            for r in s.rows()]
+    theirs = catchsim.Sweep(tmp_path / "cli").rows()
+    assert mine == [{k: r[k] for k in mine[0]} for r in theirs]
+    assert len(s.points()) == 2 and len(s.points()[1].records()) == 5
+    pandas = pytest.importorskip("pandas")
+    df = s.to_dataframe()
+    assert list(df["mocap.latency"]) == [0.0, 0.15] and df["mocap.latency"].dtype == float
+    assert isinstance(df, pandas.DataFrame)
+
+
+def test_read_replay_gives_every_channel():
+    r = catchsim.read_replay(GOLDEN / "ds_nominal_caught.mcap")
+    assert r.complete and r.header["planner"] == "ds" and r.header["format_version"] == 2
+    assert r.state["states"].shape[1] == 47 and r.state_fields[0] == "t" and r.state_fields[7] == "q[0]"
+    assert r.state["q"].shape == (len(r.state["t"]), 8) and np.all(np.diff(r.state["t"]) > 0)
+    assert r.config["planner"] == "ds" and "mocap" in r.config
+    assert len(r.ball_throw["p"]) == 3 and r.recorded is None
+    assert "<robot" in r.urdf and json.loads(r.robot_json)
+    assert set(r.topics) >= {"/catchsim/plan", "/catchsim/joints", "/tf", "/scene", "/robot"}
+    plan = r.channel("/catchsim/plan")
+    assert plan["q_f"].shape == (len(plan["t"]), 8)
+    assert set(plan["status"]) <= {"success", "no_solution", "not_converged"}
+    # A plan that found nothing has no q_f in the file: NaN in the arrays.
+    failed = plan["status"] != "success"
+    assert np.isnan(plan["q_f"][failed]).all() and not np.isnan(plan["q_f"][~failed]).any()
+    joints = r.channel("/catchsim/joints")
+    assert joints["names"] == catchsim.load_robot().joint_names and joints["q"].shape[1] == 8
+    est = r.channel("/catchsim/estimate")
+    assert est["p"].shape == (len(est["t"]), 3) and est["fit.a0"].shape == (len(est["t"]), 3)
+    assert r.channel("/catchsim/observation")["p"].shape[1] == 3
+    assert r.outcome["outcome"] == "caught"
+    assert r.messages("/tf")[0][1]["transforms"]
+    with pytest.raises(catchsim.InputError, match="Foxglove scene channel"):
+        r.channel("/scene")
+
+
+@pytest.mark.parametrize("name", ["ds_nominal_caught", "recorded_csv_throw4"])
+def test_verify_re_simulates_like_catchsim_replay(name):
+    report = catchsim.read_replay(GOLDEN / f"{name}.mcap").verify()
+    assert report["ok"] and report["divergence"] is None, report["text"]
+    assert report["outcome"] == report["recorded_outcome"] and report["samples_compared"] > 100
+
+
+def test_a_fresh_recording_verifies_bit_for_bit(tmp_path):
+    path = tmp_path / "t.mcap"
+    cli("run", "--planner", "sqp", "--distribution", "fig5", "--index", 2, "--record", path)
+    report = catchsim.read_replay(path).verify()
+    assert report["ok"] and report["bitwise"] and report["tolerance"] == 0.0
+
+
+def test_cut_short_replay(tmp_path):
+    data = (GOLDEN / "ds_nominal_caught.mcap").read_bytes()
+    cut = tmp_path / "cut.mcap"
+    cut.write_bytes(data[: len(data) // 2])
+    with pytest.raises(catchsim.InputError) as e:
+        catchsim.read_replay(cut)
+    assert str(cut) in str(e.value)
+    salvaged = catchsim.read_replay(cut, salvage=True)
+    assert not salvaged.complete and salvaged.salvage_note
+    assert 0 < len(salvaged.state["t"]) < len(catchsim.read_replay(GOLDEN / "ds_nominal_caught.mcap").state["t"])
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda: catchsim.Trial(planner="rrt"), "unknown planner 'rrt'"),
+    (lambda: catchsim.Trial(throw=[1, 2, 3]), "--throw: expected 6 comma-separated values"),
+    (lambda: catchsim.Trial(latency=math.nan), "trial: latency (--latency): must be finite, got nan"),
+    (lambda: catchsim.Trial(latency="soon"), "trial: latency (--latency): expected a number, got 'soon'"),
+    (lambda: catchsim.Trial(latency=-1.0), "--latency: trial: mocap.latency: must be finite and >= 0, got -1"),
+    (lambda: catchsim.Trial(index=-1), "trial: index (--index): -1 is not in [0,"),
+    (lambda: catchsim.Trial(oracle=1), "trial: oracle (--oracle): expected True or False, got 1"),
+    (lambda: catchsim.Trial(speed=3), "trial: unknown option 'speed' (it takes planner, oracle, throw"),
+    (lambda: catchsim.Trial(throw_id="2"), "trial: throw_id (--throw-id): needs recorded (--recorded)"),
+    (lambda: catchsim.Trial(config={"trial": {"mocap": {"latncy": 1}}}), "--config: trial.mocap.latncy: unknown field"),
+    (lambda: catchsim.Trial(config="/nonexistent/scenario.json"), "/nonexistent/scenario.json"),
+    (lambda: catchsim.Trial(recorded="/nonexistent/lab.csv"), "/nonexistent/lab.csv"),
+    (lambda: catchsim.Trial(estimator="kalman"), "trial: estimator (--estimator): 'kalman' is not one of parabola, drag"),
+    (lambda: catchsim.campaign(GOLDEN / "cases.json" / "c", throws=2, planner="ds"), "cases.json/c"),
+    (lambda: catchsim.campaign("unused", throws="many"), "campaign: throws (--throws): expected an integer, got 'many'"),
+    (lambda: catchsim.campaign("unused", planner=[1]), "campaign: planner (--planner): expected strings, got 1"),
+    (lambda: catchsim.sweep("unused", param="mocap.nothing=1,2", throws=2), "mocap.nothing"),
+    (lambda: catchsim.read_replay("/nonexistent/trial.mcap"), "/nonexistent/trial.mcap"),
+    (lambda: catchsim.read_replay(GOLDEN / "cases.json"), "cases.json"),
+    (lambda: catchsim.throws("nowhere", count=3), "nowhere"),
+])
+def test_bad_input_raises_input_error_with_the_cpp_message(call, message):
+    with pytest.raises(catchsim.InputError) as e:
+        call()
+    assert message in str(e.value)
+
+
+def test_docstrings_list_the_commands_options():
+    assert "latency (float, --latency)" in catchsim.Trial.__doc__
+    assert "record_replays (str, --record-replays)" in catchsim.campaign.__doc__
+    # run's output flags are the CLI's; a Python trial returns its series instead.
+    assert not re.search(r"^\s+(record|thumbnail|json) \(", catchsim.Trial.__doc__, re.M)
+
+
+def test_no_directory_is_left_half_made_by_refused_options(tmp_path):
+    with pytest.raises(catchsim.InputError):
+        catchsim.campaign(tmp_path / "never", throws=0)
+    assert not (tmp_path / "never").exists()
+    shutil.rmtree(tmp_path, ignore_errors=True)

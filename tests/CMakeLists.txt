@@ -24,7 +24,8 @@ catchsim_add_executable(catchsim_tests
   mcap_test.cpp
   plot_test.cpp
   replay_test.cpp
-  render_test.cpp)
+  render_test.cpp
+  limits_test.cpp)
 target_compile_definitions(catchsim_tests PRIVATE CATCHSIM_ASSETS_DIR="${CATCHSIM_ASSETS_DIR}")
 target_link_libraries(catchsim_tests PRIVATE catchsim::viz catchsim::assetgen NLopt::nlopt GTest::gtest GTest::gmock GTest::gtest_main)
 # GoogleTest, Eigen and the test helpers parsed once for the suite's files, not in each.
@@ -109,3 +110,17 @@ if(NOT CATCHSIM_SANITIZE)
   add_test(NAME install_and_consume COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
   set_tests_properties(install_and_consume PROPERTIES TIMEOUT 900 COST 40)
 endif()
+
+# The command-line fuzzer: hostile command lines built from every command's own flags, run against
+# the program; a bounded, seeded run here (scripts/fuzz.sh runs it longer). Under the sanitizers
+# each run gets no address-space limit (they reserve terabytes of it) and more time.
+catchsim_add_executable(catchsim_cli_fuzz cli_fuzz.cpp)
+target_include_directories(catchsim_cli_fuzz PRIVATE ${PROJECT_SOURCE_DIR}/engine/app)
+target_link_libraries(catchsim_cli_fuzz PRIVATE catchsim::app)
+if(CATCHSIM_SANITIZE)
+  set(_cli_fuzz_limits --cases 84 --timeout 240 --memory-mib 0)
+else()
+  set(_cli_fuzz_limits --cases 168 --timeout 60 --memory-mib 4096)
+endif()
+add_test(NAME cli_fuzz COMMAND catchsim_cli_fuzz --program $<TARGET_FILE:catchsim> ${_cli_fuzz_limits}
+         --work ${CMAKE_CURRENT_BINARY_DIR}/cli_fuzz_work)

@@ -98,10 +98,10 @@ grep -q "salvaged" <<<"$out" || { echo "FAIL: --salvage did not read the cut fil
 # Bad command lines: exit 2 and say what is wrong.
 check 2 "bogus" "unknown command 'bogus'" -- "$bin" bogus
 check 2 "--throws" "throws" -- "$bin" campaign --throws abc
-check 2 "--jobs" "jobs must be >= 0, got -1" -- "$bin" campaign --jobs -1 --out "$tmp/j"
+check 2 "--jobs" "Value -1 not in range" -- "$bin" campaign --jobs -1 --out "$tmp/j"
 check 2 "--shard" "expected I/N with 0 <= I < N" -- "$bin" campaign --shard 3/2 --out "$tmp/s"
 check 2 "ds(0.1)" "ds\(0.1\)" -- "$bin" run --planner "ds(0.1)"
-check 2 "--noise" "--noise: trial: mocap.noise_sigma: must be finite and >= 0, got -1" -- "$bin" run --noise -1
+check 2 "--noise" "--noise: trial: mocap.noise_sigma: must be in \\[0, 1\\], got -1" -- "$bin" run --noise -1
 check 2 "--throw" "expected 6 comma-separated values" -- "$bin" run --throw 1,2,3
 check 2 "--width" "width" -- "$bin" thumbnail "$golden" --width 0
 check 2 "--estimator" "--estimator: kalman not in \{parabola,drag\}" -- "$bin" campaign --estimator kalman --out "$tmp/e"
@@ -109,6 +109,35 @@ check 2 "nan" "nan' is not a finite number" -- "$bin" run --mocap-bias nan,0,0
 check 2 "unknown throw distribution" "unknown throw distribution 'nowhere'" -- "$bin" campaign --distribution nowhere --out "$tmp/d"
 mkdir -p "$tmp/ro" && touch "$tmp/ro/results.jsonl"
 check 2 "results.jsonl" "exists: pass --resume" -- "$bin" campaign --throws 2 --out "$tmp/ro"
+
+# Numbers a hostile user types: each refused at once, naming the flag or field, in bounded memory
+# (peak RSS under 300 MB), and leaving no campaign directory behind.
+bounded() {
+  local code=$1 name=$2 pattern=$3
+  shift 4
+  local rss_file=$tmp/rss
+  check "$code" "$name" "$pattern" -- /usr/bin/time -o "$rss_file" -f %M "$@"
+  local rss
+  rss=$(tail -1 "$rss_file")
+  if [[ ! $rss =~ ^[0-9]+$ ]] || ((rss > 300000)); then
+    echo "FAIL: $* peaked at ${rss} KB"
+    fails=$((fails + 1))
+  fi
+}
+bounded 2 "--jobs" "Value 100000 not in range" -- "$bin" campaign --throws 5 --jobs 100000 --out "$tmp/jobs"
+bounded 2 "--throws" "above the 2 GiB budget: at most [0-9]+ throws" -- "$bin" bench-planners --throws 100000000
+bounded 2 "--throws" "trials in one directory, above the limit of 4194304" -- \
+  "$bin" campaign --throws 100000000 --out "$tmp/huge"
+bounded 2 "--rate" "mocap.rate_hz: must be in \\(0, 10000\\], got 1e\\+09" -- "$bin" run --rate 1e9
+bounded 2 "--rate" "5000 Hz is above the control rate 1/world.dt = 1000 Hz" -- "$bin" run --rate 5000
+printf 'px,py,pz,vx,vy,vz\n2,2,1.5,-2,-2,4\n2,2,1.5,0,1e308,0\n' >"$tmp/fast.csv"
+bounded 2 "fast.csv:3" "v\\[1\\] must be in \\[-100, 100\\] m/s, got 1e\\+308" -- "$bin" bench-planners --throws-file "$tmp/fast.csv"
+bounded 2 "--throw" "v\\[2\\] must be in \\[-100, 100\\] m/s, got 1e\\+308" -- "$bin" run --throw 2,2,1.5,0,0,1e308
+bounded 2 "--max-time" "max_time: must be in \\(0, 60\\], got 1e\\+308" -- "$bin" run --max-time 1e308
+bounded 2 "--physics-dt" "physics_dt: must be in \\[1e-06, 0.1\\], got 1e-300" -- "$bin" run --physics-dt 1e-300
+for d in jobs huge; do
+  [[ -e $tmp/$d ]] && { echo "FAIL: a refused campaign left $tmp/$d"; fails=$((fails + 1)); }
+done
 
 echo "bad inputs: $tried tried, $((tried - fails)) rejected with the expected message, $fails wrong"
 [[ $fails -eq 0 ]]

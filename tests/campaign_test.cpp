@@ -271,7 +271,7 @@ TEST(ThrowDistribution, BadFilesNameTheField) {
     }
   };
   const std::string ok_tail = R"("aim": {"mean": [0,0,1], "sigma": [0,0,0]}, "flight_time": {"mean": 1, "sigma": 0, "min": 0.5, "max": 1.5}})";
-  expect_error(R"({"name": "x", "release": {"mean": [1,1,1], "sigma": [-1,0,0]}, )" + ok_tail, "release.sigma[0]: must be finite and >= 0, got -1");
+  expect_error(R"({"name": "x", "release": {"mean": [1,1,1], "sigma": [-1,0,0]}, )" + ok_tail, "release.sigma[0]: must be in [0, 100], got -1");
   expect_error(R"({"name": "x", "release": {"mean": [1,1], "sigma": [0,0,0]}, )" + ok_tail, "release.mean: must be an array of 3 numbers");
   expect_error(R"({"name": "x", "relase": {}, )" + ok_tail, "relase: unknown field");
   expect_error(R"({"name": "x", "release": {"mean": [1,1,1], "sigma": [0,0,0]}, "aim": {"mean": [0,0,1], "sigma": [0,0,0]}, "flight_time": {"mean": 1, "sigma": 0, "min": 2, "max": 1}})",

@@ -63,7 +63,7 @@ expect 2 "--estimator: ekf not in \{parabola,drag\}" -- "$bin" run --estimator e
 expect 0 "outcome: hit_rim" -- "$bin" run --mocap-bias 0.07,0,0
 expect 2 "--mocap-bias: expected 3 comma-separated values" -- "$bin" run --mocap-bias 0.04,0
 expect 2 "mocap.bias\[0\]: must be in \[-1, 1\], got 5" -- "$bin" run --mocap-bias 5,0,0
-expect 2 "mocap.rate_hz: must be finite and > 0, got -5" -- "$bin" run --rate -5
+expect 2 "mocap.rate_hz: must be in \\(0, 10000\\], got -5" -- "$bin" run --rate -5
 expect 2 "none.urdf: cannot open" -- "$bin" run --urdf "$tmp/none.urdf"
 # The physics step, apart from the control step.
 expect 0 "outcome: caught" -- "$bin" run --dt 0.002

@@ -568,7 +568,7 @@ TEST(MocapTest, RefusesBadParamsAndBadCalls) {
   };
   MocapParams p;
   p.rate_hz = -1;
-  EXPECT_EQ(message(p), "mocap: rate_hz: must be finite and > 0, got -1");
+  EXPECT_EQ(message(p), "mocap: rate_hz: must be in (0, 10000], got -1");
   p = {};
   p.noise_sigma = kNaN;
   EXPECT_THAT(message(p), AllOf(HasSubstr("noise_sigma"), HasSubstr("nan")));

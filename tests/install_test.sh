@@ -33,14 +33,17 @@ done
 (cd "$tmp" && env -u CATCHSIM_ASSETS "$tmp/full/bin/catchsim" run |
   grep -q "outcome: caught") || fail "the installed catchsim did not run the nominal catch"
 if strings "$tmp/full/bin/catchsim" | grep -qF "$src/assets"; then fail "the program bakes the source path $src/assets"; fi
-# The installed Python package imports from the prefix's site-packages and finds the prefix's assets.
+# The installed Python package imports from the prefix's site-packages and finds the prefix's assets
+# (the robot's URDF and meshes too: a trial runs).
 if [[ -f $build/python/catchsim/__init__.py ]]; then
   site=$(ls -d "$tmp"/full/lib/python3*/site-packages)
   (cd "$tmp" && env -u CATCHSIM_ASSETS PYTHONPATH="$site" /usr/bin/python3 -c '
 import catchsim, sys
 assert str(catchsim.assets_dir()).startswith(sys.argv[1]), catchsim.assets_dir()
 p = catchsim.problem([2.0, 2.0, 1.5], [-2.3, -2.3, 3.9])
-assert catchsim.plan(p, "ds").success' "$tmp/full") || fail "the installed Python package did not plan a catch"
+assert catchsim.plan(p, "ds").success
+assert catchsim.run_trial(planner="ds").outcome == "caught"' "$tmp/full") ||
+    fail "the installed Python package did not plan and catch"
 fi
 consume "$tmp/full" full
 

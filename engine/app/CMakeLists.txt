@@ -2,8 +2,10 @@
 # (cli.cpp, the one file that knows CLI11), and the Python package calls the same commands with
 # keyword arguments, so that both take the same options with the same meanings and checks.
 add_library(catchsim_app STATIC
+  option_catalog.cpp
   scenario_flags.cpp
   recording_flags.cpp
+  commands/all.cpp
   commands/run.cpp
   commands/campaign.cpp
   commands/sweep.cpp

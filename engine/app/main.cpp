@@ -35,14 +35,5 @@ int main(int argc, char** argv) {
   const char* assets = std::getenv("CATCHSIM_ASSETS");
   const app::Context context{assets != nullptr && *assets != '\0' ? assets : data + "/assets", data, std::cout,
                              std::cerr, isatty(STDERR_FILENO) == 1, {}};
-  std::vector<std::unique_ptr<app::Command>> commands;
-  for (auto make : {app::run_command, app::campaign_command, app::sweep_command, app::summarize_command,
-                    app::merge_command, app::report_command, app::throws_command, app::recording_command,
-                    app::bench_planners_command, app::bench_trial_command, app::bench_recorded_command,
-                    app::bench_replay_command, app::bench_render_command, app::bench_report_command,
-                    app::replay_command, app::golden_command,
-                    app::thumbnail_command, app::plot_command, app::check_command, app::mcap_dump_command,
-                    app::converge_command})
-    commands.push_back(make(context));
-  return app::dispatch(argc, argv, commands, context, CATCHSIM_VERSION);
+  return app::dispatch(argc, argv, app::all_commands(context), context, CATCHSIM_VERSION);
 }

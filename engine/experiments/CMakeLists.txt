@@ -5,7 +5,8 @@ catchsim_add_library(catchsim_throws throws
   src/recording.cpp
   src/recording_ros2.cpp
   src/recorded_flight.cpp
-  src/bench_planners.cpp)
+  src/bench_planners.cpp
+  src/limits.cpp)
 target_link_libraries(catchsim_throws
   PUBLIC catchsim::planners
   PRIVATE catchsim::replays

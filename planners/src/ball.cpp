@@ -1,9 +1,22 @@
 #include "catchsim/planners/ball.hpp"
 
+#include "catchsim/robot/types.hpp"
+
 #include <cmath>
 #include <limits>
 
 namespace catchsim {
+
+void check_ball_envelope(const Eigen::Vector3d& p, const Eigen::Vector3d& v, const std::string& where) {
+  auto check = [&](const Eigen::Vector3d& x, const char* name, double limit, const char* unit) {
+    for (int i = 0; i < 3; ++i)
+      if (!(std::abs(x[i]) <= limit))
+        throw InputError(where + ": " + name + "[" + std::to_string(i) + "] must be in [-" + format_value(limit) +
+                         ", " + format_value(limit) + "] " + unit + ", got " + format_value(x[i]));
+  };
+  check(p, "p", kBallPositionLimit, "m");
+  check(v, "v", kBallVelocityLimit, "m/s");
+}
 
 BallParabola BallParabola::ballistic(const Eigen::Vector3d& p, const Eigen::Vector3d& v, double g) {
   BallParabola b;

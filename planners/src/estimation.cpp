@@ -12,19 +12,19 @@ namespace catchsim {
 
 void EstimatorParams::fields(fields::Archive& a) {
   a.enumeration("model", model, {{"parabola", BallModel::Parabola}, {"drag", BallModel::Drag}});
-  a.number("noise_sigma", noise_sigma, fields::positive());
-  a.number("accel_sigma", accel_sigma, fields::non_negative());
+  a.number("noise_sigma", noise_sigma, fields::above_up_to(0.0, 1.0));
+  a.number("accel_sigma", accel_sigma, fields::closed(0.0, 1e3));
   a.integer("buffer_size", buffer_size, 3, 100000);
   a.integer("min_states", min_states, 3, 100000);
-  a.number("gravity", gravity, fields::non_negative());
-  a.number("fit_accel_prior_sigma", fit_accel_prior_sigma, fields::positive());
+  a.number("gravity", gravity, fields::closed(0.0, 100.0));
+  a.number("fit_accel_prior_sigma", fit_accel_prior_sigma, fields::above_up_to(0.0, 1e3));
   // Optional: recordings made before it have none, and were made without a gate.
   a.number("gate", gate, fields::closed(0.0, 1e6), fields::Need::Optional);
   a.integer("release_window", release_window, 0, 1000, fields::Need::Optional);
-  a.number("drag_prior_mean", drag_prior_mean);
-  a.number("drag_prior_sigma", drag_prior_sigma, fields::positive());
-  a.number("drag_accel_sigma", drag_accel_sigma, fields::non_negative());
-  a.number("drag_fit_floor_z", drag_fit_floor_z);
+  a.number("drag_prior_mean", drag_prior_mean, fields::closed(0.0, 1.0));
+  a.number("drag_prior_sigma", drag_prior_sigma, fields::above_up_to(0.0, 1.0));
+  a.number("drag_accel_sigma", drag_accel_sigma, fields::closed(0.0, 1e3));
+  a.number("drag_fit_floor_z", drag_fit_floor_z, fields::closed(-10.0, 10.0));
   a.number("drag_fit_horizon", drag_fit_horizon, fields::above_up_to(0.0, 10.0));
 }
 

@@ -52,17 +52,11 @@ struct CommandContext {
       : context{assets, data, out, err, false, {}} {}
 };
 
-/// Every command by name, made for one context.
+/// The command of this name, made for one context.
 std::unique_ptr<app::Command> make_command(const std::string& name, const app::Context& c) {
-  using Make = std::unique_ptr<app::Command> (*)(const app::Context&);
-  static const std::map<std::string, Make> kCommands = {
-      {"campaign", app::campaign_command}, {"sweep", app::sweep_command},   {"summarize", app::summarize_command},
-      {"merge", app::merge_command},       {"report", app::report_command}, {"throws", app::throws_command},
-      {"replay", app::replay_command},     {"check", app::check_command},   {"run", app::run_command},
-  };
-  const auto it = kCommands.find(name);
-  if (it == kCommands.end()) throw InputError("catchsim: no command '" + name + "' for Python");
-  return it->second(c);
+  for (std::unique_ptr<app::Command>& command : app::all_commands(c))
+    if (command->name() == name) return std::move(command);
+  throw InputError("catchsim: no command '" + name + "'");
 }
 
 py::dict snapshot_dict(const ProgressSnapshot& s) {
@@ -167,7 +161,7 @@ py::list command_options(const std::string& name) {
   command->define(options);
   static const char* kKinds[] = {"str", "float", "int", "int", "list[str]", "bool"};
   py::list out;
-  for (const KeywordOptions::Definition& d : options.definitions())
+  for (const app::OptionCatalog::Definition& d : options.definitions())
     out.append(py::make_tuple(d.keyword, d.flag, kKinds[static_cast<int>(d.kind)], d.shown_default, d.help, d.heading,
                               d.choices));
   return out;

@@ -2,7 +2,6 @@
 
 #include "catchsim/robot/fields.hpp"
 
-#include <cctype>
 #include <cmath>
 #include <limits>
 
@@ -10,26 +9,6 @@ namespace py = pybind11;
 
 namespace catchsim::python {
 namespace {
-
-/// "--record-replays" -> "record_replays"; "FILE" -> "file".
-std::string keyword_of(const std::string& name) {
-  std::string k = name.compare(0, 2, "--") == 0 ? name.substr(2) : name;
-  for (char& c : k) c = c == '-' ? '_' : static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return k;
-}
-
-/// The long name of "-o,--out" style names.
-std::string long_name(const std::string& names) {
-  std::size_t start = 0;
-  while (start <= names.size()) {
-    const std::size_t comma = names.find(',', start);
-    const std::string n = names.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    if (n.compare(0, 2, "--") == 0) return n;
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return names;
-}
 
 std::string shown(py::handle value) { return py::repr(value).cast<std::string>(); }
 
@@ -44,76 +23,6 @@ std::string text_of(py::handle v) { return py::module_::import("os").attr("fspat
 std::string number_text(py::handle v) { return py::str(py::float_(py::reinterpret_borrow<py::object>(v))).cast<std::string>(); }
 
 }  // namespace
-
-app::Options& KeywordOptions::add(const std::string& names, Kind kind, void* target,
-                                               const std::string& help, bool positional, const std::string& shown) {
-  Definition d;
-  d.flag = positional ? names : long_name(names);
-  d.keyword = keyword_of(d.flag);
-  d.kind = kind;
-  d.target = target;
-  d.help = help;
-  d.positional = positional;
-  d.shown_default = shown;
-  defs_.push_back(std::move(d));
-  return *this;
-}
-
-app::Options& KeywordOptions::option(const std::string& names, std::string& v, const std::string& help) {
-  return add(names, Kind::Text, &v, help, false, v);
-}
-app::Options& KeywordOptions::option(const std::string& names, double& v, const std::string& help) {
-  return add(names, Kind::Number, &v, help, false, format_value(v));
-}
-app::Options& KeywordOptions::option(const std::string& names, int& v, const std::string& help) {
-  return add(names, Kind::Integer, &v, help, false, std::to_string(v));
-}
-app::Options& KeywordOptions::option(const std::string& names, std::uint64_t& v, const std::string& help) {
-  return add(names, Kind::Unsigned, &v, help, false, std::to_string(v));
-}
-app::Options& KeywordOptions::option(const std::string& names, std::vector<std::string>& v, const std::string& help) {
-  return add(names, Kind::List, &v, help, false, "");
-}
-app::Options& KeywordOptions::flag(const std::string& names, bool& v, const std::string& help) {
-  return add(names, Kind::Flag, &v, help, false, v ? "True" : "False");
-}
-app::Options& KeywordOptions::positional(const std::string& name, std::string& v, const std::string& help) {
-  return add(name, Kind::Text, &v, help, true, "");
-}
-app::Options& KeywordOptions::positional(const std::string& name, std::vector<std::string>& v,
-                                         const std::string& help) {
-  return add(name, Kind::List, &v, help, true, "");
-}
-app::Options& KeywordOptions::required() {
-  defs_.back().required = true;
-  return *this;
-}
-app::Options& KeywordOptions::choices(const std::vector<std::string>& allowed) {
-  defs_.back().choices = allowed;
-  return *this;
-}
-app::Options& KeywordOptions::range(double lo, double hi) {
-  defs_.back().has_range = true;
-  defs_.back().lo = lo;
-  defs_.back().hi = hi;
-  return *this;
-}
-app::Options& KeywordOptions::group(const std::string& heading) {
-  defs_.back().heading = heading;
-  return *this;
-}
-app::Options& KeywordOptions::excludes(const std::string& other) {
-  defs_.back().excludes.push_back(other);
-  return *this;
-}
-app::Options& KeywordOptions::needs(const std::string& other) {
-  defs_.back().needs.push_back(other);
-  return *this;
-}
-app::Options& KeywordOptions::shown_default(const std::string& text) {
-  defs_.back().shown_default = text;
-  return *this;
-}
 
 std::string KeywordOptions::where(const Definition& d) const {
   return command_ + ": " + d.keyword + (d.positional ? "" : " (" + d.flag + ")");
@@ -206,11 +115,10 @@ void KeywordOptions::apply(const py::dict& keywords) {
     const std::string k = py::str(key).cast<std::string>();
     Definition* d = nullptr;
     for (Definition& def : defs_)
-      if (def.keyword == k && reserved_.count(k) == 0) d = &def;
+      if (def.keyword == k) d = &def;
     if (d == nullptr) {
       std::string known;
-      for (const Definition& def : defs_)
-        if (reserved_.count(def.keyword) == 0) known += (known.empty() ? "" : ", ") + def.keyword;
+      for (const Definition& def : defs_) known += (known.empty() ? "" : ", ") + def.keyword;
       throw InputError(command_ + ": unknown option '" + k + "' (it takes " + known + ")");
     }
     if (value.is_none()) continue;  // None: the flag's default, as if not given
@@ -221,9 +129,9 @@ void KeywordOptions::apply(const py::dict& keywords) {
     if (d.required && !given(d.flag)) throw InputError(where(d) + ": required");
     if (!given(d.flag)) continue;
     for (const std::string& other : d.excludes)
-      if (given(other)) throw InputError(where(d) + ": excludes " + keyword_of(other) + " (" + other + ")");
+      if (given(other)) throw InputError(where(d) + ": excludes " + app::keyword_of(other) + " (" + other + ")");
     for (const std::string& other : d.needs)
-      if (!given(other)) throw InputError(where(d) + ": needs " + keyword_of(other) + " (" + other + ")");
+      if (!given(other)) throw InputError(where(d) + ": needs " + app::keyword_of(other) + " (" + other + ")");
   }
 }
 

@@ -54,7 +54,9 @@ CatchProblem make_problem(const RobotModel& model, const Array& position, const 
                           std::optional<Array> q0, std::optional<Array> qd0, double w_arm, double w_base,
                           double floor_z) {
   CatchProblem p;
-  p.ball = BallParabola::ballistic(vector_of<3>(position, "position"), vector_of<3>(velocity, "velocity"));
+  const Eigen::Vector3d p0 = vector_of<3>(position, "position"), v0 = vector_of<3>(velocity, "velocity");
+  check_ball_envelope(p0, v0, "ball");
+  p.ball = BallParabola::ballistic(p0, v0);
   p.q0 = q0 ? JointVector(vector_of<kDof>(*q0, "q0")) : model.q_start;
   p.qd0 = qd0 ? JointVector(vector_of<kDof>(*qd0, "qd0")) : JointVector::Zero();
   p.weights.arm = w_arm;
@@ -104,6 +106,10 @@ class PlannerHandle {
       if (!std::isfinite(in[i]))
         throw InputError("states[" + std::to_string(i / 6) + ", " + std::to_string(i % 6) + "] must be finite, got " +
                          format_value(in[i]));
+    for (std::size_t i = 0; i < n; ++i) {
+      const double* x = in + 6 * i;
+      check_ball_envelope({x[0], x[1], x[2]}, {x[3], x[4], x[5]}, "states[" + std::to_string(i) + "]");
+    }
     bool* s = success.mutable_data();
     double *t = t_f.mutable_data(), *c = cost.mutable_data(), *m = ms.mutable_data(), *q = q_f.mutable_data();
     {

@@ -233,7 +233,7 @@ def test_cut_short_replay(tmp_path):
     (lambda: catchsim.Trial(throw=[1, 2, 3]), "--throw: expected 6 comma-separated values"),
     (lambda: catchsim.Trial(latency=math.nan), "trial: latency (--latency): must be finite, got nan"),
     (lambda: catchsim.Trial(latency="soon"), "trial: latency (--latency): expected a number, got 'soon'"),
-    (lambda: catchsim.Trial(latency=-1.0), "--latency: trial: mocap.latency: must be finite and >= 0, got -1"),
+    (lambda: catchsim.Trial(latency=-1.0), "--latency: trial: mocap.latency: must be in [0, 2], got -1"),
     (lambda: catchsim.Trial(index=-1), "trial: index (--index): -1 is not in [0,"),
     (lambda: catchsim.Trial(oracle=1), "trial: oracle (--oracle): expected True or False, got 1"),
     (lambda: catchsim.Trial(speed=3), "trial: unknown option 'speed' (it takes planner, oracle, throw"),

@@ -8,10 +8,10 @@
 namespace catchsim {
 
 void PdGains::fields(fields::Archive& a) {
-  a.number("kp_arm", kp_arm, fields::non_negative());
-  a.number("kd_arm", kd_arm, fields::non_negative());
-  a.number("kp_base", kp_base, fields::non_negative());
-  a.number("kd_base", kd_base, fields::non_negative());
+  a.number("kp_arm", kp_arm, fields::closed(0.0, 1e4));
+  a.number("kd_arm", kd_arm, fields::closed(0.0, 1e4));
+  a.number("kp_base", kp_base, fields::closed(0.0, 1e4));
+  a.number("kd_base", kd_base, fields::closed(0.0, 1e4));
   a.boolean("predict", predict, fields::Need::Optional);
 }
 

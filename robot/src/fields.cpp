@@ -413,7 +413,7 @@ class SchemaWriter final : public Archive {
     put(key, s, need);
   }
   void unsigned64(std::string_view key, std::uint64_t&, Need need) override {
-    put(key, {{"type", "integer"}, {"minimum", 0}}, need);
+    put(key, {{"type", "integer"}, {"minimum", 0}, {"maximum", std::numeric_limits<std::uint64_t>::max()}}, need);
   }
   void boolean(std::string_view key, bool&, Need need) override { put(key, {{"type", "boolean"}}, need); }
   void text(std::string_view key, std::string&, Need need, const std::vector<std::string>& allowed) override {

@@ -6,6 +6,7 @@
 #include "../scenario_flags.hpp"
 
 #include "catchsim/experiments/campaign.hpp"
+#include "catchsim/experiments/limits.hpp"
 #include "catchsim/planners/planner.hpp"
 #include "catchsim/record/recorder.hpp"
 #include "catchsim/viz/thumbnail.hpp"
@@ -46,7 +47,8 @@ class CampaignCommand final : public Command {
                                           "found and planner")
         .group("Throws");
     recording_.define(o);
-    o.option("--jobs", opt_.jobs, "worker threads (0 = all cores); results do not depend on it").group("Running");
+    o.option("--jobs", opt_.jobs, "worker threads (0 = all cores); results do not depend on it")
+        .range(0, kMaxJobs).group("Running");
     o.option("--out", opt_.out, "output directory").group("Running");
     o.flag("--resume", opt_.resume, "continue the campaign in --out: no trial lost, none run twice; every setting "
                                     "must be the campaign's (--config OUT/manifest.json gives them)")
@@ -76,7 +78,7 @@ class CampaignCommand final : public Command {
 
     CampaignConfig config;
     config.scenario = setup.scenario;
-    config.jobs = opt_.jobs;
+    config.jobs = checked_jobs(ctx, opt_.jobs);
     config.out_dir = opt_.out;
     config.resume = opt_.resume;
     config.on_progress = ctx.on_progress;
@@ -108,6 +110,14 @@ void define_progress(Options& o, std::string& progress) {
                                    "(bar on a terminal, lines otherwise)")
       .choices({"auto", "bar", "lines", "none"})
       .group("Running");
+}
+
+int checked_jobs(const Context& ctx, int jobs) {
+  const int machine = hardware_threads();
+  if (jobs > machine)
+    ctx.err << "catchsim: --jobs " << jobs << ": this machine has " << machine << " hardware threads; running at most "
+            << machine << "\n";
+  return jobs;
 }
 
 std::ostream* progress_stream(const Context& ctx, const std::string& progress, ProgressStyle& style) {

@@ -15,6 +15,9 @@
 
 namespace catchsim::app {
 
+/// Every command below, in the order `catchsim --help` lists them.
+std::vector<std::unique_ptr<Command>> all_commands(const Context& context);
+
 std::unique_ptr<Command> run_command(const Context& context);
 std::unique_ptr<Command> campaign_command(const Context& context);
 std::unique_ptr<Command> sweep_command(const Context& context);
@@ -65,6 +68,9 @@ class RunFlags {
   std::uint64_t index_ = 0;
 };
 
+/// --jobs as given, with a note on stderr when it asks for more threads than the machine has (the
+/// campaign runs on at most that many, and never more than it has trials).
+int checked_jobs(const Context& ctx, int jobs);
 /// --progress (bar, lines, none or auto), and the stream and style it stands for.
 void define_progress(Options& o, std::string& progress);
 std::ostream* progress_stream(const Context& ctx, const std::string& progress, ProgressStyle& style);

@@ -2,6 +2,8 @@
 
 #include "commands.hpp"
 
+#include "catchsim/experiments/limits.hpp"
+
 #include "../recording_flags.hpp"
 #include "../scenario_flags.hpp"
 
@@ -70,7 +72,8 @@ class ConvergeCommand final : public Command {
     o.option("--min-agreement", opt_.min_agreement, "the share of trials that must end the same way")
         .range(0.0, 1.0)
         .group("Convergence");
-    o.option("--jobs", opt_.jobs, "worker threads (0 = all cores); results do not depend on it").group("Running");
+    o.option("--jobs", opt_.jobs, "worker threads (0 = all cores); results do not depend on it")
+        .range(0, kMaxJobs).group("Running");
     o.option("--out", opt_.out, "output directory").group("Running");
     o.flag("--resume", opt_.resume, "continue both campaigns in --out").group("Running");
     define_progress(o, opt_.progress);
@@ -88,7 +91,7 @@ class ConvergeCommand final : public Command {
 
     CampaignConfig coarse;
     coarse.scenario = setup.scenario;
-    coarse.jobs = opt_.jobs;
+    coarse.jobs = checked_jobs(ctx, opt_.jobs);
     coarse.resume = opt_.resume;
     coarse.out_dir = opt_.out + "/coarse";
     std::ostream* progress = progress_stream(ctx, opt_.progress, coarse.progress_style);

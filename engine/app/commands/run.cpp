@@ -6,6 +6,7 @@
 #include "../scenario_flags.hpp"
 
 #include "catchsim/experiments/campaign.hpp"
+#include "catchsim/planners/ball.hpp"
 #include "catchsim/planners/planner.hpp"
 #include "catchsim/record/recorder.hpp"
 #include "catchsim/viz/thumbnail.hpp"
@@ -19,7 +20,9 @@ namespace {
 
 Throw parse_throw(const std::string& text) {
   const std::vector<double> v = parse_numbers("--throw", text, 6, "px,py,pz,vx,vy,vz");
-  return {Eigen::Vector3d(v[0], v[1], v[2]), Eigen::Vector3d(v[3], v[4], v[5])};
+  const Throw t{Eigen::Vector3d(v[0], v[1], v[2]), Eigen::Vector3d(v[3], v[4], v[5])};
+  check_ball_envelope(t.p, t.v, "--throw");
+  return t;
 }
 
 }  // namespace

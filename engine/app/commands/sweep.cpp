@@ -2,6 +2,8 @@
 
 #include "commands.hpp"
 
+#include "catchsim/experiments/limits.hpp"
+
 #include "../scenario_flags.hpp"
 
 #include "catchsim/experiments/sweep.hpp"
@@ -31,7 +33,8 @@ class SweepCommand final : public Command {
     o.option("--throws", throws_, "throws per point: trial indices 0..N-1, the same at every point").group("Throws");
     o.option("--planner", planners_, "planner spec, repeat for several").shown_default("ds and sqp").group("Planning");
     flags_.define(o, ScenarioFlags::kSimulation | ScenarioFlags::kDistribution);
-    o.option("--jobs", jobs_, "worker threads (0 = all cores); results do not depend on it").group("Running");
+    o.option("--jobs", jobs_, "worker threads (0 = all cores); results do not depend on it")
+        .range(0, kMaxJobs).group("Running");
     o.option("--out", out_, "output directory").group("Running");
     o.flag("--resume", resume_, "continue the sweep in --out: every point's campaign resumes, none is lost or rerun")
         .group("Running");
@@ -55,7 +58,7 @@ class SweepCommand final : public Command {
     const ThrowDistribution distribution = flags_.distribution(setup);
     flags_.hash_inputs(setup);
     config.scenario = setup.scenario;
-    config.jobs = jobs_;
+    config.jobs = checked_jobs(ctx, jobs_);
     config.out_dir = out_;
     config.resume = resume_;
     config.on_progress = ctx.on_progress;

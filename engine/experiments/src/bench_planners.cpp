@@ -1,5 +1,7 @@
 #include "catchsim/experiments/bench_planners.hpp"
 
+#include "catchsim/experiments/limits.hpp"
+
 #include "catchsim/experiments/random.hpp"
 #include "catchsim/experiments/stats.hpp"
 #include "catchsim/experiments/throws_csv.hpp"
@@ -44,6 +46,19 @@ BenchReport run_bench_planners(const RobotModel& model, const BenchConfig& confi
     throw InputError("bench-planners: --throws must be >= 1, got " + std::to_string(config.throws));
   if (!std::isfinite(config.threshold_ms) || !(config.threshold_ms > 0.0))
     throw InputError("bench-planners: --threshold-ms must be > 0, got " + format_value(config.threshold_ms));
+  if (config.planners.empty() || config.planners.size() > kMaxPlanners)
+    throw InputError("bench-planners: --planner: " + std::to_string(config.planners.size()) +
+                     " planners given, expected 1 to " + std::to_string(kMaxPlanners));
+  // Each throw keeps its state, and per planner its time, cost and success, for the percentiles
+  // and the paired table.
+  const std::uint64_t per_throw = sizeof(Throw) + config.planners.size() * (2 * sizeof(double) + sizeof(char));
+  const std::uint64_t most = kMemoryBudgetBytes / per_throw;
+  if (config.throws_file.empty() && static_cast<std::uint64_t>(config.throws) > most)
+    throw InputError("bench-planners: --throws: " + std::to_string(config.throws) + " throws x " +
+                     std::to_string(config.planners.size()) + " planners would keep " +
+                     std::to_string((per_throw * static_cast<std::uint64_t>(config.throws) + (1ull << 29)) >> 30) +
+                     " GiB of per-throw results, above the " + std::to_string(kMemoryBudgetBytes >> 30) +
+                     " GiB budget: at most " + std::to_string(most) + " throws with these planners");
   std::vector<Throw> throws;
   if (!config.throws_file.empty()) {
     throws = read_throws_csv(config.throws_file);

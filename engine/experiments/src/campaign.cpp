@@ -1,5 +1,7 @@
 #include "catchsim/experiments/campaign.hpp"
 
+#include "catchsim/experiments/limits.hpp"
+
 #include "catchsim/experiments/stats.hpp"
 #include "catchsim/planners/planner.hpp"
 
@@ -18,6 +20,7 @@
 #include <optional>
 #include <ostream>
 #include <set>
+#include <system_error>
 #include <thread>
 
 namespace catchsim {
@@ -32,12 +35,26 @@ void validate_campaign(const RobotModel& model, const CampaignConfig& config) {
   const CampaignSettings& c = config.scenario.campaign;
   fields::validate(fields::of(c), "campaign");
   if (c.planners.empty()) throw InputError("campaign: at least one --planner is needed");
+  if (c.planners.size() > kMaxPlanners)
+    throw InputError("campaign: --planner: " + std::to_string(c.planners.size()) + " planners given, at most " +
+                     std::to_string(kMaxPlanners));
   if (config.jobs < 0) throw InputError("campaign: --jobs must be >= 0, got " + std::to_string(config.jobs));
   if (c.shard_index >= c.shard_count)
     throw InputError("campaign: shard " + std::to_string(c.shard_index) + "/" + std::to_string(c.shard_count) +
                      " is not one of 0..N-1 of N");
   for (const std::string& p : c.planners) make_planner(parse_campaign_planner(p).spec, model);
   config.scenario.trial.validate();
+  const std::uint64_t trials =
+      (static_cast<std::uint64_t>(c.throws) + static_cast<std::uint64_t>(c.shard_count) - 1) /
+      static_cast<std::uint64_t>(c.shard_count) * c.planners.size();
+  if (trials > kMaxCampaignTrials)
+    throw InputError("campaign: --throws: " + std::to_string(c.throws) + " throws x " +
+                     std::to_string(c.planners.size()) + " planners" +
+                     (c.shard_count > 1 ? " / " + std::to_string(c.shard_count) + " shards" : std::string()) + " = " +
+                     std::to_string(trials) + " trials in one directory, above the limit of " +
+                     std::to_string(kMaxCampaignTrials) + " (its summary reads every record back, " +
+                     std::to_string(kTrialBytes) + " B each, within a " + std::to_string(kMemoryBudgetBytes >> 30) +
+                     " GiB budget); split it with --shard");
 }
 
 /// The campaign's trials in this run: this shard's indices, every planner, none already done.
@@ -207,7 +224,7 @@ CampaignSummary run_source(const RobotModel& model, const RobotDescription& desc
   validate_campaign(model, config);
   CampaignStore store(config.out_dir, config.scenario, config.resume);
   const std::vector<Item> items = pending_items(config.scenario.campaign, store.done());
-  const int jobs = config.jobs > 0 ? config.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int jobs = worker_threads(config.jobs, items.size());
   std::atomic<std::size_t> next{0};
   std::mutex mutex;  // guards the store, the progress and the error
   Progress shown(progress, config.progress_style, items.size());
@@ -240,7 +257,13 @@ CampaignSummary run_source(const RobotModel& model, const RobotDescription& desc
     }
   };
   std::vector<std::thread> pool;
-  for (int j = 0; j < jobs; ++j) pool.emplace_back(worker);
+  try {
+    for (int j = 0; j < jobs; ++j) pool.emplace_back(worker);
+  } catch (const std::system_error&) {
+    // The system refused another thread (a ulimit, memory): the ones started share the work, or,
+    // with none, this thread does it.
+    if (pool.empty()) worker();
+  }
   for (std::thread& th : pool) th.join();
   shown.close();
   if (!error.empty()) throw InputError(error + "; completed trials are kept, rerun with --resume");

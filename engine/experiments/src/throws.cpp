@@ -23,8 +23,8 @@ void require_ordered(const std::string& file, const std::string& field, double l
 }  // namespace
 
 void Throw::fields(fields::Archive& a) {
-  a.vector3("p", p);
-  a.vector3("v", v);
+  a.vector3("p", p, fields::closed(-kBallPositionLimit, kBallPositionLimit));
+  a.vector3("v", v, fields::closed(-kBallVelocityLimit, kBallVelocityLimit));
 }
 
 std::string throw_json(const Throw& t) { return fields::to_json(t); }
@@ -46,34 +46,34 @@ Throw nominal_throw(const RobotModel& model) {
 }
 
 void Gaussian3::fields(fields::Archive& a) {
-  a.vector3("mean", mean);
-  a.vector3("sigma", sigma, fields::non_negative());
+  a.vector3("mean", mean, fields::closed(-kBallPositionLimit, kBallPositionLimit));
+  a.vector3("sigma", sigma, fields::closed(0.0, kBallPositionLimit));
 }
 
 void SphereArrival::fields(fields::Archive& a) {
-  a.number("arrival_time", arrival_time, fields::positive());
-  a.number("sphere_radius", sphere_radius, fields::non_negative());
+  a.number("arrival_time", arrival_time, fields::above_up_to(0.0, 10.0));
+  a.number("sphere_radius", sphere_radius, fields::closed(0.0, 10.0));
   a.nested("height", [&](fields::Archive& h) {
-    h.number("min", height_min, fields::positive());
-    h.number("max", height_max);
+    h.number("min", height_min, fields::above_up_to(0.0, kBallPositionLimit));
+    h.number("max", height_max, fields::above_up_to(0.0, kBallPositionLimit));
   });
   a.nested("horizontal_speed", [&](fields::Archive& v) {
-    v.number("min", speed_min, fields::positive());
-    v.number("max", speed_max);
+    v.number("min", speed_min, fields::above_up_to(0.0, kBallVelocityLimit));
+    v.number("max", speed_max, fields::above_up_to(0.0, kBallVelocityLimit));
   });
   a.number("azimuth_spread_deg", azimuth_spread_deg, fields::closed(0.0, 180.0));
 }
 
 void SphereThrow::fields(fields::Archive& a) {
-  a.number("arrival_time", arrival_time, fields::positive());
-  a.number("sphere_radius", sphere_radius, fields::non_negative());
+  a.number("arrival_time", arrival_time, fields::above_up_to(0.0, 10.0));
+  a.number("sphere_radius", sphere_radius, fields::closed(0.0, 10.0));
   a.nested("release_height", [&](fields::Archive& h) {
-    h.number("min", height_min, fields::positive());
-    h.number("max", height_max);
+    h.number("min", height_min, fields::above_up_to(0.0, kBallPositionLimit));
+    h.number("max", height_max, fields::above_up_to(0.0, kBallPositionLimit));
   });
   a.nested("release_distance", [&](fields::Archive& d) {
-    d.number("min", distance_min, fields::positive());
-    d.number("max", distance_max);
+    d.number("min", distance_min, fields::above_up_to(0.0, kBallPositionLimit));
+    d.number("max", distance_max, fields::above_up_to(0.0, kBallPositionLimit));
   });
   a.number("azimuth_deg", azimuth_deg, fields::closed(-360.0, 360.0));
   a.number("azimuth_spread_deg", azimuth_spread_deg, fields::closed(0.0, 180.0));
@@ -96,10 +96,10 @@ void ThrowDistribution::fields(fields::Archive& a) {
   a.object("release", release);
   a.object("aim", aim);
   a.nested("flight_time", [&](fields::Archive& f) {
-    f.number("mean", flight_mean);
-    f.number("sigma", flight_sigma, fields::non_negative());
-    f.number("min", flight_min, fields::positive());
-    f.number("max", flight_max);
+    f.number("mean", flight_mean, fields::above_up_to(0.0, 10.0));
+    f.number("sigma", flight_sigma, fields::closed(0.0, 10.0));
+    f.number("min", flight_min, fields::above_up_to(0.0, 10.0));
+    f.number("max", flight_max, fields::above_up_to(0.0, 10.0));
   });
 }
 

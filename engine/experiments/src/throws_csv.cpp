@@ -2,6 +2,8 @@
 
 #include "csv.hpp"
 
+#include "catchsim/planners/ball.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -75,7 +77,14 @@ std::vector<Throw> read_throws_csv(const std::string& path) {
       ok = csv::finite_number(c, v[k]);
       if (!ok) rows.bad(std::string("column ") + kRequired[k] + ": '" + c + "' is not a finite number");
     }
-    if (ok) out.push_back({Eigen::Vector3d(v[0], v[1], v[2]), Eigen::Vector3d(v[3], v[4], v[5])});
+    if (!ok) continue;
+    const Throw t{Eigen::Vector3d(v[0], v[1], v[2]), Eigen::Vector3d(v[3], v[4], v[5])};
+    try {
+      check_ball_envelope(t.p, t.v, "throw");
+      out.push_back(t);
+    } catch (const InputError& e) {
+      rows.bad(e.what());
+    }
   }
   if (width == 0 && rows.bad_lines() == 0) throw InputError(path + ": no header line naming px,py,pz,vx,vy,vz");
   rows.throw_if_bad();

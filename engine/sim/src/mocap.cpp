@@ -9,9 +9,9 @@
 namespace catchsim {
 
 void MocapParams::fields(fields::Archive& a) {
-  a.number("rate_hz", rate_hz, fields::positive());
-  a.number("noise_sigma", noise_sigma, fields::non_negative());
-  a.number("latency", latency, fields::non_negative());
+  a.number("rate_hz", rate_hz, fields::above_up_to(0.0, 1e4));
+  a.number("noise_sigma", noise_sigma, fields::closed(0.0, 1.0));
+  a.number("latency", latency, fields::closed(0.0, 2.0));
   a.number("dropout", dropout, fields::closed(0.0, 1.0));
   // Optional: recordings made before them have none, and were made without them.
   a.number("dropout_burst", dropout_burst, fields::closed(0.0, 1e6), fields::Need::Optional);

@@ -33,9 +33,9 @@ struct ActivePlan {
 }  // namespace
 
 void CupGeometry::fields(fields::Archive& a) {
-  a.number("inner_radius", inner_radius, fields::positive());
-  a.number("bottom", bottom);
-  a.number("rim", rim);
+  a.number("inner_radius", inner_radius, fields::above_up_to(0.0, 0.5));
+  a.number("bottom", bottom, fields::closed(-0.5, 0.5));
+  a.number("rim", rim, fields::closed(-0.5, 0.5));
 }
 
 void CupGeometry::validate() const {
@@ -74,9 +74,9 @@ void TrialConfig::shared_fields(fields::Archive& a) {
   a.object("odometry", odometry, fields::Need::Optional);
   a.object("world", world);
   a.object("cup", cup);
-  a.number("plan_latency", plan_latency, fields::non_negative());
-  a.number("max_time", max_time, fields::positive());
-  a.number("hold_time", hold_time, fields::non_negative());
+  a.number("plan_latency", plan_latency, fields::closed(0.0, 2.0));
+  a.number("max_time", max_time, fields::above_up_to(0.0, 60.0));
+  a.number("hold_time", hold_time, fields::closed(0.0, 10.0));
   a.number("windup", windup, fields::closed(0.0, 1.0), fields::Need::Optional);
   a.boolean("recorded_sensing_errors", recorded_sensing_errors, fields::Need::Optional);
 }
@@ -93,6 +93,11 @@ void TrialConfig::validate() const {
   fields::validate(fields::of(*this), "trial");
   world.validate();
   mocap.validate();
+  // The loop delivers at most one sample per control step: a faster sensor would be sampled at the
+  // control rate, not its own.
+  if (mocap.rate_hz * world.dt > 1.0 + 1e-9)
+    throw InputError("mocap.rate_hz: " + format_value(mocap.rate_hz) + " Hz is above the control rate 1/world.dt = " +
+                     format_value(1.0 / world.dt) + " Hz; the loop cannot take samples faster than it steps");
   actuation.validate(world.dt);
   odometry.validate();
   estimator.validate();

@@ -118,13 +118,13 @@ double BallParams::drag_per_speed_sq() const {
 }
 
 void BallParams::fields(fields::Archive& a) {
-  a.number("radius", radius, fields::positive());
-  a.number("mass", mass, fields::positive());
+  a.number("radius", radius, fields::above_up_to(0.0, 1.0));
+  a.number("mass", mass, fields::above_up_to(0.0, 100.0));
   a.number("restitution", restitution, fields::closed(0.0, 1.0));
-  a.number("friction", friction, fields::non_negative());
+  a.number("friction", friction, fields::closed(0.0, 10.0));
   a.boolean("drag", drag);
-  a.number("drag_coefficient", drag_coefficient, fields::positive());
-  a.number("air_density", air_density, fields::positive());
+  a.number("drag_coefficient", drag_coefficient, fields::above_up_to(0.0, 10.0));
+  a.number("air_density", air_density, fields::above_up_to(0.0, 100.0));
   // Optional: recordings made before them have none, and were made without spin.
   a.vector3("spin", spin, fields::closed(-1e4, 1e4), fields::Need::Optional);
   a.boolean("magnus", magnus, fields::Need::Optional);
@@ -136,8 +136,8 @@ void BallParams::validate() const { fields::validate(fields::of(*this), "ball");
 void ContactParams::fields(fields::Archive& a) {
   a.number("erp2", erp2, fields::closed(0.0, 1.0));
   a.number("processing_threshold", processing_threshold, fields::closed(0.0, 0.1));
-  a.number("physics_dt", physics_dt, fields::above_up_to(0.0, 0.1));
-  a.number("finest_physics_dt", finest_physics_dt, fields::above_up_to(0.0, 0.1));
+  a.number("physics_dt", physics_dt, fields::closed(1e-6, 0.1));
+  a.number("finest_physics_dt", finest_physics_dt, fields::closed(1e-6, 0.1));
   a.number("penetration_budget", penetration_budget, fields::above_up_to(0.0, 0.1));
   // Recordings made before it was a setting ran Bullet's own.
   if (a.reading_whole()) {
@@ -157,7 +157,7 @@ ContactParams ContactParams::refined(int factor) const {
 }
 
 void WorldParams::fields(fields::Archive& a) {
-  a.number("dt", dt, fields::positive());
+  a.number("dt", dt, fields::closed(1e-4, 0.02));
   a.object("ball", ball);
   // A whole file without it was recorded before the contact model, and re-simulates with what
   // it was made with; a partial configuration without it keeps the current model.
@@ -165,11 +165,11 @@ void WorldParams::fields(fields::Archive& a) {
   a.nested("contact", [&](fields::Archive& c) { contact.fields(c); }, fields::Need::Optional, &has_contact);
   if (a.reading_whole() && !has_contact) contact = ContactParams::bullet_defaults(dt);
   a.number("floor_restitution", floor_restitution, fields::closed(0.0, 1.0));
-  a.number("floor_friction", floor_friction, fields::non_negative());
+  a.number("floor_friction", floor_friction, fields::closed(0.0, 10.0));
   a.number("robot_restitution", robot_restitution, fields::closed(0.0, 1.0));
-  a.number("robot_friction", robot_friction, fields::non_negative());
+  a.number("robot_friction", robot_friction, fields::closed(0.0, 10.0));
   a.number("cup_restitution", cup_restitution, fields::closed(0.0, 1.0));
-  a.number("cup_friction", cup_friction, fields::non_negative());
+  a.number("cup_friction", cup_friction, fields::closed(0.0, 10.0));
   a.text("cup_link", cup_link);
 }
 

@@ -4,9 +4,22 @@
 
 #include <Eigen/Core>
 
+#include <string>
+
 namespace catchsim {
 
 inline constexpr double kGravity = 9.81;
+
+/// The envelope of the ball states catchsim takes as input (a throw, a throws file, a problem given
+/// from Python): each coordinate within 100 m of the world's origin and each velocity component
+/// within 100 m/s. A throw a mobile manipulator could catch lies far inside it (a thrown tennis
+/// ball flies at 5-30 m/s); a value beyond it is a unit or a parsing error, not a throw.
+inline constexpr double kBallPositionLimit = 100.0;  ///< m, per axis
+inline constexpr double kBallVelocityLimit = 100.0;  ///< m/s, per axis
+
+/// InputError "where: p[1] must be in [-100, 100] m, got 1e+308" for a state outside the envelope
+/// (or not finite).
+void check_ball_envelope(const Eigen::Vector3d& p, const Eigen::Vector3d& v, const std::string& where);
 
 struct BallParabola {
   Eigen::Vector3d a0 = Eigen::Vector3d(0.0, 0.0, -0.5 * kGravity);

@@ -1,0 +1,331 @@
+// A grammar-driven fuzzer of the catchsim command line: it reads every command's flags from the
+// commands themselves (their Options declarations), builds command lines of hostile values (0,
+// -1, 1e308, NaN, huge counts, empty strings, directories, /dev/zero, missing and garbage files),
+// runs the real program on each with a time and memory limit, and requires every run to end with
+// exit 0, 2 or 3 (a replay that does not reproduce), a message that names a flag or value it was
+// given when it refuses one, and no sanitizer report.
+//
+//   catchsim_cli_fuzz --program build/release/bin/catchsim [--cases N] [--seconds S] [--seed K]
+//                     [--timeout S] [--memory-mib M] [--work DIR]
+//
+// Case k is a pure function of (seed, k), so a finding is reproduced by its seed and number; the
+// command line of each finding is printed. Exits 1 when there are findings.
+
+#include "commands/commands.hpp"
+#include "option_catalog.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <random>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace fs = std::filesystem;
+using catchsim::app::OptionCatalog;
+
+namespace {
+
+struct Settings {
+  std::string program;
+  long cases = 200;
+  double seconds = 0.0;  ///< stop starting cases after this long; 0: run every case
+  std::uint64_t seed = 1;
+  double timeout = 60.0;
+  long memory_mib = 4096;  ///< address-space limit of each run; 0: none (sanitizers reserve terabytes)
+  std::string work = "cli-fuzz";
+};
+
+struct Run {
+  int status = 0;  ///< exit code, or -signal
+  bool timed_out = false;
+  double seconds = 0.0;
+  std::string err;
+};
+
+/// Runs argv in `cwd` with stdin from /dev/null, stdout discarded and stderr captured.
+Run run(const std::vector<std::string>& argv, const std::string& cwd, const Settings& s) {
+  const std::string err_path = cwd + "/.stderr";
+  const auto start = std::chrono::steady_clock::now();
+  const pid_t pid = fork();
+  if (pid == 0) {
+    setpgid(0, 0);
+    if (chdir(cwd.c_str()) != 0) _exit(125);
+    const int in = open("/dev/null", O_RDONLY), out = open("/dev/null", O_WRONLY),
+              err = open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(in, 0);
+    dup2(out, 1);
+    dup2(err, 2);
+    if (s.memory_mib > 0) {
+      const rlim_t bytes = static_cast<rlim_t>(s.memory_mib) << 20;
+      const rlimit lim{bytes, bytes};
+      setrlimit(RLIMIT_AS, &lim);
+    }
+    std::vector<char*> args;
+    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    execv(args[0], args.data());
+    _exit(126);
+  }
+  Run r;
+  int status = 0;
+  for (;;) {
+    const pid_t done = waitpid(pid, &status, WNOHANG);
+    if (done == pid) break;
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (r.seconds > s.timeout) {
+      r.timed_out = true;
+      kill(-pid, SIGKILL);
+      waitpid(pid, &status, 0);
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
+  std::ifstream in(err_path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  r.err = ss.str();
+  return r;
+}
+
+/// Files and directories every case may point at, made once in the work directory.
+struct Targets {
+  std::string dir, empty, garbage, json_object, json_array, csv, missing;
+};
+
+Targets make_targets(const std::string& root) {
+  Targets t;
+  t.dir = root + "/targets/a_directory";
+  fs::create_directories(t.dir);
+  auto write = [&](const std::string& name, const std::string& text) {
+    const std::string path = root + "/targets/" + name;
+    std::ofstream(path, std::ios::binary) << text;
+    return path;
+  };
+  t.empty = write("empty.json", "");
+  std::string bytes;
+  std::mt19937_64 rng(7);
+  for (int i = 0; i < 4096; ++i) bytes += static_cast<char>(rng() & 0xff);
+  t.garbage = write("garbage.mcap", bytes);
+  t.json_object = write("object.json", "{\"trial\": {\"mocap\": {\"latency\": 1e308}}}");
+  t.json_array = write("array.json", "[1, 2, 3]");
+  t.csv = write("throws.csv", "px,py,pz,vx,vy,vz\n1,2,3,nan,0,0\n");
+  t.missing = root + "/targets/missing/nothing.json";
+  return t;
+}
+
+class CaseBuilder {
+ public:
+  CaseBuilder(std::uint64_t seed, long k, const Targets& t) : rng_(seed * 1000003u + static_cast<std::uint64_t>(k)), t_(t) {}
+
+  template <class T>
+  const T& pick(const std::vector<T>& v) {
+    return v[std::uniform_int_distribution<std::size_t>(0, v.size() - 1)(rng_)];
+  }
+  bool chance(double p) { return std::uniform_real_distribution<double>(0.0, 1.0)(rng_) < p; }
+  long between(long lo, long hi) { return std::uniform_int_distribution<long>(lo, hi)(rng_); }
+
+  std::string number() {
+    return pick<std::string>({"0", "-1", "1e308", "-1e308", "nan", "inf", "-inf", "1e-300", "", "abc", "0x10", "1,2",
+                              "-0", "0.5", "1e6", "3"});
+  }
+  std::string integer() {
+    return pick<std::string>({"0", "-1", "1", "2", "2147483648", "-2147483649", "99999999999999999999", "", "1.5",
+                              "abc", "1e9", "100000000", "3"});
+  }
+  std::string path() {
+    return pick<std::string>({"", "/", "/dev/zero", "/dev/null", t_.missing, t_.dir, t_.empty, t_.garbage,
+                              t_.json_object, t_.json_array, t_.csv, std::string(5000, 'x'), "-1", "nan", "../",
+                              "out", "out/sub"});
+  }
+  std::string text(const OptionCatalog::Definition& d) {
+    if (!d.choices.empty() && chance(0.5)) return pick(d.choices);
+    if (chance(0.3)) return pick<std::string>({"1,2,3", "nan,0,0", "1e308,1e308,1e308", "0,0,0,0,0,0", "0/0",
+                                               "5/2", "auto/0", "ds(0,0,0)", "ds:dx=1e-300", "sqp:max_evals=-1",
+                                               "mocap.latency=0:1:1000000", "planner=rrt", "NAME=", "x"});
+    return path();
+  }
+  std::string value(const OptionCatalog::Definition& d) {
+    switch (d.kind) {
+      case OptionCatalog::Kind::Number: return number();
+      case OptionCatalog::Kind::Integer:
+      case OptionCatalog::Kind::Unsigned: return integer();
+      default: return text(d);
+    }
+  }
+
+ private:
+  std::mt19937_64 rng_;
+  const Targets& t_;
+};
+
+/// Flags whose large values are legitimate long work, not bad input: the fuzzer keeps them small
+/// unless it is testing a value the command must refuse at once (out of range or malformed).
+bool is_workload(const std::string& keyword) {
+  static const std::vector<std::string> kWork = {"throws", "trials", "repeat", "repeats", "renders", "hours",
+                                                 "samples", "reports", "frames", "seconds", "count"};
+  for (const std::string& w : kWork)
+    if (keyword == w) return true;
+  return false;
+}
+
+/// Whether stderr names something the command line gave: a flag, a value or a positional's name.
+bool names_something(const std::string& err, const std::vector<std::string>& args) {
+  for (std::size_t i = 2; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a.empty() ? err.find("empty") != std::string::npos || err.find("''") != std::string::npos
+                  : err.find(a.size() > 200 ? a.substr(0, 200) : a) != std::string::npos)
+      return true;
+    const std::string base = fs::path(a).filename().string();
+    if (!base.empty() && err.find(base) != std::string::npos) return true;
+  }
+  return false;
+}
+
+std::string shell_quoted(const std::vector<std::string>& args) {
+  std::string out;
+  for (const std::string& a : args) {
+    std::string q = a.size() > 60 ? a.substr(0, 20) + "...(" + std::to_string(a.size()) + " chars)" : a;
+    out += (out.empty() ? "" : " ") + ("'" + q + "'");
+  }
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Settings s;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string k = argv[i], v = argv[i + 1];
+    if (k == "--program") s.program = v;
+    else if (k == "--cases") s.cases = std::stol(v);
+    else if (k == "--seconds") s.seconds = std::stod(v);
+    else if (k == "--seed") s.seed = std::stoull(v);
+    else if (k == "--timeout") s.timeout = std::stod(v);
+    else if (k == "--memory-mib") s.memory_mib = std::stol(v);
+    else if (k == "--work") s.work = v;
+    else {
+      std::cerr << "cli_fuzz: unknown flag " << k << "\n";
+      return 2;
+    }
+  }
+  if (s.program.empty()) {
+    std::cerr << "usage: catchsim_cli_fuzz --program PATH [--cases N] [--seconds S] [--seed K] [--timeout S] "
+                 "[--memory-mib M] [--work DIR]\n";
+    return 2;
+  }
+  s.program = fs::absolute(s.program).string();
+  s.work = fs::absolute(s.work).string();
+  fs::remove_all(s.work);
+  fs::create_directories(s.work);
+  const Targets targets = make_targets(s.work);
+
+  std::ostringstream sink;
+  const catchsim::app::Context context{"", "", sink, sink, false, {}};
+  struct Grammar {
+    std::string name;
+    std::vector<OptionCatalog::Definition> defs;
+  };
+  std::vector<Grammar> grammar;
+  for (const auto& command : catchsim::app::all_commands(context)) {
+    OptionCatalog catalog;
+    command->define(catalog);
+    grammar.push_back({command->name(), catalog.definitions()});
+  }
+
+  std::map<std::string, std::map<int, long>> exits;  // per command, per exit code
+  std::map<std::string, double> time_in;
+  long findings = 0, ran = 0;
+  const auto start = std::chrono::steady_clock::now();
+  for (long k = 0; k < s.cases; ++k) {
+    if (s.seconds > 0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > s.seconds)
+      break;
+    CaseBuilder b(s.seed, k, targets);
+    const Grammar& g = grammar[static_cast<std::size_t>(k) % grammar.size()];  // every command in turn
+    std::vector<std::string> args = {s.program, g.name};
+    std::vector<const OptionCatalog::Definition*> chosen;
+    const long n = b.between(0, 3);
+    for (long i = 0; i < n && !g.defs.empty(); ++i) chosen.push_back(&b.pick(g.defs));
+    auto is_chosen = [&](const std::string& flag) {
+      for (const auto* d : chosen)
+        if (d->flag == flag) return true;
+      return false;
+    };
+    // A small budget for what the fuzzer leaves alone, and an output directory of its own.
+    for (const OptionCatalog::Definition& d : g.defs) {
+      if (d.positional || is_chosen(d.flag)) continue;
+      if (is_workload(d.keyword) && d.kind != OptionCatalog::Kind::Text) args.insert(args.end(), {d.flag, "2"});
+      if (d.flag == "--out") args.insert(args.end(), {d.flag, "out"});
+      if (d.flag == "--progress") args.insert(args.end(), {d.flag, "none"});
+    }
+    for (const auto* d : chosen) {
+      if (d->kind == OptionCatalog::Kind::Flag) {
+        args.push_back(d->flag);
+        continue;
+      }
+      std::string v = b.value(*d);
+      // A legitimate but large workload is long work, not bad input: keep those in reach.
+      if (is_workload(d->keyword) && d->kind != OptionCatalog::Kind::Text) {
+        char* end = nullptr;
+        const double x = std::strtod(v.c_str(), &end);
+        if (end != v.c_str() && *end == '\0' && std::isfinite(x) && x > 3 && (!d->has_range || x <= d->hi)) v = "3";
+      }
+      if (d->positional) args.push_back(v);
+      else args.insert(args.end(), {d->flag, v});
+    }
+    // What the command requires, when the fuzzer did not choose it: hostile too.
+    for (const OptionCatalog::Definition& d : g.defs) {
+      if (!d.required || is_chosen(d.flag)) continue;
+      if (d.positional) args.push_back(b.path());
+      else args.insert(args.end(), {d.flag, b.value(d)});
+    }
+    if (b.chance(0.05)) args.push_back("--no-such-flag");
+
+    const std::string cwd = s.work + "/case";
+    fs::remove_all(cwd);
+    fs::create_directories(cwd);
+    const Run r = run(args, cwd, s);
+    ++ran;
+    ++exits[g.name][r.timed_out ? -1000 : r.status];
+    time_in[g.name] += r.seconds;
+    std::string problem;
+    if (r.timed_out) problem = "did not finish within " + std::to_string(s.timeout) + " s";
+    else if (r.status < 0) problem = "killed by signal " + std::to_string(-r.status);
+    else if (r.status != 0 && r.status != 2 && r.status != 3) problem = "exit " + std::to_string(r.status);
+    else if (r.err.find("Sanitizer") != std::string::npos || r.err.find("runtime error:") != std::string::npos)
+      problem = "sanitizer report";
+    else if (r.status == 2 && !names_something(r.err, args)) problem = "refused without naming what it was given";
+    if (!problem.empty()) {
+      ++findings;
+      std::cout << "FINDING case " << k << " (seed " << s.seed << "): " << problem << "\n  " << shell_quoted(args)
+                << "\n  stderr: " << r.err.substr(0, 600) << "\n";
+    }
+  }
+  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::cout << "cli_fuzz: " << ran << " runs over " << grammar.size() << " commands in " << static_cast<int>(total)
+            << " s, seed " << s.seed << ", " << findings << " findings\n";
+  for (const auto& [command, codes] : exits) {
+    std::cout << "  " << command << ":";
+    for (const auto& [code, count] : codes)
+      std::cout << " " << (code == -1000 ? std::string("timeout") : "exit " + std::to_string(code)) << " x" << count;
+    std::cout << " (" << static_cast<int>(time_in[command]) << " s)\n";
+  }
+  fs::remove_all(s.work);
+  return findings > 0 ? 1 : 0;
+}

@@ -91,6 +91,14 @@ int dispatch(int argc, char** argv, const std::vector<std::unique_ptr<Command>>&
   }
   try {
     app.parse(argc, argv);
+  } catch (const CLI::ExtrasError& e) {
+    // CLI11 lists the extras unquoted, so an empty one reads as nothing: quote each.
+    std::string extras;
+    for (const std::string& a : app.remaining(true)) extras += (extras.empty() ? "'" : ", '") + a + "'";
+    if (extras.empty()) return app.exit(e) == 0 ? 0 : 2;
+    context.err << "catchsim: error: unexpected argument" << (app.remaining(true).size() > 1 ? "s " : " ") << extras
+                << " (--help lists what the command takes)\n";
+    return 2;
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;

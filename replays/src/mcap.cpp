@@ -860,7 +860,7 @@ File read_bytes(const std::string& bytes, const std::string& name, const ReadOpt
 
 File read_file(const std::string& path, const ReadOptions& options) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError((path.empty() ? std::string("(an empty path)") : path) + ": cannot open the replay file");
+  if (!in) throw InputError(shown_path(path) + ": cannot open the replay file");
   in.seekg(0, std::ios::end);
   const std::streamoff size = in.tellg();
   if (size < 0) throw InputError(path + ": cannot read the replay file");

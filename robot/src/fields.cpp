@@ -564,7 +564,7 @@ std::optional<Difference> first_difference(const Flat& a, const Flat& b) {
 
 std::string read_file(const std::string& path, const std::string& what, std::uint64_t max_bytes) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open " + what);
+  if (!in) throw InputError(shown_path(path) + ": cannot open " + what);
   in.seekg(0, std::ios::end);
   const std::streamoff size = in.tellg();
   if (size < 0) throw InputError(path + ": cannot read " + what + " (not a regular file?)");

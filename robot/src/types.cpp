@@ -10,4 +10,6 @@ std::string format_value(double v) {
   return std::string(buf, r.ptr);
 }
 
+std::string shown_path(const std::string& path) { return path.empty() ? "(an empty path)" : path; }
+
 }  // namespace catchsim

@@ -234,6 +234,7 @@ std::vector<TrialRecord> read_results(const std::string& path) {
 }
 
 Scenario read_manifest(const std::string& dir) {
+  if (dir.empty()) throw InputError("campaign directory: the path is empty");
   const std::string path = (fs::path(dir) / "manifest.json").string();
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError(path + ": missing (not a campaign directory?)");

@@ -1,5 +1,7 @@
 #include "catchsim/experiments/sweep.hpp"
 
+#include "catchsim/planners/planner.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -197,6 +199,14 @@ SweepSummary run_sweep(const RobotModel& model, const RobotDescription& descript
     Scenario s = config.scenario;
     ThrowDistribution d = distribution;
     apply_sweep_point(config.params, values, s, d);
+    for (std::size_t i = 0; i < config.params.size(); ++i) {
+      if (config.params[i].name != "planner") continue;
+      try {
+        make_planner(parse_campaign_planner(values[i]).spec, model);
+      } catch (const InputError& e) {
+        throw InputError("--param planner=" + values[i] + ": " + e.what());
+      }
+    }
     resolved.emplace_back(std::move(s), std::move(d));
   }
   const fs::path file = fs::path(config.out_dir) / "sweep.json";

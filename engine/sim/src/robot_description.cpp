@@ -183,7 +183,7 @@ void reject_out_of_range_numbers(const std::string& xml, const std::string& path
 RobotDescription load_robot_description(const std::string& path, const DescriptionLimits& limits) {
   namespace fs = std::filesystem;
   std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) throw InputError(path + ": cannot open URDF");
+  if (!fs::is_regular_file(path, ec)) throw InputError(shown_path(path) + ": cannot open URDF");
   const std::uintmax_t bytes = fs::file_size(path, ec);
   if (ec || bytes > limits.max_file_bytes)
     throw InputError(path + ": URDF is " + std::to_string(bytes) + " bytes, over the cap of " +

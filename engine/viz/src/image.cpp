@@ -109,7 +109,7 @@ void write_png(const Image& image, const std::string& path) {
 
 Image read_png(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open the PNG");
+  if (!in) throw InputError(shown_path(path) + ": cannot open the PNG");
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (bytes.size() < 8 || png_sig_cmp(reinterpret_cast<png_const_bytep>(bytes.data()), 0, 8) != 0)
     throw InputError(path + ": not a PNG file");

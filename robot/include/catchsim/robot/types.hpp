@@ -27,4 +27,7 @@ class InputError : public std::runtime_error {
 /// The shortest decimal that reads back to the same double ("0.05", "-3", "1e-09"), for messages.
 std::string format_value(double v);
 
+/// A path as messages name it: itself, or "(an empty path)", which would otherwise read as nothing.
+std::string shown_path(const std::string& path);
+
 }  // namespace catchsim

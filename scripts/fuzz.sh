@@ -134,7 +134,7 @@ if [[ ${FUZZ_CLI:-1} == 1 ]]; then
   echo "== the command line: ${SECONDS_PER_TARGET} s of grammar-built hostile command lines (catchsim_cli_fuzz)"
   seed=${FUZZ_CLI_SEED:-$(date +%s)}
   if ! build/asan/tests/catchsim_cli_fuzz --program build/asan/bin/catchsim --cases 100000000 \
-      --seconds "$SECONDS_PER_TARGET" --seed "$seed" --timeout 240 --memory-mib 0 --work "$RUN/cli"; then
+      --seconds "$SECONDS_PER_TARGET" --seed "$seed" --timeout 240 --memory-mib 0; then
     failures+=("catchsim_cli_fuzz: findings with seed $seed (each printed above with its command line)")
   fi
 fi

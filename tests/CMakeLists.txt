@@ -122,5 +122,4 @@ if(CATCHSIM_SANITIZE)
 else()
   set(_cli_fuzz_limits --cases 168 --timeout 60 --memory-mib 4096)
 endif()
-add_test(NAME cli_fuzz COMMAND catchsim_cli_fuzz --program $<TARGET_FILE:catchsim> ${_cli_fuzz_limits}
-         --work ${CMAKE_CURRENT_BINARY_DIR}/cli_fuzz_work)
+add_test(NAME cli_fuzz COMMAND catchsim_cli_fuzz --program $<TARGET_FILE:catchsim> ${_cli_fuzz_limits})

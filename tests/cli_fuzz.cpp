@@ -6,15 +6,20 @@
 // given when it refuses one, and no sanitizer report.
 //
 //   catchsim_cli_fuzz --program build/release/bin/catchsim [--cases N] [--seconds S] [--seed K]
-//                     [--timeout S] [--memory-mib M] [--work DIR]
+//                     [--timeout S] [--memory-mib M] [--work DIR (default: a new one under /tmp)]
 //
 // Case k is a pure function of (seed, k), so a finding is reproduced by its seed and number; the
 // command line of each finding is printed. Exits 1 when there are findings.
+//
+// Hostile paths include /, /dev/zero and the program's own data, so the runs must not be able to
+// harm them (as root, one once replaced /dev/zero with a JSON file): each runs a copy of the
+// program and its data in a fresh directory under /tmp, and as user nobody when started as root.
 
 #include "commands/commands.hpp"
 #include "option_catalog.hpp"
 
 #include <fcntl.h>
+#include <grp.h>
 #include <signal.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -46,8 +51,10 @@ struct Settings {
   std::uint64_t seed = 1;
   double timeout = 60.0;
   long memory_mib = 4096;  ///< address-space limit of each run; 0: none (sanitizers reserve terabytes)
-  std::string work = "cli-fuzz";
+  std::string work;  ///< empty: a fresh directory under /tmp
 };
+
+constexpr uid_t kNobody = 65534;
 
 struct Run {
   int status = 0;  ///< exit code, or -signal
@@ -69,11 +76,14 @@ Run run(const std::vector<std::string>& argv, const std::string& cwd, const Sett
     dup2(in, 0);
     dup2(out, 1);
     dup2(err, 2);
+    // As root the runs could replace devices and write anywhere: drop to nobody.
+    if (getuid() == 0 && (setgroups(0, nullptr) != 0 || setgid(kNobody) != 0 || setuid(kNobody) != 0)) _exit(124);
     if (s.memory_mib > 0) {
       const rlim_t bytes = static_cast<rlim_t>(s.memory_mib) << 20;
       const rlimit lim{bytes, bytes};
       setrlimit(RLIMIT_AS, &lim);
     }
+    unsetenv("CATCHSIM_ASSETS");  // the sandbox's own copy, found beside the program
     std::vector<char*> args;
     for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
     args.push_back(nullptr);
@@ -105,13 +115,15 @@ Run run(const std::vector<std::string>& argv, const std::string& cwd, const Sett
 
 /// Files and directories every case may point at, made once in the work directory.
 struct Targets {
-  std::string dir, empty, garbage, json_object, json_array, csv, missing;
+  std::string dir, empty, garbage, json_object, json_array, csv, missing, unreadable;
 };
 
 Targets make_targets(const std::string& root) {
   Targets t;
   t.dir = root + "/targets/a_directory";
   fs::create_directories(t.dir);
+  fs::permissions(root + "/targets", fs::perms::all);
+  fs::permissions(t.dir, fs::perms::all);
   auto write = [&](const std::string& name, const std::string& text) {
     const std::string path = root + "/targets/" + name;
     std::ofstream(path, std::ios::binary) << text;
@@ -126,6 +138,8 @@ Targets make_targets(const std::string& root) {
   t.json_array = write("array.json", "[1, 2, 3]");
   t.csv = write("throws.csv", "px,py,pz,vx,vy,vz\n1,2,3,nan,0,0\n");
   t.missing = root + "/targets/missing/nothing.json";
+  t.unreadable = write("unreadable.json", "{}");
+  fs::permissions(t.unreadable, fs::perms::none);
   return t;
 }
 
@@ -149,9 +163,9 @@ class CaseBuilder {
                               "abc", "1e9", "100000000", "3"});
   }
   std::string path() {
-    return pick<std::string>({"", "/", "/dev/zero", "/dev/null", t_.missing, t_.dir, t_.empty, t_.garbage,
-                              t_.json_object, t_.json_array, t_.csv, std::string(5000, 'x'), "-1", "nan", "../",
-                              "out", "out/sub"});
+    return pick<std::string>({"", "/", "/dev/zero", "/dev/null", "/dev/full", t_.missing, t_.dir, t_.empty,
+                              t_.garbage, t_.json_object, t_.json_array, t_.csv, t_.unreadable,
+                              std::string(5000, 'x'), "-1", "nan", "../", "out", "out/sub"});
   }
   std::string text(const OptionCatalog::Definition& d) {
     if (!d.choices.empty() && chance(0.5)) return pick(d.choices);
@@ -184,8 +198,10 @@ bool is_workload(const std::string& keyword) {
   return false;
 }
 
-/// Whether stderr names something the command line gave: a flag, a value or a positional's name.
+/// Whether stderr names something the command line gave (a flag, a value), or the file it could not
+/// use (the sandbox's data is read-only to the runs).
 bool names_something(const std::string& err, const std::vector<std::string>& args) {
+  if (err.find("catchsim: error: /") != std::string::npos) return true;
   for (std::size_t i = 2; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a.empty() ? err.find("empty") != std::string::npos || err.find("''") != std::string::npos
@@ -229,10 +245,28 @@ int main(int argc, char** argv) {
                  "[--memory-mib M] [--work DIR]\n";
     return 2;
   }
-  s.program = fs::absolute(s.program).string();
+  if (s.work.empty()) {
+    char tmpl[] = "/tmp/catchsim-cli-fuzz-XXXXXX";
+    if (mkdtemp(tmpl) == nullptr) {
+      std::cerr << "cli_fuzz: cannot make a directory under /tmp\n";
+      return 2;
+    }
+    s.work = tmpl;
+  }
   s.work = fs::absolute(s.work).string();
   fs::remove_all(s.work);
   fs::create_directories(s.work);
+  fs::permissions(s.work, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
+                              fs::perms::others_read | fs::perms::others_exec);
+  // The program beside a copy of its data (bin/ and share/catchsim/, as it looks for them), so that
+  // what a run writes there (golden --update) stays in the sandbox.
+  const fs::path program = fs::canonical(s.program), data = program.parent_path().parent_path() / "share" / "catchsim";
+  fs::create_directories(s.work + "/bin");
+  fs::create_directories(s.work + "/share/catchsim");
+  fs::copy_file(program, s.work + "/bin/catchsim");
+  for (const char* sub : {"assets", "golden"})
+    if (fs::exists(data / sub)) fs::copy(fs::canonical(data / sub), s.work + "/share/catchsim/" + sub, fs::copy_options::recursive);
+  s.program = s.work + "/bin/catchsim";
   const Targets targets = make_targets(s.work);
 
   std::ostringstream sink;
@@ -300,6 +334,7 @@ int main(int argc, char** argv) {
     const std::string cwd = s.work + "/case";
     fs::remove_all(cwd);
     fs::create_directories(cwd);
+    fs::permissions(cwd, fs::perms::all);
     const Run r = run(args, cwd, s);
     ++ran;
     ++exits[g.name][r.timed_out ? -1000 : r.status];

@@ -141,5 +141,82 @@ done_before=$(wc -l <"$tmp/killed/results.jsonl")
 campaign --out "$tmp/killed" --resume >/dev/null 2>&1 || fail "resume after SIGKILL failed"
 same_as_reference "$tmp/killed" && echo "SIGKILL after $done_before trials -> resumed, identical"
 
+# ---- Memory running out (ulimit -v) and too few file descriptors (ulimit -n), at a range of
+# limits: each run ends with exit 0, or exit 2 and a message, never a signal; then --resume with
+# the limit lifted completes the campaign identically. Sanitizer builds reserve more address space
+# than any such limit, so the memory fault runs only where the program starts under one.
+limited() {  # limited "ulimit -v N" OUT: one campaign under the limit; prints "rc<TAB>message"
+  local out rc
+  out=$(bash -c "$1; exec '$bin' campaign --throws 60 --planner ds --planner sqp --jobs 2 --progress none \
+    --record-replays all --out '$2'" 2>&1 >/dev/null)
+  rc=$?
+  printf '%s\t%s\n' "$rc" "$(grep -m1 'error' <<<"$out")"
+}
+campaign2() { "$bin" campaign --throws 60 --planner ds --planner sqp --jobs 2 --progress none --record-replays all "$@"; }
+campaign2 --out "$tmp/reference2" >/dev/null 2>&1 || fail "reference campaign (two planners) failed"
+same_as_reference2() {
+  [[ "$(strip_measured "$1/results.jsonl")" == "$(strip_measured "$tmp/reference2/results.jsonl")" ]] ||
+    { fail "$1 differs from the uninterrupted run ($(wc -l <"$1/results.jsonl") lines)"; return 1; }
+}
+for fault in memory files; do
+  if [[ $fault == memory ]]; then
+    if ! bash -c "ulimit -v 300000; exec '$bin' --version" >/dev/null 2>&1; then
+      echo "memory (ulimit -v): skipped (this build does not start under a 300 MB address-space limit)"
+      continue
+    fi
+    limits=(120000 140000 160000 180000 200000 240000 280000); what="ulimit -v"
+  else
+    limits=(6 8 10 12 14 16 20 24); what="ulimit -n"
+  fi
+  faults=$((faults + 1))
+  failed=0 messages=()
+  for n in "${limits[@]}"; do
+    dir=$tmp/$fault-$n
+    IFS=$'\t' read -r rc message <<<"$(limited "$what $n" "$dir")"
+    if [[ $rc -ne 0 && $rc -ne 2 ]] || [[ $rc -eq 2 && -z $message ]]; then
+      fail "$what $n: exit $rc, message '$message'"
+      continue
+    fi
+    [[ $rc -eq 2 ]] && failed=$((failed + 1)) && messages+=("$what $n: ${message#catchsim: error: }")
+    [[ -d $dir ]] || continue
+    campaign2 --out "$dir" --resume >/dev/null 2>&1 || { fail "resume after $what $n failed"; continue; }
+    same_as_reference2 "$dir"
+  done
+  echo "$what at ${limits[*]}: $failed refused with a message, the rest finished; every one resumed identical"
+  printf '    %s\n' "${messages[@]:0:3}"
+done
+
+# ---- A full disk during a sweep, and while a report is written: a clear message, then the same
+# command with room again finishes the work, the sweep identical to one that had room.
+sweep() { "$bin" sweep --throws 20 --planner ds --param mocap.latency=0,0.1 --jobs 2 --progress none "$@"; }
+sweep --out "$tmp/sweep-reference" >/dev/null 2>&1 || fail "reference sweep failed"
+mkdir -p "$tmp/full2"
+if mount -t tmpfs -o size=24k tmpfs "$tmp/full2" 2>/dev/null; then
+  mounts+=("$tmp/full2")
+  faults=$((faults + 1))
+  out=$(sweep --out "$tmp/full2/s" 2>&1)
+  rc=$?
+  mount -o remount,size=8m "$tmp/full2"
+  [[ $rc -eq 2 ]] && grep -qE "write failed|No space|cannot write" <<<"$out" || fail "full disk in a sweep: exit $rc: $out"
+  sweep --out "$tmp/full2/s" --resume >/dev/null 2>&1 || fail "resume of the sweep after the full disk failed"
+  for p in 000 001; do
+    [[ "$(strip_measured "$tmp/full2/s/points/$p/results.jsonl")" == \
+       "$(strip_measured "$tmp/sweep-reference/points/$p/results.jsonl")" ]] || fail "sweep point $p differs after the full disk"
+  done
+  echo "full disk in a sweep: '$(grep -m1 -oE 'error: .{0,90}' <<<"$out")...' -> resumed, every point identical"
+
+  faults=$((faults + 1))
+  cp -r "$tmp/reference" "$tmp/full2/r" && mount -o remount,size="$(( $(du -sk "$tmp/full2" | cut -f1) + 16 ))k" "$tmp/full2"
+  out=$("$bin" report "$tmp/full2/r" 2>&1)
+  rc=$?
+  mount -o remount,size=64m "$tmp/full2"
+  [[ $rc -eq 2 ]] && grep -q "error" <<<"$out" || fail "full disk while writing a report: exit $rc: $out"
+  "$bin" report "$tmp/full2/r" >/dev/null 2>&1 && [[ -s $tmp/full2/r/report.html ]] ||
+    fail "the report was not written once there was room"
+  echo "full disk while writing a report: '$(grep -m1 -oE 'error: .{0,90}' <<<"$out")...' -> written once there was room"
+else
+  echo "full disk in a sweep and a report: skipped (mounting a tmpfs is not allowed here)"
+fi
+
 echo "faults: $faults injected, $fails failures; soak $soak_throws throws"
 [[ $fails -eq 0 ]]

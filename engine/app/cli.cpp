@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include <iostream>
+#include <new>
 
 namespace catchsim::app {
 namespace {
@@ -108,6 +109,9 @@ int dispatch(int argc, char** argv, const std::vector<std::unique_ptr<Command>>&
       if (app.got_subcommand(commands[i]->name())) return commands[i]->run(context, *options[i]);
   } catch (const InputError& e) {
     context.err << "catchsim: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::bad_alloc&) {
+    context.err << "catchsim: error: out of memory (the machine's, or a ulimit -v); what was written is kept\n";
     return 2;
   } catch (const std::exception& e) {
     context.err << "catchsim: internal error: " << e.what() << "\n";

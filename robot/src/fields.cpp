@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -578,6 +579,11 @@ std::string read_file(const std::string& path, const std::string& what, std::uin
 }
 
 void write_file(const std::string& path, const std::string& text) {
+  // The rename below would replace whatever is at `path`: as root, a device such as /dev/zero.
+  std::error_code ec;
+  const std::filesystem::file_status st = std::filesystem::status(path, ec);
+  if (std::filesystem::exists(st) && !std::filesystem::is_regular_file(st))
+    throw InputError(shown_path(path) + ": not a regular file (a directory or a device); catchsim writes only files");
   const std::string tmp = path + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);

@@ -67,7 +67,13 @@ BenchReport run_bench_planners(const RobotModel& model, const BenchConfig& confi
       throws.push_back(resolve_throw(config.distribution, config.seed, static_cast<std::uint64_t>(i)).release);
   }
   std::vector<std::unique_ptr<Planner>> planners;
-  for (const std::string& spec : config.planners) planners.push_back(make_planner(spec, model));
+  for (const std::string& spec : config.planners) {
+    try {
+      planners.push_back(make_planner(spec, model));
+    } catch (const InputError& e) {
+      throw InputError("--planner " + spec + ": " + e.what());
+    }
+  }
 
   BenchReport report;
   report.config = config;

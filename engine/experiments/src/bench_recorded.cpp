@@ -61,6 +61,12 @@ RecordedBenchReport run_bench_recorded(const RobotModel& model, const RobotDescr
     samples.insert(samples.end(), one.begin(), one.end());
   }
   r.samples = samples.size();
+  if (samples.empty())
+    throw InputError("bench-recorded: the motion capture recorded no sample of " + std::to_string(throws) +
+                     " throws: its settings (occlusion_after_release " +
+                     format_value(tc.mocap.occlusion_after_release) + " s, occlusion_near_cup " +
+                     format_value(tc.mocap.occlusion_near_cup) + " m, dropout " + format_value(tc.mocap.dropout) +
+                     ") hide every one");
   const std::string csv = (fs::path(work_dir) / "recording.csv").string();
   write_recording_csv(csv, samples);
 

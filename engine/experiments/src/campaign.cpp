@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <new>
 #include <optional>
 #include <ostream>
 #include <set>
@@ -42,7 +43,13 @@ void validate_campaign(const RobotModel& model, const CampaignConfig& config) {
   if (c.shard_index >= c.shard_count)
     throw InputError("campaign: shard " + std::to_string(c.shard_index) + "/" + std::to_string(c.shard_count) +
                      " is not one of 0..N-1 of N");
-  for (const std::string& p : c.planners) make_planner(parse_campaign_planner(p).spec, model);
+  for (const std::string& p : c.planners) {
+    try {
+      make_planner(parse_campaign_planner(p).spec, model);
+    } catch (const InputError& e) {
+      throw InputError("--planner " + p + ": " + e.what());
+    }
+  }
   config.scenario.trial.validate();
   const std::uint64_t trials =
       (static_cast<std::uint64_t>(c.throws) + static_cast<std::uint64_t>(c.shard_count) - 1) /
@@ -250,6 +257,9 @@ CampaignSummary run_source(const RobotModel& model, const RobotDescription& desc
           next = items.size();
           return;
         }
+      } catch (const std::bad_alloc&) {
+        fail("trial " + std::to_string(items[k].index) + " (" + items[k].planner + "): out of memory");
+        return;
       } catch (const std::exception& e) {
         fail("trial " + std::to_string(items[k].index) + " (" + items[k].planner + "): " + e.what());
         return;

@@ -40,7 +40,7 @@ class Rows {
  public:
   /// InputError "PATH: cannot open WHAT" when the file cannot be read.
   Rows(const std::string& path, const std::string& what) : path_(path), in_(path) {
-    if (!in_) throw InputError(path + ": cannot open " + what);
+    if (!in_) throw InputError(shown_path(path) + ": cannot open " + what);
   }
   /// The next row's cells; false at the end.
   bool next(std::vector<std::string>& row) {

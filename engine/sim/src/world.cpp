@@ -20,10 +20,26 @@
 
 #include <array>
 #include <cmath>
+#include <cstdlib>
+#include <new>
 #include <vector>
 
 namespace catchsim {
 namespace {
+
+/// Bullet's own allocator returns null when memory runs out and Bullet then writes through it (a
+/// campaign under `ulimit -v` crashed in btDefaultCollisionConfiguration); this one throws
+/// std::bad_alloc instead, which reaches the trial's caller as an out-of-memory error.
+void* checked_alloc(std::size_t size) {
+  void* p = std::malloc(size);
+  if (p == nullptr && size > 0) throw std::bad_alloc();
+  return p;
+}
+
+void install_bullet_allocator() {
+  static const bool installed = (btAlignedAllocSetCustom(checked_alloc, std::free), true);
+  (void)installed;
+}
 
 constexpr int kGroupFloor = 1;
 constexpr int kGroupRobot = 2;
@@ -368,7 +384,7 @@ void World::Impl::add_floor() {
 }
 
 World::World(const RobotDescription& d, const RobotModel& model, const WorldParams& params)
-    : impl_(std::make_unique<Impl>()) {
+    : impl_((install_bullet_allocator(), std::make_unique<Impl>())) {
   Impl& w = *impl_;
   params.validate();
   w.params = params;

@@ -83,7 +83,12 @@ class CheckCommand final : public Command {
     if (has(keys, "format") || has(keys, "inputs") || has(keys, "trial") || has(keys, "campaign")) {
       Scenario s;
       read_scenario(path, s);
-      s.trial.validate();
+      try {
+        s.trial.validate();
+        if (s.has_campaign) check_campaign_size(s.campaign);
+      } catch (const InputError& e) {
+        throw InputError(path + ": " + e.what());
+      }
       return has(keys, "format") && s.has_campaign ? "scenario (a campaign manifest)" : "scenario";
     }
     if (has(keys, "cup") && has(keys, "arm")) return (void)load_links_spec(path, model), "links description";

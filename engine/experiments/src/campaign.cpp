@@ -31,6 +31,23 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
+}  // namespace
+
+void check_campaign_size(const CampaignSettings& c) {
+  const auto shards = static_cast<std::uint64_t>(std::max(1, c.shard_count));
+  const std::uint64_t trials = (static_cast<std::uint64_t>(std::max(0, c.throws)) + shards - 1) / shards * c.planners.size();
+  if (trials > kMaxCampaignTrials)
+    throw InputError("campaign: --throws: " + std::to_string(c.throws) + " throws x " +
+                     std::to_string(c.planners.size()) + " planners" +
+                     (c.shard_count > 1 ? " / " + std::to_string(c.shard_count) + " shards" : std::string()) + " = " +
+                     std::to_string(trials) + " trials in one directory, above the limit of " +
+                     std::to_string(kMaxCampaignTrials) + " (its summary reads every record back, " +
+                     std::to_string(kTrialBytes) + " B each, within a " + std::to_string(kMemoryBudgetBytes >> 30) +
+                     " GiB budget); split it with --shard");
+}
+
+namespace {
+
 /// Everything that can be wrong with a campaign is checked before its first trial.
 void validate_campaign(const RobotModel& model, const CampaignConfig& config) {
   const CampaignSettings& c = config.scenario.campaign;
@@ -51,17 +68,7 @@ void validate_campaign(const RobotModel& model, const CampaignConfig& config) {
     }
   }
   config.scenario.trial.validate();
-  const std::uint64_t trials =
-      (static_cast<std::uint64_t>(c.throws) + static_cast<std::uint64_t>(c.shard_count) - 1) /
-      static_cast<std::uint64_t>(c.shard_count) * c.planners.size();
-  if (trials > kMaxCampaignTrials)
-    throw InputError("campaign: --throws: " + std::to_string(c.throws) + " throws x " +
-                     std::to_string(c.planners.size()) + " planners" +
-                     (c.shard_count > 1 ? " / " + std::to_string(c.shard_count) + " shards" : std::string()) + " = " +
-                     std::to_string(trials) + " trials in one directory, above the limit of " +
-                     std::to_string(kMaxCampaignTrials) + " (its summary reads every record back, " +
-                     std::to_string(kTrialBytes) + " B each, within a " + std::to_string(kMemoryBudgetBytes >> 30) +
-                     " GiB budget); split it with --shard");
+  check_campaign_size(c);
 }
 
 /// The campaign's trials in this run: this shard's indices, every planner, none already done.

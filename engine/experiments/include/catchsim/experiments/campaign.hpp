@@ -45,6 +45,8 @@ struct CampaignPlanner {
   bool oracle = false;
 };
 CampaignPlanner parse_campaign_planner(const std::string& entry);
+/// InputError naming --throws when one directory (one shard) would hold more than kMaxCampaignTrials.
+void check_campaign_size(const CampaignSettings& c);
 
 /// The paper's Table III, printed beside every campaign summary.
 inline constexpr const char* kPaperTableIII =

@@ -267,6 +267,27 @@ int main(int argc, char** argv) {
   for (const char* sub : {"assets", "golden"})
     if (fs::exists(data / sub)) fs::copy(fs::canonical(data / sub), s.work + "/share/catchsim/" + sub, fs::copy_options::recursive);
   s.program = s.work + "/bin/catchsim";
+  // What the runs read besides the program must be readable by nobody: the sanitizers' suppression
+  // files (named in *SAN_OPTIONS, in a source tree that may be private) are copied beside it, and
+  // temporary files go to the sandbox.
+  for (const char* var : {"LSAN_OPTIONS", "ASAN_OPTIONS", "UBSAN_OPTIONS"}) {
+    const char* value = std::getenv(var);
+    if (value == nullptr) continue;
+    std::string options = value;
+    const std::string key = "suppressions=";
+    const std::size_t at = options.find(key);
+    if (at == std::string::npos) continue;
+    const std::size_t end = options.find(':', at);
+    const std::string path = options.substr(at + key.size(), end == std::string::npos ? std::string::npos : end - at - key.size());
+    const std::string copy = s.work + "/" + var + ".supp";
+    std::error_code ec;
+    fs::copy_file(path, copy, fs::copy_options::overwrite_existing, ec);
+    options.replace(at + key.size(), path.size(), copy);
+    setenv(var, options.c_str(), 1);
+  }
+  fs::create_directories(s.work + "/tmp");
+  fs::permissions(s.work + "/tmp", fs::perms::all);
+  setenv("TMPDIR", (s.work + "/tmp").c_str(), 1);
   const Targets targets = make_targets(s.work);
 
   std::ostringstream sink;

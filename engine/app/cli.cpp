@@ -20,13 +20,13 @@ class Cli11Options final : public Options {
     return last(app_->add_option(names, v, help)->capture_default_str());
   }
   Options& option(const std::string& names, double& v, const std::string& help) override {
-    return last(app_->add_option(names, v, help)->capture_default_str());
+    return last(app_->add_option(names, v, help)->capture_default_str()->check(number()));
   }
   Options& option(const std::string& names, int& v, const std::string& help) override {
-    return last(app_->add_option(names, v, help)->capture_default_str());
+    return last(app_->add_option(names, v, help)->capture_default_str()->check(number()));
   }
   Options& option(const std::string& names, std::uint64_t& v, const std::string& help) override {
-    return last(app_->add_option(names, v, help)->capture_default_str());
+    return last(app_->add_option(names, v, help)->capture_default_str()->check(number()));
   }
   Options& option(const std::string& names, std::vector<std::string>& v, const std::string& help) override {
     return last(app_->add_option(names, v, help)->allow_extra_args(false));
@@ -53,6 +53,11 @@ class Cli11Options final : public Options {
   void footer(const std::string& text) override { app_->footer(text); }
 
  private:
+  /// CLI11 reads an empty value as 0 for a number: refuse it, naming the flag.
+  static CLI::Validator number() {
+    return CLI::Validator([](std::string& s) { return s.empty() ? std::string("an empty value is not a number") : std::string(); },
+                          "", "number");
+  }
   Options& last(CLI::Option* o) {
     last_ = o;
     return *this;

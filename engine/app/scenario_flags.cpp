@@ -266,6 +266,7 @@ ScenarioFlags::Setup ScenarioFlags::resolve(const Options& o) const {
       if (o.given(f.name) && names(f.path)) throw InputError(std::string(f.name) + ": " + what);
     if (o.given("--mocap-bias") && what.find(" mocap.bias[") != std::string::npos)
       throw InputError("--mocap-bias: " + what);
+    if (o.given("--spin") && what.find(" world.ball.spin[") != std::string::npos) throw InputError("--spin: " + what);
     throw;
   }
   return setup;

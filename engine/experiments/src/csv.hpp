@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -38,8 +39,14 @@ inline bool finite_number(const std::string& cell, double& v) {
 /// number (the first 20 of them listed).
 class Rows {
  public:
-  /// InputError "PATH: cannot open WHAT" when the file cannot be read.
-  Rows(const std::string& path, const std::string& what) : path_(path), in_(path) {
+  /// InputError "PATH: cannot open WHAT" when the file cannot be read. Only regular files: a
+  /// device such as /dev/zero is one endless line (a 32 GB allocation under the sanitizers).
+  Rows(const std::string& path, const std::string& what) : path_(path) {
+    std::error_code ec;
+    const std::filesystem::file_status st = std::filesystem::status(path, ec);
+    if (std::filesystem::exists(st) && !std::filesystem::is_regular_file(st))
+      throw InputError(shown_path(path) + ": not a regular file (a directory or a device), cannot read it as " + what);
+    in_.open(path);
     if (!in_) throw InputError(shown_path(path) + ": cannot open " + what);
   }
   /// The next row's cells; false at the end.

@@ -128,11 +128,12 @@ for t in "${TARGETS[@]}"; do
 done
 
 # The command line, for as long again as one target: hostile command lines built from every
-# command's own flags, run against the sanitized program (tests/cli_fuzz.cpp). FUZZ_CLI=0 skips it.
+# command's own flags, run against the sanitized program (tests/cli_fuzz.cpp). FUZZ_CLI=0 skips it;
+# FUZZ_CLI_SEED picks the cases (default 1, so that CI is reproducible; longer runs explore others).
 if [[ ${FUZZ_CLI:-1} == 1 ]]; then
   echo
   echo "== the command line: ${SECONDS_PER_TARGET} s of grammar-built hostile command lines (catchsim_cli_fuzz)"
-  seed=${FUZZ_CLI_SEED:-$(date +%s)}
+  seed=${FUZZ_CLI_SEED:-1}
   if ! build/asan/tests/catchsim_cli_fuzz --program build/asan/bin/catchsim --cases 100000000 \
       --seconds "$SECONDS_PER_TARGET" --seed "$seed" --timeout 240 --memory-mib 0; then
     failures+=("catchsim_cli_fuzz: findings with seed $seed (each printed above with its command line)")

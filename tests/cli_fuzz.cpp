@@ -191,8 +191,7 @@ class CaseBuilder {
 /// Flags whose large values are legitimate long work, not bad input: the fuzzer keeps them small
 /// unless it is testing a value the command must refuse at once (out of range or malformed).
 bool is_workload(const std::string& keyword) {
-  static const std::vector<std::string> kWork = {"throws", "trials", "repeat", "repeats", "renders", "hours",
-                                                 "samples", "reports", "frames", "seconds", "count"};
+  static const std::vector<std::string> kWork = {"throws", "source_throws", "renders"};
   for (const std::string& w : kWork)
     if (keyword == w) return true;
   return false;

@@ -18,7 +18,6 @@
 #include <atomic>
 #include <csignal>
 #include <functional>
-#include <map>
 #include <memory>
 #include <optional>
 #include <sstream>

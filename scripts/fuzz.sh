@@ -40,7 +40,10 @@ catchsim_install_deps
 catchsim_install_packages clang libclang-rt-14-dev
 
 cmake --preset asan >/dev/null
-cmake --build --preset asan -j"$(nproc)" --target catchsim_fuzzers
+# The command-line pass (below) also needs the sanitized program and its fuzzer.
+cli_targets=()
+[[ ${FUZZ_CLI:-1} == 1 ]] && cli_targets=(catchsim catchsim_cli_fuzz)
+cmake --build --preset asan -j"$(nproc)" --target catchsim_fuzzers "${cli_targets[@]}"
 
 BIN=$ROOT/build/asan/tests/fuzz
 RUN=$ROOT/build/asan/fuzz-run
@@ -134,7 +137,10 @@ if [[ ${FUZZ_CLI:-1} == 1 ]]; then
   echo
   echo "== the command line: ${SECONDS_PER_TARGET} s of grammar-built hostile command lines (catchsim_cli_fuzz)"
   seed=${FUZZ_CLI_SEED:-1}
-  if ! build/asan/tests/catchsim_cli_fuzz --program build/asan/bin/catchsim --cases 100000000 \
+  # The program is run as the asan test preset runs it, with the suite's suppressions
+  # (tests/lsan.supp: fontconfig's process-lifetime font set), not the fuzz targets' ones.
+  if ! LSAN_OPTIONS="suppressions=$ROOT/tests/lsan.supp:print_suppressions=0" MESA_SHADER_CACHE_DISABLE=true \
+      build/asan/tests/catchsim_cli_fuzz --program build/asan/bin/catchsim --cases 100000000 \
       --seconds "$SECONDS_PER_TARGET" --seed "$seed" --timeout 240 --memory-mib 0; then
     failures+=("catchsim_cli_fuzz: findings with seed $seed (each printed above with its command line)")
   fi

@@ -135,7 +135,36 @@ bounded 2 "fast.csv:3" "v\\[1\\] must be in \\[-100, 100\\] m/s, got 1e\\+308" -
 bounded 2 "--throw" "v\\[2\\] must be in \\[-100, 100\\] m/s, got 1e\\+308" -- "$bin" run --throw 2,2,1.5,0,0,1e308
 bounded 2 "--max-time" "max_time: must be in \\(0, 60\\], got 1e\\+308" -- "$bin" run --max-time 1e308
 bounded 2 "--physics-dt" "physics_dt: must be in \\[1e-06, 0.1\\], got 1e-300" -- "$bin" run --physics-dt 1e-300
-for d in jobs huge; do
+# Sweep specs (--param) and profiles: refused before the first trial, and no sweep directory made.
+sweep_bad() {
+  local name=$1 pattern=$2
+  shift 2
+  bounded 2 "$name" "$pattern" -- "$bin" sweep --throws 2 --out "$tmp/sweep" "$@"
+}
+sweep_bad "--param" "--param: expected NAME=V1,V2,... or NAME=LO:HI:N, got 'mocap.latency='" --param mocap.latency=
+sweep_bad "--param mocap.latency" "LO:HI:N needs N a whole number from 2 to 1000, got 1001" --param mocap.latency=0:1:1001
+sweep_bad "--param mocap.latency" "LO:HI:N needs HI above LO, got 1:0" --param mocap.latency=1:0:5
+sweep_bad "--param mocap.latency" "the value 0.1 is given twice" --param mocap.latency=0.1,0.1
+sweep_bad "--param mocap.latency" "--param mocap.latency: given twice" --param mocap.latency=0.1 --param mocap.latency=0.2
+sweep_bad "--param mocap.latncy=0.1" "trial: mocap.latncy: unknown field" --param mocap.latncy=0.1
+sweep_bad "--param mocap.latency=-1" "trial: mocap.latency: must be in \\[0, 2\\], got -1" --param mocap.latency=-1
+sweep_bad "--param mocap.latency=nan" "mocap.latency: must be a number, got \"nan\"" --param mocap.latency=nan
+sweep_bad "--param world.contact.physics_dt=1e-300" "physics_dt: must be in \\[1e-06, 0.1\\], got 1e-300" \
+  --param world.contact.physics_dt=1e-300
+sweep_bad "--param planner=ds(0.1)" "ds: expected ds\\(dx,dy,dt\\), got 1 values" --param "planner=ds(0.1)"
+sweep_bad "--param distribution.flight_time.mean=1e308" "flight_time.mean: must be in \\(0, 10\\], got 1e\\+308" \
+  --param distribution.flight_time.mean=1e308
+sweep_bad "--param distribution.nothing=1" "distribution: nothing: unknown field" --param distribution.nothing=1
+sweep_bad "sweep" "more than 10000 points in the grid" --param mocap.latency=0:1:200 --param mocap.noise_sigma=0:0.01:100
+sweep_bad "--profile" "--profile: 'nosuch' is neither ideal, lab nor a .json file" --profile nosuch --param mocap.latency=0.1
+sweep_bad "--param" "--param: 'mocap.latency=\\\\x92' is not UTF-8 text \\(byte 0x92 at offset 14\\)" --param "mocap.latency=$(printf '\x92')"
+# A file whose name is not UTF-8: a manifest (JSON) cannot name it, so the campaign is refused before
+# it makes its directory.
+latin1=$tmp/fig$(printf '\xe9').json
+cp "$here/../assets/throws/fig5.json" "$latin1"
+bounded 2 "fig\\xE9.json" "is not UTF-8 text \\(byte 0xE9 at offset [0-9]+\\), which JSON cannot hold" -- \
+  "$bin" campaign --throws 2 --distribution "$latin1" --out "$tmp/latin1"
+for d in jobs huge sweep latin1; do
   [[ -e $tmp/$d ]] && { echo "FAIL: a refused campaign left $tmp/$d"; fails=$((fails + 1)); }
 done
 

@@ -3,7 +3,8 @@
 // -1, 1e308, NaN, huge counts, empty strings, directories, /dev/zero, missing and garbage files),
 // runs the real program on each with a time and memory limit, and requires every run to end with
 // exit 0, 2 or 3 (a replay that does not reproduce), a message that names a flag or value it was
-// given when it refuses one, and no sanitizer report.
+// given when it refuses one, no sanitizer report, nothing half-written (a temporary, a JSON file or
+// line that does not parse), and, when a refused campaign had started, a --resume that finishes it.
 //
 //   catchsim_cli_fuzz --program build/release/bin/catchsim [--cases N] [--seconds S] [--seed K]
 //                     [--timeout S] [--memory-mib M] [--work DIR (default: a new one under /tmp)]
@@ -17,6 +18,8 @@
 
 #include "commands/commands.hpp"
 #include "option_catalog.hpp"
+
+#include <nlohmann/json.hpp>
 
 #include <fcntl.h>
 #include <grp.h>
@@ -212,6 +215,33 @@ bool names_something(const std::string& err, const std::vector<std::string>& arg
   return false;
 }
 
+/// What a run left under DIR that no reader (nor --resume) could open again: a temporary of a
+/// write that did not finish, or a JSON or JSON-lines file with a line that does not parse. Empty
+/// when everything there is whole.
+std::string half_written(const std::string& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return "";
+  for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator();
+       it.increment(ec)) {
+    if (!it->is_regular_file(ec)) continue;
+    const fs::path& p = it->path();
+    const std::string ext = p.extension().string();
+    if (ext == ".tmp") return p.string() + ": a temporary left behind";
+    if (ext != ".json" && ext != ".jsonl") continue;
+    std::ifstream in(p, std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (ext == ".json" && !nlohmann::json::accept(text.str())) return p.string() + ": does not parse";
+    if (ext == ".jsonl") {
+      std::istringstream lines(text.str());
+      long n = 0;
+      for (std::string line; std::getline(lines, line);)
+        if (++n, !nlohmann::json::accept(line)) return p.string() + ":" + std::to_string(n) + ": does not parse";
+    }
+  }
+  return "";
+}
+
 std::string shell_quoted(const std::vector<std::string>& args) {
   std::string out;
   for (const std::string& a : args) {
@@ -366,6 +396,16 @@ int main(int argc, char** argv) {
     else if (r.err.find("Sanitizer") != std::string::npos || r.err.find("runtime error:") != std::string::npos)
       problem = "sanitizer report";
     else if (r.status == 2 && !names_something(r.err, args)) problem = "refused without naming what it was given";
+    else if (const std::string left = half_written(cwd); !left.empty()) problem = "left half-written: " + left;
+    else if (r.status == 2 && g.name == "campaign" && fs::exists(cwd + "/out/manifest.json")) {
+      // A refused campaign that had started: its manifest is its configuration, and --resume with
+      // it must finish the work.
+      const Run resumed = run({s.program, "campaign", "--out", "out", "--resume", "--config", "out/manifest.json",
+                               "--progress", "none"}, cwd, s);
+      if (resumed.timed_out || resumed.status != 0)
+        problem = "--resume --config out/manifest.json did not finish what it left (exit " +
+                  std::to_string(resumed.status) + "): " + resumed.err.substr(0, 300);
+    }
     if (!problem.empty()) {
       ++findings;
       std::cout << "FINDING case " << k << " (seed " << s.seed << "): " << problem << "\n  " << shell_quoted(args)

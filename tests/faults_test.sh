@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Load and faults while a campaign runs. A soak campaign with its memory sampled; then a full disk,
-# the results file made read-only, a second campaign in the same directory, and SIGKILL, each while trials are being written. Every
-# fault must end with a clear message, and --resume must complete the campaign with exactly the
-# trials of an uninterrupted run: none lost, none twice, every line parsing.
+# the results file made read-only, a second campaign in the same directory, and SIGKILL, each while
+# trials are being written; memory, descriptors and threads running out; a full disk in a sweep and
+# in a report. Every fault must end with a clear message, and --resume must complete the campaign
+# with exactly the trials of an uninterrupted run: none lost, none twice, every line parsing.
 # Usage: faults_test.sh CATCHSIM_BINARY [SOAK_THROWS]
 set -u
 bin=$(realpath "$1")
@@ -160,7 +161,9 @@ same_as_reference2() {
 }
 # A sanitizer build does not start under a 300 MB address-space limit, and UBSan's own type checks
 # report false errors once descriptors run out: both faults are for the plain build.
-if ! bash -c "ulimit -v 300000; exec '$bin' --version" >/dev/null 2>&1; then
+plain_build=1
+bash -c "ulimit -v 300000; exec '$bin' --version" >/dev/null 2>&1 || plain_build=0
+if [[ $plain_build -eq 0 ]]; then
   echo "memory (ulimit -v) and descriptors (ulimit -n): skipped (a sanitizer build)"
   fault_kinds=()
 else
@@ -189,6 +192,55 @@ for fault in "${fault_kinds[@]}"; do
   echo "$what at ${limits[*]}: $failed refused with a message, the rest finished; every one resumed identical"
   printf '    %s\n' "${messages[@]:0:3}"
 done
+
+# ---- Thread creation failing: RLIMIT_NPROC (ulimit -u) counts a user's threads, and root is exempt,
+# so the program runs as a user id no one else uses, from a copy it can read. Under 1 task no worker
+# thread starts, under 2 one does: the campaign says so and its trials are the reference's, as is a
+# sweep's; a thumbnail (Mesa's llvmpipe starts its own threads) is the same image. LeakSanitizer
+# needs a thread of its own at exit, so this too is for the plain build.
+if [[ $plain_build -eq 0 ]]; then
+  echo "thread creation refused: skipped (a sanitizer build)"
+elif [[ $(id -u) -eq 0 ]] && command -v setpriv >/dev/null; then
+  faults=$((faults + 1))
+  box=$(mktemp -d)
+  chmod 755 "$box"
+  cp "$bin" "$box/catchsim" && cp -r "$(dirname "$0")/../assets" "$box/assets" && mkdir "$box/out" &&
+    chown 64999:64999 "$box/out" || fail "could not set up the thread-limit sandbox"
+  # as_user N COMMAND...: COMMAND as uid 64999 under ulimit -u N; prints its stderr
+  as_user() {
+    local n=$1
+    shift
+    setpriv --reuid=64999 --regid=64999 --clear-groups env CATCHSIM_ASSETS="$box/assets" \
+      bash -c "ulimit -u $n; exec \"\$@\"" as_user "$@" 2>&1 >/dev/null
+  }
+  for n in 1 2; do
+    out=$(as_user "$n" "$box/catchsim" campaign --throws 60 --planner ds --jobs 2 --progress none --out "$box/out/c$n")
+    rc=$?
+    [[ $rc -eq 0 ]] && grep -q "the system refused worker thread $n of 2" <<<"$out" ||
+      fail "ulimit -u $n: exit $rc, stderr '$out'"
+    same_as_reference "$box/out/c$n"
+  done
+  echo "thread creation refused (ulimit -u 1 and 2): '$(grep -m1 -o 'the system refused.*' <<<"$out")' -> every trial identical"
+  out=$(as_user 1 "$box/catchsim" sweep --throws 20 --planner ds --param mocap.latency=0,0.1 --jobs 2 --progress none \
+    --out "$box/out/s")
+  rc=$?
+  [[ $rc -eq 0 ]] && grep -q "the system refused worker thread 1 of 2" <<<"$out" || fail "sweep under ulimit -u 1: exit $rc: $out"
+  sweep_ref=$tmp/sweep-threads-reference
+  "$bin" sweep --throws 20 --planner ds --param mocap.latency=0,0.1 --jobs 2 --progress none --out "$sweep_ref" \
+    >/dev/null 2>&1 || fail "reference sweep failed"
+  for p in 000 001; do
+    [[ "$(strip_measured "$box/out/s/points/$p/results.jsonl")" == "$(strip_measured "$sweep_ref/points/$p/results.jsonl")" ]] ||
+      fail "sweep point $p differs under ulimit -u 1"
+  done
+  golden=$(ls "$(dirname "$0")"/../replays/golden/*.mcap | head -1)
+  cp "$golden" "$box/g.mcap" && chmod 644 "$box/g.mcap"
+  out=$(as_user 1 "$box/catchsim" thumbnail "$box/g.mcap" --out "$box/out/t.png") || fail "thumbnail under ulimit -u 1: $out"
+  "$bin" thumbnail "$box/g.mcap" --out "$tmp/t.png" >/dev/null 2>&1 || fail "reference thumbnail failed"
+  cmp -s "$box/out/t.png" "$tmp/t.png" || fail "the thumbnail under ulimit -u 1 differs"
+  rm -rf "$box"
+else
+  echo "thread creation refused: skipped (needs root and setpriv to run as an unused user id)"
+fi
 
 # ---- A full disk during a sweep, and while a report is written: a clear message, then the same
 # command with room again finishes the work, the sweep identical to one that had room.

@@ -89,6 +89,33 @@ TEST(Fields, WhatIsWrittenReadsBackToTheSameBits) {
   EXPECT_THAT(fields::to_json(s, 2), HasSubstr("\n  \"inner\": {\n    \"gain\": 2,\n    \"offset\": [0, -0.0, 1.5]\n  },"));
 }
 
+// JSON holds only UTF-8: text that is not is refused when written, naming the field and the byte,
+// rather than written into a file that no reader (nor --resume) can open again.
+TEST(Fields, TextThatIsNotUtf8IsRefusedWhenWrittenNotWrittenUnreadable) {
+  Sample s;
+  s.name = "caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x8e\xbe";  // é, €, a 4-byte emoji
+  const std::string text = fields::to_json(s);
+  Sample back;
+  fields::from_json(text, "utf-8", back);
+  EXPECT_EQ(back.name, s.name);
+
+  for (const char* bad : {"\x92.9", "a\xc3", "\xc0\xaf", "\xed\xa0\x80", "\xf4\x90\x80\x80", "\xff"}) {
+    s.name = bad;
+    try {
+      (void)fields::to_json(s);
+      ADD_FAILURE() << "wrote " << fields::printable_utf8(bad);
+    } catch (const InputError& e) {
+      EXPECT_THAT(e.what(), HasSubstr("name: '")) << e.what();
+      EXPECT_THAT(e.what(), HasSubstr("is not UTF-8 text (byte 0x")) << e.what();
+      EXPECT_EQ(fields::invalid_utf8_at(e.what()), std::string_view::npos) << "the message itself is UTF-8";
+    }
+    // What the JSON reader refuses, the check refuses: the two agree on every case.
+    EXPECT_FALSE(nlohmann::json::accept("\"" + std::string(bad) + "\""));
+  }
+  EXPECT_EQ(fields::invalid_utf8_at("ok \x92 here"), 3u);
+  EXPECT_EQ(fields::printable_utf8("ok \x92 h\xc3\xa9"), "ok \\x92 h\xc3\xa9");
+}
+
 // The schema says what the strict reader accepts: types, ranges (in the file's unit), sizes,
 // choices, and which keys are required.
 TEST(Fields, TheJsonSchemaDescribesWhatTheStrictReaderAccepts) {

@@ -34,6 +34,9 @@ TEST(Sweep, ParsesListsRangesAndPlannerSpecs) {
   EXPECT_THAT([] { parse_sweep_param("mocap.latency=0:1:1.5"); },
               ThrowsMessage<InputError>(HasSubstr("N a whole number from 2 to 1000, got 1.5")));
   EXPECT_THAT([] { parse_sweep_param("mocap.latency=1:0:3"); }, ThrowsMessage<InputError>(HasSubstr("HI above LO")));
+  // The sweep's manifest holds the parameters, and JSON holds only UTF-8 (a fuzz_config finding).
+  EXPECT_THAT([] { parse_sweep_param("distribution.flight_time.mean=\x92.9,1.1"); },
+              ThrowsMessage<InputError>(HasSubstr("--param: 'distribution.flight_time.mean=\\x92.9,1.1' is not UTF-8")));
 }
 
 TEST(Sweep, TheGridVariesTheLastParameterFastestAndIsBounded) {

@@ -50,7 +50,32 @@ std::string size_bounds(std::size_t lo, std::size_t hi) {
 // Writing: JSON text in field-list order, straight into a string (objects one key a line when
 // indented, lists of scalars on one line).
 
-std::string json_string(const std::string& v) {
+/// Length of the UTF-8 sequence that starts at text[i] (RFC 3629: no overlong forms, no
+/// surrogates, nothing above U+10FFFF, as the JSON reader demands), or 0 when none does.
+std::size_t utf8_sequence(std::string_view text, std::size_t i) {
+  const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(text[k]); };
+  const unsigned c = byte(i);
+  if (c < 0x80) return 1;
+  std::size_t n = 0;
+  unsigned lo = 0x80, hi = 0xBF;  // the allowed range of the second byte
+  if (c >= 0xC2 && c <= 0xDF) n = 2;
+  else if (c == 0xE0) n = 3, lo = 0xA0;
+  else if (c >= 0xE1 && c <= 0xEC) n = 3;
+  else if (c == 0xED) n = 3, hi = 0x9F;
+  else if (c >= 0xEE && c <= 0xEF) n = 3;
+  else if (c == 0xF0) n = 4, lo = 0x90;
+  else if (c >= 0xF1 && c <= 0xF3) n = 4;
+  else if (c == 0xF4) n = 4, hi = 0x8F;
+  else return 0;
+  if (i + n > text.size()) return 0;
+  if (byte(i + 1) < lo || byte(i + 1) > hi) return 0;
+  for (std::size_t k = 2; k < n; ++k)
+    if (byte(i + k) < 0x80 || byte(i + k) > 0xBF) return 0;
+  return n;
+}
+
+std::string json_string(std::string_view key, const std::string& v) {
+  require_utf8(v, std::string(key));
   std::string out = "\"";
   for (const char c : v) {
     if (c == '"' || c == '\\') {
@@ -90,10 +115,10 @@ class Writer final : public Archive {
   void integer64(std::string_view key, long long& v, long long, long long, Need) override { put(key, std::to_string(v)); }
   void unsigned64(std::string_view key, std::uint64_t& v, Need) override { put(key, std::to_string(v)); }
   void boolean(std::string_view key, bool& v, Need) override { put(key, v ? "true" : "false"); }
-  void text(std::string_view key, std::string& v, Need, const std::vector<std::string>&) override { put(key, json_string(v)); }
+  void text(std::string_view key, std::string& v, Need, const std::vector<std::string>&) override { put(key, json_string(key, v)); }
   void texts(std::string_view key, std::vector<std::string>& v, Need) override {
     std::string a = "[";
-    for (std::size_t i = 0; i < v.size(); ++i) a += (i > 0 ? separator() : "") + json_string(v[i]);
+    for (std::size_t i = 0; i < v.size(); ++i) a += (i > 0 ? separator() : "") + json_string(key, v[i]);
     put(key, a + "]");
   }
   void nested(std::string_view key, const FieldList& fields, Need, bool* present) override {
@@ -137,7 +162,7 @@ class Writer final : public Archive {
       value_ = value;
       return;
     }
-    out_ += (out_.empty() ? "" : ",") + newline(depth_) + json_string(std::string(key)) + (indent_ < 0 ? ":" : ": ") + value;
+    out_ += (out_.empty() ? "" : ",") + newline(depth_) + json_string(key, std::string(key)) + (indent_ < 0 ? ":" : ": ") + value;
   }
   std::string& out_;
   int indent_, depth_;
@@ -508,6 +533,40 @@ void read_json(const std::string& text, const std::string& where, const FieldLis
   top.visit(root, "", fields);
 }
 
+std::size_t invalid_utf8_at(std::string_view text) {
+  for (std::size_t i = 0; i < text.size();) {
+    const std::size_t n = utf8_sequence(text, i);
+    if (n == 0) return i;
+    i += n;
+  }
+  return std::string_view::npos;
+}
+
+std::string printable_utf8(std::string_view text) {
+  std::string out;
+  for (std::size_t i = 0; i < text.size();) {
+    const std::size_t n = utf8_sequence(text, i);
+    if (n > 0) {
+      out.append(text.substr(i, n));
+      i += n;
+    } else {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02X", static_cast<unsigned>(static_cast<unsigned char>(text[i])));
+      out += buf;
+      ++i;
+    }
+  }
+  return out;
+}
+
+void require_utf8(std::string_view text, const std::string& where) {
+  const std::size_t at = invalid_utf8_at(text);
+  if (at == std::string_view::npos) return;
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "byte 0x%02X at offset %zu", static_cast<unsigned>(static_cast<unsigned char>(text[at])), at);
+  throw InputError(where + ": '" + printable_utf8(text) + "' is not UTF-8 text (" + buf + "), which JSON cannot hold");
+}
+
 std::vector<std::string> top_level_keys(const std::string& text, const std::string& where) {
   json root;
   try {
@@ -585,10 +644,15 @@ void write_file(const std::string& path, const std::string& text) {
   if (std::filesystem::exists(st) && !std::filesystem::is_regular_file(st))
     throw InputError(shown_path(path) + ": not a regular file (a directory or a device); catchsim writes only files");
   const std::string tmp = path + ".tmp";
+  bool written = false;
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     out << text;
-    if (!out.flush()) throw InputError(path + ": cannot write (through " + tmp + ")");
+    written = static_cast<bool>(out.flush());
+  }
+  if (!written) {
+    std::remove(tmp.c_str());  // no half-written temporary left beside the file (a full disk)
+    throw InputError(path + ": cannot write (through " + tmp + ")");
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     std::remove(tmp.c_str());

@@ -82,6 +82,7 @@ class CampaignCommand final : public Command {
     config.out_dir = opt_.out;
     config.resume = opt_.resume;
     config.on_progress = ctx.on_progress;
+    config.notes = &ctx.err;
     std::ostream* progress = progress_stream(ctx, opt_.progress, config.progress_style);
     std::vector<ObserverFactory> observers;
     const RecordMode record = parse_record_mode(opt_.record_replays);

@@ -93,6 +93,7 @@ class ConvergeCommand final : public Command {
     coarse.scenario = setup.scenario;
     coarse.jobs = checked_jobs(ctx, opt_.jobs);
     coarse.resume = opt_.resume;
+    coarse.notes = &ctx.err;
     coarse.out_dir = opt_.out + "/coarse";
     std::ostream* progress = progress_stream(ctx, opt_.progress, coarse.progress_style);
     CampaignConfig fine = coarse;

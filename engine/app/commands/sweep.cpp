@@ -27,7 +27,7 @@ class SweepCommand final : public Command {
   void define(Options& o) override {
     o.option("--param", params_, "NAME=V1,V2,... or NAME=LO:HI:N, repeat for a grid. NAME is a field of the "
                                  "scenario's trial section (mocap.latency, mocap.noise_sigma, mocap.dropout, "
-                                 "world.physics_dt, world.cup_restitution, ...), planner, or distribution.FIELD")
+                                 "world.contact.physics_dt, world.cup_restitution, ...), planner, or distribution.FIELD")
         .required()
         .group("Sweep");
     o.option("--throws", throws_, "throws per point: trial indices 0..N-1, the same at every point").group("Throws");
@@ -62,6 +62,7 @@ class SweepCommand final : public Command {
     config.out_dir = out_;
     config.resume = resume_;
     config.on_progress = ctx.on_progress;
+    config.notes = &ctx.err;
     std::ostream* progress = progress_stream(ctx, progress_, config.progress_style);
     const SweepSummary summary = run_sweep(setup.model, setup.description, distribution, config, progress);
     const Figure figure = sweep_figure(summary);

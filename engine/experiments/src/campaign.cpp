@@ -276,9 +276,12 @@ CampaignSummary run_source(const RobotModel& model, const RobotDescription& desc
   std::vector<std::thread> pool;
   try {
     for (int j = 0; j < jobs; ++j) pool.emplace_back(worker);
-  } catch (const std::system_error&) {
+  } catch (const std::system_error& e) {
     // The system refused another thread (a ulimit, memory): the ones started share the work, or,
-    // with none, this thread does it.
+    // with none, this thread does it. Results do not depend on the number of workers.
+    if (config.notes != nullptr)
+      *config.notes << "catchsim: the system refused worker thread " << pool.size() + 1 << " of " << jobs << " ("
+                    << e.what() << "); " << std::max<std::size_t>(pool.size(), 1) << " run the trials\n";
     if (pool.empty()) worker();
   }
   for (std::thread& th : pool) th.join();

@@ -245,6 +245,9 @@ Scenario read_manifest(const std::string& dir) {
 
 CampaignStore::CampaignStore(const std::string& dir, const Scenario& manifest, bool resume) : dir_(dir) {
   const fs::path d = dir, results = d / "results.jsonl", manifest_path = d / "manifest.json";
+  // Written before the directory is made, so that a manifest JSON cannot hold (text that is not
+  // UTF-8) leaves nothing behind.
+  const std::string manifest_json = manifest_text(manifest);
   std::error_code ec;
   fs::create_directories(d, ec);
   if (ec) throw InputError(dir + ": cannot create the output directory: " + ec.message());
@@ -276,9 +279,9 @@ CampaignStore::CampaignStore(const std::string& dir, const Scenario& manifest, b
       const std::size_t keep = last_newline == std::string::npos ? 0 : last_newline + 1;
       if (keep != text.size()) fs::resize_file(results, keep);
       for (const TrialRecord& r : read_results(results.string())) done_.insert({r.index, r.planner});
-      if (manifest.campaign.throws > old.campaign.throws) fields::write_file(manifest_path, manifest_text(manifest));
+      if (manifest.campaign.throws > old.campaign.throws) fields::write_file(manifest_path, manifest_json);
     } else {
-      fields::write_file(manifest_path, manifest_text(manifest));
+      fields::write_file(manifest_path, manifest_json);
     }
     results_ = std::fopen(results.string().c_str(), "ab");
     if (results_ == nullptr) throw InputError(results.string() + ": cannot open for writing");

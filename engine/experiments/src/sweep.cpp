@@ -86,6 +86,8 @@ void SweepParam::fields(fields::Archive& a) {
 }
 
 SweepParam parse_sweep_param(const std::string& text) {
+  // A sweep's manifest holds its parameters, and JSON holds only UTF-8.
+  fields::require_utf8(text, "--param");
   const std::string usage = "--param: expected NAME=V1,V2,... or NAME=LO:HI:N, got '" + text + "'";
   const std::size_t eq = text.find('=');
   if (eq == std::string::npos) throw InputError(usage);
@@ -241,6 +243,7 @@ SweepSummary run_sweep(const RobotModel& model, const RobotDescription& descript
     c.out_dir = point_dir(config.out_dir, k);
     c.resume = config.resume;
     c.progress_style = config.progress_style;
+    c.notes = config.notes;
     if (config.on_progress)
       c.on_progress = [&config, k, n = points.size()](const ProgressSnapshot& p) {
         ProgressSnapshot at = p;

@@ -165,6 +165,14 @@ std::optional<Difference> first_difference(const Flat& a, const Flat& b);
 /// it is not valid JSON or not an object.
 std::vector<std::string> top_level_keys(const std::string& text, const std::string& where);
 
+/// Where text stops being UTF-8 (a byte offset), or npos when all of it is: JSON holds only UTF-8,
+/// so text bound for a JSON file (a manifest, a replay's header) is checked before it is written.
+std::size_t invalid_utf8_at(std::string_view text);
+/// The text with each byte that is not UTF-8 shown as \xNN, for messages.
+std::string printable_utf8(std::string_view text);
+/// InputError "where: 'text' is not UTF-8 text (byte 0xNN at offset K), which JSON cannot hold".
+void require_utf8(std::string_view text, const std::string& where);
+
 /// A file's bytes; InputError naming it when it cannot be read or exceeds max_bytes.
 std::string read_file(const std::string& path, const std::string& what, std::uint64_t max_bytes = 64ull << 20);
 /// Writes a file through a temporary beside it, so that a reader never sees half of it; InputError

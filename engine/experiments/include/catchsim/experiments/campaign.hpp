@@ -37,6 +37,7 @@ struct CampaignConfig {
   bool resume = false;
   ProgressStyle progress_style = ProgressStyle::Lines;
   ProgressCallback on_progress;  ///< empty: none
+  std::ostream* notes = nullptr;  ///< what the user should know that is not an error (fewer workers); null: none
 };
 
 /// A campaign's planner entry: "oracle:SPEC" plans with SPEC from the true ball state.

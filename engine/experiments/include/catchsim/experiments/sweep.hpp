@@ -43,6 +43,7 @@ struct SweepConfig {
   bool resume = false;
   ProgressStyle progress_style = ProgressStyle::Lines;
   ProgressCallback on_progress;  ///< every point's campaign's, with the point set; empty: none
+  std::ostream* notes = nullptr;  ///< as CampaignConfig::notes
 };
 
 struct SweepRow {

@@ -31,9 +31,9 @@ def main(cli):
                 start = time.perf_counter()
                 plan = planner.plan(p)
                 overhead.append((time.perf_counter() - start) * 1e6 - plan.compute_ms * 1e3)
-            # Three of each, alternating, and their medians: this machine is shared.
+            # Seven of each, alternating, and their medians: this machine is shared, and three swung by 20 %.
             cli_runs, batch_runs = [], []
-            for _ in range(3):
+            for _ in range(7):
                 out = Path(tmp) / "bench.json"
                 subprocess.run([cli, "bench-planners", "--throws-file", str(csv), "--planner", spec, "--json",
                                 str(out)], check=True, capture_output=True)
@@ -46,7 +46,7 @@ def main(cli):
             print(f"{spec:22s} plan() overhead over the C++ plan: median {statistics.median(overhead):.2f} us, "
                   f"p90 {statistics.quantiles(overhead, n=10)[-1]:.2f} us (target <= 3 us)")
             print(f"{'':22s} plan_batch of {len(states)} throws: {batch_ms:.1f} ms against bench-planners' "
-                  f"{cli_ms:.1f} ms of planning, medians of 3 ({100 * (batch_ms / cli_ms - 1):+.1f} %; target within 10 %); "
+                  f"{cli_ms:.1f} ms of planning, medians of 7 ({100 * (batch_ms / cli_ms - 1):+.1f} %; target within 10 %); "
                   f"{int(r['success'].sum())} caught, as the CLI's {row['successes']}")
 
 

@@ -334,7 +334,7 @@ int main(int argc, char** argv) {
 
   std::map<std::string, std::map<int, long>> exits;  // per command, per exit code
   std::map<std::string, double> time_in;
-  long findings = 0, ran = 0;
+  long findings = 0, ran = 0, resumes = 0, refused_with_out = 0;
   const auto start = std::chrono::steady_clock::now();
   for (long k = 0; k < s.cases; ++k) {
     if (s.seconds > 0 &&
@@ -402,10 +402,12 @@ int main(int argc, char** argv) {
       // it must finish the work.
       const Run resumed = run({s.program, "campaign", "--out", "out", "--resume", "--config", "out/manifest.json",
                                "--progress", "none"}, cwd, s);
+      ++resumes;
       if (resumed.timed_out || resumed.status != 0)
         problem = "--resume --config out/manifest.json did not finish what it left (exit " +
                   std::to_string(resumed.status) + "): " + resumed.err.substr(0, 300);
     }
+    if (r.status == 2 && fs::exists(cwd + "/out")) ++refused_with_out;
     if (!problem.empty()) {
       ++findings;
       std::cout << "FINDING case " << k << " (seed " << s.seed << "): " << problem << "\n  " << shell_quoted(args)
@@ -414,7 +416,8 @@ int main(int argc, char** argv) {
   }
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::cout << "cli_fuzz: " << ran << " runs over " << grammar.size() << " commands in " << static_cast<int>(total)
-            << " s, seed " << s.seed << ", " << findings << " findings\n";
+            << " s, seed " << s.seed << ", " << findings << " findings; " << refused_with_out
+            << " refusals left an output directory, " << resumes << " of them a started campaign, resumed\n";
   for (const auto& [command, codes] : exits) {
     std::cout << "  " << command << ":";
     for (const auto& [code, count] : codes)

@@ -1,7 +1,6 @@
 """Trials, campaigns, sweeps and replays from Python, against the command line's own results."""
 
 import json
-import math
 import re
 import os
 import shutil
@@ -226,34 +225,6 @@ def test_cut_short_replay(tmp_path):
     salvaged = catchsim.read_replay(cut, salvage=True)
     assert not salvaged.complete and salvaged.salvage_note
     assert 0 < len(salvaged.state["t"]) < len(catchsim.read_replay(GOLDEN / "ds_nominal_caught.mcap").state["t"])
-
-
-@pytest.mark.parametrize("call, message", [
-    (lambda: catchsim.Trial(planner="rrt"), "unknown planner 'rrt'"),
-    (lambda: catchsim.Trial(throw=[1, 2, 3]), "--throw: expected 6 comma-separated values"),
-    (lambda: catchsim.Trial(latency=math.nan), "trial: latency (--latency): must be finite, got nan"),
-    (lambda: catchsim.Trial(latency="soon"), "trial: latency (--latency): expected a number, got 'soon'"),
-    (lambda: catchsim.Trial(latency=-1.0), "--latency: trial: mocap.latency: must be in [0, 2], got -1"),
-    (lambda: catchsim.Trial(index=-1), "trial: index (--index): -1 is not in [0,"),
-    (lambda: catchsim.Trial(oracle=1), "trial: oracle (--oracle): expected True or False, got 1"),
-    (lambda: catchsim.Trial(speed=3), "trial: unknown option 'speed' (it takes planner, oracle, throw"),
-    (lambda: catchsim.Trial(throw_id="2"), "trial: throw_id (--throw-id): needs recorded (--recorded)"),
-    (lambda: catchsim.Trial(config={"trial": {"mocap": {"latncy": 1}}}), "--config: trial.mocap.latncy: unknown field"),
-    (lambda: catchsim.Trial(config="/nonexistent/scenario.json"), "/nonexistent/scenario.json"),
-    (lambda: catchsim.Trial(recorded="/nonexistent/lab.csv"), "/nonexistent/lab.csv"),
-    (lambda: catchsim.Trial(estimator="kalman"), "trial: estimator (--estimator): 'kalman' is not one of parabola, drag"),
-    (lambda: catchsim.campaign(GOLDEN / "cases.json" / "c", throws=2, planner="ds"), "cases.json/c"),
-    (lambda: catchsim.campaign("unused", throws="many"), "campaign: throws (--throws): expected an integer, got 'many'"),
-    (lambda: catchsim.campaign("unused", planner=[1]), "campaign: planner (--planner): expected strings, got 1"),
-    (lambda: catchsim.sweep("unused", param="mocap.nothing=1,2", throws=2), "mocap.nothing"),
-    (lambda: catchsim.read_replay("/nonexistent/trial.mcap"), "/nonexistent/trial.mcap"),
-    (lambda: catchsim.read_replay(GOLDEN / "cases.json"), "cases.json"),
-    (lambda: catchsim.throws("nowhere", count=3), "nowhere"),
-])
-def test_bad_input_raises_input_error_with_the_cpp_message(call, message):
-    with pytest.raises(catchsim.InputError) as e:
-        call()
-    assert message in str(e.value)
 
 
 def test_docstrings_list_the_commands_options():

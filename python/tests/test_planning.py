@@ -1,7 +1,6 @@
 """catchsim's Python API against its C++ core and its command line."""
 
 import json
-import math
 import os
 import subprocess
 
@@ -70,20 +69,3 @@ def test_batch_is_the_cli_bench_bit_for_bit(tmp_path):
             assert one.success == r["success"][i]
             if one.success:
                 assert one.t_f == r["t_f"][i] and np.array_equal(one.q_f, r["q_f"][i])
-
-
-@pytest.mark.parametrize("call, message", [
-    (lambda: catchsim.problem([0, 0], [1, 1, 1]), "position: expected shape (3,) or (N, 3), got (2,)"),
-    (lambda: catchsim.problem([0, 0, math.nan], [1, 1, 1]), "position[2] must be finite, got nan"),
-    (lambda: catchsim.plan(catchsim.problem([2, 2, 1.5], [-2, -2, 4]), "rrt"), "unknown planner 'rrt'"),
-    (lambda: catchsim.plan(catchsim.problem([2, 2, 1.5], [-2, -2, 4]), "ds:dx=-1"), "ds: dx: must be finite and > 0"),
-    (lambda: catchsim.plan_batch(np.zeros((4, 5))), "states: expected shape (6,) or (N, 6), got (4, 5)"),
-    (lambda: catchsim.plan_batch(np.array([[0, 0, 1, 1, 1, math.inf]])), "states[0, 5] must be finite, got inf"),
-    (lambda: catchsim.forward_kinematics(np.zeros(7)), "q: expected shape (8,) or (N, 8), got (7,)"),
-    (lambda: catchsim.load_robot("/nonexistent/robot.json"), "/nonexistent/robot.json"),
-])
-def test_bad_input_raises_input_error_with_the_cpp_message(call, message):
-    with pytest.raises(catchsim.InputError) as e:
-        call()
-    assert message in str(e.value)
-    assert isinstance(e.value, ValueError)

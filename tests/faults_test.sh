@@ -242,8 +242,8 @@ else
   echo "thread creation refused: skipped (needs root and setpriv to run as an unused user id)"
 fi
 
-# ---- A full disk during a sweep, and while a report is written: a clear message, then the same
-# command with room again finishes the work, the sweep identical to one that had room.
+# ---- A full disk during a sweep, and while a report or a thumbnail is written: a clear message,
+# then the same command with room again finishes the work, the sweep identical to one that had room.
 sweep() { "$bin" sweep --throws 20 --planner ds --param mocap.latency=0,0.1 --jobs 2 --progress none "$@"; }
 sweep --out "$tmp/sweep-reference" >/dev/null 2>&1 || fail "reference sweep failed"
 mkdir -p "$tmp/full2"
@@ -270,8 +270,23 @@ if mount -t tmpfs -o size=24k tmpfs "$tmp/full2" 2>/dev/null; then
   "$bin" report "$tmp/full2/r" >/dev/null 2>&1 && [[ -s $tmp/full2/r/report.html ]] ||
     fail "the report was not written once there was room"
   echo "full disk while writing a report: '$(grep -m1 -oE 'error: .{0,90}' <<<"$out")...' -> written once there was room"
+
+  # A thumbnail (27 KB) on a disk with 8 KB left: no PNG, cut or whole, and no temporary is left.
+  faults=$((faults + 1))
+  golden=$(ls "$(dirname "$0")"/../replays/golden/*.mcap | head -1)
+  mount -o remount,size="$(( $(du -sk "$tmp/full2" | cut -f1) + 8 ))k" "$tmp/full2"
+  out=$("$bin" thumbnail "$golden" --out "$tmp/full2/t.png" 2>&1)
+  rc=$?
+  left=$(find "$tmp/full2" -maxdepth 1 -name 't.png*' | wc -l)
+  mount -o remount,size=64m "$tmp/full2"
+  [[ $rc -eq 2 ]] && grep -q "error" <<<"$out" && [[ $left -eq 0 ]] ||
+    fail "full disk while writing a thumbnail: exit $rc, $left files left: $out"
+  "$bin" thumbnail "$golden" --out "$tmp/full2/t.png" >/dev/null 2>&1 &&
+    "$bin" thumbnail "$golden" --out "$tmp/t-room.png" >/dev/null 2>&1 && cmp -s "$tmp/full2/t.png" "$tmp/t-room.png" ||
+    fail "the thumbnail written once there was room differs"
+  echo "full disk while writing a thumbnail: '$(grep -m1 -oE 'error: .{0,90}' <<<"$out")' -> nothing left; the same PNG once there was room"
 else
-  echo "full disk in a sweep and a report: skipped (mounting a tmpfs is not allowed here)"
+  echo "full disk in a sweep, a report and a thumbnail: skipped (mounting a tmpfs is not allowed here)"
 fi
 
 echo "faults: $faults injected, $fails failures; soak $soak_throws throws"

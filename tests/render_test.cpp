@@ -384,7 +384,7 @@ TEST(Render, PngRoundTripsAndBadInputIsNamed) {
   const Image back = read_png(path);
   EXPECT_EQ(back.rgb, img.rgb);
   EXPECT_THAT([&] { write_png(img, "/nonexistent-dir/x.png"); },
-              ::testing::ThrowsMessage<InputError>(HasSubstr("/nonexistent-dir/x.png: cannot write the PNG")));
+              ::testing::ThrowsMessage<InputError>(HasSubstr("/nonexistent-dir/x.png: cannot write")));
   EXPECT_THAT([&] { (void)parse_moment(TrialTrace{}, testing::robot(), testing::robot_description(), "soon"); },
               ::testing::ThrowsMessage<InputError>(
                   HasSubstr("expected 'outcome', 'catch' or a time >= 0 in seconds, got 'soon'")));

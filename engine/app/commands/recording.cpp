@@ -8,7 +8,7 @@
 #include "catchsim/experiments/recording_ros2.hpp"
 
 #include <cstdio>
-#include <fstream>
+#include <sstream>
 
 namespace catchsim::app {
 namespace {
@@ -70,14 +70,13 @@ class RecordingCommand final : public Command {
     }
     if (!out_.empty()) {
       if (seg.throws.empty()) throw InputError(file_ + ": no throws to write to " + out_);
-      std::ofstream csv(out_);
-      if (!csv) throw InputError(out_ + ": cannot write");
+      std::ostringstream csv;
       csv.precision(17);
       csv << "index,px,py,pz,vx,vy,vz\n";
       for (const RecordedThrow& t : seg.throws)
         csv << t.id << "," << t.release.p.x() << "," << t.release.p.y() << "," << t.release.p.z() << ","
             << t.release.v.x() << "," << t.release.v.y() << "," << t.release.v.z() << "\n";
-      if (!csv.flush()) throw InputError(out_ + ": write failed");
+      fields::write_file(out_, csv.str());  // whole or not at all
     }
     return 0;
   }

@@ -15,7 +15,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
+#include <sstream>
 #include <mutex>
 #include <new>
 #include <optional>
@@ -424,15 +424,15 @@ CampaignSummary merge_campaigns(const std::vector<std::string>& shard_dirs, cons
 }
 
 void write_campaign_summary(const CampaignSummary& s, const std::string& dir) {
+  // Each file whole or not at all (through a temporary), and a full disk is an error, not a
+  // summary cut short.
   const fs::path d = dir;
-  {
-    std::ofstream txt(d / "summary.txt");
-    print_campaign_summary(s, txt);
-  }
+  std::ostringstream txt;
+  print_campaign_summary(s, txt);
   json j;
   j["throws"] = s.throws;
   j["paired"] = {{"both", s.both}, {"only_first", s.only_first}, {"only_second", s.only_second}};
-  std::ofstream csv(d / "summary.csv");
+  std::ostringstream csv;
   csv << "planner,trials,caught,rate,ci_low,ci_high,plan_ms_mean,plan_ms_p50,plan_ms_p99,cost_mean,max_qd_ratio,"
          "max_qdd_ratio\n";
   for (const PlannerSummary& p : s.planners) {
@@ -444,7 +444,9 @@ void write_campaign_summary(const CampaignSummary& s, const std::string& dir) {
         << p.plan_ms_mean << "," << p.plan_ms_p50 << "," << p.plan_ms_p99 << "," << p.cost_mean << ","
         << p.max_qd_ratio << "," << p.max_qdd_ratio << "\n";
   }
-  std::ofstream(d / "summary.json") << j.dump(2) << "\n";
+  fields::write_file((d / "summary.txt").string(), txt.str());
+  fields::write_file((d / "summary.csv").string(), csv.str());
+  fields::write_file((d / "summary.json").string(), j.dump(2) + "\n");
 }
 
 void print_campaign_summary(const CampaignSummary& s, std::ostream& out) {

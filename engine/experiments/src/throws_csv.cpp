@@ -6,7 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
+#include <sstream>
 
 namespace catchsim {
 namespace {
@@ -36,8 +36,7 @@ std::string parse_header(const std::vector<std::string>& names, int (&column)[6]
 }  // namespace
 
 void write_throws_csv(const std::string& path, const ThrowDistribution& d, std::uint64_t seed, int count) {
-  std::ofstream csv(path);
-  if (!csv) throw InputError(path + ": cannot write");
+  std::ostringstream csv;
   csv << "index,px,py,pz,vx,vy,vz,aim_x,aim_y,aim_z,flight_time\n";
   csv.precision(17);
   for (int i = 0; i < count; ++i) {
@@ -46,7 +45,7 @@ void write_throws_csv(const std::string& path, const ThrowDistribution& d, std::
         << "," << t.release.v.y() << "," << t.release.v.z() << "," << t.aim.x() << "," << t.aim.y() << "," << t.aim.z()
         << "," << t.flight_time << "\n";
   }
-  if (!csv.flush()) throw InputError(path + ": write failed");
+  fields::write_file(path, csv.str());  // whole or not at all
 }
 
 std::vector<Throw> read_throws_csv(const std::string& path) {

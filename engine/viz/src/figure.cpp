@@ -1,11 +1,12 @@
 #include "catchsim/viz/figure.hpp"
 
+#include "catchsim/robot/fields.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <limits>
 #include <tuple>
 
@@ -580,12 +581,8 @@ std::string Table::csv() const {
 }
 
 std::string write_figure(const Figure& f, const std::string& stem, int formats) {
-  auto write = [](const std::string& path, const std::string& bytes) {
-    std::ofstream out(path, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path + ": cannot write the figure");
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    if (!out.flush()) throw InputError(path + ": write failed");
-  };
+  // Each file through a temporary renamed over it: a full disk leaves no truncated figure behind.
+  auto write = [](const std::string& path, const std::string& bytes) { fields::write_file(path, bytes); };
   const std::string svg = render_svg(f.drawing);
   if (formats & kSvg) write(stem + ".svg", svg);
   if (formats & kPng) write(stem + ".png", render_png(f.drawing));

@@ -1,5 +1,7 @@
 #include "catchsim/viz/image.hpp"
 
+#include "catchsim/robot/fields.hpp"
+
 #include <png.h>
 
 #include <cstdio>
@@ -100,11 +102,8 @@ std::string encode_png(const Image& image, const std::vector<std::pair<std::stri
 }
 
 void write_png(const Image& image, const std::string& path) {
-  const std::string bytes = encode_png(image);
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw InputError(path + ": cannot write the PNG");
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  if (!out.flush()) throw InputError(path + ": write failed");
+  // Through a temporary renamed over the path: a full disk leaves no truncated PNG behind.
+  fields::write_file(path, encode_png(image));
 }
 
 Image read_png(const std::string& path) {

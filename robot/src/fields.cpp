@@ -74,8 +74,7 @@ std::size_t utf8_sequence(std::string_view text, std::size_t i) {
   return n;
 }
 
-std::string json_string(std::string_view key, const std::string& v) {
-  require_utf8(v, std::string(key));
+std::string json_string(const std::string& v) {
   std::string out = "\"";
   for (const char c : v) {
     if (c == '"' || c == '\\') {
@@ -115,10 +114,17 @@ class Writer final : public Archive {
   void integer64(std::string_view key, long long& v, long long, long long, Need) override { put(key, std::to_string(v)); }
   void unsigned64(std::string_view key, std::uint64_t& v, Need) override { put(key, std::to_string(v)); }
   void boolean(std::string_view key, bool& v, Need) override { put(key, v ? "true" : "false"); }
-  void text(std::string_view key, std::string& v, Need, const std::vector<std::string>&) override { put(key, json_string(key, v)); }
+  // Values are checked for UTF-8, which JSON demands; keys are the code's own.
+  void text(std::string_view key, std::string& v, Need, const std::vector<std::string>&) override {
+    require_utf8(v, std::string(key));
+    put(key, json_string(v));
+  }
   void texts(std::string_view key, std::vector<std::string>& v, Need) override {
     std::string a = "[";
-    for (std::size_t i = 0; i < v.size(); ++i) a += (i > 0 ? separator() : "") + json_string(key, v[i]);
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      require_utf8(v[i], std::string(key));
+      a += (i > 0 ? separator() : "") + json_string(v[i]);
+    }
     put(key, a + "]");
   }
   void nested(std::string_view key, const FieldList& fields, Need, bool* present) override {
@@ -162,7 +168,7 @@ class Writer final : public Archive {
       value_ = value;
       return;
     }
-    out_ += (out_.empty() ? "" : ",") + newline(depth_) + json_string(key, std::string(key)) + (indent_ < 0 ? ":" : ": ") + value;
+    out_ += (out_.empty() ? "" : ",") + newline(depth_) + json_string(std::string(key)) + (indent_ < 0 ? ":" : ": ") + value;
   }
   std::string& out_;
   int indent_, depth_;

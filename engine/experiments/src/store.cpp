@@ -245,8 +245,8 @@ Scenario read_manifest(const std::string& dir) {
 
 CampaignStore::CampaignStore(const std::string& dir, const Scenario& manifest, bool resume) : dir_(dir) {
   const fs::path d = dir, results = d / "results.jsonl", manifest_path = d / "manifest.json";
-  // Written before the directory is made, so that a manifest JSON cannot hold (text that is not
-  // UTF-8) leaves nothing behind.
+  // Rendered before the directory is made, so that a manifest JSON cannot hold (text that is not
+  // UTF-8) is refused with nothing left behind.
   const std::string manifest_json = manifest_text(manifest);
   std::error_code ec;
   fs::create_directories(d, ec);

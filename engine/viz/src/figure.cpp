@@ -582,12 +582,11 @@ std::string Table::csv() const {
 
 std::string write_figure(const Figure& f, const std::string& stem, int formats) {
   // Each file through a temporary renamed over it: a full disk leaves no truncated figure behind.
-  auto write = [](const std::string& path, const std::string& bytes) { fields::write_file(path, bytes); };
   const std::string svg = render_svg(f.drawing);
-  if (formats & kSvg) write(stem + ".svg", svg);
-  if (formats & kPng) write(stem + ".png", render_png(f.drawing));
-  if (formats & kPdf) write(stem + ".pdf", render_pdf(f.drawing));
-  if (formats & kCsv) write(stem + ".csv", f.data.csv());
+  if (formats & kSvg) fields::write_file(stem + ".svg", svg);
+  if (formats & kPng) fields::write_file(stem + ".png", render_png(f.drawing));
+  if (formats & kPdf) fields::write_file(stem + ".pdf", render_pdf(f.drawing));
+  if (formats & kCsv) fields::write_file(stem + ".csv", f.data.csv());
   return svg;
 }
 

@@ -84,6 +84,7 @@ BENCHMARK_CAPTURE(plan_bench, DS_0_10, "ds(0.10,0.10,0.05)")->Unit(benchmark::kM
 BENCHMARK_CAPTURE(plan_bench, DS_fine_t, "ds(0.05,0.05,0.01)")->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(plan_bench, DS_auto_range, "ds:range=auto")->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(plan_bench, DS_refine_t, "ds:refine_t=4")->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(plan_bench, DS_solve_t, "ds:solve_t=8")->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(plan_bench, SQP, "sqp")->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(plan_bench, DS_SQP, "ds+sqp")->Unit(benchmark::kMicrosecond);
 

@@ -107,8 +107,8 @@ TEST_P(PlannerConformance, FittedParabolaWithHorizontalDrift) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllPlanners, PlannerConformance,
-                         ::testing::Values("ds", "ds:range=auto", "ds:refine_t=4", "sqp", "sqp:approach=equalities",
-                                           "ds+sqp"),
+                         ::testing::Values("ds", "ds:range=auto", "ds:refine_t=4", "ds:solve_t=8", "sqp",
+                                           "sqp:approach=equalities", "ds+sqp"),
                          [](const ::testing::TestParamInfo<std::string>& p) {
                            std::string name;
                            for (char c : p.param) name += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
@@ -249,6 +249,42 @@ TEST(DiscreteSearch, RefinedTimesAddCatchesAndLieOnTheFinerGrid) {
   EXPECT_GT(gained, 0);
 }
 
+TEST(DiscreteSearch, TimesSolvedBetweenSlicesAddCatchesOffTheGrid) {
+  // solve_t keeps every grid catch at no more cost; what it adds are catches at times between the
+  // slices, and on these throws it catches at least what DS at dt = 0.01 catches.
+  auto coarse = make_planner("ds", robot());
+  auto solved = make_planner("ds:solve_t=8", robot());
+  auto fine = make_planner("ds(0.05,0.05,0.01)", robot());
+  const ThrowDistribution hard = load_throw_distribution(testing::asset("throws/hard_planning.json"), robot());
+  int gained = 0, off_grid = 0, by_solved = 0, by_fine = 0;
+  const int n = testing::scaled(300);
+  for (int i = 0; i < n; ++i) {
+    const Throw t = resolve_throw(hard, 1, static_cast<std::uint64_t>(i)).release;
+    CatchProblem p;
+    p.ball = BallParabola::ballistic(t.p, t.v);
+    p.q0 = robot().q_start;
+    const PlanResult c = coarse->plan(p), s = solved->plan(p), f = fine->plan(p);
+    by_fine += f.status == PlanStatus::Success;
+    if (c.status == PlanStatus::Success) {
+      ASSERT_EQ(s.status, PlanStatus::Success) << "throw " << i;
+      EXPECT_LE(s.cost, c.cost) << "throw " << i;
+    }
+    if (s.status != PlanStatus::Success) continue;
+    ++by_solved;
+    EXPECT_TRUE(verify_catch(robot(), p, s.q_f, s.t_f).ok) << "throw " << i;
+    if (c.status == PlanStatus::Success) continue;
+    ++gained;
+    // Not on the 0.01 s grid either: the time was solved for, not sampled.
+    const double hundredths = s.t_f / 0.01;
+    off_grid += std::abs(hundredths - std::round(hundredths)) > 1e-6;
+  }
+  std::printf("hard_planning, %d throws: DS %d more with solve_t=8 (%d off the 0.01 s grid); solve_t=8 %d, dt=0.01 %d\n",
+              n, gained, off_grid, by_solved, by_fine);
+  EXPECT_GT(gained, 0);
+  EXPECT_EQ(off_grid, gained);
+  EXPECT_GE(by_solved, by_fine);
+}
+
 TEST(DiscreteSearch, GridMatchesThePaper) {
   // [-0.35, 0.35]^2 at 0.05 is 15 x 15 offsets; t_f in (0, 1] at 0.05 is 20 times.
   DiscreteSearchPlanner ds(robot(), DiscreteSearchParams{});
@@ -276,7 +312,7 @@ TEST(PlannerSpec, BadSpecsAreClearErrors) {
   expect_input_error("ds:dt=2,t_cap=1", "empty sample space");
   expect_input_error("ds:range=-1", "ds: range_x: must be finite and >= 0, got -1");
   expect_input_error("ds:dx=abc", "'abc' is not a finite number");
-  expect_input_error("ds:dz=0.1", "unknown parameter 'dz' (known: dx, dy, dt, range_x, range_y, t_cap, q6_deg, auto_range, refine_t, range)");
+  expect_input_error("ds:dz=0.1", "unknown parameter 'dz' (known: dx, dy, dt, range_x, range_y, t_cap, q6_deg, auto_range, refine_t, solve_t, range)");
   expect_input_error("sqp:max_evals=1.5", "sqp: max_evals: must be an integer in [1, 1000000000], got '1.5'");
   expect_input_error("sqp(1,2)", "sqp: takes key=value parameters");
   expect_input_error("ds:dx=1e-6,dy=1e-6", "exceeds the cap");
@@ -291,6 +327,8 @@ TEST(PlannerSpec, BadSpecsAreClearErrors) {
   expect_input_error("sqp:approach=ring", "sqp: approach: must be one of cone, equalities, got 'ring'");
   expect_input_error("ds+sqp:polish_iterations=0", "ds+sqp: polish_iterations");
   expect_input_error("ds:refine_t=100", "ds: refine_t: must be an integer in [0, 99], got '100'");
+  expect_input_error("ds:solve_t=61", "ds: solve_t: must be an integer in [0, 60], got '61'");
+  expect_input_error("ds:solve_t=1", "ds: solve_t: a golden-section search needs at least 2 evaluations, got 1 (0 turns it off)");
   expect_input_error("ds+sqp(0.1,0.1)", "expected ds+sqp(dx,dy,dt)");
   expect_input_error("ds+sqp:dx=1e-6,dy=1e-6", "exceeds the cap");
 }

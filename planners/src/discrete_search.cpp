@@ -16,16 +16,18 @@ constexpr long kMaxGridSamples = 50'000'000;
 // A bound must exceed the incumbent by this relative margin before it prunes, so that rounding in
 // the partial sums can never discard the grid's true optimum.
 constexpr double kPruneSlack = 1e-12;
+// solve_t searches an interval only where a base's margin at one end is above -kSolveWithin (rad
+// or m). On hard_planning (3000 throws, solve_t=8) 0.2 caught 81.07 %, 0.3 81.57 % and 0.6
+// 81.93 %, with the median plan at 0.88, 0.96 and 1.14 times DS at dt = 0.01: 0.3 is the knee.
+constexpr double kSolveWithin = 0.3;
 
-/// cos/sin of the centre and cos of the half-width of [lo, hi] intersected with the limits; a
-/// window wider than a turn never rejects (cos half-width = -2).
-std::array<double, 3> angular_window(const ReachInterval& reach, const JointLimits& lim) {
+/// [lo, hi] intersected with the limits; a window wider than a turn never rejects (cos_half = -2),
+/// an empty one rejects every angle (cos_half = 2).
+AngularWindow angular_window(const ReachInterval& reach, const JointLimits& lim) {
   const double lo = std::max(reach.lo, lim.q_min), hi = std::min(reach.hi, lim.q_max);
-  if (lo > hi) return {1.0, 0.0, 2.0};  // empty: rejects every angle
-  const double half = 0.5 * (hi - lo);
-  if (half >= kPi) return {1.0, 0.0, -2.0};
-  const double mid = 0.5 * (hi + lo);
-  return {std::cos(mid), std::sin(mid), std::cos(half)};
+  const double half = 0.5 * (hi - lo), mid = 0.5 * (hi + lo);
+  const double c = std::cos(half);
+  return {std::cos(mid), std::sin(mid), lo > hi ? 2.0 : half >= kPi ? -2.0 : c, half, c, std::sin(half)};
 }
 
 /// Number of grid points k*step in (0, limit] (or [-limit, limit] per side), robust to rounding.
@@ -45,6 +47,7 @@ void DiscreteSearchParams::fields(fields::Archive& a) {
   a.number("q6_deg", q6, fields::finite(), fields::Need::Required, kPi / 180.0);
   a.boolean("auto_range", auto_range);
   a.integer("refine_t", refine_t, 0, 99);
+  a.integer("solve_t", solve_t, 0, 60);
 }
 
 DiscreteSearchParams DiscreteSearchParams::defaults(const RobotModel& model) {
@@ -59,6 +62,8 @@ void DiscreteSearchParams::validate() const {
   const double nx = 2.0 * std::floor(range_x / dx + 1e-9) + 1.0;
   const double ny = 2.0 * std::floor(range_y / dy + 1e-9) + 1.0;
   const double nt = std::floor(t_cap / dt + 1e-9);
+  if (solve_t == 1)
+    throw InputError("ds: solve_t: a golden-section search needs at least 2 evaluations, got 1 (0 turns it off)");
   if (nt < 1.0)
     throw InputError("ds: empty sample space: no catch time k*dt in (0, t_cap] with dt=" +
                      format_value(dt) + ", t_cap=" + format_value(t_cap));
@@ -135,22 +140,22 @@ struct BoundedVisitor {
   bool sample_feasible = false;
 
   static constexpr int kDepth[kArmDof] = {0, 3, 2, 4, 1, 0};  // visiting order q1, q5, q3, q2, q4
-  const std::array<double, 3>* window_q1 = nullptr;
-  const std::array<double, 3>* window_q5 = nullptr;
-  Eigen::Matrix<double, kArmDof, 1> cos_q0, sin_q0;
+  const AngularWindow* window_q1 = nullptr;
+  const AngularWindow* window_q5 = nullptr;
+  const ArmVector *cos_q0 = nullptr, *sin_q0 = nullptr;  ///< of the start configuration
 
   /// Cuts from sin and cos alone what joint() would cut, with slack on the safe side of rounding:
   /// q1 and q5 outside their reach window (cos(q - mid) < cos(half)); and any joint whose cost
   /// alone overruns the remaining budget, since (q - q0)^2 <= b implies cos(q - q0) >= 1 - b/2.
   bool precheck(int i, double s, double c) const {
     if (i == 0 || i == 4) {
-      const std::array<double, 3>& w = *(i == 0 ? window_q1 : window_q5);
-      if (c * w[0] + s * w[1] < w[2] - 1e-9) return false;
+      const AngularWindow& w = *(i == 0 ? window_q1 : window_q5);
+      if (c * w.cos_mid + s * w.sin_mid < w.cos_half - 1e-9) return false;
     }
     if (!(best < kInf) || problem.weights.arm <= 0.0) return true;
     const double budget =
         (best * (1.0 + kPruneSlack) - bound - partial[kDepth[i]]) / problem.weights.arm;
-    return c * cos_q0[i] + s * sin_q0[i] >= 1.0 - 0.5 * budget - 1e-9;
+    return c * (*cos_q0)[i] + s * (*sin_q0)[i] >= 1.0 - 0.5 * budget - 1e-9;
   }
 
   bool joint(int i, double angle) {
@@ -175,7 +180,114 @@ struct BoundedVisitor {
   }
 };
 
+/// IK visitor for a sample's feasibility margin: each joint's slack to its limits and its ramp's
+/// reach (negative outside), the smallest along a branch, the largest over branches. A branch is
+/// cut once it cannot beat the best one (which starts at the caller's floor) or once its cost
+/// overruns the budget, as a catch there could not improve the search.
+struct MarginVisitor {
+  MarginVisitor(const RobotModel& m, const CatchProblem& p) : model(m), problem(p) {}
+  const RobotModel& model;
+  const CatchProblem& problem;
+  const std::array<ReachInterval, kDof>* reach = nullptr;
+  double partial[kArmDof + 1] = {};
+  double cost[kArmDof + 1] = {};
+  double budget = kInf;
+  double best = -kInf;
+  /// q1's and q5's windows, and the cosine of each half-width narrowed by best: an angle farther
+  /// from the centre has a slack below best. Worked out on first use after best changes, since
+  /// many samples end before any joint (the wrist out of reach).
+  const AngularWindow* windows[2] = {nullptr, nullptr};
+  double cos_reach[2] = {-2.0, -2.0};
+  bool reach_known = false;
+  const ArmVector *cos_q0 = nullptr, *sin_q0 = nullptr;
+
+  void set_best(double b) {
+    best = b;
+    reach_known = false;
+  }
+
+  void update_reach() {
+    reach_known = true;
+    double sb = 0.0, cb = 1.0;
+    if (std::isfinite(best)) {
+      sb = std::sin(best);
+      cb = std::cos(best);
+    }
+    for (int j = 0; j < 2; ++j) {
+      const AngularWindow& w = *windows[j];
+      const double h = w.half - best;
+      // cos(half - best) by the difference formula, from the window's own cos and sin.
+      cos_reach[j] = !(h < kPi) ? -2.0 : h < 0.0 ? 2.0 : w.cos_half_raw * cb + w.sin_half * sb;
+    }
+  }
+
+  /// Cuts from sin and cos alone what joint() would cut: q1 or q5 farther from its window's
+  /// centre (the angular distance is at most the one joint() measures, so the slack only shrinks),
+  /// and a joint whose cost alone overruns what is left of the budget, as BoundedVisitor does.
+  bool precheck(int i, double s, double c) {
+    if (budget < kInf && problem.weights.arm > 0.0) {
+      const double left = (budget - cost[BoundedVisitor::kDepth[i]]) / problem.weights.arm;
+      if (c * (*cos_q0)[i] + s * (*sin_q0)[i] < 1.0 - 0.5 * left - 1e-9) return false;
+    }
+    if (i != 0 && i != 4) return true;
+    if (!reach_known) update_reach();
+    const int j = i == 0 ? 0 : 1;
+    return c * windows[j]->cos_mid + s * windows[j]->sin_mid >= cos_reach[j] - 1e-9;
+  }
+
+  bool joint(int i, double angle) {
+    const JointLimits& lim = model.limits(i);
+    const ReachInterval& r = (*reach)[static_cast<std::size_t>(i)];
+    if (!wrap_into_limits(angle, lim)) angle = std::remainder(angle, 2.0 * kPi);
+    const double lo = std::max(r.lo, lim.q_min), hi = std::min(r.hi, lim.q_max);
+    const int depth = BoundedVisitor::kDepth[i];
+    const double d = angle - problem.q0[i];
+    cost[depth + 1] = cost[depth] + problem.weights.arm * d * d;
+    partial[depth + 1] = std::min(partial[depth], std::min(angle - lo, hi - angle));
+    return partial[depth + 1] > best && cost[depth + 1] <= budget;
+  }
+
+  void solution(const ArmVector&) { set_best(partial[kArmDof - 1]); }
+};
+
 }  // namespace
+
+double DiscreteSearchPlanner::catch_margin(const TimeSlice& s, const CatchProblem& problem, const BaseSample& base,
+                                           double floor, double budget) const {
+  // A time at which no base can catch has no slope to follow; far below any reachable margin.
+  constexpr double kUnusable = -1e3;
+  if (!s.usable) return kUnusable;
+  const JointLimits &lx = model_.limits(kBaseX), &ly = model_.limits(kBaseY);
+  const ReachInterval &rx = s.reach[kBaseX], &ry = s.reach[kBaseY];
+  const Eigen::Vector3d p_D0 = s.c_D0 - base.d_D0;
+  const CatchSpace& space = model_.catch_space;
+  const double slack = std::min({base.x - std::max(rx.lo, lx.q_min), std::min(rx.hi, lx.q_max) - base.x,
+                                 base.y - std::max(ry.lo, ly.q_min), std::min(ry.hi, ly.q_max) - base.y,
+                                 space.radius - std::sqrt(p_D0.x() * p_D0.x() + p_D0.y() * p_D0.y()), p_D0.z(),
+                                 space.height - p_D0.z()});
+  // At or below the floor, only that matters: the result is then strictly below it.
+  const double below = std::nextafter(floor, -kInf);
+  if (slack <= floor) return below;
+  MarginVisitor visitor(model_, problem);
+  visitor.reach = &s.reach;
+  visitor.partial[0] = slack;
+  const double d6 = params_.q6 - problem.q0[5];
+  visitor.cost[0] = problem.weights.arm * d6 * d6;
+  visitor.budget = budget;
+  visitor.cos_q0 = &cos_q0_;
+  visitor.sin_q0 = &sin_q0_;
+  visitor.windows[0] = &s.window_q1;
+  visitor.windows[1] = &s.window_q5;
+  visitor.set_best(floor);
+  detail::enumerate_ik(geometry_, p_D0, s.n_D0, params_.q6, visitor);
+  if (visitor.best > floor) return visitor.best;
+  if (floor > -kInf) return below;
+  // No IK solution: graded by how far the wrist centre is beyond the arm's reach, below every
+  // margin a solution can have (no slack is below -2 pi).
+  const Eigen::Vector3d p05 = p_D0 - geometry_.d6_tool * s.n_D0;
+  const double beyond = std::hypot(std::hypot(p05.x(), p05.y()), p05.z() - geometry_.d1) - std::sqrt(geometry_.reach_sq);
+  return std::min(slack, -2.0 * kPi - std::max(beyond, 0.0));
+}
 
 bool DiscreteSearchPlanner::build_slice(TimeSlice& s, double t, const CatchProblem& problem) const {
   // Ball, normal and every joint's reach at one catch time; a time at which q6 cannot be held, or
@@ -221,12 +333,12 @@ PlanResult DiscreteSearchPlanner::solve(const CatchProblem& problem) {
                       ? std::min<long>(steps_within(horizon, params_.dt), static_cast<long>(slices_.size()))
                       : 0;
   result.stats.grid_samples = static_cast<int>(offsets_.size() * static_cast<std::size_t>(nt));
-  // The grid's fast path keeps only the usable slices, in time order; refinement walks every slice
-  // in time order, so it keeps them all in place.
-  const int refine = params_.refine_t;
+  // The grid's fast path keeps only the usable slices, in time order; refinement and the search
+  // between slices walk every slice in time order, so they keep them all in place.
+  const int refine = params_.refine_t, solve_evals = params_.solve_t;
   std::size_t used = 0;
   for (long k = 1; k <= nt; ++k)
-    if (build_slice(slices_[used], static_cast<double>(k) * params_.dt, problem) || refine > 0) ++used;
+    if (build_slice(slices_[used], static_cast<double>(k) * params_.dt, problem) || refine > 0 || solve_evals > 0) ++used;
   if (refine > 0) std::fill(between_built_.begin(), between_built_.end(), 0);
   const CatchSpace& space = model_.catch_space;
 
@@ -236,9 +348,11 @@ PlanResult DiscreteSearchPlanner::solve(const CatchProblem& problem) {
   BoundedVisitor visitor(model_, problem);
   visitor.candidate = q0;
   for (int i = 0; i < kArmDof; ++i) {
-    visitor.cos_q0[i] = std::cos(q0[i]);
-    visitor.sin_q0[i] = std::sin(q0[i]);
+    cos_q0_[i] = std::cos(q0[i]);
+    sin_q0_[i] = std::sin(q0[i]);
   }
+  visitor.cos_q0 = &cos_q0_;
+  visitor.sin_q0 = &sin_q0_;
   visitor.candidate[5] = params_.q6;
   for (const BaseOffset& off : offsets_) {
     const double base_cost = problem.weights.base * off.dist_sq + q6_cost;
@@ -247,18 +361,20 @@ PlanResult DiscreteSearchPlanner::solve(const CatchProblem& problem) {
     const double x_b = q0[kBaseX] + off.dx;
     const double y_b = q0[kBaseY] + off.dy;
     const Eigen::Vector3d d_D0 = R_D0W_ * Eigen::Vector3d(x_b, y_b, 0.0);
+    const BaseSample base{x_b, y_b, d_D0};
     visitor.candidate[kBaseX] = x_b;
     visitor.candidate[kBaseY] = y_b;
     visitor.bound = base_cost;
     // One sample: the base's reach by then and Eqn 7 before the IK (the catch point must be the
-    // ball's position, so that is tested directly). True when the ball is within this base's catch.
+    // ball's position, so that is tested directly). 0 when the ball is outside this base's catch,
+    // 1 inside, 2 when an IK branch also passed every bound.
     const auto sample = [&](const TimeSlice& s) {
       if (!s.usable || !joint_end_feasible(s.reach[kBaseX], model_.limits(kBaseX), x_b) ||
           !joint_end_feasible(s.reach[kBaseY], model_.limits(kBaseY), y_b))
-        return false;
+        return 0;
       const Eigen::Vector3d p_D0 = s.c_D0 - d_D0;
       if (p_D0.x() * p_D0.x() + p_D0.y() * p_D0.y() > r_sq || p_D0.z() < 0.0 || p_D0.z() > space.height)
-        return false;
+        return 0;
       ++result.stats.evaluated_samples;
       visitor.reach = &s.reach;
       visitor.window_q1 = &s.window_q1;
@@ -266,18 +382,61 @@ PlanResult DiscreteSearchPlanner::solve(const CatchProblem& problem) {
       visitor.t = s.t;
       visitor.sample_feasible = false;
       detail::enumerate_ik(geometry_, p_D0, s.n_D0, params_.q6, visitor);
-      if (visitor.sample_feasible) ++result.stats.feasible_samples;
-      return true;
+      if (!visitor.sample_feasible) return 1;
+      ++result.stats.feasible_samples;
+      return 2;
     };
-    if (refine == 0) {
+    if (refine == 0 && solve_evals == 0) {
       for (std::size_t k = 0; k < used; ++k) sample(slices_[k]);
       continue;
     }
-    bool was_in = false;
+    // Golden-section search in (a, b) for the most feasible catch time; the first time with a
+    // feasible branch is sampled.
+    const auto margin = [&](const TimeSlice& s, double floor) {
+      return catch_margin(s, problem, base, floor, visitor.best * (1.0 + kPruneSlack) - (base_cost - q6_cost));
+    };
+    const auto solve_between = [&](double a, double b) {
+      constexpr double kGolden = 0.6180339887498949;
+      TimeSlice *lo = &probes_[0], *hi = &probes_[1];
+      double x1 = b - kGolden * (b - a), x2 = a + kGolden * (b - a);
+      build_slice(*lo, x1, problem);
+      double f1 = margin(*lo, -kInf);
+      if (f1 >= 0.0) return void(sample(*lo));
+      build_slice(*hi, x2, problem);
+      // Each new probe is only compared with the one kept, so the kept one's margin is its floor.
+      double f2 = margin(*hi, f1);
+      if (f2 >= 0.0) return void(sample(*hi));
+      for (int e = 2; e < solve_evals; ++e) {
+        std::swap(lo, hi);
+        if (f1 >= f2) {  // the best lies in (a, x2): x1 becomes the upper probe
+          b = x2;
+          x2 = x1;
+          f2 = f1;
+          x1 = b - kGolden * (b - a);
+          build_slice(*lo, x1, problem);
+          f1 = margin(*lo, f2);
+          if (f1 >= 0.0) return void(sample(*lo));
+        } else {
+          a = x1;
+          x1 = x2;
+          f1 = f2;
+          x2 = a + kGolden * (b - a);
+          build_slice(*hi, x2, problem);
+          f2 = margin(*hi, f1);
+          if (f2 >= 0.0) return void(sample(*hi));
+        }
+      }
+    };
+    int was = 0;
+    double margin_was = 0.0;
+    bool margin_was_known = false;
     for (long k = 1; k <= nt; ++k) {
-      const bool in = sample(slices_[static_cast<std::size_t>(k - 1)]);
+      const TimeSlice& slice = slices_[static_cast<std::size_t>(k - 1)];
+      const int now = sample(slice);
+      bool margin_now_known = false;
+      double margin_now = 0.0;
       // Where the ball enters or leaves this base's catch between slices k - 1 and k.
-      if (k > 1 && in != was_in) {
+      if (k > 1 && refine > 0 && (now > 0) != (was > 0)) {
         const std::size_t gap = static_cast<std::size_t>(k - 2);
         TimeSlice* between = &between_[gap * static_cast<std::size_t>(refine)];
         if (!between_built_[gap]) {
@@ -289,7 +448,16 @@ PlanResult DiscreteSearchPlanner::solve(const CatchProblem& problem) {
         }
         for (int j = 0; j < refine; ++j) sample(between[j]);
       }
-      was_in = in;
+      if (k > 1 && solve_evals > 0 && (now > 0 || was > 0) && now < 2 && was < 2) {
+        if (!margin_was_known) margin_was = margin(slices_[static_cast<std::size_t>(k - 2)], -kSolveWithin);
+        margin_now = margin(slice, -kSolveWithin);
+        margin_now_known = true;
+        if (std::max(margin_was, margin_now) > -kSolveWithin)
+          solve_between(static_cast<double>(k - 1) * params_.dt, static_cast<double>(k) * params_.dt);
+      }
+      was = now;
+      margin_was = margin_now;
+      margin_was_known = margin_now_known;
     }
   }
   result.stats.ik_solutions = visitor.ik_solutions;

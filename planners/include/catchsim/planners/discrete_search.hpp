@@ -28,14 +28,28 @@ struct DiscreteSearchParams {
   /// samples at equal spacing. 0 = the paper's grid. Catches that exist only between two slices,
   /// a fast ball crossing the catch space, are what a coarse dt loses.
   int refine_t = 0;
+  /// Catch times solved for between slices: in every slice interval where the ball is within a
+  /// base offset's catch at either end and neither end catches, a golden-section search in t of
+  /// solve_t evaluations for the time at which the catch is most feasible (the largest slack of
+  /// any IK branch to the limits, the ramps' reach and Eqn 7); the cheapest branch at that time
+  /// joins the search. 0 = off. The search moves t continuously, so it finds catches that open and
+  /// close between slices while the ball stays inside the catch space, which refine_t does not.
+  int solve_t = 0;
 
   /// The spec's parameters: dx, dy, dt (also positional), range_x, range_y, t_cap, q6_deg,
-  /// auto_range, refine_t.
+  /// auto_range, refine_t, solve_t.
   void fields(fields::Archive& a);
   /// Throws InputError naming a step <= 0, a negative range, a cap <= 0 or an oversized grid.
   void validate() const;
   /// The defaults for a robot: q6 is its q6_fixed.
   static DiscreteSearchParams defaults(const RobotModel& model);
+};
+
+/// A joint's window, its reach within its limits: the cosine and sine of its centre, the cosine of
+/// its half-width (2 when empty, -2 when wider than a turn), and the half-width itself (negative
+/// when empty) with its own cosine and sine.
+struct AngularWindow {
+  double cos_mid, sin_mid, cos_half, half, cos_half_raw, sin_half;
 };
 
 class DiscreteSearchPlanner final : public Planner {
@@ -60,9 +74,9 @@ class DiscreteSearchPlanner final : public Planner {
     Eigen::Vector3d c_D0;  ///< ball position relative to the base-independent part of X_WD0
     Eigen::Vector3d n_D0;  ///< approach normal in DH frame 0
     std::array<ReachInterval, kDof> reach;
-    /// Angular windows of q1 and q5 (reach within limits) as cos/sin of the centre and cos of the
-    /// half-width, so that a root can be rejected from its sine and cosine without an atan2.
-    std::array<double, 3> window_q1, window_q5;
+    /// Angular windows of q1 and q5 (reach within limits), so that a root can be rejected from
+    /// its sine and cosine without an atan2.
+    AngularWindow window_q1, window_q5;
   };
 
   RobotModel model_;
@@ -77,8 +91,19 @@ class DiscreteSearchPlanner final : public Planner {
   /// time an offset needs them in a plan.
   std::vector<TimeSlice> between_;
   std::vector<char> between_built_;
+  std::array<TimeSlice, 2> probes_;  ///< solve_t's two golden-section probes
+  ArmVector cos_q0_, sin_q0_;        ///< of the plan's start configuration
 
   bool build_slice(TimeSlice& s, double t, const CatchProblem& problem) const;
+  struct BaseSample {
+    double x, y;
+    Eigen::Vector3d d_D0;  ///< the base's part of the catch point in DH frame 0
+  };
+  /// How feasible a catch is with the base at `base` at slice s's time: the largest over IK
+  /// branches of the smallest slack (rad or m; > 0 inside every bound). Branches whose arm cost
+  /// exceeds budget, or whose slack falls to floor, are cut; then the result is at most floor.
+  double catch_margin(const TimeSlice& s, const CatchProblem& problem, const BaseSample& base, double floor,
+                      double budget) const;
 };
 
 }  // namespace catchsim

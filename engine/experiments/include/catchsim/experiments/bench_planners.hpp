@@ -46,8 +46,8 @@ struct BenchConfig {
   ThrowDistribution distribution;
   double threshold_ms = 50.0;     ///< computation threshold for a success
   std::vector<std::string> planners = {"ds(0.05,0.05,0.05)", "ds(0.10,0.10,0.05)", "ds(0.05,0.05,0.01)",
-                                       "ds:range=auto",      "ds:refine_t=4",      "sqp",
-                                       "ds+sqp"};
+                                       "ds:range=auto",      "ds:refine_t=4",      "ds:solve_t=8",
+                                       "sqp",                "ds+sqp"};
 };
 
 struct BenchReport {

@@ -2,6 +2,7 @@
 // axis as one inequality), as the floor catchsim's planners must reach on hard throws (issue 16).
 
 #include "catchsim/planners/planner.hpp"
+#include "catchsim/planners/sqp.hpp"
 #include "catchsim/robot/kinematics.hpp"
 #include "test_support.hpp"
 
@@ -180,6 +181,55 @@ TEST(HardPlanning, SqpAndTheHybridCatchAtLeastWhatAPlainSlsqpCatches) {
   EXPECT_GE(by_sqp, oracle);
   EXPECT_GE(by_hybrid, by_either);
   EXPECT_LE(cost_hybrid, cost_sqp * (1.0 + 1e-6));
+}
+
+TEST(Table1, TheHybridIsNoDearerThanSqpAtEqualFeasibility) {
+  // On Table I throws both reach the same optima. SQP's raw answers end up to NLopt's 1e-9
+  // tolerance outside its 0.99 deg cone, which makes them ~3e-10 cheaper on the mean than DS+SQP's.
+  // So each is first polished onto its constraints by the hybrid's own polish (polish_catch from
+  // SQP's answer), and the costs are compared at the same stopping rule.
+  const int n = testing::scaled(600);
+  auto sqp = make_planner("sqp", robot());
+  auto hybrid = make_planner("ds+sqp", robot());
+  const SqpParams params = SqpParams::defaults(robot());
+  const double cone = 0.99 * params.normal_tol;
+  int both = 0, hybrid_cheaper = 0, sqp_cheaper = 0, sqp_outside = 0;
+  double raw_sqp = 0.0, feasible_sqp = 0.0, by_hybrid = 0.0, worst = 0.0;
+  double outside_sqp = -kPi, outside_polished = -kPi, outside_hybrid = -kPi;
+  for (int i = 0; i < n; ++i) {
+    const Throw t = testing::table1_throw(1, static_cast<std::uint64_t>(i));
+    CatchProblem p;
+    p.ball = BallParabola::ballistic(t.p, t.v);
+    p.q0 = robot().q_start;
+    const PlanResult s = sqp->plan(p), h = hybrid->plan(p);
+    if (s.status != PlanStatus::Success || h.status != PlanStatus::Success) continue;
+    const PlanResult f = polish_catch(robot(), params, p, s.q_f, s.t_f, 40);
+    ASSERT_EQ(f.status, PlanStatus::Success) << "throw " << i;
+    const CatchVerification vs = verify_catch(robot(), p, s.q_f, s.t_f), vf = verify_catch(robot(), p, f.q_f, f.t_f),
+                            vh = verify_catch(robot(), p, h.q_f, h.t_f);
+    sqp_outside += vs.normal_error > cone;
+    outside_sqp = std::max(outside_sqp, vs.normal_error - cone);
+    outside_polished = std::max(outside_polished, vf.normal_error - cone);
+    outside_hybrid = std::max(outside_hybrid, vh.normal_error - cone);
+    // The same optimum: equal to well within the solvers' tolerances.
+    EXPECT_NEAR(h.cost, f.cost, 1e-8 * (1.0 + f.cost)) << "throw " << i;
+    ++both;
+    raw_sqp += s.cost;
+    feasible_sqp += f.cost;
+    by_hybrid += h.cost;
+    hybrid_cheaper += h.cost < f.cost;
+    sqp_cheaper += f.cost < h.cost;
+    worst = std::max(worst, (h.cost - f.cost) / f.cost);
+  }
+  std::printf("table1, %d throws both catch: mean cost SQP %.12f (%d outside its cone), SQP on its constraints "
+              "%.12f, DS+SQP %.12f; DS+SQP cheaper on %d, dearer on %d, by at most %.2e\n",
+              both, raw_sqp / both, sqp_outside, feasible_sqp / both, by_hybrid / both, hybrid_cheaper, sqp_cheaper,
+              worst);
+  std::printf("farthest outside the cone: SQP %.2e rad, SQP on its constraints %.2e, DS+SQP %.2e\n", outside_sqp,
+              outside_polished, outside_hybrid);
+  EXPECT_GT(both, n * 99 / 100);
+  EXPECT_LE(outside_hybrid, outside_sqp);
+  EXPECT_LE(by_hybrid, feasible_sqp * (1.0 + 1e-11));
 }
 
 }  // namespace

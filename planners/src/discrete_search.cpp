@@ -20,6 +20,7 @@ constexpr double kPruneSlack = 1e-12;
 // or m). On hard_planning (3000 throws, solve_t=8) 0.2 caught 81.07 %, 0.3 81.57 % and 0.6
 // 81.93 %, with the median plan at 0.88, 0.96 and 1.14 times DS at dt = 0.01: 0.3 is the knee.
 constexpr double kSolveWithin = 0.3;
+constexpr double kGolden = 0.6180339887498949;  // (sqrt(5) - 1) / 2
 
 /// [lo, hi] intersected with the limits; a window wider than a turn never rejects (cos_half = -2),
 /// an empty one rejects every angle (cos_half = 2).
@@ -354,6 +355,26 @@ PlanResult DiscreteSearchPlanner::solve(const CatchProblem& problem) {
   visitor.cos_q0 = &cos_q0_;
   visitor.sin_q0 = &sin_q0_;
   visitor.candidate[5] = params_.q6;
+  // One sample: the base's reach by then and Eqn 7 before the IK (the catch point must be the
+  // ball's position, so that is tested directly). 0 when the ball is outside this base's catch,
+  // 1 inside, 2 when an IK branch also passed every bound.
+  const auto visit = [&](BoundedVisitor& v, const TimeSlice& s, const BaseSample& base) {
+    if (!s.usable || !joint_end_feasible(s.reach[kBaseX], model_.limits(kBaseX), base.x) ||
+        !joint_end_feasible(s.reach[kBaseY], model_.limits(kBaseY), base.y))
+      return 0;
+    const Eigen::Vector3d p_D0 = s.c_D0 - base.d_D0;
+    if (p_D0.x() * p_D0.x() + p_D0.y() * p_D0.y() > r_sq || p_D0.z() < 0.0 || p_D0.z() > space.height) return 0;
+    ++result.stats.evaluated_samples;
+    v.reach = &s.reach;
+    v.window_q1 = &s.window_q1;
+    v.window_q5 = &s.window_q5;
+    v.t = s.t;
+    v.sample_feasible = false;
+    detail::enumerate_ik(geometry_, p_D0, s.n_D0, params_.q6, v);
+    if (!v.sample_feasible) return 1;
+    ++result.stats.feasible_samples;
+    return 2;
+  };
   for (const BaseOffset& off : offsets_) {
     const double base_cost = problem.weights.base * off.dist_sq + q6_cost;
     // Offsets come sorted by distance: once the fixed part alone is worse, every later one is too.
@@ -365,27 +386,7 @@ PlanResult DiscreteSearchPlanner::solve(const CatchProblem& problem) {
     visitor.candidate[kBaseX] = x_b;
     visitor.candidate[kBaseY] = y_b;
     visitor.bound = base_cost;
-    // One sample: the base's reach by then and Eqn 7 before the IK (the catch point must be the
-    // ball's position, so that is tested directly). 0 when the ball is outside this base's catch,
-    // 1 inside, 2 when an IK branch also passed every bound.
-    const auto sample = [&](const TimeSlice& s) {
-      if (!s.usable || !joint_end_feasible(s.reach[kBaseX], model_.limits(kBaseX), x_b) ||
-          !joint_end_feasible(s.reach[kBaseY], model_.limits(kBaseY), y_b))
-        return 0;
-      const Eigen::Vector3d p_D0 = s.c_D0 - d_D0;
-      if (p_D0.x() * p_D0.x() + p_D0.y() * p_D0.y() > r_sq || p_D0.z() < 0.0 || p_D0.z() > space.height)
-        return 0;
-      ++result.stats.evaluated_samples;
-      visitor.reach = &s.reach;
-      visitor.window_q1 = &s.window_q1;
-      visitor.window_q5 = &s.window_q5;
-      visitor.t = s.t;
-      visitor.sample_feasible = false;
-      detail::enumerate_ik(geometry_, p_D0, s.n_D0, params_.q6, visitor);
-      if (!visitor.sample_feasible) return 1;
-      ++result.stats.feasible_samples;
-      return 2;
-    };
+    const auto sample = [&](const TimeSlice& s) { return visit(visitor, s, base); };
     if (refine == 0 && solve_evals == 0) {
       for (std::size_t k = 0; k < used; ++k) sample(slices_[k]);
       continue;
@@ -396,7 +397,6 @@ PlanResult DiscreteSearchPlanner::solve(const CatchProblem& problem) {
       return catch_margin(s, problem, base, floor, visitor.best * (1.0 + kPruneSlack) - (base_cost - q6_cost));
     };
     const auto solve_between = [&](double a, double b) {
-      constexpr double kGolden = 0.6180339887498949;
       TimeSlice *lo = &probes_[0], *hi = &probes_[1];
       double x1 = b - kGolden * (b - a), x2 = a + kGolden * (b - a);
       build_slice(*lo, x1, problem);
@@ -461,6 +461,50 @@ PlanResult DiscreteSearchPlanner::solve(const CatchProblem& problem) {
     }
   }
   result.stats.ik_solutions = visitor.ik_solutions;
+  if (solve_evals > 0 && std::isfinite(visitor.best)) {
+    // And for the cost: the winner's catch time moved within dt either side, at its base, by as
+    // many golden-section steps, to the cheapest feasible branch there.
+    const double x_b = visitor.q_best[kBaseX], y_b = visitor.q_best[kBaseY];
+    const BaseSample base{x_b, y_b, R_D0W_ * Eigen::Vector3d(x_b, y_b, 0.0)};
+    BoundedVisitor probe(model_, problem);
+    probe.candidate = visitor.q_best;
+    probe.cos_q0 = &cos_q0_;
+    probe.sin_q0 = &sin_q0_;
+    const double ox = x_b - q0[kBaseX], oy = y_b - q0[kBaseY];
+    probe.bound = problem.weights.base * (ox * ox + oy * oy) + q6_cost;
+    const auto cost_at = [&](double t) {
+      build_slice(probes_[0], t, problem);
+      probe.best = kInf;
+      visit(probe, probes_[0], base);
+      if (probe.best < visitor.best) {
+        visitor.best = probe.best;
+        visitor.q_best = probe.q_best;
+        visitor.t_best = t;
+      }
+      return probe.best;
+    };
+    double a = std::max(visitor.t_best - params_.dt, 0.5 * visitor.t_best);
+    double b = std::min(visitor.t_best + params_.dt, horizon);
+    double x1 = b - kGolden * (b - a), x2 = a + kGolden * (b - a);
+    double f1 = cost_at(x1), f2 = cost_at(x2);
+    for (int e = 2; e < solve_evals; ++e) {
+      // The side with the cheaper probe; when neither is feasible, the side that holds the winner.
+      if (f1 < f2 || (f1 == f2 && visitor.t_best <= x2)) {
+        b = x2;
+        x2 = x1;
+        f2 = f1;
+        x1 = b - kGolden * (b - a);
+        f1 = cost_at(x1);
+      } else {
+        a = x1;
+        x1 = x2;
+        f1 = f2;
+        x2 = a + kGolden * (b - a);
+        f2 = cost_at(x2);
+      }
+    }
+    result.stats.ik_solutions += probe.ik_solutions;
+  }
   if (std::isfinite(visitor.best)) {
     result.status = PlanStatus::Success;
     result.q_f = visitor.q_best;

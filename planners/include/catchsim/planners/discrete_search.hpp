@@ -32,8 +32,10 @@ struct DiscreteSearchParams {
   /// base offset's catch at either end and neither end catches, a golden-section search in t of
   /// solve_t evaluations for the time at which the catch is most feasible (the largest slack of
   /// any IK branch to the limits, the ramps' reach and Eqn 7); the cheapest branch at that time
-  /// joins the search. 0 = off. The search moves t continuously, so it finds catches that open and
-  /// close between slices while the ball stays inside the catch space, which refine_t does not.
+  /// joins the search. Then the winner's time moves within dt either side, at its base, by
+  /// solve_t golden-section steps on the cost. 0 = off. The search moves t continuously, so it
+  /// finds catches that open and close between slices while the ball stays inside the catch
+  /// space, which refine_t does not.
   int solve_t = 0;
 
   /// The spec's parameters: dx, dy, dt (also positional), range_x, range_y, t_cap, q6_deg,

@@ -18,12 +18,9 @@ using testing::robot;
 using ::testing::HasSubstr;
 
 CatchProblem table1_problem(std::uint64_t seed, std::uint64_t index) {
-  const Throw t = testing::table1_throw(seed, index);
-  CatchProblem p;
-  p.ball = BallParabola::ballistic(t.p, t.v);
-  p.q0 = robot().q_start;
-  return p;
+  return testing::start_problem(testing::table1_throw(seed, index));
 }
+
 
 // ---- One conformance suite for every planner (same cases, success counts) ----
 
@@ -227,14 +224,10 @@ TEST(DiscreteSearch, RefinedTimesAddCatchesAndLieOnTheFinerGrid) {
   auto coarse = make_planner("ds", robot());
   auto refined = make_planner("ds:refine_t=4", robot());
   auto fine = make_planner("ds(0.05,0.05,0.01)", robot());
-  const ThrowDistribution hard = load_throw_distribution(testing::asset("throws/hard_planning.json"), robot());
   int gained = 0;
   const int n = testing::scaled(300);
   for (int i = 0; i < n; ++i) {
-    const Throw t = resolve_throw(hard, 1, static_cast<std::uint64_t>(i)).release;
-    CatchProblem p;
-    p.ball = BallParabola::ballistic(t.p, t.v);
-    p.q0 = robot().q_start;
+    const CatchProblem p = testing::hard_planning_problem(static_cast<std::uint64_t>(i));
     const PlanResult c = coarse->plan(p), r = refined->plan(p), f = fine->plan(p);
     if (c.status == PlanStatus::Success) {
       ASSERT_EQ(r.status, PlanStatus::Success) << "throw " << i;
@@ -255,14 +248,10 @@ TEST(DiscreteSearch, TimesSolvedBetweenSlicesAddCatchesOffTheGrid) {
   auto coarse = make_planner("ds", robot());
   auto solved = make_planner("ds:solve_t=8", robot());
   auto fine = make_planner("ds(0.05,0.05,0.01)", robot());
-  const ThrowDistribution hard = load_throw_distribution(testing::asset("throws/hard_planning.json"), robot());
   int gained = 0, off_grid = 0, by_solved = 0, by_fine = 0;
   const int n = testing::scaled(300);
   for (int i = 0; i < n; ++i) {
-    const Throw t = resolve_throw(hard, 1, static_cast<std::uint64_t>(i)).release;
-    CatchProblem p;
-    p.ball = BallParabola::ballistic(t.p, t.v);
-    p.q0 = robot().q_start;
+    const CatchProblem p = testing::hard_planning_problem(static_cast<std::uint64_t>(i));
     const PlanResult c = coarse->plan(p), s = solved->plan(p), f = fine->plan(p);
     by_fine += f.status == PlanStatus::Success;
     if (c.status == PlanStatus::Success) {

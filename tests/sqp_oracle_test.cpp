@@ -132,20 +132,6 @@ bool plain_slsqp_catches(const CatchProblem& p, double* cost) {
   return true;
 }
 
-const ThrowDistribution& hard_planning() {
-  static const ThrowDistribution d =
-      load_throw_distribution(testing::asset("throws/hard_planning.json"), robot());
-  return d;
-}
-
-CatchProblem hard_problem(std::uint64_t index) {
-  const Throw t = resolve_throw(hard_planning(), 1, index).release;
-  CatchProblem p;
-  p.ball = BallParabola::ballistic(t.p, t.v);
-  p.q0 = robot().q_start;
-  return p;
-}
-
 // The benchmark's own set (seed 1), so the counts here are the README's rows on their first throws.
 TEST(HardPlanning, SqpAndTheHybridCatchAtLeastWhatAPlainSlsqpCatches) {
   const int n = testing::scaled(600);
@@ -155,7 +141,7 @@ TEST(HardPlanning, SqpAndTheHybridCatchAtLeastWhatAPlainSlsqpCatches) {
   int oracle = 0, by_sqp = 0, by_hybrid = 0, by_either = 0, both = 0;
   double cost_sqp = 0.0, cost_hybrid = 0.0;
   for (int i = 0; i < n; ++i) {
-    const CatchProblem p = hard_problem(static_cast<std::uint64_t>(i));
+    const CatchProblem p = testing::hard_planning_problem(static_cast<std::uint64_t>(i));
     double c = 0.0;
     oracle += plain_slsqp_catches(p, &c);
     const PlanResult s = sqp->plan(p), h = hybrid->plan(p), d = ds->plan(p);
@@ -197,10 +183,7 @@ TEST(Table1, TheHybridIsNoDearerThanSqpAtEqualFeasibility) {
   double raw_sqp = 0.0, feasible_sqp = 0.0, by_hybrid = 0.0, worst = 0.0;
   double outside_sqp = -kPi, outside_polished = -kPi, outside_hybrid = -kPi;
   for (int i = 0; i < n; ++i) {
-    const Throw t = testing::table1_throw(1, static_cast<std::uint64_t>(i));
-    CatchProblem p;
-    p.ball = BallParabola::ballistic(t.p, t.v);
-    p.q0 = robot().q_start;
+    const CatchProblem p = testing::start_problem(testing::table1_throw(1, static_cast<std::uint64_t>(i)));
     const PlanResult s = sqp->plan(p), h = hybrid->plan(p);
     if (s.status != PlanStatus::Success || h.status != PlanStatus::Success) continue;
     const PlanResult f = polish_catch(robot(), params, p, s.q_f, s.t_f, 40);

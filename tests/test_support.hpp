@@ -3,6 +3,7 @@
 
 #include "catchsim/sim/robot_description.hpp"
 #include "catchsim/experiments/throws.hpp"
+#include "catchsim/planners/catch_problem.hpp"
 #include "catchsim/robot/robot_model.hpp"
 
 #include <cstdint>
@@ -48,6 +49,26 @@ inline const ThrowDistribution& table1() {
 /// The ball state at the planning instant of Table I throw `index`.
 inline Throw table1_throw(std::uint64_t seed, std::uint64_t index) {
   return resolve_throw(table1(), seed, index).release;
+}
+
+/// issue 16's harder planning set, assets/throws/hard_planning.json.
+inline const ThrowDistribution& hard_planning() {
+  static const ThrowDistribution d = load_throw_distribution(asset("throws/hard_planning.json"), robot());
+  return d;
+}
+
+/// A ball state as a drag-free planning problem from the robot's start state.
+inline CatchProblem start_problem(const Throw& t) {
+  CatchProblem p;
+  p.ball = BallParabola::ballistic(t.p, t.v);
+  p.q0 = robot().q_start;
+  return p;
+}
+
+/// Throw `index` of the benchmark's own hard_planning set (seed 1), so that counts over its first
+/// throws are the README's rows.
+inline CatchProblem hard_planning_problem(std::uint64_t index) {
+  return start_problem(resolve_throw(hard_planning(), 1, index).release);
 }
 
 /// Seeded sweeps take their seed and count from the environment, so a failure can be rerun or a

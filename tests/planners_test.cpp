@@ -243,13 +243,14 @@ TEST(DiscreteSearch, RefinedTimesAddCatchesAndLieOnTheFinerGrid) {
 }
 
 TEST(DiscreteSearch, TimesSolvedBetweenSlicesAddCatchesOffTheGrid) {
-  // solve_t keeps every grid catch at no more cost; what it adds are catches at times between the
-  // slices, and on these throws it catches at least what DS at dt = 0.01 catches.
+  // solve_t keeps every grid catch at no more cost, and its step on the cost makes most of them
+  // cheaper; what it adds are catches at times between the slices, and on these throws it catches
+  // at least what DS at dt = 0.01 catches.
   auto coarse = make_planner("ds", robot());
   auto solved = make_planner("ds:solve_t=8", robot());
   auto fine = make_planner("ds(0.05,0.05,0.01)", robot());
-  int gained = 0, off_grid = 0, by_solved = 0, by_fine = 0;
-  const int n = testing::scaled(300);
+  int gained = 0, off_grid = 0, by_solved = 0, by_fine = 0, both = 0, cheaper = 0;
+  const int n = testing::scaled(600);
   for (int i = 0; i < n; ++i) {
     const CatchProblem p = testing::hard_planning_problem(static_cast<std::uint64_t>(i));
     const PlanResult c = coarse->plan(p), s = solved->plan(p), f = fine->plan(p);
@@ -257,6 +258,8 @@ TEST(DiscreteSearch, TimesSolvedBetweenSlicesAddCatchesOffTheGrid) {
     if (c.status == PlanStatus::Success) {
       ASSERT_EQ(s.status, PlanStatus::Success) << "throw " << i;
       EXPECT_LE(s.cost, c.cost) << "throw " << i;
+      ++both;
+      cheaper += s.cost < c.cost * (1.0 - 1e-9);
     }
     if (s.status != PlanStatus::Success) continue;
     ++by_solved;
@@ -267,10 +270,12 @@ TEST(DiscreteSearch, TimesSolvedBetweenSlicesAddCatchesOffTheGrid) {
     const double hundredths = s.t_f / 0.01;
     off_grid += std::abs(hundredths - std::round(hundredths)) > 1e-6;
   }
-  std::printf("hard_planning, %d throws: DS %d more with solve_t=8 (%d off the 0.01 s grid); solve_t=8 %d, dt=0.01 %d\n",
-              n, gained, off_grid, by_solved, by_fine);
+  std::printf("hard_planning, %d throws: DS %d more with solve_t=8 (%d off the 0.01 s grid), cheaper on %d of the %d "
+              "both catch; solve_t=8 %d, dt=0.01 %d\n",
+              n, gained, off_grid, cheaper, both, by_solved, by_fine);
   EXPECT_GT(gained, 0);
   EXPECT_EQ(off_grid, gained);
+  EXPECT_GT(cheaper, both / 2);
   EXPECT_GE(by_solved, by_fine);
 }
 

@@ -257,7 +257,7 @@ double DiscreteSearchPlanner::catch_margin(const TimeSlice& s, const CatchProble
                                            double floor, double budget) const {
   // A time at which no base can catch has no slope to follow; far below any reachable margin.
   constexpr double kUnusable = -1e3;
-  if (!s.usable) return kUnusable;
+  if (!s.usable) return std::min(kUnusable, std::nextafter(floor, -kInf));
   const JointLimits &lx = model_.limits(kBaseX), &ly = model_.limits(kBaseY);
   const ReachInterval &rx = s.reach[kBaseX], &ry = s.reach[kBaseY];
   const Eigen::Vector3d p_D0 = s.c_D0 - base.d_D0;
@@ -283,8 +283,8 @@ double DiscreteSearchPlanner::catch_margin(const TimeSlice& s, const CatchProble
   detail::enumerate_ik(geometry_, p_D0, s.n_D0, params_.q6, visitor);
   if (visitor.best > floor) return visitor.best;
   if (floor > -kInf) return below;
-  // No IK solution: graded by how far the wrist centre is beyond the arm's reach, below every
-  // margin a solution can have (no slack is below -2 pi).
+  // No IK solution: graded by how far the wrist centre is beyond the arm's reach, below the
+  // margins of solutions (for joints within a turn, starting at rest, no slack is below -2 pi).
   const Eigen::Vector3d p05 = p_D0 - geometry_.d6_tool * s.n_D0;
   const double beyond = std::hypot(std::hypot(p05.x(), p05.y()), p05.z() - geometry_.d1) - std::sqrt(geometry_.reach_sq);
   return std::min(slack, -2.0 * kPi - std::max(beyond, 0.0));
@@ -391,8 +391,8 @@ PlanResult DiscreteSearchPlanner::solve(const CatchProblem& problem) {
       for (std::size_t k = 0; k < used; ++k) sample(slices_[k]);
       continue;
     }
-    // Golden-section search in (a, b) for the most feasible catch time; the first time with a
-    // feasible branch is sampled.
+    // Golden-section search in (a, b) for the most feasible catch time; it ends at the first time
+    // whose sample passes every bound (a feasible margin can still lose to the incumbent's cost).
     const auto margin = [&](const TimeSlice& s, double floor) {
       return catch_margin(s, problem, base, floor, visitor.best * (1.0 + kPruneSlack) - (base_cost - q6_cost));
     };
@@ -401,11 +401,11 @@ PlanResult DiscreteSearchPlanner::solve(const CatchProblem& problem) {
       double x1 = b - kGolden * (b - a), x2 = a + kGolden * (b - a);
       build_slice(*lo, x1, problem);
       double f1 = margin(*lo, -kInf);
-      if (f1 >= 0.0) return void(sample(*lo));
+      if (f1 >= 0.0 && sample(*lo) == 2) return;
       build_slice(*hi, x2, problem);
       // Each new probe is only compared with the one kept, so the kept one's margin is its floor.
       double f2 = margin(*hi, f1);
-      if (f2 >= 0.0) return void(sample(*hi));
+      if (f2 >= 0.0 && sample(*hi) == 2) return;
       for (int e = 2; e < solve_evals; ++e) {
         std::swap(lo, hi);
         if (f1 >= f2) {  // the best lies in (a, x2): x1 becomes the upper probe
@@ -415,7 +415,7 @@ PlanResult DiscreteSearchPlanner::solve(const CatchProblem& problem) {
           x1 = b - kGolden * (b - a);
           build_slice(*lo, x1, problem);
           f1 = margin(*lo, f2);
-          if (f1 >= 0.0) return void(sample(*lo));
+          if (f1 >= 0.0 && sample(*lo) == 2) return;
         } else {
           a = x1;
           x1 = x2;
@@ -423,7 +423,7 @@ PlanResult DiscreteSearchPlanner::solve(const CatchProblem& problem) {
           x2 = a + kGolden * (b - a);
           build_slice(*hi, x2, problem);
           f2 = margin(*hi, f1);
-          if (f2 >= 0.0) return void(sample(*hi));
+          if (f2 >= 0.0 && sample(*hi) == 2) return;
         }
       }
     };

@@ -28,11 +28,11 @@ struct DiscreteSearchParams {
   /// samples at equal spacing. 0 = the paper's grid. Catches that exist only between two slices,
   /// a fast ball crossing the catch space, are what a coarse dt loses.
   int refine_t = 0;
-  /// Catch times solved for between slices: in every slice interval where the ball is within a
-  /// base offset's catch at either end and neither end catches, a golden-section search in t of
-  /// solve_t evaluations for the time at which the catch is most feasible (the largest slack of
-  /// any IK branch to the limits, the ramps' reach and Eqn 7); the cheapest branch at that time
-  /// joins the search. Then the winner's time moves within dt either side, at its base, by
+  /// Catch times solved for between slices: in every interval between two slices where the ball
+  /// is within a base offset's catch at either end and neither end catches, a golden-section
+  /// search in t of solve_t evaluations for the time at which the catch is most feasible (the
+  /// largest slack of any IK branch to the limits, the ramps' reach and Eqn 7); the cheapest
+  /// branch at that time joins the search (before the first slice and after the last, none). Then the winner's time moves within dt either side, at its base, by
   /// solve_t golden-section steps on the cost. 0 = off. The search moves t continuously, so it
   /// finds catches that open and close between slices while the ball stays inside the catch
   /// space, which refine_t does not.
@@ -93,7 +93,7 @@ class DiscreteSearchPlanner final : public Planner {
   /// time an offset needs them in a plan.
   std::vector<TimeSlice> between_;
   std::vector<char> between_built_;
-  std::array<TimeSlice, 2> probes_;  ///< solve_t's two golden-section probes
+  std::array<TimeSlice, 2> probes_{};  ///< solve_t's two golden-section probes
   ArmVector cos_q0_, sin_q0_;        ///< of the plan's start configuration
 
   bool build_slice(TimeSlice& s, double t, const CatchProblem& problem) const;

@@ -31,6 +31,39 @@ AngularWindow angular_window(const ReachInterval& reach, const JointLimits& lim)
   return {std::cos(mid), std::sin(mid), lo > hi ? 2.0 : half >= kPi ? -2.0 : c, half, c, std::sin(half)};
 }
 
+/// Golden-section search over (a, b) in `evaluations` steps. eval(x, slot, kept, f) evaluates at x
+/// into f, using scratch slot 0 or 1 (the slot of the probe it replaces), given the value of the
+/// probe that is kept (-inf for the first), and returns true to stop. keep_left(f1, f2, x2) says
+/// whether the bracket keeps (a, x2) rather than (x1, b).
+template <class Eval, class KeepLeft>
+void golden_section(double a, double b, int evaluations, Eval&& eval, KeepLeft&& keep_left) {
+  int lo = 0, hi = 1;
+  double x1 = b - kGolden * (b - a), x2 = a + kGolden * (b - a), f1 = 0.0, f2 = 0.0;
+  if (eval(x1, lo, -kInf, f1) || eval(x2, hi, f1, f2)) return;
+  for (int e = 2; e < evaluations; ++e) {
+    std::swap(lo, hi);
+    if (keep_left(f1, f2, x2)) {  // x1 becomes the upper probe
+      b = x2;
+      x2 = x1;
+      f2 = f1;
+      x1 = b - kGolden * (b - a);
+      if (eval(x1, lo, f2, f1)) return;
+    } else {
+      a = x1;
+      x1 = x2;
+      f1 = f2;
+      x2 = a + kGolden * (b - a);
+      if (eval(x2, hi, f1, f2)) return;
+    }
+  }
+}
+
+/// True unless a joint at (sin, cos) alone costs more than `budget` (in rad^2) away from its start
+/// angle: (q - q0)^2 <= b implies cos(q - q0) >= 1 - b/2, with slack on the safe side of rounding.
+bool within_cost(double s, double c, double cos_q0, double sin_q0, double budget) {
+  return c * cos_q0 + s * sin_q0 >= 1.0 - 0.5 * budget - 1e-9;
+}
+
 /// Number of grid points k*step in (0, limit] (or [-limit, limit] per side), robust to rounding.
 long steps_within(double limit, double step) {
   return static_cast<long>(std::floor(limit / step + 1e-9));
@@ -156,7 +189,7 @@ struct BoundedVisitor {
     if (!(best < kInf) || problem.weights.arm <= 0.0) return true;
     const double budget =
         (best * (1.0 + kPruneSlack) - bound - partial[kDepth[i]]) / problem.weights.arm;
-    return c * (*cos_q0)[i] + s * (*sin_q0)[i] >= 1.0 - 0.5 * budget - 1e-9;
+    return within_cost(s, c, (*cos_q0)[i], (*sin_q0)[i], budget);
   }
 
   bool joint(int i, double angle) {
@@ -228,7 +261,7 @@ struct MarginVisitor {
   bool precheck(int i, double s, double c) {
     if (budget < kInf && problem.weights.arm > 0.0) {
       const double left = (budget - cost[BoundedVisitor::kDepth[i]]) / problem.weights.arm;
-      if (c * (*cos_q0)[i] + s * (*sin_q0)[i] < 1.0 - 0.5 * left - 1e-9) return false;
+      if (!within_cost(s, c, (*cos_q0)[i], (*sin_q0)[i], left)) return false;
     }
     if (i != 0 && i != 4) return true;
     if (!reach_known) update_reach();
@@ -396,36 +429,17 @@ PlanResult DiscreteSearchPlanner::solve(const CatchProblem& problem) {
     const auto margin = [&](const TimeSlice& s, double floor) {
       return catch_margin(s, problem, base, floor, visitor.best * (1.0 + kPruneSlack) - (base_cost - q6_cost));
     };
+    // Each new probe is only compared with the one kept, so the kept one's margin is its floor.
     const auto solve_between = [&](double a, double b) {
-      TimeSlice *lo = &probes_[0], *hi = &probes_[1];
-      double x1 = b - kGolden * (b - a), x2 = a + kGolden * (b - a);
-      build_slice(*lo, x1, problem);
-      double f1 = margin(*lo, -kInf);
-      if (f1 >= 0.0 && sample(*lo) == 2) return;
-      build_slice(*hi, x2, problem);
-      // Each new probe is only compared with the one kept, so the kept one's margin is its floor.
-      double f2 = margin(*hi, f1);
-      if (f2 >= 0.0 && sample(*hi) == 2) return;
-      for (int e = 2; e < solve_evals; ++e) {
-        std::swap(lo, hi);
-        if (f1 >= f2) {  // the best lies in (a, x2): x1 becomes the upper probe
-          b = x2;
-          x2 = x1;
-          f2 = f1;
-          x1 = b - kGolden * (b - a);
-          build_slice(*lo, x1, problem);
-          f1 = margin(*lo, f2);
-          if (f1 >= 0.0 && sample(*lo) == 2) return;
-        } else {
-          a = x1;
-          x1 = x2;
-          f1 = f2;
-          x2 = a + kGolden * (b - a);
-          build_slice(*hi, x2, problem);
-          f2 = margin(*hi, f1);
-          if (f2 >= 0.0 && sample(*hi) == 2) return;
-        }
-      }
+      golden_section(
+          a, b, solve_evals,
+          [&](double t, int slot, double kept, double& f) {
+            TimeSlice& s = probes_[static_cast<std::size_t>(slot)];
+            build_slice(s, t, problem);
+            f = margin(s, kept);
+            return f >= 0.0 && sample(s) == 2;
+          },
+          [](double f1, double f2, double) { return f1 >= f2; });
     };
     int was = 0;
     double margin_was = 0.0;
@@ -483,26 +497,16 @@ PlanResult DiscreteSearchPlanner::solve(const CatchProblem& problem) {
       }
       return probe.best;
     };
-    double a = std::max(visitor.t_best - params_.dt, 0.5 * visitor.t_best);
-    double b = std::min(visitor.t_best + params_.dt, horizon);
-    double x1 = b - kGolden * (b - a), x2 = a + kGolden * (b - a);
-    double f1 = cost_at(x1), f2 = cost_at(x2);
-    for (int e = 2; e < solve_evals; ++e) {
-      // The side with the cheaper probe; when neither is feasible, the side that holds the winner.
-      if (f1 < f2 || (f1 == f2 && visitor.t_best <= x2)) {
-        b = x2;
-        x2 = x1;
-        f2 = f1;
-        x1 = b - kGolden * (b - a);
-        f1 = cost_at(x1);
-      } else {
-        a = x1;
-        x1 = x2;
-        f1 = f2;
-        x2 = a + kGolden * (b - a);
-        f2 = cost_at(x2);
-      }
-    }
+    const double a = std::max(visitor.t_best - params_.dt, 0.5 * visitor.t_best);
+    const double b = std::min(visitor.t_best + params_.dt, horizon);
+    golden_section(
+        a, b, solve_evals,
+        [&](double t, int, double, double& f) {
+          f = cost_at(t);
+          return false;
+        },
+        // The side with the cheaper probe; when neither is feasible, the side that holds the winner.
+        [&](double f1, double f2, double x2) { return f1 < f2 || (f1 == f2 && visitor.t_best <= x2); });
     result.stats.ik_solutions += probe.ik_solutions;
   }
   if (std::isfinite(visitor.best)) {

@@ -201,6 +201,43 @@ out=$("$bin" replay "$tmp/cut_in_summary.mcap" --info --salvage 2>&1)
 tried=$((tried + 1))
 grep -q "salvaged" <<<"$out" || { echo "FAIL: --salvage did not read the cut file: $out"; fails=$((fails + 1)); }
 
+# A decompression bomb (issue 29): chunks of a few kilobytes that claim 256 MiB each, zeros in
+# zstd's RLE blocks. mcap-dump once held every chunk (3.7 GB, then out of memory) and `recording`
+# ran past 60 s; one read now decompresses at most 1 GiB in all, so the fifth chunk is refused.
+python3 - "$tmp/bomb.mcap" <<'PY'
+import struct, sys
+def rec(op, content): return bytes([op]) + struct.pack("<Q", len(content)) + content
+def s(b): return struct.pack("<I", len(b)) + b
+block = 128 * 1024
+def zstd_zeros(head, total):
+    # A single-segment frame (content size given): one raw block `head`, then RLE blocks of zeros.
+    out = struct.pack("<I", 0xFD2FB528) + bytes([0xE0]) + struct.pack("<Q", total)
+    out += (len(head) << 3 | 0).to_bytes(3, "little") + head
+    left = total - len(head)
+    while left:
+        k = min(block, left); left -= k
+        out += ((k << 3) | (1 << 1) | (left == 0)).to_bytes(3, "little") + b"\0"
+    return out
+total = 256 << 20  # the largest chunk a read takes
+head = bytes([0x05]) + struct.pack("<Q", total - 9) + struct.pack("<HIQQ", 1, 0, 0, 0)
+z = zstd_zeros(head, total)
+chunk = struct.pack("<QQQI", 0, 0, total, 0) + s(b"zstd") + struct.pack("<Q", len(z)) + z
+out = b"\x89MCAP0\r\n" + rec(0x01, s(b"") + s(b"bomb"))
+out += rec(0x04, struct.pack("<HH", 1, 0) + s(b"/zeros") + s(b"catchsim.f64le") + struct.pack("<I", 0))
+out += rec(0x06, chunk) * 8 + rec(0x02, struct.pack("<QQI", 0, 0, 0)) + b"\x89MCAP0\r\n"
+open(sys.argv[1], "wb").write(out)
+PY
+for cmd in "mcap-dump" "recording --topic /ball"; do
+  read -r -a argv <<<"$cmd"
+  check 2 "bomb.mcap" "would take the file's chunks past 1073741824 bytes in all" -- \
+    /usr/bin/time -o "$tmp/rss" -f %M "$bin" "${argv[0]}" "$tmp/bomb.mcap" "${argv[@]:1}"
+  rss=$(tail -1 "$tmp/rss")
+  if [[ ! $rss =~ ^[0-9]+$ ]] || ((rss > 1600000)); then
+    echo "FAIL: $cmd on a decompression bomb peaked at ${rss} KB"
+    fails=$((fails + 1))
+  fi
+done
+
 # Bad command lines: exit 2 and say what is wrong.
 check 2 "bogus" "unknown command 'bogus'" -- "$bin" bogus
 # Unsigned values read strictly (issue 29): -5 wrapped and 2^64 saturated to trial 18446744073709551615.

@@ -102,6 +102,36 @@ TEST(Mcap, MessagesHandedOverAsTheyAreReadAreTheMessagesKept) {
   EXPECT_GT(n, 0u);
 }
 
+TEST(Mcap, ChunksThatDecompressPastTheBudgetAreRefused) {
+  // Eight chunks of 1 MiB of zeros each: zstd makes them a few hundred bytes apiece, the shape of a
+  // decompression bomb. A 4 MiB budget takes four of them and refuses the fifth.
+  const std::string path = ::testing::TempDir() + "bomb.mcap";
+  {
+    Writer::Options options;
+    options.chunk_size = 1 << 20;
+    Writer w(path, options);
+    const std::uint16_t c = w.add_channel(0, "/zeros", "catchsim.f64le");
+    for (std::uint64_t i = 0; i < 8; ++i) w.write(c, i, i, std::string(1 << 20, '\0'));
+    w.close();
+  }
+  ASSERT_LT(slurp(path).size(), 64u * 1024);
+  EXPECT_EQ(read_file(path).message_count, 8u);
+  ReadOptions o;
+  o.max_decompressed_bytes = 4ull << 20;
+  try {
+    read_file(path, o);
+    ADD_FAILURE() << "read past its budget";
+  } catch (const FormatError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("bomb.mcap"));
+    EXPECT_THAT(e.what(), HasSubstr("past 4194304 bytes in all"));
+  }
+  o.salvage = true;
+  const File f = read_file(path, o);
+  EXPECT_FALSE(f.complete);
+  EXPECT_LE(f.message_count, 4u);
+  EXPECT_GE(f.message_count, 3u);
+}
+
 TEST(Mcap, Crc32MatchesTheStandardCheckValue) {
   EXPECT_EQ(crc32("123456789", 9), 0xCBF43926u);
   EXPECT_EQ(crc32("6789", 4, crc32("12345", 5)), 0xCBF43926u);

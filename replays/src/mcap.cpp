@@ -7,6 +7,7 @@
 #include <immintrin.h>
 #endif
 
+#include <algorithm>
 #include <array>
 #include <cerrno>
 #include <cstring>
@@ -589,6 +590,7 @@ struct Parser {
   const ReadOptions& options;
   File f;
   int chunk_count = 0;
+  std::uint64_t decompressed = 0;  ///< uncompressed bytes of the chunks so far
 
   void keep(Message&& m) {
     ++f.message_count;
@@ -682,6 +684,11 @@ struct Parser {
     if (size > options.max_chunk_bytes)
       in.fail("uncompressed size " + std::to_string(size) + " exceeds the limit of " +
               std::to_string(options.max_chunk_bytes) + " bytes");
+    if (size > options.max_decompressed_bytes - std::min(decompressed, options.max_decompressed_bytes))
+      in.fail("uncompressed size " + std::to_string(size) + " would take the file's chunks past " +
+              std::to_string(options.max_decompressed_bytes) + " bytes in all (" + std::to_string(decompressed) +
+              " so far), the limit of one read");
+    decompressed += size;
     std::string raw;
     if (compression.empty()) {
       raw = records;

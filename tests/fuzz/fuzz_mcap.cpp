@@ -28,6 +28,7 @@ mcap::ReadOptions options(bool salvage) {
   mcap::ReadOptions o;
   o.salvage = salvage;
   o.max_chunk_bytes = 16ull << 20;  // bounds what a zstd bomb can make the reader allocate
+  o.max_decompressed_bytes = 64ull << 20;
   return o;
 }
 

@@ -44,6 +44,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   mcap::ReadOptions options;
   options.salvage = true;
   options.max_chunk_bytes = 16ull << 20;  // bounds what a zstd bomb can make the reader allocate
+  options.max_decompressed_bytes = 64ull << 20;
   try {
     const replay::Replay r = replay::parse(mcap::read_bytes(catchsim::fuzz::as_string(data, size), "fuzz", options), "fuzz");
     std::ostringstream out;

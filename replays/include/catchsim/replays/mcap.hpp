@@ -195,6 +195,9 @@ struct ReadOptions {
   bool salvage = false;
   std::uint64_t max_file_bytes = 1ull << 30;
   std::uint64_t max_chunk_bytes = 256ull << 20;  ///< uncompressed
+  /// All chunks of one read together, uncompressed: a chunk of 8 KB may claim 256 MiB, so without
+  /// it 64 such chunks (half a megabyte on disk) made a reader hold 16 GiB.
+  std::uint64_t max_decompressed_bytes = 1ull << 30;
   /// When set, each message goes here as it is read (a chunk's once the whole chunk checks out),
   /// with the file so far (its schemas and channels), instead of into File::messages, which stays
   /// empty: reading then holds the file's bytes and one chunk, not every message at once.

@@ -238,6 +238,84 @@ for cmd in "mcap-dump" "recording --topic /ball"; do
   fi
 done
 
+# Paths from data files and scratch directories (issue 29, class 5). A golden case named
+# ../../escaped was written outside --dir; a case's recording ../../../../etc/shadow was opened and
+# its first line printed; a manifest's recording and distribution could name any file; the
+# benchmarks removed DIR/synthetic and DIR/campaign whoever made them; a report's rerun command ran
+# what a hostile directory name held when pasted.
+mkdir -p "$tmp/gold"
+python3 - "$here/../replays/golden/cases.json" "$tmp/gold" <<'PY'
+import json, sys
+cases = json.load(open(sys.argv[1]))
+def put(name, edit):
+    c = json.loads(json.dumps(cases)); c["cases"] = c["cases"][:2]; edit(c["cases"][0])
+    json.dump(c, open(f"{sys.argv[2]}/{name}.json", "w"))
+put("escape", lambda k: k.update(name="../../escaped"))
+def shadow(k):
+    k.pop("throw", None); k.pop("distribution", None); k.update(recorded="../../../../../../../../etc/shadow", throw_id=1)
+put("shadow", shadow)
+put("ball_path", lambda k: k.update(ball="/etc/passwd"))
+put("twice", lambda k: k.update(name=cases["cases"][1]["name"]))
+PY
+check 2 "escape.json" "cases\\[0\\].name: must be a plain name .*got \"../../escaped\"" -- "$bin" check "$tmp/gold/escape.json"
+mkdir -p "$tmp/gold/update" && cp "$tmp/gold/escape.json" "$tmp/gold/update/cases.json"
+check 2 "cases.json" "must be a plain name" -- "$bin" golden --update --dir "$tmp/gold/update"
+check 2 "shadow.json" "recorded: \"../../../../../../../../etc/shadow\" leads out of" -- "$bin" check "$tmp/gold/shadow.json"
+check 2 "ball_path.json" "ball: must be a plain name .*got \"/etc/passwd\"" -- "$bin" check "$tmp/gold/ball_path.json"
+check 2 "twice.json" "the name is cases\\[0\\]'s too" -- "$bin" check "$tmp/gold/twice.json"
+[[ -e $tmp/escaped.mcap || -e $tmp/gold/escaped.mcap ]] && { echo "FAIL: a golden case wrote outside --dir"; fails=$((fails + 1)); }
+if grep -q "root:" <<<"$("$bin" check "$tmp/gold/shadow.json" 2>&1)"; then
+  echo "FAIL: a golden case's recording printed /etc/shadow"
+  fails=$((fails + 1))
+fi
+mkdir -p "$tmp/rec_campaign"
+"$bin" campaign --recorded "$here/../assets/recordings/synthetic_fig5_10throws.csv" --planner ds \
+  --out "$tmp/rec_campaign" --progress none >/dev/null 2>&1
+edit_manifest() {
+  python3 - "$1" "$2" <<'PY'
+import json, sys
+m = json.load(open(sys.argv[1] + "/manifest.json"))
+if sys.argv[2] == "nohash": m["recorded"]["files"][0] = {"path": "/etc/shadow"}
+if sys.argv[2] == "otherfile": m["recorded"]["files"][0]["path"] = "/etc/passwd"
+if sys.argv[2] == "distribution": m["inputs"]["distribution"] = {"path": m["inputs"]["distribution"]["path"].replace("fig5", "hard")}
+json.dump(m, open(sys.argv[1] + "/manifest.json", "w"))
+PY
+}
+cp "$tmp/rec_campaign/manifest.json" "$tmp/rec_manifest.json"
+edit_manifest "$tmp/rec_campaign" nohash
+check 2 "shadow" "recorded.files: no hash; a scenario names each recording with the hash its campaign wrote" -- \
+  "$bin" campaign --config "$tmp/rec_campaign/manifest.json" --resume --out "$tmp/rec_campaign" --progress none
+cp "$tmp/rec_manifest.json" "$tmp/rec_campaign/manifest.json"
+edit_manifest "$tmp/rec_campaign" otherfile
+out=$("$bin" campaign --config "$tmp/rec_campaign/manifest.json" --resume --out "$tmp/rec_campaign" --progress none 2>&1)
+tried=$((tried + 1))
+if ! grep -q "/etc/passwd: the recording changed: it hashes to" <<<"$out" || grep -q "root" <<<"${out//\/etc\/passwd/}"; then
+  echo "FAIL: a manifest's recording was read unchecked: $out"
+  fails=$((fails + 1))
+fi
+mkdir -p "$tmp/dist_campaign"
+"$bin" campaign --throws 2 --planner ds --out "$tmp/dist_campaign" --progress none >/dev/null 2>&1
+edit_manifest "$tmp/dist_campaign" distribution
+check 2 "manifest.json" "inputs.distribution.path: .*hard.json is not the file campaign.distribution \"fig5\" names" -- \
+  "$bin" campaign --config "$tmp/dist_campaign/manifest.json" --resume --out "$tmp/dist_campaign" --progress none
+mkdir -p "$tmp/users_dir" && echo "keep me" >"$tmp/users_dir/notes.txt"
+check 2 "users_dir" "holds files bench-recorded did not make \\(there is no .catchsim-scratch in it\\)" -- \
+  "$bin" bench-recorded --throws 2 --dir "$tmp/users_dir"
+check 2 "users_dir" "holds files bench-report did not make" -- "$bin" bench-report --throws 4 --dir "$tmp/users_dir"
+tried=$((tried + 1))
+[[ $(cat "$tmp/users_dir/notes.txt") == "keep me" ]] || { echo "FAIL: a benchmark removed a file it did not make"; fails=$((fails + 1)); }
+hostile="$tmp/a b;\$(touch $tmp/PWNED)'"
+"$bin" campaign --profile lab --throws 3 --planner ds --out "$hostile" --thumbnails --progress none >/dev/null 2>&1
+"$bin" report "$hostile" >/dev/null 2>&1
+command=$(python3 -c "import html, re, sys; print(html.unescape(re.findall(r'<code>(catchsim run [^<]*)</code>', open(sys.argv[1]).read())[0]))" "$hostile/report.html")
+(cd "$tmp" && PATH="$(dirname "$bin"):$PATH" bash -c "$command --json" >/dev/null 2>&1)
+rc=$?
+tried=$((tried + 1))
+if [[ $rc -ne 0 || -e $tmp/PWNED ]]; then
+  echo "FAIL: the report's rerun command ($command) exited $rc or ran what the directory's name held"
+  fails=$((fails + 1))
+fi
+
 # Bad command lines: exit 2 and say what is wrong.
 check 2 "bogus" "unknown command 'bogus'" -- "$bin" bogus
 # Unsigned values read strictly (issue 29): -5 wrapped and 2^64 saturated to trial 18446744073709551615.

@@ -8,6 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <limits>
 
 namespace catchsim {
@@ -284,6 +286,42 @@ TEST(Fields, RangesDescribeThemselves) {
   EXPECT_FALSE(fields::finite().contains(std::numeric_limits<double>::infinity()));
   EXPECT_FALSE(fields::positive().contains(0.0));
   EXPECT_TRUE(fields::non_negative().contains(0.0));
+}
+
+TEST(Fields, AShellQuotedWordIsThatWordToTheShell) {
+  // Each through /bin/sh itself: printf prints the one argument the shell made of the word.
+  for (const std::string word : {"plain/path-1.json", "a b;$(touch PWNED)", "it's", "'", "", "ds:dx=0.05 `id`",
+                                 "tab\there", "$HOME", "back\\slash", "new\nline"}) {
+    const std::string command = "printf %s " + fields::shell_quoted(word);
+    FILE* p = ::popen(command.c_str(), "r");
+    ASSERT_NE(p, nullptr);
+    std::string got;
+    char buf[256];
+    for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) got.append(buf, n);
+    EXPECT_EQ(::pclose(p), 0) << command;
+    EXPECT_EQ(got, word) << command;
+  }
+  EXPECT_EQ(fields::shell_quoted("campaign/manifest.json"), "campaign/manifest.json");
+}
+
+TEST(Fields, PathsFromDataFilesStayInTheirDirectory) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(::testing::TempDir()) / "confined";
+  fs::create_directories(dir / "sub");
+  std::error_code ec;
+  fs::remove(dir / "out", ec);
+  fs::create_directory_symlink("/etc", dir / "out");
+  EXPECT_EQ(fields::confined_path(dir.string(), "sub/x.csv", "w"), fs::weakly_canonical(dir / "sub/x.csv").string());
+  for (const std::string bad : {"../x.csv", "sub/../../x.csv", "/etc/shadow", "out/shadow", ""})
+    EXPECT_THROW(fields::confined_path(dir.string(), bad, "cases[0]: recorded"), InputError) << bad;
+  try {
+    fields::confined_path(dir.string(), "out/shadow", "cases[0]: recorded");
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("cases[0]: recorded: \"out/shadow\" leads out of"));
+  }
+  for (const std::string good : {"ds_nominal_caught", "fig5", "a.b-c_1"}) EXPECT_NO_THROW(fields::require_plain_name(good, "n"));
+  for (const std::string& bad : std::vector<std::string>{"../x", "a/b", ".hidden", "", "a b", std::string(101, 'a')})
+    EXPECT_THROW(fields::require_plain_name(bad, "n"), InputError) << bad;
 }
 
 }  // namespace

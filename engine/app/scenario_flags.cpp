@@ -4,6 +4,7 @@
 #include "catchsim/sim/surfaces.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <cstdlib>
 #include <tuple>
 
@@ -244,7 +245,7 @@ void ScenarioFlags::apply_paths(const Options& o, Scenario& s) const {
   if (groups_ & kDistribution) {
     if (o.given("--distribution")) {
       s.campaign.distribution = distribution_;
-      s.inputs.distribution.hash.clear();
+      s.inputs.distribution = {};
     }
     if (o.given("--seed")) s.campaign.seed = seed_;
   }
@@ -315,7 +316,17 @@ ScenarioFlags::Setup ScenarioFlags::resolve(const Options& o) const {
 
 ThrowDistribution ScenarioFlags::distribution(Setup& setup) const {
   ThrowDistribution d = find_throw_distribution(context_.assets, setup.scenario.campaign.distribution, setup.model);
-  setup.scenario.inputs.distribution.path = d.source;
+  // campaign.distribution chooses the throws; a configuration whose inputs name another file (a
+  // manifest edited by hand) would otherwise be run from the one it does not name, silently.
+  InputFile& named = setup.scenario.inputs.distribution;
+  std::error_code ec_named, ec_source;
+  if (!named.path.empty() && std::filesystem::weakly_canonical(named.path, ec_named) !=
+                                 std::filesystem::weakly_canonical(d.source, ec_source))
+    throw InputError((inline_config() ? std::string("--config") : config_.empty() ? profile_ : config_) +
+                     ": inputs.distribution.path: " +
+                     shown_path(named.path) + " is not the file campaign.distribution " +
+                     fields::shown_text(setup.scenario.campaign.distribution) + " names (" + shown_path(d.source) + ")");
+  named.path = d.source;
   return d;
 }
 

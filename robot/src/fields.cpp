@@ -6,6 +6,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -728,6 +729,46 @@ std::optional<Difference> first_difference(const Flat& a, const Flat& b) {
   const std::vector<Difference> all = differences(a, b);
   if (all.empty()) return std::nullopt;
   return all.front();
+}
+
+std::string shell_quoted(std::string_view word) {
+  const bool safe = !word.empty() && std::all_of(word.begin(), word.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+           std::string_view("_@%+=:,./-").find(c) != std::string_view::npos;
+  });
+  if (safe) return std::string(word);
+  std::string out = "'";
+  for (char c : word) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+void require_plain_name(const std::string& name, const std::string& where) {
+  const bool plain = !name.empty() && name.size() <= 100 && name.front() != '.' &&
+                     std::all_of(name.begin(), name.end(), [](char c) {
+                       return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+                              c == '-' || c == '.';
+                     });
+  if (!plain)
+    throw InputError(where + ": must be a plain name (letters, digits, '_', '-' and '.', not starting with '.', "
+                     "at most 100 bytes), got " + shown_text(name));
+}
+
+std::string confined_path(const std::string& dir, const std::string& relative, const std::string& where) {
+  namespace fs = std::filesystem;
+  const fs::path rel(relative);
+  if (relative.empty() || rel.is_absolute())
+    throw InputError(where + ": " + shown_text(relative) + " must be a path relative to " + shown_path(dir));
+  std::error_code ec;
+  const fs::path base = fs::weakly_canonical(dir, ec);
+  if (ec) throw InputError(where + ": cannot resolve " + shown_path(dir));
+  // Links resolved, so that neither "../" nor a symlink inside the directory leads out of it.
+  const fs::path full = fs::weakly_canonical(base / rel, ec);
+  if (ec) throw InputError(where + ": cannot resolve " + shown_text(relative) + " under " + shown_path(dir));
+  const auto [b, f] = std::mismatch(base.begin(), base.end(), full.begin(), full.end());
+  if (b != base.end())
+    throw InputError(where + ": " + shown_text(relative) + " leads out of " + shown_path(base.string()) +
+                     " (a path in a data file names only what is under its directory)");
+  return full.string();
 }
 
 std::uint64_t regular_file_size(const std::string& path, const std::string& what) {

@@ -79,11 +79,17 @@ class BenchReportCommand final : public Command {
     o.option("--dir", dir_, "scratch directory").group("Output");
   }
   int run(const Context& ctx, const Options& o) override {
+    if (!from_.empty()) {
+      std::error_code ec;
+      const fs::path from = fs::weakly_canonical(from_, ec), dir = fs::weakly_canonical(dir_, ec);
+      if (std::mismatch(dir.begin(), dir.end(), from.begin(), from.end()).first == dir.end())
+        throw InputError("--from: " + shown_path(from_) + " is inside --dir " + shown_path(dir_) +
+                         ", which bench-report clears before it writes");
+    }
+    make_scratch_dir(dir_, "bench-report");
     std::string source = from_;
     if (source.empty()) {
       source = (fs::path(dir_) / "source").string();
-      std::error_code ec;
-      fs::remove_all(source, ec);
       ScenarioFlags::Setup setup = flags_.resolve(o);
       setup.scenario.campaign.throws = source_throws_;
       const ThrowDistribution distribution = flags_.distribution(setup);
@@ -112,8 +118,6 @@ class BenchReportCommand final : public Command {
     manifest.campaign.shard_index = 0;
     manifest.campaign.shard_count = 1;
     const std::string campaign = (fs::path(dir_) / "campaign").string();
-    std::error_code ec;
-    fs::remove_all(campaign, ec);
     const std::size_t records = big.size();
     write_campaign(campaign, manifest, std::move(big));
 

@@ -40,10 +40,7 @@ RecordedBenchReport run_bench_recorded(const RobotModel& model, const RobotDescr
   config.scenario.campaign.shard_count = 1;
   config.scenario.recorded = RecordedSource{};
   config.jobs = 1;
-  std::error_code ec;
-  for (const char* sub : {"synthetic", "recorded"}) fs::remove_all(fs::path(work_dir) / sub, ec);
-  fs::create_directories(work_dir, ec);
-  if (ec) throw InputError(work_dir + ": cannot create: " + ec.message());
+  make_scratch_dir(work_dir, "bench-recorded");
 
   config.out_dir = (fs::path(work_dir) / "synthetic").string();
   auto t0 = Clock::now();

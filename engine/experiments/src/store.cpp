@@ -158,6 +158,26 @@ void resolve_recordings(const std::vector<std::string>& given, RecordedSource& s
   if (source.files.empty()) throw InputError("--recorded: no recording given");
 }
 
+void make_scratch_dir(const std::string& dir, const std::string& command) {
+  const fs::path marker = fs::path(dir) / ".catchsim-scratch";
+  std::error_code ec;
+  const fs::file_status st = fs::status(dir, ec);
+  if (fs::exists(st)) {
+    if (!fs::is_directory(st)) throw InputError(shown_path(dir) + ": not a directory (" + command + " --dir)");
+    const bool ours = fs::is_regular_file(fs::symlink_status(marker, ec));
+    if (!ours && !fs::is_empty(dir, ec))
+      throw InputError(shown_path(dir) + ": holds files " + command + " did not make (there is no " +
+                       marker.filename().string() + " in it), and " + command +
+                       " clears its --dir before it writes: give a new or empty directory");
+    // The entries, not the directory: it may be a link to a scratch disk.
+    for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) fs::remove_all(it->path(), ec);
+    if (ec) throw InputError(shown_path(dir) + ": cannot clear: " + ec.message());
+  }
+  fs::create_directories(dir, ec);
+  if (ec) throw InputError(shown_path(dir) + ": cannot create: " + ec.message());
+  fields::write_file(marker.string(), "made by catchsim " + command + ", which clears and remakes this directory\n");
+}
+
 Recording read_source_recording(const std::string& path, const RecordedSource& source) {
   return read_recording(path, source.frame, Ros2Options{source.topic, source.child_frame, source.log_time});
 }
@@ -165,9 +185,15 @@ Recording read_source_recording(const std::string& path, const RecordedSource& s
 std::vector<RecordedFlight> load_recorded_flights(const RecordedSource& source, std::ostream* report) {
   std::vector<RecordedFlight> out;
   for (const InputFile& f : source.files) {
+    // A scenario (a manifest) names its recordings with the hashes catchsim wrote, and a file is
+    // parsed only when it holds those bytes: a path in a shared manifest can make catchsim read no
+    // other file, nor show any of its content in a message.
+    if (f.hash.empty())
+      throw InputError(shown_path(f.path) + ": recorded.files: no hash; a scenario names each recording with the hash "
+                       "its campaign wrote (give a new recording with --recorded)");
     const std::string bytes = fields::read_file(f.path, "recording", kMaxRecordingBytes);
     const std::string hash = content_hash(bytes);
-    if (!f.hash.empty() && hash != f.hash)
+    if (hash != f.hash)
       throw InputError(f.path + ": the recording changed: it hashes to " + hash + ", the campaign recorded " + f.hash);
     const Recording r = read_source_recording(f.path, source);
     const Segmentation seg = segment_throws(r, source.segment);

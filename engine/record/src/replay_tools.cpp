@@ -237,7 +237,12 @@ void GoldenCase::fields(fields::Archive& a) {
   a.text("why", why);
   a.text("ball", ball, fields::Need::Optional);
   a.text("cup", cup, fields::Need::Optional);
-  if (a.reading() && defaults != nullptr) config = (*defaults)(ball, cup);
+  if (a.reading() && defaults != nullptr) {
+    // Shipped names only: the defaults are read from the assets as the case is parsed.
+    if (!ball.empty()) fields::require_plain_name(ball, "the case named " + fields::shown_text(name) + ": ball");
+    if (!cup.empty()) fields::require_plain_name(cup, "the case named " + fields::shown_text(name) + ": cup");
+    config = (*defaults)(ball, cup);
+  }
   a.text("distribution", distribution, fields::Need::Optional);
   a.text("recorded", recorded, fields::Need::Optional);
   a.integer("throw_id", throw_id, -(1LL << 62), 1LL << 62, fields::Need::Optional);
@@ -292,10 +297,24 @@ GoldenDefaults golden_defaults(const std::string& assets_dir) {
 std::vector<GoldenCase> load_golden_cases(const std::string& path, const GoldenDefaults& defaults, const RobotModel& model,
                                           const std::string& assets_dir) {
   GoldenCaseFile file{defaults, {}, {}};
-  fields::from_json(fields::read_file(path, "golden cases"), path, file);
+  try {
+    fields::from_json(fields::read_file(path, "golden cases"), path, file);
+  } catch (const InputError& e) {
+    // The defaults' own errors (a ball's name, a ball file's) do not know the file they came from.
+    if (std::string_view(e.what()).compare(0, path.size(), path) == 0) throw;
+    throw InputError(path + ": " + e.what());
+  }
   for (std::size_t i = 0; i < file.cases.size(); ++i) {
     GoldenCase& g = file.cases[i];
-    const std::string where = path + ": cases[" + std::to_string(i) + "] (" + g.name + ")";
+    const std::string at = path + ": cases[" + std::to_string(i) + "]";
+    // A case's name is its replay's file name and its ball, cup and distribution are shipped
+    // names: none may lead out of the golden directory or the assets.
+    fields::require_plain_name(g.name, at + ".name");
+    const std::string where = at + " (" + g.name + ")";
+    for (std::size_t j = 0; j < i; ++j)
+      if (file.cases[j].name == g.name)
+        throw InputError(where + ": the name is cases[" + std::to_string(j) + "]'s too (each case is one file)");
+    if (!g.distribution.empty()) fields::require_plain_name(g.distribution, where + ": distribution");
     try {
       g.config.validate();
     } catch (const InputError& e) {
@@ -305,7 +324,7 @@ std::vector<GoldenCase> load_golden_cases(const std::string& path, const GoldenD
       throw InputError(where + ": give one of a throw, a distribution and a recording");
     if (!g.recorded.empty()) {
       RecordedSource source;
-      resolve_recordings({assets_dir + "/" + g.recorded}, source);
+      resolve_recordings({fields::confined_path(assets_dir, g.recorded, where + ": recorded")}, source);
       for (RecordedFlight& f : load_recorded_flights(source, nullptr))
         if (f.throw_id == g.throw_id) g.flight = std::move(f);
       if (!g.flight) throw InputError(where + ": " + g.recorded + " has no throw " + std::to_string(g.throw_id));

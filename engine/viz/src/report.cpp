@@ -35,8 +35,8 @@ std::string fmt(const char* f, double v) {
 /// The command that reruns one trial of the campaign exactly: its manifest holds every setting.
 std::string rerun_command(const std::string& dir, const TrialRecord& r) {
   const CampaignPlanner p = parse_campaign_planner(r.planner);
-  return "catchsim run --config " + (fs::path(dir) / "manifest.json").string() + " --index " + std::to_string(r.index) +
-         " --planner '" + p.spec + "'" + (p.oracle ? " --oracle" : "");
+  return "catchsim run --config " + fields::shell_quoted((fs::path(dir) / "manifest.json").string()) + " --index " +
+         std::to_string(r.index) + " --planner " + fields::shell_quoted(p.spec) + (p.oracle ? " --oracle" : "");
 }
 
 bool numeric(const std::string& s) {
@@ -509,7 +509,7 @@ struct Page {
       ++out.images;
       // How to look closer: the replay when the campaign kept one, else the command that reruns it.
       const std::string replay_file = replay_path(dir, r.index, r.planner);
-      const std::string rerun = fs::exists(replay_file, ec) ? "catchsim replay " + replay_file : rerun_command(dir, r);
+      const std::string rerun = fs::exists(replay_file, ec) ? "catchsim replay " + fields::shell_quoted(replay_file) : rerun_command(dir, r);
       add("<figcaption>#" + std::to_string(r.index) + " " + xml_escape(r.planner) + ": " + xml_escape(r.result.outcome) +
           " &mdash; <code>" + xml_escape(rerun) + "</code></figcaption></figure>\n");
       ++out.failure_thumbnails;

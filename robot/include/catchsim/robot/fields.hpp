@@ -189,6 +189,17 @@ void require_utf8(std::string_view text, const std::string& where);
 std::string read_file(const std::string& path, const std::string& what, std::uint64_t max_bytes = 64ull << 20);
 /// The size of the regular file at path, for readers that stream it; refused as read_file does.
 std::uint64_t regular_file_size(const std::string& path, const std::string& what);
+/// One word of a POSIX shell command: as it is when it holds only characters no shell treats
+/// specially, else in single quotes (each ' as '\''), so that a command printed for pasting runs
+/// what it names and nothing else.
+std::string shell_quoted(std::string_view word);
+/// A name a data file gives to a file of catchsim's own (a golden case's replay, a shipped ball):
+/// letters, digits, '_', '-' and '.', not starting with '.', at most 100 bytes, so that it can
+/// name no other place; InputError "where: ..." otherwise.
+void require_plain_name(const std::string& name, const std::string& where);
+/// `relative`, a path a data file gives, taken under `dir` with links resolved; InputError
+/// "where: ..." when it is absolute or leads out of `dir` (a data file names only what is beside it).
+std::string confined_path(const std::string& dir, const std::string& relative, const std::string& where);
 /// Writes a file through a temporary beside it, so that a reader never sees half of it; InputError
 /// naming it when it cannot be written.
 void write_file(const std::string& path, const std::string& text);

@@ -68,6 +68,12 @@ Recording read_source_recording(const std::string& path, const RecordedSource& s
 /// throw, or no longer has the hash recorded for it.
 std::vector<RecordedFlight> load_recorded_flights(const RecordedSource& source, std::ostream* report);
 
+/// A benchmark's scratch directory, emptied and marked as its own: `dir` may be absent, empty,
+/// or one a benchmark made before (its marker file, .catchsim-scratch, is there), and is then
+/// cleared and remade with the marker. Anything else is refused (InputError naming it), so that no
+/// command deletes what it did not create.
+void make_scratch_dir(const std::string& dir, const std::string& command);
+
 /// What decides a campaign's results beside the trial configuration.
 struct CampaignSettings {
   std::string distribution = "fig5";  ///< as given: a name under assets/throws/ or a file

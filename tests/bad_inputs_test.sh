@@ -28,6 +28,20 @@ check() {
   fi
 }
 
+# bounded CODE NAME PATTERN -- command...: check, and the command's peak RSS under 300 MB.
+bounded() {
+  local code=$1 name=$2 pattern=$3
+  shift 4
+  local rss_file=$tmp/rss
+  check "$code" "$name" "$pattern" -- /usr/bin/time -o "$rss_file" -f %M "$@"
+  local rss
+  rss=$(tail -1 "$rss_file")
+  if [[ ! $rss =~ ^[0-9]+$ ]] || ((rss > 300000)); then
+    echo "FAIL: $* peaked at ${rss} KB"
+    fails=$((fails + 1))
+  fi
+}
+
 # The committed corpus: recording/ files through `catchsim recording FILE FLAGS...` (FLAGS from
 # an optional third column), the others through `catchsim check FILE`.
 cd "$corpus" || exit 1
@@ -49,6 +63,26 @@ check 2 "huge.urdf" "over the cap" -- "$bin" check "$tmp/huge.urdf"
 sed -e "s|meshes/forearm.obj|$tmp/huge.obj|" -e "s|\"meshes/|\"$here/../assets/robot/meshes/|g" \
   "$here/../assets/robot/ur10_ridgeback.urdf" >"$tmp/huge_mesh.urdf"
 check 2 "huge.obj" "over the cap|too large|exceeds" -- "$bin" check "$tmp/huge_mesh.urdf"
+
+# OBJ polygons under the size cap that assimp's triangulation took minutes over (issue 29, class 7):
+# 150 faces of 32,767 vertices (28 MB) took 7 minutes. A face is bounded, and so is the file's
+# triangulation work (the sum of its faces' vertices squared).
+python3 - "$tmp" <<'PY'
+import math, sys
+def obj(name, faces, n):
+    with open(f"{sys.argv[1]}/{name}", "w") as f:
+        for i in range(n): f.write(f"v {math.cos(2 * math.pi * i / n):.6f} {math.sin(2 * math.pi * i / n):.6f} 0\n")
+        for _ in range(faces): f.write("f " + " ".join(str(i + 1) for i in range(n)) + "\n")
+obj("huge_face.obj", 2, 32767)
+obj("many_faces.obj", 300, 1024)
+with open(f"{sys.argv[1]}/continued_face.obj", "w") as f:  # a face hidden behind line continuations
+    for i in range(2000): f.write(f"v {math.cos(i):.6f} {math.sin(i):.6f} 0\n")
+    f.write("f " + " \\\n".join(str(i + 1) for i in range(2000)) + "\n")
+PY
+bounded 2 "huge_face.obj:32768" "a face of 32767 vertices, over the limit of 1024" -- "$bin" check "$tmp/huge_face.obj"
+bounded 2 "many_faces.obj:1281" "would take 269484032 steps to triangulate .* over the limit of 268435456" -- \
+  "$bin" check "$tmp/many_faces.obj"
+bounded 2 "continued_face.obj:2001" "a face of 2000 vertices, over the limit of 1024" -- "$bin" check "$tmp/continued_face.obj"
 
 # Hostile JSON (issue 29): 100,000 levels of nesting once overflowed the stack of the message's
 # printer; a key twice kept the last value; a 1 MB value filled the message. Each reader refuses
@@ -353,18 +387,6 @@ check 2 "results.jsonl" "exists: pass --resume" -- "$bin" campaign --throws 2 --
 
 # Numbers a hostile user types: each refused at once, naming the flag or field, in bounded memory
 # (peak RSS under 300 MB), and leaving no campaign directory behind.
-bounded() {
-  local code=$1 name=$2 pattern=$3
-  shift 4
-  local rss_file=$tmp/rss
-  check "$code" "$name" "$pattern" -- /usr/bin/time -o "$rss_file" -f %M "$@"
-  local rss
-  rss=$(tail -1 "$rss_file")
-  if [[ ! $rss =~ ^[0-9]+$ ]] || ((rss > 300000)); then
-    echo "FAIL: $* peaked at ${rss} KB"
-    fails=$((fails + 1))
-  fi
-}
 bounded 2 "--jobs" "Value 100000 not in range" -- "$bin" campaign --throws 5 --jobs 100000 --out "$tmp/jobs"
 bounded 2 "--throws" "above the 2 GiB budget: at most [0-9]+ throws" -- "$bin" bench-planners --throws 100000000
 bounded 2 "--throws" "trials in one directory, above the limit of 4194304" -- \
@@ -376,6 +398,16 @@ bounded 2 "fast.csv:3" "v\\[1\\] must be in \\[-100, 100\\] m/s, got 1e\\+308" -
 bounded 2 "--throw" "v\\[2\\] must be in \\[-100, 100\\] m/s, got 1e\\+308" -- "$bin" run --throw 2,2,1.5,0,0,1e308
 bounded 2 "--max-time" "max_time: must be in \\(0, 60\\], got 1e\\+308" -- "$bin" run --max-time 1e308
 bounded 2 "--physics-dt" "physics_dt: must be in \\[1e-06, 0.1\\], got 1e-300" -- "$bin" run --physics-dt 1e-300
+# Large outputs (issue 29, class 7): `throws --out` held the whole file (2 GB and growing at 10^8
+# throws); it now streams, and a recording, which its writers take whole, is refused from its first
+# throw's count when it would pass 2 GiB, before anything is written.
+bounded 0 "" "" -- "$bin" throws --throws 1000000 --out "$tmp/million.csv"
+tried=$((tried + 1))
+[[ $(wc -l <"$tmp/million.csv") -eq 1000001 && ! -e $tmp/million.csv.tmp ]] ||
+  { echo "FAIL: throws --out did not write 1,000,001 lines"; fails=$((fails + 1)); }
+bounded 2 "--throws" "100000000 throws make about [0-9]+ samples, above the 2 GiB a recording may hold" -- \
+  "$bin" throws --throws 100000000 --format csv --out "$tmp/huge_recording.csv"
+[[ -e $tmp/huge_recording.csv ]] && { echo "FAIL: a refused recording was written"; fails=$((fails + 1)); }
 # Sweep specs (--param) and profiles: refused before the first trial, and no sweep directory made.
 sweep_bad() {
   local name=$1 pattern=$2

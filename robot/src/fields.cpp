@@ -811,27 +811,41 @@ std::string read_file(const std::string& path, const std::string& what, std::uin
   return text;
 }
 
-void write_file(const std::string& path, const std::string& text) {
-  // The rename below would replace whatever is at `path`: as root, a device such as /dev/zero.
+FileWriter::FileWriter(std::string path) : path_(std::move(path)), tmp_(path_ + ".tmp") {
+  // The rename in commit() would replace whatever is at the path: as root, a device such as /dev/zero.
   std::error_code ec;
-  const std::filesystem::file_status st = std::filesystem::status(path, ec);
+  const std::filesystem::file_status st = std::filesystem::status(path_, ec);
   if (std::filesystem::exists(st) && !std::filesystem::is_regular_file(st))
-    throw InputError(shown_path(path) + ": not a regular file (a directory or a device); catchsim writes only files");
-  const std::string tmp = path + ".tmp";
-  bool written = false;
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    written = static_cast<bool>(out.flush());
+    throw InputError(shown_path(path_) + ": not a regular file (a directory or a device); catchsim writes only files");
+  out_.open(tmp_, std::ios::binary | std::ios::trunc);
+  if (!out_) throw InputError(path_ + ": cannot write (through " + tmp_ + ")");
+}
+
+FileWriter::~FileWriter() {
+  if (done_) return;
+  out_.close();
+  std::remove(tmp_.c_str());  // no half-written temporary left beside the file
+}
+
+void FileWriter::commit() {
+  out_.flush();
+  const bool written = static_cast<bool>(out_);
+  out_.close();
+  done_ = true;
+  if (!written || out_.fail()) {
+    std::remove(tmp_.c_str());  // a full disk
+    throw InputError(path_ + ": cannot write (through " + tmp_ + ")");
   }
-  if (!written) {
-    std::remove(tmp.c_str());  // no half-written temporary left beside the file (a full disk)
-    throw InputError(path + ": cannot write (through " + tmp + ")");
+  if (std::rename(tmp_.c_str(), path_.c_str()) != 0) {
+    std::remove(tmp_.c_str());
+    throw InputError(path_ + ": cannot write (rename from " + tmp_ + " failed)");
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw InputError(path + ": cannot write (rename from " + tmp + " failed)");
-  }
+}
+
+void write_file(const std::string& path, const std::string& text) {
+  FileWriter out(path);
+  out.stream() << text;
+  out.commit();
 }
 
 }  // namespace catchsim::fields

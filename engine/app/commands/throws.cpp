@@ -8,6 +8,8 @@
 #include "catchsim/experiments/throws_csv.hpp"
 #include "catchsim/sim/synthetic_recording.hpp"
 
+#include <algorithm>
+
 namespace catchsim::app {
 namespace {
 
@@ -40,22 +42,40 @@ class ThrowsCommand final : public Command {
     ScenarioFlags::Setup setup = flags_.resolve(o);
     const ThrowDistribution d = flags_.distribution(setup);
     const std::uint64_t seed = setup.scenario.campaign.seed;
+    TrialConfig config = setup.scenario.trial;
+    config.seed = seed;
+    const bool recording = !out_.empty() && format_ != "throws";
+    if (recording && !(spacing_ > config.max_time))
+      throw InputError("--spacing: must exceed the trial's max_time (" + format_value(config.max_time) +
+                       " s) so that throws do not overlap, got " + format_value(spacing_));
+    // A recording's writers take every sample at once (a bag's stamps are checked before it is
+    // created): held within a budget, refused from the first throw's count before anything is done.
+    constexpr std::uint64_t kBudget = 2ull << 30;
+    const std::uint64_t most = kBudget / sizeof(RecordedSample);
+    auto throw_samples = [&](int i) {
+      config.index = static_cast<std::uint64_t>(i);
+      return synthetic_recording(resolve_throw(d, seed, config.index).release, config, spacing_ * i, i);
+    };
+    const auto too_many = [&](std::uint64_t expected) {
+      return InputError("--throws: " + std::to_string(throws_) + " throws make about " + std::to_string(expected) +
+                        " samples, above the 2 GiB a recording may hold here (" + std::to_string(most) +
+                        " samples); write fewer throws to each recording");
+    };
+    if (recording) {
+      const std::uint64_t expected =
+          std::max<std::uint64_t>(throw_samples(0).size(), 1) * static_cast<std::uint64_t>(throws_);
+      if (expected > most) throw too_many(expected);
+    }
     print_throw_statistics(d, throw_statistics(d, seed, throws_), seed, ctx.out);
     if (out_.empty()) return 0;
     if (format_ == "throws") {
       write_throws_csv(out_, d, seed, throws_);
       return 0;
     }
-    TrialConfig config = setup.scenario.trial;
-    config.seed = seed;
-    if (!(spacing_ > config.max_time))
-      throw InputError("--spacing: must exceed the trial's max_time (" + format_value(config.max_time) +
-                       " s) so that throws do not overlap, got " + format_value(spacing_));
     std::vector<RecordedSample> samples;
     for (int i = 0; i < throws_; ++i) {
-      config.index = static_cast<std::uint64_t>(i);
-      const std::vector<RecordedSample> one =
-          synthetic_recording(resolve_throw(d, seed, config.index).release, config, spacing_ * i, i);
+      const std::vector<RecordedSample> one = throw_samples(i);
+      if (samples.size() + one.size() > most) throw too_many(samples.size() + one.size());
       samples.insert(samples.end(), one.begin(), one.end());
     }
     if (format_ == "csv") write_recording_csv(out_, samples);

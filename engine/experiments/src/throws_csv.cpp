@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
 namespace catchsim {
 namespace {
@@ -36,7 +35,9 @@ std::string parse_header(const std::vector<std::string>& names, int (&column)[6]
 }  // namespace
 
 void write_throws_csv(const std::string& path, const ThrowDistribution& d, std::uint64_t seed, int count) {
-  std::ostringstream csv;
+  // Streamed: 100 million throws are 20 GB of text, never held (whole or not at all all the same).
+  fields::FileWriter file(path);
+  std::ostream& csv = file.stream();
   csv << "index,px,py,pz,vx,vy,vz,aim_x,aim_y,aim_z,flight_time\n";
   csv.precision(17);
   for (int i = 0; i < count; ++i) {
@@ -45,7 +46,7 @@ void write_throws_csv(const std::string& path, const ThrowDistribution& d, std::
         << "," << t.release.v.y() << "," << t.release.v.z() << "," << t.aim.x() << "," << t.aim.y() << "," << t.aim.z()
         << "," << t.flight_time << "\n";
   }
-  fields::write_file(path, csv.str());  // whole or not at all
+  file.commit();
 }
 
 std::vector<Throw> read_throws_csv(const std::string& path) {

@@ -16,6 +16,7 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <fstream>
 #include <functional>
 #include <initializer_list>
 #include <limits>
@@ -200,8 +201,26 @@ void require_plain_name(const std::string& name, const std::string& where);
 /// `relative`, a path a data file gives, taken under `dir` with links resolved; InputError
 /// "where: ..." when it is absolute or leads out of `dir` (a data file names only what is beside it).
 std::string confined_path(const std::string& dir, const std::string& relative, const std::string& where);
-/// Writes a file through a temporary beside it, so that a reader never sees half of it; InputError
-/// naming it when it cannot be written.
+/// A file written as a stream through a temporary beside it (PATH.tmp) and put in place by
+/// commit(), so that a reader never sees half of it and a large output is never held whole.
+/// Without commit() (an error, an exception) the temporary is removed and PATH left as it was.
+class FileWriter {
+ public:
+  /// InputError when `path` is not a regular file where one exists (a directory, a device).
+  explicit FileWriter(std::string path);
+  ~FileWriter();
+  FileWriter(const FileWriter&) = delete;
+  FileWriter& operator=(const FileWriter&) = delete;
+  std::ostream& stream() { return out_; }
+  /// InputError naming the file when a write failed (a full disk) or it cannot be put in place.
+  void commit();
+
+ private:
+  std::string path_, tmp_;
+  std::ofstream out_;
+  bool done_ = false;
+};
+/// Writes a file whole through a FileWriter.
 void write_file(const std::string& path, const std::string& text);
 
 template <class T>

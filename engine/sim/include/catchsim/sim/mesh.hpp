@@ -19,6 +19,11 @@ struct Mesh {
 struct MeshLimits {
   std::uint64_t max_file_bytes = 32ull << 20;
   std::size_t max_triangles = 1u << 20;
+  /// OBJ faces are polygons, and assimp's triangulation of one of n vertices takes about n^2
+  /// steps: 150 faces of 32,767 vertices (28 MB) once took 7 minutes. Each face is bounded, and
+  /// so is the sum of n^2 over the file (about a second of work; a mesh of triangles uses 9 per face).
+  std::size_t max_face_vertices = 1024;
+  std::uint64_t max_triangulation_work = 1ull << 28;
 };
 
 /// Loads an OBJ or STL file. Throws InputError naming the file and the problem.

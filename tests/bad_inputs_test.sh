@@ -350,6 +350,57 @@ if [[ $rc -ne 0 || -e $tmp/PWNED ]]; then
   fails=$((fails + 1))
 fi
 
+# Weak spots of issue 29: messages that echoed a whole input or stopped at its NUL byte, a UTF-8
+# byte-order mark taken for part of a column's name, a bag's non-UTF-8 topic as an internal error,
+# and outputs written over devices, over the input being read, or over a campaign's own files.
+printf 't,x,y\x00z,q\n0,1,2,3\n' >"$tmp/nul.csv"
+check 2 "nul.csv:1" "unknown column 'y\\\\x00z'" -- "$bin" recording "$tmp/nul.csv"
+printf '\xef\xbb\xbft,x,y,z\n0,1,2,nan\n' >"$tmp/bom.csv"
+check 2 "bom.csv:2" "column z: 'nan' is not a finite number" -- "$bin" recording "$tmp/bom.csv"
+long_spec="ds:$(head -c 131000 /dev/zero | tr '\0' 'x')"
+out=$("$bin" run --planner "$long_spec" 2>&1)
+rc=$?
+tried=$((tried + 1))
+if [[ $rc -ne 2 || ${#out} -gt 600 ]] || ! grep -q "expected key=value" <<<"$out"; then
+  echo "FAIL: a 131 KB planner spec gave exit $rc and a message of ${#out} bytes"
+  fails=$((fails + 1))
+fi
+python3 -c "print('t,x,y,z\n0,' + 'x' * 500000 + ',0,0')" >"$tmp/wide_cell.csv"
+out=$("$bin" recording "$tmp/wide_cell.csv" 2>&1)
+rc=$?
+tried=$((tried + 1))
+if [[ $rc -ne 2 || ${#out} -gt 600 ]] || ! grep -q "wide_cell.csv:2: column x: 'x*\\.\\.\\.' is not a finite number" <<<"$out"; then
+  echo "FAIL: a 500 KB CSV cell gave exit $rc and a message of ${#out} bytes: ${out:0:300}"
+  fails=$((fails + 1))
+fi
+python3 - "$tmp/latin1_topic.mcap" <<'PY'
+import struct, sys
+def rec(op, content): return bytes([op]) + struct.pack("<Q", len(content)) + content
+def s(b): return struct.pack("<I", len(b)) + b
+out = b"\x89MCAP0\r\n" + rec(0x01, s(b"ros2") + s(b"t"))
+out += rec(0x04, struct.pack("<HH", 1, 0) + s(b"/b\xe9ll") + s(b"cdr") + struct.pack("<I", 0))
+out += rec(0x02, struct.pack("<QQI", 0, 0, 0)) + b"\x89MCAP0\r\n"
+open(sys.argv[1], "wb").write(out)
+PY
+out=$("$bin" mcap-dump "$tmp/latin1_topic.mcap" 2>&1)
+rc=$?
+tried=$((tried + 1))
+if [[ $rc -ne 0 ]] || ! grep -qF '"topic":"/b\\xE9ll"' <<<"$out"; then
+  echo "FAIL: mcap-dump of a non-UTF-8 topic exited $rc: $out"
+  fails=$((fails + 1))
+fi
+check 2 "/dev/full" "not a regular file \\(a directory or a device\\); catchsim writes only files" -- \
+  "$bin" run --record /dev/full
+check 2 "/dev/null" "--out: /dev/null is not a regular file" -- "$bin" plot "$golden" --out /dev/null
+cp "$golden" "$tmp/input.mcap"
+before=$(md5sum <"$tmp/input.mcap")
+check 2 "--record" "is the replay being read" -- "$bin" replay "$tmp/input.mcap" --planner sqp --record "$tmp/input.mcap"
+tried=$((tried + 1))
+[[ $(md5sum <"$tmp/input.mcap") == "$before" ]] || { echo "FAIL: replay --record replaced its input"; fails=$((fails + 1)); }
+check 2 "summary.csv" "the figure would replace .*summary.csv, which is no figure's" -- \
+  "$bin" plot "$golden" --out "$tmp/records/summary.png"
+[[ -e $tmp/records/summary.png ]] && { echo "FAIL: a refused plot wrote its PNG"; fails=$((fails + 1)); }
+
 # Bad command lines: exit 2 and say what is wrong.
 check 2 "bogus" "unknown command 'bogus'" -- "$bin" bogus
 # Unsigned values read strictly (issue 29): -5 wrapped and 2^64 saturated to trial 18446744073709551615.

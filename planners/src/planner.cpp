@@ -67,7 +67,7 @@ Spec parse_spec(const std::string& text) {
   const auto paren = t.find('(');
   const auto colon = t.find(':');
   if (paren != std::string::npos && (colon == std::string::npos || paren < colon)) {
-    if (t.back() != ')') throw InputError("planner spec '" + text + "': missing ')'");
+    if (t.back() != ')') throw InputError("planner spec '" + fields::shown_word(text) + "': missing ')'");
     spec.name = lower(trim(t.substr(0, paren)));
     const std::string inner = t.substr(paren + 1, t.size() - paren - 2);
     if (!trim(inner).empty()) spec.positional = split(inner, ',');
@@ -77,7 +77,7 @@ Spec parse_spec(const std::string& text) {
       for (const std::string& kv : split(t.substr(colon + 1), ',')) {
         const auto eq = kv.find('=');
         if (eq == std::string::npos)
-          throw InputError("planner spec '" + text + "': expected key=value, got '" + kv + "'");
+          throw InputError("planner spec '" + fields::shown_word(text) + "': expected key=value, got '" + fields::shown_word(kv) + "'");
         spec.keyed.emplace_back(lower(trim(kv.substr(0, eq))), trim(kv.substr(eq + 1)));
       }
     }
@@ -90,7 +90,7 @@ double parse_number(const std::string& planner, const std::string& key, const st
   char* end = nullptr;
   const double v = std::strtod(text.c_str(), &end);
   if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE || !std::isfinite(v))
-    throw InputError(planner + ": " + key + ": '" + text + "' is not a finite number");
+    throw InputError(planner + ": " + key + ": '" + fields::shown_word(text) + "' is not a finite number");
   return v;
 }
 
@@ -112,7 +112,7 @@ class SpecReader final : public fields::Archive {
     const double d = parse_number(planner_, std::string(key), *text);
     if (d != std::floor(d) || d < static_cast<double>(lo) || d > static_cast<double>(hi))
       throw InputError(planner_ + ": " + std::string(key) + ": must be an integer in [" + std::to_string(lo) + ", " +
-                       std::to_string(hi) + "], got '" + *text + "'");
+                       std::to_string(hi) + "], got '" + fields::shown_word(*text) + "'");
     v = static_cast<long long>(d);
   }
   void numbers(std::string_view, double*, std::size_t, const fields::Range&, fields::Need, double) override {}
@@ -121,7 +121,7 @@ class SpecReader final : public fields::Archive {
     const std::string* text = take(key);
     if (text == nullptr) return;
     if (*text != "true" && *text != "false")
-      throw InputError(planner_ + ": " + std::string(key) + ": must be true or false, got '" + *text + "'");
+      throw InputError(planner_ + ": " + std::string(key) + ": must be true or false, got '" + fields::shown_word(*text) + "'");
     v = *text == "true";
   }
   void text(std::string_view key, std::string& v, fields::Need, const std::vector<std::string>& allowed) override {
@@ -130,7 +130,7 @@ class SpecReader final : public fields::Archive {
     if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), *text) == allowed.end()) {
       std::string list;
       for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      throw InputError(planner_ + ": " + std::string(key) + ": must be one of " + list + ", got '" + *text + "'");
+      throw InputError(planner_ + ": " + std::string(key) + ": must be one of " + list + ", got '" + fields::shown_word(*text) + "'");
     }
     v = *text;
   }
@@ -174,12 +174,12 @@ std::map<std::string, std::string> spec_values(const PlannerKind& kind, const Sp
   std::map<std::string, std::string> values;
   if (!spec.positional.empty()) {
     if (kind.positional.empty())
-      throw InputError(kind.name + ": takes key=value parameters, got '" + text + "'");
+      throw InputError(kind.name + ": takes key=value parameters, got '" + fields::shown_word(text) + "'");
     if (spec.positional.size() != kind.positional.size()) {
       std::string form;
       for (const std::string& k : kind.positional) form += (form.empty() ? "" : ",") + k;
       throw InputError(kind.name + ": expected " + kind.name + "(" + form + "), got " +
-                       std::to_string(spec.positional.size()) + " values in '" + text + "'");
+                       std::to_string(spec.positional.size()) + " values in '" + fields::shown_word(text) + "'");
     }
     for (std::size_t i = 0; i < spec.positional.size(); ++i) values[kind.positional[i]] = spec.positional[i];
   }
@@ -202,7 +202,7 @@ std::map<std::string, std::string> spec_values(const PlannerKind& kind, const Sp
       if (std::find(known.begin(), known.end(), t) == known.end()) {
         std::string list;
         for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
-        throw InputError(kind.name + ": unknown parameter '" + key + "' (known: " + list + ")");
+        throw InputError(kind.name + ": unknown parameter '" + fields::shown_word(key) + "' (known: " + list + ")");
       }
       values[t] = value;
     }
@@ -293,7 +293,7 @@ std::unique_ptr<Planner> make_planner(const std::string& text, const RobotModel&
     if (kind.name == spec.name) return kind.make(model, spec, kind, text);
   std::string known;
   for (const PlannerKind& kind : planner_kinds()) known += (known.empty() ? "" : ", ") + kind.name;
-  throw InputError("unknown planner '" + spec.name + "' in spec '" + text + "' (known: " + known + ")");
+  throw InputError("unknown planner '" + fields::shown_word(spec.name) + "' in spec '" + fields::shown_word(text) + "' (known: " + known + ")");
 }
 
 std::string planner_spec_help() {

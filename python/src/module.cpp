@@ -22,6 +22,47 @@
 namespace py = pybind11;
 using namespace catchsim;
 
+namespace catchsim::python {
+/// A float argument, converted by Python's own float(): an exception the value's __float__ raises
+/// reaches the caller as raised (pybind11's double caster replaced it with a TypeError).
+struct Real {
+  double v = 0.0;
+  operator double() const { return v; }
+};
+/// An array argument, converted by numpy.ascontiguousarray(value, float64), whose errors (a value's
+/// own among them) reach the caller as raised, as for Real.
+struct InArray : py::array_t<double, py::array::c_style | py::array::forcecast> {
+  using array_t::array_t;
+};
+}  // namespace catchsim::python
+
+namespace pybind11::detail {
+template <>
+struct type_caster<catchsim::python::Real> {
+  PYBIND11_TYPE_CASTER(catchsim::python::Real, const_name("float"));
+  bool load(handle src, bool) {
+    const double v = PyFloat_AsDouble(src.ptr());
+    if (v == -1.0 && PyErr_Occurred()) throw error_already_set();
+    value.v = v;
+    return true;
+  }
+  static handle cast(catchsim::python::Real r, return_value_policy, handle) { return PyFloat_FromDouble(r.v); }
+};
+template <>
+struct type_caster<catchsim::python::InArray> {
+  PYBIND11_TYPE_CASTER(catchsim::python::InArray, const_name("numpy.ndarray[numpy.float64]"));
+  bool load(handle src, bool) {
+    object a = module_::import("numpy").attr("ascontiguousarray")(src, arg("dtype") = "float64");
+    value = catchsim::python::InArray(a);
+    return true;
+  }
+  static handle cast(const catchsim::python::InArray& a, return_value_policy, handle) { return a.inc_ref(); }
+};
+}  // namespace pybind11::detail
+
+using catchsim::python::InArray;
+using catchsim::python::Real;
+
 namespace {
 
 using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
@@ -51,14 +92,29 @@ Eigen::Matrix<double, N, 1> vector_of(const Array& a, const char* what) {
   return v;
 }
 
-CatchProblem make_problem(const RobotModel& model, const Array& position, const Array& velocity,
-                          std::optional<Array> q0, std::optional<Array> qd0, double w_arm, double w_base,
-                          double floor_z) {
+/// A start the caller gives: within the model's joint limits (one outside them, even 1e300, was
+/// planned as an ordinary miss).
+JointVector start_of(const RobotModel& model, const std::optional<InArray>& q0) {
+  if (!q0) return model.q_start;
+  const JointVector q = vector_of<kDof>(*q0, "q0");
+  for (int i = 0; i < kDof; ++i) {
+    const JointLimits& l = model.limits(i);
+    if (!(q[i] >= l.q_min && q[i] <= l.q_max))
+      throw InputError("q0[" + std::to_string(i) + "] (" + model.joints[static_cast<std::size_t>(i)].name + ") = " +
+                       format_value(q[i]) + " is outside the joint's limits [" + format_value(l.q_min) + ", " +
+                       format_value(l.q_max) + "]");
+  }
+  return q;
+}
+
+CatchProblem make_problem(const RobotModel& model, const InArray& position, const InArray& velocity,
+                          std::optional<InArray> q0, std::optional<InArray> qd0, Real w_arm, Real w_base,
+                          Real floor_z) {
   CatchProblem p;
   const Eigen::Vector3d p0 = vector_of<3>(position, "position"), v0 = vector_of<3>(velocity, "velocity");
   check_ball_envelope(p0, v0, "ball");
   p.ball = BallParabola::ballistic(p0, v0);
-  p.q0 = q0 ? JointVector(vector_of<kDof>(*q0, "q0")) : model.q_start;
+  p.q0 = start_of(model, q0);
   p.qd0 = qd0 ? JointVector(vector_of<kDof>(*qd0, "qd0")) : JointVector::Zero();
   p.weights.arm = w_arm;
   p.weights.base = w_base;
@@ -101,10 +157,10 @@ class PlannerHandle {
     return to_plan(planner_->plan(p));
   }
 
-  py::dict plan_batch(const Array& states, std::optional<Array> q0) {
+  py::dict plan_batch(const InArray& states, std::optional<InArray> q0) {
     const std::size_t n = rows_of(states, 6, "states");
     if (states.ndim() != 2) throw InputError("states: expected shape (N, 6)");
-    const JointVector start = q0 ? JointVector(vector_of<kDof>(*q0, "q0")) : model_.q_start;
+    const JointVector start = start_of(model_, q0);
     py::array_t<bool> success(static_cast<py::ssize_t>(n));
     Array t_f(static_cast<py::ssize_t>(n)), cost(static_cast<py::ssize_t>(n)), ms(static_cast<py::ssize_t>(n));
     Array q_f({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(kDof)});
@@ -170,7 +226,7 @@ PYBIND11_MODULE(_catchsim, m) {
       });
   m.def("load_robot_model", &load_robot_model, py::arg("path"));
 
-  m.def("forward_kinematics", [](const RobotModel& model, const Array& q) {
+  m.def("forward_kinematics", [](const RobotModel& model, const InArray& q) {
     const std::size_t n = rows_of(q, kDof, "q");
     Array p({static_cast<py::ssize_t>(n), py::ssize_t{3}}), nrm({static_cast<py::ssize_t>(n), py::ssize_t{3}});
     for (std::size_t i = 0; i < n; ++i) {
@@ -186,8 +242,8 @@ PYBIND11_MODULE(_catchsim, m) {
     return py::make_tuple(p, nrm);
   }, py::arg("model"), py::arg("q"));
 
-  m.def("inverse_kinematics", [](const RobotModel& model, const Array& position, const Array& normal, double x_b,
-                                 double y_b, std::optional<double> q6) {
+  m.def("inverse_kinematics", [](const RobotModel& model, const InArray& position, const InArray& normal, Real x_b,
+                                 Real y_b, std::optional<Real> q6) {
     IkTarget target{vector_of<3>(position, "position"), vector_of<3>(normal, "normal"), x_b, y_b};
     if (!std::isfinite(x_b) || !std::isfinite(y_b)) throw InputError("base position must be finite");
     const IkSolutions s = q6 ? solve_ik(model, target, *q6) : solve_ik(model, target);
@@ -204,9 +260,9 @@ PYBIND11_MODULE(_catchsim, m) {
            py::arg("q0") = py::none(), py::arg("qd0") = py::none(), py::arg("weight_arm") = 1.0,
            py::arg("weight_base") = 5.0, py::arg("floor_z") = 0.0)
       .def_property_readonly("q0", [](const CatchProblem& p) { return Eigen::Matrix<double, kDof, 1>(p.q0); })
-      .def("ball_position", [](const CatchProblem& p, double t) { return Eigen::Vector3d(p.ball.position(t)); })
-      .def("ball_velocity", [](const CatchProblem& p, double t) { return Eigen::Vector3d(p.ball.velocity(t)); })
-      .def("cost", [](const CatchProblem& p, const Array& q) { return catch_cost(p, vector_of<kDof>(q, "q_f")); });
+      .def("ball_position", [](const CatchProblem& p, Real t) { return Eigen::Vector3d(p.ball.position(t)); })
+      .def("ball_velocity", [](const CatchProblem& p, Real t) { return Eigen::Vector3d(p.ball.velocity(t)); })
+      .def("cost", [](const CatchProblem& p, const InArray& q) { return catch_cost(p, vector_of<kDof>(q, "q_f")); });
 
   py::class_<Plan>(m, "Plan")
       .def_readonly("status", &Plan::status)

@@ -45,3 +45,24 @@ def test_json_read_in_python_is_bounded_as_in_cpp():
         _loads('{"trial": {"max_time": 2.5, "max_time": 0.3}}', "x.json")
     with pytest.raises(catchsim.InputError, match="x.json: malformed JSON"):
         _loads('{"trial": ', "x.json")
+
+
+class _Refuses:
+    """A number whose conversion fails with its own exception."""
+
+    def __float__(self):
+        raise ZeroDivisionError("the value's own error")
+
+
+@pytest.mark.parametrize("call", [
+    lambda: catchsim.inverse_kinematics([0.5, 0.5, 1.0], [0, 0, 1], base_x=_Refuses()),
+    lambda: catchsim.inverse_kinematics([0.5, _Refuses(), 1.0], [0, 0, 1]),
+    lambda: catchsim.forward_kinematics([0.0] * 7 + [_Refuses()]),
+    lambda: catchsim.problem([2, 2, 1.5], [-2, -2, 4], weight_arm=_Refuses()),
+    lambda: catchsim.problem([2, 2, 1.5], [-2, -2, 4]).ball_position(_Refuses()),
+    lambda: catchsim.plan_batch([[2, 2, 1.5, -2, -2, _Refuses()]]),
+], ids=["ik base_x", "ik position", "fk q", "problem weight", "ball_position t", "plan_batch states"])
+def test_a_values_own_exception_reaches_the_caller(call):
+    # pybind11's converters once replaced it with a TypeError listing the overloads.
+    with pytest.raises(ZeroDivisionError, match="the value's own error"):
+        call()

@@ -11,6 +11,7 @@
 #include <array>
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <sstream>
 #include <utility>
 
@@ -249,8 +250,13 @@ thread_local Spare spare;
 
 }  // namespace
 
-Writer::Writer(const std::string& path, Options options) : path_(path), options_(std::move(options)) {
-  file_ = std::fopen(path.c_str(), "wb");
+Writer::Writer(const std::string& path, Options options)
+    : path_(path), tmp_(path + ".tmp"), options_(std::move(options)) {
+  std::error_code ec;
+  const std::filesystem::file_status st = std::filesystem::status(path, ec);
+  if (std::filesystem::exists(st) && !std::filesystem::is_regular_file(st))
+    throw InputError(shown_path(path) + ": not a regular file (a directory or a device); catchsim writes only files");
+  file_ = std::fopen(tmp_.c_str(), "wb");
   if (file_ == nullptr) throw InputError(path + ": cannot create the replay file: " + std::strerror(errno));
   Out h;
   h.str(options_.profile);
@@ -260,6 +266,7 @@ Writer::Writer(const std::string& path, Options options) : path_(path), options_
     emit(record(kHeader, h.b));
   } catch (...) {
     std::fclose(file_);  // the destructor does not run for a constructor that throws
+    std::remove(tmp_.c_str());
     throw;
   }
   // Last, so that nothing taken is lost if the constructor throws.
@@ -277,7 +284,10 @@ Writer::~Writer() {
       // Destructors must not throw; the caller that wants the error calls close().
     }
   }
-  if (file_ != nullptr) std::fclose(file_);
+  if (file_ != nullptr) {
+    std::fclose(file_);  // close() failed: nothing put in place
+    std::remove(tmp_.c_str());
+  }
   if (spare.zstd == nullptr) {
     spare.zstd = zstd_;
     spare.chunk = std::move(chunk_.b);
@@ -513,6 +523,13 @@ void Writer::close() {
   summary.append(kMagic, 8);
   emit(summary, false);
   if (std::fflush(file_) != 0) throw InputError(path_ + ": write failed: " + std::strerror(errno));
+  const int closed = std::fclose(std::exchange(file_, nullptr));
+  if (closed != 0 || std::rename(tmp_.c_str(), path_.c_str()) != 0) {
+    const int err = errno;
+    std::remove(tmp_.c_str());
+    throw InputError(path_ + ": write failed (" + (closed != 0 ? "closing " : "renaming ") + tmp_ +
+                     "): " + std::strerror(err));
+  }
 }
 
 // ---- Reader ----

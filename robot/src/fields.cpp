@@ -647,6 +647,11 @@ void read_json(const std::string& text, const std::string& where, const FieldLis
 
 std::string shown_text(std::string_view text) { return brief_text(text); }
 
+std::string shown_word(std::string_view text) {
+  const std::string_view head = utf8_prefix(text, kShown);
+  return std::string(head) + (head.size() < text.size() ? "..." : "");
+}
+
 std::size_t invalid_utf8_at(std::string_view text) {
   for (std::size_t i = 0; i < text.size();) {
     const std::size_t n = utf8_sequence(text, i);

@@ -5,6 +5,7 @@
 #include "catchsim/record/messages.hpp"
 #include "catchsim/record/replay_tools.hpp"
 
+#include <filesystem>
 #include <optional>
 #include <ostream>
 
@@ -51,6 +52,9 @@ class ReplayCommand final : public Command {
     in.config.planner = planner_;
     std::optional<ReplayRecorder> recorder;
     const RecordedFlight* flight = in.recorded ? &*in.recorded : nullptr;
+    std::error_code ec;
+    if (!record_.empty() && std::filesystem::equivalent(record_, path_, ec))
+      throw InputError("--record: " + record_ + " is the replay being read; the rerun is recorded beside it, not over it");
     if (!record_.empty()) recorder.emplace(record_, in.model, in.description, in.config, in.ball_throw, flight);
     TrialObserver* watch = recorder ? &*recorder : nullptr;
     const TrialResult res = flight != nullptr ? run_trial(in.model, in.description, in.config, *flight, watch)

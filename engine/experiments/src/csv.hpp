@@ -69,6 +69,8 @@ class Rows {
       // All of the line's bytes (a NUL among them too), less the newline read with it.
       text_.assign(buf_.data(), static_cast<std::size_t>(in_.gcount()) - (in_.eof() ? 0 : 1));
       if (!text_.empty() && text_.back() == '\r') text_.pop_back();
+      // The byte-order mark a spreadsheet's "CSV UTF-8" export begins with is no part of the header.
+      if (line_ == 1 && text_.compare(0, 3, "\xEF\xBB\xBF") == 0) text_.erase(0, 3);
       const std::string t = trim(text_);
       if (t.empty() || t[0] == '#') continue;
       row = cells(t);

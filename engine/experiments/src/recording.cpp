@@ -31,7 +31,7 @@ std::string parse_header(const std::vector<std::string>& names, Columns& c) {
       if (names[i] == kPosition[k]) slot = &c.at[k];
     if (names[i] == "frame") slot = &c.frame;
     if (names[i] == "throw_id") slot = &c.throw_id;
-    if (slot == nullptr) return "unknown column '" + names[i] + "'";
+    if (slot == nullptr) return "unknown column '" + fields::shown_word(names[i]) + "'";
     if (*slot >= 0) return "column " + names[i] + " twice";
     *slot = col;
   }
@@ -77,7 +77,7 @@ RecordingFrame with_placement(RecordingFrame frame, const std::string& text, con
   double v[4];
   bool ok = parts.size() == 4;
   for (std::size_t i = 0; ok && i < 4; ++i) ok = csv::finite_number(parts[i], v[i]);
-  if (!ok) throw InputError(flag + ": expected x,y,z,yaw_deg (m, m, m, degrees), got '" + text + "'");
+  if (!ok) throw InputError(flag + ": expected x,y,z,yaw_deg (m, m, m, degrees), got '" + fields::shown_word(text) + "'");
   frame.offset = Eigen::Vector3d(v[0], v[1], v[2]);
   frame.yaw_deg = v[3];
   return frame;
@@ -109,7 +109,7 @@ Recording read_recording_csv(const std::string& path, const RecordingFrame& fram
       const std::string problem = parse_header(row, c);
       if (!problem.empty()) {
         report("expected the header naming t,x,y,z (frame and throw_id may come along): " + problem + " in '" +
-               rows.text() + "'");
+               fields::shown_word(rows.text()) + "'");
         break;
       }
       r.has_throw_ids = c.throw_id >= 0;
@@ -124,7 +124,7 @@ Recording read_recording_csv(const std::string& path, const RecordingFrame& fram
     for (int k = 0; k < 4 && ok; ++k) {
       const std::string& cell = row[static_cast<std::size_t>(c.at[k])];
       ok = csv::finite_number(cell, v[k]);
-      if (!ok) report(std::string("column ") + kPosition[k] + ": '" + cell + "' is not a finite number");
+      if (!ok) report(std::string("column ") + kPosition[k] + ": '" + fields::shown_word(cell) + "' is not a finite number");
     }
     if (!ok) continue;
     RecordedSample s;
@@ -135,13 +135,13 @@ Recording read_recording_csv(const std::string& path, const RecordingFrame& fram
       const std::string& cell = row[static_cast<std::size_t>(c.throw_id)];
       double id = 0.0;
       if (!csv::finite_number(cell, id) || id != std::floor(id) || std::abs(id) > 1e15) {
-        report("column throw_id: '" + cell + "' is not an integer");
+        report("column throw_id: '" + fields::shown_word(cell) + "' is not an integer");
         continue;
       }
       s.throw_id = static_cast<std::int64_t>(id);
     }
     if (c.frame >= 0 && !frame.frame.empty() && row[static_cast<std::size_t>(c.frame)] != frame.frame) {
-      report("column frame: '" + row[static_cast<std::size_t>(c.frame)] + "', expected '" + frame.frame + "'");
+      report("column frame: '" + fields::shown_word(row[static_cast<std::size_t>(c.frame)]) + "', expected '" + fields::shown_word(frame.frame) + "'");
       continue;
     }
     if (!r.samples.empty()) {

@@ -52,7 +52,7 @@ std::string topics_of(const mcap::File& f, std::map<std::uint16_t, std::size_t>&
   std::string s;
   for (const auto& [id, c] : f.channels) {
     const std::string type = type_of(f, c);
-    s += (s.empty() ? "" : ", ") + c.topic + " (" + (type.empty() ? "no schema" : type) + ", " +
+    s += (s.empty() ? "" : ", ") + fields::shown_word(c.topic) + " (" + (type.empty() ? "no schema" : fields::shown_word(type)) + ", " +
          std::to_string(counts[id]) + " message" + (counts[id] == 1 ? "" : "s") + ")";
   }
   return s.empty() ? "none" : s;
@@ -170,25 +170,25 @@ Recording read_recording_ros2(const std::string& path, const RecordingFrame& fra
     if (c.topic != options.topic) continue;
     const std::string t = type_of(f, c);
     if (c.message_encoding != "cdr")
-      throw InputError(path + ": topic " + c.topic + ": message encoding '" + c.message_encoding +
+      throw InputError(path + ": topic " + fields::shown_word(c.topic) + ": message encoding '" + c.message_encoding +
                        "', expected 'cdr' (the ROS 2 serialization)");
     if (!supported(t))
-      throw InputError(path + ": topic " + c.topic + ": type '" + (t.empty() ? "(no schema)" : t) +
+      throw InputError(path + ": topic " + fields::shown_word(c.topic) + ": type '" + (t.empty() ? "(no schema)" : t) +
                        "' is not one catchsim reads (" + supported_list() + ")");
     if (!type.empty() && t != type)
-      throw InputError(path + ": topic " + c.topic + " has two types, " + type + " and " + t);
+      throw InputError(path + ": topic " + fields::shown_word(c.topic) + " has two types, " + type + " and " + t);
     type = t;
     channels.insert(id);
   }
   if (channels.empty())
-    throw InputError(path + ": no topic '" + options.topic + "' in the bag; it has " + topics_of(f, counts));
+    throw InputError(path + ": no topic '" + fields::shown_word(options.topic) + "' in the bag; it has " + topics_of(f, counts));
   if (!is_tf(type) && !options.child_frame.empty())
-    throw InputError(path + ": --child-frame ('" + options.child_frame + "') applies to TF topics; " + options.topic +
+    throw InputError(path + ": --child-frame ('" + options.child_frame + "') applies to TF topics; " + fields::shown_word(options.topic) +
                      " is " + type);
 
   // Log-time order (file order among equal log times): the order the recorder received them in.
   std::stable_sort(kept.begin(), kept.end(), [](const Kept& a, const Kept& b) { return a.log_time < b.log_time; });
-  if (kept.empty()) throw InputError(path + ": topic " + options.topic + " has no messages");
+  if (kept.empty()) throw InputError(path + ": topic " + fields::shown_word(options.topic) + " has no messages");
 
   Recording r;
   r.source = path;
@@ -234,15 +234,15 @@ Recording read_recording_ros2(const std::string& path, const RecordingFrame& fra
     }
   }
   if (is_tf(type) && options.child_frame.empty())
-    throw InputError(path + ": topic " + options.topic + " (" + type +
+    throw InputError(path + ": topic " + fields::shown_word(options.topic) + " (" + type +
                      ") needs --child-frame naming the ball's; its child frames are " + joined(children));
   if (is_tf(type) && children.count(options.child_frame) == 0) {
     bad.throw_if_bad();  // a damaged message may be why the frame is missing: say that first
-    throw InputError(path + ": topic " + options.topic + " has no transform with child frame '" +
+    throw InputError(path + ": topic " + fields::shown_word(options.topic) + " has no transform with child frame '" +
                      options.child_frame + "'; its child frames are " + joined(children));
   }
   bad.throw_if_bad();
-  if (r.samples.empty()) throw InputError(path + ": topic " + options.topic + " gave no samples");
+  if (r.samples.empty()) throw InputError(path + ": topic " + fields::shown_word(options.topic) + " gave no samples");
   return r;
 }
 

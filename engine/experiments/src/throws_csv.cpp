@@ -25,7 +25,7 @@ std::string parse_header(const std::vector<std::string>& names, int (&column)[6]
         known = true;
       }
     for (const char* o : kOptional) known = known || names[c] == o;
-    if (!known) return "unknown column '" + names[c] + "'";
+    if (!known) return "unknown column '" + fields::shown_word(names[c]) + "'";
   }
   for (int k = 0; k < 6; ++k)
     if (column[k] < 0) return std::string("no column ") + kRequired[k];
@@ -60,7 +60,7 @@ std::vector<Throw> read_throws_csv(const std::string& path) {
       const std::string problem = parse_header(row, column);
       if (!problem.empty()) {
         rows.bad("expected the header naming px,py,pz,vx,vy,vz (index, aim_x, aim_y, aim_z, flight_time may come "
-                 "along): " + problem + " in '" + rows.text() + "'");
+                 "along): " + problem + " in '" + fields::shown_word(rows.text()) + "'");
         break;
       }
       width = row.size();
@@ -75,7 +75,7 @@ std::vector<Throw> read_throws_csv(const std::string& path) {
     for (int k = 0; k < 6 && ok; ++k) {
       const std::string& c = row[static_cast<std::size_t>(column[k])];
       ok = csv::finite_number(c, v[k]);
-      if (!ok) rows.bad(std::string("column ") + kRequired[k] + ": '" + c + "' is not a finite number");
+      if (!ok) rows.bad(std::string("column ") + kRequired[k] + ": '" + fields::shown_word(c) + "' is not a finite number");
     }
     if (!ok) continue;
     const Throw t{Eigen::Vector3d(v[0], v[1], v[2]), Eigen::Vector3d(v[3], v[4], v[5])};

@@ -107,10 +107,13 @@ class Writer {
     int zstd_level = 1;
   };
 
-  /// Creates (truncates) `path`; InputError naming it when it cannot be written.
+  /// Writes PATH.tmp and puts it at `path` when closed, so that a reader never sees half a file and
+  /// a failed write leaves `path` as it was; InputError naming it when it cannot be written or is
+  /// not a regular file where one exists (a device such as /dev/full).
   Writer(const std::string& path, Options options);
   Writer(const std::string& path) : Writer(path, Options{}) {}
-  /// Closes the file if close() was not called; errors are swallowed here, so call close().
+  /// Closes the file if close() was not called; errors are swallowed here (the temporary is then
+  /// removed), so call close().
   ~Writer();
   Writer(const Writer&) = delete;
   Writer& operator=(const Writer&) = delete;
@@ -129,7 +132,7 @@ class Writer {
   std::uint64_t bytes_written() const { return offset_; }
 
  private:
-  std::string path_;
+  std::string path_, tmp_;
   Options options_;
   std::FILE* file_ = nullptr;
   void* zstd_ = nullptr;  ///< ZSTD_CCtx, kept across chunks

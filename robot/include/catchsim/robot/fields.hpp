@@ -179,6 +179,9 @@ std::size_t invalid_utf8_at(std::string_view text);
 /// Text for a message: quoted as JSON, cut to about 100 bytes with "..." (never inside a UTF-8
 /// sequence), as every reader here shows a bad value.
 std::string shown_text(std::string_view text);
+/// Text for a message that quotes it its own way ('ds:dx=...'): as it is, cut to about 100 bytes
+/// with "..." as shown_text cuts it.
+std::string shown_word(std::string_view text);
 /// The text with each byte that is not UTF-8 shown as \xNN, for messages.
 std::string printable_utf8(std::string_view text);
 /// InputError "where: 'text' is not UTF-8 text (byte 0xNN at offset K), which JSON cannot hold".

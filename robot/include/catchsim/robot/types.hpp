@@ -5,6 +5,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace catchsim {
 
@@ -18,10 +19,17 @@ inline constexpr double kPi = 3.14159265358979323846;
 using JointVector = Eigen::Matrix<double, kDof, 1>;
 using ArmVector = Eigen::Matrix<double, kArmDof, 1>;
 
+/// A message as an error holds it: bytes below 0x20 other than newline and tab, and 0x7f, shown
+/// as \xNN (a NUL once cut a message short where it was printed; an escape sequence would drive the
+/// terminal), and the whole cut past kMaxMessageBytes with the count left out, so that no input
+/// echoed in it, however long, makes a message of its size.
+std::string shown_message(std::string_view text);
+inline constexpr std::size_t kMaxMessageBytes = 4096;
+
 /// Bad input from a file, a flag or a caller: the message names the source, field and value.
 class InputError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit InputError(std::string_view what) : std::runtime_error(shown_message(what)) {}
 };
 
 /// The shortest decimal that reads back to the same double ("0.05", "-3", "1e-09"), for messages.

@@ -26,13 +26,15 @@ if ! [[ $SECONDS_PER_TARGET =~ ^[0-9]+$ ]] || [[ $SECONDS_PER_TARGET -lt 1 ]]; t
   echo "usage: $0 [SECONDS_PER_TARGET]" >&2
   exit 2
 fi
-read -r -a TARGETS <<<"${FUZZ_TARGETS:-fuzz_mcap fuzz_replay_tools fuzz_urdf fuzz_mesh fuzz_config fuzz_recording_csv fuzz_cdr}"
+read -r -a TARGETS <<<"${FUZZ_TARGETS:-fuzz_mcap fuzz_replay_tools fuzz_urdf fuzz_mesh fuzz_config fuzz_recording_csv fuzz_cdr fuzz_campaign_files}"
 
 # Longest input per target: above every seed, small enough to keep each run fast.
 declare -A MAX_LEN=([fuzz_mcap]=131072 [fuzz_replay_tools]=131072 [fuzz_urdf]=32768 [fuzz_mesh]=16384
-                    [fuzz_config]=4096 [fuzz_recording_csv]=65536 [fuzz_cdr]=65536)
+                    [fuzz_config]=4096 [fuzz_recording_csv]=65536 [fuzz_cdr]=65536
+                    [fuzz_campaign_files]=16384)
 declare -A DICT=([fuzz_mcap]=mcap [fuzz_replay_tools]=mcap [fuzz_urdf]=urdf [fuzz_mesh]=mesh [fuzz_config]=json
-                 [fuzz_recording_csv]=recording_csv [fuzz_cdr]=ros2)
+                 [fuzz_recording_csv]=recording_csv [fuzz_cdr]=ros2
+                 [fuzz_campaign_files]=json)
 
 source scripts/deps.sh
 catchsim_install_deps

@@ -9,6 +9,10 @@
 //   catchsim_cli_fuzz --program build/release/bin/catchsim [--cases N] [--seconds S] [--seed K]
 //                     [--timeout S] [--memory-mib M] [--work DIR (default: a new one under /tmp)]
 //
+// Hostile inputs also include a FIFO no one writes to (a reader that blocks on it is a hang), links to
+// /dev/zero and to themselves, a golden cases file and a scenario naming paths outside their place,
+// and a campaign whose results.jsonl is /dev/zero.
+//
 // Case k is a pure function of (seed, k), so a finding is reproduced by its seed and number; the
 // command line of each finding is printed. Exits 1 when there are findings.
 //
@@ -25,6 +29,7 @@
 #include <grp.h>
 #include <signal.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -119,6 +124,9 @@ Run run(const std::vector<std::string>& argv, const std::string& cwd, const Sett
 /// Files and directories every case may point at, made once in the work directory.
 struct Targets {
   std::string dir, empty, garbage, json_object, json_array, csv, missing, unreadable;
+  /// Not files (a FIFO no one writes to, links to a device and to themselves) and data files that
+  /// name paths outside their place: every reader must refuse them without blocking or echoing.
+  std::string fifo, link_to_zero, link_loop, cases_escaping, scenario_naming_passwd, campaign_on_zero;
 };
 
 Targets make_targets(const std::string& root) {
@@ -143,6 +151,24 @@ Targets make_targets(const std::string& root) {
   t.missing = root + "/targets/missing/nothing.json";
   t.unreadable = write("unreadable.json", "{}");
   fs::permissions(t.unreadable, fs::perms::none);
+  t.fifo = root + "/targets/fifo.json";
+  if (mkfifo(t.fifo.c_str(), 0666) != 0) t.fifo = t.missing;
+  t.link_to_zero = root + "/targets/zero.mcap";
+  fs::create_symlink("/dev/zero", t.link_to_zero);
+  t.link_loop = root + "/targets/loop.csv";
+  fs::create_symlink(t.link_loop, t.link_loop);
+  t.cases_escaping = write("cases.json",
+                           R"({"cases": [{"name": "../../../escaped", "why": "w", "ball": "tennis", "cup": "lined_cup"},)"
+                           R"( {"name": "r", "why": "w", "recorded": "../../../../../../etc/passwd", "throw_id": 1}]})");
+  t.scenario_naming_passwd =
+      write("scenario.json", R"({"recorded": {"files": [{"path": "/etc/passwd"}]}, "inputs": {"distribution": )"
+                             R"({"path": "/etc/passwd"}}})");
+  t.campaign_on_zero = root + "/targets/campaign";
+  fs::create_directories(t.campaign_on_zero);
+  std::ofstream(t.campaign_on_zero + "/manifest.json") << "{}";
+  fs::create_symlink("/dev/zero", t.campaign_on_zero + "/results.jsonl");
+  for (const std::string& p : {t.fifo, t.campaign_on_zero})
+    fs::permissions(p, fs::perms::all, fs::perm_options::replace);
   return t;
 }
 
@@ -168,7 +194,9 @@ class CaseBuilder {
   std::string path() {
     return pick<std::string>({"", "/", "/dev/zero", "/dev/null", "/dev/full", t_.missing, t_.dir, t_.empty,
                               t_.garbage, t_.json_object, t_.json_array, t_.csv, t_.unreadable,
-                              std::string(5000, 'x'), "-1", "nan", "../", "out", "out/sub"});
+                              std::string(5000, 'x'), "-1", "nan", "../", "out", "out/sub", t_.fifo,
+                              t_.link_to_zero, t_.link_loop, t_.cases_escaping, t_.scenario_naming_passwd,
+                              t_.campaign_on_zero});
   }
   std::string text(const OptionCatalog::Definition& d) {
     if (!d.choices.empty() && chance(0.5)) return pick(d.choices);
@@ -396,6 +424,9 @@ int main(int argc, char** argv) {
     else if (r.err.find("Sanitizer") != std::string::npos || r.err.find("runtime error:") != std::string::npos)
       problem = "sanitizer report";
     else if (r.status == 2 && !names_something(r.err, args)) problem = "refused without naming what it was given";
+    else if (r.err.find("root:x:0:0") != std::string::npos) problem = "showed the content of /etc/passwd";
+    else if (fs::exists(s.work + "/escaped.mcap") || fs::exists(fs::path(s.work).parent_path() / "escaped.mcap"))
+      problem = "wrote a golden case's replay outside its directory";
     else if (const std::string left = half_written(cwd); !left.empty()) problem = "left half-written: " + left;
     else if (r.status == 2 && g.name == "campaign" && fs::exists(cwd + "/out/manifest.json")) {
       // A refused campaign that had started: its manifest is its configuration, and --resume with

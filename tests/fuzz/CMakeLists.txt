@@ -9,7 +9,8 @@ set(CATCHSIM_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recove
 
 add_custom_target(catchsim_fuzzers)
 
-foreach(target fuzz_mcap fuzz_replay_tools fuzz_urdf fuzz_mesh fuzz_config fuzz_recording_csv fuzz_cdr)
+foreach(target fuzz_mcap fuzz_replay_tools fuzz_urdf fuzz_mesh fuzz_config fuzz_recording_csv fuzz_cdr
+               fuzz_campaign_files)
   catchsim_add_executable(${target} ${target}.cpp)
   target_compile_definitions(${target} PRIVATE CATCHSIM_ASSETS_DIR="${CATCHSIM_ASSETS_DIR}")
   target_compile_options(${target} PRIVATE ${CATCHSIM_FUZZ_FLAGS})

@@ -304,6 +304,21 @@ TEST(Fields, AShellQuotedWordIsThatWordToTheShell) {
   EXPECT_EQ(fields::shell_quoted("campaign/manifest.json"), "campaign/manifest.json");
 }
 
+TEST(Fields, AnErrorsMessageIsBoundedAndShowsItsControlBytes) {
+  const std::string nul("column 'y\0z' and \x1b[31m", 22);
+  EXPECT_STREQ(InputError(nul).what(), "column 'y\\x00z' and \\x1B[31m");
+  EXPECT_STREQ(InputError("two\n  lines\tand a tab").what(), "two\n  lines\tand a tab");
+  const std::string huge = "f.csv: " + std::string(10u << 20, 'x');
+  const std::string shown = InputError(huge).what();
+  EXPECT_LT(shown.size(), kMaxMessageBytes + 64);
+  EXPECT_THAT(shown, ::testing::EndsWith("... (" + std::to_string(huge.size() - kMaxMessageBytes) + " more bytes)"));
+  // Cut before a character, never inside its UTF-8 sequence.
+  const std::string euros = std::string(kMaxMessageBytes - 1, 'a') + "\xE2\x82\xAC\xE2\x82\xAC";
+  const std::string cut = InputError(euros).what();
+  EXPECT_EQ(cut.substr(0, kMaxMessageBytes - 1), std::string(kMaxMessageBytes - 1, 'a'));
+  EXPECT_EQ(cut.substr(kMaxMessageBytes - 1), "... (6 more bytes)");
+}
+
 TEST(Fields, PathsFromDataFilesStayInTheirDirectory) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::path(::testing::TempDir()) / "confined";

@@ -316,6 +316,14 @@ TEST(PlannerSpec, BadSpecsAreClearErrors) {
   expect_input_error("rrt", "unknown planner 'rrt'");
   expect_input_error("sqp:max_evals=0", "max_evals");
   expect_input_error("sqp:t_init=nan", "'nan' is not a finite number");
+  expect_input_error("ds:dx=0.3,dx=0.05", "planner spec 'ds:dx=0.3,dx=0.05': dx is given twice");  // once the last won
+  try {  // a 200 KB spec was echoed whole, twice
+    make_planner("ds:" + std::string(200000, 'x'), robot());
+    ADD_FAILURE() << "a 200 KB spec was accepted";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("expected key=value, got 'xxxx"));
+    EXPECT_LT(std::string(e.what()).size(), 400u);
+  }
   expect_input_error("ds:range=wide", "ds: range_x: 'wide' is not a finite number");
   expect_input_error("ds:auto_range=yes", "ds: auto_range: must be true or false, got 'yes'");
   expect_input_error("sqp:approach=ring", "sqp: approach: must be one of cone, equalities, got 'ring'");

@@ -78,7 +78,12 @@ Spec parse_spec(const std::string& text) {
         const auto eq = kv.find('=');
         if (eq == std::string::npos)
           throw InputError("planner spec '" + fields::shown_word(text) + "': expected key=value, got '" + fields::shown_word(kv) + "'");
-        spec.keyed.emplace_back(lower(trim(kv.substr(0, eq))), trim(kv.substr(eq + 1)));
+        std::string key = lower(trim(kv.substr(0, eq)));
+        for (const auto& [k, v] : spec.keyed)
+          if (k == key)
+            throw InputError("planner spec '" + fields::shown_word(text) + "': " + fields::shown_word(key) +
+                             " is given twice");
+        spec.keyed.emplace_back(std::move(key), trim(kv.substr(eq + 1)));
       }
     }
   }

@@ -407,6 +407,11 @@ check 2 "bogus" "unknown command 'bogus'" -- "$bin" bogus
 check 2 "--seed" "must be an integer in \\[0, 18446744073709551615\\], got '18446744073709551616'" -- "$bin" run --seed 18446744073709551616
 check 2 "--seed" "must be an integer in \\[0, 18446744073709551615\\], got '-5'" -- "$bin" run --seed -5
 check 2 "--index" "must be an integer in \\[0, 18446744073709551615\\], got '-1'" -- "$bin" run --index -1
+# Found by the command-line fuzzer (seed 37): CLI11's range check passes NaN, so `bounce --height
+# nan` was refused without naming the flag and `converge --min-agreement nan` exited 1 saying nothing.
+check 2 "--height" "--height: 'nan' is not a finite number" -- "$bin" bounce --height nan
+check 2 "--min-agreement" "--min-agreement: 'nan' is not a finite number" -- "$bin" converge --throws 2 --min-agreement nan --out "$tmp/conv"
+check 2 "--max-time" "--max-time: '1e999' is not a finite number" -- "$bin" run --max-time 1e999
 check 2 "--planner ds" "is given twice; each planner once" -- "$bin" campaign --throws 2 --planner ds --planner ds --out "$tmp/twice"
 check 2 "--throws" "throws" -- "$bin" campaign --throws abc
 check 2 "--jobs" "Value -1 not in range" -- "$bin" campaign --jobs -1 --out "$tmp/j"

@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cerrno>
+#include <cmath>
 #include <cstdlib>
 #include <iostream>
 #include <new>
@@ -55,10 +56,16 @@ class Cli11Options final : public Options {
   void footer(const std::string& text) override { app_->footer(text); }
 
  private:
-  /// CLI11 reads an empty value as 0 for a number: refuse it, naming the flag.
+  /// CLI11 reads an empty value as 0 for a number, and its range check passes NaN (no comparison
+  /// with it is true): refuse both, and infinities, naming the flag.
   static CLI::Validator number() {
-    return CLI::Validator([](std::string& s) { return s.empty() ? std::string("an empty value is not a number") : std::string(); },
-                          "", "number");
+    return CLI::Validator(
+        [](std::string& s) {
+          if (s.empty()) return std::string("an empty value is not a number");
+          const double v = std::strtod(s.c_str(), nullptr);  // 0 for text, which CLI11 then refuses
+          return std::isfinite(v) ? std::string() : "'" + s.substr(0, 40) + "' is not a finite number";
+        },
+        "", "number");
   }
   /// CLI11 wraps -5 and saturates 2^64 for an unsigned value: accept only decimal digits that fit.
   static CLI::Validator unsigned_number() {

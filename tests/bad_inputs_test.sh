@@ -59,7 +59,7 @@ done <"$corpus/expected.tsv"
 truncate -s 200M "$tmp/huge.obj"
 check 2 "huge.obj" "over the cap|too large|exceeds" -- "$bin" check "$tmp/huge.obj"
 printf '<robot name="%s"/>\n' "$(head -c 5000000 /dev/zero | tr '\0' 'x')" >"$tmp/huge.urdf"
-check 2 "huge.urdf" "over the cap" -- "$bin" check "$tmp/huge.urdf"
+check 2 "huge.urdf" "URDF of 5000017 bytes exceeds the limit of 4194304" -- "$bin" check "$tmp/huge.urdf"
 sed -e "s|meshes/forearm.obj|$tmp/huge.obj|" -e "s|\"meshes/|\"$here/../assets/robot/meshes/|g" \
   "$here/../assets/robot/ur10_ridgeback.urdf" >"$tmp/huge_mesh.urdf"
 check 2 "huge.obj" "over the cap|too large|exceeds" -- "$bin" check "$tmp/huge_mesh.urdf"
@@ -128,7 +128,8 @@ if [[ $(md5sum <"$tmp/devnull_campaign/summary.json") != "$before" ]]; then
   echo "FAIL: a refused summarize rewrote summary.json"
   fails=$((fails + 1))
 fi
-mkfifo "$tmp/fifo.json" "$tmp/fifo.mcap" "$tmp/fifo.csv"
+mkfifo "$tmp/fifo.json" "$tmp/fifo.mcap" "$tmp/fifo.csv" "$tmp/fifo.urdf"
+check 2 "fifo.urdf" "URDF is not a regular file" -- "$bin" check "$tmp/fifo.urdf"
 check 2 "fifo.json" "not a regular file" -- "$bin" check "$tmp/fifo.json"
 check 2 "fifo.json" "not a regular file" -- "$bin" run --config "$tmp/fifo.json"
 check 2 "fifo.mcap" "not a regular file" -- "$bin" replay "$tmp/fifo.mcap" --info

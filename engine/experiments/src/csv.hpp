@@ -1,6 +1,7 @@
 #pragma once
 // The CSV cells of the throws and recordings files: comma-separated, blanks trimmed, no quoting.
 
+#include "catchsim/robot/fields.hpp"
 #include "catchsim/robot/types.hpp"
 
 #include <cerrno>
@@ -47,12 +48,9 @@ class Rows {
   /// InputError "PATH: cannot open WHAT" when the file cannot be read. Only regular files: a
   /// device such as /dev/zero is one endless line (a 32 GB allocation under the sanitizers).
   Rows(const std::string& path, const std::string& what) : path_(path), buf_(kMaxLine + 1) {
-    std::error_code ec;
-    const std::filesystem::file_status st = std::filesystem::status(path, ec);
-    if (std::filesystem::exists(st) && !std::filesystem::is_regular_file(st))
-      throw InputError(shown_path(path) + ": not a regular file (a directory or a device), cannot read it as " + what);
-    const std::uintmax_t size = std::filesystem::file_size(path, ec);
-    if (!ec && size > kMaxBytes)
+    // Checked through the one opener (without blocking, regular files only), then streamed.
+    const std::uint64_t size = fields::regular_file_size(path, what);
+    if (size > kMaxBytes)
       throw InputError(path + ": " + what + " of " + std::to_string(size) + " bytes exceeds the limit of " +
                        std::to_string(kMaxBytes));
     in_.open(path);

@@ -1,5 +1,7 @@
 #include "catchsim/sim/robot_description.hpp"
 
+#include "catchsim/robot/fields.hpp"
+
 #include "catchsim/sim/mesh.hpp"
 #include "catchsim/robot/types.hpp"
 
@@ -181,17 +183,9 @@ void reject_out_of_range_numbers(const std::string& xml, const std::string& path
 }  // namespace
 
 RobotDescription load_robot_description(const std::string& path, const DescriptionLimits& limits) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) throw InputError(shown_path(path) + ": cannot open URDF");
-  const std::uintmax_t bytes = fs::file_size(path, ec);
-  if (ec || bytes > limits.max_file_bytes)
-    throw InputError(path + ": URDF is " + std::to_string(bytes) + " bytes, over the cap of " +
-                     std::to_string(limits.max_file_bytes));
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_robot_description(ss.str(), path, fs::path(path).parent_path().string(), limits);
+  // Through the one opener: a FIFO or a device is refused, and the cap holds before a byte is read.
+  const std::string xml = fields::read_file(path, "URDF", limits.max_file_bytes);
+  return parse_robot_description(xml, path, std::filesystem::path(path).parent_path().string(), limits);
 }
 
 namespace {

@@ -390,6 +390,29 @@ if [[ $rc -ne 0 ]] || ! grep -qF '"topic":"/b\\xE9ll"' <<<"$out"; then
   echo "FAIL: mcap-dump of a non-UTF-8 topic exited $rc: $out"
   fails=$((fails + 1))
 fi
+python3 - "$tmp/long_topic.mcap" <<'PY'
+import struct, sys
+def rec(op, content): return bytes([op]) + struct.pack("<Q", len(content)) + content
+def s(b): return struct.pack("<I", len(b)) + b
+out = b"\x89MCAP0\r\n" + rec(0x01, s(b"ros2") + s(b"t"))
+out += rec(0x04, struct.pack("<HH", 1, 0) + s(b"/" + b"t" * 1000000) + s(b"cdr") + struct.pack("<I", 0))
+out += rec(0x02, struct.pack("<QQI", 0, 0, 0)) + b"\x89MCAP0\r\n"
+open(sys.argv[1], "wb").write(out)
+PY
+python3 -c "print('t,x,y,z\n0,' + 'x' * 10000000 + ',0,0')" >"$tmp/huge_cell.csv"
+for probe in "long_topic.mcap:no topic '/ball' in the bag; it has /t+\\.\\.\\. \\(no schema, 0 messages\\)" \
+  "huge_cell.csv:huge_cell.csv:2: a line over 1048576 bytes"; do
+  file=${probe%%:*} pattern=${probe#*:}
+  flags=(--topic /ball)
+  [[ $file == *.csv ]] && flags=()
+  out=$("$bin" recording "$tmp/$file" "${flags[@]}" 2>&1)
+  rc=$?
+  tried=$((tried + 1))
+  if [[ $rc -ne 2 || ${#out} -gt 600 ]] || ! grep -qE -- "$pattern" <<<"$out"; then
+    echo "FAIL: $file (a 1 MB topic, a 10 MB cell) gave exit $rc and a message of ${#out} bytes: ${out:0:300}"
+    fails=$((fails + 1))
+  fi
+done
 check 2 "/dev/full" "not a regular file \\(a directory or a device\\); catchsim writes only files" -- \
   "$bin" run --record /dev/full
 check 2 "/dev/null" "--out: /dev/null is not a regular file" -- "$bin" plot "$golden" --out /dev/null

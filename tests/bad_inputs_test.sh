@@ -374,15 +374,19 @@ if [[ $rc -ne 2 || ${#out} -gt 600 ]] || ! grep -q "wide_cell.csv:2: column x: '
   echo "FAIL: a 500 KB CSV cell gave exit $rc and a message of ${#out} bytes: ${out:0:300}"
   fails=$((fails + 1))
 fi
-python3 - "$tmp/latin1_topic.mcap" <<'PY'
+# one_channel_bag FILE TOPIC: an MCAP of one channel and no messages, TOPIC a Python bytes expression.
+one_channel_bag() {
+  python3 - "$1" "$2" <<'PY'
 import struct, sys
 def rec(op, content): return bytes([op]) + struct.pack("<Q", len(content)) + content
 def s(b): return struct.pack("<I", len(b)) + b
 out = b"\x89MCAP0\r\n" + rec(0x01, s(b"ros2") + s(b"t"))
-out += rec(0x04, struct.pack("<HH", 1, 0) + s(b"/b\xe9ll") + s(b"cdr") + struct.pack("<I", 0))
+out += rec(0x04, struct.pack("<HH", 1, 0) + s(eval(sys.argv[2])) + s(b"cdr") + struct.pack("<I", 0))
 out += rec(0x02, struct.pack("<QQI", 0, 0, 0)) + b"\x89MCAP0\r\n"
 open(sys.argv[1], "wb").write(out)
 PY
+}
+one_channel_bag "$tmp/latin1_topic.mcap" 'b"/b\xe9ll"'
 out=$("$bin" mcap-dump "$tmp/latin1_topic.mcap" 2>&1)
 rc=$?
 tried=$((tried + 1))
@@ -390,15 +394,7 @@ if [[ $rc -ne 0 ]] || ! grep -qF '"topic":"/b\\xE9ll"' <<<"$out"; then
   echo "FAIL: mcap-dump of a non-UTF-8 topic exited $rc: $out"
   fails=$((fails + 1))
 fi
-python3 - "$tmp/long_topic.mcap" <<'PY'
-import struct, sys
-def rec(op, content): return bytes([op]) + struct.pack("<Q", len(content)) + content
-def s(b): return struct.pack("<I", len(b)) + b
-out = b"\x89MCAP0\r\n" + rec(0x01, s(b"ros2") + s(b"t"))
-out += rec(0x04, struct.pack("<HH", 1, 0) + s(b"/" + b"t" * 1000000) + s(b"cdr") + struct.pack("<I", 0))
-out += rec(0x02, struct.pack("<QQI", 0, 0, 0)) + b"\x89MCAP0\r\n"
-open(sys.argv[1], "wb").write(out)
-PY
+one_channel_bag "$tmp/long_topic.mcap" 'b"/" + b"t" * 1000000'
 python3 -c "print('t,x,y,z\n0,' + 'x' * 10000000 + ',0,0')" >"$tmp/huge_cell.csv"
 for probe in "long_topic.mcap:no topic '/ball' in the bag; it has /t+\\.\\.\\. \\(no schema, 0 messages\\)" \
   "huge_cell.csv:huge_cell.csv:2: a line over 1048576 bytes"; do

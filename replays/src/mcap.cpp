@@ -11,7 +11,6 @@
 #include <array>
 #include <cerrno>
 #include <cstring>
-#include <filesystem>
 #include <sstream>
 #include <utility>
 
@@ -252,10 +251,7 @@ thread_local Spare spare;
 
 Writer::Writer(const std::string& path, Options options)
     : path_(path), tmp_(path + ".tmp"), options_(std::move(options)) {
-  std::error_code ec;
-  const std::filesystem::file_status st = std::filesystem::status(path, ec);
-  if (std::filesystem::exists(st) && !std::filesystem::is_regular_file(st))
-    throw InputError(shown_path(path) + ": not a regular file (a directory or a device); catchsim writes only files");
+  fields::require_regular_target(path);
   file_ = std::fopen(tmp_.c_str(), "wb");
   if (file_ == nullptr) throw InputError(path + ": cannot create the replay file: " + std::strerror(errno));
   Out h;

@@ -816,12 +816,15 @@ std::string read_file(const std::string& path, const std::string& what, std::uin
   return text;
 }
 
-FileWriter::FileWriter(std::string path) : path_(std::move(path)), tmp_(path_ + ".tmp") {
-  // The rename in commit() would replace whatever is at the path: as root, a device such as /dev/zero.
+void require_regular_target(const std::string& path) {
   std::error_code ec;
-  const std::filesystem::file_status st = std::filesystem::status(path_, ec);
+  const std::filesystem::file_status st = std::filesystem::status(path, ec);
   if (std::filesystem::exists(st) && !std::filesystem::is_regular_file(st))
-    throw InputError(shown_path(path_) + ": not a regular file (a directory or a device); catchsim writes only files");
+    throw InputError(shown_path(path) + ": not a regular file (a directory or a device); catchsim writes only files");
+}
+
+FileWriter::FileWriter(std::string path) : path_(std::move(path)), tmp_(path_ + ".tmp") {
+  require_regular_target(path_);
   out_.open(tmp_, std::ios::binary | std::ios::trunc);
   if (!out_) throw InputError(path_ + ": cannot write (through " + tmp_ + ")");
 }

@@ -204,6 +204,9 @@ void require_plain_name(const std::string& name, const std::string& where);
 /// `relative`, a path a data file gives, taken under `dir` with links resolved; InputError
 /// "where: ..." when it is absolute or leads out of `dir` (a data file names only what is beside it).
 std::string confined_path(const std::string& dir, const std::string& relative, const std::string& where);
+/// InputError naming `path` when something that is not a regular file is there (a directory, a
+/// device): a write renamed over it would replace it (as root, /dev/zero once).
+void require_regular_target(const std::string& path);
 /// A file written as a stream through a temporary beside it (PATH.tmp) and put in place by
 /// commit(), so that a reader never sees half of it and a large output is never held whole.
 /// Without commit() (an error, an exception) the temporary is removed and PATH left as it was.

@@ -3,7 +3,8 @@
 # --profile lab, the first FINE_SEEDS (4) of them again at a 4x finer physics step (about 20 times
 # the cost), and the table beside the paper's.
 #   bash scripts/table3.sh [OUT [FLAGS...]]    e.g. bash scripts/table3.sh build/table3-bottom --cup bottle_bottom
-# Resumable: run it again to finish or reprint. Any further flags go to every campaign.
+# Resumable: run it again to finish or reprint. Any further flags go to every campaign. PLANNERS
+# (space-separated specs) replaces the three, e.g. scripts/matching.sh's matched catchers.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=${CATCHSIM_BIN:-build/release/bin/catchsim}  # another build: CATCHSIM_BIN=PATH
@@ -11,6 +12,9 @@ out=${1:-build/table3}
 shift $(($# > 0 ? 1 : 0))
 fine=(--physics-dt 0.00025 --finest-physics-dt 0.000005 --penetration-budget 0.0000125)
 fine_seeds=${FINE_SEEDS:-4}
+read -r -a planners <<<"${PLANNERS:-ds sqp ds+sqp}"
+planner_flags=()
+for p in "${planners[@]}"; do planner_flags+=(--planner "$p"); done
 for seed in $(seq 1 20); do
   for step in coarse fine; do
     flags=()
@@ -18,11 +22,11 @@ for seed in $(seq 1 20); do
       ((seed <= fine_seeds)) || continue
       flags=("${fine[@]}")
     fi
-    "$bin" campaign --profile lab --seed "$seed" --throws 75 --planner ds --planner sqp --planner ds+sqp \
+    "$bin" campaign --profile lab --seed "$seed" --throws 75 "${planner_flags[@]}" \
       --progress none --resume --out "$out/$step/seed$seed" "${flags[@]}" "$@" >/dev/null
   done
 done
-python3 - "$out" <<'PY'
+python3 - "$out" "${planners[@]}" <<'PY'
 import collections, json, math, pathlib, sys
 
 Z = 1.959963984540054
@@ -41,15 +45,17 @@ def load(step):
         for line in open(d / "results.jsonl"):
             r = json.loads(line)
             runs[(int(d.name[4:]), r["planner"], r["index"])] = r["outcome"]
+            records[(step, int(d.name[4:]), r["planner"], r["index"])] = r
     return runs
+records = {}
 coarse, fine = load("coarse"), load("fine")
-paper = {"ds": "76.00 %", "sqp": "69.33 %", "ds+sqp": "-"}
+paper = collections.defaultdict(lambda: "-", {"ds": "76.00 %", "sqp": "69.33 %"})
 seeds = sorted({k[0] for k in fine})
 print(f"20 campaigns of 75 throws; seeds {seeds[0]}-{seeds[-1]} ({75 * len(seeds)} throws) also 4x finer, against"
       " the same seeds at the default step")
 print("planner   caught of 1500   95 % interval     per campaign of 75: mean (min-max)   failures"
       "                                   default / 4x finer   difference (95 %)         same outcome   paper")
-for planner in ("ds", "sqp", "ds+sqp"):
+for planner in sys.argv[2:]:
     keys = [k for k in coarse if k[1] == planner]
     caught = sum(coarse[k] == "caught" for k in keys)
     p, lo, hi = wilson(caught, len(keys))
@@ -65,4 +71,27 @@ for planner in ("ds", "sqp", "ds+sqp"):
           f"{100 * sum(per) / 20:5.2f} % ({100 * min(per):5.2f}-{100 * max(per):5.2f} %)   {fails:42} "
           f"{100 * cc / len(fk):5.2f} / {100 * fc / len(fk):5.2f} %     {100 * d:+5.2f} ({100 * dl:+5.2f} to {100 * dh:+5.2f})   "
           f"{100 * same / len(fk):5.2f} %        {paper[planner]}")
+def median(xs):
+    xs = sorted(xs)
+    return xs[len(xs) // 2] if xs else float("nan")
+print("\nthe catch as the physics met it, medians over the 1500 throws (trials whose ball struck the cup);"
+      " limits: the largest of any trial")
+print("planner                       share   impact m/s   impulse N s   wrist N m   caught at impact <2.5 / 2.5-3 / >3 m/s"
+      "      max qd / qdd ratio")
+for planner in sys.argv[2:]:
+    rs = [r for k, r in records.items() if k[0] == "coarse" and k[2] == planner]
+    hit = [r for r in rs if r.get("impact_speed", -1) >= 0]
+    bands = []
+    for lo, hi in ((0, 2.5), (2.5, 3.0), (3.0, 1e9)):
+        b = [r for r in hit if lo <= r["impact_speed"] < hi]
+        bands.append(f"{100 * sum(r['outcome'] == 'caught' for r in b) / len(b):5.1f} % of {len(b):4}" if b else "     - of    0")
+    print(f"{planner:28} {median(r.get('match_share', -1) for r in rs):6.2f}   {median(r['impact_speed'] for r in hit):7.2f}"
+          f"      {median(r['impact_impulse'] for r in hit):7.3f}      {median(r['impact_wrist_torque'] for r in hit):6.1f}"
+          f"     {' / '.join(bands)}   {max(r['max_qd_ratio'] for r in rs):.3f} / {max(r['max_qdd_ratio'] for r in rs):.3f}")
+base = sys.argv[2]
+for planner in sys.argv[3:]:
+    keys = [k for k in coarse if k[1] == planner]
+    only_b = sum(coarse[k] == "caught" and coarse[(k[0], base, k[2])] != "caught" for k in keys)
+    only_a = sum(coarse[k] != "caught" and coarse[(k[0], base, k[2])] == "caught" for k in keys)
+    print(f"paired with {base} on the same throws: {planner} alone caught {only_b}, {base} alone {only_a}")
 PY

@@ -161,5 +161,30 @@ TEST(Cup, BadCupDescriptionsAreRefusedNamingTheField) {
               ::testing::ThrowsMessage<InputError>(HasSubstr("trial: cup.rim: must be above the shoulder's top")));
 }
 
+TEST(Cup, TheRetentionSpeedIsTheClimbFromTheSeatToTheRim) {
+  // bottle_top: the tennis ball seats on the shoulder where the inside widens to its radius, and
+  // must climb from there to the rim: sqrt(2 g h) / e, e the PET pair's at that speed.
+  CupDescription c = cup("bottle_top");
+  const BallParams ball = load_ball_params(testing::asset("balls/tennis.json"));
+  c.surface = load_pair_table(testing::asset("contact/pairs.json")).find(ball.material, c.surface.material);
+  const CupShape& s = c.shape;
+  const double z_neck = s.bottom + s.neck_length;
+  const double seat = z_neck + s.shoulder_length * (ball.radius - s.neck_radius) / (s.inner_radius - s.neck_radius);
+  const double v = c.retention_speed(ball.radius);
+  EXPECT_NEAR(v, std::sqrt(2 * 9.81 * (s.rim - seat)) / c.surface.restitution_at(v), 1e-9);
+  EXPECT_GT(v, 1.0);
+  EXPECT_LT(v, 3.0);
+  // A flat-bottomed cup seats the ball on its bottom; a deeper cut keeps faster balls.
+  CupDescription flat = cup("bottle_bottom");
+  flat.surface = c.surface;
+  EXPECT_NEAR(flat.retention_speed(ball.radius),
+              std::sqrt(2 * 9.81 * (flat.shape.rim - flat.shape.bottom - ball.radius)) /
+                  flat.surface.restitution_at(flat.retention_speed(ball.radius)),
+              1e-9);
+  CupDescription deeper = c;
+  deeper.shape.rim += 0.1;
+  EXPECT_GT(deeper.retention_speed(ball.radius), v);
+}
+
 }  // namespace
 }  // namespace catchsim

@@ -37,12 +37,17 @@ TEST_P(PlannerConformance, CatchesTable1ThrowsAndEverySuccessVerifies) {
     const PlanResult r = planner->plan(p);
     if (r.status != PlanStatus::Success) continue;
     ++successes;
-    const CatchVerification v = verify_catch(robot(), p, r.q_f, r.t_f);
+    const CatchVerification v =
+        verify_catch(robot(), p, r.q_f, r.t_f, 1e-3, kPi / 180.0, r.matched ? &r.match.qd_f : nullptr);
     EXPECT_TRUE(v.ok) << planner->name() << " throw " << i << ": " << v.failure;
-    EXPECT_NEAR(r.cost, catch_cost(p, r.q_f), 1e-12);
+    EXPECT_NEAR(r.cost, catch_cost(p, r.q_f) + (r.matched ? r.match.cost : 0.0), 1e-12 * (1 + r.cost));
     EXPECT_TRUE(check_feasibility(robot(), p, r.q_f, r.t_f).ok());
   }
-  EXPECT_GE(successes, n * 97 / 100) << planner->name();
+  // A matched catch is a narrower problem (the cup must arrive moving, or at rest, within Table II
+  // from rest): measured on these throws, DS 92 %, DS+SQP 91 %, SQP (its share picked afterwards) 64 %.
+  const bool matched = GetParam().find("match=") != std::string::npos;
+  const bool sqp_only = GetParam().rfind("sqp", 0) == 0;
+  EXPECT_GE(successes, n * (matched ? (sqp_only ? 55 : 85) : 97) / 100) << planner->name();
 }
 
 TEST_P(PlannerConformance, BallOutOfReachIsNotCaught) {
@@ -105,7 +110,8 @@ TEST_P(PlannerConformance, FittedParabolaWithHorizontalDrift) {
 
 INSTANTIATE_TEST_SUITE_P(AllPlanners, PlannerConformance,
                          ::testing::Values("ds", "ds:range=auto", "ds:refine_t=4", "ds:solve_t=8", "sqp",
-                                           "sqp:approach=equalities", "ds+sqp"),
+                                           "sqp:approach=equalities", "ds+sqp", "ds:match=0.5",
+                                           "ds:match=0.5,solve_t=8,soft=1", "sqp:match=0.5", "ds+sqp:match=0.5"),
                          [](const ::testing::TestParamInfo<std::string>& p) {
                            std::string name;
                            for (char c : p.param) name += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
@@ -121,7 +127,8 @@ struct Exhaustive {
   double t_f = 0.0;
 };
 
-/// Algorithm 1 verbatim: every grid sample, the public IK, the shared feasibility and cost.
+/// Algorithm 1 verbatim: every grid sample, the public IK, the shared feasibility and cost; with
+/// matching on, every share of the grid too (match_catch's is the best share for a configuration).
 Exhaustive exhaustive_search(const CatchProblem& p, const DiscreteSearchParams& g) {
   const RobotModel& m = robot();
   Exhaustive best;
@@ -141,7 +148,12 @@ Exhaustive exhaustive_search(const CatchProblem& p, const DiscreteSearchParams& 
           q[kBaseX] = x;
           q[kBaseY] = y;
           if (!check_feasibility(m, p, q, t).ok()) continue;
-          const double c = catch_cost(p, q);
+          double c = catch_cost(p, q);
+          if (g.matching.on()) {
+            const MatchedCatch match = match_catch(m, p, q, t, g.matching);
+            if (!match.ok) continue;
+            c += match.cost;
+          }
           if (c < best.cost) best = {true, c, q, t};
         }
       }
@@ -172,6 +184,101 @@ TEST(DiscreteSearch, SameOptimumAsExhaustiveOnATinyGrid) {
   g.range_x = g.range_y = 0.2;
   g.q6 = robot().q6_fixed;
   expect_same_optimum(g, testing::scaled(200), testing::test_seed());
+}
+
+TEST(DiscreteSearch, MatchedSameOptimumAsExhaustiveOverTheGridAndTheShares) {
+  // The extended problem: the cup's velocity at the catch joins the grid as its share of the
+  // ball's, and the impact's cost the cost. A low weight lets Eqn 9 and the impact trade.
+  for (const double weight : {1.0, 0.01}) {
+    DiscreteSearchParams g;
+    g.dx = g.dy = 0.1;
+    g.dt = 0.05;
+    g.range_x = g.range_y = 0.3;
+    g.q6 = robot().q6_fixed;
+    g.matching.share = 0.6;
+    g.matching.steps = 6;
+    g.matching.weight = weight;
+    expect_same_optimum(g, testing::scaled(60), testing::test_seed() + 9);
+  }
+}
+
+TEST(DiscreteSearch, MatchedWithTheRetentionBoundSameOptimumAsExhaustive) {
+  DiscreteSearchParams g;
+  g.q6 = robot().q6_fixed;
+  g.matching.share = 0.5;
+  g.matching.bound = true;
+  DiscreteSearchPlanner ds(robot(), g);
+  int bounded = 0;
+  for (int i = 0; i < testing::scaled(40); ++i) {
+    CatchProblem p = table1_problem(testing::test_seed() + 10, static_cast<std::uint64_t>(i));
+    p.impact_speed_max = 5.0;
+    const PlanResult r = ds.plan(p);
+    const Exhaustive e = exhaustive_search(p, g);
+    ASSERT_EQ(r.status == PlanStatus::Success, e.found) << "throw " << i;
+    if (!e.found) {
+      ++bounded;
+      continue;
+    }
+    EXPECT_NEAR(r.cost, e.cost, 1e-12 * (1 + e.cost)) << "throw " << i;
+    EXPECT_LE(r.match.impact_speed, 5.0);
+  }
+  EXPECT_GT(bounded, 0) << "the bound never bit: the test shows nothing";
+}
+
+TEST(Matching, JointVelocitiesMoveTheCupAlongTheBallWithoutTurningIt) {
+  const RobotModel& m = robot();
+  for (int i = 0; i < 50; ++i) {
+    const CatchProblem p = table1_problem(testing::test_seed() + 11, static_cast<std::uint64_t>(i));
+    const PlanResult r = make_planner("ds", m)->plan(p);
+    if (r.status != PlanStatus::Success) continue;
+    const Eigen::Vector3d v = 0.3 * p.ball.velocity(r.t_f);
+    const JointVector qd = cup_velocity_to_joints(m, r.q_f, v);
+    EndEffectorJacobian J;
+    forward_kinematics(m, r.q_f, &J);
+    EXPECT_LT((J.J_p * qd - v).norm(), 1e-6 * v.norm()) << "throw " << i;
+    EXPECT_LT((J.J_n * qd).norm(), 1e-6) << "throw " << i;
+    // The cheapest such velocity in each joint's share of its limit: no null-space motion added.
+    JointVector scaled;
+    for (int j = 0; j < kDof; ++j) scaled[j] = qd[j] / m.limits(j).qd_max;
+    Eigen::Matrix<double, 6, kDof> A;
+    A << J.J_p, J.J_n;
+    for (int j = 0; j < kDof; ++j) A.col(j) *= m.limits(j).qd_max;
+    const Eigen::Matrix<double, kDof, kDof> null = Eigen::Matrix<double, kDof, kDof>::Identity() -
+                                                   A.completeOrthogonalDecomposition().pseudoInverse() * A;
+    EXPECT_LT((null * scaled).norm(), 1e-6) << "throw " << i;
+  }
+}
+
+TEST(Matching, OffIsThePapersPlannerBitForBit) {
+  // match=0 with every other matching key set: the same plans as the plain spec.
+  for (const char* spec : {"ds", "sqp", "ds+sqp"}) {
+    auto plain = make_planner(spec, robot());
+    auto off = make_planner(std::string(spec) + ":match=0,match_steps=7,impact_weight=3,impact_bound=true", robot());
+    for (int i = 0; i < 30; ++i) {
+      const CatchProblem p = table1_problem(testing::test_seed() + 12, static_cast<std::uint64_t>(i));
+      const PlanResult a = plain->plan(p), b = off->plan(p);
+      EXPECT_EQ(a.status, b.status);
+      EXPECT_EQ(a.cost, b.cost);
+      EXPECT_EQ(a.t_f, b.t_f);
+      EXPECT_FALSE(b.matched);
+      for (int j = 0; j < kDof; ++j) EXPECT_EQ(a.q_f[j], b.q_f[j]);
+    }
+  }
+}
+
+TEST(Matching, BadSpecValuesAreRefusedByName) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"ds:match=1.5", "match"},         {"ds:match=-0.1", "match"},   {"sqp:match_steps=0", "match_steps"},
+      {"ds+sqp:match_steps=21", "match_steps"}, {"ds:impact_weight=-1", "impact_weight"},
+      {"ds:soft=2", "soft"},             {"sqp:impact_bound=maybe", "impact_bound"}, {"ds:match=nan", "match"}};
+  for (const auto& [spec, key] : cases) {
+    try {
+      make_planner(spec, robot());
+      ADD_FAILURE() << spec << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_THAT(e.what(), HasSubstr(key)) << spec;
+    }
+  }
 }
 
 TEST(DiscreteSearch, SameOptimumAsExhaustiveOnThePapersGrid) {
@@ -306,7 +413,7 @@ TEST(PlannerSpec, BadSpecsAreClearErrors) {
   expect_input_error("ds:dt=2,t_cap=1", "empty sample space");
   expect_input_error("ds:range=-1", "ds: range_x: must be finite and >= 0, got -1");
   expect_input_error("ds:dx=abc", "'abc' is not a finite number");
-  expect_input_error("ds:dz=0.1", "unknown parameter 'dz' (known: dx, dy, dt, range_x, range_y, t_cap, q6_deg, auto_range, refine_t, solve_t, range)");
+  expect_input_error("ds:dz=0.1", "unknown parameter 'dz' (known: dx, dy, dt, range_x, range_y, t_cap, q6_deg, auto_range, refine_t, solve_t, match, match_steps, impact_weight, impact_bound, soft, range)");
   expect_input_error("sqp:max_evals=1.5", "sqp: max_evals: must be an integer in [1, 1000000000], got '1.5'");
   expect_input_error("sqp(1,2)", "sqp: takes key=value parameters");
   expect_input_error("ds:dx=1e-6,dy=1e-6", "exceeds the cap");

@@ -137,5 +137,149 @@ TEST(CatchTrajectory, RampsThenStopsForAllJoints) {
   EXPECT_EQ(bad.failed_joint, 1);
 }
 
+// ---- Matched ramps: accelerate, cruise, and arrive at a chosen velocity ----
+
+TEST(MatchedRamp, ArrivesAtThePositionAndVelocityWithinLimits) {
+  Rng rng(testing::test_seed(), 0, 11);
+  const int count = testing::scaled(20000);
+  int planned = 0;
+  for (int i = 0; i < count; ++i) {
+    const JointLimits lim{-10, 10, rng.uniform(0.2, 2.0), rng.uniform(0.5, 10.0)};
+    const double q0 = rng.uniform(-1, 1), v0 = rng.uniform(-lim.qd_max, lim.qd_max);
+    const double vf = rng.uniform(-lim.qd_max, lim.qd_max), tf = rng.uniform(0.02, 1.5);
+    const ReachInterval reach = matched_reach_interval(q0, v0, vf, tf, lim);
+    if (reach.lo > reach.hi) {
+      EXPECT_GT(std::abs(vf - v0), lim.qdd_max * tf * (1 - 1e-12)) << "empty only when v_f is out of reach";
+      continue;
+    }
+    ++planned;
+    // The ends, and a point between.
+    for (const double qf : {reach.lo, reach.hi, rng.uniform(reach.lo, reach.hi)}) {
+      const RampResult r = plan_matched_ramp(q0, v0, qf, vf, tf, lim);
+      ASSERT_EQ(r.status, RampStatus::Ok) << "q0=" << q0 << " v0=" << v0 << " qf=" << qf << " vf=" << vf << " tf=" << tf;
+      const Ramp& p = r.ramp;
+      EXPECT_NEAR(p.position(tf), qf, 1e-9);
+      EXPECT_NEAR(p.velocity(tf), vf, 1e-9);
+      EXPECT_NEAR(p.final_velocity(), vf, 1e-9);
+      EXPECT_EQ(p.position(0.0), q0);
+      for (int k = 0; k <= 40; ++k) {
+        const double t = tf * k / 40.0;
+        EXPECT_LE(std::abs(p.velocity(t)), lim.qd_max * (1 + 1e-12));
+        EXPECT_LE(std::abs(p.acceleration(t)), lim.qdd_max);
+      }
+      // The velocity is the position's derivative: no jump between the phases.
+      const double h = 1e-7;
+      for (const double t : {0.5 * p.t_accel, 0.5 * (p.t_accel + std::min(p.t_match, tf)), 0.5 * (std::min(p.t_match, tf) + tf)})
+        if (t > h && t < tf - h) {
+          EXPECT_NEAR((p.position(t + h) - p.position(t - h)) / (2 * h), p.velocity(t), 1e-5);
+        }
+    }
+    // Just beyond either end is refused.
+    const double out = 1e-6 * (1 + std::abs(reach.hi - reach.lo));
+    EXPECT_NE(plan_matched_ramp(q0, v0, reach.hi + out, vf, tf, lim).status, RampStatus::Ok);
+    EXPECT_NE(plan_matched_ramp(q0, v0, reach.lo - out, vf, tf, lim).status, RampStatus::Ok);
+    // Leaving the final velocity free reaches at least as far (the paper's ramp is the widest).
+    const ReachInterval free = reach_interval(q0, v0, tf, lim);
+    EXPECT_LE(free.lo, reach.lo + 1e-12);
+    EXPECT_GE(free.hi, reach.hi - 1e-12);
+  }
+  EXPECT_GT(planned, count / 4);
+}
+
+TEST(MatchedRamp, AFinalVelocityAboveTheLimitIsRefused) {
+  EXPECT_GT(matched_reach_interval(0, 0, 1.01 * kArm.qd_max, 1.0, kArm).lo,
+            matched_reach_interval(0, 0, 1.01 * kArm.qd_max, 1.0, kArm).hi);
+  EXPECT_EQ(plan_matched_ramp(0, 0, 0.1, 1.01 * kArm.qd_max, 1.0, kArm).status, RampStatus::CruiseTooFast);
+  EXPECT_EQ(plan_matched_ramp(0, 0, 0.1, 0.5, std::nan(""), kArm).status, RampStatus::InvalidInput);
+}
+
+TEST(MatchedRamp, WithTheCruisesOwnVelocityItIsThePapersRamp) {
+  // Asked to arrive at the velocity the paper's ramp cruises at, the matched ramp is that ramp.
+  Rng rng(testing::test_seed(), 0, 12);
+  for (int i = 0; i < 500; ++i) {
+    const double q0 = rng.uniform(-1, 1), v0 = rng.uniform(-kArm.qd_max, kArm.qd_max), tf = rng.uniform(0.1, 1.0);
+    const ReachInterval reach = reach_interval(q0, v0, tf, kArm);
+    const double qf = rng.uniform(reach.lo, reach.hi);
+    const RampResult paper = plan_ramp(q0, v0, qf, tf, kArm);
+    ASSERT_EQ(paper.status, RampStatus::Ok);
+    const RampResult m = plan_matched_ramp(q0, v0, qf, paper.ramp.v_cruise, tf, kArm);
+    ASSERT_EQ(m.status, RampStatus::Ok);
+    EXPECT_NEAR(m.ramp.v_cruise, paper.ramp.v_cruise, 1e-6);
+    for (int k = 0; k <= 20; ++k) EXPECT_NEAR(m.ramp.position(tf * k / 20.0), paper.ramp.position(tf * k / 20.0), 1e-9);
+  }
+}
+
+// ---- Soft hands ----
+
+TEST(SoftStop, EveryJointStopsTogetherWithinItsLimits) {
+  const RobotModel& m = testing::robot();
+  Rng rng(testing::test_seed(), 0, 13);
+  for (int i = 0; i < 500; ++i) {
+    JointVector q = m.q_start, qd;
+    for (int j = 0; j < kDof; ++j) qd[j] = rng.uniform(-m.limits(j).qd_max, m.limits(j).qd_max);
+    const double softness = rng.uniform(0.05, 1.0);
+    const auto stops = plan_soft_stop(m, q, qd, softness);
+    double t_min = 0.0;
+    for (int j = 0; j < kDof; ++j) t_min = std::max(t_min, std::abs(qd[j]) / m.limits(j).qdd_max);
+    const double T = stops[0].t_stop;
+    EXPECT_GE(T, t_min * (1 - 1e-12));
+    EXPECT_LE(T, t_min / softness * (1 + 1e-12));
+    for (int j = 0; j < kDof; ++j) {
+      const StopRamp& s = stops[static_cast<std::size_t>(j)];
+      EXPECT_EQ(s.t_stop, T) << "one common time";
+      EXPECT_LE(std::abs(s.decel), m.limits(j).qdd_max * (1 + 1e-12));
+      EXPECT_NEAR(s.velocity(T), 0.0, 1e-12);
+      // The velocity keeps its direction: each joint's is the same fraction of its start.
+      if (qd[j] != 0.0) {
+        EXPECT_NEAR(s.velocity(0.4 * T) / qd[j], 0.6, 1e-12);
+      }
+      EXPECT_GE(s.final_position(), m.limits(j).q_min - 1e-12);
+      EXPECT_LE(s.final_position(), m.limits(j).q_max + 1e-12);
+    }
+  }
+}
+
+TEST(SoftStop, UsesOnlyTheReachLeftBeforeALimit) {
+  const RobotModel& m = testing::robot();
+  JointVector q = m.q_start, qd = JointVector::Zero();
+  q[kBaseX] = m.limits(kBaseX).q_max - 0.3;  // 30 cm of travel left
+  qd[kBaseX] = 0.6;                           // the hardest stop takes 0.4 s and 12 cm
+  qd[0] = 0.1;
+  const auto stops = plan_soft_stop(m, q, qd, 0.01);  // as soft as asked: 40 s, far beyond the reach
+  EXPECT_NEAR(stops[kBaseX].final_position(), m.limits(kBaseX).q_max, 1e-12);
+  EXPECT_NEAR(stops[0].t_stop, 2 * 0.3 / 0.6, 1e-12);
+  // With less room than even the hardest stop needs, the hardest stop (Table II first).
+  q[kBaseX] = m.limits(kBaseX).q_max - 0.05;
+  EXPECT_NEAR(plan_soft_stop(m, q, qd, 0.01)[0].t_stop, 0.6 / m.limits(kBaseX).qdd_max, 1e-12);
+}
+
+TEST(CatchTrajectory, MatchedRampsThenSoftHands) {
+  const RobotModel& m = testing::robot();
+  JointVector qf = m.q_start, vf = JointVector::Zero();
+  qf[0] += 0.2;
+  qf[2] -= 0.1;
+  vf[0] = 0.4;
+  vf[2] = -0.3;
+  const auto r = plan_catch_trajectory(m, m.q_start, JointVector::Zero(), qf, 0.6, &vf, 1.0);
+  ASSERT_EQ(r.status, RampStatus::Ok);
+  JointVector q, qd, qdd;
+  r.trajectory.sample(0.6, q, qd, qdd);
+  EXPECT_LT((q - qf).norm(), 1e-9);
+  EXPECT_LT((qd - vf).norm(), 1e-9);
+  r.trajectory.sample(0.6 + 0.5 * r.trajectory.stops[0].t_stop, q, qd, qdd);
+  EXPECT_NEAR(qd[0] / vf[0], 0.5, 1e-9);
+  EXPECT_NEAR(qd[2] / vf[2], 0.5, 1e-9);
+  // Cut short by the ball's arrival: the stop starts from the state there, continuous.
+  CatchTrajectory early = r.trajectory;
+  early.stop_at(0.5, m);
+  JointVector q_cut, qd_cut;
+  r.trajectory.sample(0.5, q_cut, qd_cut, qdd);
+  early.sample(0.5 + 1e-12, q, qd, qdd);
+  EXPECT_LT((q - q_cut).norm(), 1e-9);
+  EXPECT_LT((qd - qd_cut).norm(), 1e-9);
+  early.sample(10.0, q, qd, qdd);
+  EXPECT_EQ(qd.norm(), 0.0);
+}
+
 }  // namespace
 }  // namespace catchsim

@@ -1,5 +1,6 @@
 #include "catchsim/planners/catch_problem.hpp"
 
+#include "catchsim/robot/fields.hpp"
 #include "catchsim/robot/kinematics.hpp"
 
 #include <algorithm>
@@ -37,6 +38,67 @@ void validate_problem(const CatchProblem& p) {
                      format_value(p.weights.base));
   if (!std::isfinite(p.floor_z))
     throw InputError("catch problem: floor_z must be finite, got " + format_value(p.floor_z));
+  if (!(p.impact_speed_max > 0.0))
+    throw InputError("catch problem: impact_speed_max must be > 0 (or infinite), got " +
+                     format_value(p.impact_speed_max));
+}
+
+void CatchMatching::fields(fields::Archive& a) {
+  a.number("match", share, fields::closed(0.0, 1.0));
+  a.integer("match_steps", steps, 1, 20);
+  a.number("impact_weight", weight, fields::non_negative());
+  a.boolean("impact_bound", bound);
+  a.number("soft", softness, fields::closed(0.0, 1.0));
+}
+
+JointVector cup_velocity_to_joints(const RobotModel& model, const JointVector& q, const Eigen::Vector3d& v_W) {
+  EndEffectorJacobian J;
+  forward_kinematics(model, q, &J);
+  // Rows: the catch point's velocity, then the approach axis's rate (rank 2: n stays a unit vector).
+  Eigen::Matrix<double, 6, kDof> A;
+  A.topRows<3>() = J.J_p;
+  A.bottomRows<3>() = J.J_n;
+  Eigen::Matrix<double, kDof, 1> scale;
+  for (int i = 0; i < kDof; ++i) scale[i] = model.limits(i).qd_max;
+  const Eigen::Matrix<double, 6, kDof> AS = A * scale.asDiagonal();
+  Eigen::Matrix<double, 6, 6> G = AS * AS.transpose();
+  // A relative ridge for the axis's missing rank: it takes nothing from the rows that have one.
+  G.diagonal().array() += 1e-12 * G.trace();
+  Eigen::Matrix<double, 6, 1> y;
+  y << v_W, Eigen::Vector3d::Zero();
+  const Eigen::Matrix<double, 6, 1> w = G.ldlt().solve(y);
+  return scale.asDiagonal() * (AS.transpose() * w);
+}
+
+MatchedCatch match_catch(const RobotModel& model, const CatchProblem& problem, const JointVector& q_f, double t_f,
+                         const CatchMatching& matching) {
+  MatchedCatch out;
+  const Eigen::Vector3d b_v = problem.ball.velocity(t_f);
+  const JointVector unit = cup_velocity_to_joints(model, q_f, b_v);
+  EndEffectorJacobian J;
+  forward_kinematics(model, q_f, &J);
+  const Eigen::Vector3d v_unit = J.J_p * unit;
+  for (int k = matching.steps; k >= 0; --k) {
+    const double share = matching.share * static_cast<double>(k) / static_cast<double>(matching.steps);
+    const double speed = (b_v - share * v_unit).norm();
+    if (matching.bound && speed > problem.impact_speed_max) return out;  // lower shares only go faster
+    bool feasible = true;
+    for (int i = 0; i < kDof && feasible; ++i)
+      feasible = matched_reach_interval(problem.q0[i], problem.qd0[i], share * unit[i], t_f, model.limits(i))
+                     .contains(q_f[i]);
+    if (!feasible) continue;
+    out.ok = true;
+    out.share = share;
+    out.impact_speed = speed;
+    out.cost = matching.weight * speed * speed;
+    out.qd_f = share * unit;
+    return out;
+  }
+  return out;
+}
+
+double retention_speed(double depth, double restitution) {
+  return std::sqrt(2.0 * kGravity * depth) / restitution;
 }
 
 double catch_cost(const CatchProblem& problem, const JointVector& q_f) {
@@ -87,7 +149,7 @@ Feasibility check_feasibility(const RobotModel& model, const CatchProblem& probl
 
 CatchVerification verify_catch(const RobotModel& model, const CatchProblem& problem,
                                const JointVector& q_f, double t_f, double position_tol,
-                               double normal_tol) {
+                               double normal_tol, const JointVector* qd_f) {
   CatchVerification v;
   if (!q_f.allFinite() || !std::isfinite(t_f) || !(t_f > 0.0)) {
     v.failure = "non-finite configuration or t_f <= 0";
@@ -107,7 +169,7 @@ CatchVerification verify_catch(const RobotModel& model, const CatchProblem& prob
     v.failure = "normal misses -b_v by " + format_value(v.normal_error) + " rad";
     return v;
   }
-  const CatchTrajectoryResult traj = plan_catch_trajectory(model, problem.q0, problem.qd0, q_f, t_f);
+  const CatchTrajectoryResult traj = plan_catch_trajectory(model, problem.q0, problem.qd0, q_f, t_f, qd_f);
   if (traj.status != RampStatus::Ok) {
     v.failure = "joint " + model.joints[static_cast<std::size_t>(traj.failed_joint)].name +
                 " trapezoid: " + to_string(traj.status);
@@ -121,7 +183,8 @@ CatchVerification verify_catch(const RobotModel& model, const CatchProblem& prob
                   format_value(q_f[i]) + " outside its limits";
       return v;
     }
-    if (std::abs(r.v_cruise) > lim.qd_max * (1.0 + 1e-9) || std::abs(r.accel) > lim.qdd_max * (1.0 + 1e-12)) {
+    if (std::abs(r.v_cruise) > lim.qd_max * (1.0 + 1e-9) || std::abs(r.final_velocity()) > lim.qd_max * (1.0 + 1e-9) ||
+        std::abs(r.accel) > lim.qdd_max * (1.0 + 1e-12) || std::abs(r.accel_match) > lim.qdd_max * (1.0 + 1e-12)) {
       v.failure = "joint " + model.joints[static_cast<std::size_t>(i)].name + " ramp exceeds its limits";
       return v;
     }

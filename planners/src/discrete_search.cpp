@@ -82,6 +82,7 @@ void DiscreteSearchParams::fields(fields::Archive& a) {
   a.boolean("auto_range", auto_range);
   a.integer("refine_t", refine_t, 0, 99);
   a.integer("solve_t", solve_t, 0, 60);
+  matching.fields(a);
 }
 
 DiscreteSearchParams DiscreteSearchParams::defaults(const RobotModel& model) {
@@ -164,6 +165,11 @@ struct BoundedVisitor {
   const CatchProblem& problem;
   const std::array<ReachInterval, kDof>* reach = nullptr;
   double bound = 0.0;  ///< cost of the parts fixed before the IK: base and q6
+  /// With matching on: the slice's least impact cost, weight * ((1 - share) |b_v|)^2, which every
+  /// share's exceeds (match_catch's least-squares velocity never gains on the ball's direction).
+  const CatchMatching* matching = nullptr;
+  double impact_floor = 0.0;
+  MatchedCatch match_best;
   double t = 0.0;
   JointVector candidate;  ///< the branch being built, angles wrapped into the limits
   double partial[kArmDof + 1] = {};
@@ -188,7 +194,7 @@ struct BoundedVisitor {
     }
     if (!(best < kInf) || problem.weights.arm <= 0.0) return true;
     const double budget =
-        (best * (1.0 + kPruneSlack) - bound - partial[kDepth[i]]) / problem.weights.arm;
+        (best * (1.0 + kPruneSlack) - bound - impact_floor - partial[kDepth[i]]) / problem.weights.arm;
     return within_cost(s, c, (*cos_q0)[i], (*sin_q0)[i], budget);
   }
 
@@ -200,13 +206,30 @@ struct BoundedVisitor {
     const double d = angle - problem.q0[i];
     partial[depth + 1] = partial[depth] + problem.weights.arm * d * d;
     candidate[i] = angle;
-    return bound + partial[depth + 1] <= best * (1.0 + kPruneSlack);
+    return bound + impact_floor + partial[depth + 1] <= best * (1.0 + kPruneSlack);
   }
 
   void solution(const ArmVector&) {
     ++ik_solutions;
-    sample_feasible = true;
     const double c = catch_cost(problem, candidate);
+    if (matching != nullptr) {
+      // A branch that cannot win is not matched: it passed every bound, as without matching.
+      if (!(c + impact_floor < best)) {
+        sample_feasible = true;
+        return;
+      }
+      if (!check_feasibility(model, problem, candidate, t).ok()) return;
+      const MatchedCatch m = match_catch(model, problem, candidate, t, *matching);
+      if (!m.ok) return;
+      sample_feasible = true;
+      if (!(c + m.cost < best)) return;
+      best = c + m.cost;
+      q_best = candidate;
+      t_best = t;
+      match_best = m;
+      return;
+    }
+    sample_feasible = true;
     if (!(c < best) || !check_feasibility(model, problem, candidate, t).ok()) return;
     best = c;
     q_best = candidate;
@@ -388,6 +411,8 @@ PlanResult DiscreteSearchPlanner::solve(const CatchProblem& problem) {
   visitor.cos_q0 = &cos_q0_;
   visitor.sin_q0 = &sin_q0_;
   visitor.candidate[5] = params_.q6;
+  const CatchMatching* matching = params_.matching.on() ? &params_.matching : nullptr;
+  visitor.matching = matching;
   // One sample: the base's reach by then and Eqn 7 before the IK (the catch point must be the
   // ball's position, so that is tested directly). 0 when the ball is outside this base's catch,
   // 1 inside, 2 when an IK branch also passed every bound.
@@ -397,6 +422,11 @@ PlanResult DiscreteSearchPlanner::solve(const CatchProblem& problem) {
       return 0;
     const Eigen::Vector3d p_D0 = s.c_D0 - base.d_D0;
     if (p_D0.x() * p_D0.x() + p_D0.y() * p_D0.y() > r_sq || p_D0.z() < 0.0 || p_D0.z() > space.height) return 0;
+    if (v.matching != nullptr) {
+      const double least = (1.0 - v.matching->share) * problem.ball.velocity(s.t).norm();
+      if (v.matching->bound && least > problem.impact_speed_max * (1.0 + 1e-12)) return 1;
+      v.impact_floor = v.matching->weight * least * least * (1.0 - 1e-9);
+    }
     ++result.stats.evaluated_samples;
     v.reach = &s.reach;
     v.window_q1 = &s.window_q1;
@@ -481,6 +511,7 @@ PlanResult DiscreteSearchPlanner::solve(const CatchProblem& problem) {
     const double x_b = visitor.q_best[kBaseX], y_b = visitor.q_best[kBaseY];
     const BaseSample base{x_b, y_b, R_D0W_ * Eigen::Vector3d(x_b, y_b, 0.0)};
     BoundedVisitor probe(model_, problem);
+    probe.matching = matching;
     probe.candidate = visitor.q_best;
     probe.cos_q0 = &cos_q0_;
     probe.sin_q0 = &sin_q0_;
@@ -494,6 +525,7 @@ PlanResult DiscreteSearchPlanner::solve(const CatchProblem& problem) {
         visitor.best = probe.best;
         visitor.q_best = probe.q_best;
         visitor.t_best = t;
+        visitor.match_best = probe.match_best;
       }
       return probe.best;
     };
@@ -509,11 +541,14 @@ PlanResult DiscreteSearchPlanner::solve(const CatchProblem& problem) {
         [&](double f1, double f2, double x2) { return f1 < f2 || (f1 == f2 && visitor.t_best <= x2); });
     result.stats.ik_solutions += probe.ik_solutions;
   }
+  result.softness = params_.matching.softness;
   if (std::isfinite(visitor.best)) {
     result.status = PlanStatus::Success;
     result.q_f = visitor.q_best;
     result.t_f = visitor.t_best;
     result.cost = visitor.best;
+    result.matched = matching != nullptr;
+    result.match = visitor.match_best;
   }
   return result;
 }

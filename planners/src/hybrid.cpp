@@ -14,6 +14,7 @@ void HybridParams::fields(fields::Archive& a) {
   a.integer("polish_iterations", polish_iterations, 1, 1000000000);
   a.integer("max_evals", max_evals, 1, 1000000000);
   a.number("t_init", t_init, fields::positive());
+  matching.fields(a);
 }
 
 void HybridParams::validate() const {
@@ -38,6 +39,7 @@ DiscreteSearchParams HybridParams::grid() const {
   g.auto_range = auto_range;
   g.t_cap = t_cap;
   g.q6 = q6;
+  g.matching = matching;
   return g;
 }
 
@@ -62,8 +64,9 @@ PlanResult HybridPlanner::solve(const CatchProblem& problem) {
   const PlanResult grid = grid_.plan(problem);
   PlanResult best = grid;
   int evaluations = 0;
-  const auto keep_cheaper = [&](const PlanResult& r) {
+  const auto keep_cheaper = [&](PlanResult r) {
     evaluations += r.stats.evaluations;
+    apply_matching(model_, problem, params_.matching, r);
     if (r.status == PlanStatus::Success && (best.status != PlanStatus::Success || r.cost < best.cost)) best = r;
   };
   if (grid.status == PlanStatus::Success) {

@@ -266,6 +266,20 @@ std::string positional_number(double v) {
 
 }  // namespace
 
+void apply_matching(const RobotModel& model, const CatchProblem& problem, const CatchMatching& matching,
+                    PlanResult& result) {
+  result.softness = matching.softness;
+  if (!matching.on() || result.status != PlanStatus::Success) return;
+  const MatchedCatch m = match_catch(model, problem, result.q_f, result.t_f, matching);
+  if (!m.ok) {
+    result.status = PlanStatus::NoSolution;
+    return;
+  }
+  result.matched = true;
+  result.match = m;
+  result.cost += m.cost;
+}
+
 PlanResult Planner::plan(const CatchProblem& problem) {
   const auto start = std::chrono::steady_clock::now();
   validate_problem(problem);

@@ -22,6 +22,7 @@ void SqpParams::fields(fields::Archive& a) {
   a.number("ftol_rel", ftol_rel, fields::positive());
   a.number("time_scale", time_scale, fields::positive());
   a.enumeration("approach", approach, {{"cone", Approach::Cone}, {"equalities", Approach::Equalities}});
+  matching.fields(a);
 }
 
 void SqpParams::validate() const { fields::validate(fields::of(*this), "sqp"); }
@@ -510,7 +511,9 @@ PlanResult polish_catch(const RobotModel& model, const SqpParams& params, const 
 }
 
 PlanResult SqpPlanner::solve(const CatchProblem& problem) {
-  return slsqp_catch(model_, params_, problem, problem.q0, params_.t_init, params_.max_evals);
+  PlanResult r = slsqp_catch(model_, params_, problem, problem.q0, params_.t_init, params_.max_evals);
+  apply_matching(model_, problem, params_.matching, r);
+  return r;
 }
 
 }  // namespace catchsim

@@ -32,16 +32,22 @@ double Ramp::position(double t) const {
   if (t <= 0.0) return q0;
   if (t <= t_accel) return q0 + v0 * t + 0.5 * accel * t * t;
   const double q_a = q0 + v0 * t_accel + 0.5 * accel * t_accel * t_accel;
-  return q_a + v_cruise * (t - t_accel);
+  if (t <= t_match) return q_a + v_cruise * (t - t_accel);
+  const double u = t - t_match;
+  return q_a + v_cruise * (t - t_accel) + 0.5 * accel_match * u * u;
 }
 
 double Ramp::velocity(double t) const {
   if (t <= 0.0) return v0;
   if (t <= t_accel) return v0 + accel * t;
-  return v_cruise;
+  if (t <= t_match) return v_cruise;
+  return v_cruise + accel_match * (t - t_match);
 }
 
-double Ramp::acceleration(double t) const { return t > 0.0 && t < t_accel ? accel : 0.0; }
+double Ramp::acceleration(double t) const {
+  if (t > 0.0 && t < t_accel) return accel;
+  return t > t_match && t < t_final ? accel_match : 0.0;
+}
 
 RampResult plan_ramp(double q0, double v0, double q_f, double t_f, const JointLimits& limits) {
   RampResult out;
@@ -98,6 +104,74 @@ ReachInterval reach_interval(double q0, double v0, double t_f, const JointLimits
   return r;
 }
 
+namespace {
+
+/// The matched ramp's displacement D(c) for cruise velocity c (matched_reach_interval's formula).
+double matched_displacement(double v0, double c, double v_f, double t, double a) {
+  const double up = c - v0, down = v_f - c;
+  return c * t - up * std::abs(up) / (2.0 * a) + down * std::abs(down) / (2.0 * a);
+}
+
+/// The feasible cruise velocities of a matched ramp; lo > hi when there are none.
+void matched_cruise_bounds(double v0, double v_f, double t_f, const JointLimits& limits, double& lo, double& hi) {
+  const double aT = limits.qdd_max * t_f;
+  lo = std::max(-limits.qd_max, 0.5 * (v0 + v_f - aT));
+  hi = std::min(limits.qd_max, 0.5 * (v0 + v_f + aT));
+  if (std::abs(v_f) > limits.qd_max || std::abs(v_f - v0) > aT) hi = lo - 1.0;
+}
+
+}  // namespace
+
+ReachInterval matched_reach_interval(double q0, double v0, double v_f, double t_f, const JointLimits& limits) {
+  ReachInterval r;
+  if (!std::isfinite(q0) || !std::isfinite(v0) || !std::isfinite(v_f) || !(t_f > 0.0)) return r;
+  matched_cruise_bounds(v0, v_f, t_f, limits, r.v_lo, r.v_hi);
+  if (r.v_lo > r.v_hi) return r;
+  r.lo = q0 + matched_displacement(v0, r.v_lo, v_f, t_f, limits.qdd_max);
+  r.hi = q0 + matched_displacement(v0, r.v_hi, v_f, t_f, limits.qdd_max);
+  return r;
+}
+
+RampResult plan_matched_ramp(double q0, double v0, double q_f, double v_f, double t_f, const JointLimits& limits) {
+  RampResult out;
+  if (!std::isfinite(q0) || !std::isfinite(v0) || !std::isfinite(q_f) || !std::isfinite(v_f) ||
+      !std::isfinite(t_f) || !(t_f > 0.0))
+    return out;
+  const double a = limits.qdd_max;
+  const ReachInterval reach = matched_reach_interval(q0, v0, v_f, t_f, limits);
+  const double slack = kRelTol * (1.0 + std::abs(q0) + std::abs(q_f));
+  if (reach.v_lo > reach.v_hi || q_f > reach.hi + slack || q_f < reach.lo - slack) {
+    const bool capped = std::abs(v_f) > limits.qd_max || (q_f > reach.hi ? v0 + a * t_f > limits.qd_max
+                                                                          : v0 - a * t_f < -limits.qd_max);
+    out.status = capped ? RampStatus::CruiseTooFast : RampStatus::NoRealSolution;
+    return out;
+  }
+  // D(c) is monotone and piecewise quadratic: bisection to the last bit of c is exact enough (the
+  // position's error is the cruise's duration times c's) and has no case analysis to get wrong.
+  double lo = reach.v_lo, hi = reach.v_hi;
+  const double target = q_f - q0;
+  for (int k = 0; k < 200 && lo < hi; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    if (mid <= lo || mid >= hi) break;
+    (matched_displacement(v0, mid, v_f, t_f, a) < target ? lo : hi) = mid;
+  }
+  const double c = std::abs(matched_displacement(v0, lo, v_f, t_f, a) - target) <=
+                           std::abs(matched_displacement(v0, hi, v_f, t_f, a) - target)
+                       ? lo
+                       : hi;
+  out.status = RampStatus::Ok;
+  Ramp& r = out.ramp;
+  r.q0 = q0;
+  r.v0 = v0;
+  r.t_final = t_f;
+  r.v_cruise = c;
+  r.accel = c > v0 ? a : (c < v0 ? -a : 0.0);
+  r.t_accel = std::min(std::abs(c - v0) / a, t_f);
+  r.accel_match = v_f > c ? a : (v_f < c ? -a : 0.0);
+  r.t_match = std::max(t_f - std::abs(v_f - c) / a, r.t_accel);
+  return out;
+}
+
 double StopRamp::position(double t) const {
   const double s = std::clamp(t, 0.0, t_stop);
   return q0 + v0 * s + 0.5 * decel * s * s;
@@ -119,6 +193,29 @@ StopRamp plan_stop(double q, double v, const JointLimits& limits) {
   return s;
 }
 
+std::array<StopRamp, kDof> plan_soft_stop(const RobotModel& model, const JointVector& q, const JointVector& qd,
+                                          double softness) {
+  double t_min = 0.0;
+  for (int i = 0; i < kDof; ++i) t_min = std::max(t_min, std::abs(qd[i]) / model.limits(i).qdd_max);
+  double t_stop = softness > 0.0 ? t_min / std::min(softness, 1.0) : t_min;
+  for (int i = 0; i < kDof; ++i) {
+    // Travel in the stop is qd T / 2: the room to the limit ahead bounds T.
+    const JointLimits& l = model.limits(i);
+    const double room = qd[i] > 0.0 ? l.q_max - q[i] : l.q_min - q[i];
+    if (qd[i] != 0.0 && room / qd[i] >= 0.0) t_stop = std::min(t_stop, 2.0 * room / qd[i]);
+  }
+  t_stop = std::max(t_stop, t_min);
+  std::array<StopRamp, kDof> stops;
+  for (int i = 0; i < kDof; ++i) {
+    StopRamp& s = stops[static_cast<std::size_t>(i)];
+    s.q0 = q[i];
+    s.v0 = qd[i];
+    s.t_stop = t_stop;
+    s.decel = t_stop > 0.0 ? -qd[i] / t_stop : 0.0;
+  }
+  return stops;
+}
+
 void CatchTrajectory::sample(double t, JointVector& q, JointVector& qd, JointVector& qdd) const {
   for (int i = 0; i < kDof; ++i) {
     const auto k = static_cast<std::size_t>(i);
@@ -134,6 +231,18 @@ void CatchTrajectory::sample(double t, JointVector& q, JointVector& qd, JointVec
   }
 }
 
+void CatchTrajectory::stop_at(double t, const RobotModel& model) {
+  if (!(t < t_final)) return;
+  JointVector q, qd, qdd;
+  sample(t, q, qd, qdd);
+  t_final = std::max(t, 0.0);
+  if (softness > 0.0) {
+    stops = plan_soft_stop(model, q, qd, softness);
+    return;
+  }
+  for (int i = 0; i < kDof; ++i) stops[static_cast<std::size_t>(i)] = plan_stop(q[i], qd[i], model.limits(i));
+}
+
 bool CatchTrajectory::stops_within_limits(const RobotModel& model) const {
   for (int i = 0; i < kDof; ++i) {
     const double q = stops[static_cast<std::size_t>(i)].final_position();
@@ -144,20 +253,25 @@ bool CatchTrajectory::stops_within_limits(const RobotModel& model) const {
 
 CatchTrajectoryResult plan_catch_trajectory(const RobotModel& model, const JointVector& q0,
                                             const JointVector& qd0, const JointVector& q_f,
-                                            double t_f) {
+                                            double t_f, const JointVector* qd_f, double softness) {
   CatchTrajectoryResult out;
   out.trajectory.t_final = t_f;
+  out.trajectory.softness = softness;
+  JointVector v_end;
   for (int i = 0; i < kDof; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    const RampResult r = plan_ramp(q0[i], qd0[i], q_f[i], t_f, model.limits(i));
+    const RampResult r = qd_f != nullptr ? plan_matched_ramp(q0[i], qd0[i], q_f[i], (*qd_f)[i], t_f, model.limits(i))
+                                         : plan_ramp(q0[i], qd0[i], q_f[i], t_f, model.limits(i));
     if (r.status != RampStatus::Ok) {
       out.status = r.status;
       out.failed_joint = i;
       return out;
     }
     out.trajectory.ramps[k] = r.ramp;
-    out.trajectory.stops[k] = plan_stop(q_f[i], r.ramp.v_cruise, model.limits(i));
+    v_end[i] = r.ramp.final_velocity();
+    out.trajectory.stops[k] = plan_stop(q_f[i], v_end[i], model.limits(i));
   }
+  if (softness > 0.0) out.trajectory.stops = plan_soft_stop(model, q_f, v_end, softness);
   out.status = RampStatus::Ok;
   return out;
 }

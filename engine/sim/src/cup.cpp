@@ -1,7 +1,10 @@
 #include "catchsim/sim/cup.hpp"
 
+#include "catchsim/planners/catch_problem.hpp"
+
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 
 namespace catchsim {
@@ -153,6 +156,28 @@ RobotDescription with_cup(const RobotDescription& d, const CupDescription& cup, 
   L.visuals = {visual};
   add_mass(L, cup.shape.mass_properties());
   return out;
+}
+
+double CupDescription::retention_speed(double ball_radius) const {
+  const std::vector<ProfilePoint> p = shape.inner_profile();
+  if (shape.kind == CupKind::Urdf || p.empty()) return std::numeric_limits<double>::infinity();
+  double seat = p.front()[1] + ball_radius;
+  for (std::size_t i = 0; i + 1 < p.size(); ++i) {
+    if (p[i][0] >= ball_radius) break;
+    if (p[i + 1][0] < ball_radius) continue;
+    const double s = (ball_radius - p[i][0]) / (p[i + 1][0] - p[i][0]);
+    seat = p[i][1] + s * (p[i + 1][1] - p[i][1]);
+    break;
+  }
+  const double depth = std::max(shape.rim - seat, 0.0);
+  // The restitution falls with speed: a few fixed-point steps from the reference speed's.
+  double speed = std::numeric_limits<double>::infinity();
+  double e = surface.restitution_at(surface.reference_speed);
+  for (int k = 0; k < 20 && e > 0.0; ++k) {
+    speed = catchsim::retention_speed(depth, e);
+    e = surface.restitution_at(speed);
+  }
+  return e > 0.0 ? catchsim::retention_speed(depth, e) : std::numeric_limits<double>::infinity();
 }
 
 }  // namespace catchsim

@@ -29,6 +29,7 @@ struct ActivePlan {
   double t_active = 0.0;  ///< time from which it drives the robot
   double t_catch = 0.0;   ///< absolute planned catch time
   double cost = 0.0;
+  double match_share = -1.0;  ///< -1: unmatched
 };
 
 }  // namespace
@@ -146,6 +147,10 @@ void TrialSummary::fields(fields::Archive& a) {
   a.number("max_tracking_error", max_tracking_error, fields::non_negative());
   a.number("max_qd_ratio", max_qd_ratio, fields::non_negative(), fields::Need::Optional);
   a.number("max_qdd_ratio", max_qdd_ratio, fields::non_negative(), fields::Need::Optional);
+  a.number("impact_speed", impact_speed, fields::finite(), fields::Need::Optional);
+  a.number("impact_impulse", impact_impulse, fields::finite(), fields::Need::Optional);
+  a.number("impact_wrist_torque", impact_wrist_torque, fields::finite(), fields::Need::Optional);
+  a.number("match_share", match_share, fields::closed(-1.0, 1.0), fields::Need::Optional);
   a.number("mean_plan_ms", mean_plan_ms, fields::non_negative());
   a.number("max_plan_ms", max_plan_ms, fields::non_negative());
 }
@@ -163,6 +168,10 @@ TrialSummary TrialSummary::of(const TrialResult& r) {
   s.max_tracking_error = r.max_tracking_error;
   s.max_qd_ratio = r.max_qd_ratio;
   s.max_qdd_ratio = r.max_qdd_ratio;
+  s.impact_speed = r.impact_speed;
+  s.impact_impulse = r.impact_impulse;
+  s.impact_wrist_torque = r.impact_wrist_torque;
+  s.match_share = r.match_share;
   s.mean_plan_ms = r.mean_plan_ms;
   s.max_plan_ms = r.max_plan_ms;
   return s;
@@ -203,6 +212,7 @@ struct Trial::State {
         mocap(c.mocap, c.seed, c.index),
         estimator(c.estimator),
         planner(make_planner(c.planner, m)),
+        impact_speed_max(c.cup.retention_speed(c.world.ball.radius)),
         cup_link(d.link_index(c.world.cup_link)),
         max_steps(static_cast<long>(std::ceil(c.max_time / c.world.dt))),
         q_hold(m.q_start),
@@ -238,6 +248,7 @@ struct Trial::State {
   MocapSensor mocap;
   BallEstimator estimator;
   std::unique_ptr<Planner> planner;
+  double impact_speed_max;  ///< the cup's retention speed, for matched planners' bound
   int cup_link;
   long max_steps;
   JointVector q_hold;
@@ -342,6 +353,7 @@ void Trial::State::replan(double t, const Eigen::Vector3d& ball, const std::opti
                            : fit                  ? *fit
                                                   : estimator.fit(t);
   problem.ball = now.shifted(config.plan_latency);
+  problem.impact_speed_max = impact_speed_max;
   if (!problem.ball.a0.allFinite() || !problem.ball.a1.allFinite() || !problem.ball.a2.allFinite()) {
     facts.numerical_failure = true;  // the estimate, not the input, stopped being finite
     return;
@@ -356,11 +368,13 @@ void Trial::State::replan(double t, const Eigen::Vector3d& ball, const std::opti
   result.plan_ms.push_back(plan.stats.compute_ms);
   bool accepted = false;
   if (plan.status == PlanStatus::Success) {
-    const CatchTrajectoryResult traj = plan_catch_trajectory(model, problem.q0, problem.qd0, plan.q_f, plan.t_f);
+    const CatchTrajectoryResult traj = plan_catch_trajectory(model, problem.q0, problem.qd0, plan.q_f, plan.t_f,
+                                                             plan.matched ? &plan.match.qd_f : nullptr, plan.softness);
     if (traj.status == RampStatus::Ok) {
       facts.plans = ++result.plans;
       accepted = true;
-      pending = ActivePlan{traj.trajectory, t_active, t_active, t_active + plan.t_f, plan.cost};
+      pending = ActivePlan{traj.trajectory, t_active, t_active, t_active + plan.t_f, plan.cost,
+                           plan.matched ? plan.match.share : -1.0};
     } else {
       ++result.plan_failures;
     }
@@ -461,6 +475,24 @@ bool Trial::State::physics() {
     ball_free = true;
   }
   if (contacts.robot && contacts.robot_link == cup_link && !inside) facts.hit_cup_outside = true;
+  bool struck_cup = false;
+  for (const BallImpact& impact : contacts.impacts) {
+    if (impact.link != cup_link) continue;
+    struck_cup = true;
+    if (result.impact_speed < 0.0) result.impact_speed = impact.speed;
+    result.impact_impulse = std::max(result.impact_impulse, impact.impulse);
+  }
+  if (struck_cup) {
+    const JointVector effort = world.last_peak_efforts();
+    result.impact_wrist_torque = std::max(result.impact_wrist_torque, effort.segment<3>(3).maxCoeff());
+    // Soft hands from the ball's first impact inside the cup, if that comes before the planned
+    // catch: no further plan, and the stop from the references there.
+    if (active && inside && active->trajectory.softness > 0.0) {
+      active->trajectory.stop_at(world.time() - active->t_start, model);
+      active->t_catch = std::min(active->t_catch, world.time());
+      pending.reset();
+    }
+  }
   result.end_time = world.time();
   lap(mark, result.timing.control);
   return !contacts.floor;
@@ -537,6 +569,7 @@ bool Trial::step() {
     s.pending.reset();
     s.result.catch_time = s.active->t_catch;
     s.result.cost = s.active->cost;
+    s.result.match_share = s.active->match_share;
   }
   lap(s.mark, s.result.timing.planning);
 

@@ -331,6 +331,7 @@ struct World::Impl {
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
   std::vector<std::unique_ptr<btMultiBodyConstraint>> constraints;
   std::array<JointVelocityMotor*, kDof> motors{};
+  JointVector peak_effort = JointVector::Zero();
   std::array<double, kDof> effort{};          ///< each motor's force or torque bound
   std::array<double, kDof> motor_tau{};       ///< each motor's velocity-loop time constant, s
   std::array<double, kDof> motor_command{};   ///< the velocity each motor is commanded
@@ -873,12 +874,17 @@ void World::step() {
       w.contacts.robot_link = c.robot_link;
     }
     if (w.physics_step_observer) w.physics_step_observer(c);
+    for (std::size_t k = 0; k < w.motors.size(); ++k)
+      w.peak_effort[static_cast<int>(k)] =
+          std::max(i == 0 ? 0.0 : w.peak_effort[static_cast<int>(k)], std::abs(w.motors[k]->getAppliedImpulse(0)) / h);
   }
   ++w.steps;
   w.robot->forwardKinematics(w.scratch_q, w.scratch_m);
 }
 
 int World::last_substeps() const { return impl_->substeps; }
+
+JointVector World::last_peak_efforts() const { return impl_->peak_effort; }
 
 void World::set_physics_step_observer(std::function<void(const BallContacts&)> observer) {
   impl_->physics_step_observer = std::move(observer);

@@ -6,6 +6,7 @@
 #include "catchsim/robot/robot_model.hpp"
 #include "catchsim/robot/trapezoid.hpp"
 
+#include <limits>
 #include <string>
 
 namespace catchsim {
@@ -22,6 +23,9 @@ struct CatchProblem {
   JointVector qd0 = JointVector::Zero();   ///< current joint velocities
   CostWeights weights;
   double floor_z = 0.0;                    ///< height at which the ball is lost (Eqn 10)
+  /// The largest speed of the ball relative to the cup at which it stays in (retention_speed, m/s):
+  /// a matched catch with impact_bound refuses faster ones. Infinite: no bound known.
+  double impact_speed_max = std::numeric_limits<double>::infinity();
 };
 
 /// Throws InputError naming the first non-finite or meaningless value.
@@ -69,6 +73,45 @@ struct CatchVerification {
 
 CatchVerification verify_catch(const RobotModel& model, const CatchProblem& problem,
                                const JointVector& q_f, double t_f, double position_tol = 1e-3,
-                               double normal_tol = 0.017453292519943295);
+                               double normal_tol = 0.017453292519943295, const JointVector* qd_f = nullptr);
+
+/// Beyond the paper: a catch whose cup moves with the ball. Each planner reads these keys from its
+/// spec (`ds:match=0.6,soft=1`); with match=0 (the default) it is the paper's planner exactly.
+struct CatchMatching {
+  double share = 0.0;     ///< match: the cup's velocity at the catch as a share of the ball's, along it
+  int steps = 4;          ///< match_steps: shares tried, share * k / steps for k = steps down to 0
+  double weight = 1.0;    ///< impact_weight: Eqn 9's cost gains weight * (relative impact speed)^2
+  /// impact_bound: refuse a catch faster than the problem's impact_speed_max. Off by default: under
+  /// `lab` the bottle's bound (1.8 m/s) is below what Table II lets the cup match, so it refuses all.
+  bool bound = false;
+  double softness = 0.0;  ///< soft: soft hands after the catch (plan_soft_stop); 0 the paper's stops
+
+  bool on() const { return share > 0.0; }
+  /// The keys, flat in the planner's own list.
+  void fields(fields::Archive& a);
+};
+
+/// A matched catch's final motion: the joint velocities at t_f and what they leave of the impact.
+struct MatchedCatch {
+  bool ok = false;
+  double share = 0.0;
+  double impact_speed = 0.0;  ///< |b_v(t_f) - the cup's velocity|, m/s
+  double cost = 0.0;          ///< weight * impact_speed^2, added to Eqn 9's
+  JointVector qd_f = JointVector::Zero();
+};
+
+/// The joint velocities, least in each joint's share of its qd_max, that move the catch point at
+/// v_W while the approach axis keeps its direction (the cup translates).
+JointVector cup_velocity_to_joints(const RobotModel& model, const JointVector& q, const Eigen::Vector3d& v_W);
+
+/// The largest share of matching's grid whose matched ramps are feasible for every joint (and
+/// whose relative speed is within the bound): the cheapest, since the cost falls with the share.
+/// q_f must already pass check_feasibility.
+MatchedCatch match_catch(const RobotModel& model, const CatchProblem& problem, const JointVector& q_f, double t_f,
+                         const CatchMatching& matching);
+
+/// The largest relative speed at which a ball that rebounds from the bottom of a cup with
+/// restitution e does not climb the depth h back out under gravity: sqrt(2 g h) / e.
+double retention_speed(double depth, double restitution);
 
 }  // namespace catchsim

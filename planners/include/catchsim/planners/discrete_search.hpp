@@ -37,9 +37,12 @@ struct DiscreteSearchParams {
   /// finds catches that open and close between slices while the ball stays inside the catch
   /// space, which refine_t does not.
   int solve_t = 0;
+  /// Velocity-matched catches and soft hands (match=, match_steps=, impact_weight=, impact_bound=,
+  /// soft=): the grid gains the match share, and the search stays exact over it.
+  CatchMatching matching;
 
   /// The spec's parameters: dx, dy, dt (also positional), range_x, range_y, t_cap, q6_deg,
-  /// auto_range, refine_t, solve_t.
+  /// auto_range, refine_t, solve_t, and matching's.
   void fields(fields::Archive& a);
   /// Throws InputError naming a step <= 0, a negative range, a cap <= 0 or an oversized grid.
   void validate() const;

@@ -21,6 +21,9 @@ struct HybridParams {
   int polish_iterations = 40;  ///< polish_catch budget, QP steps, from each start
   int max_evals = 200;                     ///< SLSQP budget from the current configuration
   double t_init = 0.5;                     ///< that run's initial catch time, s
+  /// Matched catches and soft hands: the grid searches the share (as DS does); each polished
+  /// catch takes its best share (apply_matching) and competes on the cost with it.
+  CatchMatching matching;
 
   void fields(fields::Archive& a);
   void validate() const;

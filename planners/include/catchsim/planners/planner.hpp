@@ -32,9 +32,19 @@ struct PlanResult {
   PlanStatus status = PlanStatus::NoSolution;
   JointVector q_f = JointVector::Zero();
   double t_f = 0.0;
-  double cost = 0.0;
+  double cost = 0.0;  ///< Eqn 9's, plus a matched catch's impact cost
   PlanStats stats;
+  /// A matched catch (CatchMatching on): the ramps arrive at match.qd_f. Otherwise Eqn 5's ramps.
+  bool matched = false;
+  MatchedCatch match;
+  double softness = 0.0;  ///< the stops after the catch: CatchMatching::softness
 };
+
+/// A successful plan's final motion by `matching`: with it off, the paper's ramps (and the
+/// softness); on, the best share for its (q_f, t_f) by match_catch, or NoSolution when none is
+/// feasible. For planners that choose (q_f, t_f) without the cup's velocity.
+void apply_matching(const RobotModel& model, const CatchProblem& problem, const CatchMatching& matching,
+                    PlanResult& result);
 
 class Planner {
  public:

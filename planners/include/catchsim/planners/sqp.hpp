@@ -25,6 +25,9 @@ struct SqpParams {
   Approach approach = Approach::Cone;
   double xtol_rel = 1e-10, ftol_rel = 1e-12;  ///< SLSQP's stopping tolerances
   double time_scale = 1.0;  ///< SLSQP's variable for t_f is time_scale * t_f (arm joints: 1)
+  /// Matched catches and soft hands: the share is chosen for SLSQP's (q_f, t_f) (apply_matching),
+  /// which its own cost does not see.
+  CatchMatching matching;
 
   /// The spec's parameters: t_init, t_cap, max_evals, max_time_ms, position_tol, normal_tol_deg,
   /// approach (cone or equalities).

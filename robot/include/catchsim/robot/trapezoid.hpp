@@ -1,11 +1,13 @@
 #pragma once
 /// The paper's trapezoidal velocity ramp (Eqn 5): from (q0, v0) accelerate at +-qdd_max to a cruise
 /// velocity v_f, then cruise, so that q(t_f) = q_f exactly. After the catch a stopping ramp
-/// decelerates at qdd_max to rest.
+/// decelerates at qdd_max to rest. Beyond the paper, a matched ramp ends at a chosen velocity
+/// (accelerate, cruise, match), and soft hands stop every joint together, along the cup's path.
 
 #include "catchsim/robot/robot_model.hpp"
 
 #include <array>
+#include <limits>
 
 namespace catchsim {
 
@@ -26,10 +28,16 @@ struct Ramp {
   double t_accel = 0.0;
   double v_cruise = 0.0;
   double t_final = 0.0;
+  /// A matched ramp's last phase: from t_match to t_final at accel_match, from v_cruise to the
+  /// chosen final velocity. The paper's ramp has none (t_match infinite).
+  double t_match = std::numeric_limits<double>::infinity();
+  double accel_match = 0.0;
 
   double position(double t) const;
   double velocity(double t) const;
   double acceleration(double t) const;
+  /// The velocity at t_final: the cruise's, or the matched one.
+  double final_velocity() const { return t_match < t_final ? v_cruise + accel_match * (t_final - t_match) : v_cruise; }
 };
 
 struct RampResult {
@@ -52,6 +60,18 @@ struct ReachInterval {
 
 ReachInterval reach_interval(double q0, double v0, double t_f, const JointLimits& limits);
 
+/// The interval of q_f that a matched ramp reaches at t_f arriving at v_f: accelerate from v0 to a
+/// cruise velocity c, cruise, then change to v_f, each change at qdd_max. Its displacement
+///   D(c) = c t_f - s(c - v0) / (2 a) + s(v_f - c) / (2 a),  s(x) = x |x|,
+/// grows with c (dD/dc is the cruise's duration), so the end points are D at the feasible cruise
+/// velocities' ends: |c - v0| + |v_f - c| <= a t_f and |c| <= qd_max. Empty when |v_f| > qd_max
+/// or |v_f - v0| > a t_f. Contained in reach_interval's (which leaves the final velocity free).
+ReachInterval matched_reach_interval(double q0, double v0, double v_f, double t_f, const JointLimits& limits);
+
+/// A matched ramp that arrives at q_f with velocity v_f at t_f (q_f within
+/// matched_reach_interval, up to rounding).
+RampResult plan_matched_ramp(double q0, double v0, double q_f, double v_f, double t_f, const JointLimits& limits);
+
 /// Deceleration from (q, v) to rest at qdd_max.
 struct StopRamp {
   double q0 = 0.0;
@@ -67,16 +87,28 @@ struct StopRamp {
 
 StopRamp plan_stop(double q, double v, const JointLimits& limits);
 
+/// Soft hands: every joint decelerates from (q, qd) to rest in one common time T, so the joint
+/// velocity keeps its direction and the cup keeps to the ball's path as it slows. The shortest T
+/// within Table II is T_min = max_i |qd_i| / qdd_max_i; `softness` in (0, 1] stretches it to
+/// T_min / softness, shortened (not below T_min) where a joint would otherwise pass its position
+/// limit: the deceleration uses the reach left.
+std::array<StopRamp, kDof> plan_soft_stop(const RobotModel& model, const JointVector& q, const JointVector& qd,
+                                          double softness);
+
 /// All eight joints: the catch ramps until t_f, then the stopping ramps.
 struct CatchTrajectory {
   std::array<Ramp, kDof> ramps;
   std::array<StopRamp, kDof> stops;
   double t_final = 0.0;
+  double softness = 0.0;  ///< 0: the paper's stops, each joint at its qdd_max; else plan_soft_stop's
 
   /// Desired position, velocity and acceleration at time t since the trajectory started.
   void sample(double t, JointVector& q, JointVector& qd, JointVector& qdd) const;
   /// True when every stopping ramp ends within the joint position limits.
   bool stops_within_limits(const RobotModel& model) const;
+  /// Ends the catch ramps at t (before t_final) and stops from the state there, as the stops
+  /// would from t_final: soft hands once the ball is in the cup earlier than planned.
+  void stop_at(double t, const RobotModel& model);
 };
 
 struct CatchTrajectoryResult {
@@ -85,8 +117,11 @@ struct CatchTrajectoryResult {
   CatchTrajectory trajectory;
 };
 
+/// The catch ramps to (q_f, t_f), then the stops. With qd_f the ramps are matched, arriving at
+/// those velocities; without, they are Eqn 5's. softness > 0 stops with soft hands.
 CatchTrajectoryResult plan_catch_trajectory(const RobotModel& model, const JointVector& q0,
                                             const JointVector& qd0, const JointVector& q_f,
-                                            double t_f);
+                                            double t_f, const JointVector* qd_f = nullptr,
+                                            double softness = 0.0);
 
 }  // namespace catchsim

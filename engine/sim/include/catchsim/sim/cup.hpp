@@ -18,6 +18,11 @@ struct CupDescription {
   /// no surface: the trial configuration gives it the product rule's (TrialConfig::shared_fields).
   void fields(fields::Archive& a);
   void validate(double ball_radius) const;
+  /// The largest speed relative to the cup at which a ball of this radius, struck into it along
+  /// its axis, stays in (retention_speed): it rebounds from its seat, where the inside first widens
+  /// to the ball's radius (or the flat bottom), with the surface's restitution at that speed, and
+  /// must climb to the rim against gravity. Infinite for a cup without an inside (a URDF's).
+  double retention_speed(double ball_radius) const;
 };
 
 /// A cup file (assets/cups/NAME.json): its shape and the material of its surface, whose pair

@@ -126,6 +126,12 @@ struct TrialResult {
   /// the whole trial, each divided by that joint's limit (Table II): above 1 breaks the limit.
   /// Windows in which the ball struck the robot do not count for the acceleration.
   double max_qd_ratio = 0.0, max_qdd_ratio = 0.0;
+  /// The catch as the physics met it (-1 when the ball never struck the cup): the normal approach
+  /// speed of the ball's first impact on the cup, the largest normal impulse of one of its impacts
+  /// there, N s, and the largest wrist-joint torque (joints 4-6) in a step the ball struck the cup.
+  double impact_speed = -1.0, impact_impulse = -1.0, impact_wrist_torque = -1.0;
+  /// The active plan's match share at the catch (-1: the paper's unmatched ramps).
+  double match_share = -1.0;
   TrialTiming timing;
 };
 
@@ -137,6 +143,7 @@ struct TrialSummary {
   int plans = 0, plan_failures = 0;
   double cost = -1.0, max_tracking_error = 0.0;
   double max_qd_ratio = 0.0, max_qdd_ratio = 0.0;  ///< absent from recordings made before they were
+  double impact_speed = -1.0, impact_impulse = -1.0, impact_wrist_torque = -1.0, match_share = -1.0;  ///< likewise
   double mean_plan_ms = 0.0, max_plan_ms = 0.0;    ///< measured, never compared
 
   void fields(fields::Archive& a);

@@ -200,6 +200,9 @@ class World {
   Eigen::Vector3d link_point_velocity(int link, const Eigen::Vector3d& p_W) const;
   /// Physics steps in the last control step.
   int last_substeps() const;
+  /// The largest torque (or force, for the base) each joint's motor applied in one physics step of
+  /// the last step: |impulse| / h.
+  JointVector last_peak_efforts() const;
   /// Called after every physics step with what the ball touched in it (for measurements finer
   /// than a control step, such as a rebound's speed right after the impact).
   void set_physics_step_observer(std::function<void(const BallContacts&)> observer);

@@ -51,9 +51,10 @@ void CatchMatching::fields(fields::Archive& a) {
   a.number("soft", softness, fields::closed(0.0, 1.0));
 }
 
-JointVector cup_velocity_to_joints(const RobotModel& model, const JointVector& q, const Eigen::Vector3d& v_W) {
-  EndEffectorJacobian J;
-  forward_kinematics(model, q, &J);
+namespace {
+
+/// cup_velocity_to_joints at a configuration whose Jacobian is J.
+JointVector cup_velocity_from_jacobian(const RobotModel& model, const EndEffectorJacobian& J, const Eigen::Vector3d& v_W) {
   // Rows: the catch point's velocity, then the approach axis's rate (rank 2: n stays a unit vector).
   Eigen::Matrix<double, 6, kDof> A;
   A.topRows<3>() = J.J_p;
@@ -70,13 +71,21 @@ JointVector cup_velocity_to_joints(const RobotModel& model, const JointVector& q
   return scale.asDiagonal() * (AS.transpose() * w);
 }
 
+}  // namespace
+
+JointVector cup_velocity_to_joints(const RobotModel& model, const JointVector& q, const Eigen::Vector3d& v_W) {
+  EndEffectorJacobian J;
+  forward_kinematics(model, q, &J);
+  return cup_velocity_from_jacobian(model, J, v_W);
+}
+
 MatchedCatch match_catch(const RobotModel& model, const CatchProblem& problem, const JointVector& q_f, double t_f,
                          const CatchMatching& matching) {
   MatchedCatch out;
   const Eigen::Vector3d b_v = problem.ball.velocity(t_f);
-  const JointVector unit = cup_velocity_to_joints(model, q_f, b_v);
   EndEffectorJacobian J;
   forward_kinematics(model, q_f, &J);
+  const JointVector unit = cup_velocity_from_jacobian(model, J, b_v);
   const Eigen::Vector3d v_unit = J.J_p * unit;
   for (int k = matching.steps; k >= 0; --k) {
     const double share = matching.share * static_cast<double>(k) / static_cast<double>(matching.steps);

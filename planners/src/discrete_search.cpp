@@ -376,6 +376,7 @@ bool DiscreteSearchPlanner::build_slice(TimeSlice& s, double t, const CatchProbl
       shoulder_dist > arm_reach_ + max_offset)
     return false;
   s.n_D0 = R_D0W_ * (-v / speed);
+  s.speed = speed;
   s.usable = true;
   return true;
 }
@@ -423,7 +424,7 @@ PlanResult DiscreteSearchPlanner::solve(const CatchProblem& problem) {
     const Eigen::Vector3d p_D0 = s.c_D0 - base.d_D0;
     if (p_D0.x() * p_D0.x() + p_D0.y() * p_D0.y() > r_sq || p_D0.z() < 0.0 || p_D0.z() > space.height) return 0;
     if (v.matching != nullptr) {
-      const double least = (1.0 - v.matching->share) * problem.ball.velocity(s.t).norm();
+      const double least = (1.0 - v.matching->share) * s.speed;
       if (v.matching->bound && least > problem.impact_speed_max * (1.0 + 1e-12)) return 1;
       v.impact_floor = v.matching->weight * least * least * (1.0 - 1e-9);
     }

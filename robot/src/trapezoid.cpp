@@ -16,6 +16,18 @@ double ramp_displacement(double v0, double v, double t, double a_max) {
   return 0.5 * (v + v0) * t_a + v * (t - t_a);
 }
 
+/// A ramp from (q0, v0) that accelerates at +-a to cruise at v_cruise; no match phase yet.
+Ramp accelerating_ramp(double q0, double v0, double v_cruise, double t_f, double a) {
+  Ramp r;
+  r.q0 = q0;
+  r.v0 = v0;
+  r.t_final = t_f;
+  r.v_cruise = v_cruise;
+  r.accel = v_cruise > v0 ? a : (v_cruise < v0 ? -a : 0.0);
+  r.t_accel = std::min(std::abs(v_cruise - v0) / a, t_f);
+  return r;
+}
+
 }  // namespace
 
 const char* to_string(RampStatus status) {
@@ -76,13 +88,8 @@ RampResult plan_ramp(double q0, double v0, double q_f, double t_f, const JointLi
   const double dv = std::min(aT - std::sqrt(disc), aT);
   const double v_f = std::clamp(v0 + sign * dv, reach.v_lo, reach.v_hi);
   out.status = RampStatus::Ok;
+  out.ramp = accelerating_ramp(q0, v0, v_f, t_f, a);
   Ramp& r = out.ramp;
-  r.q0 = q0;
-  r.v0 = v0;
-  r.t_final = t_f;
-  r.v_cruise = v_f;
-  r.accel = v_f > v0 ? a : (v_f < v0 ? -a : 0.0);
-  r.t_accel = std::min(std::abs(v_f - v0) / a, t_f);
   // Cruise so that q(t_f) = q_f exactly, absorbing rounding in the root, as long as that stays
   // within qd_max and the cruise is long enough for the division not to amplify the rounding.
   if (t_f - r.t_accel > 1e-6 * t_f) {
@@ -160,13 +167,8 @@ RampResult plan_matched_ramp(double q0, double v0, double q_f, double v_f, doubl
                        ? lo
                        : hi;
   out.status = RampStatus::Ok;
+  out.ramp = accelerating_ramp(q0, v0, c, t_f, a);
   Ramp& r = out.ramp;
-  r.q0 = q0;
-  r.v0 = v0;
-  r.t_final = t_f;
-  r.v_cruise = c;
-  r.accel = c > v0 ? a : (c < v0 ? -a : 0.0);
-  r.t_accel = std::min(std::abs(c - v0) / a, t_f);
   r.accel_match = v_f > c ? a : (v_f < c ? -a : 0.0);
   r.t_match = std::max(t_f - std::abs(v_f - c) / a, r.t_accel);
   return out;

@@ -82,7 +82,7 @@ struct CatchMatching {
   int steps = 4;          ///< match_steps: shares tried, share * k / steps for k = steps down to 0
   double weight = 1.0;    ///< impact_weight: Eqn 9's cost gains weight * (relative impact speed)^2
   /// impact_bound: refuse a catch faster than the problem's impact_speed_max. Off by default: under
-  /// `lab` the bottle's bound (1.8 m/s) is below what Table II lets the cup match, so it refuses all.
+  /// `lab` the bottle's bound (1.68 m/s) is below what Table II lets the cup match, so it refuses nearly every catch (DS planned none of 75 fig5 throws).
   bool bound = false;
   double softness = 0.0;  ///< soft: soft hands after the catch (plan_soft_stop); 0 the paper's stops
 

@@ -78,6 +78,7 @@ class DiscreteSearchPlanner final : public Planner {
     bool usable;           ///< false: this catch time drops out for every base offset
     Eigen::Vector3d c_D0;  ///< ball position relative to the base-independent part of X_WD0
     Eigen::Vector3d n_D0;  ///< approach normal in DH frame 0
+    double speed;          ///< the ball's speed at t
     std::array<ReachInterval, kDof> reach;
     /// Angular windows of q1 and q5 (reach within limits), so that a root can be rejected from
     /// its sine and cosine without an atan2.

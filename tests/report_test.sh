@@ -103,6 +103,26 @@ print("screenshot: %d figures drawn; figure SVGs parse with their labels" % len(
 sys.exit(1 if bad else 0)
 PY
 
+# Success against impact speed holds every trial whose ball struck the cup, once, and its caught.
+python3 - "$tmp/c" <<'PY' || exit 1
+import collections, csv, json, sys
+struck, kept = collections.Counter(), collections.Counter()
+for line in open(sys.argv[1] + "/results.jsonl"):
+    r = json.loads(line)
+    if r.get("impact_speed", -1) >= 0:
+        struck[r["planner"]] += 1
+        kept[r["planner"]] += r["outcome"] == "caught"
+rows = list(csv.DictReader(open(sys.argv[1] + "/figures/success_by_impact.csv")))
+for planner in struck:
+    n = sum(int(r["trials"]) for r in rows if r["planner"] == planner)
+    k = sum(int(r["caught"]) for r in rows if r["planner"] == planner)
+    if (n, k) != (struck[planner], kept[planner]):
+        sys.exit(f"FAIL: success_by_impact counts {planner} {k}/{n}, results say {kept[planner]}/{struck[planner]}")
+if not struck:
+    sys.exit("FAIL: no trial's ball struck the cup")
+print("success by impact speed: " + ", ".join(f"{p} {kept[p]}/{struck[p]}" for p in struck))
+PY
+
 # A sweep's page: its figure decodes.
 "$bin" sweep --param mocap.latency=0,0.5 --throws 3 --planner ds --progress none --out "$tmp/s" >/dev/null || exit 1
 "$bin" report "$tmp/s" >/dev/null || { echo "FAIL: catchsim report of a sweep"; exit 1; }

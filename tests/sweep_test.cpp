@@ -25,6 +25,13 @@ TEST(Sweep, ParsesListsRangesAndPlannerSpecs) {
   const SweepParam p = parse_sweep_param("planner=ds(0.05,0.05,0.05),sqp");
   EXPECT_EQ(p.name, "planner");
   EXPECT_THAT(p.values, ElementsAre("ds(0.05,0.05,0.05)", "sqp"));
+  // A keyed spec keeps its keys: a piece that is only key=value belongs to the spec before it.
+  EXPECT_THAT(parse_sweep_param("planner=ds:match=0.5,match_steps=10,ds,sqp:match=1, soft=1").values,
+              ElementsAre("ds:match=0.5,match_steps=10", "ds", "sqp:match=1,soft=1"));
+  EXPECT_THAT([] { parse_sweep_param("planner=ds:match=1,ds:match=1"); },
+              ThrowsMessage<InputError>(HasSubstr("the value ds:match=1 is given twice")));
+  // Elsewhere, or after a spec without keys, a key=value is a value of its own (and then refused).
+  EXPECT_THAT(parse_sweep_param("planner=ds,match=1").values, ElementsAre("ds", "match=1"));
   EXPECT_THAT([] { parse_sweep_param("mocap.latency"); }, ThrowsMessage<InputError>(HasSubstr("expected NAME=V1,V2")));
   EXPECT_THAT([] { parse_sweep_param("mocap.latency="); }, ThrowsMessage<InputError>(HasSubstr("expected NAME=V1,V2")));
   EXPECT_THAT([] { parse_sweep_param("mocap.latency=0,,1"); },

@@ -117,24 +117,37 @@ SweepParam parse_sweep_param(const std::string& text) {
     }
     return p;
   }
-  // Values split at the commas outside parentheses, so that ds(0.05,0.05,0.05) stays one.
+  // Values split at the commas outside parentheses, so that ds(0.05,0.05,0.05) stays one; for
+  // planners, a piece that is a key=value alone continues the spec before it (ds:match=1,soft=1),
+  // since every spec starts with a name.
+  std::vector<std::string> pieces;
   int depth = 0;
   std::string value;
-  auto add = [&] {
-    const std::string v = trim(value);
-    if (v.empty()) throw InputError(where + ": an empty value in '" + rhs + "'");
-    for (const std::string& w : p.values)
-      if (w == v) throw InputError(where + ": the value " + v + " is given twice");
-    p.values.push_back(v);
-    value.clear();
-  };
   for (char c : rhs) {
     if (c == '(') ++depth;
     if (c == ')') --depth;
-    if (c == ',' && depth == 0) add();
-    else value += c;
+    if (c == ',' && depth == 0) {
+      pieces.push_back(trim(value));
+      value.clear();
+    } else {
+      value += c;
+    }
   }
-  add();
+  pieces.push_back(trim(value));
+  for (const std::string& piece : pieces) {
+    if (piece.empty()) throw InputError(where + ": an empty value in '" + rhs + "'");
+    const bool continues = p.name == "planner" && !p.values.empty() && piece.find('=') != std::string::npos &&
+                           piece.find_first_of(":(") == std::string::npos &&
+                           p.values.back().find(':') != std::string::npos;
+    if (continues) {
+      p.values.back() += "," + piece;
+      continue;
+    }
+    p.values.push_back(piece);
+  }
+  for (std::size_t i = 0; i < p.values.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (p.values[i] == p.values[j]) throw InputError(where + ": the value " + p.values[i] + " is given twice");
   return p;
 }
 

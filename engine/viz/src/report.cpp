@@ -454,6 +454,24 @@ struct Page {
            "caught/trials.");
   }
 
+  /// Only when the physics met the ball on the cup: what decides a bounce-out is the speed it lands
+  /// with, against the retention speed the cup and ball allow.
+  void success_by_impact() {
+    const auto impact = [](const TrialRecord& r) {
+      return r.result.impact_speed >= 0.0 ? r.result.impact_speed : std::nan("");
+    };
+    if (std::none_of(rows.begin(), rows.end(), [&](const TrialRecord& r) { return std::isfinite(impact(r)); })) return;
+    add("<h2>Success against impact speed</h2>\n");
+    const double keep = manifest.trial.cup.retention_speed(manifest.trial.world.ball.radius);
+    figure(success_bars(rows, planners(), impact, "Success against the ball's impact speed on the cup",
+                        "normal speed of the ball's first impact on the cup [m/s]", "impact speed [m/s]"),
+           "success_by_impact",
+           "Caught per bin of the normal speed with which the ball first struck the cup, over the trials whose ball "
+           "struck it; whiskers: Wilson 95 % interval; in each bar: caught/trials. The cup and ball's retention "
+           "speed (a rebound from the seat slower than it stays in) is " +
+               (std::isfinite(keep) ? fmt("%.2f m/s.", keep) : std::string("unbounded (a surface that keeps the ball).")));
+  }
+
   void arrival_points() {
     add("<h2>Success against arrival point</h2>\n");
     if (reach.known) {
@@ -635,6 +653,7 @@ ReportSummary write_campaign_report(const std::string& dir, const std::string& o
   page.summary_table();
   page.throws();
   page.success_by_speed();
+  page.success_by_impact();
   page.arrival_points();
   page.compute_time();
   page.failure_thumbnails();

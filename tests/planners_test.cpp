@@ -249,6 +249,46 @@ TEST(Matching, JointVelocitiesMoveTheCupAlongTheBallWithoutTurningIt) {
   }
 }
 
+TEST(Matching, AShareWhoseStopPassesAPositionLimitIsRefused) {
+  // A cup that arrives moving must stop after the catch: each matched catch is moved next to a
+  // limit in the direction of its fastest joint, so that the stop from the chosen share passes it.
+  CatchMatching matching;
+  matching.share = 1.0;
+  matching.steps = 10;
+  int tried = 0;
+  for (int i = 0; i < 40; ++i) {
+    const CatchProblem p = table1_problem(testing::test_seed() + 13, static_cast<std::uint64_t>(i));
+    const PlanResult r = make_planner("ds:match=1,match_steps=10", robot())->plan(p);
+    if (r.status != PlanStatus::Success || !(r.match.share > 0.0)) continue;
+    int j = 0;
+    for (int k = 0; k < kDof; ++k)
+      if (std::abs(r.match.qd_f[k]) / robot().limits(k).qd_max > std::abs(r.match.qd_f[j]) / robot().limits(j).qd_max) j = k;
+    const StopRamp stop = plan_stop(r.q_f[j], r.match.qd_f[j], robot().limits(j));
+    const double travel = stop.final_position() - r.q_f[j];
+    ASSERT_NE(travel, 0.0);
+    RobotModel tight = robot();
+    JointLimits& lim = tight.joints[static_cast<std::size_t>(j)].limits;
+    (travel > 0 ? lim.q_max : lim.q_min) = r.q_f[j] + 0.5 * travel;
+    const MatchedCatch before = match_catch(robot(), p, r.q_f, r.t_f, matching);
+    const MatchedCatch after = match_catch(tight, p, r.q_f, r.t_f, matching);
+    EXPECT_TRUE(before.ok);
+    EXPECT_EQ(before.share, r.match.share) << "throw " << i;
+    EXPECT_LT(after.share, before.share) << "throw " << i;
+    if (after.ok) {
+      EXPECT_TRUE(stops_within_limits(tight, plan_stops(tight, r.q_f, after.qd_f, 0.0))) << "throw " << i;
+    }
+    // Soft hands stop later and farther: their stop is the one checked.
+    CatchMatching soft = matching;
+    soft.softness = 0.5;
+    const MatchedCatch gentle = match_catch(robot(), p, r.q_f, r.t_f, soft);
+    if (gentle.ok) {
+      EXPECT_TRUE(stops_within_limits(robot(), plan_stops(robot(), r.q_f, gentle.qd_f, 0.5)));
+    }
+    ++tried;
+  }
+  EXPECT_GT(tried, 10);
+}
+
 TEST(Matching, OffIsThePapersPlannerBitForBit) {
   // match=0 with every other matching key set: the same plans as the plain spec.
   for (const char* spec : {"ds", "sqp", "ds+sqp"}) {

@@ -95,7 +95,8 @@ MatchedCatch match_catch(const RobotModel& model, const CatchProblem& problem, c
     for (int i = 0; i < kDof && feasible; ++i)
       feasible = matched_reach_interval(problem.q0[i], problem.qd0[i], share * unit[i], t_f, model.limits(i))
                      .contains(q_f[i]);
-    if (!feasible) continue;
+    // The cup stops after the catch: from the matched velocity, past a position limit is a crash.
+    if (!feasible || !stops_within_limits(model, plan_stops(model, q_f, share * unit, matching.softness))) continue;
     out.ok = true;
     out.share = share;
     out.impact_speed = speed;

@@ -233,24 +233,32 @@ void CatchTrajectory::sample(double t, JointVector& q, JointVector& qd, JointVec
   }
 }
 
-void CatchTrajectory::stop_at(double t, const RobotModel& model) {
-  if (!(t < t_final)) return;
-  JointVector q, qd, qdd;
-  sample(t, q, qd, qdd);
-  t_final = std::max(t, 0.0);
-  if (softness > 0.0) {
-    stops = plan_soft_stop(model, q, qd, softness);
-    return;
-  }
+std::array<StopRamp, kDof> plan_stops(const RobotModel& model, const JointVector& q, const JointVector& qd,
+                                      double softness) {
+  if (softness > 0.0) return plan_soft_stop(model, q, qd, softness);
+  std::array<StopRamp, kDof> stops;
   for (int i = 0; i < kDof; ++i) stops[static_cast<std::size_t>(i)] = plan_stop(q[i], qd[i], model.limits(i));
+  return stops;
 }
 
-bool CatchTrajectory::stops_within_limits(const RobotModel& model) const {
+bool stops_within_limits(const RobotModel& model, const std::array<StopRamp, kDof>& stops) {
   for (int i = 0; i < kDof; ++i) {
     const double q = stops[static_cast<std::size_t>(i)].final_position();
     if (q < model.limits(i).q_min || q > model.limits(i).q_max) return false;
   }
   return true;
+}
+
+void CatchTrajectory::stop_at(double t, const RobotModel& model) {
+  if (!(t < t_final)) return;
+  JointVector q, qd, qdd;
+  sample(t, q, qd, qdd);
+  t_final = std::max(t, 0.0);
+  stops = plan_stops(model, q, qd, softness);
+}
+
+bool CatchTrajectory::stops_within_limits(const RobotModel& model) const {
+  return catchsim::stops_within_limits(model, stops);
 }
 
 CatchTrajectoryResult plan_catch_trajectory(const RobotModel& model, const JointVector& q0,
@@ -271,9 +279,8 @@ CatchTrajectoryResult plan_catch_trajectory(const RobotModel& model, const Joint
     }
     out.trajectory.ramps[k] = r.ramp;
     v_end[i] = r.ramp.final_velocity();
-    out.trajectory.stops[k] = plan_stop(q_f[i], v_end[i], model.limits(i));
   }
-  if (softness > 0.0) out.trajectory.stops = plan_soft_stop(model, q_f, v_end, softness);
+  out.trajectory.stops = plan_stops(model, q_f, v_end, softness);
   out.status = RampStatus::Ok;
   return out;
 }

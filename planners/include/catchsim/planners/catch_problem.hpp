@@ -104,8 +104,9 @@ struct MatchedCatch {
 /// v_W while the approach axis keeps its direction (the cup translates).
 JointVector cup_velocity_to_joints(const RobotModel& model, const JointVector& q, const Eigen::Vector3d& v_W);
 
-/// The largest share of matching's grid whose matched ramps are feasible for every joint (and
-/// whose relative speed is within the bound): the cheapest, since the cost falls with the share.
+/// The largest share of matching's grid whose matched ramps are feasible for every joint, whose
+/// stops after the catch (soft or not, as matching says) end within the position limits, and whose
+/// relative speed is within the bound: the cheapest, since the cost falls with the share.
 /// q_f must already pass check_feasibility.
 MatchedCatch match_catch(const RobotModel& model, const CatchProblem& problem, const JointVector& q_f, double t_f,
                          const CatchMatching& matching);

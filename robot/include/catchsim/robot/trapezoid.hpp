@@ -95,6 +95,12 @@ StopRamp plan_stop(double q, double v, const JointLimits& limits);
 std::array<StopRamp, kDof> plan_soft_stop(const RobotModel& model, const JointVector& q, const JointVector& qd,
                                           double softness);
 
+/// The stops from (q, qd): soft hands (plan_soft_stop) with softness > 0, else each joint's plan_stop.
+std::array<StopRamp, kDof> plan_stops(const RobotModel& model, const JointVector& q, const JointVector& qd,
+                                      double softness);
+/// True when every stop ends within its joint's position limits.
+bool stops_within_limits(const RobotModel& model, const std::array<StopRamp, kDof>& stops);
+
 /// All eight joints: the catch ramps until t_f, then the stopping ramps.
 struct CatchTrajectory {
   std::array<Ramp, kDof> ramps;

@@ -51,6 +51,10 @@ set_tests_properties(bad_inputs PROPERTIES TIMEOUT 900)
 # The CI-sized soak (200 throws); the full one is a documented benchmark command (README).
 add_test(NAME faults_and_soak COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/faults_test.sh $<TARGET_FILE:catchsim> 200)
 set_tests_properties(faults_and_soak PROPERTIES TIMEOUT 1200 RUN_SERIAL TRUE)
+# docs/reference/ is what the code generates, and JSON Schema's own validator reads the schema.
+add_test(NAME reference_docs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/reference_docs_test.sh $<TARGET_FILE:catchsim>
+         ${PROJECT_SOURCE_DIR})
+set_tests_properties(reference_docs PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 add_test(NAME report_in_chromium COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_test.sh $<TARGET_FILE:catchsim>)
 set_tests_properties(report_in_chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 

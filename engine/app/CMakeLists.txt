@@ -27,8 +27,9 @@ add_library(catchsim_app STATIC
   commands/check.cpp
   commands/mcap_dump.cpp
   commands/converge.cpp
-  commands/bounce.cpp)
-# The engine's headers (Eigen most of all) parsed once for the commands' 23 files, not in each.
+  commands/bounce.cpp
+  commands/reference.cpp)
+# The engine's headers (Eigen most of all) parsed once for the commands' 24 files, not in each.
 target_precompile_headers(catchsim_app PRIVATE
   <Eigen/Core> <Eigen/Geometry> <memory> <string> <vector>
   "${PROJECT_SOURCE_DIR}/engine/experiments/include/catchsim/experiments/campaign.hpp")

@@ -40,6 +40,7 @@ std::unique_ptr<Command> check_command(const Context& context);
 std::unique_ptr<Command> mcap_dump_command(const Context& context);
 std::unique_ptr<Command> converge_command(const Context& context);
 std::unique_ptr<Command> bounce_command(const Context& context);
+std::unique_ptr<Command> reference_command(const Context& context);
 
 /// What `run` flies, from its flags: the robot, the trial's configuration and its throw or recorded
 /// flight. The Python package's trials take the same options through it, so that a trial there is

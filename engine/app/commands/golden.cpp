@@ -22,7 +22,7 @@ class GoldenCommand final : public Command {
   void define(Options& o) override {
     o.flag("--update", update_, "re-record every case (after an intended behaviour change)");
     o.option("--case", only_, "only this case (repeat for several), to check or --update");
-    o.option("--dir", dir_, "golden directory");
+    o.option("--dir", dir_, "golden directory").shown_default("share/catchsim/golden beside the program");
   }
   int run(const Context& ctx, const Options&) override {
     const RobotModel model = load_robot_model(ctx.assets + "/robot/ur10_ridgeback.json");

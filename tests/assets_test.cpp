@@ -6,6 +6,7 @@
 
 #include "catchsim/experiments/random.hpp"
 #include "catchsim/robot/kinematics.hpp"
+#include "catchsim/robot/links_spec.hpp"
 #include "catchsim/tools/gen_assets.hpp"
 
 #include <gtest/gtest.h>
@@ -117,6 +118,7 @@ TEST(Assets, GenerationIsDeterministic) {
 
 TEST(Assets, UrdfHasTheJsonJointsWithTheirTypesAxesAndLimits) {
   const RobotModel& rm = testing::robot();
+  const LinksSpec links = load_links_spec(asset("robot/links.json"), rm);
   const urdf::ModelInterface& m = urdf_model();
   EXPECT_EQ(m.getName(), rm.name);
   ASSERT_TRUE(m.getRoot());
@@ -142,8 +144,13 @@ TEST(Assets, UrdfHasTheJsonJointsWithTheirTypesAxesAndLimits) {
     EXPECT_EQ(j->child_link_name, children[i]);
     EXPECT_LT((to_vec(j->axis) - axes[i]).norm(), 1e-15);
     ASSERT_TRUE(j->limits);
-    EXPECT_NEAR(j->limits->lower, info.limits.q_min, 1e-11);
-    EXPECT_NEAR(j->limits->upper, info.limits.q_max, 1e-11);
+    // The hard stops: the hardware's range for the arm (links.json), holding the planner's limits.
+    const std::array<double, 2> stops = i < kArmDof ? links.arm[static_cast<std::size_t>(i)].range
+                                                    : std::array<double, 2>{info.limits.q_min, info.limits.q_max};
+    EXPECT_NEAR(j->limits->lower, stops[0], 1e-11);
+    EXPECT_NEAR(j->limits->upper, stops[1], 1e-11);
+    EXPECT_LE(j->limits->lower, info.limits.q_min);
+    EXPECT_GE(j->limits->upper, info.limits.q_max);
     EXPECT_NEAR(j->limits->velocity, info.limits.qd_max, 1e-11);
     EXPECT_GT(j->limits->effort, 0.0);
   }

@@ -171,6 +171,11 @@ expect 2 "not a file catchsim knows \('.csv'" -- "$bin" check "$tmp/t.csv"
 # A links file without the wrist's effort limit: the error alone, no "ok:" before it.
 sed 's/"mass": 0.202, "effort": 56.0,/"mass": 0.202,/' "$(dirname "$bin")/../share/catchsim/assets/robot/links.json" >"$tmp/links.json"
 expect 2 "^catchsim: error: .*links.json: arm.wrist_3.effort: missing" -- "$bin" check "$tmp/links.json"
+# Hard stops inside the planner's limits: the arm would crash into them on a planned move.
+sed 's/"shoulder_pan":  {"mass": 7.778, "effort": 330.0, "range_deg": \[-360, 360\]/"shoulder_pan":  {"mass": 7.778, "effort": 330.0, "range_deg": [-90, 90]/' \
+  "$(dirname "$bin")/../share/catchsim/assets/robot/links.json" >"$tmp/links_range.json"
+expect 2 "^catchsim: error: .*links_range.json: arm.shoulder_pan.range_deg: the hardware's range must hold the planner's limits" -- \
+  "$bin" check "$tmp/links_range.json"
 # The report's rerun command reproduces a failure exactly, oracle and settings included.
 "$bin" campaign --throws 2 --planner oracle:ds --cup-restitution 1 --thumbnails --out "$tmp/fail" >/dev/null 2>&1
 expect 0 "report .*fail.html" -- "$bin" report "$tmp/fail" --out "$tmp/fail.html"

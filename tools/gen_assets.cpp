@@ -272,7 +272,11 @@ GeneratedFiles generate_assets(const std::string& robot_json, const std::string&
     const std::string parent = i == 0 ? "arm_base" : kArmLinks[i - 1];
     const Vector3d xyz = i == 0 ? zero : Vector3d(a[i - 1], 0.0, d[i - 1]);
     const Vector3d rpy = i == 0 ? Vector3d(0.0, 0.0, kPi) : Vector3d(kAlpha[i - 1], 0.0, 0.0);
-    u.joint(j.name, "revolute", parent, kArmLinks[i], xyz, rpy, &uz, &j.limits, spec.effort);
+    // The URDF's stops are the hardware's; the planner keeps within Table II's, inside them.
+    JointLimits hard_stops = j.limits;
+    hard_stops.q_min = spec.range[0];
+    hard_stops.q_max = spec.range[1];
+    u.joint(j.name, "revolute", parent, kArmLinks[i], xyz, rpy, &uz, &hard_stops, spec.effort);
 
     // The link's segment runs from its origin to the next joint's origin (a_i, 0, d_i).
     const Vector3d tip(a[i], 0.0, d[i]);

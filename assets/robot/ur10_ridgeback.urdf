@@ -68,7 +68,7 @@
     <child link="shoulder_link"/>
     <origin xyz="0 0 0" rpy="0 0 3.14159265359"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-3.14159265359" upper="3.14159265359" effort="330" velocity="1.500983156715"/>
+    <limit lower="-6.28318530718" upper="6.28318530718" effort="330" velocity="1.500983156715"/>
   </joint>
   <link name="shoulder_link">
     <inertial>
@@ -95,7 +95,7 @@
     <child link="upper_arm_link"/>
     <origin xyz="0 0 0.1273" rpy="1.570796326795 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-3.14159265359" upper="3.14159265359" effort="330" velocity="1.500983156715"/>
+    <limit lower="-6.28318530718" upper="6.28318530718" effort="330" velocity="1.500983156715"/>
   </joint>
   <link name="upper_arm_link">
     <inertial>
@@ -149,7 +149,7 @@
     <child link="wrist_1_link"/>
     <origin xyz="-0.5723 0 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-3.14159265359" upper="3.14159265359" effort="56" velocity="2.007128639793"/>
+    <limit lower="-6.28318530718" upper="6.28318530718" effort="56" velocity="2.007128639793"/>
   </joint>
   <link name="wrist_1_link">
     <inertial>
@@ -176,7 +176,7 @@
     <child link="wrist_2_link"/>
     <origin xyz="0 0 0.163941" rpy="1.570796326795 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-3.14159265359" upper="3.14159265359" effort="56" velocity="2.007128639793"/>
+    <limit lower="-6.28318530718" upper="6.28318530718" effort="56" velocity="2.007128639793"/>
   </joint>
   <link name="wrist_2_link">
     <inertial>
@@ -203,7 +203,7 @@
     <child link="wrist_3_link"/>
     <origin xyz="0 0 0.1157" rpy="-1.570796326795 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-3.14159265359" upper="3.14159265359" effort="56" velocity="3.14159265359"/>
+    <limit lower="-6.28318530718" upper="6.28318530718" effort="56" velocity="3.14159265359"/>
   </joint>
   <link name="wrist_3_link">
     <inertial>

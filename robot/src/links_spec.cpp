@@ -34,6 +34,8 @@ void LinksSpec::fields(fields::Archive& a) {
         ArmLinkSpec& link = arm[i];
         l.number("mass", link.mass, positive());
         l.number("effort", link.effort, positive());
+        l.numbers("range_deg", link.range.data(), 2, fields::closed(-720.0, 720.0), fields::Need::Required,
+                  kPi / 180.0);
         l.number("radius", link.radius, positive());
         l.nested("housing", [&](fields::Archive& h) {
           h.number("radius", link.housing.radius, positive());
@@ -59,6 +61,14 @@ LinksSpec load_links_spec(const std::string& path, const RobotModel& model) {
   if (!(2.0 * s.wheel_radius <= deck))
     fail("base.wheel_radius",
          "wheel diameter " + format_value(2.0 * s.wheel_radius) + " exceeds the deck height " + format_value(deck));
+  for (int i = 0; i < kArmDof; ++i) {
+    const ArmLinkSpec& link = s.arm[static_cast<std::size_t>(i)];
+    const JointLimits& planned = model.limits(i);
+    if (!(link.range[0] <= planned.q_min && planned.q_max <= link.range[1]))
+      fail("arm." + s.arm_joint_names[static_cast<std::size_t>(i)] + ".range_deg",
+           "the hardware's range must hold the planner's limits [" + format_value(planned.q_min) + ", " +
+               format_value(planned.q_max) + "] rad of " + model.source);
+  }
   if (s.arm.back().housing.present)
     fail("arm." + s.arm_joint_names.back() + ".housing", "the last link has no next joint to house");
   return s;

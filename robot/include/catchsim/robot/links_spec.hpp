@@ -21,6 +21,9 @@ struct Housing {
 struct ArmLinkSpec {
   double mass = 0.0;
   double effort = 0.0;  ///< the joint's effort limit
+  /// The joint's working range on the hardware, radians: the URDF's hard stops. The planner's
+  /// limits (ur10_ridgeback.json, Table II) lie within it.
+  std::array<double, 2> range{0.0, 0.0};
   double radius = 0.0;  ///< of the link's cylinder
   Housing housing;
 };

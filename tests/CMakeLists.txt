@@ -51,6 +51,9 @@ set_tests_properties(bad_inputs PROPERTIES TIMEOUT 900)
 # The CI-sized soak (200 throws); the full one is a documented benchmark command (README).
 add_test(NAME faults_and_soak COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/faults_test.sh $<TARGET_FILE:catchsim> 200)
 set_tests_properties(faults_and_soak PROPERTIES TIMEOUT 1200 RUN_SERIAL TRUE)
+# Only sources tracked: nothing over 1 MiB but what tests/large_files.txt allows.
+add_test(NAME repo_files COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/repo_files_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(repo_files PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60)
 # docs/reference/ is what the code generates, and JSON Schema's own validator reads the schema.
 add_test(NAME reference_docs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/reference_docs_test.sh $<TARGET_FILE:catchsim>
          ${PROJECT_SOURCE_DIR})

@@ -2,7 +2,7 @@
 throws at each latency under the lab profile, with a progress callback, and the success rate with
 its 95 % interval.
 
-    PYTHONPATH=build/release/python python3 examples/sweep_dataframe.py --out docs
+    PYTHONPATH=build/release/python python3 examples/sweep_dataframe.py --out docs/figures
 """
 
 import argparse

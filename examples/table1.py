@@ -1,7 +1,7 @@
 """The paper's Table I from Python: DS and SQP on the same 9,000 throws, planned in C++ in one call
 each. Prints the table and draws the distribution of compute times.
 
-    PYTHONPATH=build/release/python python3 examples/table1.py --out docs
+    PYTHONPATH=build/release/python python3 examples/table1.py --out docs/figures
 """
 
 import argparse

@@ -1,7 +1,7 @@
 """One closed-loop trial, stepped from Python, plotted with matplotlib: the ball, what the motion
 capture saw and where each plan meant to catch it (top view and height), and the arm's tracking error.
 
-    PYTHONPATH=build/release/python python3 examples/trial_plot.py --out docs
+    PYTHONPATH=build/release/python python3 examples/trial_plot.py --out docs/figures
 """
 
 import argparse

@@ -144,7 +144,7 @@ void ScenarioFlags::define(Options& o, unsigned groups) {
     o.option("--seed", seed_, "seed of the throws (and of the sensor noise)").group("Throws");
   }
   if (!(groups & kSimulation)) return;
-  o.option("--profile", profile_, "ideal (the paper's idealised world), lab (the real set-up as published; README), or "
+  o.option("--profile", profile_, "ideal (the paper's idealised world), lab (the real set-up as published; docs/explanation/simulator.md), or "
                                   "a scenario file: the defaults, then it, then --config, then the flags")
       .group("Scenario");
   o.option("--config", config_, "a scenario file (JSON; a campaign's manifest.json is one), or its JSON itself ({...}): the defaults, "

@@ -522,7 +522,7 @@ void print_campaign_summary(const CampaignSummary& s, std::ostream& out) {
   out << kPaperTableIII << "\n";
   if (s.lined_cup)
     out << "  not a prediction of it: the lined cup keeps every ball it meets (--profile lab catches with the paper's "
-           "bottle and a tennis ball; README, Table III)\n";
+           "bottle and a tennis ball; docs/results/table3.md)\n";
 }
 
 }  // namespace catchsim

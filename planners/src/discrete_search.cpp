@@ -381,48 +381,66 @@ bool DiscreteSearchPlanner::build_slice(TimeSlice& s, double t, const CatchProbl
   return true;
 }
 
-PlanResult DiscreteSearchPlanner::solve(const CatchProblem& problem) {
-  PlanResult result;
-  result.status = PlanStatus::NoSolution;
+/// One plan's search (Algorithm 1): every sample of the grid (base offset x catch time) through
+/// the analytic IK, the base offsets in order of distance, each sample pruned by the incumbent's
+/// cost; then, when asked, catch times between the slices and a polish of the winner's time.
+struct DiscreteSearchPlanner::Search {
+  Search(DiscreteSearchPlanner& planner, const CatchProblem& p, PlanResult& r)
+      : ds(planner), problem(p), result(r), visitor(planner.model_, p) {}
 
-  const JointVector& q0 = problem.q0;
-  const double horizon = catch_horizon(problem, params_.t_cap);
-  const long nt = std::isfinite(horizon) && horizon > 0.0
-                      ? std::min<long>(steps_within(horizon, params_.dt), static_cast<long>(slices_.size()))
-                      : 0;
-  result.stats.grid_samples = static_cast<int>(offsets_.size() * static_cast<std::size_t>(nt));
-  // The grid's fast path keeps only the usable slices, in time order; refinement and the search
-  // between slices walk every slice in time order, so they keep them all in place.
-  const int refine = params_.refine_t, solve_evals = params_.solve_t;
-  std::size_t used = 0;
-  for (long k = 1; k <= nt; ++k)
-    if (build_slice(slices_[used], static_cast<double>(k) * params_.dt, problem) || refine > 0 || solve_evals > 0) ++used;
-  if (refine > 0) std::fill(between_built_.begin(), between_built_.end(), 0);
-  const CatchSpace& space = model_.catch_space;
+  DiscreteSearchPlanner& ds;
+  const CatchProblem& problem;
+  PlanResult& result;
+  BoundedVisitor visitor;
+  const CatchMatching* matching = nullptr;
+  double horizon = 0.0, q6_cost = 0.0, r_sq = 0.0;
+  long nt = 0;           ///< slices in the horizon
+  std::size_t used = 0;  ///< slices the grid visits
 
-  const double d6 = params_.q6 - q0[5];
-  const double q6_cost = problem.weights.arm * d6 * d6;
-  const double r_sq = space.radius * space.radius;
-  BoundedVisitor visitor(model_, problem);
-  visitor.candidate = q0;
-  for (int i = 0; i < kArmDof; ++i) {
-    cos_q0_[i] = std::cos(q0[i]);
-    sin_q0_[i] = std::sin(q0[i]);
+  /// The slices of the horizon, in time order; without refinement or solve_t, the usable ones only.
+  void build_slices() {
+    horizon = catch_horizon(problem, ds.params_.t_cap);
+    nt = std::isfinite(horizon) && horizon > 0.0
+             ? std::min<long>(steps_within(horizon, ds.params_.dt), static_cast<long>(ds.slices_.size()))
+             : 0;
+    result.stats.grid_samples = static_cast<int>(ds.offsets_.size() * static_cast<std::size_t>(nt));
+    const bool keep_all = ds.params_.refine_t > 0 || ds.params_.solve_t > 0;
+    for (long k = 1; k <= nt; ++k)
+      if (ds.build_slice(ds.slices_[used], static_cast<double>(k) * ds.params_.dt, problem) || keep_all) ++used;
+    if (ds.params_.refine_t > 0) std::fill(ds.between_built_.begin(), ds.between_built_.end(), 0);
   }
-  visitor.cos_q0 = &cos_q0_;
-  visitor.sin_q0 = &sin_q0_;
-  visitor.candidate[5] = params_.q6;
-  const CatchMatching* matching = params_.matching.on() ? &params_.matching : nullptr;
-  visitor.matching = matching;
-  // One sample: the base's reach by then and Eqn 7 before the IK (the catch point must be the
-  // ball's position, so that is tested directly). 0 when the ball is outside this base's catch,
-  // 1 inside, 2 when an IK branch also passed every bound.
-  const auto visit = [&](BoundedVisitor& v, const TimeSlice& s, const BaseSample& base) {
-    if (!s.usable || !joint_end_feasible(s.reach[kBaseX], model_.limits(kBaseX), base.x) ||
-        !joint_end_feasible(s.reach[kBaseY], model_.limits(kBaseY), base.y))
+
+  /// The incumbent's visitor: the start configuration's sines and cosines, q6 fixed (Algorithm 1's
+  /// 5-D catch spec leaves it free; the paper holds it at q6_fixed).
+  void start_visitor() {
+    const JointVector& q0 = problem.q0;
+    const double d6 = ds.params_.q6 - q0[5];
+    q6_cost = problem.weights.arm * d6 * d6;
+    r_sq = ds.model_.catch_space.radius * ds.model_.catch_space.radius;
+    visitor.candidate = q0;
+    for (int i = 0; i < kArmDof; ++i) {
+      ds.cos_q0_[i] = std::cos(q0[i]);
+      ds.sin_q0_[i] = std::sin(q0[i]);
+    }
+    visitor.cos_q0 = &ds.cos_q0_;
+    visitor.sin_q0 = &ds.sin_q0_;
+    visitor.candidate[5] = ds.params_.q6;
+    matching = ds.params_.matching.on() ? &ds.params_.matching : nullptr;
+    visitor.matching = matching;
+  }
+
+  /// One sample (Algorithm 1, lines 4-9): the base's reach by then and Eqn 7 before the IK (the
+  /// catch point must be the ball's position, so that is tested directly), then the IK's branches.
+  /// 0 when the ball is outside this base's catch, 1 inside, 2 when a branch passed every bound.
+  int sample(BoundedVisitor& v, const TimeSlice& s, const BaseSample& base) {
+    const RobotModel& model = ds.model_;
+    if (!s.usable || !joint_end_feasible(s.reach[kBaseX], model.limits(kBaseX), base.x) ||
+        !joint_end_feasible(s.reach[kBaseY], model.limits(kBaseY), base.y))
       return 0;
     const Eigen::Vector3d p_D0 = s.c_D0 - base.d_D0;
-    if (p_D0.x() * p_D0.x() + p_D0.y() * p_D0.y() > r_sq || p_D0.z() < 0.0 || p_D0.z() > space.height) return 0;
+    if (p_D0.x() * p_D0.x() + p_D0.y() * p_D0.y() > r_sq || p_D0.z() < 0.0 ||
+        p_D0.z() > model.catch_space.height)
+      return 0;
     if (v.matching != nullptr) {
       const double least = (1.0 - v.matching->share) * s.speed;
       if (v.matching->bound && least > problem.impact_speed_max * (1.0 + 1e-12)) return 1;
@@ -434,94 +452,114 @@ PlanResult DiscreteSearchPlanner::solve(const CatchProblem& problem) {
     v.window_q5 = &s.window_q5;
     v.t = s.t;
     v.sample_feasible = false;
-    detail::enumerate_ik(geometry_, p_D0, s.n_D0, params_.q6, v);
+    detail::enumerate_ik(ds.geometry_, p_D0, s.n_D0, ds.params_.q6, v);
     if (!v.sample_feasible) return 1;
     ++result.stats.feasible_samples;
     return 2;
-  };
-  for (const BaseOffset& off : offsets_) {
-    const double base_cost = problem.weights.base * off.dist_sq + q6_cost;
-    // Offsets come sorted by distance: once the fixed part alone is worse, every later one is too.
-    if (base_cost > visitor.best * (1.0 + kPruneSlack)) break;
-    const double x_b = q0[kBaseX] + off.dx;
-    const double y_b = q0[kBaseY] + off.dy;
-    const Eigen::Vector3d d_D0 = R_D0W_ * Eigen::Vector3d(x_b, y_b, 0.0);
-    const BaseSample base{x_b, y_b, d_D0};
-    visitor.candidate[kBaseX] = x_b;
-    visitor.candidate[kBaseY] = y_b;
-    visitor.bound = base_cost;
-    const auto sample = [&](const TimeSlice& s) { return visit(visitor, s, base); };
-    if (refine == 0 && solve_evals == 0) {
-      for (std::size_t k = 0; k < used; ++k) sample(slices_[k]);
-      continue;
+  }
+
+  /// How feasible a catch at slice s is from this base (solve_t's objective), cut at floor.
+  double margin(const TimeSlice& s, const BaseSample& base, double base_cost, double floor) const {
+    return ds.catch_margin(s, problem, base, floor, visitor.best * (1.0 + kPruneSlack) - (base_cost - q6_cost));
+  }
+
+  /// refine_t: the catch times between slices k - 1 and k, where the ball enters or leaves this
+  /// base's catch; built the first time any base needs them in this plan.
+  void refine_between(long k, const BaseSample& base) {
+    const int refine = ds.params_.refine_t;
+    const std::size_t gap = static_cast<std::size_t>(k - 2);
+    TimeSlice* between = &ds.between_[gap * static_cast<std::size_t>(refine)];
+    if (!ds.between_built_[gap]) {
+      const double step = ds.params_.dt / static_cast<double>(refine + 1);
+      for (int j = 1; j <= refine; ++j)
+        ds.build_slice(between[j - 1], static_cast<double>(k - 1) * ds.params_.dt + static_cast<double>(j) * step,
+                       problem);
+      ds.between_built_[gap] = 1;
     }
-    // Golden-section search in (a, b) for the most feasible catch time; it ends at the first time
-    // whose sample passes every bound (a feasible margin can still lose to the incumbent's cost).
-    const auto margin = [&](const TimeSlice& s, double floor) {
-      return catch_margin(s, problem, base, floor, visitor.best * (1.0 + kPruneSlack) - (base_cost - q6_cost));
-    };
-    // Each new probe is only compared with the one kept, so the kept one's margin is its floor.
-    const auto solve_between = [&](double a, double b) {
-      golden_section(
-          a, b, solve_evals,
-          [&](double t, int slot, double kept, double& f) {
-            TimeSlice& s = probes_[static_cast<std::size_t>(slot)];
-            build_slice(s, t, problem);
-            f = margin(s, kept);
-            return f >= 0.0 && sample(s) == 2;
-          },
-          [](double f1, double f2, double) { return f1 >= f2; });
-    };
+    for (int j = 0; j < refine; ++j) sample(visitor, between[j], base);
+  }
+
+  /// solve_t: a golden-section search in (a, b) for the most feasible catch time; it ends at the
+  /// first time whose sample passes every bound (a feasible margin can still lose on cost). Each
+  /// new probe is only compared with the one kept, so the kept one's margin is its floor.
+  void solve_between(double a, double b, const BaseSample& base, double base_cost) {
+    golden_section(
+        a, b, ds.params_.solve_t,
+        [&](double t, int slot, double kept, double& f) {
+          TimeSlice& s = ds.probes_[static_cast<std::size_t>(slot)];
+          ds.build_slice(s, t, problem);
+          f = margin(s, base, base_cost, kept);
+          return f >= 0.0 && sample(visitor, s, base) == 2;
+        },
+        [](double f1, double f2, double) { return f1 >= f2; });
+  }
+
+  /// One base offset's slices in time order, with refine_t's and solve_t's catch times between
+  /// them where the ball enters or leaves this base's catch.
+  void walk_in_time(const BaseSample& base, double base_cost) {
     int was = 0;
     double margin_was = 0.0;
     bool margin_was_known = false;
     for (long k = 1; k <= nt; ++k) {
-      const TimeSlice& slice = slices_[static_cast<std::size_t>(k - 1)];
-      const int now = sample(slice);
+      const TimeSlice& slice = ds.slices_[static_cast<std::size_t>(k - 1)];
+      const int now = sample(visitor, slice, base);
       bool margin_now_known = false;
       double margin_now = 0.0;
-      // Where the ball enters or leaves this base's catch between slices k - 1 and k.
-      if (k > 1 && refine > 0 && (now > 0) != (was > 0)) {
-        const std::size_t gap = static_cast<std::size_t>(k - 2);
-        TimeSlice* between = &between_[gap * static_cast<std::size_t>(refine)];
-        if (!between_built_[gap]) {
-          const double step = params_.dt / static_cast<double>(refine + 1);
-          for (int j = 1; j <= refine; ++j)
-            build_slice(between[j - 1], static_cast<double>(k - 1) * params_.dt + static_cast<double>(j) * step,
-                        problem);
-          between_built_[gap] = 1;
-        }
-        for (int j = 0; j < refine; ++j) sample(between[j]);
-      }
-      if (k > 1 && solve_evals > 0 && (now > 0 || was > 0) && now < 2 && was < 2) {
-        if (!margin_was_known) margin_was = margin(slices_[static_cast<std::size_t>(k - 2)], -kSolveWithin);
-        margin_now = margin(slice, -kSolveWithin);
+      if (k > 1 && ds.params_.refine_t > 0 && (now > 0) != (was > 0)) refine_between(k, base);
+      if (k > 1 && ds.params_.solve_t > 0 && (now > 0 || was > 0) && now < 2 && was < 2) {
+        if (!margin_was_known)
+          margin_was = margin(ds.slices_[static_cast<std::size_t>(k - 2)], base, base_cost, -kSolveWithin);
+        margin_now = margin(slice, base, base_cost, -kSolveWithin);
         margin_now_known = true;
         if (std::max(margin_was, margin_now) > -kSolveWithin)
-          solve_between(static_cast<double>(k - 1) * params_.dt, static_cast<double>(k) * params_.dt);
+          solve_between(static_cast<double>(k - 1) * ds.params_.dt, static_cast<double>(k) * ds.params_.dt, base,
+                        base_cost);
       }
       was = now;
       margin_was = margin_now;
       margin_was_known = margin_now_known;
     }
   }
-  result.stats.ik_solutions = visitor.ik_solutions;
-  if (solve_evals > 0 && std::isfinite(visitor.best)) {
-    // And for the cost: the winner's catch time moved within dt either side, at its base, by as
-    // many golden-section steps, to the cheapest feasible branch there.
+
+  /// The grid (Algorithm 1, lines 2-3): base offsets nearest first, each over every slice. Offsets
+  /// come sorted by distance: once the base's fixed cost alone is worse, every later one is too.
+  void grid() {
+    const JointVector& q0 = problem.q0;
+    for (const BaseOffset& off : ds.offsets_) {
+      const double base_cost = problem.weights.base * off.dist_sq + q6_cost;
+      if (base_cost > visitor.best * (1.0 + kPruneSlack)) break;
+      const double x_b = q0[kBaseX] + off.dx;
+      const double y_b = q0[kBaseY] + off.dy;
+      const BaseSample base{x_b, y_b, ds.R_D0W_ * Eigen::Vector3d(x_b, y_b, 0.0)};
+      visitor.candidate[kBaseX] = x_b;
+      visitor.candidate[kBaseY] = y_b;
+      visitor.bound = base_cost;
+      if (ds.params_.refine_t == 0 && ds.params_.solve_t == 0) {
+        for (std::size_t k = 0; k < used; ++k) sample(visitor, ds.slices_[k], base);
+        continue;
+      }
+      walk_in_time(base, base_cost);
+    }
+    result.stats.ik_solutions = visitor.ik_solutions;
+  }
+
+  /// solve_t's cost polish, past the paper: the winner's catch time moved within dt either side, at
+  /// its base, by as many golden-section steps, to the cheapest feasible branch there.
+  void polish_time() {
+    const JointVector& q0 = problem.q0;
     const double x_b = visitor.q_best[kBaseX], y_b = visitor.q_best[kBaseY];
-    const BaseSample base{x_b, y_b, R_D0W_ * Eigen::Vector3d(x_b, y_b, 0.0)};
-    BoundedVisitor probe(model_, problem);
+    const BaseSample base{x_b, y_b, ds.R_D0W_ * Eigen::Vector3d(x_b, y_b, 0.0)};
+    BoundedVisitor probe(ds.model_, problem);
     probe.matching = matching;
     probe.candidate = visitor.q_best;
-    probe.cos_q0 = &cos_q0_;
-    probe.sin_q0 = &sin_q0_;
+    probe.cos_q0 = &ds.cos_q0_;
+    probe.sin_q0 = &ds.sin_q0_;
     const double ox = x_b - q0[kBaseX], oy = y_b - q0[kBaseY];
     probe.bound = problem.weights.base * (ox * ox + oy * oy) + q6_cost;
     const auto cost_at = [&](double t) {
-      build_slice(probes_[0], t, problem);
+      ds.build_slice(ds.probes_[0], t, problem);
       probe.best = kInf;
-      visit(probe, probes_[0], base);
+      sample(probe, ds.probes_[0], base);
       if (probe.best < visitor.best) {
         visitor.best = probe.best;
         visitor.q_best = probe.q_best;
@@ -530,10 +568,10 @@ PlanResult DiscreteSearchPlanner::solve(const CatchProblem& problem) {
       }
       return probe.best;
     };
-    const double a = std::max(visitor.t_best - params_.dt, 0.5 * visitor.t_best);
-    const double b = std::min(visitor.t_best + params_.dt, horizon);
+    const double a = std::max(visitor.t_best - ds.params_.dt, 0.5 * visitor.t_best);
+    const double b = std::min(visitor.t_best + ds.params_.dt, horizon);
     golden_section(
-        a, b, solve_evals,
+        a, b, ds.params_.solve_t,
         [&](double t, int, double, double& f) {
           f = cost_at(t);
           return false;
@@ -542,14 +580,25 @@ PlanResult DiscreteSearchPlanner::solve(const CatchProblem& problem) {
         [&](double f1, double f2, double x2) { return f1 < f2 || (f1 == f2 && visitor.t_best <= x2); });
     result.stats.ik_solutions += probe.ik_solutions;
   }
+};
+
+PlanResult DiscreteSearchPlanner::solve(const CatchProblem& problem) {
+  PlanResult result;
+  result.status = PlanStatus::NoSolution;
+  Search search(*this, problem, result);
+  search.build_slices();
+  search.start_visitor();
+  search.grid();
+  if (params_.solve_t > 0 && std::isfinite(search.visitor.best)) search.polish_time();
   result.softness = params_.matching.softness;
-  if (std::isfinite(visitor.best)) {
+  const BoundedVisitor& v = search.visitor;
+  if (std::isfinite(v.best)) {
     result.status = PlanStatus::Success;
-    result.q_f = visitor.q_best;
-    result.t_f = visitor.t_best;
-    result.cost = visitor.best;
-    result.matched = matching != nullptr;
-    result.match = visitor.match_best;
+    result.q_f = v.q_best;
+    result.t_f = v.t_best;
+    result.cost = v.best;
+    result.matched = search.matching != nullptr;
+    result.match = v.match_best;
   }
   return result;
 }

@@ -105,6 +105,8 @@ class DiscreteSearchPlanner final : public Planner {
     double x, y;
     Eigen::Vector3d d_D0;  ///< the base's part of the catch point in DH frame 0
   };
+  /// One plan's search, pass by pass (discrete_search.cpp).
+  struct Search;
   /// How feasible a catch is with the base at `base` at slice s's time: the largest over IK
   /// branches of the smallest slack (rad or m; > 0 inside every bound). Branches whose arm cost
   /// exceeds budget, or whose slack falls to floor, are cut; then the result is at most floor.

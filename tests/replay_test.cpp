@@ -270,6 +270,60 @@ TEST(Replay, ACutShortFileIsAnErrorAndSalvageVerifiesWhatIsIntact) {
   EXPECT_EQ(v.samples_compared, r.states.size());
 }
 
+TEST(Replay, TheStateLayoutIsOneTableTheRecorderTheReaderAndTheFieldNamesFollow) {
+  // Every field at the offset its block gives, written by state_of and named by state_field.
+  StepRecord s;
+  s.t = 0.25;
+  s.ball_p = {1, 2, 3};
+  s.ball_v = {4, 5, 6};
+  for (int i = 0; i < kDof; ++i) {
+    s.q[i] = 10 + i;
+    s.qd[i] = 20 + i;
+    s.q_ref[i] = 30 + i;
+    s.qd_ref[i] = 40 + i;
+    s.cmd[i] = 50 + i;
+  }
+  const replay::State state = state_of(s);
+  const std::map<std::string, std::vector<double>> expected = {
+      {"t", {s.t}},
+      {"ball_p", {1, 2, 3}},
+      {"ball_v", {4, 5, 6}},
+      {"q", std::vector<double>(s.q.data(), s.q.data() + kDof)},
+      {"qd", std::vector<double>(s.qd.data(), s.qd.data() + kDof)},
+      {"q_ref", std::vector<double>(s.q_ref.data(), s.q_ref.data() + kDof)},
+      {"qd_ref", std::vector<double>(s.qd_ref.data(), s.qd_ref.data() + kDof)},
+      {"cmd", std::vector<double>(s.cmd.data(), s.cmd.data() + kDof)}};
+  int covered = 0;
+  for (const replay::StateBlock& b : replay::kStateLayout) {
+    ASSERT_EQ(expected.count(b.name), 1u) << b.name;
+    const std::vector<double>& want = expected.at(b.name);
+    ASSERT_EQ(static_cast<int>(want.size()), b.width) << b.name;
+    for (int j = 0; j < b.width; ++j) {
+      EXPECT_EQ(state[static_cast<std::size_t>(b.offset + j)], want[static_cast<std::size_t>(j)]) << b.name << j;
+      EXPECT_EQ(replay::state_field(b.offset + j), b.width == 1 ? b.name : std::string(b.name) + "[" + std::to_string(j) + "]");
+    }
+    covered += b.width;
+  }
+  EXPECT_EQ(covered, replay::kStateDoubles);
+  EXPECT_THROW((void)replay::state_block("qdd"), std::logic_error);
+  // A file whose state channel names another layout is refused by name.
+  const std::string path = ::testing::TempDir() + "layout.mcap";
+  {
+    mcap::Writer::Options o;
+    o.profile = replay::kProfile;
+    mcap::Writer w(path, o);
+    w.add_metadata({replay::kHeaderName,
+                    {{"format_version", "3"}, {"catchsim_version", "0"}, {"fingerprint", "fp"},
+                     {"config", trial_config_json(config())}, {"throw", throw_json(nominal_throw(testing::robot()))},
+                     {"planner", "ds"}, {"seed", "1"}, {"index", "0"}}});
+    w.add_attachment({0, 0, "robot.urdf", "application/xml", testing::robot_description().urdf});
+    w.add_attachment({0, 0, "robot.json", "application/json", testing::robot().text});
+    w.add_channel(0, "/catchsim/state", "catchsim.f64le", {{"layout", "t,q[0]"}});
+    w.close();
+  }
+  EXPECT_THAT(error_of([&] { (void)replay::read(path); }), HasSubstr("/catchsim/state: unknown encoding or layout"));
+}
+
 TEST(Replay, UnknownVersionMissingChannelAndNaNAreNamed) {
   const std::string urdf = testing::robot_description().urdf, robot = testing::robot().text;
   replay::Header h{replay::kFormatVersion, "0", "fp", trial_config_json(config()), throw_json(nominal_throw(testing::robot())), "",

@@ -8,10 +8,8 @@ from pathlib import Path
 from . import _catchsim
 from ._catchsim import InputError
 
-# The replay file's state layout (replays/include/catchsim/replays/replay.hpp): t, the ball's
-# position and velocity, then for the 8 joints q, qd, q_ref, qd_ref and the motors' velocity commands.
-_STATE_COLUMNS = [("t", 0, 1), ("ball_p", 1, 4), ("ball_v", 4, 7), ("q", 7, 15), ("qd", 15, 23),
-                  ("q_ref", 23, 31), ("qd_ref", 31, 39), ("cmd", 39, 47)]
+# The replay file's state layout, from the C++ one (replay::kStateLayout): (name, first, end, unit).
+_STATE_COLUMNS = [(name, lo, hi) for name, lo, hi, _unit in _catchsim.state_layout()]
 
 
 # As the C++ reader (fields::kMaxJsonDepth): deeper documents, and a key twice in one object,

@@ -415,6 +415,12 @@ void register_engine(py::module_& m) {
       .def_property_readonly("ball_throw", &PyTrial::ball_throw);
 
   m.def("read_replay", &read_replay, py::arg("path"), py::arg("salvage") = false);
+  m.def("state_layout", [] {
+    py::list blocks;
+    for (const replay::StateBlock& b : replay::kStateLayout)
+      blocks.append(py::make_tuple(b.name, b.offset, b.offset + b.width, b.unit));
+    return blocks;
+  });
   m.def("verify_replay", &verify_replay_file, py::arg("path"), py::arg("mesh_dir"), py::arg("salvage") = false);
 }
 

@@ -177,8 +177,12 @@ def test_sweep_is_the_cli_sweep(tmp_path):
 
 def test_read_replay_gives_every_channel():
     r = catchsim.read_replay(GOLDEN / "ds_nominal_caught.mcap")
-    assert r.complete and r.header["planner"] == "ds" and r.header["format_version"] == 2
+    assert r.complete and r.header["planner"] == "ds" and r.header["format_version"] == 3
     assert r.state["states"].shape[1] == 47 and r.state_fields[0] == "t" and r.state_fields[7] == "q[0]"
+    # The named views come from the C++ layout, and name the file's own fields.
+    for name, lo, hi, unit in catchsim._catchsim.state_layout():
+        assert r.state_fields[lo] == (name if hi == lo + 1 else f"{name}[0]") and unit
+        assert np.array_equal(r.state[name], r.state["states"][:, lo] if hi == lo + 1 else r.state["states"][:, lo:hi])
     assert r.state["q"].shape == (len(r.state["t"]), 8) and np.all(np.diff(r.state["t"]) > 0)
     assert r.config["planner"] == "ds" and "mocap" in r.config
     assert len(r.ball_throw["p"]) == 3 and r.recorded is None

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <map>
+#include <stdexcept>
 
 #include "foxglove_schemas.hpp"
 
@@ -45,13 +46,17 @@ std::string layout() {
 
 }  // namespace
 
+const StateBlock& state_block(std::string_view name) {
+  for (const StateBlock& b : kStateLayout)
+    if (name == b.name) return b;
+  throw std::logic_error("replay state: no block named '" + std::string(name) + "'");
+}
+
 std::string state_field(int i) {
-  if (i == 0) return "t";
-  if (i <= 3) return "ball_p[" + std::to_string(i - 1) + "]";
-  if (i <= 6) return "ball_v[" + std::to_string(i - 4) + "]";
-  static const char* groups[] = {"q", "qd", "q_ref", "qd_ref", "cmd"};
-  const int k = i - 7;
-  return std::string(groups[k / 8]) + "[" + std::to_string(k % 8) + "]";
+  for (const StateBlock& b : kStateLayout)
+    if (i >= b.offset && i < b.offset + b.width)
+      return b.width == 1 ? std::string(b.name) : std::string(b.name) + "[" + std::to_string(i - b.offset) + "]";
+  throw std::logic_error("replay state: no field at " + std::to_string(i));
 }
 
 const char* topic_name(Topic topic) { return kTopics[static_cast<int>(topic)].topic; }

@@ -362,12 +362,19 @@ std::string catchsim_version() { return CATCHSIM_VERSION; }
 
 replay::State state_of(const StepRecord& s) {
   replay::State state;
-  std::size_t k = 0;
-  state[k++] = s.t;
-  for (int i = 0; i < 3; ++i) state[k++] = s.ball_p[i];
-  for (int i = 0; i < 3; ++i) state[k++] = s.ball_v[i];
-  for (const JointVector* v : {&s.q, &s.qd, &s.q_ref, &s.qd_ref, &s.cmd})
-    for (int i = 0; i < kDof; ++i) state[k++] = (*v)[i];
+  const auto put = [&state](const char* block, const double* v, int n) {
+    const replay::StateBlock& b = replay::state_block(block);
+    if (b.width != n) throw std::logic_error(std::string("replay state: block ") + block + " is not " + std::to_string(n) + " wide");
+    std::copy(v, v + n, state.begin() + b.offset);
+  };
+  put("t", &s.t, 1);
+  put("ball_p", s.ball_p.data(), 3);
+  put("ball_v", s.ball_v.data(), 3);
+  put("q", s.q.data(), kDof);
+  put("qd", s.qd.data(), kDof);
+  put("q_ref", s.q_ref.data(), kDof);
+  put("qd_ref", s.qd_ref.data(), kDof);
+  put("cmd", s.cmd.data(), kDof);
   return state;
 }
 

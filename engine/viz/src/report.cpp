@@ -548,8 +548,8 @@ Figure joint_tracking_figure(const replay::Replay& r) {
   static const char* names[] = {"q1 shoulder pan", "q2 shoulder lift", "q3 elbow", "q4 wrist 1",
                                 "q5 wrist 2",      "q6 wrist 3",       "base x",   "base y"};
   static const char* short_names[] = {"q1", "q2", "q3", "q4", "q5", "q6", "base x", "base y"};
-  // Layout of replay::State: t, ball p and v, then q, qd, q_ref (see replay::state_field).
-  constexpr std::size_t kQ = 7, kQRef = 7 + 2 * kDof;
+  const auto kQ = static_cast<std::size_t>(replay::state_block("q").offset);
+  const auto kQRef = static_cast<std::size_t>(replay::state_block("q_ref").offset);
   std::vector<Marker> markers;
   if (const std::optional<TrialSummary> outcome = recorded_outcome(r)) {
     if (outcome->catch_time >= 0.0)

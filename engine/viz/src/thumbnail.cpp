@@ -66,12 +66,14 @@ constexpr Rgb kPredictedColor{40, 170, 70};
 constexpr Rgb kPlannedColor{220, 40, 200};
 
 JointVector q_of(const replay::State& s) {
-  JointVector q;
-  for (int k = 0; k < kDof; ++k) q[k] = s[static_cast<std::size_t>(7 + k)];
-  return q;
+  return Eigen::Map<const JointVector>(s.data() + replay::state_block("q").offset);
 }
-Eigen::Vector3d ball_of(const replay::State& s) { return {s[1], s[2], s[3]}; }
-Eigen::Vector3d ball_velocity_of(const replay::State& s) { return {s[4], s[5], s[6]}; }
+Eigen::Vector3d ball_of(const replay::State& s) {
+  return Eigen::Map<const Eigen::Vector3d>(s.data() + replay::state_block("ball_p").offset);
+}
+Eigen::Vector3d ball_velocity_of(const replay::State& s) {
+  return Eigen::Map<const Eigen::Vector3d>(s.data() + replay::state_block("ball_v").offset);
+}
 
 /// The ball's centre in the cup frame at each recorded state.
 std::vector<Eigen::Vector3d> ball_in_cup(const TrialTrace& tr, const RobotModel& model,

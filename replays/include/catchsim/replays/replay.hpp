@@ -26,6 +26,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "catchsim/replays/mcap.hpp"
@@ -39,10 +40,40 @@ inline constexpr int kOldestFormatVersion = 1;
 inline constexpr const char* kProfile = "catchsim";
 inline constexpr const char* kHeaderName = "catchsim.header";
 
-/// t, ball position (3), ball velocity (3), and for the 8 joints: q, qd, q_ref, qd_ref, the
-/// velocity command.
-inline constexpr int kStateDoubles = 47;
+/// One named block of a State: `width` doubles from `offset`, in `unit` (a joint block's unit is
+/// the arm's, then the base's).
+struct StateBlock {
+  const char* name;
+  int offset, width;
+  const char* unit;
+};
+/// The State's one layout, block after block: t, the ball's position and velocity, then for the
+/// 8 joints q, qd, q_ref, qd_ref and the motors' velocity command. The recorder, the readers, the
+/// figures and the Python package take their offsets from it; the file's channel metadata holds
+/// its field names, checked on every read.
+inline constexpr std::array<StateBlock, 8> kStateLayout{{{"t", 0, 1, "s"},
+                                                         {"ball_p", 1, 3, "m"},
+                                                         {"ball_v", 4, 3, "m/s"},
+                                                         {"q", 7, 8, "rad, m"},
+                                                         {"qd", 15, 8, "rad/s, m/s"},
+                                                         {"q_ref", 23, 8, "rad, m"},
+                                                         {"qd_ref", 31, 8, "rad/s, m/s"},
+                                                         {"cmd", 39, 8, "rad/s, m/s"}}};
+inline constexpr int kStateDoubles = kStateLayout.back().offset + kStateLayout.back().width;
 using State = std::array<double, kStateDoubles>;
+
+constexpr bool state_layout_is_contiguous() {
+  int at = 0;
+  for (const StateBlock& b : kStateLayout) {
+    if (b.offset != at || b.width < 1) return false;
+    at += b.width;
+  }
+  return true;
+}
+static_assert(state_layout_is_contiguous(), "the state's blocks must follow each other");
+
+/// The block named `name`; std::logic_error when there is none (a caller's mistake, not input's).
+const StateBlock& state_block(std::string_view name);
 /// "t", "ball_p[0]", ..., "cmd[7]": the field at position i of a State.
 std::string state_field(int i);
 

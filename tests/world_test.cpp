@@ -55,15 +55,21 @@ TEST(World, UrdfInBulletAgreesWithAnalyticKinematics) {
   std::printf("worst link frame error: %.3g\n", worst);
 }
 
-TEST(World, UrdfJointsCarryTheConfiguredLimits) {
+TEST(World, UrdfJointStopsHoldTheConfiguredLimits) {
+  // The physics' stops are the hardware's (the arm's working range, links.json); the planner's
+  // limits lie within them, and the base's are its own.
   const RobotModel& m = testing::robot();
   const RobotDescription& d = testing::robot_description();
   for (int k = 0; k < kDof; ++k) {
     const JointInfo& info = m.joints[static_cast<std::size_t>(k)];
     const int j = d.joint_index(info.name);
     ASSERT_GE(j, 0) << info.name;
-    EXPECT_NEAR(d.joints[static_cast<std::size_t>(j)].lower, info.limits.q_min, 1e-12) << info.name;
-    EXPECT_NEAR(d.joints[static_cast<std::size_t>(j)].upper, info.limits.q_max, 1e-12) << info.name;
+    EXPECT_LE(d.joints[static_cast<std::size_t>(j)].lower, info.limits.q_min) << info.name;
+    EXPECT_GE(d.joints[static_cast<std::size_t>(j)].upper, info.limits.q_max) << info.name;
+    if (k >= kArmDof) {
+      EXPECT_NEAR(d.joints[static_cast<std::size_t>(j)].lower, info.limits.q_min, 1e-12) << info.name;
+      EXPECT_NEAR(d.joints[static_cast<std::size_t>(j)].upper, info.limits.q_max, 1e-12) << info.name;
+    }
     EXPECT_NEAR(d.joints[static_cast<std::size_t>(j)].velocity, info.limits.qd_max, 1e-12) << info.name;
   }
 }

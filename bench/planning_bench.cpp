@@ -1,8 +1,8 @@
 // Google Benchmark figures for the planning core: IK, the ramp, one DS and one SQP plan.
 // Run: build/release/bench/catchsim_bench
 
-#include "catchsim/experiments/throws.hpp"
-#include "catchsim/experiments/random.hpp"
+#include "catchsim/throws/throws.hpp"
+#include "catchsim/throws/random.hpp"
 #include "catchsim/planners/planner.hpp"
 #include "catchsim/robot/ik.hpp"
 #include "catchsim/robot/kinematics.hpp"

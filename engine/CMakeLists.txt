@@ -1,13 +1,14 @@
-# The engine, one target per concern; each links only what its concern needs:
+# The engine, one target per concern and folder; each links only what its concern needs:
+#   throws       throw distributions, recordings, stats, bench-planners              (no physics)
 #   sim          the Bullet world built from the URDF, motion capture, the trial    (Bullet, urdfdom, assimp)
-#   experiments  catchsim::throws: throw distributions, stats, bench-planners       (no physics)
-#                catchsim::experiments: campaigns, their store, merging            (sim)
+#   experiments  campaigns, sweeps, their store, merging                           (sim)
 #   record       the replay recorder, verification, golden replays                  (sim, replays)
 #   viz          EGL rendering, thumbnails, plots, the HTML report                  (EGL, OpenGL, libpng)
 #   app          the catchsim command line                                          (all of them, CLI11)
 find_package(Threads REQUIRED)
-add_subdirectory(experiments)
+add_subdirectory(throws)
 add_subdirectory(sim)
+add_subdirectory(experiments)
 add_subdirectory(record)
 add_subdirectory(viz)
 add_subdirectory(app)

@@ -4,7 +4,7 @@
 #include "catchsim/sim/trial.hpp"
 #include "test_support.hpp"
 
-#include "catchsim/experiments/random.hpp"
+#include "catchsim/throws/random.hpp"
 #include "catchsim/robot/kinematics.hpp"
 #include "catchsim/robot/links_spec.hpp"
 #include "catchsim/tools/gen_assets.hpp"

@@ -1,6 +1,6 @@
 #include "catchsim/experiments/campaign.hpp"
 #include "catchsim/robot/kinematics.hpp"
-#include "catchsim/experiments/stats.hpp"
+#include "catchsim/throws/stats.hpp"
 #include "test_support.hpp"
 
 #include <gmock/gmock.h>

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "catchsim/sim/mocap.hpp"
-#include "catchsim/experiments/random.hpp"
+#include "catchsim/throws/random.hpp"
 #include "catchsim/robot/types.hpp"
 #include "test_support.hpp"
 

@@ -3,7 +3,7 @@
 
 #include "catchsim/experiments/store.hpp"
 #include "catchsim/experiments/sweep.hpp"
-#include "catchsim/experiments/throws.hpp"
+#include "catchsim/throws/throws.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

@@ -3,7 +3,7 @@
 // is kept apart from the main test executable, and not built under sanitizers, which bring their
 // own allocator.
 
-#include "catchsim/experiments/bench_planners.hpp"
+#include "catchsim/throws/bench_planners.hpp"
 #include "catchsim/planners/planner.hpp"
 #include "test_support.hpp"
 

@@ -1,4 +1,4 @@
-#include "catchsim/experiments/bench_planners.hpp"
+#include "catchsim/throws/bench_planners.hpp"
 #include "catchsim/planners/discrete_search.hpp"
 #include "catchsim/planners/planner.hpp"
 #include "catchsim/robot/ik.hpp"

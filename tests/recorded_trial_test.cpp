@@ -2,7 +2,7 @@
 // the oracle over the whole flight, campaigns over recordings, and their replays.
 
 #include "catchsim/experiments/campaign.hpp"
-#include "catchsim/experiments/recorded_flight.hpp"
+#include "catchsim/throws/recorded_flight.hpp"
 #include "catchsim/record/replay_tools.hpp"
 #include "catchsim/sim/synthetic_recording.hpp"
 #include "test_support.hpp"

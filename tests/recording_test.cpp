@@ -1,8 +1,8 @@
 // Recordings: the CSV reader (frames, units, every malformed input named) and the cutting of a
 // long recording into throws, against recordings whose throws are known.
 
-#include "catchsim/experiments/random.hpp"
-#include "catchsim/experiments/recording.hpp"
+#include "catchsim/throws/random.hpp"
+#include "catchsim/throws/recording.hpp"
 #include "catchsim/planners/ball.hpp"
 #include "test_support.hpp"
 

@@ -3,7 +3,7 @@
 
 #include "catchsim/sim/robot_description.hpp"
 #include "catchsim/sim/trial.hpp"
-#include "catchsim/experiments/throws.hpp"
+#include "catchsim/throws/throws.hpp"
 #include "catchsim/planners/catch_problem.hpp"
 #include "catchsim/robot/robot_model.hpp"
 

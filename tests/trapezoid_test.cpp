@@ -1,4 +1,4 @@
-#include "catchsim/experiments/random.hpp"
+#include "catchsim/throws/random.hpp"
 #include "catchsim/robot/trapezoid.hpp"
 #include "test_support.hpp"
 

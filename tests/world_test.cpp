@@ -1,4 +1,4 @@
-#include "catchsim/experiments/random.hpp"
+#include "catchsim/throws/random.hpp"
 #include "catchsim/sim/robot_description.hpp"
 #include "catchsim/sim/trial.hpp"
 #include "catchsim/sim/world.hpp"

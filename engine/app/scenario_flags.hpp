@@ -7,7 +7,7 @@
 #include "cli.hpp"
 
 #include "catchsim/experiments/store.hpp"
-#include "catchsim/experiments/throws.hpp"
+#include "catchsim/throws/throws.hpp"
 #include "catchsim/sim/robot_description.hpp"
 
 #include <map>

@@ -19,7 +19,7 @@
 
 #include "catchsim/experiments/store.hpp"
 #include "catchsim/experiments/sweep.hpp"
-#include "catchsim/experiments/throws.hpp"
+#include "catchsim/throws/throws.hpp"
 #include "catchsim/sim/trial.hpp"
 #include "catchsim/planners/planner.hpp"
 #include "catchsim/robot/robot_model.hpp"

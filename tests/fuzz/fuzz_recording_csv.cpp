@@ -6,8 +6,8 @@
 // increasing within a throw_id, each throw's samples inside the recording and its release finite,
 // and the smooth path a trial would fly through each throw finite.
 
-#include "catchsim/experiments/recorded_flight.hpp"
-#include "catchsim/experiments/recording.hpp"
+#include "catchsim/throws/recorded_flight.hpp"
+#include "catchsim/throws/recording.hpp"
 #include "fuzz_support.hpp"
 
 #include <cmath>

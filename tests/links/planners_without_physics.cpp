@@ -1,6 +1,6 @@
 // Links catchsim::throws and nothing above it: bench-planners (Table I) runs without Bullet, urdfdom
 // or assimp. needed_libs.sh then checks the binary's dynamic dependencies.
-#include "catchsim/experiments/bench_planners.hpp"
+#include "catchsim/throws/bench_planners.hpp"
 
 #include <cstdio>
 #include <iostream>

@@ -4,7 +4,7 @@
 
 #include "../scenario_flags.hpp"
 
-#include "catchsim/experiments/bench_planners.hpp"
+#include "catchsim/throws/bench_planners.hpp"
 #include "catchsim/planners/planner.hpp"
 
 namespace catchsim::app {

@@ -4,7 +4,7 @@
 
 #include "../scenario_flags.hpp"
 
-#include "catchsim/experiments/stats.hpp"
+#include "catchsim/throws/stats.hpp"
 
 #include <fcntl.h>
 #include <spawn.h>

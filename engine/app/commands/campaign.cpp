@@ -6,7 +6,7 @@
 #include "../scenario_flags.hpp"
 
 #include "catchsim/experiments/campaign.hpp"
-#include "catchsim/experiments/limits.hpp"
+#include "catchsim/throws/limits.hpp"
 #include "catchsim/experiments/store.hpp"
 #include "catchsim/planners/planner.hpp"
 #include "catchsim/record/recorder.hpp"

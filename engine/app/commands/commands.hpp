@@ -6,7 +6,7 @@
 #include "../scenario_flags.hpp"
 
 #include "catchsim/experiments/campaign.hpp"
-#include "catchsim/experiments/throw.hpp"
+#include "catchsim/throws/throw.hpp"
 #include "catchsim/sim/trial.hpp"
 
 #include <memory>

@@ -2,13 +2,13 @@
 
 #include "commands.hpp"
 
-#include "catchsim/experiments/limits.hpp"
+#include "catchsim/throws/limits.hpp"
 
 #include "../recording_flags.hpp"
 #include "../scenario_flags.hpp"
 
 #include "catchsim/experiments/campaign.hpp"
-#include "catchsim/experiments/stats.hpp"
+#include "catchsim/throws/stats.hpp"
 #include "catchsim/planners/planner.hpp"
 
 #include <nlohmann/json.hpp>

@@ -2,7 +2,7 @@
 
 #include "commands.hpp"
 
-#include "catchsim/experiments/limits.hpp"
+#include "catchsim/throws/limits.hpp"
 
 #include "../scenario_flags.hpp"
 

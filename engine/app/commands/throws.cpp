@@ -4,8 +4,8 @@
 
 #include "../scenario_flags.hpp"
 
-#include "catchsim/experiments/recording_ros2.hpp"
-#include "catchsim/experiments/throws_csv.hpp"
+#include "catchsim/throws/recording_ros2.hpp"
+#include "catchsim/throws/throws_csv.hpp"
 #include "catchsim/sim/synthetic_recording.hpp"
 
 #include <algorithm>

@@ -1,8 +1,8 @@
 #include "catchsim/experiments/campaign.hpp"
 
-#include "catchsim/experiments/limits.hpp"
+#include "catchsim/throws/limits.hpp"
 
-#include "catchsim/experiments/stats.hpp"
+#include "catchsim/throws/stats.hpp"
 #include "catchsim/planners/planner.hpp"
 
 #include <nlohmann/json.hpp>

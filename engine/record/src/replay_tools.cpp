@@ -9,7 +9,7 @@
 #include <map>
 #include <ostream>
 
-#include "catchsim/experiments/throws.hpp"
+#include "catchsim/throws/throws.hpp"
 #include "catchsim/record/messages.hpp"
 
 namespace catchsim {

@@ -10,7 +10,7 @@
 #include <limits>
 #include <tuple>
 
-#include "catchsim/experiments/stats.hpp"
+#include "catchsim/throws/stats.hpp"
 #include "catchsim/robot/types.hpp"
 
 namespace catchsim {

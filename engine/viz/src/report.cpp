@@ -13,7 +13,7 @@
 #include <optional>
 
 #include "catchsim/experiments/campaign.hpp"
-#include "catchsim/experiments/stats.hpp"
+#include "catchsim/throws/stats.hpp"
 #include "catchsim/record/messages.hpp"
 #include "catchsim/replays/base64.hpp"
 #include "catchsim/viz/thumbnail.hpp"

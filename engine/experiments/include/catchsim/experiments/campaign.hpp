@@ -5,7 +5,7 @@
 /// appended to DIR/results.jsonl as it finishes, and --resume continues an interrupted campaign.
 
 #include "catchsim/experiments/store.hpp"
-#include "catchsim/experiments/throws.hpp"
+#include "catchsim/throws/throws.hpp"
 #include "catchsim/sim/trial.hpp"
 
 #include <functional>

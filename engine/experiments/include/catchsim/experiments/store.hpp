@@ -4,9 +4,9 @@
 /// and OUT/.lock (one campaign per directory). Campaigns, --resume, merge, summarize and the report
 /// all go through here.
 
-#include "catchsim/experiments/recorded_flight.hpp"
-#include "catchsim/experiments/recording.hpp"
-#include "catchsim/experiments/throws.hpp"
+#include "catchsim/throws/recorded_flight.hpp"
+#include "catchsim/throws/recording.hpp"
+#include "catchsim/throws/throws.hpp"
 #include "catchsim/robot/fields.hpp"
 #include "catchsim/sim/trial.hpp"
 

@@ -8,7 +8,7 @@
 #include <limits>
 #include <optional>
 
-#include "catchsim/experiments/random.hpp"
+#include "catchsim/throws/random.hpp"
 #include "catchsim/robot/fields.hpp"
 
 namespace catchsim {

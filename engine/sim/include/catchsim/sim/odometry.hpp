@@ -4,7 +4,7 @@
 /// that grows with the distance driven: a scale error of the wheels' effective radius and a
 /// random walk for slip (mecanum rollers slip, the more the faster they change speed).
 
-#include "catchsim/experiments/random.hpp"
+#include "catchsim/throws/random.hpp"
 #include "catchsim/robot/fields.hpp"
 #include "catchsim/robot/types.hpp"
 

@@ -3,8 +3,8 @@
 /// estimate) -> trapezoidal references -> PD -> joint motors -> outcome. A trial is a pure function
 /// of its configuration, seed and trial index: wall-clock time is measured, never used.
 
-#include "catchsim/experiments/recorded_flight.hpp"
-#include "catchsim/experiments/throw.hpp"
+#include "catchsim/throws/recorded_flight.hpp"
+#include "catchsim/throws/throw.hpp"
 #include "catchsim/sim/cup.hpp"
 #include "catchsim/sim/mocap.hpp"
 #include "catchsim/sim/odometry.hpp"

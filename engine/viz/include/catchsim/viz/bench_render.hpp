@@ -4,7 +4,7 @@
 #include <iosfwd>
 #include <string>
 
-#include "catchsim/experiments/throws.hpp"
+#include "catchsim/throws/throws.hpp"
 #include "catchsim/sim/trial.hpp"
 
 namespace catchsim {

@@ -4,7 +4,7 @@
 /// state in the world at t = 0, m and m/s); index, aim_x, aim_y, aim_z and flight_time may come
 /// along and are not needed to read the throws; any other column is refused.
 
-#include "catchsim/experiments/throws.hpp"
+#include "catchsim/throws/throws.hpp"
 
 #include <cstdint>
 #include <string>

@@ -1,4 +1,4 @@
-#include "catchsim/experiments/limits.hpp"
+#include "catchsim/throws/limits.hpp"
 
 #include <algorithm>
 #include <thread>

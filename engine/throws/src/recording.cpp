@@ -1,4 +1,4 @@
-#include "catchsim/experiments/recording.hpp"
+#include "catchsim/throws/recording.hpp"
 
 #include "catchsim/planners/estimation.hpp"
 #include "csv.hpp"

@@ -2,7 +2,7 @@
 /// Named throw distributions, from config files under assets/throws/. A throw is resolved from
 /// (distribution, campaign seed, trial index) alone, so it never depends on worker count or order.
 
-#include "catchsim/experiments/throw.hpp"
+#include "catchsim/throws/throw.hpp"
 #include "catchsim/robot/fields.hpp"
 #include "catchsim/robot/robot_model.hpp"
 

@@ -1,7 +1,7 @@
 #pragma once
 /// `catchsim bench-planners`: the paper's Table I, our planners side by side on the same throws.
 
-#include "catchsim/experiments/throws.hpp"
+#include "catchsim/throws/throws.hpp"
 #include "catchsim/robot/robot_model.hpp"
 
 #include <Eigen/Core>

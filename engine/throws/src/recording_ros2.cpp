@@ -1,4 +1,4 @@
-#include "catchsim/experiments/recording_ros2.hpp"
+#include "catchsim/throws/recording_ros2.hpp"
 
 #include "catchsim/replays/cdr.hpp"
 #include "catchsim/replays/mcap.hpp"

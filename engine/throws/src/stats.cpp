@@ -1,4 +1,4 @@
-#include "catchsim/experiments/stats.hpp"
+#include "catchsim/throws/stats.hpp"
 
 #include <algorithm>
 #include <cmath>

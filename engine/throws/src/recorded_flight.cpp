@@ -1,4 +1,4 @@
-#include "catchsim/experiments/recorded_flight.hpp"
+#include "catchsim/throws/recorded_flight.hpp"
 
 #include <Eigen/Dense>
 

@@ -1,10 +1,10 @@
-#include "catchsim/experiments/bench_planners.hpp"
+#include "catchsim/throws/bench_planners.hpp"
 
-#include "catchsim/experiments/limits.hpp"
+#include "catchsim/throws/limits.hpp"
 
-#include "catchsim/experiments/random.hpp"
-#include "catchsim/experiments/stats.hpp"
-#include "catchsim/experiments/throws_csv.hpp"
+#include "catchsim/throws/random.hpp"
+#include "catchsim/throws/stats.hpp"
+#include "catchsim/throws/throws_csv.hpp"
 #include "catchsim/planners/planner.hpp"
 
 #include <nlohmann/json.hpp>

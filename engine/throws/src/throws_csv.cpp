@@ -1,4 +1,4 @@
-#include "catchsim/experiments/throws_csv.hpp"
+#include "catchsim/throws/throws_csv.hpp"
 
 #include "csv.hpp"
 

@@ -8,7 +8,7 @@
 /// lines and lines starting with # are skipped. Stamps must increase (within a throw, when ids
 /// are given).
 
-#include "catchsim/experiments/throw.hpp"
+#include "catchsim/throws/throw.hpp"
 
 #include <Eigen/Core>
 #include <cstdint>

@@ -1,6 +1,6 @@
-#include "catchsim/experiments/throws.hpp"
+#include "catchsim/throws/throws.hpp"
 
-#include "catchsim/experiments/random.hpp"
+#include "catchsim/throws/random.hpp"
 #include "catchsim/planners/ball.hpp"
 #include "catchsim/robot/fields.hpp"
 #include "catchsim/robot/kinematics.hpp"

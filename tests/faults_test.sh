@@ -82,7 +82,7 @@ else
   rc=$?
 fi
 faults=$((faults + 1))
-if [[ $rc -ne 2 ]] || ! grep -qE "write failed|No space|cannot write" <<<"$out"; then
+if [[ $rc -ne 4 ]] || ! grep -qE "write failed|No space|cannot write" <<<"$out"; then
   fail "full disk ($kind): exit $rc, message: $out"
 fi
 campaign --out "$tmp/full/c" --resume >/dev/null 2>&1 || fail "resume after the full disk failed"
@@ -108,7 +108,7 @@ if chattr +i "$tmp/ro/results.jsonl" 2>/dev/null; then
   faults=$((faults + 1))
   if [[ $rc -eq 0 ]]; then
     echo "read-only: the campaign finished before the file was made read-only; nothing to check"
-  elif [[ $rc -ne 2 ]] || ! grep -q "write failed" "$tmp/ro.out"; then
+  elif [[ $rc -ne 4 ]] || ! grep -q "write failed" "$tmp/ro.out"; then
     fail "read-only results file: exit $rc, message: $(cat "$tmp/ro.out")"
   fi
   campaign --out "$tmp/ro" --resume >/dev/null 2>&1 || fail "resume after read-only failed"
@@ -143,7 +143,7 @@ campaign --out "$tmp/killed" --resume >/dev/null 2>&1 || fail "resume after SIGK
 same_as_reference "$tmp/killed" && echo "SIGKILL after $done_before trials -> resumed, identical"
 
 # ---- Memory running out (ulimit -v) and too few file descriptors (ulimit -n), at a range of
-# limits: each run ends with exit 0, or exit 2 and a message, never a signal; then --resume with
+# limits: each run ends with exit 0, or exit 2 (memory) or 4 (a file refused) and a message, never a signal; then --resume with
 # the limit lifted completes the campaign identically. Sanitizer builds reserve more address space
 # than any such limit, so the memory fault runs only where the program starts under one.
 limited() {  # limited "ulimit -v N" OUT: one campaign under the limit; prints "rc<TAB>message"
@@ -180,11 +180,11 @@ for fault in "${fault_kinds[@]}"; do
   for n in "${limits[@]}"; do
     dir=$tmp/$fault-$n
     IFS=$'\t' read -r rc message <<<"$(limited "$what $n" "$dir")"
-    if [[ $rc -ne 0 && $rc -ne 2 ]] || [[ $rc -eq 2 && -z $message ]]; then
+    if [[ $rc -ne 0 && $rc -ne 2 && $rc -ne 4 ]] || [[ $rc -ne 0 && -z $message ]]; then
       fail "$what $n: exit $rc, message '$message'"
       continue
     fi
-    [[ $rc -eq 2 ]] && failed=$((failed + 1)) && messages+=("$what $n: ${message#catchsim: error: }")
+    [[ $rc -ne 0 ]] && failed=$((failed + 1)) && messages+=("$what $n: ${message#catchsim: error: }")
     [[ -d $dir ]] || continue
     campaign2 --out "$dir" --resume >/dev/null 2>&1 || { fail "resume after $what $n failed"; continue; }
     same_as_reference2 "$dir"
@@ -253,7 +253,7 @@ if mount -t tmpfs -o size=24k tmpfs "$tmp/full2" 2>/dev/null; then
   out=$(sweep --out "$tmp/full2/s" 2>&1)
   rc=$?
   mount -o remount,size=8m "$tmp/full2"
-  [[ $rc -eq 2 ]] && grep -qE "write failed|No space|cannot write" <<<"$out" || fail "full disk in a sweep: exit $rc: $out"
+  [[ $rc -eq 4 ]] && grep -qE "write failed|No space|cannot write" <<<"$out" || fail "full disk in a sweep: exit $rc: $out"
   sweep --out "$tmp/full2/s" --resume >/dev/null 2>&1 || fail "resume of the sweep after the full disk failed"
   for p in 000 001; do
     [[ "$(strip_measured "$tmp/full2/s/points/$p/results.jsonl")" == \
@@ -266,7 +266,7 @@ if mount -t tmpfs -o size=24k tmpfs "$tmp/full2" 2>/dev/null; then
   out=$("$bin" report "$tmp/full2/r" 2>&1)
   rc=$?
   mount -o remount,size=64m "$tmp/full2"
-  [[ $rc -eq 2 ]] && grep -q "error" <<<"$out" || fail "full disk while writing a report: exit $rc: $out"
+  [[ $rc -eq 4 ]] && grep -q "error" <<<"$out" || fail "full disk while writing a report: exit $rc: $out"
   "$bin" report "$tmp/full2/r" >/dev/null 2>&1 && [[ -s $tmp/full2/r/report.html ]] ||
     fail "the report was not written once there was room"
   echo "full disk while writing a report: '$(grep -m1 -oE 'error: .{0,90}' <<<"$out")...' -> written once there was room"
@@ -279,7 +279,7 @@ if mount -t tmpfs -o size=24k tmpfs "$tmp/full2" 2>/dev/null; then
   rc=$?
   left=$(find "$tmp/full2" -maxdepth 1 -name 't.png*' | wc -l)
   mount -o remount,size=64m "$tmp/full2"
-  [[ $rc -eq 2 ]] && grep -q "error" <<<"$out" && [[ $left -eq 0 ]] ||
+  [[ $rc -eq 4 ]] && grep -q "error" <<<"$out" && [[ $left -eq 0 ]] ||
     fail "full disk while writing a thumbnail: exit $rc, $left files left: $out"
   "$bin" thumbnail "$golden" --out "$tmp/full2/t.png" >/dev/null 2>&1 &&
     "$bin" thumbnail "$golden" --out "$tmp/t-room.png" >/dev/null 2>&1 && cmp -s "$tmp/full2/t.png" "$tmp/t-room.png" ||

@@ -137,6 +137,9 @@ int dispatch(int argc, char** argv, const std::vector<std::unique_ptr<Command>>&
   } catch (const InputError& e) {
     context.err << "catchsim: error: " << e.what() << "\n";
     return 2;
+  } catch (const IoError& e) {
+    context.err << "catchsim: error: " << e.what() << "\n";
+    return 4;
   } catch (const std::bad_alloc&) {
     context.err << "catchsim: error: out of memory (the machine's, or a ulimit -v); what was written is kept\n";
     return 2;

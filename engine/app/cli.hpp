@@ -69,12 +69,15 @@ class Command {
   virtual const char* summary() const = 0;
   /// Declares the command's flags, bound to its options struct.
   virtual void define(Options& options) = 0;
-  /// Runs it: the exit code (0 done, 3 a replay or golden mismatch); InputError for bad input.
+  /// Runs it: the exit code (0 done, 3 a replay or golden mismatch); InputError for bad input,
+  /// IoError for a read or write the machine refused.
   virtual int run(const Context& context, const Options& options) = 0;
 };
 
 /// Parses the command line, runs the command it names and returns the exit code: 0 success, 2
-/// bad input or usage (the message names the flag, file, field and value), 1 an internal error.
+/// bad input or usage (the message names the flag, file, field and value) or memory, 4 a read or
+/// write the machine refused (disk full, read-only, permissions; the same command succeeds once
+/// there is room), 1 an internal error.
 int dispatch(int argc, char** argv, const std::vector<std::unique_ptr<Command>>& commands, const Context& context,
              const std::string& version);
 

@@ -11,18 +11,19 @@ the base at (x_b, y_b) on it. A joint vector is (q1..q6 of the UR10, base x, bas
     trial = catchsim.run_trial(planner="sqp", distribution="fig5", index=3)
     trial.outcome, trial.series()["ball_p"]
 
-Bad input raises catchsim.InputError (a ValueError) with the C++ message.
+Bad input raises catchsim.InputError (a ValueError) with the C++ message; a read or write the
+machine refuses (a full disk, permissions) raises catchsim.IoError (an OSError).
 """
 
 import csv
 import os
 from pathlib import Path
 
-from ._catchsim import CatchProblem, InputError, Plan, Planner, RobotModel, planner_spec_help
+from ._catchsim import CatchProblem, InputError, IoError, Plan, Planner, RobotModel, planner_spec_help
 from . import _catchsim
 from ._engine import Campaign, Replay, Sweep, Trial, bounce, campaign, read_replay, run_trial, sweep, throws
 
-__all__ = ["Campaign", "CatchProblem", "InputError", "Plan", "Planner", "Replay", "RobotModel", "Sweep", "Trial",
+__all__ = ["Campaign", "CatchProblem", "InputError", "IoError", "Plan", "Planner", "Replay", "RobotModel", "Sweep", "Trial",
            "assets_dir", "bounce", "campaign", "forward_kinematics", "inverse_kinematics", "load_robot", "plan", "plan_batch",
            "planner", "planner_spec_help", "problem", "read_replay", "read_throws_csv", "run_trial", "sweep", "throws"]
 

@@ -11,6 +11,7 @@ PathType = Union[str, PathLike]
 Progress = Optional[Callable[[Dict[str, Any]], Optional[bool]]]
 
 class InputError(ValueError): ...
+class IoError(OSError): ...
 
 class RobotModel:
     @property

@@ -135,7 +135,7 @@ py::dict run_command(const std::string& name, const py::dict& keywords, const st
     if (main_thread) ctrl_c.emplace();
     py::gil_scoped_release release;
     code = command->run(cc.context, options);
-  } catch (const InputError&) {
+  } catch (const CampaignStopped&) {
     if (raised) throw std::move(*raised);
     if (!stopped) throw;
   }

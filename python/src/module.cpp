@@ -211,6 +211,8 @@ class PlannerHandle {
 PYBIND11_MODULE(_catchsim, m) {
   m.doc() = "catchsim's C++ core: the robot model, kinematics and the catch planners";
   py::register_exception<InputError>(m, "InputError", PyExc_ValueError);
+  // The machine refused a read or write (a full disk, permissions): Python's own kind for it.
+  py::register_exception<IoError>(m, "IoError", PyExc_OSError);
 
   py::class_<RobotModel>(m, "RobotModel")
       .def_property_readonly("q_start", [](const RobotModel& r) { return Eigen::Matrix<double, kDof, 1>(r.q_start); })

@@ -112,6 +112,18 @@ def test_campaign_is_the_cli_campaign_and_resumes(tmp_path):
     assert done.manifest["campaign"]["throws"] == 8
 
 
+def test_a_refused_write_is_an_oserror_and_bad_input_a_valueerror(tmp_path):
+    # sysfs refuses a new directory even to root (EPERM): the machine's refusal, an OSError.
+    with pytest.raises(catchsim.IoError, match="cannot create") as refused:
+        catchsim.campaign("/sys/catchsim_campaign", throws=1, planner=["ds"])
+    assert isinstance(refused.value, OSError) and not isinstance(refused.value, ValueError)
+    # A path that cannot be a directory (its parent is a file) is the input's fault: a ValueError.
+    blocker = tmp_path / "a_file"
+    blocker.write_text("")
+    with pytest.raises(catchsim.InputError, match="Not a directory"):
+        catchsim.campaign(blocker / "c", throws=1, planner=["ds"])
+
+
 def test_an_exception_in_the_callback_stops_the_campaign_and_is_raised(tmp_path):
     class Stop(Exception):
         pass

@@ -253,7 +253,7 @@ Writer::Writer(const std::string& path, Options options)
     : path_(path), tmp_(path + ".tmp"), options_(std::move(options)) {
   fields::require_regular_target(path);
   file_ = std::fopen(tmp_.c_str(), "wb");
-  if (file_ == nullptr) throw InputError(path + ": cannot create the replay file: " + std::strerror(errno));
+  if (file_ == nullptr) throw_file_error(path + ": cannot create the replay file", errno);
   Out h;
   h.str(options_.profile);
   h.str(options_.library);
@@ -295,7 +295,7 @@ Writer::~Writer() {
 
 void Writer::emit(const char* bytes, std::size_t size, bool data_section) {
   if (std::fwrite(bytes, 1, size, file_) != size)
-    throw InputError(path_ + ": write failed at offset " + std::to_string(offset_) + ": " + std::strerror(errno));
+    throw IoError(path_ + ": write failed at offset " + std::to_string(offset_) + ": " + std::strerror(errno));
   if (data_section) data_crc_ = crc32(bytes, size, data_crc_);
   offset_ += size;
 }
@@ -395,7 +395,7 @@ void Writer::flush_chunk() {
   chunk_.b.clear();
   chunk_index_.clear();
   // A finished chunk reaches the file now: a crash later keeps it.
-  if (std::fflush(file_) != 0) throw InputError(path_ + ": write failed: " + std::strerror(errno));
+  if (std::fflush(file_) != 0) throw IoError(path_ + ": write failed: " + std::strerror(errno));
 }
 
 void Writer::add_attachment(const Attachment& a) {
@@ -518,12 +518,12 @@ void Writer::close() {
   summary += crc.b;
   summary.append(kMagic, 8);
   emit(summary, false);
-  if (std::fflush(file_) != 0) throw InputError(path_ + ": write failed: " + std::strerror(errno));
+  if (std::fflush(file_) != 0) throw IoError(path_ + ": write failed: " + std::strerror(errno));
   const int closed = std::fclose(std::exchange(file_, nullptr));
   if (closed != 0 || std::rename(tmp_.c_str(), path_.c_str()) != 0) {
     const int err = errno;
     std::remove(tmp_.c_str());
-    throw InputError(path_ + ": write failed (" + (closed != 0 ? "closing " : "renaming ") + tmp_ +
+    throw IoError(path_ + ": write failed (" + (closed != 0 ? "closing " : "renaming ") + tmp_ +
                      "): " + std::strerror(err));
   }
 }

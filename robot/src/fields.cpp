@@ -825,8 +825,12 @@ void require_regular_target(const std::string& path) {
 
 FileWriter::FileWriter(std::string path) : path_(std::move(path)), tmp_(path_ + ".tmp") {
   require_regular_target(path_);
+  errno = 0;
   out_.open(tmp_, std::ios::binary | std::ios::trunc);
-  if (!out_) throw InputError(path_ + ": cannot write (through " + tmp_ + ")");
+  if (!out_) {
+    if (errno != 0) throw_file_error(path_ + ": cannot write (through " + tmp_ + ")", errno);
+    throw IoError(path_ + ": cannot write (through " + tmp_ + ")");
+  }
 }
 
 FileWriter::~FileWriter() {
@@ -842,11 +846,11 @@ void FileWriter::commit() {
   done_ = true;
   if (!written || out_.fail()) {
     std::remove(tmp_.c_str());  // a full disk
-    throw InputError(path_ + ": cannot write (through " + tmp_ + ")");
+    throw IoError(path_ + ": cannot write (through " + tmp_ + ")");
   }
   if (std::rename(tmp_.c_str(), path_.c_str()) != 0) {
     std::remove(tmp_.c_str());
-    throw InputError(path_ + ": cannot write (rename from " + tmp_ + " failed)");
+    throw IoError(path_ + ": cannot write (rename from " + tmp_ + " failed)");
   }
 }
 

@@ -1,10 +1,27 @@
 #include "catchsim/robot/types.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
 #include <cstdio>
+#include <cstring>
 
 namespace catchsim {
+
+void throw_file_error(const std::string& what, int error_number) {
+  const std::string message = what + ": " + std::strerror(error_number);
+  switch (error_number) {
+    case ENOTDIR:
+    case ENAMETOOLONG:
+    case ENOENT:
+    case EISDIR:
+    case ELOOP:
+    case EEXIST:
+      throw InputError(message);
+    default:
+      throw IoError(message);
+  }
+}
 
 std::string format_value(double v) {
   char buf[32];

@@ -279,11 +279,20 @@ CampaignSummary run_source(const RobotModel& model, const RobotDescription& desc
   std::atomic<std::size_t> next{0};
   std::mutex mutex;  // guards the store, the progress and the error
   Progress shown(progress, config.progress_style, items.size());
+  // The first failure, of its kind: the user's input, the machine's, memory, a stop, or a fault.
+  enum class Failure { Input, Io, Memory, Stopped, Internal };
+  Failure kind = Failure::Internal;
   std::string error;
-  auto fail = [&](const std::string& what) {
-    const std::lock_guard<std::mutex> lock(mutex);
-    if (error.empty()) error = what;
+  const auto failed = [&](Failure k, const std::string& what) {  // with the mutex held
+    if (error.empty()) {
+      error = what;
+      kind = k;
+    }
     next = items.size();
+  };
+  auto fail = [&](Failure k, const std::string& what) {
+    const std::lock_guard<std::mutex> lock(mutex);
+    failed(k, what);
   };
   auto worker = [&]() {
     for (std::size_t k = next++; k < items.size(); k = next++) {
@@ -291,21 +300,22 @@ CampaignSummary run_source(const RobotModel& model, const RobotDescription& desc
         const TrialRecord r = run_item(model, description, source, config, items[k], observer_factories);
         const std::lock_guard<std::mutex> lock(mutex);
         if (!store.append(r)) {
-          if (error.empty()) error = store.results_path() + ": write failed (disk full or read-only?)";
-          next = items.size();
+          failed(Failure::Io, store.results_path() + ": write failed (disk full or read-only?)");
           return;
         }
         shown.finished(r.planner, r.result.outcome == "caught");
         if (config.on_progress && !config.on_progress(shown.snapshot())) {
-          if (error.empty()) error = "stopped by the progress callback";
-          next = items.size();
+          failed(Failure::Stopped, "stopped by the progress callback");
           return;
         }
       } catch (const std::bad_alloc&) {
-        fail("trial " + std::to_string(items[k].index) + " (" + items[k].planner + "): out of memory");
+        fail(Failure::Memory, "trial " + std::to_string(items[k].index) + " (" + items[k].planner + "): out of memory");
         return;
       } catch (const std::exception& e) {
-        fail("trial " + std::to_string(items[k].index) + " (" + items[k].planner + "): " + e.what());
+        const Failure k_of = dynamic_cast<const IoError*>(&e) != nullptr      ? Failure::Io
+                             : dynamic_cast<const InputError*>(&e) != nullptr ? Failure::Input
+                                                                              : Failure::Internal;
+        fail(k_of, "trial " + std::to_string(items[k].index) + " (" + items[k].planner + "): " + e.what());
         return;
       }
     }
@@ -323,7 +333,16 @@ CampaignSummary run_source(const RobotModel& model, const RobotDescription& desc
   }
   for (std::thread& th : pool) th.join();
   shown.close();
-  if (!error.empty()) throw InputError(error + "; completed trials are kept, rerun with --resume");
+  if (!error.empty()) {
+    const std::string what = error + "; completed trials are kept, rerun with --resume";
+    switch (kind) {
+      case Failure::Input: throw InputError(what);
+      case Failure::Io: throw IoError(what);
+      case Failure::Memory: throw std::bad_alloc();
+      case Failure::Stopped: throw CampaignStopped(what);
+      case Failure::Internal: throw std::runtime_error(what);
+    }
+  }
   const CampaignSummary summary = summarize_results(read_results(store.results_path()), config.scenario);
   write_campaign_summary(summary, config.out_dir);
   return summary;

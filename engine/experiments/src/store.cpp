@@ -174,7 +174,7 @@ void make_scratch_dir(const std::string& dir, const std::string& command) {
     if (ec) throw InputError(shown_path(dir) + ": cannot clear: " + ec.message());
   }
   fs::create_directories(dir, ec);
-  if (ec) throw InputError(shown_path(dir) + ": cannot create: " + ec.message());
+  if (ec) throw_file_error(shown_path(dir) + ": cannot create", ec.value());
   fields::write_file(marker.string(), "made by catchsim " + command + ", which clears and remakes this directory\n");
 }
 
@@ -299,12 +299,12 @@ CampaignStore::CampaignStore(const std::string& dir, const Scenario& manifest, b
   const std::string manifest_json = manifest_text(manifest);
   std::error_code ec;
   fs::create_directories(d, ec);
-  if (ec) throw InputError(dir + ": cannot create the output directory: " + ec.message());
+  if (ec) throw_file_error(dir + ": cannot create the output directory", ec.value());
   // One campaign per directory: two appending to one results.jsonl would run trials twice. An
   // flock, so a killed campaign leaves no stale lock behind.
   const std::string lock = (d / ".lock").string();
   lock_fd_ = ::open(lock.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
-  if (lock_fd_ < 0) throw InputError(lock + ": cannot create the campaign lock: " + std::strerror(errno));
+  if (lock_fd_ < 0) throw_file_error(lock + ": cannot create the campaign lock", errno);
   if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
     ::close(lock_fd_);
     throw InputError(dir + ": another catchsim campaign is running in this directory");
@@ -378,7 +378,7 @@ std::string CampaignStore::results_path() const { return (fs::path(dir_) / "resu
 void write_campaign(const std::string& dir, const Scenario& manifest, std::vector<TrialRecord> records) {
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec) throw InputError(dir + ": cannot create the output directory: " + ec.message());
+  if (ec) throw_file_error(dir + ": cannot create the output directory", ec.value());
   const fs::path results = fs::path(dir) / "results.jsonl";
   if (fs::exists(results, ec)) throw InputError(results.string() + " exists: write into a new directory");
   std::sort(records.begin(), records.end(), [](const TrialRecord& a, const TrialRecord& b) {

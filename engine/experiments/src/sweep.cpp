@@ -240,7 +240,7 @@ SweepSummary run_sweep(const RobotModel& model, const RobotDescription& descript
     }
   } else {
     fs::create_directories(config.out_dir, ec);
-    if (ec) throw InputError(config.out_dir + ": cannot create the sweep directory: " + ec.message());
+    if (ec) throw_file_error(config.out_dir + ": cannot create the sweep directory", ec.value());
     fields::write_file(file.string(), fields::to_json(mine, 2) + "\n");
   }
   for (std::size_t k = 0; k < points.size(); ++k) {

@@ -15,7 +15,7 @@ ReplayBenchReport run_bench_replay(const RobotModel& model, const RobotDescripti
   if (trials < 1) throw InputError("bench-replay: --trials must be >= 1, got " + std::to_string(trials));
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (ec) throw InputError(dir + ": cannot create: " + ec.message());
+  if (ec) throw_file_error(dir + ": cannot create", ec.value());
   using Clock = std::chrono::steady_clock;
   auto seconds = [](Clock::time_point a) { return std::chrono::duration<double>(Clock::now() - a).count(); };
   ReplayBenchReport r;

@@ -622,7 +622,7 @@ ObserverFactory campaign_recorders(RecordMode mode, const std::string& out_dir, 
     std::call_once(*made_dir, [&] {
       std::error_code ec;
       std::filesystem::create_directories(dir, ec);
-      if (ec) throw InputError(dir.string() + ": cannot create the replay directory: " + ec.message());
+      if (ec) throw_file_error(dir.string() + ": cannot create the replay directory", ec.value());
     });
     return std::make_unique<CampaignRecorder>(replay_path(out_dir, trial.index, trial.planner), mode == RecordMode::All,
                                               model, description, trial.config, trial.ball_throw.release,

@@ -28,7 +28,7 @@ RenderBenchReport run_bench_render(const RobotModel& model, const RobotDescripti
   if (renders < 1 || trials < 1) throw InputError("bench-render: --renders and --trials must be >= 1");
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (ec) throw InputError(dir + ": cannot create: " + ec.message());
+  if (ec) throw_file_error(dir + ": cannot create", ec.value());
   RenderBenchReport r;
   Clock::time_point start = Clock::now();
   const std::unique_ptr<Renderer> renderer = make_renderer();

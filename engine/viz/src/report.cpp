@@ -641,7 +641,7 @@ ReportSummary write_campaign_report(const std::string& dir, const std::string& o
   const CampaignSummary summary = summarize_results(rows, manifest);
   std::error_code ec;
   fs::create_directories(out.figures_dir, ec);
-  if (ec) throw InputError(out.figures_dir + ": cannot make the figures directory: " + ec.message());
+  if (ec) throw_file_error(out.figures_dir + ": cannot make the figures directory", ec.value());
   Reach reach;
   try {
     reach = Reach(load_robot_model(manifest.inputs.robot.path));

@@ -612,7 +612,7 @@ ObserverFactory campaign_thumbnails(const std::string& out_dir, const RobotModel
         const fs::path dir = fs::path(state->out_dir) / "thumbnails";
         std::error_code ec;
         fs::create_directories(dir, ec);
-        if (ec) throw InputError(dir.string() + ": cannot create the thumbnail directory: " + ec.message());
+        if (ec) throw_file_error(dir.string() + ": cannot create the thumbnail directory", ec.value());
         state->made_dir = true;
       }
     }

@@ -32,6 +32,19 @@ class InputError : public std::runtime_error {
   explicit InputError(std::string_view what) : std::runtime_error(shown_message(what)) {}
 };
 
+/// The machine refused a read or write of a place the input named correctly: a full disk, a
+/// read-only file system, missing permissions. Not the user's input: the same command succeeds
+/// once there is room. Python sees it as an OSError, the command line exits 4.
+class IoError : public std::runtime_error {
+ public:
+  explicit IoError(std::string_view what) : std::runtime_error(shown_message(what)) {}
+};
+
+/// A file or directory that could not be made, by its errno: InputError when the path itself
+/// cannot be one (a parent that is a file, a name too long, a missing parent the command does not
+/// make), IoError when the machine refuses (full, read-only, permissions, too many open files).
+[[noreturn]] void throw_file_error(const std::string& what, int error_number);
+
 /// The shortest decimal that reads back to the same double ("0.05", "-3", "1e-09"), for messages.
 std::string format_value(double v);
 

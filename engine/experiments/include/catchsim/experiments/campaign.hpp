@@ -10,14 +10,22 @@
 
 #include <functional>
 #include <iosfwd>
-#include <memory>
 #include <map>
+#include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace catchsim {
 
 /// How progress is shown on the progress stream.
+/// A campaign or sweep stopped by its progress callback (the Python package's, Ctrl-C there): its
+/// finished trials are kept, and --resume continues it.
+class CampaignStopped : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 enum class ProgressStyle {
   Lines,  ///< a plain line every few seconds: logs, pipes, batch jobs
   Bar,    ///< one live line redrawn in place: a terminal

@@ -255,10 +255,7 @@ void ScenarioFlags::apply_values(const Options& o, Scenario& s) const {
   if (!(groups_ & kSimulation)) return;
   for (const NumberFlag& f : kNumbers)
     if (o.given(f.name)) f.field(s) = numbers_.at(f.name);
-  // The estimator assumes the sensor's noise; the floor keeps its filter well posed for a
-  // noise-free sensor.
-  if (o.given("--noise") && !o.given("--estimator-noise"))
-    s.trial.estimator.noise_sigma = std::max(s.trial.mocap.noise_sigma, 1e-4);
+  if (o.given("--noise") && !o.given("--estimator-noise")) s.trial.estimator_assumes_mocap_noise();
   if (o.given("--mocap-bias")) {
     const std::vector<double> b = parse_numbers("--mocap-bias", bias_, 3, "x,y,z");
     s.trial.mocap.bias_W = Eigen::Vector3d(b[0], b[1], b[2]);

@@ -195,8 +195,7 @@ void apply_sweep_point(const std::vector<SweepParam>& params, const std::vector<
         fields::read_json(nested_patch(name, json_value(v), where), "trial",
                           [&](fields::Archive& a) { scenario.trial.shared_fields(a); }, fields::Mode::Overrides);
         // As --noise does: the estimator assumes the sensor's noise unless it is swept itself.
-        if (name == "mocap.noise_sigma" && !estimator_noise_swept)
-          scenario.trial.estimator.noise_sigma = std::max(scenario.trial.mocap.noise_sigma, 1e-4);
+        if (name == "mocap.noise_sigma" && !estimator_noise_swept) scenario.trial.estimator_assumes_mocap_noise();
         scenario.trial.validate();
       }
     } catch (const InputError& e) {

@@ -15,6 +15,7 @@
 #include "catchsim/robot/actuation.hpp"
 #include "catchsim/robot/controller.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <memory>
@@ -71,6 +72,9 @@ struct TrialConfig {
   /// What every trial of a campaign shares (sensing, estimation, control, physics, timing).
   void shared_fields(fields::Archive& a);
   void validate() const;
+  /// The estimator assumes the motion capture's noise (a flag or a sweep that sets the sensor's
+  /// and not the estimator's); the 0.1 mm floor keeps its filter well posed for a noise-free sensor.
+  void estimator_assumes_mocap_noise() { estimator.noise_sigma = std::max(mocap.noise_sigma, 1e-4); }
 };
 
 /// The configuration as JSON, every field written (replay headers).

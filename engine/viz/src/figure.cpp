@@ -409,6 +409,55 @@ Drawing panel_grid(const std::vector<Panel>& panels, int columns, double panel_w
   return d;
 }
 
+namespace {
+
+/// Grouped bars' legend above the plot: a swatch per group and the whisker's entry, in as many
+/// rows as they need at the plot's width.
+class BarLegend {
+ public:
+  BarLegend(const std::vector<BarGroup>& groups, double width) {
+    for (const BarGroup& g : groups) entry_w_.push_back(30.0 + text_width(g.label, kLegendSize));
+    entry_w_.push_back(14.0 + text_width(kInterval, kLegendSize));
+    double x = 0.0;
+    for (const double w : entry_w_) {
+      if (x > 0.0 && x + w > width) {
+        ++rows_;
+        x = 0.0;
+      }
+      row_.push_back(rows_ - 1);
+      x += w;
+    }
+  }
+  double height() const { return kRowHeight * rows_; }
+  /// Its last row's baseline 8 above plot_top.
+  void draw(Drawing& d, const std::vector<BarGroup>& groups, double x0, double plot_top) const {
+    const double top = plot_top - 8.0 - kRowHeight * (rows_ - 1);
+    double x = x0;
+    for (std::size_t k = 0; k < entry_w_.size(); ++k) {
+      if (k > 0 && row_[k] != row_[k - 1]) x = x0;
+      const double y = top + kRowHeight * row_[k];
+      if (k < groups.size()) {
+        d.rect({x, y - 8.0, 12.0, 9.0}, groups[k].color.with_alpha(0.85), {groups[k].color, 0.8, {}});
+        d.text({x + 16.0, y}, groups[k].label, style(kLegendSize));
+      } else {
+        d.polyline({{x, y - 3.5}, {x + 10.0, y - 3.5}}, {kInk, 1.1, {}});
+        d.polyline({{x + 5.0, y - 8.0}, {x + 5.0, y + 1.0}}, {kInk, 1.1, {}});
+        d.text({x + 14.0, y}, kInterval, style(kLegendSize));
+      }
+      x += entry_w_[k];
+    }
+  }
+
+ private:
+  static constexpr const char* kInterval = "95 % interval";
+  static constexpr double kRowHeight = kLegendSize + 8.0;
+  std::vector<double> entry_w_;
+  std::vector<int> row_;
+  int rows_ = 1;
+};
+
+}  // namespace
+
 void draw_grouped_bars(Drawing& d, const Rect& cell, const GroupedBars& b) {
   double vmax = 0.0, vmin = 0.0;
   for (const BarGroup& g : b.groups)
@@ -437,29 +486,10 @@ void draw_grouped_bars(Drawing& d, const Rect& cell, const GroupedBars& b) {
   double ytw = 0.0;
   for (const Tick& t : yt) ytw = std::max(ytw, text_width(t.label, kTickSize));
   Rect box = plot_box(cell, title_room, b.x_label, b.y_label, ytw, x_tick_height);
-  // The legend above the plot, in as many rows as its entries need at the plot's width.
-  const std::string interval_label = "95 % interval";
-  std::vector<double> entry_w;
-  for (const BarGroup& g : b.groups) entry_w.push_back(30.0 + text_width(g.label, kLegendSize));
-  entry_w.push_back(14.0 + text_width(interval_label, kLegendSize));
-  const auto rows_of = [&](std::vector<int>* row) {
-    int rows = 1;
-    double x = 0.0;
-    for (const double w : entry_w) {
-      if (x > 0.0 && x + w > box.w) {
-        ++rows;
-        x = 0.0;
-      }
-      if (row != nullptr) row->push_back(rows - 1);
-      x += w;
-    }
-    return rows;
-  };
-  const double row_h = kLegendSize + 8.0;
-  const int legend_rows = legend ? rows_of(nullptr) : 0;
+  const BarLegend key(b.groups, box.w);
   if (legend) {
-    box.y += row_h * legend_rows;
-    box.h = std::max(box.h - row_h * legend_rows, 10.0);
+    box.y += key.height();
+    box.h = std::max(box.h - key.height(), 10.0);
   }
   f.box = box;
   yt = linear_ticks(f.y0, f.y1, std::max(2, static_cast<int>(box.h / 42.0)));
@@ -506,26 +536,7 @@ void draw_grouped_bars(Drawing& d, const Rect& cell, const GroupedBars& b) {
     else d.text({x, y}, b.categories[c], style(kTickSize, Anchor::Middle));
   }
   draw_titles(d, cell, box, b.title, b.x_label, b.y_label, x_tick_height);
-  if (legend) {
-    std::vector<int> row;
-    rows_of(&row);
-    const double top = box.y - 8.0 - row_h * (legend_rows - 1);
-    double x = box.x;
-    for (std::size_t k = 0; k < entry_w.size(); ++k) {
-      if (k > 0 && row[k] != row[k - 1]) x = box.x;
-      const double y = top + row_h * row[k];
-      if (k < b.groups.size()) {
-        const BarGroup& g = b.groups[k];
-        d.rect({x, y - 8.0, 12.0, 9.0}, g.color.with_alpha(0.85), {g.color, 0.8, {}});
-        d.text({x + 16.0, y}, g.label, style(kLegendSize));
-      } else {
-        d.polyline({{x, y - 3.5}, {x + 10.0, y - 3.5}}, {kInk, 1.1, {}});
-        d.polyline({{x + 5.0, y - 8.0}, {x + 5.0, y + 1.0}}, {kInk, 1.1, {}});
-        d.text({x + 14.0, y}, interval_label, style(kLegendSize));
-      }
-      x += entry_w[k];
-    }
-  }
+  if (legend) key.draw(d, b.groups, box.x, box.y);
 }
 
 Panel histogram_panel(const std::string& title, const std::string& x_label, const std::vector<HistogramGroup>& groups,

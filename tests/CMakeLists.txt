@@ -20,6 +20,7 @@ catchsim_add_executable(catchsim_tests
   recording_test.cpp
   recorded_trial_test.cpp
   sweep_test.cpp
+  field_routes_test.cpp
   recording_ros2_test.cpp
   outcome_test.cpp
   campaign_test.cpp

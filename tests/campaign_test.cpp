@@ -46,8 +46,8 @@ ThrowDistribution fig5() { return load_throw_distribution(testing::asset("throws
 
 TEST(Campaign, ResultsDoNotDependOnTheNumberOfWorkers) {
   const CampaignConfig one = small_campaign("camp_j1", 1), two = small_campaign("camp_j2", 2);
-  const CampaignSummary a = run_campaign(testing::robot(), testing::robot_description(), fig5(), one, nullptr);
-  const CampaignSummary b = run_campaign(testing::robot(), testing::robot_description(), fig5(), two, nullptr);
+  const CampaignSummary a = run_campaign(testing::robot(), testing::robot_description(), fig5(), one, nullptr).get();
+  const CampaignSummary b = run_campaign(testing::robot(), testing::robot_description(), fig5(), two, nullptr).get();
   EXPECT_EQ(a.planners[0].caught, b.planners[0].caught);
   EXPECT_EQ(a.throws, 6);
   const auto la = sorted_lines(one.out_dir + "/results.jsonl"), lb = sorted_lines(two.out_dir + "/results.jsonl");
@@ -55,11 +55,40 @@ TEST(Campaign, ResultsDoNotDependOnTheNumberOfWorkers) {
   EXPECT_EQ(la, lb);
 }
 
+TEST(Campaign, ARunSaysWhetherItFinishedStoppedOrFailedAndCarriesTheTrialsOwnException) {
+  CampaignConfig stop = small_campaign("camp_status_stop", 1);
+  int seen = 0;
+  stop.on_progress = [&](const ProgressSnapshot&) { return ++seen < 3; };
+  const CampaignRun stopped = run_campaign(testing::robot(), testing::robot_description(), fig5(), stop, nullptr);
+  EXPECT_EQ(stopped.status, CampaignRun::Status::Stopped);
+  EXPECT_EQ(stopped.summary.planners[0].trials + stopped.summary.planners[1].trials, 3);
+  EXPECT_FALSE(fs::exists(stop.out_dir + "/summary.json"));
+  EXPECT_THROW(stopped.get(), CampaignStopped);
+
+  // A trial that throws: the run says which, and holds the exception as it was thrown.
+  struct Refuses : TrialObserver {
+    void finish(const TrialResult&) override { throw IoError("the observer's disk is full"); }
+  };
+  CampaignConfig fail = small_campaign("camp_status_fail", 1);
+  const CampaignRun failed = run_campaign(testing::robot(), testing::robot_description(), fig5(), fail, nullptr,
+                                          {[](const CampaignTrial&) { return std::make_unique<Refuses>(); }});
+  EXPECT_EQ(failed.status, CampaignRun::Status::Failed);
+  EXPECT_THAT(failed.message, HasSubstr("trial 0 (ds): the observer's disk is full; completed trials are kept"));
+  EXPECT_THROW(std::rethrow_exception(failed.error), IoError);
+  EXPECT_THAT([&] { failed.get(); }, ::testing::ThrowsMessage<IoError>(HasSubstr("trial 0 (ds)")));
+
+  const CampaignRun done =
+      run_campaign(testing::robot(), testing::robot_description(), fig5(), small_campaign("camp_status_done", 2), nullptr);
+  EXPECT_EQ(done.status, CampaignRun::Status::Done);
+  EXPECT_EQ(done.get().planners[0].trials, 6);
+  EXPECT_EQ(done.error, nullptr);
+}
+
 TEST(Campaign, ResumeAfterACutShortFileRunsEachTrialExactlyOnce) {
   const CampaignConfig full = small_campaign("camp_full", 2);
-  run_campaign(testing::robot(), testing::robot_description(), fig5(), full, nullptr);
+  run_campaign(testing::robot(), testing::robot_description(), fig5(), full, nullptr).get();
   CampaignConfig cut = small_campaign("camp_cut", 2);
-  run_campaign(testing::robot(), testing::robot_description(), fig5(), cut, nullptr);
+  run_campaign(testing::robot(), testing::robot_description(), fig5(), cut, nullptr).get();
   // Keep 5 whole lines and half of the sixth, as a kill in the middle of a write would.
   const std::string path = cut.out_dir + "/results.jsonl";
   std::string text;
@@ -73,44 +102,44 @@ TEST(Campaign, ResumeAfterACutShortFileRunsEachTrialExactlyOnce) {
   for (int i = 0; i < 5; ++i) pos = text.find('\n', pos) + 1;
   const std::size_t sixth_end = text.find('\n', pos);
   std::ofstream(path, std::ios::trunc) << text.substr(0, pos + (sixth_end - pos) / 2);
-  EXPECT_THROW(run_campaign(testing::robot(), testing::robot_description(), fig5(), cut, nullptr), InputError);  // needs --resume
+  EXPECT_THROW(run_campaign(testing::robot(), testing::robot_description(), fig5(), cut, nullptr).get(), InputError);  // needs --resume
   cut.resume = true;
-  run_campaign(testing::robot(), testing::robot_description(), fig5(), cut, nullptr);
+  run_campaign(testing::robot(), testing::robot_description(), fig5(), cut, nullptr).get();
   EXPECT_EQ(sorted_lines(path), sorted_lines(full.out_dir + "/results.jsonl"));
 }
 
 TEST(Campaign, BadInputIsRejectedBeforeAnyTrial) {
   CampaignConfig c = small_campaign("camp_bad", 1);
   c.scenario.campaign.planners = {"ds", "nope"};
-  EXPECT_THROW(run_campaign(testing::robot(), testing::robot_description(), fig5(), c, nullptr), InputError);
+  EXPECT_THROW(run_campaign(testing::robot(), testing::robot_description(), fig5(), c, nullptr).get(), InputError);
   EXPECT_FALSE(fs::exists(c.out_dir + "/results.jsonl"));
   c = small_campaign("camp_bad2", 1);
   c.scenario.campaign.throws = 0;
-  EXPECT_THROW(run_campaign(testing::robot(), testing::robot_description(), fig5(), c, nullptr), InputError);
+  EXPECT_THROW(run_campaign(testing::robot(), testing::robot_description(), fig5(), c, nullptr).get(), InputError);
   c = small_campaign("camp_bad3", 1);
-  run_campaign(testing::robot(), testing::robot_description(), fig5(), c, nullptr);
+  run_campaign(testing::robot(), testing::robot_description(), fig5(), c, nullptr).get();
   c.resume = true;
   c.scenario.campaign.seed = 99;
   try {
-    run_campaign(testing::robot(), testing::robot_description(), fig5(), c, nullptr);
+    run_campaign(testing::robot(), testing::robot_description(), fig5(), c, nullptr).get();
     ADD_FAILURE() << "expected InputError";
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("cannot resume: the campaign there has campaign.seed = 1, this run 99"));
   }
   c = small_campaign("camp_bad4", 1);
   c.out_dir = "/proc/catchsim_cannot_write_here";
-  EXPECT_THROW(run_campaign(testing::robot(), testing::robot_description(), fig5(), c, nullptr), InputError);
+  EXPECT_THROW(run_campaign(testing::robot(), testing::robot_description(), fig5(), c, nullptr).get(), InputError);
 }
 
 TEST(Campaign, ResumeRefusesEveryOtherSettingNamingIt) {
   CampaignConfig c = small_campaign("camp_other", 1);
   c.scenario.campaign.throws = 2;
   c.scenario.campaign.planners = {"ds"};
-  run_campaign(testing::robot(), testing::robot_description(), fig5(), c, nullptr);
+  run_campaign(testing::robot(), testing::robot_description(), fig5(), c, nullptr).get();
   c.resume = true;
   auto refusal = [&](const CampaignConfig& changed) {
     try {
-      run_campaign(testing::robot(), testing::robot_description(), fig5(), changed, nullptr);
+      run_campaign(testing::robot(), testing::robot_description(), fig5(), changed, nullptr).get();
     } catch (const InputError& e) {
       return std::string(e.what());
     }
@@ -139,27 +168,27 @@ TEST(Campaign, ResumeRefusesEveryOtherSettingNamingIt) {
 TEST(Campaign, GrowsWhenResumedWithMoreThrows) {
   CampaignConfig small = small_campaign("camp_grow", 2);
   small.scenario.campaign.throws = 3;
-  run_campaign(testing::robot(), testing::robot_description(), fig5(), small, nullptr);
+  run_campaign(testing::robot(), testing::robot_description(), fig5(), small, nullptr).get();
   CampaignConfig grown = small;
   grown.resume = true;
   grown.scenario.campaign.throws = 6;
-  const CampaignSummary s = run_campaign(testing::robot(), testing::robot_description(), fig5(), grown, nullptr);
+  const CampaignSummary s = run_campaign(testing::robot(), testing::robot_description(), fig5(), grown, nullptr).get();
   EXPECT_EQ(s.throws, 6);
   EXPECT_EQ(read_manifest(grown.out_dir).campaign.throws, 6);
   const CampaignConfig whole = small_campaign("camp_grow_whole", 2);
-  run_campaign(testing::robot(), testing::robot_description(), fig5(), whole, nullptr);
+  run_campaign(testing::robot(), testing::robot_description(), fig5(), whole, nullptr).get();
   EXPECT_EQ(sorted_lines(grown.out_dir + "/results.jsonl"), sorted_lines(whole.out_dir + "/results.jsonl"));
 }
 
 TEST(Campaign, ThreeShardsMergedEqualTheUnshardedRun) {
   const CampaignConfig whole = small_campaign("camp_whole", 2);
-  run_campaign(testing::robot(), testing::robot_description(), fig5(), whole, nullptr);
+  run_campaign(testing::robot(), testing::robot_description(), fig5(), whole, nullptr).get();
   std::vector<std::string> dirs;
   for (int i = 0; i < 3; ++i) {
     CampaignConfig s = small_campaign("camp_shard" + std::to_string(i), 1);
     s.scenario.campaign.shard_index = i;
     s.scenario.campaign.shard_count = 3;
-    run_campaign(testing::robot(), testing::robot_description(), fig5(), s, nullptr);
+    run_campaign(testing::robot(), testing::robot_description(), fig5(), s, nullptr).get();
     dirs.push_back(s.out_dir);
   }
   const std::string merged = ::testing::TempDir() + "camp_merged";
@@ -179,7 +208,7 @@ TEST(Campaign, ThreeShardsMergedEqualTheUnshardedRun) {
   other.scenario.campaign.shard_index = 2;
   other.scenario.campaign.shard_count = 3;
   other.scenario.trial.mocap.noise_sigma = 0.005;
-  run_campaign(testing::robot(), testing::robot_description(), fig5(), other, nullptr);
+  run_campaign(testing::robot(), testing::robot_description(), fig5(), other, nullptr).get();
   try {
     merge_campaigns({dirs[0], dirs[1], other.out_dir}, again);
     ADD_FAILURE() << "merged a shard of another campaign";

@@ -292,7 +292,7 @@ TEST(RecordedCampaign, RunsEveryRecordedThrowResumesAndNamesAChangedFile) {
   const std::vector<RecordedFlight> flights = exported_flights(cc.scenario.trial, 3, "campaign.csv");
   resolve_recordings({::testing::TempDir() + "campaign.csv"}, cc.scenario.recorded);
   cc.scenario.campaign.throws = 3;
-  const CampaignSummary s = run_campaign(testing::robot(), testing::robot_description(), flights, cc, nullptr);
+  const CampaignSummary s = run_campaign(testing::robot(), testing::robot_description(), flights, cc, nullptr).get();
   EXPECT_EQ(s.throws, 3);
   EXPECT_EQ(s.planners[0].trials, 3);
   const std::vector<TrialRecord> records = read_results(cc.out_dir + "/results.jsonl");
@@ -313,7 +313,7 @@ TEST(RecordedCampaign, RunsEveryRecordedThrowResumesAndNamesAChangedFile) {
   in.close();
   std::ofstream(results, std::ios::trunc) << first << "\n";
   cc.resume = true;
-  run_campaign(testing::robot(), testing::robot_description(), flights, cc, nullptr);
+  run_campaign(testing::robot(), testing::robot_description(), flights, cc, nullptr).get();
   EXPECT_EQ(read_results(results).size(), 6u);
 
   std::ofstream(::testing::TempDir() + "campaign.csv", std::ios::app) << "99,0,0,0,99\n";
@@ -339,7 +339,7 @@ TEST(RecordedReplay, ReSimulatesFromTheFlightInItsHeaderBitForBit) {
   const VerifyReport v = verify_replay(r, testing::asset("robot"));
   EXPECT_TRUE(v.ok());
   EXPECT_TRUE(v.bitwise);
-  EXPECT_EQ(v.outcome, "caught");
+  EXPECT_EQ(v.outcome, Outcome::Caught);
 }
 
 }  // namespace

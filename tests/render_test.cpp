@@ -161,7 +161,7 @@ TEST(Render, IsByteIdenticalRunToRun) {
 
 TEST(ExplainingMoment, CaughtIsTheBallAtTheCupsMouth) {
   const GoldenTrial g("ds_nominal_caught");
-  ASSERT_EQ(g.trace.outcome, "caught");
+  ASSERT_EQ(g.trace.outcome, Outcome::Caught);
   const double t = explaining_moment(g.trace, g.in.model, g.in.description);
   // The state before the first one inside: above the mouth, within a few centimetres of it.
   const std::size_t k = g.index_at(t);
@@ -177,7 +177,7 @@ TEST(ExplainingMoment, CaughtIsTheBallAtTheCupsMouth) {
 
 TEST(ExplainingMoment, BouncedOutShowsTheBallOutsideTheCupGoingAway) {
   const GoldenTrial g("unlined_cup_bounced_out");
-  ASSERT_EQ(g.trace.outcome, "bounced_out");
+  ASSERT_EQ(g.trace.outcome, Outcome::BouncedOut);
   const double t = explaining_moment(g.trace, g.in.model, g.in.description);
   const std::size_t k = g.index_at(t);
   ASSERT_LT(k + 1, g.trace.states.size());
@@ -193,7 +193,7 @@ TEST(ExplainingMoment, BouncedOutShowsTheBallOutsideTheCupGoingAway) {
 
 TEST(ExplainingMoment, HitRimShowsTheBallAtTheRim) {
   const GoldenTrial g("hit_rim_calibration");
-  ASSERT_EQ(g.trace.outcome, "hit_rim");
+  ASSERT_EQ(g.trace.outcome, Outcome::HitRim);
   const double t = explaining_moment(g.trace, g.in.model, g.in.description);
   const Eigen::Vector3d p = g.ball_in_cup(g.state_at(t));
   // Within a ball's diameter of the rim's circle, and not inside.
@@ -204,7 +204,7 @@ TEST(ExplainingMoment, HitRimShowsTheBallAtTheRim) {
 
 TEST(ExplainingMoment, MissedIsTheClosestApproach) {
   const GoldenTrial g("missed_calibration");
-  ASSERT_EQ(g.trace.outcome, "missed");
+  ASSERT_EQ(g.trace.outcome, Outcome::Missed);
   ASSERT_GT(g.trace.closest_time, 0.0);
   EXPECT_EQ(explaining_moment(g.trace, g.in.model, g.in.description), g.trace.closest_time);
   EXPECT_EQ(parse_moment(g.trace, g.in.model, g.in.description, "outcome"), g.trace.closest_time);
@@ -332,7 +332,7 @@ TEST(Render, ReportTimeThumbnailsAreDrawnForMissingFailuresOnly) {
   manifest.inputs.robot.path = testing::asset("robot/ur10_ridgeback.json");
   manifest.inputs.urdf.path = testing::asset("robot/ur10_ridgeback.urdf");
   std::vector<TrialRecord> records;
-  auto add = [&](int index, const std::string& outcome, const char* golden_name) {
+  auto add = [&](int index, Outcome outcome, const char* golden_name) {
     TrialRecord r;
     r.index = index;
     r.planner = "ds";
@@ -342,11 +342,11 @@ TEST(Render, ReportTimeThumbnailsAreDrawnForMissingFailuresOnly) {
     fs::create_directories(fs::path(replay_path(dir, index, "ds")).parent_path());
     fs::copy_file(golden_path(golden_name), replay_path(dir, index, "ds"));
   };
-  add(0, "caught", "ds_nominal_caught");            // not a failure: no picture
-  add(1, "bounced_out", "unlined_cup_bounced_out");  // drawn
-  add(2, "hit_rim", "hit_rim_calibration");          // has a thumbnail already: kept
-  add(3, "missed", nullptr);                         // no replay: nothing to draw from
-  add(4, "missed", "missed_calibration");            // drawn
+  add(0, Outcome::Caught, "ds_nominal_caught");            // not a failure: no picture
+  add(1, Outcome::BouncedOut, "unlined_cup_bounced_out");  // drawn
+  add(2, Outcome::HitRim, "hit_rim_calibration");          // has a thumbnail already: kept
+  add(3, Outcome::Missed, nullptr);                         // no replay: nothing to draw from
+  add(4, Outcome::Missed, "missed_calibration");            // drawn
   write_campaign(dir, manifest, records);
   fs::create_directories(dir + "/thumbnails");
   const Image existing(7, 5, {1, 2, 3});

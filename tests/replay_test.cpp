@@ -105,7 +105,7 @@ TEST(Replay, RecordingDoesNotChangeTheTrialAndReplaysBitForBit) {
   const VerifyReport v = verify_replay(r, mesh_dir());
   EXPECT_TRUE(v.ok()) << v.divergence->field;
   EXPECT_TRUE(v.bitwise);
-  EXPECT_EQ(v.outcome, "caught");
+  EXPECT_EQ(v.outcome, Outcome::Caught);
   EXPECT_EQ(v.samples_compared, r.states.size());
 }
 

@@ -2,6 +2,7 @@
 
 #include "cli.hpp"
 
+#include "catchsim/experiments/campaign.hpp"
 #include "catchsim/robot/types.hpp"
 
 #include <CLI/CLI.hpp>
@@ -140,6 +141,9 @@ int dispatch(int argc, char** argv, const std::vector<std::unique_ptr<Command>>&
   } catch (const IoError& e) {
     context.err << "catchsim: error: " << e.what() << "\n";
     return 4;
+  } catch (const CampaignStopped& e) {
+    context.err << "catchsim: " << e.what() << "\n";
+    return 5;
   } catch (const std::bad_alloc&) {
     context.err << "catchsim: error: out of memory (the machine's, or a ulimit -v); what was written is kept\n";
     return 2;

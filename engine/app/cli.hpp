@@ -8,6 +8,7 @@
 #include <iosfwd>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace catchsim {
@@ -74,10 +75,19 @@ class Command {
   virtual int run(const Context& context, const Options& options) = 0;
 };
 
-/// Parses the command line, runs the command it names and returns the exit code: 0 success, 2
-/// bad input or usage (the message names the flag, file, field and value) or memory, 4 a read or
-/// write the machine refused (disk full, read-only, permissions; the same command succeeds once
-/// there is room), 1 an internal error.
+/// The exit codes dispatch returns, with their meaning (the reference page lists them).
+inline constexpr std::pair<int, const char*> kExitCodes[] = {
+    {0, "success"},
+    {1, "an internal error (a bug: please report it with the command)"},
+    {2, "bad input or usage (the message names the flag, file, field and value), or memory running out"},
+    {3, "a replay or golden replay that does not match its re-simulation"},
+    {4, "a read or write the machine refused (a full disk, a read-only file system, permissions, too many open "
+        "files): the same command succeeds once there is room; a path that cannot be one is bad input"},
+    {5, "a campaign or sweep stopped by its progress callback (Python's, Ctrl-C there): its finished trials are "
+        "kept for --resume"},
+};
+
+/// Parses the command line, runs the command it names and returns the exit code (kExitCodes).
 int dispatch(int argc, char** argv, const std::vector<std::unique_ptr<Command>>& commands, const Context& context,
              const std::string& version);
 

@@ -3,104 +3,91 @@
 #include "catchsim/sim/trial.hpp"
 #include "catchsim/sim/surfaces.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <cstdlib>
+#include <stdexcept>
 #include <tuple>
 
 namespace catchsim::app {
 namespace {
 
-/// A number flag and the scenario field it sets.
+/// A number flag and the trial field it sets, by its path in the field list: the flag sets it
+/// through TrialConfig::set_fields, as --set, a sweep's --param and a scenario file do.
 struct NumberFlag {
   const char* name;
-  const char* path;  ///< of the field in the trial configuration, as validation names it
+  const char* path;
   const char* heading;
   const char* help;
-  double& (*field)(Scenario&);
   const char* shown = nullptr;  ///< the default to show, where it is not the default scenario's number
 };
 
+/// A number for a field patch; a flag's value may be inf or nan, which JSON cannot hold.
+std::string number_json(const std::string& flag, double v) {
+  if (!std::isfinite(v)) throw InputError(flag + ": must be finite, got " + format_value(v));
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
 const NumberFlag kNumbers[] = {
-    {"--noise", "mocap.noise_sigma", "Motion capture", "position noise sigma, m (the estimator assumes it unless --estimator-noise)",
-     [](Scenario& s) -> double& { return s.trial.mocap.noise_sigma; }},
-    {"--rate", "mocap.rate_hz", "Motion capture", "sample rate, Hz", [](Scenario& s) -> double& { return s.trial.mocap.rate_hz; }},
-    {"--latency", "mocap.latency", "Motion capture", "delay from measurement to availability, s",
-     [](Scenario& s) -> double& { return s.trial.mocap.latency; }},
-    {"--dropout", "mocap.dropout", "Motion capture", "probability that a sample is lost",
-     [](Scenario& s) -> double& { return s.trial.mocap.dropout; }},
+    {"--noise", "mocap.noise_sigma", "Motion capture", "position noise sigma, m (the estimator assumes it unless --estimator-noise)"},
+    {"--rate", "mocap.rate_hz", "Motion capture", "sample rate, Hz"},
+    {"--latency", "mocap.latency", "Motion capture", "delay from measurement to availability, s"},
+    {"--dropout", "mocap.dropout", "Motion capture", "probability that a sample is lost"},
     {"--dropout-burst", "mocap.dropout_burst", "Motion capture",
-     "mean length of a run of lost samples (occlusion); 0: independent",
-     [](Scenario& s) -> double& { return s.trial.mocap.dropout_burst; }},
-    {"--outliers", "mocap.outlier_rate", "Motion capture", "probability that a sample is a ghost marker",
-     [](Scenario& s) -> double& { return s.trial.mocap.outlier_rate; }},
-    {"--outlier-distance", "mocap.outlier_distance", "Motion capture", "how far a ghost marker is from the ball, m",
-     [](Scenario& s) -> double& { return s.trial.mocap.outlier_distance; }},
+     "mean length of a run of lost samples (occlusion); 0: independent"},
+    {"--outliers", "mocap.outlier_rate", "Motion capture", "probability that a sample is a ghost marker"},
+    {"--outlier-distance", "mocap.outlier_distance", "Motion capture", "how far a ghost marker is from the ball, m"},
     {"--timestamp-jitter", "mocap.timestamp_jitter", "Motion capture",
-     "std of the error of each sample's time stamp, s (at most a tenth of the period)",
-     [](Scenario& s) -> double& { return s.trial.mocap.timestamp_jitter; }},
+     "std of the error of each sample's time stamp, s (at most a tenth of the period)"},
     {"--occlusion-release", "mocap.occlusion_after_release", "Motion capture",
-     "samples are lost for this long after release (the thrower's hand), s",
-     [](Scenario& s) -> double& { return s.trial.mocap.occlusion_after_release; }},
+     "samples are lost for this long after release (the thrower's hand), s"},
     {"--occlusion-cup", "mocap.occlusion_near_cup", "Motion capture",
-     "samples are lost while the ball is this close to the cup, m",
-     [](Scenario& s) -> double& { return s.trial.mocap.occlusion_near_cup; }},
+     "samples are lost while the ball is this close to the cup, m"},
     {"--windup", "windup", "Motion capture",
-     "the motion capture sees the ball in the thrower's hand for this long before release, s",
-     [](Scenario& s) -> double& { return s.trial.windup; }},
+     "the motion capture sees the ball in the thrower's hand for this long before release, s"},
     {"--estimator-gate", "estimator.gate", "Estimator",
-     "refuse observations beyond this squared Mahalanobis distance (16.27: chi-square 99.9 %); 0: none",
-     [](Scenario& s) -> double& { return s.trial.estimator.gate; }},
-    {"--estimator-noise", "estimator.noise_sigma", "Estimator", "the measurement noise sigma the estimator assumes, m",
-     [](Scenario& s) -> double& { return s.trial.estimator.noise_sigma; }},
+     "refuse observations beyond this squared Mahalanobis distance (16.27: chi-square 99.9 %); 0: none"},
+    {"--estimator-noise", "estimator.noise_sigma", "Estimator", "the measurement noise sigma the estimator assumes, m"},
     {"--odometry-scale", "odometry.scale_error", "Base",
-     "the controller sees the base through wheel odometry with this relative distance error (0: the motion capture's truth)",
-     [](Scenario& s) -> double& { return s.trial.odometry.scale_error; }},
+     "the controller sees the base through wheel odometry with this relative distance error (0: the motion capture's truth)"},
     {"--odometry-slip", "odometry.slip_sigma", "Base",
-     "odometry's random walk from wheel slip, m per square root of the metre driven",
-     [](Scenario& s) -> double& { return s.trial.odometry.slip_sigma; }},
-    {"--dt", "world.dt", "Physics", "control step, s (the physics steps divide it)",
-     [](Scenario& s) -> double& { return s.trial.world.dt; }},
-    {"--physics-dt", "world.contact.physics_dt", "Physics", "physics step far from the robot, s",
-     [](Scenario& s) -> double& { return s.trial.world.contact.physics_dt; }},
+     "odometry's random walk from wheel slip, m per square root of the metre driven"},
+    {"--dt", "world.dt", "Physics", "control step, s (the physics steps divide it)"},
+    {"--physics-dt", "world.contact.physics_dt", "Physics", "physics step far from the robot, s"},
     {"--finest-physics-dt", "world.contact.finest_physics_dt", "Physics",
-     "finest physics step, taken while the ball is near the robot, s",
-     [](Scenario& s) -> double& { return s.trial.world.contact.finest_physics_dt; }},
+     "finest physics step, taken while the ball is near the robot, s"},
     {"--penetration-budget", "world.contact.penetration_budget", "Physics",
-     "how far the ball may move against a link in one physics step near the robot, m",
-     [](Scenario& s) -> double& { return s.trial.world.contact.penetration_budget; }},
-    {"--max-time", "max_time", "Physics", "simulated time limit after release, s",
-     [](Scenario& s) -> double& { return s.trial.max_time; }},
-    {"--hold-time", "hold_time", "Physics", "the ball must stay in the cup this long to count as caught, s",
-     [](Scenario& s) -> double& { return s.trial.hold_time; }},
-    {"--plan-latency", "plan_latency", "Planning", "modelled planning time before a plan drives the robot, s",
-     [](Scenario& s) -> double& { return s.trial.plan_latency; }},
+     "how far the ball may move against a link in one physics step near the robot, m"},
+    {"--max-time", "max_time", "Physics", "simulated time limit after release, s"},
+    {"--hold-time", "hold_time", "Physics", "the ball must stay in the cup this long to count as caught, s"},
+    {"--plan-latency", "plan_latency", "Planning", "modelled planning time before a plan drives the robot, s"},
     {"--arm-rate", "actuation.arm.rate_hz", "Actuation",
-     "the arm's interface rate, Hz (UR CB-series 125, e-Series 500; 0: every control step)",
-     [](Scenario& s) -> double& { return s.trial.actuation.arm.rate_hz; }},
-    {"--arm-lag", "actuation.arm.time_constant", "Actuation", "time constant of the arm joints' velocity response, s",
-     [](Scenario& s) -> double& { return s.trial.actuation.arm.time_constant; }},
+     "the arm's interface rate, Hz (UR CB-series 125, e-Series 500; 0: every control step)"},
+    {"--arm-lag", "actuation.arm.time_constant", "Actuation", "time constant of the arm joints' velocity response, s"},
     {"--arm-accel-cap", "actuation.arm.acceleration_cap", "Actuation",
-     "the arm's commanded acceleration limit (speedj's a), rad/s^2; 0: none",
-     [](Scenario& s) -> double& { return s.trial.actuation.arm.acceleration_cap; }},
-    {"--base-rate", "actuation.base.rate_hz", "Actuation", "the base's command rate, Hz (0: every control step)",
-     [](Scenario& s) -> double& { return s.trial.actuation.base.rate_hz; }},
-    {"--base-lag", "actuation.base.time_constant", "Actuation", "time constant of the base's velocity loop, s",
-     [](Scenario& s) -> double& { return s.trial.actuation.base.time_constant; }},
+     "the arm's commanded acceleration limit (speedj's a), rad/s^2; 0: none"},
+    {"--base-rate", "actuation.base.rate_hz", "Actuation", "the base's command rate, Hz (0: every control step)"},
+    {"--base-lag", "actuation.base.time_constant", "Actuation", "time constant of the base's velocity loop, s"},
     {"--base-accel-cap", "actuation.base.acceleration_cap", "Actuation",
-     "the base's commanded acceleration limit, m/s^2; 0: none",
-     [](Scenario& s) -> double& { return s.trial.actuation.base.acceleration_cap; }},
+     "the base's commanded acceleration limit, m/s^2; 0: none"},
     {"--base-speed-cap", "actuation.base.velocity_cap", "Actuation",
-     "the base drive's velocity limit, m/s (Ridgeback 1.1); 0: none",
-     [](Scenario& s) -> double& { return s.trial.actuation.base.velocity_cap; }},
+     "the base drive's velocity limit, m/s (Ridgeback 1.1); 0: none"},
     {"--cup-restitution", "cup.surface.restitution", "Cup",
-     "the ball's restitution on the cup at the pair's reference speed",
-     [](Scenario& s) -> double& { return s.trial.cup.surface.restitution; }, "the pair's"},
-    {"--cup-friction", "cup.surface.friction", "Cup", "the ball's friction on the cup",
-     [](Scenario& s) -> double& { return s.trial.cup.surface.friction; }, "the pair's"},
+     "the ball's restitution on the cup at the pair's reference speed", "the pair's"},
+    {"--cup-friction", "cup.surface.friction", "Cup", "the ball's friction on the cup", "the pair's"},
 };
 
 }  // namespace
+
+std::vector<std::pair<std::string, std::string>> scenario_flag_fields() {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const NumberFlag& f : kNumbers) out.emplace_back(f.name, f.path);
+  return out;
+}
 
 std::vector<double> parse_numbers(const std::string& flag, const std::string& text, int n, const std::string& layout) {
   std::vector<double> v;
@@ -129,8 +116,14 @@ ScenarioFlags::ScenarioFlags(const Context& context, const std::string& distribu
       cup_("lined_cup"),
       pairs_(context.assets + "/contact/pairs.json"),
       distribution_(distribution) {
+  // Each flag's default is its field's in the default scenario, read from the field list.
   Scenario s;
-  for (const NumberFlag& f : kNumbers) numbers_[f.name] = f.field(s);
+  const fields::Flat flat = fields::flatten([&](fields::Archive& a) { s.trial.shared_fields(a); });
+  for (const NumberFlag& f : kNumbers) {
+    const auto it = std::find_if(flat.begin(), flat.end(), [&](const auto& kv) { return kv.first == f.path; });
+    if (it == flat.end()) throw std::logic_error(std::string(f.name) + " names no trial field " + f.path);
+    numbers_[f.name] = std::stod(it->second);
+  }
 }
 
 void ScenarioFlags::define(Options& o, unsigned groups) {
@@ -174,9 +167,14 @@ void ScenarioFlags::define(Options& o, unsigned groups) {
          "recorded samples (its latency applies anyway)")
       .group("Motion capture");
   for (const NumberFlag& f : kNumbers) {
-    auto& option = o.option(f.name, numbers_[f.name], f.help).group(f.heading);
+    auto& option = o.option(f.name, numbers_[f.name], f.help + std::string(" (") + f.path + ")").group(f.heading);
     if (f.shown != nullptr) option.shown_default(f.shown);
   }
+  o.option("--set", sets_,
+           "PATH=VALUE: set any field of the scenario's trial section as a scenario file or a sweep's --param does "
+           "(--set world.ball.radius=0.0335); repeatable, applied after the other flags; the fields: "
+           "docs/reference/scenario.schema.json")
+      .group("Scenario");
 }
 
 Scenario ScenarioFlags::defaults() const {
@@ -251,28 +249,36 @@ void ScenarioFlags::apply_paths(const Options& o, Scenario& s) const {
   }
 }
 
-void ScenarioFlags::apply_values(const Options& o, Scenario& s) const {
-  if (!(groups_ & kSimulation)) return;
+std::vector<ScenarioFlags::Given> ScenarioFlags::given_values(const Options& o) const {
+  std::vector<Given> given;
+  if (!(groups_ & kSimulation)) return given;
+  auto vector3 = [](const char* flag, const std::string& text) {
+    const std::vector<double> v = parse_numbers(flag, text, 3, "x,y,z");
+    return "[" + number_json(flag, v[0]) + "," + number_json(flag, v[1]) + "," + number_json(flag, v[2]) + "]";
+  };
   for (const NumberFlag& f : kNumbers)
-    if (o.given(f.name)) f.field(s) = numbers_.at(f.name);
-  if (o.given("--noise") && !o.given("--estimator-noise")) s.trial.estimator_assumes_mocap_noise();
-  if (o.given("--mocap-bias")) {
-    const std::vector<double> b = parse_numbers("--mocap-bias", bias_, 3, "x,y,z");
-    s.trial.mocap.bias_W = Eigen::Vector3d(b[0], b[1], b[2]);
-  }
-  if (o.given("--estimator")) s.trial.estimator.model = estimator_ == "drag" ? BallModel::Drag : BallModel::Parabola;
-  if (drag_) s.trial.world.ball.drag = true;
-  if (recorded_errors_) s.trial.recorded_sensing_errors = true;
+    if (o.given(f.name)) given.push_back({f.name, {f.path, number_json(f.name, numbers_.at(f.name))}});
+  if (o.given("--mocap-bias")) given.push_back({"--mocap-bias", {"mocap.bias", vector3("--mocap-bias", bias_)}});
+  if (o.given("--estimator")) given.push_back({"--estimator", {"estimator.model", fields::value_json(estimator_)}});
+  if (drag_) given.push_back({"--drag", {"world.ball.drag", "true"}});
+  if (recorded_errors_) given.push_back({"--recorded-sensing-errors", {"recorded_sensing_errors", "true"}});
   if (o.given("--spin")) {
-    const std::vector<double> w = parse_numbers("--spin", spin_, 3, "x,y,z");
-    s.trial.world.ball.spin = Eigen::Vector3d(w[0], w[1], w[2]);
-    s.trial.world.ball.magnus = true;
+    given.push_back({"--spin", {"world.ball.spin", vector3("--spin", spin_)}});
+    given.push_back({"--spin", {"world.ball.magnus", "true"}});
   }
+  for (const std::string& set : sets_) {
+    const std::size_t eq = set.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == set.size())
+      throw InputError("--set: expected PATH=VALUE, got " + fields::shown_text(set));
+    given.push_back({"--set " + set.substr(0, eq), {set.substr(0, eq), fields::value_json(set.substr(eq + 1))}});
+  }
+  return given;
 }
 
 ScenarioFlags::Setup ScenarioFlags::resolve(const Options& o) const {
   Setup setup;
   Scenario& s = setup.scenario;
+  std::optional<PairTable> pairs;
   s = defaults();
   read_config(s);
   apply_paths(o, s);
@@ -286,26 +292,23 @@ ScenarioFlags::Setup ScenarioFlags::resolve(const Options& o) const {
     read_config(base);
     apply_paths(o, base);
     // The pairs of the materials now chosen, then any pair values the configuration sets.
-    resolve_surfaces(load_pair_table(s.inputs.pairs.path), base.trial.world, base.trial.cup);
+    pairs = load_pair_table(s.inputs.pairs.path);
+    resolve_surfaces(*pairs, base.trial.world, base.trial.cup);
     read_config(base);
     s = base;
     setup.description = load_robot_description(s.inputs.urdf.path);
   }
-  apply_values(o, s);
+  const std::vector<Given> given = given_values(o);
+  std::vector<TrialConfig::FieldValue> values;
+  for (const Given& g : given) values.push_back(g.value);
   try {
+    s.trial.set_fields(values, "trial", pairs ? &*pairs : nullptr);
     s.trial.validate();
   } catch (const InputError& e) {
-    // Name the flag when a value given on the command line is the one refused.
-    const std::string what = e.what();
-    auto names = [&](const std::string& path) {
-      const std::size_t at = what.find(path + ":");
-      return at != std::string::npos && (at == 0 || what[at - 1] == ' ');
-    };
-    for (const NumberFlag& f : kNumbers)
-      if (o.given(f.name) && names(f.path)) throw InputError(std::string(f.name) + ": " + what);
-    if (o.given("--mocap-bias") && what.find(" mocap.bias[") != std::string::npos)
-      throw InputError("--mocap-bias: " + what);
-    if (o.given("--spin") && what.find(" world.ball.spin[") != std::string::npos) throw InputError("--spin: " + what);
+    // Name the flag when a value given on the command line is the one refused: the error's field
+    // is the flag's, or one inside it.
+    for (const Given& g : given)
+      if (fields::within_path(e.field(), g.value.path)) throw e.within(g.flag + ": ");
     throw;
   }
   return setup;

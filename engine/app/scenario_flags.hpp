@@ -17,6 +17,9 @@
 
 namespace catchsim::app {
 
+/// Each named number flag with the trial field it sets ("--noise", "mocap.noise_sigma"), in --help's order.
+std::vector<std::pair<std::string, std::string>> scenario_flag_fields();
+
 /// Exactly n comma-separated finite numbers given to `flag`, `layout` naming them ("x,y,z").
 std::vector<double> parse_numbers(const std::string& flag, const std::string& text, int n, const std::string& layout);
 
@@ -52,7 +55,13 @@ class ScenarioFlags {
   /// --config holds the scenario's JSON itself rather than a file's path.
   bool inline_config() const;
   void apply_paths(const Options& options, Scenario& s) const;
-  void apply_values(const Options& options, Scenario& s) const;
+  /// A value the command line gave, with the flag that gave it.
+  struct Given {
+    std::string flag;
+    TrialConfig::FieldValue value;
+  };
+  /// The trial fields the flags given set, in the order applied.
+  std::vector<Given> given_values(const Options& options) const;
 
   const Context& context_;
   unsigned groups_ = 0;
@@ -61,6 +70,7 @@ class ScenarioFlags {
   std::uint64_t seed_ = 1;
   std::map<std::string, double> numbers_;  ///< by flag; nodes stay put, so the options can bind to them
   std::string bias_, spin_, estimator_ = "parabola";
+  std::vector<std::string> sets_;  ///< --set PATH=VALUE
   bool drag_ = false, recorded_errors_ = false;
 };
 

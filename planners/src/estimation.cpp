@@ -32,10 +32,12 @@ void EstimatorParams::validate() const {
   fields::validate(fields::of(*this), "estimator");
   if (min_states > buffer_size)
     throw InputError("estimator: min_states: must be at most buffer_size = " + std::to_string(buffer_size) +
-                     ", got " + std::to_string(min_states));
+                         ", got " + std::to_string(min_states),
+                     "estimator.min_states");
   if (release_window > 0 && release_window < 4)
     throw InputError("estimator: release_window: must be 0 (a known release) or at least 4 observations, got " +
-                     std::to_string(release_window));
+                         std::to_string(release_window),
+                     "estimator.release_window");
 }
 
 const char* to_string(BallModel model) {

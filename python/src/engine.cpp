@@ -5,6 +5,7 @@
 
 #include "commands/commands.hpp"
 #include "keyword_options.hpp"
+#include "scenario_flags.hpp"
 
 #include "catchsim/experiments/campaign.hpp"
 #include "catchsim/record/messages.hpp"
@@ -294,7 +295,7 @@ class PyTrial {
     return d;
   }
   /// The result so far as `run --json` prints it (final once done).
-  py::object result() const { return json_loads(fields::to_json(TrialSummary::of(trial_->result()))); }
+  py::object result() const { return json_loads(fields::to_json(static_cast<const TrialSummary&>(trial_->result()))); }
   py::dict series() const { return series_.arrays(); }
   py::object config() const { return json_loads(trial_config_json(setup_->trial)); }
   py::dict ball_throw() const {
@@ -376,8 +377,8 @@ py::dict verify_replay_file(const std::string& path, const std::string& mesh_dir
   d["bitwise"] = v.bitwise;
   d["tolerance"] = v.tolerance;
   d["samples_compared"] = v.samples_compared;
-  d["recorded_outcome"] = v.recorded_outcome;
-  d["outcome"] = v.outcome;
+  d["recorded_outcome"] = v.recorded_outcome ? to_string(*v.recorded_outcome) : "";
+  d["outcome"] = to_string(v.outcome);
   d["seconds"] = v.seconds;
   if (v.divergence) {
     py::dict div;
@@ -400,6 +401,7 @@ void register_engine(py::module_& m) {
   m.def("run_command", &run_command, py::arg("name"), py::arg("keywords"), py::arg("assets"), py::arg("data"),
         py::arg("progress") = py::none());
   m.def("command_options", &command_options, py::arg("name"));
+  m.def("scenario_flag_fields", &app::scenario_flag_fields);
 
   py::class_<PyTrial>(m, "Trial")
       .def(py::init<const py::dict&, const std::string&, const std::string&>(), py::arg("keywords"),

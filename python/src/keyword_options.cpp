@@ -103,6 +103,15 @@ void KeywordOptions::set(Definition& d, py::handle value) {
           if (!is_path(item)) throw InputError(at + ": expected strings, got " + shown(item) + " in " + shown(value));
           list.push_back(text_of(item));
         }
+      } else if (py::isinstance<py::dict>(value)) {
+        // {"mocap.latency": 0.02} for NAME=VALUE items (set=): each value as its JSON.
+        const py::object dumps = py::module_::import("json").attr("dumps");
+        for (auto [k, v] : py::reinterpret_borrow<py::dict>(value)) {
+          if (!py::isinstance<py::str>(k)) throw InputError(at + ": expected string keys, got " + shown(k));
+          const std::string text = py::isinstance<py::str>(v) ? v.cast<std::string>()
+                                                              : dumps(v, py::arg("allow_nan") = false).cast<std::string>();
+          list.push_back(k.cast<std::string>() + "=" + text);
+        }
       } else {
         throw InputError(at + ": expected a string or a list of them, got " + shown(value));
       }

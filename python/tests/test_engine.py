@@ -7,6 +7,7 @@ import shutil
 import subprocess
 import sys
 from pathlib import Path
+from xml.etree import ElementTree
 
 import numpy as np
 import pytest
@@ -67,6 +68,85 @@ def test_config_dict_is_the_cli_config_file(tmp_path):
         trial = catchsim.run_trial(config=config, index=5, distribution="fig5")
         assert decided(trial.result) == {k: v for k, v in decided(line).items() if k in trial.result}
         assert trial.config["mocap"]["latency"] == 0.08
+
+
+def _leaves(node, path=""):
+    if node.get("type") == "object" and "properties" in node:
+        for key, sub in node["properties"].items():
+            yield from _leaves(sub, f"{path}.{key}" if path else key)
+    else:
+        yield path, node
+
+
+def _at(config, path):
+    for key in path.split("."):
+        config = config[key]
+    return config
+
+
+def _nested(path, value):
+    for key in reversed(path.split(".")):
+        value = {key: value}
+    return value
+
+
+def _candidates(schema, now, names):
+    """Values other than now that the field's schema allows, nearest first; text may also be one of
+    names (the pair table's materials, the URDF's links)."""
+    kind = schema.get("type")
+    if kind == "boolean":
+        return [not now]
+    if kind == "string":
+        return [e for e in schema.get("enum", [*names, now + "_probe"]) if e != now]
+    if kind == "array":
+        return [[now[0] + d, *now[1:]] for d in (0.01, -0.01, 0.1)]
+    lo = schema.get("minimum", schema.get("exclusiveMinimum", -1e300))
+    hi = schema.get("maximum", schema.get("exclusiveMaximum", 1e300))
+    if kind == "integer":
+        return [x for x in (now + 1, now - 1, now + 2, 2 * now, now + 10) if lo <= x <= hi and x != now]
+    xs = (now * 1.5, now * 0.5, now + 0.01, now - 0.01, now + 1.0, now + 0.001, now - 0.001, 2.0 * now, now + 10.0,
+          0.5 * (lo + hi), lo + 1e-3 * (hi - lo), hi)
+    return [x for x in xs if x != now and lo <= x <= hi and not ("exclusiveMinimum" in schema and x <= lo)
+            and not ("exclusiveMaximum" in schema and x >= hi)]
+
+
+def test_every_trial_field_is_reached_by_the_set_keyword_the_config_dict_and_its_flag():
+    # The fields from the scenario's schema, as `catchsim reference scenario` writes it; the C++ test
+    # FieldRoutes checks the scenario file and the sweep's --param against the same values.
+    schema = json.loads(catchsim._engine._command("reference", {"page": "scenario"})["out"])
+    defaults = catchsim.Trial().config
+    flags = {path: flag for flag, path in catchsim._catchsim.scenario_flag_fields()}
+    pairs = json.loads((Path(catchsim.assets_dir()) / "contact" / "pairs.json").read_text())["pairs"]
+    materials = sorted({p["ball"] for p in pairs} | {p["surface"] for p in pairs})
+    urdf = ElementTree.parse(Path(catchsim.assets_dir()) / "robot" / "ur10_ridgeback.urdf")
+    links = [link.get("name") for link in urdf.getroot().iter("link")]
+    assert len(flags) == 31
+    checked, unreachable = [], []
+    for path, node in _leaves(schema["properties"]["trial"]):
+        if path in ("planner", "seed", "index", "oracle"):
+            continue  # per trial: --planner, --seed, --index, --oracle
+        try:
+            now = _at(defaults, path)
+        except KeyError:
+            continue  # a field only some balls or cups have (a bottle's neck): the schema joins them
+        for value in _candidates(node, now, materials + links):
+            try:
+                config = catchsim.Trial(set={path: value}).config
+            except ValueError:
+                continue
+            break
+        else:
+            unreachable.append(path)
+            continue
+        assert _at(config, path) == pytest.approx(value), path
+        assert _at(catchsim.Trial(config={"trial": _nested(path, value)}).config, path) == pytest.approx(value), path
+        if path in flags:
+            keyword = flags.pop(path)[2:].replace("-", "_")
+            assert _at(catchsim.Trial(**{keyword: value}).config, path) == pytest.approx(value), (keyword, path)
+        checked.append(path)
+    assert unreachable == []
+    assert flags == {}, "named flags whose field the schema does not have"
+    assert len(checked) >= 100
 
 
 def test_stepping_is_running():

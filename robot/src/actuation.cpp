@@ -24,7 +24,8 @@ int ActuatorParams::steps_per_cycle(double dt, const std::string& where) const {
   const double n = 1.0 / (rate_hz * dt);
   if (n < 0.5 || std::abs(n - std::round(n)) > 1e-6 * n)
     throw InputError(where + ".rate_hz: must divide the control rate (" + format_value(1.0 / dt) +
-                     " Hz) into whole steps, got " + format_value(rate_hz));
+                         " Hz) into whole steps, got " + format_value(rate_hz),
+                     where + ".rate_hz");
   return static_cast<int>(std::round(n));
 }
 

@@ -246,7 +246,8 @@ void CupShape::validate(double ball_radius, const std::string& what, const std::
   const fields::FieldList mine = [this](fields::Archive& a) { const_cast<CupShape*>(this)->fields(a); };
   fields::validate(prefix.empty() ? mine : [&](fields::Archive& a) { a.nested(prefix, mine); }, what);
   auto fail = [&](const std::string& field, const std::string& why) {
-    throw InputError(what + ": " + (prefix.empty() ? "" : prefix + ".") + field + ": " + why);
+    const std::string path = (prefix.empty() ? "" : prefix + ".") + field;
+    throw InputError(what + ": " + path + ": " + why, path);
   };
   if (!(rim > bottom)) fail("rim", "must be above the bottom (" + format_value(bottom) + "), got " + format_value(rim));
   if (!(inner_radius > ball_radius))

@@ -161,7 +161,7 @@ class Writer final : public Archive {
   /// A list element: an object of its fields, or the value its empty key names.
   std::string element_text(const FieldList& fields) const {
     std::string body;
-    Writer w(body, indent_, depth_ + 1);
+    Writer w(body, indent_, depth_ + 2);  // its fields one level inside the element's own
     w.element_ = true;
     fields(w);
     return w.value_.empty() ? "{" + body + (body.empty() ? "" : newline(depth_ + 1)) + "}" : w.value_;
@@ -428,7 +428,7 @@ class Reader final : public Archive {
   }
 
   [[noreturn]] void fail(const std::string& path, const std::string& what) const {
-    throw InputError(where_ + ": " + path + ": " + what);
+    throw InputError(where_ + ": " + path + ": " + what, path);
   }
 
   const json& node_;
@@ -483,7 +483,7 @@ class Validator final : public Archive {
     if (!range.contains(v)) fail(path, "must be " + range.describe() + ", got " + format_value(v));
   }
   [[noreturn]] void fail(const std::string& path, const std::string& what) const {
-    throw InputError(what_ + ": " + path + ": " + what);
+    throw InputError(what_ + ": " + path + ": " + what, path);
   }
   const std::string& what_;
   std::string path_;
@@ -494,7 +494,8 @@ class Validator final : public Archive {
 
 class Flattener final : public Archive {
  public:
-  Flattener(Flat& out, std::string path) : out_(out), path_(std::move(path)) {}
+  /// `quoted`: text in double quotes, as a comparison shows it; else as it is (a CSV cell).
+  Flattener(Flat& out, std::string path, bool quoted = true) : out_(out), path_(std::move(path)), quoted_(quoted) {}
 
   void number(std::string_view key, double& v, const Range&, Need, double scale) override {
     add(key, format_value(v / scale));
@@ -506,7 +507,7 @@ class Flattener final : public Archive {
   void unsigned64(std::string_view key, std::uint64_t& v, Need) override { add(key, std::to_string(v)); }
   void boolean(std::string_view key, bool& v, Need) override { add(key, v ? "true" : "false"); }
   void text(std::string_view key, std::string& v, Need, const std::vector<std::string>&) override {
-    add(key, "\"" + v + "\"");
+    add(key, quoted_ ? "\"" + v + "\"" : v);
   }
   void texts(std::string_view key, std::vector<std::string>& v, Need) override {
     std::string s = "[";
@@ -515,7 +516,7 @@ class Flattener final : public Archive {
   }
   void nested(std::string_view key, const FieldList& fields, Need, bool* present) override {
     if (present != nullptr && !*present) return;
-    Flattener f(out_, join_key(path_, key));
+    Flattener f(out_, join_key(path_, key), quoted_);
     fields(f);
   }
   void patch(std::string_view key, const FieldList& fields) override { nested(key, fields, Need::Required, nullptr); }
@@ -524,7 +525,7 @@ class Flattener final : public Archive {
     const std::string p = join_key(path_, key);
     out_.emplace_back(p + ".size", std::to_string(size));
     for (std::size_t i = 0; i < size; ++i) {
-      Flattener f(out_, indexed(p, i));
+      Flattener f(out_, indexed(p, i), quoted_);
       element(i, f);
     }
   }
@@ -533,6 +534,7 @@ class Flattener final : public Archive {
   void add(std::string_view key, std::string value) { out_.emplace_back(join_key(path_, key), std::move(value)); }
   Flat& out_;
   std::string path_;
+  bool quoted_ = true;
 };
 
 
@@ -686,6 +688,35 @@ void require_utf8(std::string_view text, const std::string& where) {
   throw InputError(where + ": '" + printable_utf8(text) + "' is not UTF-8 text (" + buf + "), which JSON cannot hold");
 }
 
+std::string path_patch(const std::string& path, const std::string& value_json, const std::string& where) {
+  std::string open, close;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t dot = path.find('.', start);
+    const std::string key = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    if (key.empty()) throw InputError(where + ": '" + path + "' is not a field path (names joined by dots)", path);
+    open += "{" + json(key).dump() + ":";
+    close += "}";
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  return open + value_json + close;
+}
+
+std::string value_json(const std::string& text) {
+  if (text == "true" || text == "false") return text;
+  if (!text.empty() && (text.front() == '[' || text.front() == '{')) return text;
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (!text.empty() && end == text.c_str() + text.size() && std::isfinite(v)) return text;
+  return json(text).dump();
+}
+
+bool within_path(const std::string& field, const std::string& path) {
+  if (path.empty() || field.compare(0, path.size(), path) != 0) return false;
+  return field.size() == path.size() || field[path.size()] == '.' || field[path.size()] == '[';
+}
+
 std::vector<std::string> top_level_keys(const std::string& text, const std::string& where) {
   const json root = parse_bounded(text, where);
   if (!root.is_object()) throw InputError(where + ": must be a JSON object");
@@ -713,6 +744,27 @@ Flat flatten(const FieldList& fields) {
   fields(f);
   return out;
 }
+
+std::string csv_cell(std::string_view text) {
+  if (text.find_first_of(",\"\r\n") == std::string_view::npos) return std::string(text);
+  std::string out = "\"";
+  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+namespace {
+std::string csv_line(const FieldList& fields, bool header) {
+  Flat flat;
+  Flattener f(flat, "", false);
+  fields(f);
+  std::string line;
+  for (const auto& [path, value] : flat) line += (line.empty() ? "" : ",") + csv_cell(header ? path : value);
+  return line;
+}
+}  // namespace
+
+std::string csv_header(const FieldList& fields) { return csv_line(fields, true); }
+std::string csv_row(const FieldList& fields) { return csv_line(fields, false); }
 
 std::vector<Difference> differences(const Flat& a, const Flat& b) {
   std::vector<Difference> out;

@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
   catchsim::resolve_surfaces(catchsim::load_pair_table(assets + "/contact/pairs.json"), c.scenario.trial.world,
                              c.scenario.trial.cup);
   const catchsim::CampaignSummary s = catchsim::run_campaign(
-      model, description, catchsim::load_throw_distribution(assets + "/throws/fig5.json", model), c, nullptr);
+      model, description, catchsim::load_throw_distribution(assets + "/throws/fig5.json", model), c, nullptr).get();
   catchsim::print_campaign_summary(s, std::cout);
   std::filesystem::remove_all(c.out_dir);
   return s.throws == 2 && s.planners.size() == 1 && s.planners[0].trials == 2 ? 0 : 1;

@@ -97,7 +97,7 @@ class BenchReportCommand final : public Command {
       CampaignConfig config;
       config.scenario = setup.scenario;
       config.out_dir = source;
-      run_campaign(setup.model, setup.description, distribution, config, nullptr);
+      run_campaign(setup.model, setup.description, distribution, config, nullptr).get();
     }
     Scenario manifest = read_manifest(source);
     const std::vector<TrialRecord> rows = read_results((fs::path(source) / "results.jsonl").string());

@@ -98,9 +98,10 @@ class CampaignCommand final : public Command {
       observers.push_back(campaign_recorders(record, config.out_dir, setup.model, setup.description));
     if (opt_.thumbnails)
       observers.push_back(campaign_thumbnails(config.out_dir, setup.model, setup.description, progress));
-    const CampaignSummary summary =
+    const CampaignRun run =
         flights.empty() ? run_campaign(setup.model, setup.description, distribution, config, progress, observers)
                         : run_campaign(setup.model, setup.description, flights, config, progress, observers);
+    const CampaignSummary& summary = run.get();  // a stop or a failure as its exception, for the exit code
     if (opt_.thumbnails) write_contact_sheet(read_results(config.out_dir + "/results.jsonl"), config.out_dir);
     print_campaign_summary(summary, ctx.out);
     return 0;

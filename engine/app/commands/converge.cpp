@@ -109,15 +109,15 @@ class ConvergeCommand final : public Command {
     fine.scenario.trial.world.contact = coarse.scenario.trial.world.contact.refined(opt_.refine);
     fine.scenario.trial.validate();
     for (const CampaignConfig* run : {&coarse, &fine}) {
-      if (flights.empty()) run_campaign(setup.model, setup.description, distribution, *run, progress);
-      else run_campaign(setup.model, setup.description, flights, *run, progress);
+      if (flights.empty()) run_campaign(setup.model, setup.description, distribution, *run, progress).get();
+      else run_campaign(setup.model, setup.description, flights, *run, progress).get();
     }
     return report(ctx, coarse, fine);
   }
 
  private:
   int report(const Context& ctx, const CampaignConfig& coarse, const CampaignConfig& fine) const {
-    std::map<std::pair<int, std::string>, std::string> outcome;
+    std::map<std::pair<int, std::string>, Outcome> outcome;
     for (const TrialRecord& r : read_results(coarse.out_dir + "/results.jsonl"))
       outcome[{r.index, r.planner}] = r.result.outcome;
     std::map<std::string, Agreement> by_planner;
@@ -126,12 +126,12 @@ class ConvergeCommand final : public Command {
       if (it == outcome.end()) continue;
       Agreement& a = by_planner[r.planner];
       ++a.trials;
-      a.caught_coarse += it->second == "caught";
-      a.caught_fine += r.result.outcome == "caught";
+      a.caught_coarse += it->second == Outcome::Caught;
+      a.caught_fine += r.result.outcome == Outcome::Caught;
       if (it->second == r.result.outcome)
         ++a.agree;
       else
-        a.differing.push_back(std::to_string(r.index) + ": " + it->second + " -> " + r.result.outcome);
+        a.differing.push_back(std::to_string(r.index) + ": " + to_string(it->second) + " -> " + to_string(r.result.outcome));
     }
     ctx.out << "physics step " << step_text(coarse.scenario.trial.world) << "\nagainst      "
             << step_text(fine.scenario.trial.world) << "\n";

@@ -74,6 +74,8 @@ std::string commands_page(const Context& context) {
          << " |\n";
     }
   }
+  md << "\n## Exit codes\n\n| code | meaning |\n|---|---|\n";
+  for (const auto& [code, meaning] : kExitCodes) md << "| " << code << " | " << cell_text(meaning) << " |\n";
   return md.str();
 }
 

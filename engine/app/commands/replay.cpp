@@ -60,7 +60,7 @@ class ReplayCommand final : public Command {
     const TrialResult res = flight != nullptr ? run_trial(in.model, in.description, in.config, *flight, watch)
                                               : run_trial(in.model, in.description, in.config, in.ball_throw, watch);
     const std::optional<TrialSummary> recorded = recorded_outcome(r);
-    ctx.out << "recorded: " << r.header.planner << " -> " << (recorded ? recorded->outcome : "(no outcome)") << "\n";
+    ctx.out << "recorded: " << r.header.planner << " -> " << (recorded ? to_string(recorded->outcome) : "(no outcome)") << "\n";
     print_trial(ctx.out, res, in.ball_throw, in.config, false, flight);
     if (recorder) ctx.err << "catchsim: recorded " << record_ << "\n";
     return 0;

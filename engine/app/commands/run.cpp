@@ -178,7 +178,7 @@ void print_trial(std::ostream& out, const TrialResult& r, const Throw& t, const 
                  const RecordedFlight* recorded) {
   if (as_json) {
     out << fields::to_json(RunLine{c.planner, c.oracle, to_string(c.estimator.model), c.seed, c.index, t, recorded,
-                                   TrialSummary::of(r)})
+                                   static_cast<const TrialSummary&>(r)})
         << "\n";
     return;
   }

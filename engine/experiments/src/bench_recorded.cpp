@@ -16,8 +16,8 @@ using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 /// Outcome by trial index.
-std::map<int, std::string> outcomes(const std::string& dir) {
-  std::map<int, std::string> out;
+std::map<int, Outcome> outcomes(const std::string& dir) {
+  std::map<int, Outcome> out;
   for (const TrialRecord& r : read_results(dir + "/results.jsonl")) out[r.index] = r.result.outcome;
   return out;
 }
@@ -44,7 +44,7 @@ RecordedBenchReport run_bench_recorded(const RobotModel& model, const RobotDescr
 
   config.out_dir = (fs::path(work_dir) / "synthetic").string();
   auto t0 = Clock::now();
-  r.caught_synthetic = run_campaign(model, description, distribution, config, nullptr).planners[0].caught;
+  r.caught_synthetic = run_campaign(model, description, distribution, config, nullptr).get().planners[0].caught;
   r.synthetic_s = since(t0);
 
   // What each trial's motion capture saw, throw i from i * spacing, every trial index's own draws.
@@ -76,7 +76,7 @@ RecordedBenchReport run_bench_recorded(const RobotModel& model, const RobotDescr
                      std::to_string(flights.size()));
   config.out_dir = (fs::path(work_dir) / "recorded").string();
   t0 = Clock::now();
-  r.caught_recorded = run_campaign(model, description, flights, config, nullptr).planners[0].caught;
+  r.caught_recorded = run_campaign(model, description, flights, config, nullptr).get().planners[0].caught;
   r.recorded_s = since(t0);
 
   const auto a = outcomes((fs::path(work_dir) / "synthetic").string()), b = outcomes(config.out_dir);

@@ -19,6 +19,7 @@
 #include <mutex>
 #include <new>
 #include <optional>
+#include <limits>
 #include <ostream>
 #include <set>
 #include <system_error>
@@ -131,7 +132,7 @@ TrialRecord run_item(const RobotModel& model, const RobotDescription& descriptio
   TrialObserver* watch = observers.empty() ? nullptr : &all;
   const TrialResult res = flight != nullptr ? run_trial(model, description, tc, *flight, watch)
                                             : run_trial(model, description, tc, t.release, watch);
-  TrialRecord record{item.index, item.planner, t.release, t.flight_time, "", -1, TrialSummary::of(res)};
+  TrialRecord record{item.index, item.planner, t.release, t.flight_time, "", -1, static_cast<const TrialSummary&>(res)};
   if (flight != nullptr) {
     record.recording = flight->recording;
     record.throw_id = flight->throw_id;
@@ -185,6 +186,50 @@ CampaignPlanner parse_campaign_planner(const std::string& entry) {
   return {entry, false};
 }
 
+void PlannerSummary::fields(fields::Archive& a) {
+  constexpr long long kMaxCount = std::numeric_limits<int>::max();
+  a.text("planner", planner);
+  a.integer("trials", trials, 0, kMaxCount);
+  a.integer("caught", caught, 0, kMaxCount);
+  a.number("rate", rate, fields::closed(0.0, 1.0));
+  a.number("ci_low", ci_low, fields::closed(0.0, 1.0));
+  a.number("ci_high", ci_high, fields::closed(0.0, 1.0));
+  a.nested("failures", [&](fields::Archive& f) {
+    for (const auto& [name, o] : kOutcomeNames)
+      if (o != Outcome::Caught) f.integer(name, outcomes[static_cast<std::size_t>(o)], 0, kMaxCount);
+  });
+  a.number("plan_ms_mean", plan_ms_mean, fields::non_negative());
+  a.number("plan_ms_p50", plan_ms_p50, fields::non_negative());
+  a.number("plan_ms_p99", plan_ms_p99, fields::non_negative());
+  a.number("cost_mean", cost_mean);
+  a.number("max_qd_ratio", max_qd_ratio, fields::non_negative());
+  a.number("max_qdd_ratio", max_qdd_ratio, fields::non_negative());
+}
+
+std::string PlannerSummary::failures_text(const char* sep) const {
+  std::vector<std::pair<std::string, int>> failed;
+  for (const auto& [name, o] : kOutcomeNames)
+    if (o != Outcome::Caught && outcomes[static_cast<std::size_t>(o)] > 0)
+      failed.emplace_back(name, outcomes[static_cast<std::size_t>(o)]);
+  std::sort(failed.begin(), failed.end());
+  std::string text;
+  for (const auto& [name, n] : failed) text += (text.empty() ? "" : sep) + name + " " + std::to_string(n);
+  return text.empty() ? "-" : text;
+}
+
+void CampaignSummary::fields(fields::Archive& a) {
+  constexpr long long kMaxCount = std::numeric_limits<int>::max();
+  a.integer("throws", throws, 0, kMaxCount);
+  a.integer("expected_trials", expected_trials, 0, kMaxCount);
+  a.nested("paired", [&](fields::Archive& p) {
+    p.integer("both", both, 0, kMaxCount);
+    p.integer("only_first", only_first, 0, kMaxCount);
+    p.integer("only_second", only_second, 0, kMaxCount);
+  });
+  a.boolean("lined_cup", lined_cup);
+  a.objects("planners", planners);
+}
+
 CampaignSummary summarize_results(const std::vector<TrialRecord>& records, const std::vector<std::string>& planners) {
   CampaignSummary s;
   std::set<int> indices;
@@ -198,10 +243,10 @@ CampaignSummary summarize_results(const std::vector<TrialRecord>& records, const
       if (r.planner != p) continue;
       ++ps.trials;
       indices.insert(r.index);
-      const bool ok = r.result.outcome == "caught";
+      const bool ok = r.result.outcome == Outcome::Caught;
       ps.caught += ok;
       caught[{p, r.index}] = ok;
-      if (!ok) ++ps.reasons[r.result.outcome];
+      ++ps.outcomes[static_cast<std::size_t>(r.result.outcome)];
       if (ok) cost_sum += r.result.cost;
       ps.max_qd_ratio = std::max(ps.max_qd_ratio, r.result.max_qd_ratio);
       ps.max_qdd_ratio = std::max(ps.max_qdd_ratio, r.result.max_qdd_ratio);
@@ -269,30 +314,25 @@ CampaignSummary summarize_campaign(const std::string& dir) {
 
 namespace {
 
-CampaignSummary run_source(const RobotModel& model, const RobotDescription& description, const ThrowSource& source,
-                           const CampaignConfig& config, std::ostream* progress,
-                           const std::vector<ObserverFactory>& observer_factories) {
+CampaignRun run_source(const RobotModel& model, const RobotDescription& description, const ThrowSource& source,
+                       const CampaignConfig& config, std::ostream* progress,
+                       const std::vector<ObserverFactory>& observer_factories) {
   validate_campaign(model, config);
   CampaignStore store(config.out_dir, config.scenario, config.resume);
   const std::vector<Item> items = pending_items(config.scenario.campaign, store.done());
   const int jobs = worker_threads(config.jobs, items.size());
   std::atomic<std::size_t> next{0};
-  std::mutex mutex;  // guards the store, the progress and the error
+  std::mutex mutex;  // guards the store, the progress and the run's status
   Progress shown(progress, config.progress_style, items.size());
-  // The first failure, of its kind: the user's input, the machine's, memory, a stop, or a fault.
-  enum class Failure { Input, Io, Memory, Stopped, Internal };
-  Failure kind = Failure::Internal;
-  std::string error;
-  const auto failed = [&](Failure k, const std::string& what) {  // with the mutex held
-    if (error.empty()) {
-      error = what;
-      kind = k;
+  CampaignRun run;
+  // The first stop or failure ends the run; the workers finish the trials they are in.
+  const auto end = [&](CampaignRun::Status status, std::string message, std::exception_ptr error) {  // mutex held
+    if (run.status == CampaignRun::Status::Done) {
+      run.status = status;
+      run.message = std::move(message) + "; completed trials are kept, rerun with --resume";
+      run.error = std::move(error);
     }
     next = items.size();
-  };
-  auto fail = [&](Failure k, const std::string& what) {
-    const std::lock_guard<std::mutex> lock(mutex);
-    failed(k, what);
   };
   auto worker = [&]() {
     for (std::size_t k = next++; k < items.size(); k = next++) {
@@ -300,22 +340,22 @@ CampaignSummary run_source(const RobotModel& model, const RobotDescription& desc
         const TrialRecord r = run_item(model, description, source, config, items[k], observer_factories);
         const std::lock_guard<std::mutex> lock(mutex);
         if (!store.append(r)) {
-          failed(Failure::Io, store.results_path() + ": write failed (disk full or read-only?)");
+          const std::string what = store.results_path() + ": write failed (disk full or read-only?)";
+          end(CampaignRun::Status::Failed, what, std::make_exception_ptr(IoError(what)));
           return;
         }
-        shown.finished(r.planner, r.result.outcome == "caught");
+        shown.finished(r.planner, r.result.outcome == Outcome::Caught);
         if (config.on_progress && !config.on_progress(shown.snapshot())) {
-          failed(Failure::Stopped, "stopped by the progress callback");
+          end(CampaignRun::Status::Stopped, "stopped by the progress callback", nullptr);
           return;
         }
-      } catch (const std::bad_alloc&) {
-        fail(Failure::Memory, "trial " + std::to_string(items[k].index) + " (" + items[k].planner + "): out of memory");
-        return;
       } catch (const std::exception& e) {
-        const Failure k_of = dynamic_cast<const IoError*>(&e) != nullptr      ? Failure::Io
-                             : dynamic_cast<const InputError*>(&e) != nullptr ? Failure::Input
-                                                                              : Failure::Internal;
-        fail(k_of, "trial " + std::to_string(items[k].index) + " (" + items[k].planner + "): " + e.what());
+        const std::string what = e.what();
+        const std::lock_guard<std::mutex> lock(mutex);
+        end(CampaignRun::Status::Failed,
+            "trial " + std::to_string(items[k].index) + " (" + items[k].planner + "): " +
+                (dynamic_cast<const std::bad_alloc*>(&e) != nullptr ? "out of memory" : what),
+            std::current_exception());
         return;
       }
     }
@@ -333,34 +373,48 @@ CampaignSummary run_source(const RobotModel& model, const RobotDescription& desc
   }
   for (std::thread& th : pool) th.join();
   shown.close();
-  if (!error.empty()) {
-    const std::string what = error + "; completed trials are kept, rerun with --resume";
-    switch (kind) {
-      case Failure::Input: throw InputError(what);
-      case Failure::Io: throw IoError(what);
-      case Failure::Memory: throw std::bad_alloc();
-      case Failure::Stopped: throw CampaignStopped(what);
-      case Failure::Internal: throw std::runtime_error(what);
-    }
+  if (run.status == CampaignRun::Status::Done) {
+    run.summary = summarize_results(read_results(store.results_path()), config.scenario);
+    write_campaign_summary(run.summary, config.out_dir);
+    return run;
   }
-  const CampaignSummary summary = summarize_results(read_results(store.results_path()), config.scenario);
-  write_campaign_summary(summary, config.out_dir);
-  return summary;
+  try {
+    run.summary = summarize_results(read_results(store.results_path()), config.scenario);
+  } catch (const std::exception&) {
+    // A results file the failure left unreadable (a full disk) has no summary; the failure is the news.
+  }
+  return run;
 }
 
 }  // namespace
 
-CampaignSummary run_campaign(const RobotModel& model, const RobotDescription& description,
-                             const ThrowDistribution& distribution, const CampaignConfig& config,
-                             std::ostream* progress, const std::vector<ObserverFactory>& observer_factories) {
+const CampaignSummary& CampaignRun::get() const {
+  if (status == Status::Done) return summary;
+  if (status == Status::Stopped) throw CampaignStopped(message);
+  try {
+    std::rethrow_exception(error);
+  } catch (const InputError& e) {
+    throw InputError(message, e.field());
+  } catch (const IoError&) {
+    throw IoError(message);
+  } catch (const std::bad_alloc&) {
+    throw;
+  } catch (const std::exception&) {
+    throw std::runtime_error(message);
+  }
+}
+
+CampaignRun run_campaign(const RobotModel& model, const RobotDescription& description,
+                         const ThrowDistribution& distribution, const CampaignConfig& config, std::ostream* progress,
+                         const std::vector<ObserverFactory>& observer_factories) {
   if (!config.scenario.recorded.files.empty())
     throw InputError("campaign: the scenario's throws are recorded; run it with its recorded flights");
   return run_source(model, description, ThrowSource{&distribution, nullptr}, config, progress, observer_factories);
 }
 
-CampaignSummary run_campaign(const RobotModel& model, const RobotDescription& description,
-                             const std::vector<RecordedFlight>& flights, const CampaignConfig& config,
-                             std::ostream* progress, const std::vector<ObserverFactory>& observer_factories) {
+CampaignRun run_campaign(const RobotModel& model, const RobotDescription& description,
+                         const std::vector<RecordedFlight>& flights, const CampaignConfig& config,
+                         std::ostream* progress, const std::vector<ObserverFactory>& observer_factories) {
   if (flights.empty()) throw InputError("campaign: no recorded throws");
   if (config.scenario.campaign.throws != static_cast<int>(flights.size()))
     throw InputError("campaign: the scenario has " + std::to_string(config.scenario.campaign.throws) +
@@ -486,25 +540,11 @@ void write_campaign_summary(const CampaignSummary& s, const std::string& dir) {
   const fs::path d = dir;
   std::ostringstream txt;
   print_campaign_summary(s, txt);
-  json j;
-  j["throws"] = s.throws;
-  j["expected_trials"] = s.expected_trials;
-  j["paired"] = {{"both", s.both}, {"only_first", s.only_first}, {"only_second", s.only_second}};
-  std::ostringstream csv;
-  csv << "planner,trials,caught,rate,ci_low,ci_high,plan_ms_mean,plan_ms_p50,plan_ms_p99,cost_mean,max_qd_ratio,"
-         "max_qdd_ratio\n";
-  for (const PlannerSummary& p : s.planners) {
-    j["planners"].push_back({{"planner", p.planner}, {"trials", p.trials}, {"caught", p.caught}, {"rate", p.rate},
-                             {"ci95", {p.ci_low, p.ci_high}}, {"reasons", p.reasons}, {"cost_mean", p.cost_mean},
-                             {"max_qd_ratio", p.max_qd_ratio}, {"max_qdd_ratio", p.max_qdd_ratio},
-                             {"plan_ms", {{"mean", p.plan_ms_mean}, {"p50", p.plan_ms_p50}, {"p99", p.plan_ms_p99}}}});
-    csv << p.planner << "," << p.trials << "," << p.caught << "," << p.rate << "," << p.ci_low << "," << p.ci_high << ","
-        << p.plan_ms_mean << "," << p.plan_ms_p50 << "," << p.plan_ms_p99 << "," << p.cost_mean << ","
-        << p.max_qd_ratio << "," << p.max_qdd_ratio << "\n";
-  }
+  std::string csv = fields::csv_header(fields::of(PlannerSummary{})) + "\n";
+  for (const PlannerSummary& p : s.planners) csv += fields::csv_row(fields::of(p)) + "\n";
   fields::write_file((d / "summary.txt").string(), txt.str());
-  fields::write_file((d / "summary.csv").string(), csv.str());
-  fields::write_file((d / "summary.json").string(), j.dump(2) + "\n");
+  fields::write_file((d / "summary.csv").string(), csv);
+  fields::write_file((d / "summary.json").string(), fields::to_json(s, 2) + "\n");
 }
 
 void print_campaign_summary(const CampaignSummary& s, std::ostream& out) {
@@ -514,11 +554,9 @@ void print_campaign_summary(const CampaignSummary& s, std::ostream& out) {
                 "95% interval", "plan ms", "p50 ms", "p99 ms", "cost", "failures");
   out << buf;
   for (const PlannerSummary& p : s.planners) {
-    std::string reasons;
-    for (const auto& [k, v] : p.reasons) reasons += (reasons.empty() ? "" : ", ") + k + " " + std::to_string(v);
     std::snprintf(buf, sizeof buf, "%-22s %7d %8.2f%% %7.2f-%6.2f %% %10.3f %10.3f %10.3f %8.4f  %s\n",
                   p.planner.c_str(), p.trials, 100 * p.rate, 100 * p.ci_low, 100 * p.ci_high, p.plan_ms_mean,
-                  p.plan_ms_p50, p.plan_ms_p99, p.cost_mean, reasons.empty() ? "-" : reasons.c_str());
+                  p.plan_ms_p50, p.plan_ms_p99, p.cost_mean, p.failures_text().c_str());
     out << buf;
   }
   std::string limits;

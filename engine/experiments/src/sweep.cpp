@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <optional>
 #include <ostream>
 #include <set>
 #include <sstream>
@@ -31,30 +32,6 @@ bool whole_number(const std::string& s, double& v) {
   char* end = nullptr;
   v = std::strtod(s.c_str(), &end);
   return end == s.c_str() + s.size() && std::isfinite(v);
-}
-
-/// A value as JSON: a number or a boolean as such, anything else a string (so that a field of
-/// another type names the value it refused).
-std::string json_value(const std::string& v) {
-  double x = 0.0;
-  if (whole_number(v, x) || v == "true" || v == "false") return v;
-  return nlohmann::json(v).dump();
-}
-
-/// {"a":{"b":VALUE}} for the path "a.b".
-std::string nested_patch(const std::string& path, const std::string& value_json, const std::string& where) {
-  std::string open, close;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t dot = path.find('.', start);
-    const std::string key = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
-    if (key.empty()) throw InputError(where + ": '" + path + "' is not a field path (names joined by dots)");
-    open += "{" + nlohmann::json(key).dump() + ":";
-    close += "}";
-    if (dot == std::string::npos) break;
-    start = dot + 1;
-  }
-  return open + value_json + close;
 }
 
 struct SweepFile {
@@ -176,31 +153,43 @@ std::vector<std::vector<std::string>> sweep_points(const std::vector<SweepParam>
 }
 
 void apply_sweep_point(const std::vector<SweepParam>& params, const std::vector<std::string>& values,
-                       Scenario& scenario, ThrowDistribution& distribution) {
-  bool estimator_noise_swept = false;
-  for (const SweepParam& p : params) estimator_noise_swept = estimator_noise_swept || p.name == "estimator.noise_sigma";
+                       Scenario& scenario, ThrowDistribution& distribution, const PairTable* pairs) {
+  auto where = [&](std::size_t i) { return "--param " + params[i].name + "=" + values.at(i); };
+  std::vector<TrialConfig::FieldValue> trial;
+  std::vector<std::size_t> trial_params;
   for (std::size_t i = 0; i < params.size(); ++i) {
     const std::string& name = params[i].name;
     const std::string& v = values.at(i);
-    const std::string where = "--param " + name + "=" + v;
     try {
       if (name == "planner") {
         scenario.campaign.planners = {v};
       } else if (name.compare(0, std::strlen(kDistributionPrefix), kDistributionPrefix) == 0) {
         const std::string field = name.substr(std::strlen(kDistributionPrefix));
-        fields::read_json(nested_patch(field, json_value(v), where), "distribution", fields::of(distribution),
+        fields::read_json(fields::path_patch(field, fields::value_json(v), where(i)), "distribution", fields::of(distribution),
                           fields::Mode::Overrides);
         validate_distribution(distribution, "distribution");
       } else {
-        fields::read_json(nested_patch(name, json_value(v), where), "trial",
-                          [&](fields::Archive& a) { scenario.trial.shared_fields(a); }, fields::Mode::Overrides);
-        // As --noise does: the estimator assumes the sensor's noise unless it is swept itself.
-        if (name == "mocap.noise_sigma" && !estimator_noise_swept) scenario.trial.estimator_assumes_mocap_noise();
-        scenario.trial.validate();
+        fields::path_patch(name, "0", where(i));  // a path, before any is set
+        trial.push_back({name, fields::value_json(v)});
+        trial_params.push_back(i);
       }
     } catch (const InputError& e) {
-      throw InputError(where + ": " + e.what());
+      throw e.within(where(i) + ": ");
     }
+  }
+  // Together, so that the estimator follows the sensor's noise unless it is swept itself; an
+  // error is the parameter's whose field it names (one under it, for a whole object swept).
+  try {
+    scenario.trial.set_fields(trial, "trial", pairs);
+    scenario.trial.validate();
+  } catch (const InputError& e) {
+    for (std::size_t i : trial_params) {
+      const std::string& name = params[i].name;
+      if (fields::within_path(e.field(), name)) throw e.within(where(i) + ": ");
+    }
+    std::string all;
+    for (std::size_t i : trial_params) all += (all.empty() ? "" : " ") + where(i);
+    throw e.within(all + ": ");
   }
 }
 
@@ -209,10 +198,12 @@ SweepSummary run_sweep(const RobotModel& model, const RobotDescription& descript
   const std::vector<std::vector<std::string>> points = sweep_points(config.params);
   // Every point is resolved before any runs: a bad value stops the sweep before its first trial.
   std::vector<std::pair<Scenario, ThrowDistribution>> resolved;
+  std::optional<PairTable> pairs;
+  if (!config.scenario.inputs.pairs.path.empty()) pairs = load_pair_table(config.scenario.inputs.pairs.path);
   for (const std::vector<std::string>& values : points) {
     Scenario s = config.scenario;
     ThrowDistribution d = distribution;
-    apply_sweep_point(config.params, values, s, d);
+    apply_sweep_point(config.params, values, s, d, pairs ? &*pairs : nullptr);
     for (std::size_t i = 0; i < config.params.size(); ++i) {
       if (config.params[i].name != "planner") continue;
       try {
@@ -263,7 +254,7 @@ SweepSummary run_sweep(const RobotModel& model, const RobotDescription& descript
         at.points = n;
         return config.on_progress(at);
       };
-    run_campaign(model, description, resolved[k].second, c, progress);
+    run_campaign(model, description, resolved[k].second, c, progress).get();
   }
   const SweepSummary s = summarize_sweep(config.out_dir);
   write_sweep_summary(s, config.out_dir);
@@ -319,12 +310,6 @@ SweepSummary merge_sweeps(const std::vector<std::string>& shard_dirs, const std:
 
 namespace {
 
-std::string reasons_text(const PlannerSummary& p, const char* sep) {
-  std::string r;
-  for (const auto& [why, n] : p.reasons) r += (r.empty() ? "" : sep) + why + " " + std::to_string(n);
-  return r.empty() ? "-" : r;
-}
-
 }  // namespace
 
 void print_sweep_summary(const SweepSummary& s, std::ostream& out) {
@@ -347,37 +332,27 @@ void print_sweep_summary(const SweepSummary& s, std::ostream& out) {
     }
     const PlannerSummary& p = r.summary;
     std::snprintf(buf, sizeof buf, "%-16s %6d %8.2f%% %7.2f-%6.2f %% %9.3f  %s\n", p.planner.c_str(), p.trials,
-                  100.0 * p.rate, 100.0 * p.ci_low, 100.0 * p.ci_high, p.plan_ms_p50, reasons_text(p, ", ").c_str());
+                  100.0 * p.rate, 100.0 * p.ci_low, 100.0 * p.ci_high, p.plan_ms_p50, p.failures_text().c_str());
     out << values << buf;
   }
 }
 
 void write_sweep_summary(const SweepSummary& s, const std::string& dir) {
+  // The parameters' columns, then the planner summary's field list (as a campaign's summary.csv).
   std::string csv;
-  for (const std::string& p : s.params) csv += p + ",";
-  csv += "planner,trials,caught,rate,ci_low,ci_high,plan_ms_p50,plan_ms_p99,failures\n";
+  for (const std::string& p : s.params) csv += fields::csv_cell(p) + ",";
+  csv += fields::csv_header(fields::of(PlannerSummary{})) + "\n";
   nlohmann::json rows = nlohmann::json::array();
   for (const SweepRow& r : s.rows) {
-    const PlannerSummary& p = r.summary;
-    nlohmann::json values = nlohmann::json::object();
+    nlohmann::json row = nlohmann::json::object();
+    row["values"] = nlohmann::json::object();
     for (std::size_t i = 0; i < s.params.size(); ++i) {
-      csv += nlohmann::json(r.values[i]).dump() + ",";
-      values[s.params[i]] = r.values[i];
+      csv += fields::csv_cell(r.values[i]) + ",";
+      row["values"][s.params[i]] = r.values[i];
     }
-    char buf[256];
-    std::snprintf(buf, sizeof buf, "%d,%d,%.6f,%.6f,%.6f,%.6f,%.6f,", p.trials, p.caught, p.rate, p.ci_low, p.ci_high,
-                  p.plan_ms_p50, p.plan_ms_p99);
-    csv += nlohmann::json(p.planner).dump() + "," + buf + nlohmann::json(reasons_text(p, "; ")).dump() + "\n";
-    rows.push_back({{"values", values},
-                    {"planner", p.planner},
-                    {"trials", p.trials},
-                    {"caught", p.caught},
-                    {"rate", p.rate},
-                    {"ci_low", p.ci_low},
-                    {"ci_high", p.ci_high},
-                    {"plan_ms_p50", p.plan_ms_p50},
-                    {"plan_ms_p99", p.plan_ms_p99},
-                    {"failures", p.reasons}});
+    csv += fields::csv_row(fields::of(r.summary)) + "\n";
+    row.update(nlohmann::json::parse(fields::to_json(r.summary)));
+    rows.push_back(std::move(row));
   }
   std::ostringstream text;
   print_sweep_summary(s, text);

@@ -580,7 +580,7 @@ void ReplayRecorder::contact(const BallImpact& impact) {
 }
 
 void ReplayRecorder::finish(const TrialResult& r) {
-  writer_.json(replay::Topic::Outcome, r.end_time, fields::to_json(TrialSummary::of(r)));
+  writer_.json(replay::Topic::Outcome, r.end_time, fields::to_json(static_cast<const TrialSummary&>(r)));
   writer_.close();
 }
 

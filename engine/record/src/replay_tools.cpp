@@ -83,13 +83,14 @@ VerifyReport verify_replay(const replay::Replay& r, const std::string& mesh_dir,
   const TrialResult result = in.recorded ? run_trial(in.model, in.description, in.config, *in.recorded, &now)
                                          : run_trial(in.model, in.description, in.config, in.ball_throw, &now);
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  rep.outcome = to_string(result.outcome);
+  rep.outcome = result.outcome;
   const std::optional<TrialSummary> recorded = recorded_outcome(r);
   if (recorded) rep.recorded_outcome = recorded->outcome;
   rep.divergence = compare_states(r.states, now.states, rep.bitwise, rep.tolerance, rep.samples_compared, !r.complete);
   if (!rep.divergence && recorded) {
     if (recorded->outcome != rep.outcome) {
-      rep.divergence = Divergence{result.end_time, "/catchsim/outcome", "outcome", recorded->outcome, rep.outcome};
+      rep.divergence = Divergence{result.end_time, "/catchsim/outcome", "outcome", to_string(recorded->outcome),
+                                  to_string(rep.outcome)};
     } else if (recorded->plans != result.plans) {
       rep.divergence = Divergence{result.end_time, "/catchsim/outcome", "plans", std::to_string(recorded->plans),
                                   std::to_string(result.plans)};
@@ -116,18 +117,18 @@ void print_verify_report(const replay::Replay& r, const VerifyReport& rep, std::
                 rep.samples_compared, r.states.size());
   out << buf;
   if (rep.ok()) {
-    if (rep.recorded_outcome.empty())
-      out << "  outcome " << rep.outcome << " (the recording, cut short, holds none); the recorded state stream matches\n";
+    if (!rep.recorded_outcome)
+      out << "  outcome " << to_string(rep.outcome) << " (the recording, cut short, holds none); the recorded state stream matches\n";
     else
-      out << "  outcome " << rep.outcome << " matches; the state stream matches\n";
+      out << "  outcome " << to_string(rep.outcome) << " matches; the state stream matches\n";
     return;
   }
   const Divergence& d = *rep.divergence;
   std::snprintf(buf, sizeof buf, "%.3f", d.t);
   out << "  MISMATCH: first divergence at t = " << buf << " s, channel " << d.channel << ", field " << d.field
       << ": recorded " << d.recorded << ", re-simulated " << d.now << "\n";
-  out << "  outcome: recorded " << (rep.recorded_outcome.empty() ? "(none)" : rep.recorded_outcome) << ", re-simulated "
-      << rep.outcome << "\n";
+  out << "  outcome: recorded " << (rep.recorded_outcome ? to_string(*rep.recorded_outcome) : "(none)") << ", re-simulated "
+      << to_string(rep.outcome) << "\n";
 }
 
 void print_replay_info(const replay::Replay& r, std::ostream& out) {
@@ -185,7 +186,7 @@ void print_replay_info(const replay::Replay& r, std::ostream& out) {
   }
   if (const std::optional<TrialSummary> o = recorded_outcome(r)) {
     std::snprintf(buf, sizeof buf, "  outcome: %s; closest approach %.1f mm at %.3f s; trial ended at %.3f s\n",
-                  o->outcome.c_str(), 1e3 * o->closest_distance, o->closest_time, o->end_time);
+                  to_string(o->outcome), 1e3 * o->closest_distance, o->closest_time, o->end_time);
     out << buf;
   } else {
     out << "  outcome: not recorded (the file was cut short)\n";

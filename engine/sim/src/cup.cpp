@@ -117,7 +117,11 @@ void CupDescription::fields(fields::Archive& a) {
 void CupDescription::validate(double ball_radius) const {
   shape.validate(ball_radius, "trial", "cup");
   fields::validate([this](fields::Archive& a) { a.object("cup.surface", const_cast<SurfaceContact&>(surface)); }, "trial");
-  surface.validate("trial: cup.surface");
+  try {
+    surface.validate("cup.surface");
+  } catch (const InputError& e) {
+    throw e.within("trial: ");
+  }
 }
 
 CupDescription load_cup(const std::string& path) {

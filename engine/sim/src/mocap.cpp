@@ -27,11 +27,13 @@ void MocapParams::validate() const {
   fields::validate(fields::of(*this), "mocap");
   if (dropout_burst > 0.0 && dropout_burst < 1.0)
     throw InputError("mocap.dropout_burst: must be 0 (independent) or at least 1 sample, got " +
-                     format_value(dropout_burst));
+                         format_value(dropout_burst),
+                     "mocap.dropout_burst");
   if (timestamp_jitter > 0.1 / rate_hz)
     throw InputError("mocap.timestamp_jitter: must be at most a tenth of the sample period (" +
                      format_value(0.1 / rate_hz) + " s at " + format_value(rate_hz) + " Hz), got " +
-                     format_value(timestamp_jitter));
+                         format_value(timestamp_jitter),
+                     "mocap.timestamp_jitter");
 }
 
 MocapSensor::MocapSensor(const MocapParams& params, std::uint64_t seed, std::uint64_t trial_index)

@@ -20,7 +20,8 @@ void SurfaceContact::validate(const std::string& where) const {
   throw InputError(where + ".restitution_slope: " + format_value(restitution_slope) +
                    " per m/s takes the restitution past 1 at approach speeds " +
                    (restitution_slope > 0.0 ? "above " : "below ") + format_value(from) +
-                   " m/s: a bounce there would gain energy");
+                       " m/s: a bounce there would gain energy",
+                   where + ".restitution_slope");
 }
 
 void SurfaceContact::fields(fields::Archive& a) {

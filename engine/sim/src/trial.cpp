@@ -98,6 +98,32 @@ void TrialConfig::shared_fields(fields::Archive& a) {
   a.boolean("recorded_sensing_errors", recorded_sensing_errors, fields::Need::Optional);
 }
 
+void TrialConfig::set_fields(const std::vector<FieldValue>& values, const std::string& where, const PairTable* pairs) {
+  bool sensor_noise = false, estimator_noise = false, material = false;
+  const auto set_all = [&] {
+    for (const FieldValue& v : values) {
+      fields::read_json(fields::path_patch(v.path, v.json, where), where, [&](fields::Archive& a) { shared_fields(a); },
+                        fields::Mode::Overrides);
+      sensor_noise = sensor_noise || v.path == "mocap.noise_sigma";
+      estimator_noise = estimator_noise || v.path == "estimator.noise_sigma";
+      const std::string_view tail = ".material";
+      if (v.path.size() >= tail.size() && v.path.compare(v.path.size() - tail.size(), tail.size(), tail) == 0) {
+        if (pairs == nullptr)
+          throw InputError(where + ": " + v.path + ": a material is resolved through the pair table, which this " +
+                               "setting has none of; choose it by the ball or cup file (--ball, --cup, --config)",
+                           v.path);
+        material = true;
+      }
+    }
+  };
+  set_all();
+  if (material) {
+    resolve_surfaces(*pairs, world, cup);
+    set_all();  // a pair value given with the material is the one meant
+  }
+  if (sensor_noise && !estimator_noise) estimator_assumes_mocap_noise();
+}
+
 void TrialConfig::fields(fields::Archive& a) {
   a.text("planner", planner);
   shared_fields(a);
@@ -114,7 +140,8 @@ void TrialConfig::validate() const {
   // control rate, not its own.
   if (mocap.rate_hz * world.dt > 1.0 + 1e-9)
     throw InputError("mocap.rate_hz: " + format_value(mocap.rate_hz) + " Hz is above the control rate 1/world.dt = " +
-                     format_value(1.0 / world.dt) + " Hz; the loop cannot take samples faster than it steps");
+                         format_value(1.0 / world.dt) + " Hz; the loop cannot take samples faster than it steps",
+                     "mocap.rate_hz");
   actuation.validate(world.dt);
   odometry.validate();
   estimator.validate();
@@ -135,8 +162,7 @@ TrialConfig trial_config_from_json(const std::string& text, const std::string& w
 }
 
 void TrialSummary::fields(fields::Archive& a) {
-  a.text("outcome", outcome, fields::Need::Required,
-         {"caught", "no_plan", "late", "hit_rim", "bounced_out", "missed", "numerical_failure"});
+  a.enumeration("outcome", outcome, kOutcomeNames);
   a.number("catch_time", catch_time);
   a.number("closest_distance", closest_distance);
   a.number("closest_time", closest_time);
@@ -155,38 +181,9 @@ void TrialSummary::fields(fields::Archive& a) {
   a.number("max_plan_ms", max_plan_ms, fields::non_negative());
 }
 
-TrialSummary TrialSummary::of(const TrialResult& r) {
-  TrialSummary s;
-  s.outcome = to_string(r.outcome);
-  s.catch_time = r.catch_time;
-  s.closest_distance = r.closest_distance;
-  s.closest_time = r.closest_time;
-  s.end_time = r.end_time;
-  s.plans = r.plans;
-  s.plan_failures = r.plan_failures;
-  s.cost = r.cost;
-  s.max_tracking_error = r.max_tracking_error;
-  s.max_qd_ratio = r.max_qd_ratio;
-  s.max_qdd_ratio = r.max_qdd_ratio;
-  s.impact_speed = r.impact_speed;
-  s.impact_impulse = r.impact_impulse;
-  s.impact_wrist_torque = r.impact_wrist_torque;
-  s.match_share = r.match_share;
-  s.mean_plan_ms = r.mean_plan_ms;
-  s.max_plan_ms = r.max_plan_ms;
-  return s;
-}
-
 const char* to_string(Outcome outcome) {
-  switch (outcome) {
-    case Outcome::Caught: return "caught";
-    case Outcome::NoPlan: return "no_plan";
-    case Outcome::Late: return "late";
-    case Outcome::HitRim: return "hit_rim";
-    case Outcome::BouncedOut: return "bounced_out";
-    case Outcome::Missed: return "missed";
-    case Outcome::NumericalFailure: return "numerical_failure";
-  }
+  for (const auto& [name, o] : kOutcomeNames)
+    if (o == outcome) return name;
   return "unknown";
 }
 

@@ -307,12 +307,14 @@ void WorldParams::validate() const {
     const double n = dt / h;
     if (n > 1000.5 || std::abs(n - std::round(n)) > 1e-6 * n)
       throw InputError("world.contact." + std::string(key) + ": must divide world.dt = " + format_value(dt) +
-                       " into 1 to 1000 whole steps, got " + format_value(h));
+                       " into 1 to 1000 whole steps, got " + format_value(h),
+                     "world.contact." + std::string(key));
     return static_cast<int>(std::round(n));
   };
   if (steps_in_dt("physics_dt", contact.physics_dt) > steps_in_dt("finest_physics_dt", contact.finest_physics_dt))
     throw InputError("world.contact.finest_physics_dt: must be at most world.contact.physics_dt = " +
-                     format_value(contact.physics_dt) + ", got " + format_value(contact.finest_physics_dt));
+                     format_value(contact.physics_dt) + ", got " + format_value(contact.finest_physics_dt),
+                     "world.contact.finest_physics_dt");
 }
 
 int WorldParams::min_substeps() const { return static_cast<int>(std::round(dt / contact.physics_dt)); }

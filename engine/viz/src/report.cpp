@@ -63,24 +63,29 @@ std::string page_end() {
 constexpr Color kNoFill{0, 0, 0, 0.0};
 
 /// Each outcome's colour (Okabe and Ito), caught green.
-Color outcome_color(const std::string& outcome) {
-  static const std::map<std::string, Color> colors{
-      {"caught", {0, 158, 115}},  {"missed", {213, 94, 0}},        {"hit_rim", {204, 121, 167}},
-      {"late", {230, 159, 0}},    {"no_plan", {86, 180, 233}},     {"bounced_out", {0, 114, 178}},
-      {"numerical_failure", {0, 0, 0}}};
-  const auto it = colors.find(outcome);
-  return it != colors.end() ? it->second : Color{120, 120, 120};
+Color outcome_color(Outcome outcome) {
+  switch (outcome) {
+    case Outcome::Caught: return {0, 158, 115};
+    case Outcome::Missed: return {213, 94, 0};
+    case Outcome::HitRim: return {204, 121, 167};
+    case Outcome::Late: return {230, 159, 0};
+    case Outcome::NoPlan: return {86, 180, 233};
+    case Outcome::BouncedOut: return {0, 114, 178};
+    case Outcome::NumericalFailure: return {0, 0, 0};
+  }
+  return {120, 120, 120};
 }
 
-/// The outcomes present, caught first, then by count.
-std::vector<std::string> outcomes_of(const std::vector<const TrialRecord*>& rows) {
-  std::map<std::string, int> n;
+/// The outcomes present, caught first, then by count, then by name.
+std::vector<Outcome> outcomes_of(const std::vector<const TrialRecord*>& rows) {
+  std::map<Outcome, int> n;
   for (const TrialRecord* r : rows) ++n[r->result.outcome];
-  std::vector<std::string> out;
+  std::vector<Outcome> out;
   for (const auto& [o, k] : n) out.push_back(o);
-  std::stable_sort(out.begin(), out.end(), [&](const std::string& a, const std::string& b) {
-    if ((a == "caught") != (b == "caught")) return a == "caught";
-    return n[a] > n[b];
+  std::sort(out.begin(), out.end(), [&](Outcome a, Outcome b) {
+    if ((a == Outcome::Caught) != (b == Outcome::Caught)) return a == Outcome::Caught;
+    if (n[a] != n[b]) return n[a] > n[b];
+    return std::string_view(to_string(a)) < std::string_view(to_string(b));
   });
   return out;
 }
@@ -187,7 +192,7 @@ Figure success_bars(const std::vector<TrialRecord>& rows, const std::vector<std:
       if (r.planner != planners[pi] || !std::isfinite(key(r))) continue;
       const int bin = std::clamp(static_cast<int>((key(r) - lo) / width), 0, kBins - 1);
       ++total[static_cast<std::size_t>(bin)];
-      caught[static_cast<std::size_t>(bin)] += r.result.outcome == "caught";
+      caught[static_cast<std::size_t>(bin)] += r.result.outcome == Outcome::Caught;
     }
     BarGroup g;
     g.label = planners[pi];
@@ -217,13 +222,13 @@ constexpr std::size_t kMaxPathsPerOutcome = 400;  // per planner and view: enoug
 constexpr std::size_t kMaxPointsPerOutcome = 3000;
 
 /// The rows of one planner, per outcome (caught first).
-std::vector<std::pair<std::string, std::vector<const TrialRecord*>>> by_outcome(const std::vector<TrialRecord>& rows,
+std::vector<std::pair<Outcome, std::vector<const TrialRecord*>>> by_outcome(const std::vector<TrialRecord>& rows,
                                                                                const std::string& planner) {
   std::vector<const TrialRecord*> mine;
   for (const TrialRecord& r : rows)
     if (r.planner == planner) mine.push_back(&r);
-  std::vector<std::pair<std::string, std::vector<const TrialRecord*>>> out;
-  for (const std::string& o : outcomes_of(mine)) {
+  std::vector<std::pair<Outcome, std::vector<const TrialRecord*>>> out;
+  for (const Outcome o : outcomes_of(mine)) {
     out.push_back({o, {}});
     for (const TrialRecord* r : mine)
       if (r->result.outcome == o) out.back().second.push_back(r);
@@ -254,11 +259,11 @@ Figure throws_figure(const std::vector<TrialRecord>& rows, const std::vector<std
       for (const Series& s : reach.outlines(t)) (t ? top : side).series.push_back(s);
     side.zero_line = true;  // the floor
     for (const auto& [outcome, list] : by_outcome(rows, planner)) {
-      const bool caught = outcome == "caught";
+      const bool caught = outcome == Outcome::Caught;
       const Color c = outcome_color(outcome);
       const std::vector<const TrialRecord*> drawn = spread(list, kMaxPathsPerOutcome);
       sampled = sampled || drawn.size() < list.size();
-      const std::string label = outcome + " (" + std::to_string(list.size()) + ")";
+      const std::string label = to_string(outcome) + std::string(" (") + std::to_string(list.size()) + ")";
       Series release{"", {}, {}, {60, 60, 60, 0.5}, Series::Style::Points, 1.3, kNoFill, {}, {}};
       Series release_side = release;
       for (const TrialRecord* r : drawn) {
@@ -283,7 +288,7 @@ Figure throws_figure(const std::vector<TrialRecord>& rows, const std::vector<std
       side.series.push_back(release_side);
       for (const TrialRecord* r : list) {
         const Eigen::Vector3d a = arrival_point(*r);
-        fig.data.add({planner, std::to_string(r->index), outcome, cell(r->release.p.x()), cell(r->release.p.y()),
+        fig.data.add({planner, std::to_string(r->index), to_string(outcome), cell(r->release.p.x()), cell(r->release.p.y()),
                       cell(r->release.p.z()), cell(r->release.v.x()), cell(r->release.v.y()), cell(r->release.v.z()),
                       cell(r->flight_time), cell(a.x()), cell(a.y()), cell(a.z())});
       }
@@ -319,10 +324,10 @@ Figure arrival_scatter(const std::vector<TrialRecord>& rows, const std::vector<s
     p.series = reach.outlines(true);
     if (!p.series.empty()) p.series.resize(1);
     for (const auto& [outcome, list] : by_outcome(rows, planner)) {
-      const bool caught = outcome == "caught";
+      const bool caught = outcome == Outcome::Caught;
       const std::vector<const TrialRecord*> drawn = spread(list, kMaxPointsPerOutcome);
       sampled = sampled || drawn.size() < list.size();
-      Series s{outcome + " (" + std::to_string(list.size()) + ")", {}, {}, outcome_color(outcome).with_alpha(caught ? 0.55 : 0.9),
+      Series s{to_string(outcome) + std::string(" (") + std::to_string(list.size()) + ")", {}, {}, outcome_color(outcome).with_alpha(caught ? 0.55 : 0.9),
                Series::Style::Points, caught ? 1.8 : 2.6, kNoFill, {}, {}};
       for (const TrialRecord* r : drawn) {
         const Eigen::Vector3d a = arrival_point(*r);
@@ -332,7 +337,7 @@ Figure arrival_scatter(const std::vector<TrialRecord>& rows, const std::vector<s
       p.series.push_back(std::move(s));
       for (const TrialRecord* r : list) {
         const Eigen::Vector3d a = arrival_point(*r);
-        fig.data.add({planner, std::to_string(r->index), outcome, cell(a.x()), cell(a.y()), cell(a.z())});
+        fig.data.add({planner, std::to_string(r->index), to_string(outcome), cell(a.x()), cell(a.y()), cell(a.z())});
       }
     }
     // The view holds the catch space and the points.
@@ -418,13 +423,11 @@ struct Page {
     add("<h2>Summary</h2>\n<table><tr><th>planner</th><th>trials</th><th>caught</th><th>95 % interval</th>"
         "<th>plan ms mean</th><th>p50</th><th>p99</th><th>cost</th><th>failures</th></tr>\n");
     for (const PlannerSummary& p : summary.planners) {
-      std::string reasons;
-      for (const auto& [reason, n] : p.reasons) reasons += (reasons.empty() ? "" : ", ") + reason + " " + std::to_string(n);
       add("<tr><td>" + xml_escape(p.planner) + "</td><td>" + std::to_string(p.trials) + "</td><td>" +
           fmt("%.2f %%", 100.0 * p.rate) + "</td><td>" + fmt("%.2f", 100.0 * p.ci_low) + "&ndash;" +
           fmt("%.2f %%", 100.0 * p.ci_high) + "</td><td>" + fmt("%.3f", p.plan_ms_mean) + "</td><td>" +
           fmt("%.3f", p.plan_ms_p50) + "</td><td>" + fmt("%.3f", p.plan_ms_p99) + "</td><td>" + fmt("%.4f", p.cost_mean) +
-          "</td><td>" + (reasons.empty() ? "&ndash;" : xml_escape(reasons)) + "</td></tr>\n");
+          "</td><td>" + (p.failures_text() == "-" ? "&ndash;" : xml_escape(p.failures_text())) + "</td></tr>\n");
     }
     add("</table>\n");
     if (summary.planners.size() >= 2)
@@ -515,7 +518,7 @@ struct Page {
     if (!why.empty()) add("<p><i>" + xml_escape(why) + "</i></p>\n");
     int failures = 0;
     for (const TrialRecord& r : rows) {
-      if (r.result.outcome == "caught") continue;
+      if (r.result.outcome == Outcome::Caught) continue;
       ++failures;
       const std::string png = thumbnail_path(dir, r.index, r.planner);
       std::error_code ec;
@@ -528,7 +531,7 @@ struct Page {
       // How to look closer: the replay when the campaign kept one, else the command that reruns it.
       const std::string replay_file = replay_path(dir, r.index, r.planner);
       const std::string rerun = fs::exists(replay_file, ec) ? "catchsim replay " + fields::shell_quoted(replay_file) : rerun_command(dir, r);
-      add("<figcaption>#" + std::to_string(r.index) + " " + xml_escape(r.planner) + ": " + xml_escape(r.result.outcome) +
+      add("<figcaption>#" + std::to_string(r.index) + " " + xml_escape(r.planner) + ": " + xml_escape(to_string(r.result.outcome)) +
           " &mdash; <code>" + xml_escape(rerun) + "</code></figcaption></figure>\n");
       ++out.failure_thumbnails;
     }
@@ -786,12 +789,10 @@ ReportSummary write_sweep_report(const std::string& dir, const std::string& out_
     const PlannerSummary& p = row.summary;
     html += "<tr>";
     for (const std::string& v : row.values) html += "<td>" + xml_escape(v) + "</td>";
-    std::string failures;
-    for (const auto& [why, n] : p.reasons) failures += (failures.empty() ? "" : ", ") + why + " " + std::to_string(n);
     html += "<td>" + xml_escape(p.planner) + "</td><td>" + std::to_string(p.trials) + "</td><td>" +
             fmt("%.2f %%", 100.0 * p.rate) + "</td><td>" + fmt("%.2f", 100.0 * p.ci_low) + "&ndash;" +
             fmt("%.2f %%", 100.0 * p.ci_high) + "</td><td>" + fmt("%.3f", p.plan_ms_p50) + "</td><td>" +
-            xml_escape(failures.empty() ? "-" : failures) + "</td></tr>\n";
+            xml_escape(p.failures_text()) + "</td></tr>\n";
   }
   html += "</table>\n" + page_end();
   fields::write_file(out.path, html);

@@ -157,7 +157,7 @@ void TraceObserver::step(long step, const StepRecord& s, const World&) {
   if (step % ReplayRecorder::kStateEvery == 0) trace.states.push_back(state_of(s));
 }
 void TraceObserver::finish(const TrialResult& result) {
-  trace.outcome = to_string(result.outcome);
+  trace.outcome = result.outcome;
   trace.closest_time = result.closest_time;
 }
 
@@ -167,13 +167,12 @@ double catch_moment(const TrialTrace& tr) {
 }
 
 double explaining_moment(const TrialTrace& tr, const RobotModel& model, const RobotDescription& description) {
-  const std::string& o = tr.outcome;
-  if (tr.states.empty()) return catch_moment(tr);
+  if (tr.states.empty() || !tr.outcome) return catch_moment(tr);
+  const Outcome o = *tr.outcome;
   const std::size_t n = tr.states.size();
   auto time = [&](std::size_t k) { return tr.states[k][0]; };
-  if (o == "numerical_failure") return time(n - 1);
-  const bool passed = o == "missed" || o == "late" || o == "no_plan";
-  if (!passed && o != "caught" && o != "bounced_out" && o != "hit_rim") return catch_moment(tr);
+  if (o == Outcome::NumericalFailure) return time(n - 1);
+  const bool passed = o == Outcome::Missed || o == Outcome::Late || o == Outcome::NoPlan;
   const std::vector<Eigen::Vector3d> p_C = ball_in_cup(tr, model, description);
   const Eigen::Vector3d mouth(0, 0, tr.cup.shape.rim);
   if (passed) {
@@ -183,7 +182,7 @@ double explaining_moment(const TrialTrace& tr, const RobotModel& model, const Ro
     for (const Eigen::Vector3d& p : p_C) nearest = std::min(nearest, (p - mouth).norm());
     return nearest > 1.0 ? time(n - 1) : catch_moment(tr);
   }
-  if (o == "caught") {
+  if (o == Outcome::Caught) {
     // Inside, the cup's wall hides the ball; a step before, it is seen dropping in.
     for (std::size_t k = 0; k < n; ++k)
       if (inside(p_C[k], tr.cup)) return time(k > 0 ? k - 1 : k);
@@ -196,7 +195,7 @@ double explaining_moment(const TrialTrace& tr, const RobotModel& model, const Ro
     const double before = distance_to_cup(p_C[k], tr.cup), after = distance_to_cup(p_C[k + 1], tr.cup);
     if (std::min(before, after) < 2.0 * tr.ball_radius + 0.03) contact = before < after ? k : k + 1;
   }
-  if (o == "hit_rim") return contact ? time(*contact) : catch_moment(tr);
+  if (o == Outcome::HitRim) return contact ? time(*contact) : catch_moment(tr);
   // bounced_out: from the last state inside the cup (or the contact, when no state caught the
   // ball inside), the first one well clear of the cup and moving away from it.
   std::optional<std::size_t> left;
@@ -437,9 +436,9 @@ void draw_overlay(Image& image, const TrialTrace& trace, double t) {
   std::snprintf(stamp, sizeof stamp, "t = %.2f s", t);
   c.color({30, 30, 30});
   const double x = pad + c.text(pad, band - 4.5 * u, stamp, 10.0 * u, true);
-  if (!trace.outcome.empty()) {
-    c.color(trace.outcome == "caught" ? Rgb{30, 130, 55} : Rgb{190, 35, 30});
-    c.text(x + 3.0 * pad, band - 4.5 * u, trace.outcome, 10.0 * u, true);
+  if (trace.outcome) {
+    c.color(trace.outcome == Outcome::Caught ? Rgb{30, 130, 55} : Rgb{190, 35, 30});
+    c.text(x + 3.0 * pad, band - 4.5 * u, to_string(*trace.outcome), 10.0 * u, true);
   }
 
   // The legend: a swatch and a name per colour of the scene.
@@ -626,8 +625,8 @@ void write_contact_sheet(const std::vector<TrialRecord>& records, const std::str
   for (const TrialRecord& r : records) {
     const std::string path = thumbnail_path(out_dir, r.index, r.planner);
     std::error_code ec;
-    if (r.result.outcome != "caught" && fs::exists(path, ec))
-      failed.push_back({path, "#" + std::to_string(r.index) + " " + r.planner + ": " + r.result.outcome});
+    if (r.result.outcome != Outcome::Caught && fs::exists(path, ec))
+      failed.push_back({path, "#" + std::to_string(r.index) + " " + r.planner + ": " + to_string(r.result.outcome)});
   }
   std::sort(failed.begin(), failed.end());
   if (failed.empty()) return;
@@ -658,7 +657,7 @@ int render_missing_failure_thumbnails(const std::string& campaign_dir, const std
   std::vector<const TrialRecord*> missing;
   int shown = 0;
   for (const TrialRecord& r : records) {
-    if (r.result.outcome == "caught" || shown >= kShown) continue;
+    if (r.result.outcome == Outcome::Caught || shown >= kShown) continue;
     std::error_code ec;
     if (fs::exists(thumbnail_path(campaign_dir, r.index, r.planner), ec)) {
       ++shown;

@@ -112,6 +112,11 @@ class Archive {
   template <class E>
   void enumeration(std::string_view key, E& v, std::initializer_list<std::pair<const char*, E>> names,
                    Need need = Need::Required) {
+    enumeration<E, std::initializer_list<std::pair<const char*, E>>>(key, v, names, need);
+  }
+  /// The same with the names in a table of (name, value) pairs, the one an enum keeps beside it.
+  template <class E, class Names>
+  void enumeration(std::string_view key, E& v, const Names& names, Need need = Need::Required) {
     std::string name;
     std::vector<std::string> allowed;
     for (const auto& [n, e] : names) {
@@ -161,6 +166,13 @@ void validate(const FieldList& fields, const std::string& what);
 /// Every value as (path, text), in field-list order, numbers with all their digits.
 using Flat = std::vector<std::pair<std::string, std::string>>;
 Flat flatten(const FieldList& fields);
+/// The fields as a CSV header (their paths) and as a CSV row (their values: numbers in their
+/// shortest exact form, text as it is), in field-list order; each cell as csv_cell makes it.
+std::string csv_header(const FieldList& fields);
+std::string csv_row(const FieldList& fields);
+/// A CSV cell (RFC 4180): as it is, or in double quotes with each quote doubled when it holds a
+/// comma, a quote or a line break.
+std::string csv_cell(std::string_view text);
 struct Difference {
   std::string path, a, b;  ///< "(absent)" for a field only one side has
 };
@@ -168,6 +180,19 @@ struct Difference {
 std::vector<Difference> differences(const Flat& a, const Flat& b);
 /// The first of them.
 std::optional<Difference> first_difference(const Flat& a, const Flat& b);
+
+/// The JSON object {"a":{"b":VALUE}} that sets the field at `path` "a.b" to `value_json` when read
+/// in Mode::Overrides: how a flag, a sweep parameter or a keyword sets one field through its
+/// struct's field list, as a scenario file would. InputError "where: ..." (with the path as its
+/// field) for a path that is not names joined by dots.
+std::string path_patch(const std::string& path, const std::string& value_json, const std::string& where);
+
+/// A value given as text (a flag's, a sweep parameter's) as JSON: a number, true, false, or a JSON
+/// array or object as it is; anything else a JSON string, so that a field of another type names
+/// the value it refuses.
+std::string value_json(const std::string& text);
+/// Whether `field` is `path` or a field inside it ("mocap.bias[2]" within "mocap.bias").
+bool within_path(const std::string& field, const std::string& path);
 
 /// The keys of a JSON object (text), to tell what kind of file it is; InputError "where: ..." when
 /// it is not valid JSON or not an object.

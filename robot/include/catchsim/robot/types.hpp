@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 
 namespace catchsim {
 
@@ -27,9 +28,20 @@ std::string shown_message(std::string_view text);
 inline constexpr std::size_t kMaxMessageBytes = 4096;
 
 /// Bad input from a file, a flag or a caller: the message names the source, field and value.
+/// An error about one configuration field also carries that field's path ("mocap.noise_sigma",
+/// relative to the field list that was read or validated), so that a caller can tell which of its
+/// inputs set it (the flag, the sweep parameter) without searching the message.
 class InputError : public std::runtime_error {
  public:
-  explicit InputError(std::string_view what) : std::runtime_error(shown_message(what)) {}
+  explicit InputError(std::string_view what, std::string field = {})
+      : std::runtime_error(shown_message(what)), field_(std::move(field)) {}
+  /// The same error with `prefix` ("--noise: ") before its message, the field kept.
+  InputError within(std::string_view prefix) const { return InputError(std::string(prefix) + what(), field_); }
+  /// Empty when the error is not about one field.
+  const std::string& field() const noexcept { return field_; }
+
+ private:
+  std::string field_;
 };
 
 /// The machine refused a read or write of a place the input named correctly: a full disk, a

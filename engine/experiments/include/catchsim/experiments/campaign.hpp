@@ -8,6 +8,8 @@
 #include "catchsim/throws/throws.hpp"
 #include "catchsim/sim/trial.hpp"
 
+#include <array>
+#include <exception>
 #include <functional>
 #include <iosfwd>
 #include <map>
@@ -93,16 +95,25 @@ std::string format_progress(const ProgressSnapshot& s, ProgressStyle style, int 
 /// OUT/thumbnails/INDEX-PLANNER.png.
 std::string thumbnail_path(const std::string& out_dir, int index, const std::string& planner);
 
+/// One planner's trials summed up. Its field list is the one vocabulary of every summary file:
+/// summary.json and sweep_summary.json write it, summary.csv and sweep.csv take their columns from
+/// it, and the text tables pick theirs from it by path.
 struct PlannerSummary {
   std::string planner;
   int trials = 0;
   int caught = 0;
   double rate = 0, ci_low = 0, ci_high = 0;  ///< Wilson 95 % interval
-  std::map<std::string, int> reasons;
+  /// Trials that came to each outcome, by Outcome (caught among them); written as "failures", one
+  /// count per outcome that is not caught.
+  std::array<int, kOutcomeCount> outcomes{};
   double plan_ms_mean = 0, plan_ms_p50 = 0, plan_ms_p99 = 0;
   double cost_mean = 0;  ///< Eqn 9 cost of the last active plan, over caught throws
   /// The largest measured joint speed and 10 ms acceleration of any trial, over its limit.
   double max_qd_ratio = 0, max_qdd_ratio = 0;
+
+  void fields(fields::Archive& a);
+  /// The failures that happened, by name: "hit_rim 3, missed 2" (`sep` between them), or "-".
+  std::string failures_text(const char* sep = ", ") const;
 };
 
 struct CampaignSummary {
@@ -116,19 +127,41 @@ struct CampaignSummary {
   /// The trials the campaign (this shard) has, when known from its manifest; fewer finished
   /// means it was interrupted, and the summary says so.
   int expected_trials = 0;
+
+  /// summary.json.
+  void fields(fields::Archive& a);
+};
+
+/// What a campaign run did. Every trial finished before a stop or a failure is in results.jsonl,
+/// and --resume continues from there.
+struct CampaignRun {
+  enum class Status {
+    Done,     ///< every trial ran; OUT/summary.* written
+    Stopped,  ///< the progress callback asked to stop (Python's, Ctrl-C there)
+    Failed,   ///< a trial threw, or results.jsonl could not be written
+  };
+  Status status = Status::Done;
+  CampaignSummary summary;   ///< of the trials in results.jsonl (Done: the whole campaign)
+  std::string message;       ///< Stopped or Failed: what happened, naming the trial
+  std::exception_ptr error;  ///< Failed: the exception as the trial (or the write) threw it
+
+  /// The summary when Done; else throws: CampaignStopped, or the failure as its own kind
+  /// (InputError, IoError, bad_alloc, else runtime_error) with `message`.
+  const CampaignSummary& get() const;
 };
 
 /// Runs (or resumes) a campaign; progress goes to `progress` in config.progress_style, and every
 /// trial is watched by what the factories make for it. Throws InputError before any trial runs for
-/// a bad distribution, impossible flags or an unwritable output directory.
-CampaignSummary run_campaign(const RobotModel& model, const RobotDescription& description,
-                             const ThrowDistribution& distribution, const CampaignConfig& config,
-                             std::ostream* progress, const std::vector<ObserverFactory>& observer_factories = {});
+/// a bad distribution, impossible flags or an unwritable output directory; what happens once
+/// trials run is in the result.
+CampaignRun run_campaign(const RobotModel& model, const RobotDescription& description,
+                         const ThrowDistribution& distribution, const CampaignConfig& config, std::ostream* progress,
+                         const std::vector<ObserverFactory>& observer_factories = {});
 /// The same over recorded throws: trial index i flies flights[i] (the scenario's `recorded`
 /// source, with campaign.throws equal to their number).
-CampaignSummary run_campaign(const RobotModel& model, const RobotDescription& description,
-                             const std::vector<RecordedFlight>& flights, const CampaignConfig& config,
-                             std::ostream* progress, const std::vector<ObserverFactory>& observer_factories = {});
+CampaignRun run_campaign(const RobotModel& model, const RobotDescription& description,
+                         const std::vector<RecordedFlight>& flights, const CampaignConfig& config,
+                         std::ostream* progress, const std::vector<ObserverFactory>& observer_factories = {});
 
 /// Summarises a campaign's records, its planners in the given order.
 CampaignSummary summarize_results(const std::vector<TrialRecord>& records, const std::vector<std::string>& planners);

@@ -30,10 +30,11 @@ SweepParam parse_sweep_param(const std::string& text);
 inline constexpr std::size_t kMaxSweepPoints = 10000;
 std::vector<std::vector<std::string>> sweep_points(const std::vector<SweepParam>& params);
 
-/// The base scenario and distribution with one point's values applied; InputError "--param NAME:
-/// ..." naming the field when it is unknown or the value does not fit it.
+/// The base scenario and distribution with one point's values applied, the trial's through
+/// TrialConfig::set_fields (a material through `pairs`); InputError "--param NAME: ..." naming the
+/// field when it is unknown or the value does not fit it.
 void apply_sweep_point(const std::vector<SweepParam>& params, const std::vector<std::string>& values,
-                       Scenario& scenario, ThrowDistribution& distribution);
+                       Scenario& scenario, ThrowDistribution& distribution, const PairTable* pairs = nullptr);
 
 struct SweepConfig {
   Scenario scenario;  ///< the base every point starts from

@@ -36,7 +36,8 @@ struct VerifyReport {
   bool bitwise = false;  ///< fingerprints match, so the comparison is bit for bit
   double tolerance = 0.0;
   std::size_t samples_compared = 0;
-  std::string recorded_outcome, outcome;
+  std::optional<Outcome> recorded_outcome;  ///< none when the recording, cut short, holds none
+  Outcome outcome = Outcome::Missed;
   std::optional<Divergence> divergence;  ///< the first one, if any
   double seconds = 0.0;                  ///< wall-clock time of the re-simulation
   bool ok() const { return !divergence.has_value(); }

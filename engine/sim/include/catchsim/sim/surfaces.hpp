@@ -25,6 +25,7 @@ struct SurfaceContact {
   void fields(fields::Archive& a);
   /// InputError (naming `where`'s restitution_slope) when the line rises above 1 at any approach
   /// speed from 0 to kMaxApproachSpeed: the clamp would hide a bounce that gains energy.
+  /// `where` is the surface's path ("world.floor"), which an error names and carries as its field.
   void validate(const std::string& where) const;
   static constexpr double kMaxApproachSpeed = 100.0;  ///< m/s: the fastest a throw may release the ball
 };

@@ -19,6 +19,8 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
+#include <iterator>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -75,6 +77,19 @@ struct TrialConfig {
   /// The estimator assumes the motion capture's noise (a flag or a sweep that sets the sensor's
   /// and not the estimator's); the 0.1 mm floor keeps its filter well posed for a noise-free sensor.
   void estimator_assumes_mocap_noise() { estimator.noise_sigma = std::max(mocap.noise_sigma, 1e-4); }
+  /// A value for one shared field: its path ("mocap.noise_sigma") and the value as JSON ("0.002").
+  struct FieldValue {
+    std::string path, json;
+  };
+  /// Sets shared fields through their field list, each as a scenario file's "trial" section would:
+  /// the one way in for the scenario flags, sweep parameters and Python keywords. When
+  /// mocap.noise_sigma is set and estimator.noise_sigma is not, the estimator assumes the sensor's
+  /// noise. A material (world.ball.material, cup.surface.material, ...) brings its pairs from
+  /// `pairs`, as the ball and cup files' do, and then the other values are set again over them;
+  /// without a table a material is refused. Not validated (validate() once all are set);
+  /// InputError "where: path: what" carrying the path for a path that names no field or a value
+  /// its field refuses.
+  void set_fields(const std::vector<FieldValue>& values, const std::string& where, const PairTable* pairs = nullptr);
 };
 
 /// The configuration as JSON, every field written (replay headers).
@@ -84,6 +99,12 @@ std::string trial_config_json(const TrialConfig& config);
 TrialConfig trial_config_from_json(const std::string& text, const std::string& where);
 
 enum class Outcome { Caught, NoPlan, Late, HitRim, BouncedOut, Missed, NumericalFailure };
+/// Every outcome with the name files and messages give it, in the enum's order.
+inline constexpr std::pair<const char*, Outcome> kOutcomeNames[] = {
+    {"caught", Outcome::Caught},           {"no_plan", Outcome::NoPlan}, {"late", Outcome::Late},
+    {"hit_rim", Outcome::HitRim},          {"bounced_out", Outcome::BouncedOut}, {"missed", Outcome::Missed},
+    {"numerical_failure", Outcome::NumericalFailure}};
+inline constexpr std::size_t kOutcomeCount = std::size(kOutcomeNames);
 const char* to_string(Outcome outcome);
 
 /// What a trial's outcome is decided from, gathered step by step as it runs.
@@ -113,22 +134,22 @@ struct TrialTiming {
   long physics_steps = 0;  ///< physics steps (several per control step near the robot)
 };
 
-struct TrialResult {
+/// What a finished trial comes to, as the replay's /catchsim/outcome message and each line of a
+/// campaign's results.jsonl hold it (its field list); the measured compute times come last.
+struct TrialSummary {
   Outcome outcome = Outcome::Missed;
-  double end_time = 0.0;         ///< simulated time when the trial ended, s
   double catch_time = -1.0;      ///< planned catch time of the last active plan (since release), s
   double closest_distance = -1;  ///< closest approach of the ball to the catch point, m
   double closest_time = -1;      ///< when it happened, s
+  double end_time = 0.0;         ///< simulated time when the trial ended, s
   int plans = 0;                 ///< successful plans
-  double cost = -1.0;            ///< Eqn 9 cost of the last plan that became active
   int plan_failures = 0;         ///< re-plans that found nothing (the previous plan was kept)
-  std::vector<double> plan_ms;   ///< measured compute time of every plan
-  double mean_plan_ms = 0.0;
-  double max_plan_ms = 0.0;
+  double cost = -1.0;            ///< Eqn 9 cost of the last plan that became active
   double max_tracking_error = 0.0;  ///< largest |q - q_ref| over the arm joints, rad
   /// The largest measured joint speed, and acceleration over a 10 ms window, over every joint and
   /// the whole trial, each divided by that joint's limit (Table II): above 1 breaks the limit.
-  /// Windows in which the ball struck the robot do not count for the acceleration.
+  /// Windows in which the ball struck the robot do not count for the acceleration. Absent from
+  /// recordings made before they were, as the impact fields are.
   double max_qd_ratio = 0.0, max_qdd_ratio = 0.0;
   /// The catch as the physics met it (-1 when the ball never struck the cup): the normal approach
   /// speed of the ball's first impact on the cup, the largest normal impulse of one of its impacts
@@ -136,22 +157,15 @@ struct TrialResult {
   double impact_speed = -1.0, impact_impulse = -1.0, impact_wrist_torque = -1.0;
   /// The active plan's match share at the catch (-1: the paper's unmatched ramps).
   double match_share = -1.0;
-  TrialTiming timing;
-};
-
-/// What a finished trial comes to, as the replay's /catchsim/outcome message and each line of a
-/// campaign's results.jsonl hold it; the measured compute times come last.
-struct TrialSummary {
-  std::string outcome = "missed";
-  double catch_time = -1.0, closest_distance = -1.0, closest_time = -1.0, end_time = 0.0;
-  int plans = 0, plan_failures = 0;
-  double cost = -1.0, max_tracking_error = 0.0;
-  double max_qd_ratio = 0.0, max_qdd_ratio = 0.0;  ///< absent from recordings made before they were
-  double impact_speed = -1.0, impact_impulse = -1.0, impact_wrist_torque = -1.0, match_share = -1.0;  ///< likewise
-  double mean_plan_ms = 0.0, max_plan_ms = 0.0;    ///< measured, never compared
+  double mean_plan_ms = 0.0, max_plan_ms = 0.0;  ///< measured, never compared
 
   void fields(fields::Archive& a);
-  static TrialSummary of(const TrialResult& r);
+};
+
+/// A finished trial: its summary, and what only the run itself has.
+struct TrialResult : TrialSummary {
+  std::vector<double> plan_ms;  ///< measured compute time of every plan
+  TrialTiming timing;
 };
 
 /// The state of one control step, before the physics step: what a recorder writes.

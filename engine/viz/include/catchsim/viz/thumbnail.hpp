@@ -19,7 +19,7 @@ struct TrialTrace {
   std::vector<std::pair<double, Eigen::Vector3d>> observations;  ///< (t measured, position)
   std::vector<std::pair<double, BallParabola>> predictions;      ///< (t, the estimator's fit then)
   std::vector<std::pair<double, JointVector>> accepted_plans;    ///< (t, q_f)
-  std::string outcome;  ///< as TrialSummary::outcome; empty when the recording holds none (cut short)
+  std::optional<Outcome> outcome;  ///< none when the recording holds none (cut short)
   double closest_time = -1.0;
   double ball_radius = 0.033;
   CupDescription cup;            ///< the cup, built on the cup link as the trial built it

@@ -1,6 +1,7 @@
 # The installed package: libraries, headers, the catchsim program, its data (assets and golden
-# replays under share/catchsim), and catchsimConfig.cmake exporting catchsim::robot,
-# catchsim::planners, catchsim::replays and, unless CATCHSIM_CORE_ONLY, the engine targets.
+# replays under share/catchsim), and catchsimConfig.cmake exporting catchsim::core,
+# catchsim::robot, catchsim::planners, catchsim::replays, catchsim::recordings and, unless
+# CATCHSIM_CORE_ONLY, the engine targets.
 include(CMakePackageConfigHelpers)
 
 set(CATCHSIM_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/catchsim)

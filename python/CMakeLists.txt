@@ -9,7 +9,8 @@ find_package(Python3 3.9 COMPONENTS Interpreter Development.Module NumPy REQUIRE
 find_package(pybind11 2.6 CONFIG REQUIRED)
 
 # A shared module links the static libraries: they need position-independent code.
-set_target_properties(catchsim_robot catchsim_planners catchsim_replays catchsim_throws catchsim_experiments
+set_target_properties(catchsim_core catchsim_robot catchsim_planners catchsim_replays catchsim_recordings catchsim_throws
+                      catchsim_experiments
                       catchsim_sim catchsim_record catchsim_viz catchsim_app
                       PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

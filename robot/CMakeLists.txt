@@ -1,6 +1,4 @@
 catchsim_add_library(catchsim_robot robot
-  src/types.cpp
-  src/fields.cpp
   src/robot_model.cpp
   src/links_spec.cpp
   src/cup.cpp
@@ -10,5 +8,5 @@ catchsim_add_library(catchsim_robot robot
   src/controller.cpp
   src/actuation.cpp)
 target_link_libraries(catchsim_robot
-  PUBLIC Eigen3::Eigen
+  PUBLIC catchsim::core Eigen3::Eigen
   PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)

@@ -55,6 +55,8 @@ set_tests_properties(faults_and_soak PROPERTIES TIMEOUT 1200 RUN_SERIAL TRUE)
 # Only sources tracked: nothing over 1 MiB but what tests/large_files.txt allows.
 add_test(NAME repo_files COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/repo_files_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(repo_files PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60)
+# Every measured block of docs/results/ names its date, commit, machine and command.
+add_test(NAME results_provenance COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/results_provenance_test.py ${PROJECT_SOURCE_DIR})
 # Every link in README.md and docs/ resolves, to a file and a heading.
 add_test(NAME docs_links COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs_links_test.py ${PROJECT_SOURCE_DIR})
 # docs/reference/ is what the code generates, and JSON Schema's own validator reads the schema.

@@ -1,6 +1,6 @@
 // The field-list vocabulary on its own: one list writes JSON, reads it strictly or as a patch,
 // validates, and flattens for comparisons.
-#include "catchsim/robot/fields.hpp"
+#include "catchsim/core/fields.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

@@ -55,6 +55,6 @@ fi
 cmake --build "$tmp/core-build" -j"$(nproc)" >"$tmp/core-build.log" 2>&1 || { tail -30 "$tmp/core-build.log"; fail "core-only build"; }
 cmake --install "$tmp/core-build" --prefix "$tmp/core" >/dev/null
 libs=$(cd "$tmp/core/lib" && ls *.a | tr '\n' ' ')
-[[ $libs == "libcatchsim_planners.a libcatchsim_replays.a libcatchsim_robot.a " ]] || fail "core-only installed: $libs"
+[[ $libs == "libcatchsim_core.a libcatchsim_planners.a libcatchsim_recordings.a libcatchsim_replays.a libcatchsim_robot.a " ]] || fail "core-only installed: $libs"
 consume "$tmp/core" core
 echo "install: the full and the core-only package both consumed"

@@ -1,7 +1,7 @@
 // ROS 2 bags as recordings: the CDR codec (both byte orders, alignment, every damage refused),
 // the bag reader's checks, the writer read back, and the dispatcher between bags and CSV.
 
-#include "catchsim/throws/recording_ros2.hpp"
+#include "catchsim/recordings/recording_ros2.hpp"
 #include "catchsim/replays/cdr.hpp"
 #include "catchsim/replays/mcap.hpp"
 

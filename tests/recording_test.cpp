@@ -2,7 +2,7 @@
 // long recording into throws, against recordings whose throws are known.
 
 #include "catchsim/throws/random.hpp"
-#include "catchsim/throws/recording.hpp"
+#include "catchsim/throws/segmentation.hpp"
 #include "catchsim/planners/ball.hpp"
 #include "test_support.hpp"
 

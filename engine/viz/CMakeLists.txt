@@ -8,7 +8,10 @@ catchsim_add_library(catchsim_viz viz
   src/figure.cpp
   src/render_egl.cpp
   src/thumbnail.cpp
-  src/report.cpp
+  src/html.cpp
+  src/campaign_report.cpp
+  src/sweep_report.cpp
+  src/trial_figure.cpp
   src/bench_render.cpp)
 target_link_libraries(catchsim_viz
   PUBLIC catchsim::record

@@ -1,6 +1,6 @@
 #include "catchsim/planners/catch_problem.hpp"
 
-#include "catchsim/robot/fields.hpp"
+#include "catchsim/core/fields.hpp"
 #include "catchsim/robot/kinematics.hpp"
 
 #include <algorithm>

@@ -1,6 +1,6 @@
 #include "keyword_options.hpp"
 
-#include "catchsim/robot/fields.hpp"
+#include "catchsim/core/fields.hpp"
 
 #include <cmath>
 #include <limits>

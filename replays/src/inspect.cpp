@@ -1,6 +1,6 @@
 #include "catchsim/replays/inspect.hpp"
 
-#include "catchsim/robot/fields.hpp"
+#include "catchsim/core/fields.hpp"
 
 #include <nlohmann/json.hpp>
 

@@ -1,5 +1,5 @@
 #include "catchsim/replays/mcap.hpp"
-#include "catchsim/robot/fields.hpp"
+#include "catchsim/core/fields.hpp"
 
 #include <zstd.h>
 

@@ -1,6 +1,6 @@
 #include "catchsim/robot/controller.hpp"
 
-#include "catchsim/robot/fields.hpp"
+#include "catchsim/core/fields.hpp"
 
 #include <algorithm>
 #include <cmath>

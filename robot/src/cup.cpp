@@ -1,3 +1,4 @@
+#include "catchsim/robot/types.hpp"
 #include "catchsim/robot/cup.hpp"
 
 #include <algorithm>

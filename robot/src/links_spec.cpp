@@ -1,6 +1,6 @@
 #include "catchsim/robot/links_spec.hpp"
 
-#include "catchsim/robot/fields.hpp"
+#include "catchsim/core/fields.hpp"
 
 namespace catchsim {
 

@@ -1,6 +1,6 @@
 #include "catchsim/robot/robot_model.hpp"
 
-#include "catchsim/robot/fields.hpp"
+#include "catchsim/core/fields.hpp"
 
 #include <cmath>
 

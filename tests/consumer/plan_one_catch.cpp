@@ -1,6 +1,8 @@
 // Plans one catch through catchsim's installed package: the robot from the installed assets, a
-// ball that reaches the start catch point 0.8 s from now, the paper's discrete search.
+// ball that reaches the start catch point 0.8 s from now, the paper's discrete search; and reads
+// the installed sample recording through catchsim::recordings.
 #include <catchsim/planners/planner.hpp>
+#include <catchsim/recordings/recording.hpp>
 #include <catchsim/robot/kinematics.hpp>
 #include <catchsim/robot/robot_model.hpp>
 
@@ -23,5 +25,7 @@ int main() {
   int microseconds = plan.stats.compute_ms * 1000;
   std::printf("plan: %s, t_f %.3f s, cost %.4f, %d us; verified: %s\n", catchsim::to_string(plan.status), plan.t_f,
               plan.cost, microseconds, check.ok ? "yes" : check.failure.c_str());
-  return plan.status == catchsim::PlanStatus::Success && check.ok ? 0 : 1;
+  const catchsim::Recording recording = catchsim::read_recording_csv(CATCHSIM_RECORDING, catchsim::RecordingFrame{});
+  std::printf("recording: %zu samples\n", recording.samples.size());
+  return plan.status == catchsim::PlanStatus::Success && check.ok && !recording.samples.empty() ? 0 : 1;
 }

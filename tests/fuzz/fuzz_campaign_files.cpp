@@ -17,7 +17,7 @@
 #include "catchsim/experiments/campaign.hpp"
 #include "catchsim/experiments/store.hpp"
 #include "catchsim/record/replay_tools.hpp"
-#include "catchsim/robot/fields.hpp"
+#include "catchsim/core/fields.hpp"
 #include "catchsim/robot/robot_model.hpp"
 #include "catchsim/robot/types.hpp"
 #include "fuzz_support.hpp"

@@ -6,7 +6,7 @@
 // codec's round trip: a message that decodes, encoded again (either byte order) and decoded,
 // encodes to the same bytes.
 
-#include "catchsim/throws/recording_ros2.hpp"
+#include "catchsim/recordings/recording_ros2.hpp"
 #include "catchsim/replays/cdr.hpp"
 #include "fuzz_support.hpp"
 

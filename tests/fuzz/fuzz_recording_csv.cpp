@@ -7,7 +7,7 @@
 // and the smooth path a trial would fly through each throw finite.
 
 #include "catchsim/throws/recorded_flight.hpp"
-#include "catchsim/throws/recording.hpp"
+#include "catchsim/throws/segmentation.hpp"
 #include "fuzz_support.hpp"
 
 #include <cmath>

@@ -5,7 +5,7 @@
 
 #include "../recording_flags.hpp"
 
-#include "catchsim/throws/recording_ros2.hpp"
+#include "catchsim/recordings/recording_ros2.hpp"
 
 #include <cstdio>
 #include <sstream>

@@ -9,7 +9,7 @@
 #include "catchsim/sim/cup.hpp"
 #include "catchsim/sim/trial.hpp"
 #include "catchsim/robot/types.hpp"
-#include "catchsim/robot/fields.hpp"
+#include "catchsim/core/fields.hpp"
 
 #include <nlohmann/json.hpp>
 

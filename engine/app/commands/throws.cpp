@@ -4,7 +4,7 @@
 
 #include "../scenario_flags.hpp"
 
-#include "catchsim/throws/recording_ros2.hpp"
+#include "catchsim/recordings/recording_ros2.hpp"
 #include "catchsim/throws/throws_csv.hpp"
 #include "catchsim/sim/synthetic_recording.hpp"
 

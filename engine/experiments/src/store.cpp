@@ -1,6 +1,6 @@
 #include "catchsim/experiments/store.hpp"
 
-#include "catchsim/throws/recording_ros2.hpp"
+#include "catchsim/recordings/recording_ros2.hpp"
 
 #include <fcntl.h>
 #include <sys/file.h>

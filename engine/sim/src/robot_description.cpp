@@ -1,6 +1,6 @@
 #include "catchsim/sim/robot_description.hpp"
 
-#include "catchsim/robot/fields.hpp"
+#include "catchsim/core/fields.hpp"
 
 #include "catchsim/sim/mesh.hpp"
 #include "catchsim/robot/types.hpp"

@@ -2,7 +2,7 @@
 
 #include "catchsim/throws/random.hpp"
 #include "catchsim/planners/ball.hpp"
-#include "catchsim/robot/fields.hpp"
+#include "catchsim/core/fields.hpp"
 #include "catchsim/robot/kinematics.hpp"
 
 #include <algorithm>

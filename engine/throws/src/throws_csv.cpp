@@ -1,6 +1,6 @@
 #include "catchsim/throws/throws_csv.hpp"
 
-#include "csv.hpp"
+#include "catchsim/core/csv.hpp"
 
 #include "catchsim/planners/ball.hpp"
 

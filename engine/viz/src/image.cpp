@@ -1,6 +1,6 @@
 #include "catchsim/viz/image.hpp"
 
-#include "catchsim/robot/fields.hpp"
+#include "catchsim/core/fields.hpp"
 
 #include <png.h>
 

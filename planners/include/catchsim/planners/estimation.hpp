@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "catchsim/planners/ball.hpp"
-#include "catchsim/robot/fields.hpp"
+#include "catchsim/core/fields.hpp"
 
 namespace catchsim {
 

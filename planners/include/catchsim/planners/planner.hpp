@@ -3,7 +3,7 @@
 /// "ds:dx=0.05,dt=0.01" or "sqp:max_evals=200".
 
 #include "catchsim/planners/catch_problem.hpp"
-#include "catchsim/robot/fields.hpp"
+#include "catchsim/core/fields.hpp"
 
 #include <memory>
 #include <string>

@@ -6,7 +6,7 @@
 /// follows with a first-order lag. Every parameter zero is the ideal actuator: each command reaches the
 /// motors at once. PD (controller.hpp) stays the reference tracker in front of this.
 
-#include "catchsim/robot/fields.hpp"
+#include "catchsim/core/fields.hpp"
 #include "catchsim/robot/robot_model.hpp"
 
 #include <vector>

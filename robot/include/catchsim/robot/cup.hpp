@@ -4,7 +4,7 @@
 /// properties, a triangle mesh). The simulator builds the cup from this; so does the asset
 /// generator's mesh. In the cup's frame: axis +z, the open end up, the flange at z = 0.
 
-#include "catchsim/robot/fields.hpp"
+#include "catchsim/core/fields.hpp"
 
 #include <Eigen/Geometry>
 

@@ -5,9 +5,9 @@
 /// all go through here.
 
 #include "catchsim/throws/recorded_flight.hpp"
-#include "catchsim/throws/recording.hpp"
+#include "catchsim/throws/segmentation.hpp"
 #include "catchsim/throws/throws.hpp"
-#include "catchsim/robot/fields.hpp"
+#include "catchsim/core/fields.hpp"
 #include "catchsim/sim/trial.hpp"
 
 #include <cstdio>

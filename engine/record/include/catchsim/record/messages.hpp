@@ -7,7 +7,7 @@
 
 #include "catchsim/planners/ball.hpp"
 #include "catchsim/replays/replay.hpp"
-#include "catchsim/robot/fields.hpp"
+#include "catchsim/core/fields.hpp"
 #include "catchsim/sim/trial.hpp"
 
 #include <string>

@@ -9,7 +9,7 @@
 #include <optional>
 
 #include "catchsim/throws/random.hpp"
-#include "catchsim/robot/fields.hpp"
+#include "catchsim/core/fields.hpp"
 
 namespace catchsim {
 

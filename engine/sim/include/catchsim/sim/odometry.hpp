@@ -5,7 +5,7 @@
 /// random walk for slip (mecanum rollers slip, the more the faster they change speed).
 
 #include "catchsim/throws/random.hpp"
-#include "catchsim/robot/fields.hpp"
+#include "catchsim/core/fields.hpp"
 #include "catchsim/robot/types.hpp"
 
 namespace catchsim {

@@ -3,7 +3,7 @@
 /// surface material) pair, from the pair table (assets/contact/pairs.json), applied to every
 /// contact of the ball in place of Bullet's product of the two bodies' restitutions and frictions.
 
-#include "catchsim/robot/fields.hpp"
+#include "catchsim/core/fields.hpp"
 
 #include <string>
 #include <vector>

@@ -2,7 +2,7 @@
 /// Synthetic throws as a lab's motion capture would record them: what `throws --format` exports,
 /// so that a lab can feed catchsim's throws to its own stack, and catchsim can read them back.
 
-#include "catchsim/throws/recording.hpp"
+#include "catchsim/recordings/recording.hpp"
 #include "catchsim/sim/trial.hpp"
 
 #include <cstdint>

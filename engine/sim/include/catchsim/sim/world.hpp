@@ -5,7 +5,7 @@
 
 #include "catchsim/sim/robot_description.hpp"
 #include "catchsim/sim/surfaces.hpp"
-#include "catchsim/robot/fields.hpp"
+#include "catchsim/core/fields.hpp"
 #include "catchsim/robot/robot_model.hpp"
 
 #include <Eigen/Geometry>

@@ -3,9 +3,9 @@
 /// capture saw), and a smooth path through them (where the physical ball is until it touches the
 /// robot). Upstream of the simulation, like a Throw: recording -> flight -> trial -> record.
 
-#include "catchsim/throws/recording.hpp"
+#include "catchsim/throws/segmentation.hpp"
 #include "catchsim/planners/ball.hpp"
-#include "catchsim/robot/fields.hpp"
+#include "catchsim/core/fields.hpp"
 
 #include <Eigen/Core>
 #include <cstdint>

@@ -3,7 +3,7 @@
 /// (distribution, campaign seed, trial index) alone, so it never depends on worker count or order.
 
 #include "catchsim/throws/throw.hpp"
-#include "catchsim/robot/fields.hpp"
+#include "catchsim/core/fields.hpp"
 #include "catchsim/robot/robot_model.hpp"
 
 #include <cstdint>

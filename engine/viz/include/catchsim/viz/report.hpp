@@ -31,10 +31,13 @@ struct ReportSummary {
 };
 
 /// Writes the report of campaign DIR (from DIR/manifest.json, DIR/results.jsonl, the robot file the
-/// manifest names, and DIR/thumbnails/ when the campaign drew them) to out_path, or DIR/report.html
-/// when that is empty. The figures are inline SVG, so the page is one self-contained file; their
-/// PNG, SVG, PDF and CSV files go to DIR/figures/ (beside an --out page: NAME-figures/).
-ReportSummary write_campaign_report(const std::string& dir, const std::string& out_path);
+/// manifest names, and the thumbnails in DIR/thumbnails/) to out_path, or DIR/report.html when that
+/// is empty; it reads, and draws no thumbnail (the report command draws the missing ones first).
+/// `thumbnails_note` is said above the failures (how many were drawn, or why none could be). The
+/// figures are inline SVG, so the page is one self-contained file; their PNG, SVG, PDF and CSV
+/// files go to DIR/figures/ (beside an --out page: NAME-figures/).
+ReportSummary write_campaign_report(const std::string& dir, const std::string& out_path,
+                                    const std::string& thumbnails_note = "");
 
 /// Success (%) against a sweep's first parameter with 95 % interval bars, one line per planner and
 /// combination of the others; grouped bars per point when the first parameter is not a number.

@@ -1,6 +1,10 @@
+// The campaign's report page: its summary, the throws, success against speed, impact speed and
+// arrival point, compute time, and the failures' thumbnails.
+
 #include "catchsim/viz/report.hpp"
 
-#include "catchsim/experiments/sweep.hpp"
+#include "chart_parts.hpp"
+#include "html.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -23,14 +27,7 @@ namespace catchsim {
 namespace {
 
 namespace fs = std::filesystem;
-
-constexpr double kRadToDeg = 180.0 / kPi;
-
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
+using html::fmt;
 
 /// The command that reruns one trial of the campaign exactly: its manifest holds every setting.
 std::string rerun_command(const std::string& dir, const TrialRecord& r) {
@@ -39,28 +36,6 @@ std::string rerun_command(const std::string& dir, const TrialRecord& r) {
          std::to_string(r.index) + " --planner " + fields::shell_quoted(p.spec) + (p.oracle ? " --oracle" : "");
 }
 
-bool numeric(const std::string& s) {
-  char* end = nullptr;
-  const double v = std::strtod(s.c_str(), &end);
-  return !s.empty() && end == s.c_str() + s.size() && std::isfinite(v);
-}
-
-/// The end of a report page: a script that lets a headless browser check it, and the closing tags.
-/// Once loaded, the title counts the pictures that rendered (decoded images, laid-out inline SVG
-/// figures), and the body's data-figures lists each figure's box on the page (x,y,w,h;...) with
-/// data-height the page's height, so that a screenshot can be checked figure by figure.
-std::string page_end() {
-  return "<script>window.addEventListener('load',function(){var im=document.images,ok=0,n=im.length;"
-         "for(var i=0;i<im.length;i++)if(im[i].complete&&im[i].naturalWidth>0)ok++;"
-         "var sv=document.querySelectorAll('figure > svg'),boxes=[];n+=sv.length;"
-         "for(var j=0;j<sv.length;j++){var r=sv[j].getBoundingClientRect();if(r.width>0&&r.height>0)ok++;"
-         "boxes.push([r.left+scrollX,r.top+scrollY,r.width,r.height].map(Math.round).join(','));}"
-         "document.body.setAttribute('data-figures',boxes.join(';'));"
-         "document.body.setAttribute('data-height',Math.ceil(document.documentElement.scrollHeight));"
-         "document.title='catchsim report: '+ok+' of '+n+' images loaded';});</script>\n</body></html>\n";
-}
-
-constexpr Color kNoFill{0, 0, 0, 0.0};
 
 /// Each outcome's colour (Okabe and Ito), caught green.
 Color outcome_color(Outcome outcome) {
@@ -157,14 +132,6 @@ Eigen::Vector3d arrival_point(const TrialRecord& r) {
   return BallParabola::ballistic(r.release.p, r.release.v).position(r.flight_time);
 }
 
-struct Extent {
-  double lo = std::numeric_limits<double>::infinity(), hi = -std::numeric_limits<double>::infinity();
-  void add(double v) {
-    if (!std::isfinite(v)) return;
-    lo = std::min(lo, v);
-    hi = std::max(hi, v);
-  }
-};
 
 std::string range_label(double a, double b, const char* f) { return fmt(f, a) + "\xE2\x80\x93" + fmt(f, b); }
 
@@ -387,6 +354,7 @@ struct Page {
   const CampaignSummary& summary;
   ReportSummary& out;
   const Reach& reach;
+  const std::string& thumbnails_note;
   std::string html;
 
   const std::vector<std::string>& planners() const { return manifest.campaign.planners; }
@@ -405,12 +373,7 @@ struct Page {
   }
 
   void header() {
-    add("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>catchsim report</title>\n"
-        "<style>body{font-family:'DejaVu Sans',sans-serif;margin:24px;color:#222;max-width:1400px}"
-        "table{border-collapse:collapse;margin:8px 0}td,th{border:1px solid #bbb;padding:4px 10px;text-align:right}"
-        "th{background:#eef}td:first-child,th:first-child{text-align:left}figure{display:inline-block;margin:6px;"
-        "vertical-align:top}figure>svg{display:block;max-width:100%;height:auto}"
-        "figcaption{font-size:12px;color:#555;max-width:900px}img{border:1px solid #ddd}</style></head><body>\n");
+    add(html::page_start("catchsim report"));
     add("<h1>catchsim campaign report</h1>\n<p>" + xml_escape(dir) + ": distribution <b>" +
         xml_escape(manifest.campaign.distribution) + "</b>, " + std::to_string(summary.throws) + " throws, seed " +
         std::to_string(manifest.campaign.seed) + ", drag " + (manifest.trial.world.ball.drag ? "on" : "off") +
@@ -509,13 +472,7 @@ struct Page {
   void failure_thumbnails() {
     // The failures, as the campaign drew them.
     add("<h2>Failures</h2>\n");
-    // Failures the campaign kept a replay of but drew no picture of get theirs now.
-    std::string why;
-    const int drawn = render_missing_failure_thumbnails(dir, rows, &why);
-    if (!why.empty()) out.note += (out.note.empty() ? "" : "; ") + why;
-    if (drawn > 0)
-      add("<p>" + std::to_string(drawn) + " of these thumbnails drawn now from the campaign's replays.</p>\n");
-    if (!why.empty()) add("<p><i>" + xml_escape(why) + "</i></p>\n");
+    if (!thumbnails_note.empty()) add("<p><i>" + xml_escape(thumbnails_note) + "</i></p>\n");
     int failures = 0;
     for (const TrialRecord& r : rows) {
       if (r.result.outcome == Outcome::Caught) continue;
@@ -542,96 +499,13 @@ struct Page {
           "here.</p>\n");
   }
 
-  void closing() { add(page_end()); }
+  void closing() { add(html::page_end()); }
 };
 
 }  // namespace
 
-Figure joint_tracking_figure(const replay::Replay& r) {
-  static const char* names[] = {"q1 shoulder pan", "q2 shoulder lift", "q3 elbow", "q4 wrist 1",
-                                "q5 wrist 2",      "q6 wrist 3",       "base x",   "base y"};
-  static const char* short_names[] = {"q1", "q2", "q3", "q4", "q5", "q6", "base x", "base y"};
-  const auto kQ = static_cast<std::size_t>(replay::state_block("q").offset);
-  const auto kQRef = static_cast<std::size_t>(replay::state_block("q_ref").offset);
-  std::vector<Marker> markers;
-  if (const std::optional<TrialSummary> outcome = recorded_outcome(r)) {
-    if (outcome->catch_time >= 0.0)
-      markers.push_back({outcome->catch_time, "catch " + fmt("%.3f s", outcome->catch_time), {200, 30, 30}});
-    else if (outcome->closest_time >= 0.0)
-      markers.push_back({outcome->closest_time, "closest " + fmt("%.3f s", outcome->closest_time), {200, 30, 30}});
-  }
-  Figure fig;
-  fig.data.columns = {"t [s]"};
-  for (int k = 0; k < kDof; ++k) {
-    const std::string unit = k < kArmDof ? " [deg]" : " [m]";
-    fig.data.columns.push_back(std::string(short_names[k]) + " actual" + unit);
-    fig.data.columns.push_back(std::string(short_names[k]) + " desired" + unit);
-  }
-  for (const replay::State& s : r.states) {
-    std::vector<std::string> row{cell(s[0])};
-    for (int k = 0; k < kDof; ++k) {
-      const double scale = k < kArmDof ? kRadToDeg : 1.0;
-      row.push_back(cell(scale * s[kQ + static_cast<std::size_t>(k)]));
-      row.push_back(cell(scale * s[kQRef + static_cast<std::size_t>(k)]));
-    }
-    fig.data.add(std::move(row));
-  }
-
-  constexpr double kPanelW = 300, kPanelH = 215, kErrorH = 235, kTitle = 30;
-  fig.drawing = Drawing(4 * kPanelW, kTitle + 2 * kPanelH + kErrorH);
-  Drawing& d = fig.drawing;
-  TextStyle title;
-  title.size = 14;
-  title.bold = true;
-  title.anchor = Anchor::Middle;
-  d.text({d.width() / 2, 20},
-         "Desired and actual joint positions: " + r.header.planner + ", seed " + std::to_string(r.header.seed) +
-             ", index " + std::to_string(r.header.index) + (markers.empty() ? "" : " (red: " + markers[0].label + ")"),
-         title);
-  Panel arm_error, base_error;
-  arm_error.title = "tracking error, arm (actual - desired)";
-  arm_error.y_label = "deg";
-  base_error.title = "tracking error, base (actual - desired)";
-  base_error.y_label = "mm";
-  for (Panel* p : {&arm_error, &base_error}) {
-    p->x_label = "t [s]";
-    p->markers = markers;
-    p->zero_line = true;
-  }
-  for (int k = 0; k < kDof; ++k) {
-    const bool arm = k < kArmDof;
-    const double scale = arm ? kRadToDeg : 1.0;
-    Series actual{"actual", {}, {}, series_color(0), Series::Style::Line, 2.2, kNoFill, {}, {}};
-    Series desired{"desired", {}, {}, Color{20, 20, 20}, Series::Style::Dashed, 1.2, kNoFill, {}, {}};
-    Series error{short_names[k], {}, {}, series_color(arm ? k : k - kArmDof), Series::Style::Line, 1.3, kNoFill, {}, {}};
-    for (const replay::State& s : r.states) {
-      const double q = s[kQ + static_cast<std::size_t>(k)], q_ref = s[kQRef + static_cast<std::size_t>(k)];
-      actual.x.push_back(s[0]);
-      actual.y.push_back(scale * q);
-      desired.x.push_back(s[0]);
-      desired.y.push_back(scale * q_ref);
-      error.x.push_back(s[0]);
-      error.y.push_back((arm ? kRadToDeg : 1000.0) * (q - q_ref));
-    }
-    Panel p;
-    p.title = names[k];
-    p.x_label = "t [s]";
-    p.y_label = arm ? "deg" : "m";
-    p.series = {actual, desired};
-    p.markers = markers;
-    for (Marker& m : p.markers) m.label.clear();  // labelled in the wide error panels and the title
-    p.legend = k == 0;
-    d.clip({(k % 4) * kPanelW, kTitle + (k / 4) * kPanelH, kPanelW, kPanelH});
-    draw_panel(d, {(k % 4) * kPanelW, kTitle + (k / 4) * kPanelH, kPanelW, kPanelH}, p);
-    d.unclip();
-    (arm ? arm_error : base_error).series.push_back(std::move(error));
-  }
-  draw_panel(d, {0, kTitle + 2 * kPanelH, 2 * kPanelW, kErrorH}, arm_error);
-  draw_panel(d, {2 * kPanelW, kTitle + 2 * kPanelH, 2 * kPanelW, kErrorH}, base_error);
-  return fig;
-}
-
-ReportSummary write_campaign_report(const std::string& dir, const std::string& out_path) {
+ReportSummary write_campaign_report(const std::string& dir, const std::string& out_path,
+                                    const std::string& thumbnails_note) {
   ReportSummary out;
   out.path = out_path.empty() ? (fs::path(dir) / "report.html").string() : out_path;
   const fs::path page_path(out.path);
@@ -651,7 +525,7 @@ ReportSummary write_campaign_report(const std::string& dir, const std::string& o
   } catch (const InputError& e) {  // the campaign's robot file is gone: figures without the reach
     out.note = e.what();
   }
-  Page page{dir, manifest, rows, summary, out, reach, {}};
+  Page page{dir, manifest, rows, summary, out, reach, thumbnails_note, {}};
   page.header();
   page.summary_table();
   page.throws();
@@ -662,140 +536,6 @@ ReportSummary write_campaign_report(const std::string& dir, const std::string& o
   page.failure_thumbnails();
   page.closing();
   fields::write_file(out.path, page.html);
-  return out;
-}
-
-Figure sweep_figure(const SweepSummary& s) {
-  Figure fig;
-  fig.data.columns = s.params;
-  for (const char* c : {"planner", "trials", "caught", "rate [%]", "95 % low [%]", "95 % high [%]"}) fig.data.columns.push_back(c);
-  for (const SweepRow& r : s.rows) {
-    std::vector<std::string> row = r.values;
-    row.insert(row.end(), {r.summary.planner, std::to_string(r.summary.trials), std::to_string(r.summary.caught),
-                           cell(100.0 * r.summary.rate), cell(100.0 * r.summary.ci_low), cell(100.0 * r.summary.ci_high)});
-    fig.data.add(std::move(row));
-  }
-  const std::string first = s.params.empty() ? "point" : s.params[0];
-  bool all_numeric = !s.params.empty();
-  for (const SweepRow& r : s.rows) all_numeric = all_numeric && !r.values.empty() && numeric(r.values[0]);
-  if (!all_numeric) {
-    // A bar group per planner over the points, in the sweep's order; the planner, when it is swept,
-    // is the groups, not a category.
-    std::string category_params;
-    for (const std::string& p : s.params)
-      if (p != "planner") category_params += (category_params.empty() ? "" : ", ") + p;
-    auto category = [&](const SweepRow& r) {
-      std::string label;
-      for (std::size_t i = 0; i < r.values.size() && i < s.params.size(); ++i)
-        if (s.params[i] != "planner") label += (label.empty() ? "" : " ") + r.values[i];
-      return label.empty() ? std::string("all") : label;
-    };
-    GroupedBars bars;
-    bars.title = "Success per sweep point";
-    bars.x_label = category_params;
-    bars.y_label = "caught [%]";
-    bars.y_max = 105.0;  // whisker caps at 100 % stay clear of the frame
-    std::map<std::string, std::size_t> category_of;
-    std::vector<std::string> planners;
-    for (const SweepRow& r : s.rows) {
-      const std::string label = category(r);
-      if (category_of.emplace(label, bars.categories.size()).second) bars.categories.push_back(label);
-      if (std::find(planners.begin(), planners.end(), r.summary.planner) == planners.end())
-        planners.push_back(r.summary.planner);
-    }
-    for (std::size_t pi = 0; pi < planners.size(); ++pi) {
-      BarGroup g;
-      g.label = planners[pi];
-      g.color = series_color(static_cast<int>(pi));
-      const std::size_t n = bars.categories.size();
-      g.value.assign(n, std::nan(""));
-      g.low.assign(n, std::nan(""));
-      g.high.assign(n, std::nan(""));
-      g.note.assign(n, "");
-      for (const SweepRow& r : s.rows) {
-        if (r.summary.planner != planners[pi]) continue;
-        const std::size_t c = category_of[category(r)];
-        g.value[c] = 100.0 * r.summary.rate;
-        g.low[c] = 100.0 * r.summary.ci_low;
-        g.high[c] = 100.0 * r.summary.ci_high;
-        g.note[c] = std::to_string(r.summary.caught) + "/" + std::to_string(r.summary.trials);
-      }
-      bars.groups.push_back(std::move(g));
-    }
-    fig.drawing = Drawing(760, 400);
-    draw_grouped_bars(fig.drawing, {0, 0, 760, 400}, bars);
-    return fig;
-  }
-  Panel p;
-  p.title = "Success against " + first + " (bars: 95 % interval; lines moved apart slightly)";
-  p.x_label = first;
-  p.y_label = "caught [%]";
-  p.y_range = std::make_pair(0.0, 105.0);  // room above 100 % so that a line there shows
-  // A line per planner and combination of the other parameters, in order of appearance.
-  auto line_key = [&](const SweepRow& r) {
-    std::string key = r.summary.planner;
-    for (std::size_t i = 1; i < r.values.size() && i < s.params.size(); ++i) key += ", " + s.params[i] + "=" + r.values[i];
-    return key;
-  };
-  std::map<std::string, std::size_t> line_of;
-  Extent xs;
-  for (const SweepRow& r : s.rows) {
-    if (line_of.emplace(line_key(r), line_of.size()).second) {
-      const Color c = series_color(static_cast<int>(line_of.size() - 1));
-      p.series.push_back({line_key(r), {}, {}, c, Series::Style::Line, 2.0, kNoFill, {}, {}});
-      p.series.push_back({"", {}, {}, c, Series::Style::Points, 3.0, kNoFill, {}, {}});
-    }
-    xs.add(std::strtod(r.values[0].c_str(), nullptr));
-  }
-  // Each line moved sideways by a little, so that equal rates and their intervals do not hide each other.
-  const double dodge = xs.hi > xs.lo ? 0.008 * (xs.hi - xs.lo) : 0.0;
-  const double middle = 0.5 * (static_cast<double>(line_of.size()) - 1.0);
-  for (const SweepRow& r : s.rows) {
-    const std::size_t line = line_of[line_key(r)];
-    const double x = std::strtod(r.values[0].c_str(), nullptr) + dodge * (static_cast<double>(line) - middle);
-    for (std::size_t k : {2 * line, 2 * line + 1}) {
-      p.series[k].x.push_back(x);
-      p.series[k].y.push_back(100.0 * r.summary.rate);
-    }
-    p.series[2 * line + 1].low.push_back(100.0 * r.summary.ci_low);
-    p.series[2 * line + 1].high.push_back(100.0 * r.summary.ci_high);
-  }
-  fig.drawing = Drawing(760, 440);
-  draw_panel(fig.drawing, {0, 0, 760, 440}, p);
-  return fig;
-}
-
-ReportSummary write_sweep_report(const std::string& dir, const std::string& out_path) {
-  ReportSummary out;
-  out.path = out_path.empty() ? (fs::path(dir) / "report.html").string() : out_path;
-  const SweepSummary s = summarize_sweep(dir);
-  if (s.rows.empty()) throw InputError((fs::path(dir) / "sweep.json").string() + ": no point has trials yet");
-  std::string html = "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>catchsim sweep</title>\n"
-                     "<style>body{font-family:sans-serif;margin:2em}table{border-collapse:collapse}"
-                     "td,th{border:1px solid #ccc;padding:4px 8px;text-align:right}</style></head><body>\n";
-  html += "<h1>catchsim sweep report</h1>\n<p>" + xml_escape(dir) + ": " + std::to_string(s.rows.size()) +
-          " rows. Each point is a campaign in <code>points/NNN/</code>; <code>catchsim report DIR/points/NNN</code> "
-          "writes its own report.</p>\n";
-  // The figure inline; its files are the ones `catchsim sweep` wrote (DIR/sweep.*, sweep_figure.csv).
-  html += "<figure>" + render_svg(sweep_figure(s).drawing) + "<figcaption>Files: <a href=\"sweep.png\">PNG</a> "
-          "<a href=\"sweep.svg\">SVG</a> <a href=\"sweep.pdf\">PDF</a> <a href=\"sweep_figure.csv\">CSV</a>.</figcaption>"
-          "</figure>\n";
-  ++out.images;
-  ++out.figures;
-  html += "<table><tr>";
-  for (const std::string& p : s.params) html += "<th>" + xml_escape(p) + "</th>";
-  html += "<th>planner</th><th>trials</th><th>caught</th><th>95 % interval</th><th>p50 plan ms</th><th>failures</th></tr>\n";
-  for (const SweepRow& row : s.rows) {
-    const PlannerSummary& p = row.summary;
-    html += "<tr>";
-    for (const std::string& v : row.values) html += "<td>" + xml_escape(v) + "</td>";
-    html += "<td>" + xml_escape(p.planner) + "</td><td>" + std::to_string(p.trials) + "</td><td>" +
-            fmt("%.2f %%", 100.0 * p.rate) + "</td><td>" + fmt("%.2f", 100.0 * p.ci_low) + "&ndash;" +
-            fmt("%.2f %%", 100.0 * p.ci_high) + "</td><td>" + fmt("%.3f", p.plan_ms_p50) + "</td><td>" +
-            xml_escape(p.failures_text()) + "</td></tr>\n";
-  }
-  html += "</table>\n" + page_end();
-  fields::write_file(out.path, html);
   return out;
 }
 

@@ -14,7 +14,7 @@
 /// recording's frame and units and go through RecordingFrame::to_world like the CSV's; a header's
 /// frame_id (a TF's parent frame) must be RecordingFrame::frame when that is set.
 
-#include "catchsim/throws/recording.hpp"
+#include "catchsim/recordings/recording.hpp"
 
 #include <string>
 #include <vector>

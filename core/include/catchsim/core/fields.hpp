@@ -11,7 +11,7 @@
 ///
 /// Keys nest with '.' and index with [i] in messages: "mocap.rate_hz", "joints[3].qd_max_deg".
 
-#include "catchsim/robot/types.hpp"
+#include "catchsim/core/errors.hpp"
 
 #include <Eigen/Core>
 

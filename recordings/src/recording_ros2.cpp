@@ -1,8 +1,8 @@
-#include "catchsim/throws/recording_ros2.hpp"
+#include "catchsim/recordings/recording_ros2.hpp"
 
 #include "catchsim/replays/cdr.hpp"
 #include "catchsim/replays/mcap.hpp"
-#include "catchsim/robot/fields.hpp"
+#include "catchsim/core/fields.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "catchsim/robot/fields.hpp"
+#include "catchsim/core/fields.hpp"
 
 #include <nlohmann/json.hpp>
 

@@ -1,8 +1,8 @@
 #pragma once
 // The CSV cells of the throws and recordings files: comma-separated, blanks trimmed, no quoting.
 
-#include "catchsim/robot/fields.hpp"
-#include "catchsim/robot/types.hpp"
+#include "catchsim/core/fields.hpp"
+#include "catchsim/core/errors.hpp"
 
 #include <cerrno>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "catchsim/robot/types.hpp"
+#include "catchsim/core/errors.hpp"
 
 #include <algorithm>
 #include <cerrno>

@@ -64,61 +64,67 @@ void KeywordOptions::set(Definition& d, py::handle value) {
         *static_cast<std::uint64_t*>(d.target) = n.cast<std::uint64_t>();
       return;
     }
-    case Kind::Text: {
-      std::string text;
-      if (is_path(value)) {
-        text = text_of(value);
-      } else if (py::isinstance<py::dict>(value)) {
-        // A scenario given whole (--config {...}): its JSON, read by the same field list.
-        text = py::module_::import("json").attr("dumps")(value, py::arg("allow_nan") = false).cast<std::string>();
-      } else if (py::isinstance<py::list>(value) || py::isinstance<py::tuple>(value)) {
-        // "x,y,z" vectors (--mocap-bias, --throw) as a sequence of numbers.
-        for (py::handle item : value) {
-          if (!is_number(item)) throw InputError(at + ": expected numbers, got " + shown(item) + " in " + shown(value));
-          text += (text.empty() ? "" : ",") + number_text(item);
-        }
-      } else if (is_number(value)) {
-        text = is_int(value) ? py::str(value).cast<std::string>() : number_text(value);
-      } else {
-        throw InputError(at + ": expected a string or path, got " + shown(value));
-      }
-      if (!d.choices.empty()) {
-        bool ok = false;
-        std::string allowed;
-        for (const std::string& c : d.choices) {
-          ok = ok || c == text;
-          allowed += (allowed.empty() ? "" : ", ") + c;
-        }
-        if (!ok) throw InputError(at + ": '" + text + "' is not one of " + allowed);
-      }
-      *static_cast<std::string*>(d.target) = text;
+    case Kind::Text:
+      set_text(d, value, at);
       return;
-    }
-    case Kind::List: {
-      std::vector<std::string> list;
-      if (is_path(value)) {
-        list.push_back(text_of(value));
-      } else if (py::isinstance<py::list>(value) || py::isinstance<py::tuple>(value)) {
-        for (py::handle item : value) {
-          if (!is_path(item)) throw InputError(at + ": expected strings, got " + shown(item) + " in " + shown(value));
-          list.push_back(text_of(item));
-        }
-      } else if (py::isinstance<py::dict>(value)) {
-        // {"mocap.latency": 0.02} for NAME=VALUE items (set=): each value as its JSON.
-        const py::object dumps = py::module_::import("json").attr("dumps");
-        for (auto [k, v] : py::reinterpret_borrow<py::dict>(value)) {
-          if (!py::isinstance<py::str>(k)) throw InputError(at + ": expected string keys, got " + shown(k));
-          const std::string text = py::isinstance<py::str>(v) ? v.cast<std::string>()
-                                                              : dumps(v, py::arg("allow_nan") = false).cast<std::string>();
-          list.push_back(k.cast<std::string>() + "=" + text);
-        }
-      } else {
-        throw InputError(at + ": expected a string or a list of them, got " + shown(value));
-      }
-      *static_cast<std::vector<std::string>*>(d.target) = list;
+    case Kind::List:
+      set_list(d, value, at);
       return;
-    }
   }
+}
+
+void KeywordOptions::set_text(Definition& d, py::handle value, const std::string& at) {
+  std::string text;
+  if (is_path(value)) {
+    text = text_of(value);
+  } else if (py::isinstance<py::dict>(value)) {
+    // A scenario given whole (--config {...}): its JSON, read by the same field list.
+    text = py::module_::import("json").attr("dumps")(value, py::arg("allow_nan") = false).cast<std::string>();
+  } else if (py::isinstance<py::list>(value) || py::isinstance<py::tuple>(value)) {
+    // "x,y,z" vectors (--mocap-bias, --throw) as a sequence of numbers.
+    for (py::handle item : value) {
+      if (!is_number(item)) throw InputError(at + ": expected numbers, got " + shown(item) + " in " + shown(value));
+      text += (text.empty() ? "" : ",") + number_text(item);
+    }
+  } else if (is_number(value)) {
+    text = is_int(value) ? py::str(value).cast<std::string>() : number_text(value);
+  } else {
+    throw InputError(at + ": expected a string or path, got " + shown(value));
+  }
+  if (!d.choices.empty()) {
+    bool ok = false;
+    std::string allowed;
+    for (const std::string& c : d.choices) {
+      ok = ok || c == text;
+      allowed += (allowed.empty() ? "" : ", ") + c;
+    }
+    if (!ok) throw InputError(at + ": '" + text + "' is not one of " + allowed);
+  }
+  *static_cast<std::string*>(d.target) = text;
+}
+
+void KeywordOptions::set_list(Definition& d, py::handle value, const std::string& at) {
+  std::vector<std::string> list;
+  if (is_path(value)) {
+    list.push_back(text_of(value));
+  } else if (py::isinstance<py::list>(value) || py::isinstance<py::tuple>(value)) {
+    for (py::handle item : value) {
+      if (!is_path(item)) throw InputError(at + ": expected strings, got " + shown(item) + " in " + shown(value));
+      list.push_back(text_of(item));
+    }
+  } else if (py::isinstance<py::dict>(value)) {
+    // {"mocap.latency": 0.02} for NAME=VALUE items (set=): each value as its JSON.
+    const py::object dumps = py::module_::import("json").attr("dumps");
+    for (auto [k, v] : py::reinterpret_borrow<py::dict>(value)) {
+      if (!py::isinstance<py::str>(k)) throw InputError(at + ": expected string keys, got " + shown(k));
+      const std::string text = py::isinstance<py::str>(v) ? v.cast<std::string>()
+                                                          : dumps(v, py::arg("allow_nan") = false).cast<std::string>();
+      list.push_back(k.cast<std::string>() + "=" + text);
+    }
+  } else {
+    throw InputError(at + ": expected a string or a list of them, got " + shown(value));
+  }
+  *static_cast<std::vector<std::string>*>(d.target) = list;
 }
 
 void KeywordOptions::apply(const py::dict& keywords) {

@@ -23,6 +23,8 @@ class KeywordOptions final : public app::OptionCatalog {
 
  private:
   void set(Definition& d, pybind11::handle value);
+  void set_text(Definition& d, pybind11::handle value, const std::string& at);
+  void set_list(Definition& d, pybind11::handle value, const std::string& at);
   std::string where(const Definition& d) const;
 
   std::string command_;

@@ -206,28 +206,8 @@ class PlannerHandle {
   std::mutex busy_;
 };
 
-}  // namespace
-
-PYBIND11_MODULE(_catchsim, m) {
-  m.doc() = "catchsim's C++ core: the robot model, kinematics and the catch planners";
-  py::register_exception<InputError>(m, "InputError", PyExc_ValueError);
-  // The machine refused a read or write (a full disk, permissions): Python's own kind for it.
-  py::register_exception<IoError>(m, "IoError", PyExc_OSError);
-
-  py::class_<RobotModel>(m, "RobotModel")
-      .def_property_readonly("q_start", [](const RobotModel& r) { return Eigen::Matrix<double, kDof, 1>(r.q_start); })
-      .def_property_readonly("joint_names", [](const RobotModel& r) {
-        std::vector<std::string> names;
-        for (const auto& j : r.joints) names.push_back(j.name);
-        return names;
-      })
-      .def_property_readonly("limits", [](const RobotModel& r) {
-        Eigen::Matrix<double, kDof, 4> l;
-        for (int i = 0; i < kDof; ++i) l.row(i) << r.limits(i).q_min, r.limits(i).q_max, r.limits(i).qd_max, r.limits(i).qdd_max;
-        return l;
-      });
-  m.def("load_robot_model", &load_robot_model, py::arg("path"));
-
+/// forward_kinematics and inverse_kinematics, over arrays.
+void bind_kinematics(py::module_& m) {
   m.def("forward_kinematics", [](const RobotModel& model, const InArray& q) {
     const std::size_t n = rows_of(q, kDof, "q");
     Array p({static_cast<py::ssize_t>(n), py::ssize_t{3}}), nrm({static_cast<py::ssize_t>(n), py::ssize_t{3}});
@@ -256,6 +236,31 @@ PYBIND11_MODULE(_catchsim, m) {
     return out;
   }, py::arg("model"), py::arg("position"), py::arg("normal"), py::arg("base_x") = 0.0, py::arg("base_y") = 0.0,
      py::arg("q6") = py::none());
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_catchsim, m) {
+  m.doc() = "catchsim's C++ core: the robot model, kinematics and the catch planners";
+  py::register_exception<InputError>(m, "InputError", PyExc_ValueError);
+  // The machine refused a read or write (a full disk, permissions): Python's own kind for it.
+  py::register_exception<IoError>(m, "IoError", PyExc_OSError);
+
+  py::class_<RobotModel>(m, "RobotModel")
+      .def_property_readonly("q_start", [](const RobotModel& r) { return Eigen::Matrix<double, kDof, 1>(r.q_start); })
+      .def_property_readonly("joint_names", [](const RobotModel& r) {
+        std::vector<std::string> names;
+        for (const auto& j : r.joints) names.push_back(j.name);
+        return names;
+      })
+      .def_property_readonly("limits", [](const RobotModel& r) {
+        Eigen::Matrix<double, kDof, 4> l;
+        for (int i = 0; i < kDof; ++i) l.row(i) << r.limits(i).q_min, r.limits(i).q_max, r.limits(i).qd_max, r.limits(i).qdd_max;
+        return l;
+      });
+  m.def("load_robot_model", &load_robot_model, py::arg("path"));
+
+  bind_kinematics(m);
 
   py::class_<CatchProblem>(m, "CatchProblem")
       .def(py::init(&make_problem), py::arg("model"), py::arg("position"), py::arg("velocity"),

@@ -48,12 +48,14 @@ std::string type_of(const mcap::File& f, const mcap::Channel& c) {
 }
 
 /// "/a (pkg/msg/T, 12 messages), /b (...)", for the messages naming a missing topic.
-std::string topics_of(const mcap::File& f, std::map<std::uint16_t, std::size_t>& counts) {
+std::string topics_of(const mcap::File& f, const std::map<std::uint16_t, std::size_t>& counts) {
   std::string s;
   for (const auto& [id, c] : f.channels) {
     const std::string type = type_of(f, c);
+    const auto n = counts.find(id);
+    const std::size_t count = n == counts.end() ? 0 : n->second;
     s += (s.empty() ? "" : ", ") + fields::shown_word(c.topic) + " (" + (type.empty() ? "no schema" : fields::shown_word(type)) + ", " +
-         std::to_string(counts[id]) + " message" + (counts[id] == 1 ? "" : "s") + ")";
+         std::to_string(count) + " message" + (count == 1 ? "" : "s") + ")";
   }
   return s.empty() ? "none" : s;
 }
@@ -137,6 +139,45 @@ std::string check_position(const Position& pos, const RecordingFrame& frame) {
   return "";
 }
 
+/// The sample of message `index`: in the world, timed by its header's stamp or by its log time.
+RecordedSample sample_of(const Position& pos, std::uint64_t log_time, std::size_t index, const RecordingFrame& frame,
+                         const Ros2Options& options) {
+  RecordedSample s;
+  s.t = options.log_time ? seconds(log_time)
+                         : static_cast<double>(pos.header->stamp.sec) + pos.header->stamp.nanosec * 1e-9;
+  s.p_W = frame.to_world(Eigen::Vector3d(pos.p->x, pos.p->y, pos.p->z));
+  s.line = static_cast<int>(std::min<std::size_t>(index, 0x7fffffff));
+  return s;
+}
+
+/// The message type of the bag's topic, which catchsim must read and which must be one; InputError
+/// naming the topics the bag has when it is not there.
+std::string topic_type(const std::string& path, const mcap::File& f, const std::map<std::uint16_t, std::size_t>& counts,
+                       const Ros2Options& options) {
+  std::set<std::uint16_t> channels;
+  std::string type;
+  for (const auto& [id, c] : f.channels) {
+    if (c.topic != options.topic) continue;
+    const std::string t = type_of(f, c);
+    if (c.message_encoding != "cdr")
+      throw InputError(path + ": topic " + fields::shown_word(c.topic) + ": message encoding '" + c.message_encoding +
+                       "', expected 'cdr' (the ROS 2 serialization)");
+    if (!supported(t))
+      throw InputError(path + ": topic " + fields::shown_word(c.topic) + ": type '" + (t.empty() ? "(no schema)" : t) +
+                       "' is not one catchsim reads (" + supported_list() + ")");
+    if (!type.empty() && t != type)
+      throw InputError(path + ": topic " + fields::shown_word(c.topic) + " has two types, " + type + " and " + t);
+    type = t;
+    channels.insert(id);
+  }
+  if (channels.empty())
+    throw InputError(path + ": no topic '" + fields::shown_word(options.topic) + "' in the bag; it has " + topics_of(f, counts));
+  if (!is_tf(type) && !options.child_frame.empty())
+    throw InputError(path + ": --child-frame ('" + options.child_frame + "') applies to TF topics; " + fields::shown_word(options.topic) +
+                     " is " + type);
+  return type;
+}
+
 }  // namespace
 
 Recording read_recording_ros2(const std::string& path, const RecordingFrame& frame, const Ros2Options& options) {
@@ -164,27 +205,7 @@ Recording read_recording_ros2(const std::string& path, const RecordingFrame& fra
     throw InputError(path + ": a ROS 2 bag needs --topic naming the ball's topic; the bag has " +
                      topics_of(f, counts));
 
-  std::set<std::uint16_t> channels;
-  std::string type;
-  for (const auto& [id, c] : f.channels) {
-    if (c.topic != options.topic) continue;
-    const std::string t = type_of(f, c);
-    if (c.message_encoding != "cdr")
-      throw InputError(path + ": topic " + fields::shown_word(c.topic) + ": message encoding '" + c.message_encoding +
-                       "', expected 'cdr' (the ROS 2 serialization)");
-    if (!supported(t))
-      throw InputError(path + ": topic " + fields::shown_word(c.topic) + ": type '" + (t.empty() ? "(no schema)" : t) +
-                       "' is not one catchsim reads (" + supported_list() + ")");
-    if (!type.empty() && t != type)
-      throw InputError(path + ": topic " + fields::shown_word(c.topic) + " has two types, " + type + " and " + t);
-    type = t;
-    channels.insert(id);
-  }
-  if (channels.empty())
-    throw InputError(path + ": no topic '" + fields::shown_word(options.topic) + "' in the bag; it has " + topics_of(f, counts));
-  if (!is_tf(type) && !options.child_frame.empty())
-    throw InputError(path + ": --child-frame ('" + options.child_frame + "') applies to TF topics; " + fields::shown_word(options.topic) +
-                     " is " + type);
+  const std::string type = topic_type(path, f, counts, options);
 
   // Log-time order (file order among equal log times): the order the recorder received them in.
   std::stable_sort(kept.begin(), kept.end(), [](const Kept& a, const Kept& b) { return a.log_time < b.log_time; });
@@ -215,19 +236,12 @@ Recording read_recording_ros2(const std::string& path, const RecordingFrame& fra
         bad.add(index, m.log_time, problem);
         continue;
       }
-      RecordedSample s;
-      s.t = options.log_time ? seconds(m.log_time)
-                             : static_cast<double>(pos.header->stamp.sec) + pos.header->stamp.nanosec * 1e-9;
-      s.p_W = frame.to_world(Eigen::Vector3d(pos.p->x, pos.p->y, pos.p->z));
-      s.line = static_cast<int>(std::min<std::size_t>(index, 0x7fffffff));
-      if (!r.samples.empty()) {
-        const RecordedSample& prev = r.samples.back();
-        if (!(s.t > prev.t)) {
-          bad.add(index, m.log_time,
-                  "t = " + format_value(s.t) + " s does not follow " + format_value(prev.t) + " s (message " +
-                      std::to_string(previous) + "): stamps must increase");
-          continue;
-        }
+      const RecordedSample s = sample_of(pos, m.log_time, index, frame, options);
+      if (!r.samples.empty() && !(s.t > r.samples.back().t)) {
+        bad.add(index, m.log_time,
+                "t = " + format_value(s.t) + " s does not follow " + format_value(r.samples.back().t) +
+                    " s (message " + std::to_string(previous) + "): stamps must increase");
+        continue;
       }
       previous = index;
       r.samples.push_back(s);

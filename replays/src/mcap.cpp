@@ -422,6 +422,64 @@ void Writer::add_metadata(const Metadata& m) {
   ++stats_.metadata_count;
 }
 
+std::vector<std::pair<std::uint8_t, std::vector<std::string>>> Writer::summary_groups() {
+  std::vector<std::pair<std::uint8_t, std::vector<std::string>>> groups(6);
+  groups[0].first = kSchema;
+  for (const Schema& s : schemas_) groups[0].second.push_back(schema_content(s));
+  groups[1].first = kChannel;
+  for (const Channel& c : channels_) groups[1].second.push_back(channel_content(c));
+  {
+    stats_.schema_count = static_cast<std::uint16_t>(schemas_.size());
+    stats_.channel_count = static_cast<std::uint32_t>(channels_.size());
+    Out o;
+    o.u64(stats_.message_count);
+    o.u16(stats_.schema_count);
+    o.u32(stats_.channel_count);
+    o.u32(stats_.attachment_count);
+    o.u32(stats_.metadata_count);
+    o.u32(stats_.chunk_count);
+    o.u64(stats_.message_start_time);
+    o.u64(stats_.message_end_time);
+    o.counts(stats_.channel_message_counts);
+    groups[2] = {kStatistics, {o.b}};
+  }
+  groups[3].first = kChunkIndex;
+  for (const ChunkIndex& c : chunk_indexes_) {
+    Out o;
+    o.u64(c.start_time);
+    o.u64(c.end_time);
+    o.u64(c.offset);
+    o.u64(c.length);
+    o.counts(c.index_offsets);
+    o.u64(c.index_length);
+    o.str(options_.compression == Compression::Zstd ? "zstd" : "");
+    o.u64(c.compressed_size);
+    o.u64(c.uncompressed_size);
+    groups[3].second.push_back(o.b);
+  }
+  groups[4].first = kAttachmentIndex;
+  for (const AttachmentIndex& a : attachment_indexes_) {
+    Out o;
+    o.u64(a.offset);
+    o.u64(a.length);
+    o.u64(a.log_time);
+    o.u64(a.create_time);
+    o.u64(a.data_size);
+    o.str(a.name);
+    o.str(a.media_type);
+    groups[4].second.push_back(o.b);
+  }
+  groups[5].first = kMetadataIndex;
+  for (const MetadataIndex& m : metadata_indexes_) {
+    Out o;
+    o.u64(m.offset);
+    o.u64(m.length);
+    o.str(m.name);
+    groups[5].second.push_back(o.b);
+  }
+  return groups;
+}
+
 void Writer::close() {
   if (closed_) return;
   closed_ = true;
@@ -440,64 +498,7 @@ void Writer::close() {
     for (const std::string& c : contents) summary += record(op, c);
     groups.push_back({op, start, summary_start + summary.size() - start});
   };
-  std::vector<std::string> recs;
-  for (const Schema& s : schemas_) recs.push_back(schema_content(s));
-  group(kSchema, recs);
-  recs.clear();
-  for (const Channel& c : channels_) recs.push_back(channel_content(c));
-  group(kChannel, recs);
-  recs.clear();
-  {
-    stats_.schema_count = static_cast<std::uint16_t>(schemas_.size());
-    stats_.channel_count = static_cast<std::uint32_t>(channels_.size());
-    Out o;
-    o.u64(stats_.message_count);
-    o.u16(stats_.schema_count);
-    o.u32(stats_.channel_count);
-    o.u32(stats_.attachment_count);
-    o.u32(stats_.metadata_count);
-    o.u32(stats_.chunk_count);
-    o.u64(stats_.message_start_time);
-    o.u64(stats_.message_end_time);
-    o.counts(stats_.channel_message_counts);
-    group(kStatistics, {o.b});
-  }
-  for (const ChunkIndex& c : chunk_indexes_) {
-    Out o;
-    o.u64(c.start_time);
-    o.u64(c.end_time);
-    o.u64(c.offset);
-    o.u64(c.length);
-    o.counts(c.index_offsets);
-    o.u64(c.index_length);
-    o.str(options_.compression == Compression::Zstd ? "zstd" : "");
-    o.u64(c.compressed_size);
-    o.u64(c.uncompressed_size);
-    recs.push_back(o.b);
-  }
-  group(kChunkIndex, recs);
-  recs.clear();
-  for (const AttachmentIndex& a : attachment_indexes_) {
-    Out o;
-    o.u64(a.offset);
-    o.u64(a.length);
-    o.u64(a.log_time);
-    o.u64(a.create_time);
-    o.u64(a.data_size);
-    o.str(a.name);
-    o.str(a.media_type);
-    recs.push_back(o.b);
-  }
-  group(kAttachmentIndex, recs);
-  recs.clear();
-  for (const MetadataIndex& m : metadata_indexes_) {
-    Out o;
-    o.u64(m.offset);
-    o.u64(m.length);
-    o.str(m.name);
-    recs.push_back(o.b);
-  }
-  group(kMetadataIndex, recs);
+  for (const auto& [op, contents] : summary_groups()) group(op, contents);
 
   const std::uint64_t summary_offset_start = summary_start + summary.size();
   for (const auto& [op, start, length] : groups) {

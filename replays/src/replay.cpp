@@ -117,16 +117,10 @@ Replay read(const std::string& path, const mcap::ReadOptions& options) {
   return parse(mcap::read_file(path, options), path);
 }
 
-Replay parse(mcap::File file, const std::string& path) {
-  Replay r;
-  r.path = path;
-  r.file = std::move(file);
-  const mcap::File& f = r.file;
-  r.complete = f.complete;
-  r.salvage_note = f.salvage_note;
-  if (f.profile != kProfile)
-    throw mcap::FormatError(path, 8, "Header record: profile '" + f.profile + "' is not a catchsim replay ('" +
-                                         kProfile + "')");
+namespace {
+
+/// The header record's fields and the robot's attachments into r; the format version.
+std::uint64_t read_header(const mcap::File& f, const std::string& path, Replay& r) {
   const mcap::Metadata* header = nullptr;
   for (const mcap::Metadata& m : f.metadata)
     if (m.name == kHeaderName) header = &m;
@@ -169,6 +163,50 @@ Replay parse(mcap::File file, const std::string& path) {
   }
   if (r.urdf.empty()) throw InputError(path + ": no 'robot.urdf' attachment");
   if (r.robot_json.empty()) throw InputError(path + ": no 'robot.json' attachment");
+  return version;
+}
+
+/// One state message: kStateDoubles little-endian doubles.
+State decode_state(const std::string& data) {
+  State s;
+  for (int i = 0; i < kStateDoubles; ++i) {
+    std::uint64_t u = 0;
+    for (int b = 0; b < 8; ++b)
+      u |= static_cast<std::uint64_t>(static_cast<unsigned char>(data[static_cast<std::size_t>(8 * i + b)]))
+           << (8 * b);
+    std::memcpy(&s[static_cast<std::size_t>(i)], &u, 8);
+  }
+  return s;
+}
+
+/// The state must be finite, except at the very end of a trial that ended in a numerical failure.
+void check_states_finite(const Replay& r, const std::string& path) {
+  const bool numerical_failure =
+      !r.of(Topic::Outcome).empty() && r.of(Topic::Outcome)[0].second.find("numerical_failure") != std::string::npos;
+  for (std::size_t k = 0; k < r.states.size(); ++k) {
+    if (numerical_failure && k + 1 == r.states.size()) break;
+    for (int i = 0; i < kStateDoubles; ++i)
+      if (!std::isfinite(r.states[k][static_cast<std::size_t>(i)]))
+        throw InputError(path + ": " + kStateTopic + " sample " + std::to_string(k) + " (t = " +
+                         std::to_string(r.states[k][0]) + " s): field " + state_field(i) + " is " +
+                         (std::isnan(r.states[k][static_cast<std::size_t>(i)]) ? "NaN" : "infinite") +
+                         " where a number must be finite");
+  }
+}
+
+}  // namespace
+
+Replay parse(mcap::File file, const std::string& path) {
+  Replay r;
+  r.path = path;
+  r.file = std::move(file);
+  const mcap::File& f = r.file;
+  r.complete = f.complete;
+  r.salvage_note = f.salvage_note;
+  if (f.profile != kProfile)
+    throw mcap::FormatError(path, 8, "Header record: profile '" + f.profile + "' is not a catchsim replay ('" +
+                                         kProfile + "')");
+  const std::uint64_t version = read_header(f, path, r);
 
   const mcap::Channel* state = f.channel(kStateTopic);
   if (state == nullptr) throw InputError(path + ": missing channel " + kStateTopic);
@@ -195,15 +233,7 @@ Replay parse(mcap::File file, const std::string& path) {
       if (m.data.size() != kStateDoubles * 8)
         throw InputError(path + ": message " + std::to_string(n) + " on " + kStateTopic + ": " +
                          std::to_string(m.data.size()) + " bytes, expected " + std::to_string(kStateDoubles * 8));
-      State s;
-      for (int i = 0; i < kStateDoubles; ++i) {
-        std::uint64_t u = 0;
-        for (int b = 0; b < 8; ++b)
-          u |= static_cast<std::uint64_t>(static_cast<unsigned char>(m.data[static_cast<std::size_t>(8 * i + b)]))
-               << (8 * b);
-        std::memcpy(&s[static_cast<std::size_t>(i)], &u, 8);
-      }
-      r.states.push_back(s);
+      r.states.push_back(decode_state(m.data));
     } else if (const auto it = json_topic.find(m.channel_id); it != json_topic.end()) {
       r.messages[static_cast<std::size_t>(it->second)].push_back({static_cast<double>(m.log_time) * 1e-9, m.data});
     }
@@ -212,18 +242,7 @@ Replay parse(mcap::File file, const std::string& path) {
   if (f.complete && r.of(Topic::Outcome).size() != 1)
     throw InputError(path + ": channel /catchsim/outcome must hold exactly one message, holds " +
                      std::to_string(r.of(Topic::Outcome).size()));
-  // The state must be finite, except at the very end of a trial that ended in a numerical failure.
-  const bool numerical_failure =
-      !r.of(Topic::Outcome).empty() && r.of(Topic::Outcome)[0].second.find("numerical_failure") != std::string::npos;
-  for (std::size_t k = 0; k < r.states.size(); ++k) {
-    if (numerical_failure && k + 1 == r.states.size()) break;
-    for (int i = 0; i < kStateDoubles; ++i)
-      if (!std::isfinite(r.states[k][static_cast<std::size_t>(i)]))
-        throw InputError(path + ": " + kStateTopic + " sample " + std::to_string(k) + " (t = " +
-                         std::to_string(r.states[k][0]) + " s): field " + state_field(i) + " is " +
-                         (std::isnan(r.states[k][static_cast<std::size_t>(i)]) ? "NaN" : "infinite") +
-                         " where a number must be finite");
-  }
+  check_states_finite(r, path);
   return r;
 }
 

@@ -172,6 +172,9 @@ class Writer {
   void emit(const char* bytes, std::size_t size, bool data_section = true);
   void emit(const std::string& bytes, bool data_section = true) { emit(bytes.data(), bytes.size(), data_section); }
   void flush_chunk();
+  /// The summary section's records, group by group in the order the summary holds them (schemas,
+  /// channels, statistics, chunk, attachment and metadata indexes); an empty group is left out.
+  std::vector<std::pair<std::uint8_t, std::vector<std::string>>> summary_groups();
 };
 
 /// Everything a file holds, in file order.

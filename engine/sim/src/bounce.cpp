@@ -22,6 +22,29 @@ double kinetic(const BallParams& b, const Eigen::Vector3d& v, const Eigen::Vecto
   return 0.5 * b.mass * v.squaredNorm() + 0.5 * I * w.squaredNorm();
 }
 
+/// The rebound's figures from the velocities and spins before and after the contact and the apex.
+void measure_rebound(const BounceSetup& s, const Eigen::Vector3d& v_in, const Eigen::Vector3d& w_in,
+                     const Eigen::Vector3d& v_out, const Eigen::Vector3d& w_out, double apex, BounceResult& out) {
+  const double r = s.ball.radius;
+  const double vn_in = -v_in.z();
+  out.impact_speed = v_in.norm();
+  out.impact_angle_deg = degrees(std::atan2(vn_in, std::hypot(v_in.x(), v_in.y())));
+  out.model_cor = s.surface.restitution_at(vn_in);
+  out.spin_in = w_in;
+  out.energy_in = kinetic(s.ball, v_in, w_in);
+  if (out.left_surface) {
+    out.rebound_speed = v_out.norm();
+    out.rebound_angle_deg = degrees(std::atan2(v_out.z(), std::hypot(v_out.x(), v_out.y())));
+    out.rebound_height = apex - r - kSite.z();
+    out.cor = v_out.z() / vn_in;
+    // The contact point's velocity along x: v_x + (w x (0, 0, -r))_x = v_x - r w_y.
+    const double slip_in = v_in.x() - r * w_in.y(), slip_out = v_out.x() - r * w_out.y();
+    out.tangential_cor = std::abs(slip_in) > 1e-9 ? -slip_out / slip_in : 0.0;
+    out.spin_out = w_out;
+    out.energy_out = kinetic(s.ball, v_out, w_out);
+  }
+}
+
 }  // namespace
 
 BounceResult run_bounce(const RobotModel& model, const RobotDescription& description, const BounceSetup& s) {
@@ -92,23 +115,7 @@ BounceResult run_bounce(const RobotModel& model, const RobotDescription& descrip
   }
   if (phase == Phase::Approach) throw InputError("bounce: the ball never reached the surface");
 
-  const double vn_in = -v_in.z();
-  out.impact_speed = v_in.norm();
-  out.impact_angle_deg = degrees(std::atan2(vn_in, std::hypot(v_in.x(), v_in.y())));
-  out.model_cor = s.surface.restitution_at(vn_in);
-  out.spin_in = w_in;
-  out.energy_in = kinetic(s.ball, v_in, w_in);
-  if (out.left_surface) {
-    out.rebound_speed = v_out.norm();
-    out.rebound_angle_deg = degrees(std::atan2(v_out.z(), std::hypot(v_out.x(), v_out.y())));
-    out.rebound_height = apex - r - kSite.z();
-    out.cor = v_out.z() / vn_in;
-    // The contact point's velocity along x: v_x + (w x (0, 0, -r))_x = v_x - r w_y.
-    const double slip_in = v_in.x() - r * w_in.y(), slip_out = v_out.x() - r * w_out.y();
-    out.tangential_cor = std::abs(slip_in) > 1e-9 ? -slip_out / slip_in : 0.0;
-    out.spin_out = w_out;
-    out.energy_out = kinetic(s.ball, v_out, w_out);
-  }
+  measure_rebound(s, v_in, w_in, v_out, w_out, apex, out);
   return out;
 }
 

@@ -310,6 +310,23 @@ std::string tick_label(double v, double step) {
   return s;
 }
 
+namespace {
+
+/// The x ticks of a frame `width` wide: on a log axis, or as many as their labels leave room for.
+std::vector<Tick> x_ticks(const Frame& f, double width, bool log_x) {
+  if (log_x) return log_ticks(f.x0, f.x1, width);
+  std::vector<Tick> xt;
+  for (int target = std::max(2, static_cast<int>(width / 50.0)); target >= 2; --target) {
+    xt = linear_ticks(f.x0, f.x1, target);
+    double w = 0.0;
+    for (const Tick& t : xt) w += text_width(t.label, kTickSize) + 12.0;
+    if (w <= width) break;
+  }
+  return xt;
+}
+
+}  // namespace
+
 void draw_panel(Drawing& d, const Rect& cell, const Panel& p) {
   Frame f;
   f.log_x = p.log_x;
@@ -348,18 +365,7 @@ void draw_panel(Drawing& d, const Rect& cell, const Panel& p) {
     equalize(f);
     yt = linear_ticks(f.y0, f.y1, std::max(2, static_cast<int>(box.h / 42.0)));
   }
-  std::vector<Tick> xt;
-  if (p.log_x) {
-    xt = log_ticks(f.x0, f.x1, box.w);
-  } else {
-    // As many x ticks as their labels leave room for.
-    for (int target = std::max(2, static_cast<int>(box.w / 50.0)); target >= 2; --target) {
-      xt = linear_ticks(f.x0, f.x1, target);
-      double w = 0.0;
-      for (const Tick& t : xt) w += text_width(t.label, kTickSize) + 12.0;
-      if (w <= box.w) break;
-    }
-  }
+  const std::vector<Tick> xt = x_ticks(f, box.w, p.log_x);
 
   d.rect(box, {255, 255, 255});
   for (const Tick& t : yt) d.polyline({{box.x, f.py(t.at)}, {box.x + box.w, f.py(t.at)}}, {kGrid, 0.8, {}});

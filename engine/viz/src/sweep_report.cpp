@@ -24,69 +24,57 @@ bool numeric(const std::string& s) {
   return !s.empty() && end == s.c_str() + s.size() && std::isfinite(v);
 }
 
-}  // namespace
-
-Figure sweep_figure(const SweepSummary& s) {
-  Figure fig;
-  fig.data.columns = s.params;
-  for (const char* c : {"planner", "trials", "caught", "rate [%]", "95 % low [%]", "95 % high [%]"}) fig.data.columns.push_back(c);
+/// One bar group per planner over the points, in the sweep's order; the planner, when it is swept,
+/// is the groups, not a category.
+Drawing sweep_bars(const SweepSummary& s) {
+  std::string category_params;
+  for (const std::string& p : s.params)
+    if (p != "planner") category_params += (category_params.empty() ? "" : ", ") + p;
+  auto category = [&](const SweepRow& r) {
+    std::string label;
+    for (std::size_t i = 0; i < r.values.size() && i < s.params.size(); ++i)
+      if (s.params[i] != "planner") label += (label.empty() ? "" : " ") + r.values[i];
+    return label.empty() ? std::string("all") : label;
+  };
+  GroupedBars bars;
+  bars.title = "Success per sweep point";
+  bars.x_label = category_params;
+  bars.y_label = "caught [%]";
+  bars.y_max = 105.0;  // whisker caps at 100 % stay clear of the frame
+  std::map<std::string, std::size_t> category_of;
+  std::vector<std::string> planners;
   for (const SweepRow& r : s.rows) {
-    std::vector<std::string> row = r.values;
-    row.insert(row.end(), {r.summary.planner, std::to_string(r.summary.trials), std::to_string(r.summary.caught),
-                           cell(100.0 * r.summary.rate), cell(100.0 * r.summary.ci_low), cell(100.0 * r.summary.ci_high)});
-    fig.data.add(std::move(row));
+    const std::string label = category(r);
+    if (category_of.emplace(label, bars.categories.size()).second) bars.categories.push_back(label);
+    if (std::find(planners.begin(), planners.end(), r.summary.planner) == planners.end())
+      planners.push_back(r.summary.planner);
   }
-  const std::string first = s.params.empty() ? "point" : s.params[0];
-  bool all_numeric = !s.params.empty();
-  for (const SweepRow& r : s.rows) all_numeric = all_numeric && !r.values.empty() && numeric(r.values[0]);
-  if (!all_numeric) {
-    // A bar group per planner over the points, in the sweep's order; the planner, when it is swept,
-    // is the groups, not a category.
-    std::string category_params;
-    for (const std::string& p : s.params)
-      if (p != "planner") category_params += (category_params.empty() ? "" : ", ") + p;
-    auto category = [&](const SweepRow& r) {
-      std::string label;
-      for (std::size_t i = 0; i < r.values.size() && i < s.params.size(); ++i)
-        if (s.params[i] != "planner") label += (label.empty() ? "" : " ") + r.values[i];
-      return label.empty() ? std::string("all") : label;
-    };
-    GroupedBars bars;
-    bars.title = "Success per sweep point";
-    bars.x_label = category_params;
-    bars.y_label = "caught [%]";
-    bars.y_max = 105.0;  // whisker caps at 100 % stay clear of the frame
-    std::map<std::string, std::size_t> category_of;
-    std::vector<std::string> planners;
+  for (std::size_t pi = 0; pi < planners.size(); ++pi) {
+    BarGroup g;
+    g.label = planners[pi];
+    g.color = series_color(static_cast<int>(pi));
+    const std::size_t n = bars.categories.size();
+    g.value.assign(n, std::nan(""));
+    g.low.assign(n, std::nan(""));
+    g.high.assign(n, std::nan(""));
+    g.note.assign(n, "");
     for (const SweepRow& r : s.rows) {
-      const std::string label = category(r);
-      if (category_of.emplace(label, bars.categories.size()).second) bars.categories.push_back(label);
-      if (std::find(planners.begin(), planners.end(), r.summary.planner) == planners.end())
-        planners.push_back(r.summary.planner);
+      if (r.summary.planner != planners[pi]) continue;
+      const std::size_t c = category_of[category(r)];
+      g.value[c] = 100.0 * r.summary.rate;
+      g.low[c] = 100.0 * r.summary.ci_low;
+      g.high[c] = 100.0 * r.summary.ci_high;
+      g.note[c] = std::to_string(r.summary.caught) + "/" + std::to_string(r.summary.trials);
     }
-    for (std::size_t pi = 0; pi < planners.size(); ++pi) {
-      BarGroup g;
-      g.label = planners[pi];
-      g.color = series_color(static_cast<int>(pi));
-      const std::size_t n = bars.categories.size();
-      g.value.assign(n, std::nan(""));
-      g.low.assign(n, std::nan(""));
-      g.high.assign(n, std::nan(""));
-      g.note.assign(n, "");
-      for (const SweepRow& r : s.rows) {
-        if (r.summary.planner != planners[pi]) continue;
-        const std::size_t c = category_of[category(r)];
-        g.value[c] = 100.0 * r.summary.rate;
-        g.low[c] = 100.0 * r.summary.ci_low;
-        g.high[c] = 100.0 * r.summary.ci_high;
-        g.note[c] = std::to_string(r.summary.caught) + "/" + std::to_string(r.summary.trials);
-      }
-      bars.groups.push_back(std::move(g));
-    }
-    fig.drawing = Drawing(760, 400);
-    draw_grouped_bars(fig.drawing, {0, 0, 760, 400}, bars);
-    return fig;
+    bars.groups.push_back(std::move(g));
   }
+  Drawing d(760, 400);
+  draw_grouped_bars(d, {0, 0, 760, 400}, bars);
+  return d;
+}
+
+/// Success against the first parameter, a line per planner and combination of the others.
+Drawing sweep_lines(const SweepSummary& s, const std::string& first) {
   Panel p;
   p.title = "Success against " + first + " (bars: 95 % interval; lines moved apart slightly)";
   p.x_label = first;
@@ -121,8 +109,27 @@ Figure sweep_figure(const SweepSummary& s) {
     p.series[2 * line + 1].low.push_back(100.0 * r.summary.ci_low);
     p.series[2 * line + 1].high.push_back(100.0 * r.summary.ci_high);
   }
-  fig.drawing = Drawing(760, 440);
-  draw_panel(fig.drawing, {0, 0, 760, 440}, p);
+  Drawing d(760, 440);
+  draw_panel(d, {0, 0, 760, 440}, p);
+  return d;
+}
+
+}  // namespace
+
+Figure sweep_figure(const SweepSummary& s) {
+  Figure fig;
+  fig.data.columns = s.params;
+  for (const char* c : {"planner", "trials", "caught", "rate [%]", "95 % low [%]", "95 % high [%]"}) fig.data.columns.push_back(c);
+  for (const SweepRow& r : s.rows) {
+    std::vector<std::string> row = r.values;
+    row.insert(row.end(), {r.summary.planner, std::to_string(r.summary.trials), std::to_string(r.summary.caught),
+                           cell(100.0 * r.summary.rate), cell(100.0 * r.summary.ci_low), cell(100.0 * r.summary.ci_high)});
+    fig.data.add(std::move(row));
+  }
+  const std::string first = s.params.empty() ? "point" : s.params[0];
+  bool all_numeric = !s.params.empty();
+  for (const SweepRow& r : s.rows) all_numeric = all_numeric && !r.values.empty() && numeric(r.values[0]);
+  fig.drawing = all_numeric ? sweep_lines(s, first) : sweep_bars(s);
   return fig;
 }
 

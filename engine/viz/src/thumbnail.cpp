@@ -1,5 +1,6 @@
 #include "catchsim/viz/thumbnail.hpp"
 
+#include <Eigen/Geometry>
 #include <cairo.h>
 
 #include <algorithm>
@@ -241,21 +242,19 @@ double overlay_unit(int width, int height) { return std::min(width / 320.0, heig
 double overlay_band(int width, int height) { return 16.0 * overlay_unit(width, height); }
 const FrameMargins kOverlayMargins{0.03, 0.03, 0.1, 0.1};  // the overlay's bands kept clear
 
-SceneParts scene_parts(const TrialTrace& r, const RobotModel& model, const RobotDescription& robot, double t) {
+/// The recorded state nearest t.
+const replay::State& nearest_state(const TrialTrace& r, double t) {
   if (r.states.empty()) throw InputError("thumbnail: the trial has no recorded state");
-  // The recorded state nearest t.
   const replay::State* s = &r.states.front();
   for (const replay::State& x : r.states)
     if (std::abs(x[0] - t) < std::abs((*s)[0] - t)) s = &x;
-  const double now = (*s)[0];
-  const Eigen::Vector3d ball = ball_of(*s);
+  return *s;
+}
 
-  SceneParts parts;
-  RenderScene& scene = parts.scene;
-  const RobotDescription description = with_cup(robot, r.cup, r.cup_link);
-  const std::vector<Eigen::Isometry3d> frames = link_frames_at(description, model, q_of(*s));
-  const int cup = description.link_index(r.cup_link);
-  // The robot's extent: its meshes' bounding boxes where they are now.
+/// The robot's meshes where they are now into the scene; the robot's extent (each link's origin and
+/// its meshes' bounding-box corners), the cup link's corners also in parts.cup_points.
+std::vector<Eigen::Vector3d> add_robot(const RobotDescription& description, const std::vector<Eigen::Isometry3d>& frames,
+                                       int cup, SceneParts& parts) {
   std::vector<Eigen::Vector3d> robot_points;
   for (std::size_t i = 0; i < description.links.size(); ++i) {
     robot_points.push_back(frames[i].translation());
@@ -266,9 +265,23 @@ SceneParts scene_parts(const TrialTrace& r, const RobotModel& model, const Robot
         robot_points.push_back(m.pose * c.cwiseProduct(m.scale));
         if (static_cast<int>(i) == cup) parts.cup_points.push_back(robot_points.back());
       }
-      scene.meshes.push_back(m);
+      parts.scene.meshes.push_back(m);
     }
   }
+  return robot_points;
+}
+
+SceneParts scene_parts(const TrialTrace& r, const RobotModel& model, const RobotDescription& robot, double t) {
+  const replay::State& state = nearest_state(r, t);
+  const double now = state[0];
+  const Eigen::Vector3d ball = ball_of(state);
+
+  SceneParts parts;
+  RenderScene& scene = parts.scene;
+  const RobotDescription description = with_cup(robot, r.cup, r.cup_link);
+  const std::vector<Eigen::Isometry3d> frames = link_frames_at(description, model, q_of(state));
+  const int cup = description.link_index(r.cup_link);
+  const std::vector<Eigen::Vector3d> robot_points = add_robot(description, frames, cup, parts);
   if (cup >= 0) {
     const Eigen::Vector3d p_C = frames[static_cast<std::size_t>(cup)].inverse() * ball;
     parts.ball_near_cup = (p_C - Eigen::Vector3d(0, 0, r.cup.shape.rim)).norm() < 0.4;
@@ -278,11 +291,9 @@ SceneParts scene_parts(const TrialTrace& r, const RobotModel& model, const Robot
     offset[k / 2] = k % 2 ? r.ball_radius : -r.ball_radius;
     parts.cup_points.push_back(ball + offset);
   }
-  Eigen::Vector3d robot_lo = robot_points.front(), robot_hi = robot_lo;
-  for (const Eigen::Vector3d& p : robot_points) {
-    robot_lo = robot_lo.cwiseMin(p);
-    robot_hi = robot_hi.cwiseMax(p);
-  }
+  Eigen::AlignedBox3d robot_box;
+  for (const Eigen::Vector3d& p : robot_points) robot_box.extend(p);
+  const Eigen::Vector3d robot_lo = robot_box.min(), robot_hi = robot_box.max();
   // The picture holds the robot and what of the ball's paths comes within this of it: the release,
   // metres away, would shrink the robot to a corner. While the ball itself is farther away, all
   // of it, so that the flight is seen whole.

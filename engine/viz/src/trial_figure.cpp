@@ -17,12 +17,36 @@ namespace {
 constexpr double kRadToDeg = 180.0 / kPi;
 using html::fmt;
 
+constexpr const char* kShortNames[] = {"q1", "q2", "q3", "q4", "q5", "q6", "base x", "base y"};
+
+/// The figure's data: every state's joint positions, actual and desired (degrees, metres).
+Table tracking_data(const replay::Replay& r) {
+  const auto kQ = static_cast<std::size_t>(replay::state_block("q").offset);
+  const auto kQRef = static_cast<std::size_t>(replay::state_block("q_ref").offset);
+  Table data;
+  data.columns = {"t [s]"};
+  for (int k = 0; k < kDof; ++k) {
+    const std::string unit = k < kArmDof ? " [deg]" : " [m]";
+    data.columns.push_back(std::string(kShortNames[k]) + " actual" + unit);
+    data.columns.push_back(std::string(kShortNames[k]) + " desired" + unit);
+  }
+  for (const replay::State& s : r.states) {
+    std::vector<std::string> row{cell(s[0])};
+    for (int k = 0; k < kDof; ++k) {
+      const double scale = k < kArmDof ? kRadToDeg : 1.0;
+      row.push_back(cell(scale * s[kQ + static_cast<std::size_t>(k)]));
+      row.push_back(cell(scale * s[kQRef + static_cast<std::size_t>(k)]));
+    }
+    data.add(std::move(row));
+  }
+  return data;
+}
+
 }  // namespace
 
 Figure joint_tracking_figure(const replay::Replay& r) {
   static const char* names[] = {"q1 shoulder pan", "q2 shoulder lift", "q3 elbow", "q4 wrist 1",
                                 "q5 wrist 2",      "q6 wrist 3",       "base x",   "base y"};
-  static const char* short_names[] = {"q1", "q2", "q3", "q4", "q5", "q6", "base x", "base y"};
   const auto kQ = static_cast<std::size_t>(replay::state_block("q").offset);
   const auto kQRef = static_cast<std::size_t>(replay::state_block("q_ref").offset);
   std::vector<Marker> markers;
@@ -33,21 +57,7 @@ Figure joint_tracking_figure(const replay::Replay& r) {
       markers.push_back({outcome->closest_time, "closest " + fmt("%.3f s", outcome->closest_time), {200, 30, 30}});
   }
   Figure fig;
-  fig.data.columns = {"t [s]"};
-  for (int k = 0; k < kDof; ++k) {
-    const std::string unit = k < kArmDof ? " [deg]" : " [m]";
-    fig.data.columns.push_back(std::string(short_names[k]) + " actual" + unit);
-    fig.data.columns.push_back(std::string(short_names[k]) + " desired" + unit);
-  }
-  for (const replay::State& s : r.states) {
-    std::vector<std::string> row{cell(s[0])};
-    for (int k = 0; k < kDof; ++k) {
-      const double scale = k < kArmDof ? kRadToDeg : 1.0;
-      row.push_back(cell(scale * s[kQ + static_cast<std::size_t>(k)]));
-      row.push_back(cell(scale * s[kQRef + static_cast<std::size_t>(k)]));
-    }
-    fig.data.add(std::move(row));
-  }
+  fig.data = tracking_data(r);
 
   constexpr double kPanelW = 300, kPanelH = 215, kErrorH = 235, kTitle = 30;
   fig.drawing = Drawing(4 * kPanelW, kTitle + 2 * kPanelH + kErrorH);
@@ -75,7 +85,7 @@ Figure joint_tracking_figure(const replay::Replay& r) {
     const double scale = arm ? kRadToDeg : 1.0;
     Series actual{"actual", {}, {}, series_color(0), Series::Style::Line, 2.2, kNoFill, {}, {}};
     Series desired{"desired", {}, {}, Color{20, 20, 20}, Series::Style::Dashed, 1.2, kNoFill, {}, {}};
-    Series error{short_names[k], {}, {}, series_color(arm ? k : k - kArmDof), Series::Style::Line, 1.3, kNoFill, {}, {}};
+    Series error{kShortNames[k], {}, {}, series_color(arm ? k : k - kArmDof), Series::Style::Line, 1.3, kNoFill, {}, {}};
     for (const replay::State& s : r.states) {
       const double q = s[kQ + static_cast<std::size_t>(k)], q_ref = s[kQRef + static_cast<std::size_t>(k)];
       actual.x.push_back(s[0]);

@@ -28,6 +28,45 @@ struct IkEnumeration {
   bool regular = false;          ///< some q1 root has sin q5 away from 0
 };
 
+/// The elbow branches of one (q1, q5): q3, then q2 and q4 by angle subtraction, for the wrist's
+/// frame-4 origin (u, v) in the (x1, y1) plane, |(u, v)|^2 = rho_sq, cos q3 = c3 and q234's cosine
+/// and sine. q holds q1, q5 and q6; each solution found goes to the visitor.
+template <class Visitor>
+void enumerate_elbows(const UrIkGeometry& g, double u, double v, double rho_sq, double c3, double c234, double s234,
+                      ArmVector& q, Visitor& visitor) {
+  const double s3_abs = std::sqrt(1.0 - c3 * c3);
+  const double k1 = g.a2 + g.a3 * c3;
+  double q3_abs = -1.0;  // shared by both elbows, computed on first use
+  for (int i3 = 0; i3 < 2; ++i3) {
+    const double s3 = i3 == 0 ? s3_abs : -s3_abs;
+    if (!visitor.precheck(2, s3, c3)) continue;
+    if (q3_abs < 0.0) q3_abs = std::atan2(s3_abs, c3);
+    const double q3 = i3 == 0 ? q3_abs : -q3_abs;
+    if (!visitor.joint(2, q3)) continue;
+    // q2 = atan2(v, u) - atan2(a3 s3, a2 + a3 c3), by angle subtraction: |(k1, k2)| = rho.
+    const double k2 = g.a3 * s3;
+    const double c2 = (u * k1 + v * k2) / rho_sq;
+    const double s2 = (v * k1 - u * k2) / rho_sq;
+    if (!visitor.precheck(1, s2, c2)) continue;
+    const double q2 = std::atan2(s2, c2);
+    if (!visitor.joint(1, q2)) continue;
+    // q4 = q234 - (q2 + q3), again by angle subtraction.
+    const double c23 = c2 * c3 - s2 * s3;
+    const double s23 = s2 * c3 + c2 * s3;
+    const double c4 = c234 * c23 + s234 * s23;
+    const double s4 = s234 * c23 - c234 * s23;
+    if (!visitor.precheck(3, s4, c4)) continue;
+    const double q4 = std::atan2(s4, c4);
+    if (!visitor.joint(3, q4)) continue;
+    q[2] = q3;
+    q[1] = q2;
+    q[3] = q4;
+    visitor.solution(q);
+    // sin q3 = 0 gives one elbow solution, not two.
+    if (s3_abs == 0.0) break;
+  }
+}
+
 /// Enumerates the arm solutions for a catch point p and unit normal n, both in DH frame 0.
 /// Angles come wrapped into [-pi, pi]; joint limits are the visitor's business.
 /// Visitor, called in the order q1, q5, q3, q2, q4: bool precheck(int index, double sin_q, double
@@ -87,37 +126,7 @@ IkEnumeration enumerate_ik(const UrIkGeometry& g, const Eigen::Vector3d& p, cons
       // Loose enough for the ill-conditioned q1 near the shoulder singularity (r ~ d4).
       if (std::abs(c3_raw) > 1.0 + 1e-9 || !(rho_sq > 0.0)) continue;
       const double c3 = std::clamp(c3_raw, -1.0, 1.0);
-      const double s3_abs = std::sqrt(1.0 - c3 * c3);
-      const double k1 = g.a2 + g.a3 * c3;
-      double q3_abs = -1.0;  // shared by both elbows, computed on first use
-      for (int i3 = 0; i3 < 2; ++i3) {
-        const double s3 = i3 == 0 ? s3_abs : -s3_abs;
-        if (!visitor.precheck(2, s3, c3)) continue;
-        if (q3_abs < 0.0) q3_abs = std::atan2(s3_abs, c3);
-        const double q3 = i3 == 0 ? q3_abs : -q3_abs;
-        if (!visitor.joint(2, q3)) continue;
-        // q2 = atan2(v, u) - atan2(a3 s3, a2 + a3 c3), by angle subtraction: |(k1, k2)| = rho.
-        const double k2 = g.a3 * s3;
-        const double c2 = (u * k1 + v * k2) / rho_sq;
-        const double s2 = (v * k1 - u * k2) / rho_sq;
-        if (!visitor.precheck(1, s2, c2)) continue;
-        const double q2 = std::atan2(s2, c2);
-        if (!visitor.joint(1, q2)) continue;
-        // q4 = q234 - (q2 + q3), again by angle subtraction.
-        const double c23 = c2 * c3 - s2 * s3;
-        const double s23 = s2 * c3 + c2 * s3;
-        const double c4 = c234 * c23 + s234 * s23;
-        const double s4 = s234 * c23 - c234 * s23;
-        if (!visitor.precheck(3, s4, c4)) continue;
-        const double q4 = std::atan2(s4, c4);
-        if (!visitor.joint(3, q4)) continue;
-        q[2] = q3;
-        q[1] = q2;
-        q[3] = q4;
-        visitor.solution(q);
-        // sin q3 = 0 gives one elbow solution, not two.
-        if (s3_abs == 0.0) break;
-      }
+      enumerate_elbows(g, u, v, rho_sq, c3, c234, s234, q, visitor);
     }
   }
   return out;

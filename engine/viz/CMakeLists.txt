@@ -7,6 +7,7 @@ catchsim_add_library(catchsim_viz viz
   src/canvas.cpp
   src/figure.cpp
   src/render_egl.cpp
+  src/mesh_cache.cpp
   src/thumbnail.cpp
   src/html.cpp
   src/campaign_report.cpp

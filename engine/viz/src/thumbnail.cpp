@@ -21,39 +21,6 @@
 namespace catchsim {
 namespace {
 
-/// Visual meshes are read once per process; campaigns render from several threads.
-std::shared_ptr<const Mesh> cached_mesh(const std::string& path) {
-  static std::mutex mutex;
-  static std::map<std::string, std::shared_ptr<const Mesh>> cache;
-  const std::lock_guard<std::mutex> lock(mutex);
-  auto& slot = cache[path];
-  if (!slot) slot = std::make_shared<const Mesh>(load_mesh(path));
-  return slot;
-}
-
-/// A mesh's bounding box corners in its own frame, for framing.
-std::vector<Eigen::Vector3d> corners_of(const Mesh& mesh) {
-  std::vector<Eigen::Vector3d> corners;
-  if (mesh.vertices.empty()) return corners;
-  Eigen::Vector3f lo = mesh.vertices.front(), hi = lo;
-  for (const Eigen::Vector3f& v : mesh.vertices) {
-    lo = lo.cwiseMin(v);
-    hi = hi.cwiseMax(v);
-  }
-  for (int k = 0; k < 8; ++k) corners.emplace_back((k & 1 ? hi : lo).x(), (k & 2 ? hi : lo).y(), (k & 4 ? hi : lo).z());
-  return corners;
-}
-
-/// corners_of() once per file mesh (keyed by the address cached_mesh keeps alive).
-std::shared_ptr<const std::vector<Eigen::Vector3d>> cached_corners(const std::shared_ptr<const Mesh>& mesh) {
-  static std::mutex mutex;
-  static std::map<const Mesh*, std::shared_ptr<const std::vector<Eigen::Vector3d>>> cache;
-  const std::lock_guard<std::mutex> lock(mutex);
-  auto& slot = cache[mesh.get()];
-  if (!slot) slot = std::make_shared<const std::vector<Eigen::Vector3d>>(corners_of(*mesh));
-  return slot;
-}
-
 Rgb rgb_of(const Eigen::Vector4d& rgba) {
   auto c = [](double v) { return static_cast<std::uint8_t>(std::lround(255.0 * std::clamp(v, 0.0, 1.0))); };
   return {c(rgba[0]), c(rgba[1]), c(rgba[2])};
@@ -254,14 +221,14 @@ const replay::State& nearest_state(const TrialTrace& r, double t) {
 /// The robot's meshes where they are now into the scene; the robot's extent (each link's origin and
 /// its meshes' bounding-box corners), the cup link's corners also in parts.cup_points.
 std::vector<Eigen::Vector3d> add_robot(const RobotDescription& description, const std::vector<Eigen::Isometry3d>& frames,
-                                       int cup, SceneParts& parts) {
+                                       int cup, MeshCache& meshes, SceneParts& parts) {
   std::vector<Eigen::Vector3d> robot_points;
   for (std::size_t i = 0; i < description.links.size(); ++i) {
     robot_points.push_back(frames[i].translation());
     for (const Shape& v : description.links[i].visuals) {
       if (v.type != ShapeType::Mesh) continue;
-      const RenderMesh m{v.mesh ? v.mesh : cached_mesh(v.mesh_path), frames[i] * v.X_LS, v.mesh_scale, rgb_of(v.rgba)};
-      for (const Eigen::Vector3d& c : v.mesh ? corners_of(*v.mesh) : *cached_corners(m.mesh)) {
+      const RenderMesh m{v.mesh ? v.mesh : meshes.mesh(v.mesh_path), frames[i] * v.X_LS, v.mesh_scale, rgb_of(v.rgba)};
+      for (const Eigen::Vector3d& c : v.mesh ? corners_of(*v.mesh) : *meshes.corners(m.mesh)) {
         robot_points.push_back(m.pose * c.cwiseProduct(m.scale));
         if (static_cast<int>(i) == cup) parts.cup_points.push_back(robot_points.back());
       }
@@ -271,7 +238,8 @@ std::vector<Eigen::Vector3d> add_robot(const RobotDescription& description, cons
   return robot_points;
 }
 
-SceneParts scene_parts(const TrialTrace& r, const RobotModel& model, const RobotDescription& robot, double t) {
+SceneParts scene_parts(const TrialTrace& r, const RobotModel& model, const RobotDescription& robot, double t,
+                       MeshCache& meshes) {
   const replay::State& state = nearest_state(r, t);
   const double now = state[0];
   const Eigen::Vector3d ball = ball_of(state);
@@ -281,7 +249,7 @@ SceneParts scene_parts(const TrialTrace& r, const RobotModel& model, const Robot
   const RobotDescription description = with_cup(robot, r.cup, r.cup_link);
   const std::vector<Eigen::Isometry3d> frames = link_frames_at(description, model, q_of(state));
   const int cup = description.link_index(r.cup_link);
-  const std::vector<Eigen::Vector3d> robot_points = add_robot(description, frames, cup, parts);
+  const std::vector<Eigen::Vector3d> robot_points = add_robot(description, frames, cup, meshes, parts);
   if (cup >= 0) {
     const Eigen::Vector3d p_C = frames[static_cast<std::size_t>(cup)].inverse() * ball;
     parts.ball_near_cup = (p_C - Eigen::Vector3d(0, 0, r.cup.shape.rim)).norm() < 0.4;
@@ -352,8 +320,9 @@ SceneParts scene_parts(const TrialTrace& r, const RobotModel& model, const Robot
 }  // namespace
 
 RenderScene trial_scene(const TrialTrace& r, const RobotModel& model, const RobotDescription& description, double t,
-                        int width, int height) {
-  SceneParts parts = scene_parts(r, model, description, t);
+                        int width, int height, MeshCache* meshes) {
+  MeshCache own;
+  SceneParts parts = scene_parts(r, model, description, t, meshes != nullptr ? *meshes : own);
   parts.scene.camera =
       Camera::framing(parts.frame_points, parts.azimuth_deg, kElevationDeg, width, height, kOverlayMargins);
   return parts.scene;
@@ -536,7 +505,7 @@ std::pair<int, int> quietest_corner(const Image& image, Rgb sky, int side, int b
 
 Image thumbnail(Renderer& renderer, const TrialTrace& trace, const RobotModel& model,
                 const RobotDescription& description, double t, int width, int height, bool with_closeup) {
-  SceneParts parts = scene_parts(trace, model, description, t);
+  SceneParts parts = scene_parts(trace, model, description, t, renderer.meshes());
   RenderScene& scene = parts.scene;
   scene.camera = Camera::framing(parts.frame_points, parts.azimuth_deg, kElevationDeg, width, height, kOverlayMargins);
   Image image = renderer.render(scene, width, height);
@@ -552,7 +521,7 @@ Image thumbnail(Renderer& renderer, const TrialTrace& trace, const RobotModel& m
     const Eigen::Vector3d centre = closeup.camera.target;
     closeup.meshes.erase(std::remove_if(closeup.meshes.begin(), closeup.meshes.end(),
                                         [&](const RenderMesh& m) {
-                                          for (const Eigen::Vector3d& c : *cached_corners(m.mesh))
+                                          for (const Eigen::Vector3d& c : *renderer.meshes().corners(m.mesh))
                                             if ((m.pose * c.cwiseProduct(m.scale) - centre).norm() < 0.6) return false;
                                           return true;
                                         }),

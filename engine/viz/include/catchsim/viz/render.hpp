@@ -6,7 +6,9 @@
 
 #include <Eigen/Geometry>
 
+#include <map>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -72,14 +74,37 @@ struct RenderScene {
   Rgb background{236, 240, 245};
 };
 
+/// The visual meshes scenes are built from, each file read once for as long as the cache lives
+/// (a renderer's: a worker's, a command's), and each mesh's bounding-box corners; thread-safe.
+class MeshCache {
+ public:
+  std::shared_ptr<const Mesh> mesh(const std::string& path);
+  /// Of a mesh this cache holds (or any other kept alive as long as the cache).
+  std::shared_ptr<const std::vector<Eigen::Vector3d>> corners(const std::shared_ptr<const Mesh>& mesh);
+
+ private:
+  std::mutex mutex_;
+  std::map<std::string, std::shared_ptr<const Mesh>> meshes_;
+  std::map<const Mesh*, std::shared_ptr<const std::vector<Eigen::Vector3d>>> corners_;
+  std::vector<std::shared_ptr<const Mesh>> kept_;  ///< the meshes corners_ is keyed by
+};
+
+/// A mesh's bounding box corners in its own frame, for framing.
+std::vector<Eigen::Vector3d> corners_of(const Mesh& mesh);
+
 class Renderer {
  public:
   virtual ~Renderer() = default;
+  /// The meshes of the scenes this renderer draws, read once while it lives.
+  MeshCache& meshes() { return meshes_; }
   /// Renders the scene; deterministic for the same scene and size on the same GL implementation
   /// (llvmpipe with LP_NUM_THREADS=1 is byte-identical run to run).
   virtual Image render(const RenderScene& scene, int width, int height) = 0;
   /// EGL platform, GL renderer and version, e.g. "EGL surfaceless; llvmpipe (LLVM 15.0.6, 256 bits); 4.5 ...".
   virtual std::string description() const = 0;
+
+ private:
+  MeshCache meshes_;
 };
 
 /// Initialises EGL and a GL 3.3 core context for the calling thread (about 0.1 s on llvmpipe);

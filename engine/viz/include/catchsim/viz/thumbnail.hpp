@@ -73,9 +73,9 @@ double parse_moment(const TrialTrace& trace, const RobotModel& model, const Robo
                     const std::string& at);
 
 /// The scene at time t (the nearest recorded state), framed on the robot and the throw for a
-/// width x height picture.
+/// width x height picture; its mesh files read through `meshes` (a renderer's), or for this call.
 RenderScene trial_scene(const TrialTrace& trace, const RobotModel& model, const RobotDescription& description, double t,
-                        int width, int height);
+                        int width, int height, MeshCache* meshes = nullptr);
 
 /// Draws on a rendered picture of the trace at time t: the time stamp ("t = 0.84 s"), the outcome
 /// and a legend of the scene's colours, in DejaVu Sans through cairo; the same pixels for the same

@@ -5,8 +5,8 @@
 #include <filesystem>
 #include <array>
 #include <map>
-#include <memory>
 #include <mutex>
+#include <memory>
 #include <strings.h>
 #include <string_view>
 
@@ -257,16 +257,6 @@ const char* media_type(const std::string& path) {
   return "";
 }
 
-/// A mesh file as base64, read once per process (a campaign records many trials of one robot).
-std::shared_ptr<const std::string> mesh_base64(const std::string& path) {
-  static std::mutex mutex;
-  static std::map<std::string, std::shared_ptr<const std::string>> cache;
-  const std::lock_guard<std::mutex> lock(mutex);
-  auto& slot = cache[path];
-  if (!slot) slot = std::make_shared<const std::string>(replay::base64(fields::read_file(path, "visual mesh")));
-  return slot;
-}
-
 /// A mesh made in memory (the cup's) as OBJ text, each position once.
 std::string obj_text(const Mesh& m) {
   std::string out;
@@ -287,7 +277,10 @@ std::string obj_text(const Mesh& m) {
 std::pair<const char*, std::shared_ptr<const std::string>> mesh_data(const Shape& v) {
   if (v.mesh) return {"model/obj", std::make_shared<const std::string>(replay::base64(obj_text(*v.mesh)))};
   const char* type = media_type(v.mesh_path);
-  return {type, *type != '\0' ? mesh_base64(v.mesh_path) : nullptr};
+  // Read for each recording: the robot's files are some 50 kB, and a cache that outlived the
+  // recorder would serve a file changed since.
+  if (*type == '\0') return {type, nullptr};
+  return {type, std::make_shared<const std::string>(replay::base64(fields::read_file(v.mesh_path, "visual mesh")))};
 }
 
 /// The /robot message: every link's visuals as primitives locked to the link's /tf frame, meshes

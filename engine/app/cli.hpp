@@ -75,6 +75,9 @@ class Command {
   virtual int run(const Context& context, const Options& options) = 0;
 };
 
+/// A command's exit code for a campaign or sweep its progress callback stopped.
+inline constexpr int kExitStopped = 5;
+
 /// The exit codes dispatch returns, with their meaning (the reference page lists them).
 inline constexpr std::pair<int, const char*> kExitCodes[] = {
     {0, "success"},
@@ -83,7 +86,7 @@ inline constexpr std::pair<int, const char*> kExitCodes[] = {
     {3, "a replay or golden replay that does not match its re-simulation"},
     {4, "a read or write the machine refused (a full disk, a read-only file system, permissions, too many open "
         "files): the same command succeeds once there is room; a path that cannot be one is bad input"},
-    {5, "a campaign or sweep stopped by its progress callback (Python's, Ctrl-C there): its finished trials are "
+    {kExitStopped, "a campaign or sweep stopped by its progress callback (Python's, Ctrl-C there): its finished trials are "
         "kept for --resume"},
 };
 

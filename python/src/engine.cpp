@@ -131,15 +131,14 @@ py::dict run_command(const std::string& name, const py::dict& keywords, const st
   const py::module_ threading = py::module_::import("threading");
   const bool main_thread = threading.attr("current_thread")().is(threading.attr("main_thread")());
   int code = 0;
-  try {
+  {
     std::optional<CatchInterrupt> ctrl_c;
     if (main_thread) ctrl_c.emplace();
     py::gil_scoped_release release;
     code = command->run(cc.context, options);
-  } catch (const CampaignStopped&) {
-    if (raised) throw std::move(*raised);
-    if (!stopped) throw;
   }
+  // A stopped run says so by its exit code; the callback's exception (or Ctrl-C) is why.
+  if (code == app::kExitStopped && raised) throw std::move(*raised);
   if (interrupted) {
     // Ctrl-C after the last trial's callback: the run finished, but the user asked to stop.
     PyErr_SetNone(PyExc_KeyboardInterrupt);
@@ -147,7 +146,7 @@ py::dict run_command(const std::string& name, const py::dict& keywords, const st
   }
   py::dict r;
   r["exit"] = code;
-  r["stopped"] = stopped;
+  r["stopped"] = code == app::kExitStopped;
   r["out"] = cc.out.str();
   r["err"] = cc.err.str();
   return r;

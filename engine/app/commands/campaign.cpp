@@ -101,7 +101,11 @@ class CampaignCommand final : public Command {
     const CampaignRun run =
         flights.empty() ? run_campaign(setup.model, setup.description, distribution, config, progress, observers)
                         : run_campaign(setup.model, setup.description, flights, config, progress, observers);
-    const CampaignSummary& summary = run.get();  // a stop or a failure as its exception, for the exit code
+    if (run.status == CampaignRun::Status::Stopped) {
+      ctx.err << "catchsim: " << run.message << "\n";
+      return kExitStopped;
+    }
+    const CampaignSummary& summary = run.get();  // a failure as its own exception, for the exit code
     if (opt_.thumbnails) write_contact_sheet(read_results(config.out_dir + "/results.jsonl"), config.out_dir);
     print_campaign_summary(summary, ctx.out);
     return 0;

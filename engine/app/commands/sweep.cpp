@@ -64,7 +64,13 @@ class SweepCommand final : public Command {
     config.on_progress = ctx.on_progress;
     config.notes = &ctx.err;
     std::ostream* progress = progress_stream(ctx, progress_, config.progress_style);
-    const SweepSummary summary = run_sweep(setup.model, setup.description, distribution, config, progress);
+    SweepSummary summary;
+    try {
+      summary = run_sweep(setup.model, setup.description, distribution, config, progress);
+    } catch (const CampaignStopped& e) {  // a point stopped by the callback: the sweep stops there
+      ctx.err << "catchsim: " << e.what() << "\n";
+      return kExitStopped;
+    }
     const Figure figure = sweep_figure(summary);
     write_figure(figure, out_ + "/sweep", kPng | kSvg | kPdf);
     fields::write_file(out_ + "/sweep_figure.csv", figure.data.csv());  // sweep.csv is the table's

@@ -355,56 +355,59 @@ struct Page {
   ReportSummary& out;
   const Reach& reach;
   const std::string& thumbnails_note;
-  std::string html;
+  html::Builder page;
 
   const std::vector<std::string>& planners() const { return manifest.campaign.planners; }
-  void add(const std::string& s) { html += s; }
+  void heading(std::string_view text) { page.element("h2", text).raw("\n"); }
+  void paragraph(std::string_view text) { page.element("p", text).raw("\n"); }
 
   /// A figure inline, its files written beside the page and linked under it.
   void figure(const Figure& f, const std::string& name, const std::string& caption) {
     const std::string stem = (fs::path(out.figures_dir) / name).string();
     const std::string svg = write_figure(f, stem);
     const std::string rel = fs::path(out.figures_dir).filename().string() + "/" + name;
-    add("<figure>" + svg + "<figcaption>" + xml_escape(caption) + " Files: <a href=\"" + rel + ".png\">PNG</a> "
-        "<a href=\"" + rel + ".svg\">SVG</a> <a href=\"" + rel + ".pdf\">PDF</a> <a href=\"" + rel +
-        ".csv\">CSV</a>.</figcaption></figure>\n");
+    page.raw("<figure>").raw(svg).open("figcaption").text(caption + " Files: ");
+    page.link(rel + ".png", "PNG").text(" ").link(rel + ".svg", "SVG").text(" ").link(rel + ".pdf", "PDF");
+    page.text(" ").link(rel + ".csv", "CSV").text(".").close("figcaption").close("figure").raw("\n");
     ++out.images;
     ++out.figures;
   }
 
   void header() {
-    add(html::page_start("catchsim report"));
-    add("<h1>catchsim campaign report</h1>\n<p>" + xml_escape(dir) + ": distribution <b>" +
-        xml_escape(manifest.campaign.distribution) + "</b>, " + std::to_string(summary.throws) + " throws, seed " +
-        std::to_string(manifest.campaign.seed) + ", drag " + (manifest.trial.world.ball.drag ? "on" : "off") +
-        ", estimator " + to_string(manifest.trial.estimator.model) + ", mocap noise " +
-        fmt("%.4g", manifest.trial.mocap.noise_sigma) + " m.</p>\n");
+    page.raw(html::page_start("catchsim report")).element("h1", "catchsim campaign report").raw("\n");
+    page.open("p").text(dir + ": distribution ").element("b", manifest.campaign.distribution);
+    page.text(", " + std::to_string(summary.throws) + " throws, seed " + std::to_string(manifest.campaign.seed) +
+              ", drag " + (manifest.trial.world.ball.drag ? "on" : "off") + ", estimator " +
+              to_string(manifest.trial.estimator.model) + ", mocap noise " +
+              fmt("%.4g", manifest.trial.mocap.noise_sigma) + " m.");
+    page.close("p").raw("\n");
   }
 
   void summary_table() {
     // Summary table, with the paper's Table III beside it.
-    add("<h2>Summary</h2>\n<table><tr><th>planner</th><th>trials</th><th>caught</th><th>95 % interval</th>"
-        "<th>plan ms mean</th><th>p50</th><th>p99</th><th>cost</th><th>failures</th></tr>\n");
-    for (const PlannerSummary& p : summary.planners) {
-      add("<tr><td>" + xml_escape(p.planner) + "</td><td>" + std::to_string(p.trials) + "</td><td>" +
-          fmt("%.2f %%", 100.0 * p.rate) + "</td><td>" + fmt("%.2f", 100.0 * p.ci_low) + "&ndash;" +
-          fmt("%.2f %%", 100.0 * p.ci_high) + "</td><td>" + fmt("%.3f", p.plan_ms_mean) + "</td><td>" +
-          fmt("%.3f", p.plan_ms_p50) + "</td><td>" + fmt("%.3f", p.plan_ms_p99) + "</td><td>" + fmt("%.4f", p.cost_mean) +
-          "</td><td>" + (p.failures_text() == "-" ? "&ndash;" : xml_escape(p.failures_text())) + "</td></tr>\n");
-    }
-    add("</table>\n");
+    heading("Summary");
+    page.raw("<table>").row(std::vector<std::string>{"planner", "trials", "caught", "95 % interval", "plan ms mean",
+                                                     "p50", "p99", "cost", "failures"},
+                            true);
+    for (const PlannerSummary& p : summary.planners)
+      page.row(std::vector<std::string>{
+          p.planner, std::to_string(p.trials), fmt("%.2f %%", 100.0 * p.rate),
+          fmt("%.2f", 100.0 * p.ci_low) + "\xE2\x80\x93" + fmt("%.2f %%", 100.0 * p.ci_high), fmt("%.3f", p.plan_ms_mean),
+          fmt("%.3f", p.plan_ms_p50), fmt("%.3f", p.plan_ms_p99), fmt("%.4f", p.cost_mean), p.failures_text()});
+    page.raw("</table>\n");
     if (summary.planners.size() >= 2)
-      add("<p>Paired on the same throws: both caught " + std::to_string(summary.both) + ", only " +
-          xml_escape(summary.planners[0].planner) + " " + std::to_string(summary.only_first) + ", only " +
-          xml_escape(summary.planners[1].planner) + " " + std::to_string(summary.only_second) + ".</p>\n");
-    add("<p>" + xml_escape(kPaperTableIII) + ".</p>\n");
-    if (summary.lined_cup)
-      add("<p>Not a prediction of it: the lined cup keeps every ball it meets (<code>--profile lab</code> catches "
-          "with the paper's bottle and a tennis ball).</p>\n");
+      paragraph("Paired on the same throws: both caught " + std::to_string(summary.both) + ", only " +
+                summary.planners[0].planner + " " + std::to_string(summary.only_first) + ", only " +
+                summary.planners[1].planner + " " + std::to_string(summary.only_second) + ".");
+    paragraph(std::string(kPaperTableIII) + ".");
+    if (summary.lined_cup) {
+      page.open("p").text("Not a prediction of it: the lined cup keeps every ball it meets (").element("code", "--profile lab");
+      page.text(" catches with the paper's bottle and a tennis ball).").close("p").raw("\n");
+    }
   }
 
   void throws() {
-    add("<h2>The throws (Fig. 5)</h2>\n");
+    heading("The throws (Fig. 5)");
     std::string caption;
     const Figure f = throws_figure(rows, planners(), reach, caption);
     if (!reach.known) caption += " No reach drawn: " + out.note;
@@ -412,7 +415,7 @@ struct Page {
   }
 
   void success_by_speed() {
-    add("<h2>Success rate against throw speed</h2>\n");
+    heading("Success rate against throw speed");
     figure(success_bars(rows, planners(), release_speed, "Success against release speed", "release speed [m/s]",
                         "release speed [m/s]"),
            "success_by_speed",
@@ -427,7 +430,7 @@ struct Page {
       return r.result.impact_speed >= 0.0 ? r.result.impact_speed : std::nan("");
     };
     if (std::none_of(rows.begin(), rows.end(), [&](const TrialRecord& r) { return std::isfinite(impact(r)); })) return;
-    add("<h2>Success against impact speed</h2>\n");
+    heading("Success against impact speed");
     const double keep = manifest.trial.cup.retention_speed(manifest.trial.world.ball.radius);
     figure(success_bars(rows, planners(), impact, "Success against the ball's impact speed on the cup",
                         "normal speed of the ball's first impact on the cup [m/s]", "impact speed [m/s]"),
@@ -439,7 +442,7 @@ struct Page {
   }
 
   void arrival_points() {
-    add("<h2>Success against arrival point</h2>\n");
+    heading("Success against arrival point");
     if (reach.known) {
       const double ax = reach.axis_x, ay = reach.axis_y;
       figure(success_bars(rows, planners(),
@@ -464,15 +467,15 @@ struct Page {
   }
 
   void compute_time() {
-    add("<h2>Planner compute time</h2>\n");
+    heading("Planner compute time");
     figure(compute_time_figure(rows, planners()), "compute_time",
            "Distribution of each trial's mean compute time per planner call, log scale; dashed: medians.");
   }
 
   void failure_thumbnails() {
     // The failures, as the campaign drew them.
-    add("<h2>Failures</h2>\n");
-    if (!thumbnails_note.empty()) add("<p><i>" + xml_escape(thumbnails_note) + "</i></p>\n");
+    heading("Failures");
+    if (!thumbnails_note.empty()) page.open("p").element("i", thumbnails_note).close("p").raw("\n");
     int failures = 0;
     for (const TrialRecord& r : rows) {
       if (r.result.outcome == Outcome::Caught) continue;
@@ -481,25 +484,28 @@ struct Page {
       std::error_code ec;
       if (!fs::exists(png, ec) || out.failure_thumbnails >= 60) continue;
       const Image img = read_png(png);
-      add("<figure><img alt=\"" + xml_escape(r.planner + " " + std::to_string(r.index)) + "\" width=\"" +
-          std::to_string(img.width) + "\" height=\"" + std::to_string(img.height) + "\" src=\"data:image/png;base64," +
-          replay::base64(encode_png(img)) + "\">");
+      page.raw("<figure>").open("img", {{"alt", r.planner + " " + std::to_string(r.index)},
+                                        {"width", std::to_string(img.width)},
+                                        {"height", std::to_string(img.height)},
+                                        {"src", "data:image/png;base64," + replay::base64(encode_png(img))}});
       ++out.images;
       // How to look closer: the replay when the campaign kept one, else the command that reruns it.
       const std::string replay_file = replay_path(dir, r.index, r.planner);
       const std::string rerun = fs::exists(replay_file, ec) ? "catchsim replay " + fields::shell_quoted(replay_file) : rerun_command(dir, r);
-      add("<figcaption>#" + std::to_string(r.index) + " " + xml_escape(r.planner) + ": " + xml_escape(to_string(r.result.outcome)) +
-          " &mdash; <code>" + xml_escape(rerun) + "</code></figcaption></figure>\n");
+      page.open("figcaption").text("#" + std::to_string(r.index) + " " + r.planner + ": " + to_string(r.result.outcome) +
+                                   " \xE2\x80\x94 ");
+      page.element("code", rerun).close("figcaption").close("figure").raw("\n");
       ++out.failure_thumbnails;
     }
-    if (failures == 0) add("<p>None.</p>\n");
-    else if (out.failure_thumbnails == 0)
-      add("<p>" + std::to_string(failures) +
-          " failures; run the campaign with <code>--thumbnails</code> (and <code>--record-replays failed</code>) to see them "
-          "here.</p>\n");
+    if (failures == 0) {
+      paragraph("None.");
+    } else if (out.failure_thumbnails == 0) {
+      page.open("p").text(std::to_string(failures) + " failures; run the campaign with ").element("code", "--thumbnails");
+      page.text(" (and ").element("code", "--record-replays failed").text(") to see them here.").close("p").raw("\n");
+    }
   }
 
-  void closing() { add(html::page_end()); }
+  void closing() { page.raw(html::page_end()); }
 };
 
 }  // namespace
@@ -535,7 +541,7 @@ ReportSummary write_campaign_report(const std::string& dir, const std::string& o
   page.compute_time();
   page.failure_thumbnails();
   page.closing();
-  fields::write_file(out.path, page.html);
+  fields::write_file(out.path, page.page.str());
   return out;
 }
 

@@ -5,8 +5,10 @@
 #include "catchsim/viz/figure.hpp"
 
 #include <cstdio>
+#include <initializer_list>
 #include <string>
 #include <string_view>
+#include <utility>
 
 namespace catchsim::html {
 
@@ -27,6 +29,15 @@ class Builder {
     out_ += xml_escape(std::string(s));
     return *this;
   }
+  /// <tag a="v" ...>, each value escaped; a void element (img) has no close().
+  Builder& open(std::string_view tag, std::initializer_list<std::pair<std::string_view, std::string>> attributes = {}) {
+    raw("<").raw(tag);
+    for (const auto& [name, value] : attributes) raw(" ").raw(name).raw("=\"").text(value).raw("\"");
+    return raw(">");
+  }
+  Builder& close(std::string_view tag) { return raw("</").raw(tag).raw(">"); }
+  /// <a href="href">text</a>.
+  Builder& link(const std::string& href, std::string_view s) { return open("a", {{"href", href}}).text(s).close("a"); }
   /// <tag>text</tag>, the text escaped.
   Builder& element(std::string_view tag, std::string_view s) {
     return raw("<").raw(tag).raw(">").text(s).raw("</").raw(tag).raw(">");

@@ -4,7 +4,7 @@
 // looking at: --gtest_also_run_disabled_tests --gtest_filter=*FigureSamples*
 
 #include "catchsim/viz/figure.hpp"
-#include "catchsim/viz/report.hpp"
+#include "catchsim/viz/trial_figure.hpp"
 
 #include <gtest/gtest.h>
 

@@ -2,7 +2,7 @@
 
 #include "commands.hpp"
 
-#include "catchsim/viz/report.hpp"
+#include "catchsim/viz/trial_figure.hpp"
 
 #include <filesystem>
 #include <ostream>

@@ -3,7 +3,7 @@
 #include "commands.hpp"
 
 #include "catchsim/experiments/campaign.hpp"
-#include "catchsim/viz/report.hpp"
+#include "catchsim/viz/sweep_report.hpp"
 #include "catchsim/viz/thumbnail.hpp"
 
 #include <filesystem>

@@ -8,7 +8,7 @@
 
 #include "catchsim/experiments/sweep.hpp"
 #include "catchsim/planners/planner.hpp"
-#include "catchsim/viz/report.hpp"
+#include "catchsim/viz/sweep_report.hpp"
 
 
 namespace catchsim::app {

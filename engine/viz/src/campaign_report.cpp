@@ -1,7 +1,7 @@
 // The campaign's report page: its summary, the throws, success against speed, impact speed and
 // arrival point, compute time, and the failures' thumbnails.
 
-#include "catchsim/viz/report.hpp"
+#include "catchsim/viz/campaign_report.hpp"
 
 #include "chart_parts.hpp"
 #include "html.hpp"

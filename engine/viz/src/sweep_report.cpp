@@ -1,6 +1,6 @@
 // A sweep's report page and its figure: success against the swept value with 95 % intervals.
 
-#include "catchsim/viz/report.hpp"
+#include "catchsim/viz/sweep_report.hpp"
 
 #include "chart_parts.hpp"
 #include "html.hpp"

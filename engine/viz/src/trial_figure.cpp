@@ -1,6 +1,6 @@
 // A trial's joints against their references, from its replay (the paper's Fig. 6 and 7).
 
-#include "catchsim/viz/report.hpp"
+#include "catchsim/viz/trial_figure.hpp"
 
 #include "chart_parts.hpp"
 #include "html.hpp"

@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <cstdlib>
 #include <stdexcept>
@@ -27,9 +26,7 @@ struct NumberFlag {
 /// A number for a field patch; a flag's value may be inf or nan, which JSON cannot hold.
 std::string number_json(const std::string& flag, double v) {
   if (!std::isfinite(v)) throw InputError(flag + ": must be finite, got " + format_value(v));
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
+  return format_value(v);  // the shortest text that reads back to v, valid JSON
 }
 
 const NumberFlag kNumbers[] = {

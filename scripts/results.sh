@@ -8,7 +8,7 @@
 # CATCHSIM_BIN moves it), then writes the block again: a line naming the date, the commit, the
 # machine and the command, then the output. The CTest test results_provenance checks that every
 # block has that line.
-#   bash scripts/results.sh [FILE.md...]     (default: every page in docs/results/)
+#   bash scripts/results.sh [FILE.md...]     (default: every page of README.md and docs/ with a block)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=${CATCHSIM_BIN:-$PWD/build/release/bin/catchsim}
@@ -18,7 +18,7 @@ git diff --quiet HEAD -- . ':!docs/results' || commit="$commit with local change
 cpu=$(sed -n 's/^model name[[:space:]]*: //p' /proc/cpuinfo | head -1)
 machine="$(nproc) cores, ${cpu:-$(uname -m)}, $(uname -s) $(uname -r)"
 pages=("$@")
-[[ ${#pages[@]} -gt 0 ]] || pages=(docs/results/*.md)
+[[ ${#pages[@]} -gt 0 ]] || mapfile -t pages < <(grep -rl --include="*.md" "^<!-- results" README.md docs)
 
 catchsim() { "$bin" "$@"; }
 export -f catchsim

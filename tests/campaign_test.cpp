@@ -236,6 +236,32 @@ TEST(Campaign, ProgressShowsCountsRateEtaAndRunningSuccess) {
   EXPECT_THAT(format_progress(s, ProgressStyle::Lines), HasSubstr("ETA 9m50s"));
 }
 
+TEST(Campaign, SummaryTablesReadTheirCellsFromTheFieldListByPath) {
+  PlannerSummary p;
+  p.planner = "ds:match=1";
+  p.trials = 75;
+  p.caught = 57;
+  p.rate = 0.76;
+  p.ci_low = 0.6518;
+  p.ci_high = 0.8429;
+  p.outcomes[static_cast<std::size_t>(Outcome::Missed)] = 2;
+  p.outcomes[static_cast<std::size_t>(Outcome::HitRim)] = 16;
+  p.plan_ms_p50 = 0.0591;
+  EXPECT_EQ(summary_cells(p, sweep_summary_columns()),
+            (std::vector<std::string>{"ds:match=1", "75", "76.00 %", "65.18-84.29 %", "0.059", "hit_rim 16, missed 2"}));
+  // Every column of both tables names fields the summary has; a path it lacks is refused.
+  EXPECT_EQ(summary_cells(p, campaign_summary_columns()).size(), campaign_summary_columns().size());
+  EXPECT_THROW(summary_cells(p, {{"x", SummaryColumn::Shown::Fixed3, {"plan_ms_p95"}}}), std::logic_error);
+  EXPECT_THROW(summary_cells(p, {{"x", SummaryColumn::Shown::Counts, {"outcomes"}}}), std::logic_error);
+  p.outcomes = {};
+  EXPECT_EQ(summary_cells(p, sweep_summary_columns()).back(), "-");
+  // Columns as wide as their widest cell, counted in characters (the reports' en dash is one).
+  EXPECT_EQ(text_table({"planner", "caught"}, {{"ds", "1\xE2\x80\x93" "2"}, {"sqp", "100"}}, {true, false}),
+            "planner  caught\n"
+            "ds          1\xE2\x80\x93" "2\n"
+            "sqp         100\n");
+}
+
 TEST(Campaign, ShardSpecs) {
   int i = -1, n = -1;
   parse_shard("2/5", i, n);

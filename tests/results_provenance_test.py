@@ -1,4 +1,4 @@
-"""Every measured block of docs/results/ (scripts/results.sh writes them) says when, at which
+"""Every measured block of README.md and docs/ (scripts/results.sh writes them) says when, at which
 commit, on which machine and by which command it was measured, and is closed."""
 
 import re
@@ -11,7 +11,7 @@ STAMP = re.compile(r"^\*Measured (\d{4}-\d{2}-\d{2}) at commit ([0-9a-f]{7,40})(
 
 root = Path(sys.argv[1])
 problems, blocks = [], 0
-for page in sorted((root / "docs" / "results").glob("*.md")):
+for page in [root / "README.md"] + sorted((root / "docs").rglob("*.md")):
     lines = page.read_text(encoding="utf-8").splitlines()
     i = 0
     while i < len(lines):
@@ -34,6 +34,6 @@ for page in sorted((root / "docs" / "results").glob("*.md")):
 for p in problems:
     print("FAIL:", p)
 if blocks == 0:
-    print("FAIL: no measured block in docs/results/")
+    print("FAIL: no measured block in README.md or docs/")
 print(f"{blocks} measured blocks checked")
 sys.exit(1 if problems or blocks == 0 else 0)

@@ -22,6 +22,7 @@
 #include <limits>
 #include <ostream>
 #include <set>
+#include <stdexcept>
 #include <system_error>
 #include <thread>
 
@@ -206,15 +207,126 @@ void PlannerSummary::fields(fields::Archive& a) {
   a.number("max_qdd_ratio", max_qdd_ratio, fields::non_negative());
 }
 
-std::string PlannerSummary::failures_text(const char* sep) const {
-  std::vector<std::pair<std::string, int>> failed;
-  for (const auto& [name, o] : kOutcomeNames)
-    if (o != Outcome::Caught && outcomes[static_cast<std::size_t>(o)] > 0)
-      failed.emplace_back(name, outcomes[static_cast<std::size_t>(o)]);
-  std::sort(failed.begin(), failed.end());
-  std::string text;
-  for (const auto& [name, n] : failed) text += (text.empty() ? "" : sep) + name + " " + std::to_string(n);
-  return text.empty() ? "-" : text;
+const std::vector<SummaryColumn>& campaign_summary_columns() {
+  using S = SummaryColumn::Shown;
+  static const std::vector<SummaryColumn> columns = {
+      {"planner", S::Text, {"planner"}},
+      {"trials", S::Integer, {"trials"}},
+      {"caught", S::Percent, {"rate"}},
+      {"95% interval", S::Interval, {"ci_low", "ci_high"}},
+      {"plan ms", S::Fixed3, {"plan_ms_mean"}},
+      {"p50 ms", S::Fixed3, {"plan_ms_p50"}},
+      {"p99 ms", S::Fixed3, {"plan_ms_p99"}},
+      {"cost", S::Fixed4, {"cost_mean"}},
+      {"qd/lim", S::Fixed3, {"max_qd_ratio"}},
+      {"qdd/lim", S::Fixed3, {"max_qdd_ratio"}},
+      {"failures", S::Counts, {"failures"}},
+  };
+  return columns;
+}
+
+const std::vector<SummaryColumn>& sweep_summary_columns() {
+  using S = SummaryColumn::Shown;
+  static const std::vector<SummaryColumn> columns = {
+      {"planner", S::Text, {"planner"}},
+      {"trials", S::Integer, {"trials"}},
+      {"caught", S::Percent, {"rate"}},
+      {"95% interval", S::Interval, {"ci_low", "ci_high"}},
+      {"p50 ms", S::Fixed3, {"plan_ms_p50"}},
+      {"failures", S::Counts, {"failures"}},
+  };
+  return columns;
+}
+
+std::vector<std::string> summary_cells(const PlannerSummary& p, const std::vector<SummaryColumn>& columns,
+                                       const std::string& dash) {
+  const fields::Flat flat = fields::flatten(fields::of(p));
+  auto missing = [](const std::string& path) {
+    return std::logic_error("summary column: PlannerSummary has no field '" + path + "'");
+  };
+  auto value = [&](const std::string& path) -> const std::string& {
+    for (const auto& [key, text] : flat)
+      if (key == path) return text;
+    throw missing(path);
+  };
+  auto number = [&](const std::string& path, double scale, const char* format) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, format, scale * std::strtod(value(path).c_str(), nullptr));
+    return std::string(buf);
+  };
+  using S = SummaryColumn::Shown;
+  std::vector<std::string> cells;
+  for (const SummaryColumn& c : columns) {
+    const std::string& path = c.paths.at(0);
+    switch (c.shown) {
+      case S::Text: {
+        // Flattened text is JSON (quoted, escaped): shown decoded.
+        const std::string& text = value(path);
+        cells.push_back(!text.empty() && text[0] == '"' ? json::parse(text).get<std::string>() : text);
+        break;
+      }
+      case S::Integer: cells.push_back(value(path)); break;
+      case S::Percent: cells.push_back(number(path, 100.0, "%.2f %%")); break;
+      case S::Interval:
+        cells.push_back(number(path, 100.0, "%.2f") + dash + number(c.paths.at(1), 100.0, "%.2f %%"));
+        break;
+      case S::Fixed3: cells.push_back(number(path, 1.0, "%.3f")); break;
+      case S::Fixed4: cells.push_back(number(path, 1.0, "%.4f")); break;
+      case S::Counts: {
+        // The nested list's entries in name order, so a table reads the same whatever the list's order.
+        const std::string prefix = path + ".";
+        std::vector<std::pair<std::string, std::string>> counts;
+        bool listed = false;
+        for (const auto& [key, text] : flat) {
+          if (key.compare(0, prefix.size(), prefix) != 0) continue;
+          listed = true;
+          if (text != "0") counts.emplace_back(key.substr(prefix.size()), text);
+        }
+        if (!listed) throw missing(path);
+        std::sort(counts.begin(), counts.end());
+        std::string text;
+        for (const auto& [name, n] : counts) text += (text.empty() ? "" : ", ") + name + " " + n;
+        cells.push_back(text.empty() ? "-" : text);
+        break;
+      }
+    }
+  }
+  return cells;
+}
+
+std::vector<bool> left_aligned(const std::vector<SummaryColumn>& columns) {
+  std::vector<bool> left;
+  for (const SummaryColumn& c : columns)
+    left.push_back(c.shown == SummaryColumn::Shown::Text || c.shown == SummaryColumn::Shown::Counts);
+  return left;
+}
+
+std::string text_table(const std::vector<std::string>& head, const std::vector<std::vector<std::string>>& rows,
+                       const std::vector<bool>& left) {
+  // Width in characters, not bytes: a UTF-8 continuation byte (10xxxxxx) starts none.
+  auto width = [](const std::string& s) {
+    return static_cast<std::size_t>(
+        std::count_if(s.begin(), s.end(), [](char c) { return (static_cast<unsigned char>(c) & 0xC0) != 0x80; }));
+  };
+  std::vector<std::size_t> widths(head.size(), 0);
+  auto measure = [&](const std::vector<std::string>& row) {
+    for (std::size_t i = 0; i < row.size() && i < widths.size(); ++i) widths[i] = std::max(widths[i], width(row[i]));
+  };
+  measure(head);
+  for (const auto& row : rows) measure(row);
+  auto line = [&](const std::vector<std::string>& row) {
+    std::string out;
+    for (std::size_t i = 0; i < row.size() && i < widths.size(); ++i) {
+      const std::string pad(widths[i] - width(row[i]), ' ');
+      const bool last = i + 1 == row.size();
+      if (i > 0) out += "  ";
+      out += i < left.size() && left[i] ? row[i] + (last ? "" : pad) : pad + row[i];
+    }
+    return out + "\n";
+  };
+  std::string out = line(head);
+  for (const auto& row : rows) out += line(row);
+  return out;
 }
 
 void CampaignSummary::fields(fields::Archive& a) {
@@ -548,26 +660,14 @@ void write_campaign_summary(const CampaignSummary& s, const std::string& dir) {
 }
 
 void print_campaign_summary(const CampaignSummary& s, std::ostream& out) {
-  char buf[256];
   out << "campaign summary: " << s.throws << " throws\n";
-  std::snprintf(buf, sizeof buf, "%-22s %7s %9s %17s %10s %10s %10s %8s  %s\n", "planner", "trials", "caught",
-                "95% interval", "plan ms", "p50 ms", "p99 ms", "cost", "failures");
-  out << buf;
-  for (const PlannerSummary& p : s.planners) {
-    std::snprintf(buf, sizeof buf, "%-22s %7d %8.2f%% %7.2f-%6.2f %% %10.3f %10.3f %10.3f %8.4f  %s\n",
-                  p.planner.c_str(), p.trials, 100 * p.rate, 100 * p.ci_low, 100 * p.ci_high, p.plan_ms_mean,
-                  p.plan_ms_p50, p.plan_ms_p99, p.cost_mean, p.failures_text().c_str());
-    out << buf;
-  }
-  std::string limits;
-  for (const PlannerSummary& p : s.planners) {
-    std::snprintf(buf, sizeof buf, "%s%s %.3f / %.3f", limits.empty() ? "" : ", ", p.planner.c_str(), p.max_qd_ratio,
-                  p.max_qdd_ratio);
-    limits += buf;
-  }
-  out << "joint limits in closed loop, the largest of any trial (speed / Table II, acceleration over 10 ms / "
-         "Table II): "
-      << limits << "\n";
+  const std::vector<SummaryColumn>& columns = campaign_summary_columns();
+  std::vector<std::string> head;
+  for (const SummaryColumn& c : columns) head.push_back(c.heading);
+  std::vector<std::vector<std::string>> rows;
+  for (const PlannerSummary& p : s.planners) rows.push_back(summary_cells(p, columns));
+  out << text_table(head, rows, left_aligned(columns));
+  out << "qd/lim, qdd/lim: the largest joint speed and 10 ms acceleration of any trial, over Table II's limit\n";
   if (s.planners.size() >= 2)
     out << "paired on the same throws: both caught " << s.both << ", only " << s.planners[0].planner << " "
         << s.only_first << ", only " << s.planners[1].planner << " " << s.only_second << "\n";

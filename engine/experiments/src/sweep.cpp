@@ -308,33 +308,22 @@ SweepSummary merge_sweeps(const std::vector<std::string>& shard_dirs, const std:
   return s;
 }
 
-namespace {
-
-}  // namespace
-
 void print_sweep_summary(const SweepSummary& s, std::ostream& out) {
   out << "sweep summary: " << s.rows.size() << " rows\n";
-  std::string head;
-  for (const std::string& p : s.params) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%-22s ", p.c_str());
-    head += buf;
-  }
-  char buf[320];
-  std::snprintf(buf, sizeof buf, "%-16s %6s %9s %17s %9s  %s\n", "planner", "trials", "caught", "95% interval",
-                "p50 ms", "failures");
-  out << head << buf;
+  const std::vector<SummaryColumn>& columns = sweep_summary_columns();
+  std::vector<std::string> head = s.params;
+  std::vector<bool> left(s.params.size(), true);
+  for (const SummaryColumn& c : columns) head.push_back(c.heading);
+  const std::vector<bool> summary_left = left_aligned(columns);
+  left.insert(left.end(), summary_left.begin(), summary_left.end());
+  std::vector<std::vector<std::string>> rows;
   for (const SweepRow& r : s.rows) {
-    std::string values;
-    for (const std::string& v : r.values) {
-      std::snprintf(buf, sizeof buf, "%-22s ", v.c_str());
-      values += buf;
-    }
-    const PlannerSummary& p = r.summary;
-    std::snprintf(buf, sizeof buf, "%-16s %6d %8.2f%% %7.2f-%6.2f %% %9.3f  %s\n", p.planner.c_str(), p.trials,
-                  100.0 * p.rate, 100.0 * p.ci_low, 100.0 * p.ci_high, p.plan_ms_p50, p.failures_text().c_str());
-    out << values << buf;
+    std::vector<std::string> cells = r.values;
+    const std::vector<std::string> summary = summary_cells(r.summary, columns);
+    cells.insert(cells.end(), summary.begin(), summary.end());
+    rows.push_back(std::move(cells));
   }
+  out << text_table(head, rows, left);
 }
 
 void write_sweep_summary(const SweepSummary& s, const std::string& dir) {

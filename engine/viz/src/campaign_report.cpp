@@ -386,14 +386,11 @@ struct Page {
   void summary_table() {
     // Summary table, with the paper's Table III beside it.
     heading("Summary");
-    page.raw("<table>").row(std::vector<std::string>{"planner", "trials", "caught", "95 % interval", "plan ms mean",
-                                                     "p50", "p99", "cost", "failures"},
-                            true);
-    for (const PlannerSummary& p : summary.planners)
-      page.row(std::vector<std::string>{
-          p.planner, std::to_string(p.trials), fmt("%.2f %%", 100.0 * p.rate),
-          fmt("%.2f", 100.0 * p.ci_low) + "\xE2\x80\x93" + fmt("%.2f %%", 100.0 * p.ci_high), fmt("%.3f", p.plan_ms_mean),
-          fmt("%.3f", p.plan_ms_p50), fmt("%.3f", p.plan_ms_p99), fmt("%.4f", p.cost_mean), p.failures_text()});
+    const std::vector<SummaryColumn>& columns = campaign_summary_columns();
+    std::vector<std::string> head;
+    for (const SummaryColumn& c : columns) head.push_back(c.heading);
+    page.raw("<table>").row(head, true);
+    for (const PlannerSummary& p : summary.planners) page.row(summary_cells(p, columns, "\xE2\x80\x93"));
     page.raw("</table>\n");
     if (summary.planners.size() >= 2)
       paragraph("Paired on the same throws: both caught " + std::to_string(summary.both) + ", only " +

@@ -149,15 +149,14 @@ ReportSummary write_sweep_report(const std::string& dir, const std::string& out_
            "</figcaption></figure>\n");
   ++out.images;
   ++out.figures;
+  const std::vector<SummaryColumn>& columns = sweep_summary_columns();
   std::vector<std::string> head = s.params;
-  head.insert(head.end(), {"planner", "trials", "caught", "95 % interval", "p50 plan ms", "failures"});
+  for (const SummaryColumn& c : columns) head.push_back(c.heading);
   page.raw("<table>").row(head, true);
   for (const SweepRow& r : s.rows) {
-    const PlannerSummary& p = r.summary;
     std::vector<std::string> cells = r.values;
-    cells.insert(cells.end(), {p.planner, std::to_string(p.trials), fmt("%.2f %%", 100.0 * p.rate),
-                               fmt("%.2f", 100.0 * p.ci_low) + "\xE2\x80\x93" + fmt("%.2f %%", 100.0 * p.ci_high),
-                               fmt("%.3f", p.plan_ms_p50), p.failures_text()});
+    const std::vector<std::string> summary = summary_cells(r.summary, columns, "\xE2\x80\x93");
+    cells.insert(cells.end(), summary.begin(), summary.end());
     page.row(cells);
   }
   page.raw("</table>\n").raw(html::page_end());

@@ -112,9 +112,37 @@ struct PlannerSummary {
   double max_qd_ratio = 0, max_qdd_ratio = 0;
 
   void fields(fields::Archive& a);
-  /// The failures that happened, by name: "hit_rim 3, missed 2" (`sep` between them), or "-".
-  std::string failures_text(const char* sep = ", ") const;
 };
+
+/// A column of a summary table (summary.txt, sweep.txt and the reports' tables): a heading and the
+/// PlannerSummary fields it shows, named by their paths in its field list.
+struct SummaryColumn {
+  enum class Shown {
+    Text,      ///< the value as written
+    Integer,   ///< a count, as written
+    Percent,   ///< a share, as "12.34 %"
+    Interval,  ///< two shares (low, high), as "1.23-4.56 %"
+    Fixed3,    ///< a number with three decimals
+    Fixed4,    ///< a number with four decimals
+    Counts,    ///< a nested list of counts, the non-zero ones by name: "hit_rim 3, missed 2", or "-"
+  };
+  std::string heading;
+  Shown shown = Shown::Text;
+  std::vector<std::string> paths;  ///< one path; Interval: low, high
+};
+/// The columns of a campaign's summary and of a sweep's rows (after the swept values).
+const std::vector<SummaryColumn>& campaign_summary_columns();
+const std::vector<SummaryColumn>& sweep_summary_columns();
+/// One planner's cells for these columns, each read by path from its flattened field list; `dash`
+/// joins an interval's bounds. A path the field list lacks is a logic_error.
+std::vector<std::string> summary_cells(const PlannerSummary& p, const std::vector<SummaryColumn>& columns,
+                                       const std::string& dash = "-");
+/// Rows of cells as a text table, each column as wide as its widest cell (in UTF-8 characters), two
+/// spaces apart, left-aligned where `left` says (else right-aligned); every line ends in '\n'.
+std::string text_table(const std::vector<std::string>& head, const std::vector<std::vector<std::string>>& rows,
+                       const std::vector<bool>& left);
+/// Which of these columns a text table aligns left: text and counts (numbers go right).
+std::vector<bool> left_aligned(const std::vector<SummaryColumn>& columns);
 
 struct CampaignSummary {
   int throws = 0;

@@ -43,6 +43,7 @@ add_test(NAME cli_smoke COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET
 add_test(NAME slurm_job_array COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:catchsim>)
 set_tests_properties(slurm_job_array PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
 
+add_test(NAME throws_file COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/throws_file_test.sh $<TARGET_FILE:catchsim>)
 add_test(NAME recording_csv_from_python COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/recording_csv_test.sh $<TARGET_FILE:catchsim>)
 add_test(NAME recorded_round_trip COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/recorded_round_trip_test.sh $<TARGET_FILE:catchsim>)
 add_test(NAME sweep_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:catchsim>)

@@ -1,6 +1,8 @@
 #include "catchsim/experiments/campaign.hpp"
 #include "catchsim/robot/kinematics.hpp"
 #include "catchsim/throws/stats.hpp"
+#include "catchsim/throws/throws_csv.hpp"
+#include "catchsim/planners/ball.hpp"
 #include "test_support.hpp"
 
 #include <gmock/gmock.h>
@@ -310,6 +312,40 @@ TEST(ThrowDistribution, Table1ThrowsReachTheSphereAroundTheStartCatchPoint) {
     const double speed = t.release.v.head<2>().norm();
     EXPECT_GE(speed, d.sphere.speed_min);
     EXPECT_LE(speed, d.sphere.speed_max);
+  }
+}
+
+TEST(ThrowsFile, AimsAreTheFilesOrTheClosestApproachToTheTarget) {
+  // A drag-free ball through `target` at t = 0.7 s: its closest approach is there and then.
+  const Eigen::Vector3d p0(3.0, 2.0, 1.2), v0(-2.5, -1.5, 4.0);
+  const BallParabola b = BallParabola::ballistic(p0, v0);
+  const Eigen::Vector3d target = b.position(0.7);
+  ResolvedThrow t;
+  t.release = {p0, v0};
+  closest_approach(t, target);
+  EXPECT_NEAR(t.flight_time, 0.7, 1e-9);
+  EXPECT_LT((t.aim - target).norm(), 1e-9);
+
+  const std::string path = ::testing::TempDir() + "throws_file_aims.csv";
+  {
+    std::ofstream f(path);
+    f << "vz,vy,vx,pz,py,px,flight_time,aim_z,aim_y,aim_x\n4,-1.5,-2.5,1.2,2,3,0.9,1.1,0.4,0.3\n";
+  }
+  const std::vector<ResolvedThrow> read = read_throws_csv(path, target);
+  ASSERT_EQ(read.size(), 1u);
+  EXPECT_EQ(read[0].release.p, p0);
+  EXPECT_EQ(read[0].release.v, v0);
+  EXPECT_EQ(read[0].aim, Eigen::Vector3d(0.3, 0.4, 1.1));
+  EXPECT_EQ(read[0].flight_time, 0.9);
+  {
+    std::ofstream f(path);
+    f << "px,py,pz,vx,vy,vz,flight_time,aim_x,aim_y,aim_z\n3,2,1.2,-2.5,-1.5,4,0,1,1,1\n";
+  }
+  try {
+    read_throws_csv(path, target);
+    ADD_FAILURE() << "a flight time of 0 was read";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("throws_file_aims.csv:2: column flight_time: 0 is not a time > 0 s"));
   }
 }
 

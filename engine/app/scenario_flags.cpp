@@ -1,5 +1,6 @@
 #include "scenario_flags.hpp"
 
+#include "catchsim/robot/kinematics.hpp"
 #include "catchsim/sim/trial.hpp"
 #include "catchsim/sim/surfaces.hpp"
 
@@ -133,6 +134,12 @@ void ScenarioFlags::define(Options& o, unsigned groups) {
     o.option("--distribution", distribution_, "throw distribution: a name under assets/throws/ or a file").group("Throws");
     o.option("--seed", seed_, "seed of the throws (and of the sensor noise)").group("Throws");
   }
+  if (groups & kThrowsFile)
+    o.option("--throws-file", throws_file_, "throws listed in a CSV instead of drawn (as `catchsim throws --out` "
+                                            "writes: px,py,pz,vx,vy,vz in the world at t = 0; row i is trial i's "
+                                            "throw); its hash goes into the manifest")
+        .excludes("--distribution")
+        .group("Throws");
   if (!(groups & kSimulation)) return;
   o.option("--profile", profile_, "ideal (the paper's idealised world), lab (the real set-up as published; docs/explanation/simulator.md), or "
                                   "a scenario file: the defaults, then it, then --config, then the flags")
@@ -237,10 +244,13 @@ void ScenarioFlags::apply_paths(const Options& o, Scenario& s) const {
     named("--cup", cup_, "cups", "cup", s.inputs.cup);
     path("--pairs", pairs_, s.inputs.pairs);
   }
+  if ((groups_ & kThrowsFile) && o.given("--throws-file"))
+    s.throws_file = {std::filesystem::absolute(throws_file_).string(), ""};
   if (groups_ & kDistribution) {
     if (o.given("--distribution")) {
       s.campaign.distribution = distribution_;
       s.inputs.distribution = {};
+      s.throws_file = {};  // drawn again, whatever the configuration listed
     }
     if (o.given("--seed")) s.campaign.seed = seed_;
   }
@@ -295,6 +305,10 @@ ScenarioFlags::Setup ScenarioFlags::resolve(const Options& o) const {
     s = base;
     setup.description = load_robot_description(s.inputs.urdf.path);
   }
+  if (!s.throws_file.path.empty() && !(groups_ & kThrowsFile))
+    throw InputError((inline_config() ? std::string("--config") : config_.empty() ? profile_ : config_) +
+                     ": throws_file: this command draws its throws from a distribution and cannot fly the ones " +
+                     shown_path(s.throws_file.path) + " lists (campaign, converge and run can)");
   const std::vector<Given> given = given_values(o);
   std::vector<TrialConfig::FieldValue> values;
   for (const Given& g : given) values.push_back(g.value);
@@ -325,6 +339,10 @@ ThrowDistribution ScenarioFlags::distribution(Setup& setup) const {
                      fields::shown_text(setup.scenario.campaign.distribution) + " names (" + shown_path(d.source) + ")");
   named.path = d.source;
   return d;
+}
+
+std::vector<ResolvedThrow> ScenarioFlags::listed_throws(Setup& setup) const {
+  return load_listed_throws(setup.scenario, forward_kinematics(setup.model, setup.model.q_start).p_WE);
 }
 
 void ScenarioFlags::hash_inputs(Setup& setup) const {

@@ -29,6 +29,7 @@ class ScenarioFlags {
     kRobot = 1,         ///< --robot
     kSimulation = 2,    ///< --profile, --config, --urdf, --links, the ball, mocap, estimator, actuation, physics, latency, cup
     kDistribution = 4,  ///< --distribution, --seed
+    kThrowsFile = 8,    ///< --throws-file; a command without it refuses a scenario that lists its throws
   };
   /// The defaults: the assets' files, and `distribution` for the throws.
   explicit ScenarioFlags(const Context& context, const std::string& distribution = "fig5");
@@ -48,6 +49,9 @@ class ScenarioFlags {
   ThrowDistribution distribution(Setup& setup) const;
   /// The input files' hashes; when the --config file recorded hashes, each file must still match.
   void hash_inputs(Setup& setup) const;
+  /// The scenario's listed throws (--throws-file, or a configuration's throws_file), aimed at the
+  /// start catch point where the file gives no aim; none when the throws are drawn.
+  std::vector<ResolvedThrow> listed_throws(Setup& setup) const;
 
  private:
   Scenario defaults() const;
@@ -66,7 +70,7 @@ class ScenarioFlags {
   const Context& context_;
   unsigned groups_ = 0;
   std::string config_, profile_;
-  std::string robot_, urdf_, links_, ball_, cup_, pairs_, distribution_;
+  std::string robot_, urdf_, links_, ball_, cup_, pairs_, distribution_, throws_file_;
   std::uint64_t seed_ = 1;
   std::map<std::string, double> numbers_;  ///< by flag; nodes stay put, so the options can bind to them
   std::string bias_, spin_, estimator_ = "parabola";

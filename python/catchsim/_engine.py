@@ -3,10 +3,11 @@ and `replay`, with the same options under the same names as keyword arguments (a
 foo_bar=...), so that a trial here is the command line's trial, bit for bit."""
 
 import json
+import re
 from pathlib import Path
 
 from . import _catchsim
-from ._catchsim import InputError
+from ._catchsim import InputError, IoError
 
 # The replay file's state layout, from the C++ one (replay::kStateLayout): (name, first, end, unit).
 _STATE_COLUMNS = [(name, lo, hi) for name, lo, hi, _unit in _catchsim.state_layout()]
@@ -63,9 +64,39 @@ def _state_views(states):
     return out
 
 
+def _python_words(command, message):
+    """The C++ message in Python's words, each of the command's flags named as its keyword: a flag
+    that takes no value as resume=True; one before its value or a colon by its keyword alone
+    ("throws: 9", "throws_file /x.csv lists 4"); elsewhere as out=."""
+    kinds = {flag: (keyword, kind) for keyword, flag, kind, *_ in _catchsim.command_options(command)}
+    if not kinds:
+        return message
+    for flag, (keyword, _kind) in kinds.items():
+        message = message.replace(f"{keyword} ({flag})", keyword)  # the keyword already named
+    flags = "|".join(re.escape(f) for f in sorted(kinds, key=len, reverse=True))
+
+    def word(m):
+        keyword, kind = kinds[m.group(1)]
+        if kind == "bool":
+            return f"{keyword}=True"
+        return keyword if m.group(2) in (":", " ") else f"{keyword}="
+
+    return re.sub(rf"(?<![\w-])({flags})(?![\w-])(:| |)", lambda m: word(m) + m.group(2), message)
+
+
+def _in_python_words(command, call):
+    """call(), its InputError and IoError told in Python's words for `command`'s keywords."""
+    try:
+        return call()
+    except InputError as e:
+        raise InputError(_python_words(command, str(e))) from None
+    except IoError as e:
+        raise IoError(_python_words(command, str(e))) from None
+
+
 def _command(name, options, progress=None):
     assets, data = _assets()
-    return _catchsim.run_command(name, options, assets, data, progress)
+    return _in_python_words(name, lambda: _catchsim.run_command(name, options, assets, data, progress))
 
 
 def _options_doc(command, skip=()):
@@ -95,7 +126,7 @@ class Trial:
 
     def __init__(self, **options):
         assets, data = _assets()
-        self._trial = _catchsim.Trial(options, assets, data)
+        self._trial = _in_python_words("run", lambda: _catchsim.Trial(options, assets, data))
 
     def step(self):
         """Runs one control step: sense, estimate, re-plan, control, physics. False once the trial
@@ -211,13 +242,21 @@ def _flat(record, prefix=""):
     return out
 
 
-def _dataframe(rows):
+def _optional(module, needed_by):
+    """The optional dependency `module`, imported before any work that needs it starts; an
+    ImportError naming this interpreter and how to install it into it otherwise."""
+    import importlib
+    import sys
+
     try:
-        import pandas
+        return importlib.import_module(module)
     except ImportError:
-        raise ImportError("catchsim: to_dataframe() needs pandas (apt-get install python3-pandas); "
-                          "records() gives the same rows as dicts") from None
-    return pandas.DataFrame([_flat(r) for r in rows])
+        raise ImportError(f"catchsim: {needed_by} needs {module}, which {sys.executable} cannot import: "
+                          f"{sys.executable} -m pip install {module}") from None
+
+
+def _dataframe(rows):
+    return _optional("pandas", "to_dataframe()").DataFrame([_flat(r) for r in rows])
 
 
 class Campaign:
@@ -248,6 +287,7 @@ class Campaign:
 
     def to_dataframe(self):
         """records() as a pandas DataFrame, nested fields flattened (throw_px, ..., outcome, cost)."""
+        _optional("pandas", "to_dataframe()")
         return _dataframe(self.records())
 
     def __repr__(self):
@@ -305,6 +345,7 @@ class Sweep:
     def to_dataframe(self):
         """rows() as a pandas DataFrame: one column per swept parameter (its value as a number when
         it is one), then the planner's figures."""
+        _optional("pandas", "to_dataframe()")
         rows = []
         for r in self.rows():
             row = {}

@@ -218,6 +218,30 @@ def test_an_exception_in_the_callback_stops_the_campaign_and_is_raised(tmp_path)
     assert len(catchsim.campaign(tmp_path / "c", throws=6, planner="ds", resume=True).records()) == 6
 
 
+def test_campaign_flies_a_throws_file_and_errors_name_python_keywords(tmp_path):
+    # The user's own throws in closed loop: the rows `throws` wrote fly as the same throws drawn.
+    csv = tmp_path / "mine.csv"
+    np.savetxt(csv, catchsim.throws(count=4, seed=2), delimiter=",", header="px,py,pz,vx,vy,vz", comments="",
+               fmt="%.17g")
+    listed = catchsim.campaign(tmp_path / "listed", throws_file=csv, seed=2, planner="ds")
+    drawn = catchsim.campaign(tmp_path / "drawn", throws=4, seed=2, planner="ds")
+    # (Without an aim column the file's flight time is its closest approach to the catch point.)
+    def strip(records):
+        for r in records:
+            del r["mean_plan_ms"], r["max_plan_ms"], r["throw"]["flight_time"]
+        return sorted(records, key=lambda r: (r["index"], r["planner"]))
+
+    assert strip(listed.records()) == strip(drawn.records())
+    assert json.loads((tmp_path / "listed" / "manifest.json").read_text())["throws_file"]["hash"].startswith("fnv1a64:")
+    # The C++ message told with the keywords of this call, not the command line's flags.
+    with pytest.raises(catchsim.InputError, match=r"pass resume=True to continue that campaign, or another out=$"):
+        catchsim.campaign(tmp_path / "listed", throws_file=csv, planner="ds")
+    with pytest.raises(catchsim.InputError, match=r"^throws: 5, but throws_file .*mine.csv lists 4 throws$"):
+        catchsim.campaign(tmp_path / "five", throws_file=csv, throws=5, planner="ds")
+    with pytest.raises(catchsim.InputError, match=r"it is a throws CSV: .* take it as throws_file=, "):
+        catchsim.campaign(tmp_path / "d", distribution=str(csv))
+
+
 def test_ctrl_c_stops_a_campaign_that_resume_completes(tmp_path):
     # SIGINT, as Ctrl-C sends it, once the first trial has finished.
     script = f"""
@@ -344,5 +368,5 @@ def test_bounce_is_the_cli_bounce_and_passes_the_itf_drop_test():
     assert r["penetration"] < 1e-3 and r["energy_out"] < r["energy_in"]
     shot = catchsim.bounce(speed=5.0, angle=30.0, spin=[0.0, 0.0, 0.0])
     assert 0.0 < shot["rebound_angle_deg"] < 90.0 and shot["spin"][1] > 0.0  # friction gives topspin
-    with pytest.raises(catchsim.InputError, match="--ball: unknown ball 'golf'"):
+    with pytest.raises(catchsim.InputError, match="^ball: unknown ball 'golf'"):
         catchsim.bounce(ball="golf", height=1.0)

@@ -44,7 +44,7 @@ class CampaignCommand final : public Command {
     o.option("--planner", opt_.planners, "planner spec, repeat for several; oracle:SPEC plans from the true ball state")
         .shown_default("ds and sqp")
         .group("Planning");
-    flags_.define(o, ScenarioFlags::kSimulation | ScenarioFlags::kDistribution);
+    flags_.define(o, ScenarioFlags::kSimulation | ScenarioFlags::kDistribution | ScenarioFlags::kThrowsFile);
     o.option("--recorded", opt_.recorded, "recorded throws instead of the distribution: a recording (CSV or ROS 2 "
                                           "bag) or a directory of them, repeat for several; one trial per throw "
                                           "found and planner")
@@ -75,12 +75,14 @@ class CampaignCommand final : public Command {
     // Only --throws grows a campaign: a resume without it keeps the campaign's own count, rather
     // than growing a 4-throw campaign to the default 300.
     std::error_code ec;
-    if (opt_.resume && !o.given("--throws") && std::filesystem::exists(opt_.out + "/manifest.json", ec))
-      c.throws = read_manifest(opt_.out).campaign.throws;
+    const bool resumed = opt_.resume && std::filesystem::exists(opt_.out + "/manifest.json", ec);
+    if (resumed && !o.given("--throws")) c.throws = read_manifest(opt_.out).campaign.throws;
     if (!opt_.planners.empty()) c.planners = opt_.planners;
     if (o.given("--shard")) parse_shard(opt_.shard, c.shard_index, c.shard_count);
     const std::vector<RecordedFlight> flights =
         recording_.campaign_flights(o, opt_.recorded, setup.scenario, "campaign", ctx.err);
+    const std::vector<ResolvedThrow> listed =
+        campaign_listed_throws(flags_, setup, o.given("--throws") || resumed, !opt_.recorded.empty());
     const ThrowDistribution distribution = flags_.distribution(setup);
     flags_.hash_inputs(setup);
 
@@ -99,8 +101,9 @@ class CampaignCommand final : public Command {
     if (opt_.thumbnails)
       observers.push_back(campaign_thumbnails(config.out_dir, setup.model, setup.description, progress));
     const CampaignRun run =
-        flights.empty() ? run_campaign(setup.model, setup.description, distribution, config, progress, observers)
-                        : run_campaign(setup.model, setup.description, flights, config, progress, observers);
+        !flights.empty() ? run_campaign(setup.model, setup.description, flights, config, progress, observers)
+        : !listed.empty() ? run_campaign(setup.model, setup.description, listed, config, progress, observers)
+                          : run_campaign(setup.model, setup.description, distribution, config, progress, observers);
     if (run.status == CampaignRun::Status::Stopped) {
       ctx.err << "catchsim: " << run.message << "\n";
       return kExitStopped;
@@ -124,6 +127,19 @@ void define_progress(Options& o, std::string& progress) {
                                    "(bar on a terminal, lines otherwise)")
       .choices({"auto", "bar", "lines", "none"})
       .group("Running");
+}
+
+std::vector<ResolvedThrow> campaign_listed_throws(const ScenarioFlags& flags, ScenarioFlags::Setup& setup, bool counted,
+                                                  bool recorded) {
+  if (setup.scenario.throws_file.path.empty()) return {};
+  if (recorded) throw InputError("--recorded and --throws-file exclude each other");
+  std::vector<ResolvedThrow> listed = flags.listed_throws(setup);
+  int& throws = setup.scenario.campaign.throws;
+  if (!counted) throws = static_cast<int>(listed.size());
+  if (throws > static_cast<int>(listed.size()))
+    throw InputError("--throws: " + std::to_string(throws) + ", but --throws-file " + setup.scenario.throws_file.path +
+                     " lists " + std::to_string(listed.size()) + " throws");
+  return listed;
 }
 
 int checked_jobs(const Context& ctx, int jobs) {

@@ -70,6 +70,11 @@ class RunFlags {
   std::uint64_t index_ = 0;
 };
 
+/// A campaign's listed throws (campaign, converge): none when its throws are drawn; else the file's
+/// rows, the campaign as many throws as they are unless its count was given (`counted`), which may
+/// not be more. InputError for --recorded with them.
+std::vector<ResolvedThrow> campaign_listed_throws(const ScenarioFlags& flags, ScenarioFlags::Setup& setup, bool counted,
+                                                  bool recorded);
 /// --jobs as given, with a note on stderr when it asks for more threads than the machine has (the
 /// campaign runs on at most that many, and never more than it has trials).
 int checked_jobs(const Context& ctx, int jobs);

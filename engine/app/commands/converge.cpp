@@ -63,7 +63,7 @@ class ConvergeCommand final : public Command {
   void define(Options& o) override {
     o.option("--throws", opt_.throws, "throws: trial indices 0..N-1").group("Throws");
     o.option("--planner", opt_.planners, "planner spec, repeat for several").shown_default("ds and sqp").group("Planning");
-    flags_.define(o, ScenarioFlags::kSimulation | ScenarioFlags::kDistribution);
+    flags_.define(o, ScenarioFlags::kSimulation | ScenarioFlags::kDistribution | ScenarioFlags::kThrowsFile);
     o.option("--recorded", opt_.recorded, "recorded throws instead of the distribution: a recording (CSV or ROS 2 "
                                           "bag) or a directory of them, repeat for several")
         .group("Throws");
@@ -94,6 +94,8 @@ class ConvergeCommand final : public Command {
     if (!opt_.planners.empty()) c.planners = opt_.planners;
     const std::vector<RecordedFlight> flights =
         recording_.campaign_flights(o, opt_.recorded, setup.scenario, "converge", ctx.err);
+    const std::vector<ResolvedThrow> listed =
+        campaign_listed_throws(flags_, setup, o.given("--throws"), !opt_.recorded.empty());
     const ThrowDistribution distribution = flags_.distribution(setup);
     flags_.hash_inputs(setup);
 
@@ -109,8 +111,9 @@ class ConvergeCommand final : public Command {
     fine.scenario.trial.world.contact = coarse.scenario.trial.world.contact.refined(opt_.refine);
     fine.scenario.trial.validate();
     for (const CampaignConfig* run : {&coarse, &fine}) {
-      if (flights.empty()) run_campaign(setup.model, setup.description, distribution, *run, progress).get();
-      else run_campaign(setup.model, setup.description, flights, *run, progress).get();
+      if (!flights.empty()) run_campaign(setup.model, setup.description, flights, *run, progress).get();
+      else if (!listed.empty()) run_campaign(setup.model, setup.description, listed, *run, progress).get();
+      else run_campaign(setup.model, setup.description, distribution, *run, progress).get();
     }
     return report(ctx, coarse, fine);
   }

@@ -38,9 +38,10 @@ void RunFlags::define(Options& o) {
                                    "fig5-like throw, or throw --index of --distribution)")
       .group("Throws");
   o.option("--index", index_, "trial index: with --seed, selects the sensor noise and the throw of "
-                              "--distribution (or of a campaign manifest given as --config)")
+                              "--distribution or the row of --throws-file (or of a campaign manifest given as "
+                              "--config)")
       .group("Throws");
-  scenario_.define(o, ScenarioFlags::kSimulation | ScenarioFlags::kDistribution);
+  scenario_.define(o, ScenarioFlags::kSimulation | ScenarioFlags::kDistribution | ScenarioFlags::kThrowsFile);
   o.option("--recorded", recorded_, "a recorded throw instead: the recording (CSV or ROS 2 bag) it is cut from")
       .excludes("--throw")
       .group("Throws");
@@ -69,7 +70,18 @@ RunFlags::Resolved RunFlags::resolve(const Options& o) const {
     throw InputError("run: --throw and --distribution exclude each other");
   r.ball_throw = nominal_throw(r.setup.model);
   if (!throw_text_.empty()) r.ball_throw = parse_throw(throw_text_);
-  if (drawn) r.ball_throw = resolve_throw(scenario_.distribution(r.setup), r.trial.seed, r.trial.index).release;
+  if (!s.throws_file.path.empty()) {
+    if (!throw_text_.empty() || !recorded_.empty())
+      throw InputError(std::string("run: ") + (recorded_.empty() ? "--throw" : "--recorded") +
+                       " and --throws-file exclude each other");
+    const std::vector<ResolvedThrow> listed = scenario_.listed_throws(r.setup);
+    if (index_ >= listed.size())
+      throw InputError("--index: " + std::to_string(index_) + ", but --throws-file " + s.throws_file.path + " lists " +
+                       std::to_string(listed.size()) + " throws (rows 0.." + std::to_string(listed.size() - 1) + ")");
+    r.ball_throw = listed[static_cast<std::size_t>(index_)].release;
+  } else if (drawn) {
+    r.ball_throw = resolve_throw(scenario_.distribution(r.setup), r.trial.seed, r.trial.index).release;
+  }
   if (s.has_campaign) scenario_.hash_inputs(r.setup);
   if (!recorded_.empty()) {
     if (o.given("--distribution")) throw InputError("run: --recorded and --distribution exclude each other");

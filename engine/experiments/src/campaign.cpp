@@ -91,15 +91,18 @@ std::vector<Item> pending_items(const CampaignSettings& c, const std::set<std::p
   return items;
 }
 
-/// Where a campaign's throws come from: drawn from a distribution, or cut from recordings.
+/// Where a campaign's throws come from: drawn from a distribution, listed in a throws file, or cut
+/// from recordings (exactly one of the three).
 struct ThrowSource {
   const ThrowDistribution* distribution = nullptr;
   const std::vector<RecordedFlight>* flights = nullptr;
+  const std::vector<ResolvedThrow>* listed = nullptr;
 };
 
 /// Throw `index` of the source: a recorded flight's state at its first sample, its last sample as
 /// the aim, and its duration.
 ResolvedThrow source_throw(const ThrowSource& source, std::uint64_t seed, int index) {
+  if (source.listed != nullptr) return (*source.listed)[static_cast<std::size_t>(index)];
   if (source.flights == nullptr) return resolve_throw(*source.distribution, seed, static_cast<std::uint64_t>(index));
   const RecordedFlight& f = (*source.flights)[static_cast<std::size_t>(index)];
   ResolvedThrow t;
@@ -226,15 +229,14 @@ const std::vector<SummaryColumn>& campaign_summary_columns() {
 }
 
 const std::vector<SummaryColumn>& sweep_summary_columns() {
-  using S = SummaryColumn::Shown;
-  static const std::vector<SummaryColumn> columns = {
-      {"planner", S::Text, {"planner"}},
-      {"trials", S::Integer, {"trials"}},
-      {"caught", S::Percent, {"rate"}},
-      {"95% interval", S::Interval, {"ci_low", "ci_high"}},
-      {"p50 ms", S::Fixed3, {"plan_ms_p50"}},
-      {"failures", S::Counts, {"failures"}},
-  };
+  // A sweep's rows show fewer of the same columns, picked by heading.
+  static const std::vector<SummaryColumn> columns = [] {
+    const std::set<std::string> shown = {"planner", "trials", "caught", "95% interval", "p50 ms", "failures"};
+    std::vector<SummaryColumn> picked;
+    for (const SummaryColumn& c : campaign_summary_columns())
+      if (shown.count(c.heading) != 0) picked.push_back(c);
+    return picked;
+  }();
   return columns;
 }
 
@@ -521,7 +523,23 @@ CampaignRun run_campaign(const RobotModel& model, const RobotDescription& descri
                          const std::vector<ObserverFactory>& observer_factories) {
   if (!config.scenario.recorded.files.empty())
     throw InputError("campaign: the scenario's throws are recorded; run it with its recorded flights");
-  return run_source(model, description, ThrowSource{&distribution, nullptr}, config, progress, observer_factories);
+  if (!config.scenario.throws_file.path.empty())
+    throw InputError("campaign: the scenario's throws are listed in " + config.scenario.throws_file.path +
+                     "; run it with them");
+  return run_source(model, description, ThrowSource{&distribution, nullptr, nullptr}, config, progress,
+                    observer_factories);
+}
+
+CampaignRun run_campaign(const RobotModel& model, const RobotDescription& description,
+                         const std::vector<ResolvedThrow>& listed, const CampaignConfig& config, std::ostream* progress,
+                         const std::vector<ObserverFactory>& observer_factories) {
+  const Scenario& s = config.scenario;
+  if (s.throws_file.path.empty() || !s.recorded.files.empty())
+    throw InputError("campaign: listed throws need the scenario's throws_file (and no recordings)");
+  if (s.campaign.throws > static_cast<int>(listed.size()))
+    throw InputError("--throws: " + std::to_string(s.campaign.throws) + " throws, but " + s.throws_file.path +
+                     " lists " + std::to_string(listed.size()), "campaign.throws");
+  return run_source(model, description, ThrowSource{nullptr, nullptr, &listed}, config, progress, observer_factories);
 }
 
 CampaignRun run_campaign(const RobotModel& model, const RobotDescription& description,
@@ -531,7 +549,7 @@ CampaignRun run_campaign(const RobotModel& model, const RobotDescription& descri
   if (config.scenario.campaign.throws != static_cast<int>(flights.size()))
     throw InputError("campaign: the scenario has " + std::to_string(config.scenario.campaign.throws) +
                      " throws, the recordings " + std::to_string(flights.size()));
-  return run_source(model, description, ThrowSource{nullptr, &flights}, config, progress, observer_factories);
+  return run_source(model, description, ThrowSource{nullptr, &flights, nullptr}, config, progress, observer_factories);
 }
 
 std::string format_progress(const ProgressSnapshot& s, ProgressStyle style, int width) {

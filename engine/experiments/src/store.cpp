@@ -215,6 +215,19 @@ void Scenario::fields(fields::Archive& a) {
            a.reading() ? &has_campaign : nullptr);
   bool has_recorded = !recorded.files.empty();
   a.nested("recorded", [&](fields::Archive& r) { recorded.fields(r); }, fields::Need::Optional, &has_recorded);
+  bool has_throws_file = !throws_file.path.empty();
+  a.nested("throws_file", [&](fields::Archive& f) { throws_file.fields(f); }, fields::Need::Optional, &has_throws_file);
+}
+
+std::vector<ResolvedThrow> load_listed_throws(Scenario& s, const Eigen::Vector3d& target) {
+  if (s.throws_file.path.empty()) return {};
+  const std::string text = fields::read_file(s.throws_file.path, "throws file", 1ull << 30);
+  const std::string hash = content_hash(text);
+  if (!s.throws_file.hash.empty() && s.throws_file.hash != hash)
+    throw InputError(s.throws_file.path + ": the throws file changed since the campaign was run (throws_file.hash " +
+                     s.throws_file.hash + " there, " + hash + " now)");
+  s.throws_file.hash = hash;
+  return read_throws_csv(s.throws_file.path, target);
 }
 
 void read_scenario(const std::string& path, Scenario& s) {

@@ -6,6 +6,7 @@
 #include "catchsim/throws/stats.hpp"
 #include "catchsim/throws/throws_csv.hpp"
 #include "catchsim/planners/planner.hpp"
+#include "catchsim/robot/kinematics.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -61,7 +62,8 @@ BenchReport run_bench_planners(const RobotModel& model, const BenchConfig& confi
                      " GiB budget: at most " + std::to_string(most) + " throws with these planners");
   std::vector<Throw> throws;
   if (!config.throws_file.empty()) {
-    throws = read_throws_csv(config.throws_file);
+    for (const ResolvedThrow& t : read_throws_csv(config.throws_file, forward_kinematics(model, model.q_start).p_WE))
+      throws.push_back(t.release);
   } else {
     for (int i = 0; i < config.throws; ++i)
       throws.push_back(resolve_throw(config.distribution, config.seed, static_cast<std::uint64_t>(i)).release);

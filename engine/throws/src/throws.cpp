@@ -123,7 +123,18 @@ void validate_distribution(const ThrowDistribution& d, const std::string& where)
 
 ThrowDistribution load_throw_distribution(const std::string& path, const RobotModel& model) {
   ThrowDistribution d;
-  fields::from_json(fields::read_file(path, "throw distribution", 1u << 20), path, d);
+  const std::string text = fields::read_file(path, "throw distribution", 1u << 20);
+  // A throws CSV given where a distribution goes: say where it belongs rather than how it fails as JSON.
+  const std::size_t first = text.find_first_not_of(" \t\r\n");
+  if (first == std::string::npos || text[first] != '{') {
+    const bool csv = text.compare(first == std::string::npos ? 0 : first, 2, "px") == 0 ||
+                     text.find(",px,") != std::string::npos || text.find("px,py,pz") != std::string::npos;
+    throw InputError(path + ": not a throw distribution (a JSON object, as in assets/throws/)" +
+                     (csv ? std::string("; it is a throws CSV: campaign, converge and run take it as --throws-file, "
+                                        "bench-planners too")
+                          : std::string()));
+  }
+  fields::from_json(text, path, d);
   d.source = path;
   validate_distribution(d, path);
   if (d.kind != ThrowDistribution::Kind::Thrower) {

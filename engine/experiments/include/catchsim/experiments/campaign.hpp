@@ -191,6 +191,12 @@ CampaignRun run_campaign(const RobotModel& model, const RobotDescription& descri
                          const std::vector<RecordedFlight>& flights, const CampaignConfig& config,
                          std::ostream* progress, const std::vector<ObserverFactory>& observer_factories = {});
 
+/// The same over listed throws: trial index i flies listed[i] (the scenario's throws_file, as
+/// load_listed_throws reads it; campaign.throws at most their number).
+CampaignRun run_campaign(const RobotModel& model, const RobotDescription& description,
+                         const std::vector<ResolvedThrow>& listed, const CampaignConfig& config,
+                         std::ostream* progress, const std::vector<ObserverFactory>& observer_factories = {});
+
 /// Summarises a campaign's records, its planners in the given order.
 CampaignSummary summarize_results(const std::vector<TrialRecord>& records, const std::vector<std::string>& planners);
 /// The same, its planners and cup from the campaign's scenario.

@@ -7,6 +7,7 @@
 #include "catchsim/throws/recorded_flight.hpp"
 #include "catchsim/throws/segmentation.hpp"
 #include "catchsim/throws/throws.hpp"
+#include "catchsim/throws/throws_csv.hpp"
 #include "catchsim/core/fields.hpp"
 #include "catchsim/sim/trial.hpp"
 
@@ -94,8 +95,16 @@ struct Scenario {
   CampaignSettings campaign;
   bool has_campaign = false;  ///< set by reading: the file had a "campaign" section
   RecordedSource recorded;    ///< "recorded", written only when it has files
+  /// "throws_file", written only when set: a throws CSV (throws_csv.hpp) whose row i is trial i's
+  /// throw, in place of the distribution's.
+  InputFile throws_file;
   void fields(fields::Archive& a);
 };
+
+/// The scenario's listed throws (its throws_file), each aimed at `target` where the file gives no
+/// aim; the file's hash recorded in it, or, when one is recorded already (a manifest), checked:
+/// InputError naming the file when its contents changed. No file: none.
+std::vector<ResolvedThrow> load_listed_throws(Scenario& s, const Eigen::Vector3d& target);
 
 /// Reads a scenario file over `s` (Mode::Overrides: what the file leaves out keeps its value).
 void read_scenario(const std::string& path, Scenario& s);

@@ -7,3 +7,8 @@ catchsim_add_library(catchsim_core core
 target_link_libraries(catchsim_core
   PUBLIC Eigen3::Eigen
   PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+# The version header, generated so that the version has one source: project(VERSION).
+set(_version_dir ${PROJECT_BINARY_DIR}/generated/core)
+configure_file(version.hpp.in ${_version_dir}/catchsim/core/version.hpp @ONLY)
+target_include_directories(catchsim_core PUBLIC $<BUILD_INTERFACE:${_version_dir}>)
+install(FILES ${_version_dir}/catchsim/core/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/catchsim/core)

@@ -8,12 +8,6 @@ endif()
 find_package(Python3 3.9 COMPONENTS Interpreter Development.Module NumPy REQUIRED)
 find_package(pybind11 2.6 CONFIG REQUIRED)
 
-# A shared module links the static libraries: they need position-independent code.
-set_target_properties(catchsim_core catchsim_robot catchsim_planners catchsim_replays catchsim_recordings catchsim_throws
-                      catchsim_experiments
-                      catchsim_sim catchsim_record catchsim_viz catchsim_app
-                      PROPERTIES POSITION_INDEPENDENT_CODE ON)
-
 set(CATCHSIM_PYTHON_DIR ${PROJECT_BINARY_DIR}/python/catchsim)
 # NO_EXTRAS: no LTO (its serial-LTRANS warning) and no stripping, as the rest of the build.
 pybind11_add_module(_catchsim MODULE NO_EXTRAS src/module.cpp src/engine.cpp src/keyword_options.cpp)
@@ -36,5 +30,5 @@ if(CATCHSIM_BUILD_TESTS AND NOT CATCHSIM_SANITIZE)
   add_test(NAME python_pytest
            COMMAND Python3::Interpreter -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   set_tests_properties(python_pytest PROPERTIES
-    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;CATCHSIM_BIN=$<TARGET_FILE:catchsim>;PYTHONDONTWRITEBYTECODE=1")
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;CATCHSIM_BIN=$<TARGET_FILE:catchsim>;PYTHONDONTWRITEBYTECODE=1;CATCHSIM_EXAMPLE_PLUGIN=$<TARGET_FILE:catchsim_example_plugin>;CATCHSIM_THROWING_PLUGIN=$<TARGET_FILE:catchsim_plugin_throws>")
 endif()

@@ -44,6 +44,23 @@ add_test(NAME slurm_job_array COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh 
 set_tests_properties(slurm_job_array PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
 
 add_test(NAME throws_file COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/throws_file_test.sh $<TARGET_FILE:catchsim>)
+# Plug-ins: the example (examples/plugin) and six that go wrong, built here as a consumer builds
+# them (a MODULE library linking catchsim::planners), loaded by the program and by Python.
+add_library(catchsim_example_plugin MODULE ${PROJECT_SOURCE_DIR}/examples/plugin/catch_plugin.cpp)
+target_link_libraries(catchsim_example_plugin PRIVATE catchsim::planners catchsim::warnings)
+target_link_options(catchsim_example_plugin PRIVATE -Wl,--exclude-libs,ALL)
+set(_plugin_cases throws nan register_throws name_taken wrong_abi no_entry)
+set(_plugin_files $<TARGET_FILE:catchsim_example_plugin>)
+foreach(case IN LISTS _plugin_cases)
+  list(FIND _plugin_cases ${case} _index)
+  math(EXPR _number "${_index} + 1")
+  add_library(catchsim_plugin_${case} MODULE plugins/test_plugin.cpp)
+  target_compile_definitions(catchsim_plugin_${case} PRIVATE PLUGIN_CASE=${_number} PLUGIN_NAME="${case}")
+  target_link_libraries(catchsim_plugin_${case} PRIVATE catchsim::planners catchsim::warnings)
+  target_link_options(catchsim_plugin_${case} PRIVATE -Wl,--exclude-libs,ALL)
+  list(APPEND _plugin_files $<TARGET_FILE:catchsim_plugin_${case}>)
+endforeach()
+add_test(NAME plugins COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plugin_test.sh $<TARGET_FILE:catchsim> ${_plugin_files})
 add_test(NAME recording_csv_from_python COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/recording_csv_test.sh $<TARGET_FILE:catchsim>)
 add_test(NAME recorded_round_trip COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/recorded_round_trip_test.sh $<TARGET_FILE:catchsim>)
 add_test(NAME sweep_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:catchsim>)

@@ -38,7 +38,6 @@ add_library(catchsim::app ALIAS catchsim_app)
 target_link_libraries(catchsim_app PUBLIC catchsim::viz catchsim::fp PRIVATE catchsim::warnings)
 
 catchsim_add_executable(catchsim main.cpp cli.cpp)
-target_compile_definitions(catchsim PRIVATE CATCHSIM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(catchsim PRIVATE catchsim::app CLI11::CLI11)
 # bin/ beside share/ in the build tree as in an installed tree, so the program finds its data the same
 # way in both (relative to itself).

@@ -143,7 +143,10 @@ int dispatch(int argc, char** argv, const std::vector<std::unique_ptr<Command>>&
     return 4;
   } catch (const CampaignStopped& e) {
     context.err << "catchsim: " << e.what() << "\n";
-    return 5;
+    return kExitStopped;
+  } catch (const PluginError& e) {
+    context.err << "catchsim: error: " << e.what() << "\n";
+    return kExitPlugin;
   } catch (const std::bad_alloc&) {
     context.err << "catchsim: error: out of memory (the machine's, or a ulimit -v); what was written is kept\n";
     return 2;

@@ -77,6 +77,8 @@ class Command {
 
 /// A command's exit code for a campaign or sweep its progress callback stopped.
 inline constexpr int kExitStopped = 5;
+/// A plug-in's planner or controller failed in a trial (PluginError).
+inline constexpr int kExitPlugin = 6;
 
 /// The exit codes dispatch returns, with their meaning (the reference page lists them).
 inline constexpr std::pair<int, const char*> kExitCodes[] = {
@@ -88,6 +90,8 @@ inline constexpr std::pair<int, const char*> kExitCodes[] = {
         "files): the same command succeeds once there is room; a path that cannot be one is bad input"},
     {kExitStopped, "a campaign or sweep stopped by its progress callback (Python's, Ctrl-C there): its finished trials are "
         "kept for --resume"},
+    {kExitPlugin, "a plug-in's planner or controller failed in a trial (threw, or answered with non-finite values): the "
+        "message names the plug-in; the trials finished before are kept"},
 };
 
 /// Parses the command line, runs the command it names and returns the exit code (kExitCodes).

@@ -3,16 +3,14 @@
 #include "cli.hpp"
 #include "commands/commands.hpp"
 
+#include "catchsim/core/version.hpp"
+
 #include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
-
-#ifndef CATCHSIM_VERSION
-#error "CATCHSIM_VERSION must be defined by the build"
-#endif
 
 namespace {
 
@@ -36,7 +34,7 @@ int main(int argc, char** argv) {
   const char* assets = std::getenv("CATCHSIM_ASSETS");
   const app::Context context{assets != nullptr && *assets != '\0' ? assets : data + "/assets", data, std::cout,
                              std::cerr, isatty(STDERR_FILENO) == 1, {}};
-  const int code = app::dispatch(argc, argv, app::all_commands(context), context, CATCHSIM_VERSION);
+  const int code = app::dispatch(argc, argv, app::all_commands(context), context, catchsim::kVersion);
   // A result that never reached its reader (stdout on a full disk, `> /dev/full`) is a failure,
   // not a success with nothing to show.
   std::cout.flush();

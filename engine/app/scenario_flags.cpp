@@ -1,5 +1,6 @@
 #include "scenario_flags.hpp"
 
+#include "catchsim/planners/plugin.hpp"
 #include "catchsim/robot/kinematics.hpp"
 #include "catchsim/sim/trial.hpp"
 #include "catchsim/sim/surfaces.hpp"
@@ -140,7 +141,14 @@ void ScenarioFlags::define(Options& o, unsigned groups) {
                                             "throw); its hash goes into the manifest")
         .excludes("--distribution")
         .group("Throws");
+  o.option("--plugin", plugins_, "a plug-in to load first: a shared library built with CATCHSIM_PLUGIN whose planners "
+                                 "and controllers specs then name (repeatable; its path and hash go into the manifest)")
+      .group("Scenario");
   if (!(groups & kSimulation)) return;
+  o.option("--controller", controller_, "the controller between the references and the motors: pd (with the "
+                                        "gains) or a plug-in's spec, NAME:KEY=VALUE,...")
+      .shown_default("pd")
+      .group("Control");
   o.option("--profile", profile_, "ideal (the paper's idealised world), lab (the real set-up as published; docs/explanation/simulator.md), or "
                                   "a scenario file: the defaults, then it, then --config, then the flags")
       .group("Scenario");
@@ -222,6 +230,23 @@ void ScenarioFlags::read_config(Scenario& s) const {
 
 bool ScenarioFlags::inline_config() const { return !config_.empty() && config_.front() == '{'; }
 
+void ScenarioFlags::load_plugins(Scenario& s) const {
+  // The configuration's plug-ins (a manifest's, with their hashes), then those given here.
+  for (const std::string& p : plugins_) {
+    const std::string path = std::filesystem::absolute(p).string();
+    if (std::none_of(s.plugins.begin(), s.plugins.end(), [&](const InputFile& f) { return f.path == path; }))
+      s.plugins.push_back({path, ""});
+  }
+  for (InputFile& f : s.plugins) {
+    load_plugin(f.path);
+    const std::string hash = content_hash(fields::read_file(f.path, "plug-in", 1ull << 30));
+    if (!f.hash.empty() && f.hash != hash)
+      throw InputError(f.path + ": the plug-in changed since the configuration recorded it (hash " + f.hash +
+                       " there, " + hash + " now)");
+    f.hash = hash;
+  }
+}
+
 void ScenarioFlags::apply_paths(const Options& o, Scenario& s) const {
   auto path = [&](const char* flag, const std::string& value, InputFile& file) {
     if (!o.given(flag)) return;
@@ -267,6 +292,7 @@ std::vector<ScenarioFlags::Given> ScenarioFlags::given_values(const Options& o) 
     if (o.given(f.name)) given.push_back({f.name, {f.path, number_json(f.name, numbers_.at(f.name))}});
   if (o.given("--mocap-bias")) given.push_back({"--mocap-bias", {"mocap.bias", vector3("--mocap-bias", bias_)}});
   if (o.given("--estimator")) given.push_back({"--estimator", {"estimator.model", fields::value_json(estimator_)}});
+  if (o.given("--controller")) given.push_back({"--controller", {"controller.spec", fields::value_json(controller_)}});
   if (drag_) given.push_back({"--drag", {"world.ball.drag", "true"}});
   if (recorded_errors_) given.push_back({"--recorded-sensing-errors", {"recorded_sensing_errors", "true"}});
   if (o.given("--spin")) {
@@ -305,6 +331,7 @@ ScenarioFlags::Setup ScenarioFlags::resolve(const Options& o) const {
     s = base;
     setup.description = load_robot_description(s.inputs.urdf.path);
   }
+  load_plugins(s);
   if (!s.throws_file.path.empty() && !(groups_ & kThrowsFile))
     throw InputError((inline_config() ? std::string("--config") : config_.empty() ? profile_ : config_) +
                      ": throws_file: this command draws its throws from a distribution and cannot fly the ones " +

@@ -59,6 +59,9 @@ class ScenarioFlags {
   /// --config holds the scenario's JSON itself rather than a file's path.
   bool inline_config() const;
   void apply_paths(const Options& options, Scenario& s) const;
+  /// Loads the configuration's plug-ins and --plugin's, recording each with its hash in s.plugins
+  /// (a recorded hash must still hold).
+  void load_plugins(Scenario& s) const;
   /// A value the command line gave, with the flag that gave it.
   struct Given {
     std::string flag;
@@ -75,6 +78,8 @@ class ScenarioFlags {
   std::map<std::string, double> numbers_;  ///< by flag; nodes stay put, so the options can bind to them
   std::string bias_, spin_, estimator_ = "parabola";
   std::vector<std::string> sets_;  ///< --set PATH=VALUE
+  std::vector<std::string> plugins_;
+  std::string controller_ = "pd";
   bool drag_ = false, recorded_errors_ = false;
 };
 

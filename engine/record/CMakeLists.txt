@@ -7,5 +7,4 @@ target_link_libraries(catchsim_record PUBLIC catchsim::experiments catchsim::rep
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _catchsim_config)
 # The build fingerprint of a replay: what decides whether two builds reproduce bit for bit.
 target_compile_definitions(catchsim_record PRIVATE
-  CATCHSIM_VERSION="${PROJECT_VERSION}"
   CATCHSIM_BUILD_INFO="${CMAKE_BUILD_TYPE} ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_catchsim_config}} -ffp-contract=off sanitize=${CATCHSIM_SANITIZE}")

@@ -1,4 +1,5 @@
 #include "catchsim/planners/planner.hpp"
+#include "catchsim/planners/registry.hpp"
 
 #include "catchsim/planners/discrete_search.hpp"
 #include "catchsim/planners/hybrid.hpp"
@@ -13,6 +14,8 @@
 #include <chrono>
 #include <deque>
 #include <map>
+#include <mutex>
+#include <stdexcept>
 #include <vector>
 
 namespace catchsim {
@@ -159,37 +162,24 @@ class SpecReader final : public fields::Archive {
   std::deque<std::string> taken_;
 };
 
-/// A planner as a spec names it: its parameters are its parameter struct's field list.
-struct PlannerKind {
-  std::string name;      ///< in specs, lower case
-  std::string summary;
-  std::vector<std::string> positional;  ///< keys that name(a,b,c) sets, in order
-  std::vector<std::pair<std::string, std::vector<std::string>>> aliases;  ///< one key setting several
-  struct Word {
-    std::string key, word, target, value;  ///< key=word in a spec sets target=value instead
-  };
-  std::vector<Word> words;
-  std::unique_ptr<Planner> (*make)(const RobotModel&, const Spec&, const PlannerKind&, const std::string& text);
-  Flat (*defaults)();  ///< the parameters' keys and defaults (for a default robot): help and "known:"
-};
-
 /// The spec's values by key: positional ones given their keys, aliases expanded, unknown keys
 /// refused with the list of known ones.
 std::map<std::string, std::string> spec_values(const PlannerKind& kind, const Spec& spec, const std::string& text) {
   std::map<std::string, std::string> values;
+  const std::string& name = kind.info.name;
   if (!spec.positional.empty()) {
     if (kind.positional.empty())
-      throw InputError(kind.name + ": takes key=value parameters, got '" + fields::shown_word(text) + "'");
+      throw InputError(name + ": takes key=value parameters, got '" + fields::shown_word(text) + "'");
     if (spec.positional.size() != kind.positional.size()) {
       std::string form;
       for (const std::string& k : kind.positional) form += (form.empty() ? "" : ",") + k;
-      throw InputError(kind.name + ": expected " + kind.name + "(" + form + "), got " +
+      throw InputError(name + ": expected " + name + "(" + form + "), got " +
                        std::to_string(spec.positional.size()) + " values in '" + fields::shown_word(text) + "'");
     }
     for (std::size_t i = 0; i < spec.positional.size(); ++i) values[kind.positional[i]] = spec.positional[i];
   }
   std::vector<std::string> known;
-  for (const auto& [key, value] : kind.defaults()) known.push_back(key);
+  for (const auto& [key, value] : kind.info.defaults()) known.push_back(key);
   for (const auto& [alias, targets] : kind.aliases) known.push_back(alias);
   for (const auto& kv : spec.keyed) {
     const std::string& key = kv.first;
@@ -207,7 +197,8 @@ std::map<std::string, std::string> spec_values(const PlannerKind& kind, const Sp
       if (std::find(known.begin(), known.end(), t) == known.end()) {
         std::string list;
         for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
-        throw InputError(kind.name + ": unknown parameter '" + fields::shown_word(key) + "' (known: " + list + ")");
+        throw InputError(name + ": unknown parameter '" + fields::shown_word(key) + "' (known: " +
+                         (list.empty() ? std::string("none") : list) + ")");
       }
       values[t] = value;
     }
@@ -215,37 +206,109 @@ std::map<std::string, std::string> spec_values(const PlannerKind& kind, const Sp
   return values;
 }
 
+/// A built-in kind: its parameters start from Params::defaults(model), the robot's.
 template <class Params, class Impl>
-std::unique_ptr<Planner> make_from_spec(const RobotModel& model, const Spec& spec, const PlannerKind& kind,
-                                        const std::string& text) {
-  Params params = Params::defaults(model);
-  std::map<std::string, std::string> values = spec_values(kind, spec, text);
-  SpecReader reader(kind.name, values);
-  params.fields(reader);
-  return std::make_unique<Impl>(model, params);
+PlannerKind builtin(std::string name, std::string summary, std::vector<std::string> positional = {}) {
+  PlannerKind k;
+  k.info = {std::move(name), std::move(summary), [] { return fields::flatten(fields::of(Params{})); }};
+  k.positional = std::move(positional);
+  k.make = [](const RobotModel& model, const ParamReader& read) -> std::unique_ptr<Planner> {
+    Params params = Params::defaults(model);
+    read(fields::of(params));
+    return std::make_unique<Impl>(model, params);
+  };
+  return k;
 }
 
-template <class Params>
-Flat default_values() {
-  Params p;
-  return fields::flatten(fields::of(p));
-}
+/// Every kind by name: the built-in ones, then what programs and plug-ins register. A kind is
+/// never removed (a plug-in's code stays loaded), so a reference to one stays valid.
+template <class Kind>
+class Registry {
+ public:
+  explicit Registry(std::vector<Kind> builtin) {
+    for (Kind& k : builtin) kinds_.push_back(std::make_unique<Kind>(std::move(k)));
+  }
+  void add(Kind kind, const char* what) {
+    const std::string& name = kind.info.name;
+    const bool plain = !name.empty() && std::all_of(name.begin(), name.end(), [](unsigned char c) {
+      return std::islower(c) || std::isdigit(c) || c == '_' || c == '+' || c == '-';
+    });
+    if (!plain || name == "oracle")
+      throw InputError(std::string(what) + " name '" + fields::shown_word(name) + "' (from " + kind.info.origin +
+                       "): must be lower-case letters, digits, '_', '+' or '-', and not 'oracle'");
+    if (!kind.make || !kind.info.defaults)
+      throw InputError(std::string(what) + " '" + name + "' (from " + kind.info.origin + "): has no make or defaults");
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const auto& k : kinds_)
+      if (k->info.name == name)
+        throw InputError(std::string(what) + " '" + name + "' (from " + kind.info.origin + ") is registered already (from " +
+                         k->info.origin + ")");
+    kinds_.push_back(std::make_unique<Kind>(std::move(kind)));
+  }
+  /// The kind, or nullptr.
+  const Kind* find(const std::string& name) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const auto& k : kinds_)
+      if (k->info.name == name) return k.get();
+    return nullptr;
+  }
+  std::vector<const Kind*> all() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<const Kind*> out;
+    for (const auto& k : kinds_) out.push_back(k.get());
+    return out;
+  }
+  std::string names() const {
+    std::string known;
+    for (const Kind* k : all()) known += (known.empty() ? "" : ", ") + k->info.name;
+    return known;
+  }
 
-const std::vector<PlannerKind>& planner_kinds() {
-  static const std::vector<PlannerKind> kinds = [] {
+ private:
+  mutable std::mutex mutex_;
+  std::vector<std::unique_ptr<Kind>> kinds_;
+};
+
+Registry<PlannerKind>& planners() {
+  static Registry<PlannerKind> registry([] {
     std::vector<PlannerKind> k;
-    k.push_back({"ds", "discrete search (Algorithm 1)", {"dx", "dy", "dt"}, {{"range", {"range_x", "range_y"}}},
-                 {{"range", "auto", "auto_range", "true"}},
-                 make_from_spec<DiscreteSearchParams, DiscreteSearchPlanner>, default_values<DiscreteSearchParams>});
-    k.push_back({"sqp", "SLSQP baseline (NLopt)", {}, {}, {}, make_from_spec<SqpParams, SqpPlanner>,
-                 default_values<SqpParams>});
-    k.push_back({"ds+sqp", "DS polished by SQP; SLSQP when the grid has no catch",
-                 {"dx", "dy", "dt"}, {{"range", {"range_x", "range_y"}}},
-                 {{"range", "auto", "auto_range", "true"}, {"range", "fixed", "auto_range", "false"}},
-                 make_from_spec<HybridParams, HybridPlanner>, default_values<HybridParams>});
+    k.push_back(builtin<DiscreteSearchParams, DiscreteSearchPlanner>("ds", "discrete search (Algorithm 1)", {"dx", "dy", "dt"}));
+    k.back().aliases = {{"range", {"range_x", "range_y"}}};
+    k.back().words = {{"range", "auto", "auto_range", "true"}};
+    k.push_back(builtin<SqpParams, SqpPlanner>("sqp", "SLSQP baseline (NLopt)"));
+    k.push_back(builtin<HybridParams, HybridPlanner>("ds+sqp", "DS polished by SQP; SLSQP when the grid has no catch",
+                                                     {"dx", "dy", "dt"}));
+    k.back().aliases = {{"range", {"range_x", "range_y"}}};
+    k.back().words = {{"range", "auto", "auto_range", "true"}, {"range", "fixed", "auto_range", "false"}};
     return k;
-  }();
-  return kinds;
+  }());
+  return registry;
+}
+
+/// No parameters: the trial's gains are PD's.
+struct NoParams {
+  void fields(fields::Archive&) {}
+};
+
+Registry<ControllerKind>& controllers() {
+  static Registry<ControllerKind> registry([] {
+    ControllerKind pd;
+    pd.info = {"pd", "PD on the references (trial.gains; gains.predict: on the state when the command acts)",
+               [] { return fields::flatten(fields::of(NoParams{})); }};
+    pd.make = [](const ControllerSetting& s, const ParamReader&) -> std::unique_ptr<Controller> {
+      return std::make_unique<PdController>(s.model, s.gains);
+    };
+    return std::vector<ControllerKind>{pd};
+  }());
+  return registry;
+}
+
+/// The kind's reader of the spec's values.
+ParamReader reader_of(const std::string& kind, std::map<std::string, std::string>& values) {
+  return [&kind, &values](const fields::FieldList& params) {
+    SpecReader reader(kind, values);
+    params(reader);
+  };
 }
 
 /// A flattened value as a spec writes it: text without its JSON quotes.
@@ -280,10 +343,20 @@ void apply_matching(const RobotModel& model, const CatchProblem& problem, const 
   result.cost += m.cost;
 }
 
+std::string plan_result_problem(const PlanResult& r) {
+  if (r.status != PlanStatus::Success ||
+      (r.q_f.allFinite() && std::isfinite(r.t_f) && std::isfinite(r.cost) && r.t_f >= 0.0))
+    return "";
+  return "a successful plan with a non-finite or negative q_f, t_f or cost (t_f " + format_value(r.t_f) + ", cost " +
+         format_value(r.cost) + ")";
+}
+
 PlanResult Planner::plan(const CatchProblem& problem) {
   const auto start = std::chrono::steady_clock::now();
   validate_problem(problem);
   PlanResult result = solve(problem);
+  const std::string problem_with = plan_result_problem(result);
+  if (!problem_with.empty()) throw std::runtime_error("planner " + name() + ": " + problem_with);
   result.stats.compute_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return result;
@@ -308,40 +381,85 @@ std::string planner_name(const std::string& label, const std::vector<std::string
 
 std::unique_ptr<Planner> make_planner(const std::string& text, const RobotModel& model) {
   const Spec spec = parse_spec(text);
-  for (const PlannerKind& kind : planner_kinds())
-    if (kind.name == spec.name) return kind.make(model, spec, kind, text);
-  std::string known;
-  for (const PlannerKind& kind : planner_kinds()) known += (known.empty() ? "" : ", ") + kind.name;
-  throw InputError("unknown planner '" + fields::shown_word(spec.name) + "' in spec '" + fields::shown_word(text) + "' (known: " + known + ")");
+  const PlannerKind* kind = planners().find(spec.name);
+  if (kind == nullptr)
+    throw InputError("unknown planner '" + fields::shown_word(spec.name) + "' in spec '" + fields::shown_word(text) +
+                     "' (known: " + planners().names() + ")");
+  std::map<std::string, std::string> values = spec_values(*kind, spec, text);
+  return kind->make(model, reader_of(kind->info.name, values));
 }
+
+void register_planner(PlannerKind kind) { planners().add(std::move(kind), "planner"); }
+void register_controller(ControllerKind kind) { controllers().add(std::move(kind), "controller"); }
+
+std::vector<std::string> planner_kind_names() {
+  std::vector<std::string> out;
+  for (const PlannerKind* k : planners().all()) out.push_back(k->info.name);
+  return out;
+}
+
+std::vector<std::string> controller_kind_names() {
+  std::vector<std::string> out;
+  for (const ControllerKind* k : controllers().all()) out.push_back(k->info.name);
+  return out;
+}
+
+std::unique_ptr<Controller> make_controller(const std::string& text, const ControllerSetting& setting) {
+  const Spec spec = parse_spec(text);
+  const ControllerKind* kind = controllers().find(spec.name);
+  if (kind == nullptr)
+    throw InputError("unknown controller '" + fields::shown_word(spec.name) + "' in spec '" + fields::shown_word(text) +
+                     "' (known: " + controllers().names() + ")");
+  PlannerKind as_spec;  // the same rules for a controller's values: keyed only
+  as_spec.info = kind->info;
+  std::map<std::string, std::string> values = spec_values(as_spec, spec, text);
+  return kind->make(setting, reader_of(kind->info.name, values));
+}
+
+namespace {
+
+/// One kind's lines of help: its forms, summary, defaults and origin.
+std::string kind_help(const KindInfo& info, const std::vector<std::string>& positional,
+                      const std::vector<std::pair<std::string, std::vector<std::string>>>& aliases,
+                      const std::vector<PlannerKind::Word>& words) {
+  std::string form = info.name;
+  if (!positional.empty()) {
+    std::string upper;
+    for (const std::string& k : positional) {
+      std::string u = k;
+      std::transform(u.begin(), u.end(), u.begin(), [](unsigned char c) { return std::toupper(c); });
+      upper += (upper.empty() ? "" : ",") + u;
+    }
+    form += " | " + info.name + "(" + upper + ")";
+  }
+  const fields::Flat defaults = info.defaults();
+  if (!defaults.empty()) form += " | " + info.name + ":KEY=VALUE,...";
+  char line[200];
+  std::snprintf(line, sizeof line, "  %-38s %s%s\n", form.c_str(), info.summary.c_str(),
+                info.origin == "built in" ? "" : (" [" + info.origin + "]").c_str());
+  std::string s = line;
+  std::string keys = "    ";
+  for (const auto& [key, value] : defaults) keys += " " + key + "=" + spec_value(value);
+  for (const auto& [alias, targets] : aliases) {
+    std::string to;
+    for (const std::string& t : targets) to += (to.empty() ? "" : " and ") + t;
+    keys += " (" + alias + " sets " + to + ")";
+  }
+  for (const PlannerKind::Word& w : words) keys += " (" + w.key + "=" + w.word + " sets " + w.target + "=" + w.value + ")";
+  return defaults.empty() ? s : s + keys + "\n";
+}
+
+}  // namespace
 
 std::string planner_spec_help() {
   std::string s = "Planner specs:\n";
-  for (const PlannerKind& kind : planner_kinds()) {
-    std::string form = kind.name;
-    if (!kind.positional.empty()) {
-      std::string upper;
-      for (const std::string& k : kind.positional) {
-        std::string u = k;
-        std::transform(u.begin(), u.end(), u.begin(), [](unsigned char c) { return std::toupper(c); });
-        upper += (upper.empty() ? "" : ",") + u;
-      }
-      form += " | " + kind.name + "(" + upper + ")";
-    }
-    form += " | " + kind.name + ":KEY=VALUE,...";
-    char line[160];
-    std::snprintf(line, sizeof line, "  %-38s %s\n", form.c_str(), kind.summary.c_str());
-    s += line;
-    std::string defaults = "    ";
-    for (const auto& [key, value] : kind.defaults()) defaults += " " + key + "=" + spec_value(value);
-    for (const auto& [alias, targets] : kind.aliases) {
-      std::string to;
-      for (const std::string& t : targets) to += (to.empty() ? "" : " and ") + t;
-      defaults += " (" + alias + " sets " + to + ")";
-    }
-    for (const PlannerKind::Word& w : kind.words) defaults += " (" + w.key + "=" + w.word + " sets " + w.target + "=" + w.value + ")";
-    s += defaults + "\n";
-  }
+  for (const PlannerKind* k : planners().all()) s += kind_help(k->info, k->positional, k->aliases, k->words);
+  return s;
+}
+
+std::string controller_spec_help() {
+  std::string s = "Controller specs:\n";
+  for (const ControllerKind* k : controllers().all()) s += kind_help(k->info, {}, {}, {});
   return s;
 }
 

@@ -12,20 +12,23 @@ the base at (x_b, y_b) on it. A joint vector is (q1..q6 of the UR10, base x, bas
     trial.outcome, trial.series()["ball_p"]
 
 Bad input raises catchsim.InputError (a ValueError) with the C++ message; a read or write the
-machine refuses (a full disk, permissions) raises catchsim.IoError (an OSError).
+machine refuses (a full disk, permissions) raises catchsim.IoError (an OSError); a plug-in's planner
+or controller that fails in a trial raises catchsim.PluginError (a RuntimeError).
 """
 
 import csv
 import os
 from pathlib import Path
 
-from ._catchsim import CatchProblem, InputError, IoError, Plan, Planner, RobotModel, planner_spec_help
+from ._catchsim import (CatchProblem, InputError, IoError, Plan, Planner, PluginError, RobotModel, controller_spec_help,
+                        loaded_plugins, planner_spec_help)
 from . import _catchsim
 from ._engine import Campaign, Replay, Sweep, Trial, bounce, campaign, read_replay, run_trial, sweep, throws
 
-__all__ = ["Campaign", "CatchProblem", "InputError", "IoError", "Plan", "Planner", "Replay", "RobotModel", "Sweep", "Trial",
-           "assets_dir", "bounce", "campaign", "forward_kinematics", "inverse_kinematics", "load_robot", "plan", "plan_batch",
-           "planner", "planner_spec_help", "problem", "read_replay", "read_throws_csv", "run_trial", "sweep", "throws"]
+__all__ = ["Campaign", "CatchProblem", "InputError", "IoError", "Plan", "Planner", "PluginError", "Replay", "RobotModel",
+           "Sweep", "Trial", "assets_dir", "bounce", "campaign", "controller_spec_help", "forward_kinematics",
+           "inverse_kinematics", "load_plugin", "load_robot", "loaded_plugins", "plan", "plan_batch", "planner",
+           "planner_spec_help", "problem", "read_replay", "read_throws_csv", "run_trial", "sweep", "throws"]
 
 
 def assets_dir():
@@ -94,6 +97,14 @@ def plan_batch(states, spec="ds", q0=None, model=None):
     (default: the model's start) at rest, without the GIL. Returns a dict of arrays: success (N,),
     t_f (N,), q_f (N, 8), cost (N,) (NaN where no catch) and compute_ms (N,)."""
     return planner(spec, model).plan_batch(states, q0)
+
+
+def load_plugin(path):
+    """Loads a plug-in (a shared library built with CATCHSIM_PLUGIN, examples/plugin): its planners
+    and controllers then work wherever a spec does, Planner(model, spec) and every keyword that
+    takes one. Once per file; InputError naming the file when it cannot be loaded. The keyword
+    plugin= of Trial, campaign and sweep loads one too and records it in the manifest."""
+    _catchsim.load_plugin(str(path))
 
 
 def read_throws_csv(path):

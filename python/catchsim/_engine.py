@@ -7,7 +7,7 @@ import re
 from pathlib import Path
 
 from . import _catchsim
-from ._catchsim import InputError, IoError
+from ._catchsim import InputError, IoError, PluginError
 
 # The replay file's state layout, from the C++ one (replay::kStateLayout): (name, first, end, unit).
 _STATE_COLUMNS = [(name, lo, hi) for name, lo, hi, _unit in _catchsim.state_layout()]
@@ -92,6 +92,8 @@ def _in_python_words(command, call):
         raise InputError(_python_words(command, str(e))) from None
     except IoError as e:
         raise IoError(_python_words(command, str(e))) from None
+    except PluginError as e:
+        raise PluginError(_python_words(command, str(e))) from None
 
 
 def _command(name, options, progress=None):

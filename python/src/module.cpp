@@ -4,6 +4,7 @@
 #include "engine.hpp"
 
 #include "catchsim/planners/planner.hpp"
+#include "catchsim/planners/plugin.hpp"
 #include "catchsim/robot/ik.hpp"
 #include "catchsim/robot/kinematics.hpp"
 #include "catchsim/robot/robot_model.hpp"
@@ -245,6 +246,8 @@ PYBIND11_MODULE(_catchsim, m) {
   py::register_exception<InputError>(m, "InputError", PyExc_ValueError);
   // The machine refused a read or write (a full disk, permissions): Python's own kind for it.
   py::register_exception<IoError>(m, "IoError", PyExc_OSError);
+  // A plug-in's planner or controller failed in a trial.
+  py::register_exception<PluginError>(m, "PluginError", PyExc_RuntimeError);
 
   py::class_<RobotModel>(m, "RobotModel")
       .def_property_readonly("q_start", [](const RobotModel& r) { return Eigen::Matrix<double, kDof, 1>(r.q_start); })
@@ -291,6 +294,11 @@ PYBIND11_MODULE(_catchsim, m) {
       .def("plan_batch", &PlannerHandle::plan_batch, py::arg("states"), py::arg("q0") = py::none());
 
   m.def("planner_spec_help", &planner_spec_help);
+  m.def("controller_spec_help", &controller_spec_help);
+  m.def("load_plugin", &load_plugin, py::arg("path"),
+        "Loads a plug-in (a shared library built with CATCHSIM_PLUGIN): its planners and controllers are then "
+        "usable wherever a spec is. Once per file; InputError naming the file when it cannot be loaded.");
+  m.def("loaded_plugins", &loaded_plugins);
 
   python::register_engine(m);
 }

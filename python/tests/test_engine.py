@@ -370,3 +370,24 @@ def test_bounce_is_the_cli_bounce_and_passes_the_itf_drop_test():
     assert 0.0 < shot["rebound_angle_deg"] < 90.0 and shot["spin"][1] > 0.0  # friction gives topspin
     with pytest.raises(catchsim.InputError, match="^ball: unknown ball 'golf'"):
         catchsim.bounce(ball="golf", height=1.0)
+
+
+def test_a_plugin_planner_and_controller_run_from_python(tmp_path):
+    # The example plug-in (examples/plugin): its wrapped DS is DS, its controller at scale 1 is PD.
+    plugin = os.environ["CATCHSIM_EXAMPLE_PLUGIN"]
+    c = catchsim.campaign(tmp_path / "c", plugin=[plugin], planner=["wrapped", "ds"], throws=4,
+                          controller="scaled_pd")
+    by = {}
+    for r in c.records():
+        by.setdefault(r.pop("planner"), []).append({k: v for k, v in r.items() if not k.endswith("plan_ms")})
+    assert sorted(by["wrapped"], key=lambda r: r["index"]) == sorted(by["ds"], key=lambda r: r["index"])
+    assert json.loads((tmp_path / "c" / "manifest.json").read_text())["plugins"]["files"][0]["path"] == plugin
+    catchsim.load_plugin(plugin)
+    assert "wrapped" in catchsim.planner_spec_help() and plugin in catchsim.loaded_plugins()
+    assert catchsim.Planner(catchsim.load_robot(), "wrapped").name == "wrapped(DS(0.05,0.05,0.05))"
+    # A plug-in that fails in a trial: catchsim.PluginError (a RuntimeError), in Python's words.
+    with pytest.raises(catchsim.PluginError, match=r"planner throws: the plug-in's own failure; .* resume=True"):
+        catchsim.campaign(tmp_path / "boom", plugin=[os.environ["CATCHSIM_THROWING_PLUGIN"]], planner="throws",
+                          throws=2)
+    with pytest.raises(catchsim.InputError, match=r"nothing.so: plug-in: no such file"):
+        catchsim.load_plugin(tmp_path / "nothing.so")

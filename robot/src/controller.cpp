@@ -31,4 +31,15 @@ JointVector pd_velocity_command(const RobotModel& model, const PdGains& gains, c
   return cmd;
 }
 
+JointVector PdController::command(const ControlInput& in) {
+  if (!gains_.predict) return pd_velocity_command(model_, gains_, in.q_ref, in.qd_ref, in.q, in.qd);
+  const ActuationForecast f = in.context->forecast();
+  JointVector q_arm, qd_arm, q_base, qd_base;
+  in.context->reference(in.t + f.arm_steps * in.dt, q_arm, qd_arm);
+  in.context->reference(in.t + f.base_steps * in.dt, q_base, qd_base);
+  q_arm.tail<kDof - kArmDof>() = q_base.tail<kDof - kArmDof>();
+  qd_arm.tail<kDof - kArmDof>() = qd_base.tail<kDof - kArmDof>();
+  return pd_velocity_command(model_, gains_, q_arm, qd_arm, in.q + f.displacement, f.velocity);
+}
+
 }  // namespace catchsim

@@ -6,6 +6,7 @@
 
 #include "catchsim/experiments/bench_recorded.hpp"
 #include "catchsim/planners/planner.hpp"
+#include "catchsim/planners/registry.hpp"
 
 namespace catchsim::app {
 namespace {
@@ -23,7 +24,7 @@ class BenchRecordedCommand final : public Command {
     o.option("--planner", planner_, "planner spec").group("Planning");
     flags_.define(o, ScenarioFlags::kSimulation | ScenarioFlags::kDistribution);
     o.option("--dir", dir_, "where the two campaigns and the recording are written").group("Output");
-    o.footer(planner_spec_help());
+    o.footer(planner_spec_help() + controller_spec_help());
   }
   int run(const Context& ctx, const Options& o) override {
     ScenarioFlags::Setup setup = flags_.resolve(o);

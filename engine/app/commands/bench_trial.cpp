@@ -5,6 +5,7 @@
 #include "../scenario_flags.hpp"
 
 #include "catchsim/planners/planner.hpp"
+#include "catchsim/planners/registry.hpp"
 #include "catchsim/sim/bench_trial.hpp"
 
 namespace catchsim::app {
@@ -26,7 +27,7 @@ class BenchTrialCommand final : public Command {
     o.flag("--no-before", no_before_, "measure the configuration alone, not also with the contact before the pair table")
         .group("Output");
     o.option("--json", json_, "also write the figures as JSON to this file").group("Output");
-    o.footer(planner_spec_help());
+    o.footer(planner_spec_help() + controller_spec_help());
   }
   int run(const Context& ctx, const Options& o) override {
     const ScenarioFlags::Setup setup = flags_.resolve(o);

@@ -9,6 +9,7 @@
 #include "catchsim/throws/limits.hpp"
 #include "catchsim/experiments/store.hpp"
 #include "catchsim/planners/planner.hpp"
+#include "catchsim/planners/registry.hpp"
 #include "catchsim/record/recorder.hpp"
 #include "catchsim/viz/thumbnail.hpp"
 
@@ -66,7 +67,7 @@ class CampaignCommand final : public Command {
         .group("Output");
     o.flag("--thumbnails", opt_.thumbnails, "a PNG of every trial at the moment that explains its outcome in OUT/thumbnails/, and OUT/failures.png")
         .group("Output");
-    o.footer(planner_spec_help());
+    o.footer(planner_spec_help() + controller_spec_help());
   }
   int run(const Context& ctx, const Options& o) override {
     ScenarioFlags::Setup setup = flags_.resolve(o);

@@ -10,6 +10,7 @@
 #include "catchsim/experiments/campaign.hpp"
 #include "catchsim/throws/stats.hpp"
 #include "catchsim/planners/planner.hpp"
+#include "catchsim/planners/registry.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -85,7 +86,7 @@ class ConvergeCommand final : public Command {
     o.option("--out", opt_.out, "output directory").group("Running");
     o.flag("--resume", opt_.resume, "continue both campaigns in --out").group("Running");
     define_progress(o, opt_.progress);
-    o.footer(planner_spec_help());
+    o.footer(planner_spec_help() + controller_spec_help());
   }
   int run(const Context& ctx, const Options& o) override {
     ScenarioFlags::Setup setup = flags_.resolve(o);

@@ -2,6 +2,8 @@
 
 #include "commands.hpp"
 
+#include "catchsim/planners/plugin.hpp"
+
 #include "catchsim/record/messages.hpp"
 #include "catchsim/record/replay_tools.hpp"
 
@@ -28,8 +30,11 @@ class ReplayCommand final : public Command {
         .excludes("--diff");
     o.option("--record", record_, "record the --planner rerun here").needs("--planner");
     o.flag("--salvage", salvage_, "read what is intact of a damaged or cut-short file");
+    o.option("--plugin", plugins_, "a plug-in to load first, whose planners and controllers the replay or --planner "
+                                   "names (repeatable)");
   }
   int run(const Context& ctx, const Options&) override {
+    for (const std::string& p : plugins_) load_plugin(p);
     mcap::ReadOptions options;
     options.salvage = salvage_;
     const replay::Replay r = replay::read(path_, options);
@@ -67,6 +72,7 @@ class ReplayCommand final : public Command {
   }
 
   std::string path_, diff_, planner_, record_;
+  std::vector<std::string> plugins_;
   bool info_ = false, salvage_ = false;
 };
 

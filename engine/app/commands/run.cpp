@@ -8,6 +8,7 @@
 #include "catchsim/experiments/campaign.hpp"
 #include "catchsim/planners/ball.hpp"
 #include "catchsim/planners/planner.hpp"
+#include "catchsim/planners/registry.hpp"
 #include "catchsim/record/recorder.hpp"
 #include "catchsim/viz/thumbnail.hpp"
 
@@ -122,7 +123,7 @@ class RunCommand final : public Command {
     o.option("--thumbnail", thumbnail_, "write a 320x240 PNG of the moment that explains the outcome here")
         .group("Output");
     o.flag("--json", json_, "print the result as one JSON object").group("Output");
-    o.footer(planner_spec_help());
+    o.footer(planner_spec_help() + controller_spec_help());
   }
   int run(const Context& ctx, const Options& o) override {
     const RunFlags::Resolved r = flags_.resolve(o);

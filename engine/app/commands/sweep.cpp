@@ -8,6 +8,7 @@
 
 #include "catchsim/experiments/sweep.hpp"
 #include "catchsim/planners/planner.hpp"
+#include "catchsim/planners/registry.hpp"
 #include "catchsim/viz/sweep_report.hpp"
 
 
@@ -42,7 +43,7 @@ class SweepCommand final : public Command {
         .shown_default("0/1")
         .group("Running");
     define_progress(o, progress_);
-    o.footer(planner_spec_help());
+    o.footer(planner_spec_help() + controller_spec_help());
   }
   int run(const Context& ctx, const Options& o) override {
     ScenarioFlags::Setup setup = flags_.resolve(o);

@@ -4,6 +4,7 @@
 
 #include "catchsim/throws/stats.hpp"
 #include "catchsim/planners/planner.hpp"
+#include "catchsim/planners/registry.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -73,6 +74,12 @@ void validate_campaign(const RobotModel& model, const CampaignConfig& config) {
     } catch (const InputError& e) {
       throw InputError("--planner " + p + ": " + e.what());
     }
+  }
+  const TrialConfig& trial = config.scenario.trial;
+  try {
+    make_controller(trial.controller, {model, trial.gains, trial.world.dt});
+  } catch (const InputError& e) {
+    throw InputError(std::string("--controller ") + trial.controller + ": " + e.what(), "controller.spec");
   }
   config.scenario.trial.validate();
   check_campaign_size(c);
@@ -511,6 +518,8 @@ const CampaignSummary& CampaignRun::get() const {
     throw InputError(message, e.field());
   } catch (const IoError&) {
     throw IoError(message);
+  } catch (const PluginError&) {
+    throw PluginError(message);
   } catch (const std::bad_alloc&) {
     throw;
   } catch (const std::exception&) {

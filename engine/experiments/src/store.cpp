@@ -217,6 +217,9 @@ void Scenario::fields(fields::Archive& a) {
   a.nested("recorded", [&](fields::Archive& r) { recorded.fields(r); }, fields::Need::Optional, &has_recorded);
   bool has_throws_file = !throws_file.path.empty();
   a.nested("throws_file", [&](fields::Archive& f) { throws_file.fields(f); }, fields::Need::Optional, &has_throws_file);
+  bool has_plugins = !plugins.empty();
+  a.nested("plugins", [&](fields::Archive& p) { p.objects("files", plugins, 1, 100); }, fields::Need::Optional,
+           &has_plugins);
 }
 
 std::vector<ResolvedThrow> load_listed_throws(Scenario& s, const Eigen::Vector3d& target) {

@@ -1,5 +1,7 @@
 #include "catchsim/record/recorder.hpp"
 
+#include "catchsim/core/version.hpp"
+
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -351,7 +353,7 @@ std::string robot_scene(const RobotDescription& d) {
 
 }  // namespace
 
-std::string catchsim_version() { return CATCHSIM_VERSION; }
+std::string catchsim_version() { return kVersion; }
 
 replay::State state_of(const StepRecord& s) {
   replay::State state;

@@ -1,6 +1,7 @@
 #include "catchsim/sim/trial.hpp"
 
 #include "catchsim/planners/planner.hpp"
+#include "catchsim/planners/registry.hpp"
 #include "catchsim/robot/kinematics.hpp"
 #include "catchsim/robot/trapezoid.hpp"
 
@@ -82,6 +83,10 @@ void TrialConfig::shared_fields(fields::Archive& a) {
   a.object("mocap", mocap);
   a.object("estimator", estimator);
   a.object("gains", gains);
+  // Written when it is not PD, so that files from PD trials read as they always have.
+  bool has_controller = controller != "pd";
+  a.nested("controller", [&](fields::Archive& c) { c.text("spec", controller); }, fields::Need::Optional,
+           &has_controller);
   // Recordings made before it have none: they were made with the ideal actuator, its default.
   a.object("actuation", actuation, fields::Need::Optional);
   a.object("odometry", odometry, fields::Need::Optional);
@@ -198,7 +203,7 @@ Outcome classify_outcome(const OutcomeFacts& f, const CupShape& cup) {
   return Outcome::Missed;
 }
 
-struct Trial::State {
+struct Trial::State final : ControlContext {
   State(const RobotModel& m, const RobotDescription& d, const TrialConfig& c, TrialObserver* o)
       : model(m),
         config(c),
@@ -209,6 +214,7 @@ struct Trial::State {
         mocap(c.mocap, c.seed, c.index),
         estimator(c.estimator),
         planner(make_planner(c.planner, m)),
+        controller(make_controller(c.controller, {m, config.gains, c.world.dt})),
         impact_speed_max(c.cup.retention_speed(c.world.ball.radius)),
         cup_link(d.link_index(c.world.cup_link)),
         max_steps(static_cast<long>(std::ceil(c.max_time / c.world.dt))),
@@ -225,12 +231,10 @@ struct Trial::State {
   /// Puts the ball on the recorded path at t, until it has touched the robot.
   void fly_recorded(double t);
   void replan(double t, const Eigen::Vector3d& ball, const std::optional<BallParabola>& fit);
-  void reference(double t, JointVector& q_ref, JointVector& qd_ref) const;
+  void reference(double t, JointVector& q_ref, JointVector& qd_ref) const override;
+  ActuationForecast forecast() const override { return actuation.forecast(step, qd_seen); }
   void control(double t, const JointVector& q, const JointVector& qd, const Eigen::Vector3d& ball,
                JointVector& q_ref);
-  /// PD's command from the joint state as the controller sees it.
-  JointVector pd_command(double t, const JointVector& q, const JointVector& qd, const JointVector& q_ref,
-                         const JointVector& qd_ref) const;
   bool score(double t, const JointVector& q, const JointVector& q_ref, const Eigen::Vector3d& ball);
   void measure_limits(const JointVector& qd);
   bool physics();
@@ -245,6 +249,8 @@ struct Trial::State {
   MocapSensor mocap;
   BallEstimator estimator;
   std::unique_ptr<Planner> planner;
+  std::unique_ptr<Controller> controller;
+  JointVector qd_seen = JointVector::Zero();  ///< this step's joint velocities as the controller sees them
   double impact_speed_max;  ///< the cup's retention speed, for matched planners' bound
   int cup_link;
   long max_steps;
@@ -381,32 +387,34 @@ void Trial::State::replan(double t, const Eigen::Vector3d& ball, const std::opti
   if (observer != nullptr) observer->plan(t, plan, accepted, t_active);
 }
 
-/// The active plan's references (or the start pose held), PD on the joint state as the
-/// controller sees it (the base through odometry when configured), and the motor commands; the
-/// tracking error, limits and record are of the true state.
+/// The active plan's references (or the start pose held), the controller on the joint state as it
+/// sees it (the base through odometry when configured), and the motor commands; the tracking
+/// error, limits and record are of the true state.
 void Trial::State::control(double t, const JointVector& q, const JointVector& qd, const Eigen::Vector3d& ball,
                            JointVector& q_ref) {
   JointVector qd_ref;
   reference(t, q_ref, qd_ref);
   result.max_tracking_error = std::max(result.max_tracking_error, (q - q_ref).head<kArmDof>().cwiseAbs().maxCoeff());
-  JointVector q_seen = q, qd_seen = qd;
-  odometry.measure(q_seen, qd_seen, config.world.dt);
-  const JointVector cmd = actuation.apply(step, pd_command(t, q_seen, qd_seen, q_ref, qd_ref));
+  ControlInput in;
+  in.t = t;
+  in.dt = config.world.dt;
+  in.q_ref = q_ref;
+  in.qd_ref = qd_ref;
+  in.q = q;
+  in.qd = qd;
+  odometry.measure(in.q, in.qd, config.world.dt);
+  qd_seen = in.qd;
+  if (estimator.has_state()) {
+    in.ball_estimated = true;
+    in.ball_t = estimator.state().t;
+    in.ball_p = estimator.state().p_W;
+    in.ball_v = estimator.state().v_W;
+  }
+  in.context = this;
+  const JointVector cmd = actuation.apply(step, controller->command(in));
   world.command_velocities(cmd);
   if (observer != nullptr) observer->step(step, {t, ball, world.ball_velocity(), q, qd, q_ref, qd_ref, cmd}, world);
   measure_limits(qd);
-}
-
-JointVector Trial::State::pd_command(double t, const JointVector& q, const JointVector& qd, const JointVector& q_ref,
-                                     const JointVector& qd_ref) const {
-  if (!config.gains.predict) return pd_velocity_command(model, config.gains, q_ref, qd_ref, q, qd);
-  const ActuationForecast f = actuation.forecast(step, qd);
-  JointVector q_arm, qd_arm, q_base, qd_base;
-  reference(t + f.arm_steps * config.world.dt, q_arm, qd_arm);
-  reference(t + f.base_steps * config.world.dt, q_base, qd_base);
-  q_arm.tail<kDof - kArmDof>() = q_base.tail<kDof - kArmDof>();
-  qd_arm.tail<kDof - kArmDof>() = qd_base.tail<kDof - kArmDof>();
-  return pd_velocity_command(model, config.gains, q_arm, qd_arm, q + f.displacement, f.velocity);
 }
 
 /// The measured joint speeds, and accelerations over the window, against each joint's limits. A

@@ -40,6 +40,14 @@ class IoError : public std::runtime_error {
   explicit IoError(std::string_view what) : std::runtime_error(shown_message(what)) {}
 };
 
+/// A plug-in's planner or controller failed while a trial ran it: threw, or answered with values no
+/// plan or command can have. Not catchsim's bug and not the user's input: the message names the
+/// plug-in's file and kind. Python sees it as a RuntimeError, the command line exits 6.
+class PluginError : public std::runtime_error {
+ public:
+  explicit PluginError(std::string_view what) : std::runtime_error(shown_message(what)) {}
+};
+
 /// A file or directory that could not be made, by its errno: InputError when the path itself
 /// cannot be one (a parent that is a file, a name too long, a missing parent the command does not
 /// make), IoError when the machine refuses (full, read-only, permissions, too many open files).

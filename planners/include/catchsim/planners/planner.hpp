@@ -62,6 +62,10 @@ class Planner {
   virtual PlanResult solve(const CatchProblem& problem) = 0;
 };
 
+/// What makes a successful result no catch at all (a non-finite or negative q_f, t_f or cost),
+/// or "" when it is one or is not a success.
+std::string plan_result_problem(const PlanResult& result);
+
 /// Builds a planner from its spec; throws InputError naming the unknown name or bad parameter.
 std::unique_ptr<Planner> make_planner(const std::string& spec, const RobotModel& model);
 

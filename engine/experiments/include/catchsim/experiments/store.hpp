@@ -98,6 +98,9 @@ struct Scenario {
   /// "throws_file", written only when set: a throws CSV (throws_csv.hpp) whose row i is trial i's
   /// throw, in place of the distribution's.
   InputFile throws_file;
+  /// "plugins", written only when there are any: the plug-ins loaded for this scenario, whose
+  /// planners and controllers it may name.
+  std::vector<InputFile> plugins;
   void fields(fields::Archive& a);
 };
 

@@ -43,7 +43,9 @@ struct TrialConfig {
   MocapParams mocap;
   EstimatorParams estimator;
   PdGains gains;
-  ActuationParams actuation;  ///< how PD's commands reach the motors (ideal by default)
+  /// The controller's spec: "pd" (PD with `gains`), or a registered kind's (catchsim/planners/registry.hpp).
+  std::string controller = "pd";
+  ActuationParams actuation;  ///< how the controller's commands reach the motors (ideal by default)
   OdometryParams odometry;    ///< where the controller sees the base (the motion capture's truth by default)
   WorldParams world;
   CupDescription cup;  ///< the cup on world.cup_link, built from here

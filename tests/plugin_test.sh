@@ -1,0 +1,94 @@
+#!/usr/bin/env bash
+# Plug-ins through the program: the example's planner that wraps DS gives DS's results bit for bit,
+# its controller at scale 1 gives PD's; the manifest records the plug-in, and a resume or a rerun
+# from it loads it again; and each way a plug-in can go wrong is refused or contained with a
+# message that names it.
+# Usage: plugin_test.sh CATCHSIM_BINARY EXAMPLE THROWS NAN REGISTER_THROWS NAME_TAKEN WRONG_ABI NO_ENTRY
+set -u
+bin=$1 example=$2 throws=$3 nan=$4 register_throws=$5 name_taken=$6 wrong_abi=$7 no_entry=$8
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fails=0
+
+expect() {
+  local code=$1 pattern=$2
+  shift 3
+  local out rc
+  out=$("$@" 2>&1)
+  rc=$?
+  if [[ $rc -ne $code ]] || ! grep -qE -- "$pattern" <<<"$out"; then
+    echo "FAIL: $* -> exit $rc (want $code), output lacks /$pattern/:"
+    sed 's/^/    /' <<<"$out" | head -20
+    fails=$((fails + 1))
+  fi
+}
+
+# A planner's records without its name and the measured plan times.
+of() { grep "\"planner\":\"$2\"" "$1/results.jsonl" | sed 's/"planner":"[^"]*",//; s/,"mean_plan_ms".*//' | sort; }
+same() {  # LABEL A B
+  if ! diff <(echo "$2") <(echo "$3") >/dev/null || [[ -z $2 ]]; then
+    echo "FAIL: $1"
+    diff <(echo "$2") <(echo "$3") | head -4
+    fails=$((fails + 1))
+  fi
+}
+
+run=(--throws 6 --progress none)
+expect 0 "campaign summary: 6 throws" -- \
+  "$bin" campaign --plugin "$example" --planner wrapped --planner ds "${run[@]}" --profile lab --out "$tmp/wrapped"
+same "the plug-in's wrapped DS differs from DS" "$(of "$tmp/wrapped" wrapped)" "$(of "$tmp/wrapped" ds)"
+expect 0 '"plugins": \{' -- cat "$tmp/wrapped/manifest.json"
+expect 0 "campaign summary: 8 throws" -- \
+  "$bin" campaign --config "$tmp/wrapped/manifest.json" --throws 8 --out "$tmp/wrapped" --resume --progress none
+expect 0 "outcome: " -- "$bin" run --config "$tmp/wrapped/manifest.json" --index 2 --planner wrapped
+
+# The controller: scale 1 is PD; another scale moves the trials.
+expect 0 "" -- "$bin" campaign --planner ds "${run[@]}" --profile lab --out "$tmp/pd"
+expect 0 "" -- "$bin" campaign --plugin "$example" --controller scaled_pd --planner ds "${run[@]}" --profile lab \
+  --out "$tmp/scaled1"
+expect 0 "" -- "$bin" campaign --plugin "$example" --controller scaled_pd:scale=0.5 --planner ds "${run[@]}" \
+  --profile lab --out "$tmp/scaled05"
+same "scaled_pd at scale 1 differs from PD" "$(of "$tmp/pd" ds)" "$(of "$tmp/scaled1" ds)"
+if [[ "$(of "$tmp/pd" ds)" == "$(of "$tmp/scaled05" ds)" ]]; then
+  echo "FAIL: scaled_pd:scale=0.5 changed nothing"
+  fails=$((fails + 1))
+fi
+expect 0 '"spec": "scaled_pd:scale=0.5"' -- cat "$tmp/scaled05/manifest.json"
+
+# What the program knows without the plug-in, and with it.
+expect 2 "unknown planner 'wrapped' in spec 'wrapped' \(known: ds, sqp, ds\+sqp\)" -- \
+  "$bin" campaign --planner wrapped "${run[@]}" --out "$tmp/unknown"
+expect 2 "unknown planner 'nosuch' .*known: ds, sqp, ds\+sqp, wrapped\)" -- \
+  "$bin" campaign --plugin "$example" --planner nosuch "${run[@]}" --out "$tmp/nosuch"
+expect 2 "--controller nosuch: unknown controller 'nosuch' in spec 'nosuch' \(known: pd, scaled_pd\)" -- \
+  "$bin" campaign --plugin "$example" --controller nosuch "${run[@]}" --out "$tmp/nosuch_controller"
+expect 2 "scaled_pd: unknown parameter 'gain' \(known: scale\)" -- \
+  "$bin" campaign --plugin "$example" --controller scaled_pd:gain=2 "${run[@]}" --out "$tmp/badkey"
+
+# Loading refused, naming the file and why.
+expect 2 "missing.so: plug-in: no such file" -- "$bin" campaign --plugin "$tmp/missing.so" "${run[@]}" --out "$tmp/e1"
+echo "not a library" >"$tmp/text.so"
+expect 2 "text.so: plug-in: cannot load it: .*" -- "$bin" campaign --plugin "$tmp/text.so" "${run[@]}" --out "$tmp/e2"
+expect 2 "plug-in: no catchsim_plugin_v1 entry point: not a catchsim plug-in" -- \
+  "$bin" campaign --plugin "$no_entry" "${run[@]}" --out "$tmp/e3"
+expect 2 "plug-in: built for plug-in ABI 99, this catchsim has ABI 1 \(rebuild it against this catchsim\)" -- \
+  "$bin" campaign --plugin "$wrong_abi" "${run[@]}" --out "$tmp/e4"
+expect 2 "plug-in: it threw while registering its kinds: cannot register today" -- \
+  "$bin" campaign --plugin "$register_throws" "${run[@]}" --out "$tmp/e5"
+expect 2 "plug-in: planner 'ds' \(from .*name_taken.*\) is registered already \(from built in\)" -- \
+  "$bin" campaign --plugin "$name_taken" "${run[@]}" --out "$tmp/e6"
+for e in e1 e2 e3 e4 e5 e6; do
+  [[ ! -e $tmp/$e ]] || { echo "FAIL: a refused plug-in left $e behind"; fails=$((fails + 1)); }
+done
+
+# A plug-in that fails while planning: the campaign stops with its message, the trials before kept.
+expect 6 "trial 0 \(throws\): .*libcatchsim_plugin_throws.so: planner throws: the plug-in's own failure" -- \
+  "$bin" campaign --plugin "$throws" --planner throws --jobs 1 "${run[@]}" --out "$tmp/boom"
+expect 6 "planner nan: a successful plan with a non-finite or negative q_f, t_f or cost \(t_f nan" -- \
+  "$bin" campaign --plugin "$nan" --planner nan --jobs 1 "${run[@]}" --out "$tmp/nan"
+
+if ((fails > 0)); then
+  echo "$fails failed"
+  exit 1
+fi
+echo "plug-ins: all passed"

@@ -1,0 +1,56 @@
+// Plug-ins that go wrong, one per PLUGIN_CASE, for the loader's and the trial's handling of them
+// (tests/plugin_test.sh): each must be refused, or contained, with a message that names it.
+#include <catchsim/planners/plugin.hpp>
+
+#include <limits>
+#include <stdexcept>
+
+namespace {
+
+struct NoParams {
+  void fields(catchsim::fields::Archive&) {}
+};
+
+/// Plans as DS does, then spoils the answer as the case says.
+class Spoiled final : public catchsim::Planner {
+ public:
+  Spoiled(const catchsim::RobotModel& model, const NoParams&) : ds_(catchsim::make_planner("ds", model)) {}
+  std::string name() const override { return PLUGIN_NAME; }
+
+ protected:
+  catchsim::PlanResult solve(const catchsim::CatchProblem& problem) override {
+    catchsim::PlanResult r = ds_->plan(problem);
+#if PLUGIN_CASE == 1
+    throw std::runtime_error("the plug-in's own failure");
+#elif PLUGIN_CASE == 2
+    r.t_f = std::numeric_limits<double>::quiet_NaN();
+#endif
+    return r;
+  }
+
+ private:
+  std::unique_ptr<catchsim::Planner> ds_;
+};
+
+[[maybe_unused]] void add_kinds([[maybe_unused]] catchsim::PluginHost& host) {
+#if PLUGIN_CASE == 3
+  throw std::runtime_error("cannot register today");
+#elif PLUGIN_CASE == 4
+  host.add_planner(catchsim::planner_kind<NoParams, Spoiled>("ds", "a second ds"));
+#else
+  host.add_planner(catchsim::planner_kind<NoParams, Spoiled>(PLUGIN_NAME, "a spoiled DS"));
+#endif
+}
+
+}  // namespace
+
+#if PLUGIN_CASE == 5
+// Built for another interface: the entry point's answer says so.
+extern "C" __attribute__((visibility("default"))) const catchsim::PluginInfo* catchsim_plugin_v1() {
+  static const catchsim::PluginInfo info{catchsim::kPluginAbi + 98, CATCHSIM_VERSION_STRING, CATCHSIM_PLUGIN_COMPILER,
+                                         &add_kinds};
+  return &info;
+}
+#elif PLUGIN_CASE != 6
+CATCHSIM_PLUGIN(add_kinds)
+#endif

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The installed package, as a project outside catchsim uses it: `cmake --install` into a temporary
 # prefix, then tests/consumer (find_package(catchsim), catchsim::planners) configured, built and run
-# against it; then the same with a core-only build (robot, planners, replays), which must configure,
+# against it, and the example plug-in built against it and run by the installed program; then the
+# same with a core-only build (robot, planners, replays), which must configure,
 # build and install with nothing of the engine's dependencies.
 # Usage: install_test.sh SOURCE_DIR BUILD_DIR
 set -euo pipefail
@@ -46,6 +47,20 @@ assert catchsim.run_trial(planner="ds").outcome == "caught"' "$tmp/full") ||
     fail "the installed Python package did not plan and catch"
 fi
 consume "$tmp/full" full
+
+# A plug-in built against the installed package (examples/plugin), run by the installed program: its
+# wrapped DS gives DS's results bit for bit, its controller at scale 1 PD's.
+cmake -S "$src/examples/plugin" -B "$tmp/plugin" -DCMAKE_PREFIX_PATH="$tmp/full" -DCMAKE_BUILD_TYPE=Release \
+  >"$tmp/plugin-configure.log" 2>&1 || { cat "$tmp/plugin-configure.log"; fail "plug-in: configure"; }
+cmake --build "$tmp/plugin" -j"$(nproc)" >"$tmp/plugin-build.log" 2>&1 || { cat "$tmp/plugin-build.log"; fail "plug-in: build"; }
+exports=$(nm -D --defined-only "$tmp/plugin/libcatch_plugin.so" | awk '$2 == "T" { print $3 }' | tr '\n' ' ')
+[[ $exports == "catchsim_plugin_v1 " ]] || fail "plug-in: exports more than its entry point: $exports"
+(cd "$tmp" && env -u CATCHSIM_ASSETS "$tmp/full/bin/catchsim" campaign --plugin "$tmp/plugin/libcatch_plugin.so" \
+  --planner wrapped --planner ds --controller scaled_pd --throws 6 --progress none --out "$tmp/plugin-campaign" \
+  >"$tmp/plugin-campaign.log" 2>&1) || { cat "$tmp/plugin-campaign.log"; fail "plug-in: the campaign"; }
+of() { grep "\"planner\":\"$1\"" "$tmp/plugin-campaign/results.jsonl" | sed 's/"planner":"[^"]*",//; s/,"mean_plan_ms".*//' | sort; }
+[[ -n $(of ds) && "$(of wrapped)" == "$(of ds)" ]] || fail "plug-in: the wrapped DS's results are not DS's"
+echo "plug-in: built against the package, its wrapped DS and scaled PD ran a campaign with DS's results"
 
 cmake -S "$src" -B "$tmp/core-build" -DCATCHSIM_CORE_ONLY=ON -DCMAKE_BUILD_TYPE=Release >"$tmp/core.log" 2>&1 ||
   { cat "$tmp/core.log"; fail "core-only configure"; }

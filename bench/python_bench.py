@@ -1,7 +1,9 @@
 """Prints what the Python binding costs over the C++ core (issue 17's targets; printed, not asserted):
 per-call overhead of catchsim.plan() over the C++ plan it wraps, plan_batch() against
 `catchsim bench-planners` on the same 9000 Table I throws, read_replay() of every golden replay,
-and a trial run from Python against the same trial from `catchsim bench-trial`'s loop.
+a trial run from Python against the same trial from `catchsim bench-trial`'s loop, and what a loop
+driven from Python costs per control step (step(), step(action)) over the C++ loop (run()), and a
+planner written in Python per call over the same planner as a spec.
 
     PYTHONPATH=build/release/python python3 bench/python_bench.py build/release/bin/catchsim
 """
@@ -65,6 +67,65 @@ def main(cli):
         catchsim.run_trial(planner="ds")
         times.append((time.perf_counter() - start) * 1e3)
     print(f"run_trial(planner='ds') of the nominal throw, series kept: median {statistics.median(times):.1f} ms of 5")
+    loop_overheads()
+
+
+def loop_overheads():
+    import numpy as np
+
+    def run(trial):
+        trial.run()
+        return len(trial.series()["t"])
+
+    def stepped(trial):
+        n = 1
+        while trial.step():
+            n += 1
+        return n
+
+    def acted(trial):
+        # Each step's action the command PD gave the step before: the same kind of flight, driven
+        # from Python (no planning: the references stay the start pose's).
+        n, action = 1, np.zeros(8)
+        while trial.step(action):
+            action = trial.state["cmd"]
+            n += 1
+        return n
+
+    # Paired and alternating, 11 times: this machine is shared.
+    per = {run: [], stepped: [], acted: []}
+    for _ in range(11):
+        for drive in per:
+            trial = catchsim.Trial(planner="ds")
+            start = time.perf_counter()
+            steps = drive(trial)
+            per[drive].append((time.perf_counter() - start) * 1e6 / steps)
+    cpp, py, act = (statistics.median(per[d]) for d in (run, stepped, acted))
+    diff = statistics.median(b - a for a, b in zip(per[run], per[stepped]))
+    print(f"control step, nominal throw: run() {cpp:.1f} us, a Python loop of step() {py:.1f} us (paired difference "
+          f"{diff:+.1f} us, {100 * diff / cpp:+.0f} %), of step(action) with state['cmd'] read back {act:.1f} us; "
+          f"medians of 11")
+
+    model = catchsim.load_robot()
+    ds = catchsim.Planner(model, "ds")
+
+    def my_ds(problem):
+        p = ds.plan(problem)
+        return p if p.success else None
+
+    # Paired: each Python-planned trial against the spec's trial just before it, 11 pairs.
+    extra, calls = [], 0
+    for _ in range(11):
+        walls = []
+        for planner in ("ds", my_ds):
+            start = time.perf_counter()
+            t = catchsim.run_trial(planner=planner)
+            walls.append((time.perf_counter() - start) * 1e6)
+        calls = t.result["plans"]
+        extra.append((walls[1] - walls[0]) / calls)
+    print(f"a Python planner (DS through catchsim.Planner): {statistics.median(extra):+.1f} us per call over the "
+          f"spec 'ds' (median of 11 paired trials, {calls} calls each; quartiles "
+          f"{statistics.quantiles(extra, n=4)[0]:+.1f} to {statistics.quantiles(extra, n=4)[2]:+.1f} us)")
 
 
 if __name__ == "__main__":

@@ -20,15 +20,17 @@ import csv
 import os
 from pathlib import Path
 
-from ._catchsim import (CatchProblem, InputError, IoError, Plan, Planner, PluginError, RobotModel, controller_spec_help,
-                        loaded_plugins, planner_spec_help)
+from ._catchsim import (CatchProblem, InputError, IoError, Plan, Planner, PluginError, RobotModel, check_feasibility,
+                        controller_spec_help, loaded_plugins, planner_spec_help, verify_catch)
 from . import _catchsim
 from ._engine import Campaign, Replay, Sweep, Trial, bounce, campaign, read_replay, run_trial, sweep, throws
 
 __all__ = ["Campaign", "CatchProblem", "InputError", "IoError", "Plan", "Planner", "PluginError", "Replay", "RobotModel",
-           "Sweep", "Trial", "assets_dir", "bounce", "campaign", "controller_spec_help", "forward_kinematics",
+           "Sweep", "Trial", "assets_dir", "bounce", "campaign", "check_feasibility", "controller_spec_help",
+           "forward_kinematics",
            "inverse_kinematics", "load_plugin", "load_robot", "loaded_plugins", "plan", "plan_batch", "planner",
-           "planner_spec_help", "problem", "read_replay", "read_throws_csv", "run_trial", "sweep", "throws"]
+           "planner_spec_help", "problem", "read_replay", "read_throws_csv", "run_trial", "sweep", "throws",
+           "verify_catch"]
 
 
 def assets_dir():

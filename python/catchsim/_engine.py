@@ -96,7 +96,32 @@ def _in_python_words(command, call):
         raise PluginError(_python_words(command, str(e))) from None
 
 
+def _python_planner_name(planner):
+    """A Python planner's spec: py_ and its function's or class's name, registered with the C++
+    registry so that every planner keyword can take it (the same name again replaces the object)."""
+    named = getattr(planner, "__name__", None) or type(planner).__name__
+    name = "py_" + re.sub(r"[^a-z0-9_]", "_", named.lower())
+    _catchsim.register_python_planner(name, planner)
+    return name
+
+
+def _with_python_planners(options):
+    """options with each planner that is Python code (a callable, or an object with a plan method)
+    replaced by its registered spec."""
+    planners = options.get("planner")
+    if planners is None:
+        return options
+
+    def spec(p):
+        return _python_planner_name(p) if callable(p) or hasattr(p, "plan") else p
+
+    out = dict(options)
+    out["planner"] = [spec(p) for p in planners] if isinstance(planners, (list, tuple)) else spec(planners)
+    return out
+
+
 def _command(name, options, progress=None):
+    options = _with_python_planners(options)
     assets, data = _assets()
     return _in_python_words(name, lambda: _catchsim.run_command(name, options, assets, data, progress))
 
@@ -120,7 +145,9 @@ class Trial:
     vx, vy, vz] (m, m/s, world), index=3 and distribution="fig5" (the throw drawn with seed=),
     profile="lab", config={...} (a scenario as `--config` reads it, or its file), latency=0.1,
     recorded="lab.csv", ... (the full list is below). InputError for bad options, before anything
-    runs.
+    runs. planner= may also be Python code: a callable taking the CatchProblem, or an object with
+    a plan(problem) method, returning a catchsim.Plan, a (q_f, t_f) pair or None; campaign() and
+    sweep() take it the same way (each call takes the GIL: their workers plan one at a time).
 
     Each step() is one control step (world.dt, 1 ms by default); `state` is the last one's, and
     `series()` every step's so far.
@@ -128,12 +155,29 @@ class Trial:
 
     def __init__(self, **options):
         assets, data = _assets()
+        options = _with_python_planners(options)
         self._trial = _in_python_words("run", lambda: _catchsim.Trial(options, assets, data))
 
-    def step(self):
-        """Runs one control step: sense, estimate, re-plan, control, physics. False once the trial
-        has ended (the result is then final)."""
-        return self._trial.step()
+    def step(self, action=None):
+        """Runs one control step: sense, estimate, re-plan, control, physics. With an action (8 joint
+        velocity commands: rad/s for the arm, m/s for the base), it replaces the planner and the
+        controller for this step: limited to each joint's speed, through the actuation model, while
+        the motion capture and the estimator run as always. False once the trial has ended (the
+        result is then final)."""
+        return self._trial.step(action)
+
+    @property
+    def observation(self):
+        """What the robot knows after the last step: t, q and qd as the controller sees them (the
+        base through odometry), and the estimator's ball: ball_estimated, ball_t, ball_p, ball_v
+        (world, m, m/s) and samples (motion-capture samples taken in)."""
+        return self._trial.observation
+
+    @property
+    def truth(self):
+        """What is, after the last step: t, the true q and qd, ball_p and ball_v, and the cup's
+        point cup_p and normal cup_n (world)."""
+        return self._trial.truth
 
     def run(self):
         """Steps to the end without the GIL; returns self."""

@@ -3,6 +3,8 @@
 
 #include "engine.hpp"
 
+#include "arrays.hpp"
+
 #include "commands/commands.hpp"
 #include "keyword_options.hpp"
 #include "scenario_flags.hpp"
@@ -271,7 +273,39 @@ class PyTrial {
                       : std::make_unique<Trial>(r.setup.model, r.setup.description, r.trial, r.ball_throw, &series_);
   }
 
-  bool step() { return trial_->step(); }
+  /// One control step; with an action (8 joint velocity commands) in place of the planner and
+  /// the controller.
+  bool step(const std::optional<InArray>& action) {
+    if (!action) return trial_->step();
+    return trial_->step(vector_of<kDof>(*action, "action"));
+  }
+  /// What the robot knows: the time, the joint state as the controller sees it, the estimator's ball.
+  py::dict observation() const {
+    const Trial::Observation o = trial_->observation();
+    py::dict d;
+    d["t"] = o.t;
+    d["q"] = Eigen::Matrix<double, kDof, 1>(o.q);
+    d["qd"] = Eigen::Matrix<double, kDof, 1>(o.qd);
+    d["ball_estimated"] = o.ball_estimated;
+    d["ball_t"] = o.ball_t;
+    d["ball_p"] = Eigen::Vector3d(o.ball_p);
+    d["ball_v"] = Eigen::Vector3d(o.ball_v);
+    d["samples"] = o.samples;
+    return d;
+  }
+  /// What is: the true joint state, ball and cup.
+  py::dict truth() const {
+    const Trial::Truth t = trial_->truth();
+    py::dict d;
+    d["t"] = t.t;
+    d["q"] = Eigen::Matrix<double, kDof, 1>(t.q);
+    d["qd"] = Eigen::Matrix<double, kDof, 1>(t.qd);
+    d["ball_p"] = Eigen::Vector3d(t.ball_p);
+    d["ball_v"] = Eigen::Vector3d(t.ball_v);
+    d["cup_p"] = Eigen::Vector3d(t.cup_p);
+    d["cup_n"] = Eigen::Vector3d(t.cup_n);
+    return d;
+  }
   void run() {
     py::gil_scoped_release release;
     trial_->run();
@@ -405,7 +439,9 @@ void register_engine(py::module_& m) {
   py::class_<PyTrial>(m, "Trial")
       .def(py::init<const py::dict&, const std::string&, const std::string&>(), py::arg("keywords"),
            py::arg("assets"), py::arg("data"))
-      .def("step", &PyTrial::step)
+      .def("step", &PyTrial::step, py::arg("action") = py::none())
+      .def_property_readonly("observation", &PyTrial::observation)
+      .def_property_readonly("truth", &PyTrial::truth)
       .def("run", &PyTrial::run)
       .def_property_readonly("done", &PyTrial::done)
       .def_property_readonly("time", &PyTrial::time)

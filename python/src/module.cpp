@@ -1,10 +1,12 @@
 // catchsim's Python binding (_catchsim): the robot model, FK and IK, the catch problem and the
 // planners, on NumPy arrays; engine.cpp adds trials, the commands and replays. The package in python/catchsim wraps it with docstrings and stubs.
 
+#include "arrays.hpp"
 #include "engine.hpp"
 
 #include "catchsim/planners/planner.hpp"
 #include "catchsim/planners/plugin.hpp"
+#include "catchsim/planners/registry.hpp"
 #include "catchsim/robot/ik.hpp"
 #include "catchsim/robot/kinematics.hpp"
 #include "catchsim/robot/robot_model.hpp"
@@ -15,6 +17,9 @@
 #include <pybind11/stl.h>
 
 #include <chrono>
+#include <limits>
+#include <map>
+#include <optional>
 #include <cmath>
 #include <memory>
 #include <mutex>
@@ -23,75 +28,14 @@
 namespace py = pybind11;
 using namespace catchsim;
 
-namespace catchsim::python {
-/// A float argument, converted by Python's own float(): an exception the value's __float__ raises
-/// reaches the caller as raised (pybind11's double caster replaced it with a TypeError).
-struct Real {
-  double v = 0.0;
-  operator double() const { return v; }
-};
-/// An array argument, converted by numpy.ascontiguousarray(value, float64), whose errors (a value's
-/// own among them) reach the caller as raised, as for Real.
-struct InArray : py::array_t<double, py::array::c_style | py::array::forcecast> {
-  using array_t::array_t;
-};
-}  // namespace catchsim::python
 
-namespace pybind11::detail {
-template <>
-struct type_caster<catchsim::python::Real> {
-  PYBIND11_TYPE_CASTER(catchsim::python::Real, const_name("float"));
-  bool load(handle src, bool) {
-    const double v = PyFloat_AsDouble(src.ptr());
-    if (v == -1.0 && PyErr_Occurred()) throw error_already_set();
-    value.v = v;
-    return true;
-  }
-  static handle cast(catchsim::python::Real r, return_value_policy, handle) { return PyFloat_FromDouble(r.v); }
-};
-template <>
-struct type_caster<catchsim::python::InArray> {
-  PYBIND11_TYPE_CASTER(catchsim::python::InArray, const_name("numpy.ndarray[numpy.float64]"));
-  bool load(handle src, bool) {
-    object a = module_::import("numpy").attr("ascontiguousarray")(src, arg("dtype") = "float64");
-    value = catchsim::python::InArray(a);
-    return true;
-  }
-  static handle cast(const catchsim::python::InArray& a, return_value_policy, handle) { return a.inc_ref(); }
-};
-}  // namespace pybind11::detail
-
+using catchsim::python::Array;
 using catchsim::python::InArray;
 using catchsim::python::Real;
+using catchsim::python::rows_of;
+using catchsim::python::vector_of;
 
 namespace {
-
-using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
-
-/// The array's values as a flat view after checking its shape: (n,) for one, (N, n) for a batch.
-/// Returns the batch size (1 for a single vector); InputError names the argument and the shape.
-std::size_t rows_of(const Array& a, py::ssize_t n, const char* what) {
-  if (a.ndim() == 1 && a.shape(0) == n) return 1;
-  if (a.ndim() == 2 && a.shape(1) == n) return static_cast<std::size_t>(a.shape(0));
-  std::string shape = "(";
-  for (py::ssize_t i = 0; i < a.ndim(); ++i) shape += (i ? ", " : "") + std::to_string(a.shape(i));
-  shape += a.ndim() == 1 ? ",)" : ")";
-  throw InputError(std::string(what) + ": expected shape (" + std::to_string(n) + ",) or (N, " + std::to_string(n) +
-                   "), got " + shape);
-}
-
-template <int N>
-Eigen::Matrix<double, N, 1> vector_of(const Array& a, const char* what) {
-  if (rows_of(a, N, what) != 1 || a.ndim() != 1)
-    throw InputError(std::string(what) + ": expected shape (" + std::to_string(N) + ",)");
-  Eigen::Matrix<double, N, 1> v;
-  for (int i = 0; i < N; ++i) {
-    v[i] = a.data()[i];
-    if (!std::isfinite(v[i]))
-      throw InputError(std::string(what) + "[" + std::to_string(i) + "] must be finite, got " + format_value(v[i]));
-  }
-  return v;
-}
 
 /// A start the caller gives: within the model's joint limits (one outside them, even 1e300, was
 /// planned as an ordinary miss).
@@ -143,6 +87,78 @@ Plan to_plan(const PlanResult& r) {
   p.evaluations = r.stats.evaluations;
   p.grid_samples = r.stats.grid_samples;
   return p;
+}
+
+/// A planner written in Python: a callable, or an object with a plan method, taking the
+/// CatchProblem and returning a Plan, a (q_f, t_f) pair or None (no catch). Each call takes the
+/// GIL, so a campaign's workers plan one at a time while the physics runs in parallel.
+class PythonPlanner final : public Planner {
+ public:
+  PythonPlanner(std::string name, py::object* object) : name_(std::move(name)), object_(object) {}
+  std::string name() const override { return name_; }
+
+ protected:
+  PlanResult solve(const CatchProblem& problem) override {
+    py::gil_scoped_acquire gil;
+    PlanResult r;
+    try {
+      const py::object planner = *object_;
+      const py::object answer = py::hasattr(planner, "plan") ? planner.attr("plan")(problem) : planner(problem);
+      if (answer.is_none()) return r;
+      if (py::isinstance<Plan>(answer)) {
+        const Plan& p = answer.cast<const Plan&>();
+        r.status = p.success ? PlanStatus::Success : PlanStatus::NoSolution;
+        r.q_f = p.q_f;
+        r.t_f = p.t_f;
+        r.cost = std::isfinite(p.cost) ? p.cost : catch_cost(problem, r.q_f);
+        return r;
+      }
+      if (!py::isinstance<py::tuple>(answer) || py::len(answer) != 2)
+        throw PluginError("python planner " + name_ + ": returned something that is not a Plan, (q_f, t_f) or None: " +
+                          "a " + py::str(answer.get_type().attr("__name__")).cast<std::string>());
+      const py::tuple pair = answer.cast<py::tuple>();
+      r.q_f = vector_of<kDof>(pair[0].cast<InArray>(), "q_f");
+      r.t_f = pair[1].cast<double>();
+      r.status = PlanStatus::Success;
+      r.cost = catch_cost(problem, r.q_f);
+    } catch (py::error_already_set& e) {
+      throw PluginError("python planner " + name_ + ": " + e.what());
+    } catch (const py::cast_error& e) {
+      throw PluginError("python planner " + name_ + ": returned something that is not a Plan, (q_f, t_f) or None (" +
+                        e.what() + ")");
+    } catch (const InputError& e) {
+      throw PluginError("python planner " + name_ + ": " + e.what());
+    }
+    const std::string problem_with = plan_result_problem(r);
+    if (!problem_with.empty()) throw PluginError("python planner " + name_ + ": " + problem_with);
+    return r;
+  }
+
+ private:
+  std::string name_;
+  py::object* object_;
+};
+
+/// The Python planners by name: each name registered once as a kind, whose planners call the
+/// object given last under it (so a second call with the same name, a resumed campaign's, replaces
+/// it). The objects live as long as the process: a kind is never removed.
+void register_python_planner(const std::string& name, const py::object& object) {
+  static std::mutex mutex;
+  static auto* objects = new std::map<std::string, py::object*>();
+  const std::lock_guard<std::mutex> lock(mutex);
+  auto it = objects->find(name);
+  if (it != objects->end()) {
+    *it->second = object;
+    return;
+  }
+  auto* held = new py::object(object);
+  PlannerKind kind;
+  kind.info = {name, "a Python planner", [] { return fields::Flat{}; }, "python"};
+  kind.make = [name, held](const RobotModel&, const ParamReader&) -> std::unique_ptr<Planner> {
+    return std::make_unique<PythonPlanner>(name, held);
+  };
+  register_planner(std::move(kind));
+  objects->emplace(name, held);
 }
 
 /// One planner per spec and model, kept across calls so that a plan allocates nothing. A planner
@@ -275,6 +291,18 @@ PYBIND11_MODULE(_catchsim, m) {
       .def("cost", [](const CatchProblem& p, const InArray& q) { return catch_cost(p, vector_of<kDof>(q, "q_f")); });
 
   py::class_<Plan>(m, "Plan")
+      .def(py::init([](const InArray& q_f, Real t_f, std::optional<Real> cost) {
+             Plan p;
+             p.status = "success";
+             p.success = true;
+             p.q_f = vector_of<kDof>(q_f, "q_f");
+             p.t_f = t_f;
+             p.cost = cost ? *cost : std::numeric_limits<double>::quiet_NaN();
+             return p;
+           }),
+           py::arg("q_f"), py::arg("t_f"), py::arg("cost") = py::none(),
+           "A successful plan of your own: q_f (8,) at t_f s from the planning instant; the cost, when not given, "
+           "is the problem's (Eqn 9) for q_f.")
       .def_readonly("status", &Plan::status)
       .def_readonly("success", &Plan::success)
       .def_readonly("q_f", &Plan::q_f)
@@ -293,6 +321,34 @@ PYBIND11_MODULE(_catchsim, m) {
       .def("plan", &PlannerHandle::plan, py::arg("problem"), py::call_guard<py::gil_scoped_release>())
       .def("plan_batch", &PlannerHandle::plan_batch, py::arg("states"), py::arg("q0") = py::none());
 
+  m.def("register_python_planner", &register_python_planner, py::arg("name"), py::arg("planner"));
+  m.def(
+      "verify_catch",
+      [](const RobotModel& model, const CatchProblem& problem, const InArray& q_f, Real t_f) {
+        const CatchVerification v = verify_catch(model, problem, vector_of<kDof>(q_f, "q_f"), t_f);
+        py::dict d;
+        d["ok"] = v.ok;
+        d["position_error"] = v.position_error;
+        d["normal_error"] = v.normal_error;
+        d["failure"] = v.failure;
+        return d;
+      },
+      py::arg("model"), py::arg("problem"), py::arg("q_f"), py::arg("t_f"),
+      "An independent check of a catch (q_f at t_f from now): forward kinematics against the predicted ball, "
+      "the trapezoids solved anew, every limit. {ok, position_error (m), normal_error (rad), failure}.");
+  m.def(
+      "check_feasibility",
+      [](const RobotModel& model, const CatchProblem& problem, const InArray& q_f, Real t_f) {
+        const Feasibility f = check_feasibility(model, problem, vector_of<kDof>(q_f, "q_f"), t_f);
+        py::dict d;
+        d["ok"] = f.ok();
+        d["violation"] = std::string(to_string(f.violation));
+        d["joint"] = f.joint;
+        return d;
+      },
+      py::arg("model"), py::arg("problem"), py::arg("q_f"), py::arg("t_f"),
+      "Eqn 3's inequalities (Eqns 6 and 7) for a catch configuration: {ok, violation (none, time, position_limit, "
+      "ramp, catch_space), joint (-1 when none)}.");
   m.def("planner_spec_help", &planner_spec_help);
   m.def("controller_spec_help", &controller_spec_help);
   m.def("load_plugin", &load_plugin, py::arg("path"),

@@ -1,6 +1,7 @@
 """Trials, campaigns, sweeps and replays from Python, against the command line's own results."""
 
 import json
+import math
 import re
 import os
 import shutil
@@ -120,6 +121,8 @@ def test_every_trial_field_is_reached_by_the_set_keyword_the_config_dict_and_its
     materials = sorted({p["ball"] for p in pairs} | {p["surface"] for p in pairs})
     urdf = ElementTree.parse(Path(catchsim.assets_dir()) / "robot" / "ur10_ridgeback.urdf")
     links = [link.get("name") for link in urdf.getroot().iter("link")]
+    # A controller other than PD's needs one registered: the example plug-in's.
+    catchsim.load_plugin(os.environ["CATCHSIM_EXAMPLE_PLUGIN"])
     assert len(flags) == 31
     checked, unreachable = [], []
     for path, node in _leaves(schema["properties"]["trial"]):
@@ -129,7 +132,7 @@ def test_every_trial_field_is_reached_by_the_set_keyword_the_config_dict_and_its
             now = _at(defaults, path)
         except KeyError:
             continue  # a field only some balls or cups have (a bottle's neck): the schema joins them
-        for value in _candidates(node, now, materials + links):
+        for value in _candidates(node, now, materials + links + ["scaled_pd"]):
             try:
                 config = catchsim.Trial(set={path: value}).config
             except ValueError:
@@ -391,3 +394,84 @@ def test_a_plugin_planner_and_controller_run_from_python(tmp_path):
                           throws=2)
     with pytest.raises(catchsim.InputError, match=r"nothing.so: plug-in: no such file"):
         catchsim.load_plugin(tmp_path / "nothing.so")
+
+
+def test_step_with_an_action_drives_the_robot_through_the_actuation_and_observations_are_not_the_truth():
+    model = catchsim.load_robot()
+    trial = catchsim.Trial(planner="ds", profile="lab", index=2)
+    q0 = trial.truth["q"].copy()
+    action = np.zeros(8)
+    action[0] = 0.1  # rad/s on the shoulder pan, for 0.2 s
+    for _ in range(200):
+        assert trial.step(action)
+    moved = trial.truth["q"][0] - q0[0]
+    assert 0.015 < moved < 0.021, moved  # 0.02 rad, less the lab actuation's lag and dead time
+    assert np.all(np.abs(trial.truth["q"][1:] - q0[1:]) < 2e-3)
+    # A command beyond a joint's speed is limited to it, as PD's are.
+    action[0] = 100.0
+    trial.step(action)
+    assert trial.state["cmd"][0] <= model.limits[0, 2] + 1e-12
+    obs, truth = trial.observation, trial.truth
+    assert obs["ball_estimated"] and obs["samples"] > 0
+    assert obs["ball_t"] < truth["t"]  # the lab's motion capture is late
+    assert np.linalg.norm(obs["ball_p"] - truth["ball_p"]) > 1e-4
+    with pytest.raises(catchsim.InputError, match=r"action\[3\] must be finite, got nan"):
+        trial.step([0, 0, 0, math.nan, 0, 0, 0, 0])
+    with pytest.raises(catchsim.InputError, match=r"action: expected shape \(8,\)"):
+        trial.step([0, 0])
+    # The planner takes over again when the action is left out.
+    while trial.step():
+        pass
+    assert trial.result["plans"] > 0
+
+
+def _without_times(record):
+    return {k: v for k, v in record.items() if not k.endswith("plan_ms")}
+
+
+def test_a_python_planner_runs_in_trials_and_campaigns_as_a_spec_does(tmp_path):
+    model = catchsim.load_robot()
+    ds = catchsim.Planner(model, "ds")
+
+    def my_ds(problem):
+        p = ds.plan(problem)
+        return p if p.success else None
+
+    class AsPair:
+        def plan(self, problem):
+            p = ds.plan(problem)
+            return (p.q_f, p.t_f) if p.success else None
+
+    want = _without_times(catchsim.run_trial(planner="ds", index=3).result)
+    assert _without_times(catchsim.run_trial(planner=my_ds, index=3).result) == want
+    assert _without_times(catchsim.run_trial(planner=AsPair(), index=3).result) == want
+    c = catchsim.campaign(tmp_path / "c", planner=[my_ds, "ds"], throws=4, jobs=2)
+    by = {}
+    for r in c.records():
+        planner = r.pop("planner")
+        by.setdefault(planner, {})[r["index"]] = _without_times(r)
+    assert by["py_my_ds"] == by["ds"]
+
+    def broken(problem):
+        raise ValueError("no idea")
+
+    with pytest.raises(catchsim.PluginError, match=r"python planner py_broken: .*no idea"):
+        catchsim.run_trial(planner=broken)
+    with pytest.raises(catchsim.PluginError, match=r"python planner py_.*: returned something that is not a Plan"):
+        catchsim.run_trial(planner=lambda problem: "soon")
+
+
+def test_verify_catch_and_the_feasibility_check():
+    model = catchsim.load_robot()
+    problem = catchsim.problem([2.0, 2.0, 1.5], [-2.3, -2.3, 3.9])
+    p = catchsim.plan(problem, "ds")
+    assert catchsim.verify_catch(model, problem, p.q_f, p.t_f)["ok"]
+    assert catchsim.check_feasibility(model, problem, p.q_f, p.t_f) == {"ok": True, "violation": "none", "joint": -1}
+    far = p.q_f.copy()
+    far[0] += 0.3
+    v = catchsim.verify_catch(model, problem, far, p.t_f)
+    assert not v["ok"] and v["position_error"] > 0.05
+    q = p.q_f.copy()
+    q[2] = 10.0
+    assert catchsim.check_feasibility(model, problem, q, p.t_f)["violation"] == "position_limit"
+    assert catchsim.check_feasibility(model, problem, p.q_f, -1.0)["violation"] == "time"

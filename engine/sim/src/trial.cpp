@@ -5,6 +5,7 @@
 #include "catchsim/robot/kinematics.hpp"
 #include "catchsim/robot/trapezoid.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -83,10 +84,8 @@ void TrialConfig::shared_fields(fields::Archive& a) {
   a.object("mocap", mocap);
   a.object("estimator", estimator);
   a.object("gains", gains);
-  // Written when it is not PD, so that files from PD trials read as they always have.
-  bool has_controller = controller != "pd";
-  a.nested("controller", [&](fields::Archive& c) { c.text("spec", controller); }, fields::Need::Optional,
-           &has_controller);
+  // Optional: files from before controllers could be chosen were all PD's.
+  a.nested("controller", [&](fields::Archive& c) { c.text("spec", controller); }, fields::Need::Optional);
   // Recordings made before it have none: they were made with the ideal actuator, its default.
   a.object("actuation", actuation, fields::Need::Optional);
   a.object("odometry", odometry, fields::Need::Optional);
@@ -234,7 +233,9 @@ struct Trial::State final : ControlContext {
   void reference(double t, JointVector& q_ref, JointVector& qd_ref) const override;
   ActuationForecast forecast() const override { return actuation.forecast(step, qd_seen); }
   void control(double t, const JointVector& q, const JointVector& qd, const Eigen::Vector3d& ball,
-               JointVector& q_ref);
+               JointVector& q_ref, const JointVector* action);
+  /// One control step: the planner and controller's, or `action`'s commands in their place.
+  bool advance(const JointVector* action);
   bool score(double t, const JointVector& q, const JointVector& q_ref, const Eigen::Vector3d& ball);
   void measure_limits(const JointVector& qd);
   bool physics();
@@ -250,7 +251,9 @@ struct Trial::State final : ControlContext {
   BallEstimator estimator;
   std::unique_ptr<Planner> planner;
   std::unique_ptr<Controller> controller;
-  JointVector qd_seen = JointVector::Zero();  ///< this step's joint velocities as the controller sees them
+  /// This step's joint state as the controller sees it.
+  JointVector q_seen = JointVector::Zero(), qd_seen = JointVector::Zero();
+  std::size_t samples_taken = 0;  ///< steps at which the estimator took in a new sample
   double impact_speed_max;  ///< the cup's retention speed, for matched planners' bound
   int cup_link;
   long max_steps;
@@ -391,7 +394,7 @@ void Trial::State::replan(double t, const Eigen::Vector3d& ball, const std::opti
 /// sees it (the base through odometry when configured), and the motor commands; the tracking
 /// error, limits and record are of the true state.
 void Trial::State::control(double t, const JointVector& q, const JointVector& qd, const Eigen::Vector3d& ball,
-                           JointVector& q_ref) {
+                           JointVector& q_ref, const JointVector* action) {
   JointVector qd_ref;
   reference(t, q_ref, qd_ref);
   result.max_tracking_error = std::max(result.max_tracking_error, (q - q_ref).head<kArmDof>().cwiseAbs().maxCoeff());
@@ -403,6 +406,7 @@ void Trial::State::control(double t, const JointVector& q, const JointVector& qd
   in.q = q;
   in.qd = qd;
   odometry.measure(in.q, in.qd, config.world.dt);
+  q_seen = in.q;
   qd_seen = in.qd;
   if (estimator.has_state()) {
     in.ball_estimated = true;
@@ -411,7 +415,13 @@ void Trial::State::control(double t, const JointVector& q, const JointVector& qd
     in.ball_v = estimator.state().v_W;
   }
   in.context = this;
-  const JointVector cmd = actuation.apply(step, controller->command(in));
+  JointVector wanted;
+  if (action != nullptr) {
+    for (int i = 0; i < kDof; ++i) wanted[i] = std::clamp((*action)[i], -model.limits(i).qd_max, model.limits(i).qd_max);
+  } else {
+    wanted = controller->command(in);
+  }
+  const JointVector cmd = actuation.apply(step, wanted);
   world.command_velocities(cmd);
   if (observer != nullptr) observer->step(step, {t, ball, world.ball_velocity(), q, qd, q_ref, qd_ref, cmd}, world);
   measure_limits(qd);
@@ -551,8 +561,49 @@ Trial::Trial(const RobotModel& model, const RobotDescription& description, const
 
 Trial::~Trial() = default;
 
-bool Trial::step() {
-  State& s = *s_;
+bool Trial::step() { return s_->advance(nullptr); }
+
+bool Trial::step(const JointVector& action) {
+  if (!action.allFinite()) {
+    std::string shown;
+    for (int i = 0; i < kDof; ++i) shown += (i ? ", " : "") + format_value(action[i]);
+    throw InputError("action: every command must be finite, got [" + shown + "]");
+  }
+  return s_->advance(&action);
+}
+
+Trial::Observation Trial::observation() const {
+  const State& s = *s_;
+  Observation o;
+  o.t = s.world.time();
+  o.q = s.q_seen;
+  o.qd = s.qd_seen;
+  if (s.estimator.has_state()) {
+    o.ball_estimated = true;
+    o.ball_t = s.estimator.state().t;
+    o.ball_p = s.estimator.state().p_W;
+    o.ball_v = s.estimator.state().v_W;
+  }
+  o.samples = s.samples_taken;
+  return o;
+}
+
+Trial::Truth Trial::truth() const {
+  const State& s = *s_;
+  Truth t;
+  t.t = s.world.time();
+  t.q = s.world.joint_positions();
+  t.qd = s.world.joint_velocities();
+  t.ball_p = s.world.ball_position();
+  t.ball_v = s.world.ball_velocity();
+  const EndEffector ee = forward_kinematics(s.model, t.q);
+  t.cup_p = ee.p_WE;
+  t.cup_n = ee.n_W;
+  return t;
+}
+
+bool Trial::State::advance(const JointVector* action) {
+  State& s = *this;
   if (s.done) return false;
   const double t = s.world.time();
   s.fly_recorded(t);
@@ -563,8 +614,10 @@ bool Trial::step() {
   const bool new_estimate = s.sense(t, ball, fit);
   lap(s.mark, s.result.timing.estimation);
 
+  if (new_estimate) ++s.samples_taken;
   const bool catching = !s.active || t < s.active->t_catch;
-  if (new_estimate && (s.config.oracle || s.estimator.has_fit()) && catching && !s.pending) s.replan(t, ball, fit);
+  if (action == nullptr && new_estimate && (s.config.oracle || s.estimator.has_fit()) && catching && !s.pending)
+    s.replan(t, ball, fit);
   if (s.facts.numerical_failure) {
     s.finish();
     return false;
@@ -579,7 +632,7 @@ bool Trial::step() {
   lap(s.mark, s.result.timing.planning);
 
   JointVector q_ref;
-  s.control(t, q, qd, ball, q_ref);
+  s.control(t, q, qd, ball, q_ref, action);
   const bool held = s.score(t, q, q_ref, ball);
   lap(s.mark, s.result.timing.control);
   if (held || !s.physics() || ++s.step > s.max_steps) {

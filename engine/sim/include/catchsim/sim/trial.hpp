@@ -246,8 +246,33 @@ class Trial {
   /// floor, a non-finite state, or the time limit), when the result is final and the observer has
   /// been told. InputError when the planner refuses its problem.
   bool step();
+  /// Runs one control step with `action` in place of the planner and the controller: 8 joint
+  /// velocity commands (rad/s for the arm, m/s for the base), each limited to its joint's qd_max as
+  /// PD's are, through the actuation model. The motion capture and the estimator run as always;
+  /// no plan is made this step. InputError for a non-finite action.
+  bool step(const JointVector& action);
   /// Steps to the end.
   const TrialResult& run();
+
+  /// What the robot knows after the last step: the time, the joint state as the controller sees it
+  /// (the base through odometry), and the estimator's ball.
+  struct Observation {
+    double t = 0.0;
+    JointVector q = JointVector::Zero(), qd = JointVector::Zero();
+    bool ball_estimated = false;
+    double ball_t = 0.0;  ///< the estimate's time (behind t by the sensing's latency)
+    Eigen::Vector3d ball_p = Eigen::Vector3d::Zero(), ball_v = Eigen::Vector3d::Zero();
+    std::size_t samples = 0;  ///< motion-capture samples the estimator has taken in
+  };
+  Observation observation() const;
+  /// What is: the time, the true joint state and ball, and the cup's point and normal.
+  struct Truth {
+    double t = 0.0;
+    JointVector q = JointVector::Zero(), qd = JointVector::Zero();
+    Eigen::Vector3d ball_p = Eigen::Vector3d::Zero(), ball_v = Eigen::Vector3d::Zero();
+    Eigen::Vector3d cup_p = Eigen::Vector3d::Zero(), cup_n = Eigen::Vector3d::Zero();
+  };
+  Truth truth() const;
 
   bool done() const;
   double time() const;

@@ -3,7 +3,9 @@ per-call overhead of catchsim.plan() over the C++ plan it wraps, plan_batch() ag
 `catchsim bench-planners` on the same 9000 Table I throws, read_replay() of every golden replay,
 a trial run from Python against the same trial from `catchsim bench-trial`'s loop, and what a loop
 driven from Python costs per control step (step(), step(action)) over the C++ loop (run()), and a
-planner written in Python per call over the same planner as a spec.
+planner written in Python per call over the same planner as a spec; and, where gymnasium imports
+(build/release/gymnasium-harness, which CTest's gymnasium_env installs), the environment's steps
+per second and its overhead over Trial.step.
 
     PYTHONPATH=build/release/python python3 bench/python_bench.py build/release/bin/catchsim
 """
@@ -68,6 +70,7 @@ def main(cli):
         times.append((time.perf_counter() - start) * 1e3)
     print(f"run_trial(planner='ds') of the nominal throw, series kept: median {statistics.median(times):.1f} ms of 5")
     loop_overheads()
+    gymnasium_rates()
 
 
 def loop_overheads():
@@ -126,6 +129,55 @@ def loop_overheads():
     print(f"a Python planner (DS through catchsim.Planner): {statistics.median(extra):+.1f} us per call over the "
           f"spec 'ds' (median of 11 paired trials, {calls} calls each; quartiles "
           f"{statistics.quantiles(extra, n=4)[0]:+.1f} to {statistics.quantiles(extra, n=4)[2]:+.1f} us)")
+
+
+def gymnasium_rates():
+    """Steps per second of catchsim/JointVelocity-v0 (10 control steps a step), one process and a
+    vector of two, and its overhead over Trial.step(action) at the same control rate."""
+    try:
+        import gymnasium
+        import catchsim.envs  # noqa: F401
+    except ImportError as e:
+        print(f"gymnasium: not measured ({e}); PYTHONPATH=build/release/gymnasium-harness:... measures it")
+        return
+    import numpy as np
+
+    action = np.full(8, 0.1, dtype=np.float32)
+    speed = catchsim.load_robot().limits[:, 2]
+    env = gymnasium.make("catchsim/JointVelocity-v0").unwrapped
+    env_us, trial_us = [], []
+    for k in range(11):
+        env.reset(seed=k)
+        start, n = time.perf_counter(), 0
+        while True:
+            n += 1
+            if any(env.step(action)[2:4]):
+                break
+        env_us.append((time.perf_counter() - start) * 1e6 / n)
+        trial = catchsim.Trial(index=env.index, distribution="fig5", seed=1)
+        command = action.astype(np.float64) * speed
+        start, m, going = time.perf_counter(), 0, True
+        while going:
+            m += 1
+            for _ in range(10):
+                going = trial.step(command)
+                if not going:
+                    break
+        trial_us.append((time.perf_counter() - start) * 1e6 / m)
+    e, t = statistics.median(env_us), statistics.median(trial_us)
+    print(f"gymnasium JointVelocity-v0: {1e6 / e:.0f} steps/s in one process ({e:.0f} us a step of 10 control steps), "
+          f"Trial.step(action) x10 {t:.0f} us: overhead {100 * (e / t - 1):+.1f} % (target <= 15 %), medians of 11")
+    vec = gymnasium.make_vec("catchsim/JointVelocity-v0", num_envs=2, vectorization_mode="async")
+    try:
+        vec.reset(seed=[1, 2])
+        actions = np.tile(action, (2, 1))
+        start, n = time.perf_counter(), 300
+        for _ in range(n):
+            vec.step(actions)
+        rate = 2 * n / (time.perf_counter() - start)
+    finally:
+        vec.close()
+    print(f"gymnasium make_vec(num_envs=2, async): {rate:.0f} env steps/s ({n} steps of the vector, auto-reset)")
 
 
 if __name__ == "__main__":

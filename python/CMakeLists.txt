@@ -15,7 +15,7 @@ pybind11_add_module(_catchsim MODULE NO_EXTRAS src/module.cpp src/engine.cpp src
 target_include_directories(_catchsim PRIVATE ${PROJECT_SOURCE_DIR}/engine/app)
 target_link_libraries(_catchsim PRIVATE catchsim::app catchsim::warnings)
 set_target_properties(_catchsim PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CATCHSIM_PYTHON_DIR})
-foreach(file __init__.py _engine.py __init__.pyi)
+foreach(file __init__.py _engine.py envs.py __init__.pyi)
   configure_file(catchsim/${file} ${CATCHSIM_PYTHON_DIR}/${file} COPYONLY)
 endforeach()
 file(TOUCH ${CATCHSIM_PYTHON_DIR}/py.typed)
@@ -23,7 +23,7 @@ file(TOUCH ${CATCHSIM_PYTHON_DIR}/py.typed)
 set(CATCHSIM_PYTHON_INSTALL_DIR
     ${CMAKE_INSTALL_LIBDIR}/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages/catchsim)
 install(TARGETS _catchsim LIBRARY DESTINATION ${CATCHSIM_PYTHON_INSTALL_DIR})
-install(FILES catchsim/__init__.py catchsim/_engine.py catchsim/__init__.pyi ${CATCHSIM_PYTHON_DIR}/py.typed
+install(FILES catchsim/__init__.py catchsim/_engine.py catchsim/envs.py catchsim/__init__.pyi ${CATCHSIM_PYTHON_DIR}/py.typed
         DESTINATION ${CATCHSIM_PYTHON_INSTALL_DIR})
 
 if(CATCHSIM_BUILD_TESTS AND NOT CATCHSIM_SANITIZE)
@@ -31,4 +31,9 @@ if(CATCHSIM_BUILD_TESTS AND NOT CATCHSIM_SANITIZE)
            COMMAND Python3::Interpreter -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   set_tests_properties(python_pytest PROPERTIES
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;CATCHSIM_BIN=$<TARGET_FILE:catchsim>;PYTHONDONTWRITEBYTECODE=1;CATCHSIM_EXAMPLE_PLUGIN=$<TARGET_FILE:catchsim_example_plugin>;CATCHSIM_THROWING_PLUGIN=$<TARGET_FILE:catchsim_plugin_throws>")
+  # Gymnasium's checker and vector environments on catchsim.envs, with the pinned gymnasium.
+  add_test(NAME gymnasium_env
+           COMMAND ${CMAKE_SOURCE_DIR}/tests/gymnasium_test.sh ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}
+                   ${PROJECT_BINARY_DIR}/python ${PROJECT_BINARY_DIR}/gymnasium-harness)
+  set_tests_properties(gymnasium_env PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 endif()

@@ -293,6 +293,15 @@ class PyTrial {
     d["samples"] = o.samples;
     return d;
   }
+  /// The observation as one vector, for a policy: q (8), qd (8), whether the ball is estimated,
+  /// its position (3) and velocity (3), the estimate's age, and t (catchsim.envs' layout).
+  Eigen::Matrix<double, 25, 1> observation_vector() const {
+    const Trial::Observation o = trial_->observation();
+    Eigen::Matrix<double, 25, 1> v;
+    v << o.q, o.qd, o.ball_estimated ? 1.0 : 0.0, o.ball_p, o.ball_v, o.ball_estimated ? o.t - o.ball_t : 0.0, o.t;
+    return v;
+  }
+  double closest_distance() const { return trial_->result().closest_distance; }
   /// What is: the true joint state, ball and cup.
   py::dict truth() const {
     const Trial::Truth t = trial_->truth();
@@ -442,6 +451,8 @@ void register_engine(py::module_& m) {
       .def("step", &PyTrial::step, py::arg("action") = py::none())
       .def_property_readonly("observation", &PyTrial::observation)
       .def_property_readonly("truth", &PyTrial::truth)
+      .def("observation_vector", &PyTrial::observation_vector)
+      .def_property_readonly("closest_distance", &PyTrial::closest_distance)
       .def("run", &PyTrial::run)
       .def_property_readonly("done", &PyTrial::done)
       .def_property_readonly("time", &PyTrial::time)

@@ -475,3 +475,14 @@ def test_verify_catch_and_the_feasibility_check():
     q[2] = 10.0
     assert catchsim.check_feasibility(model, problem, q, p.t_f)["violation"] == "position_limit"
     assert catchsim.check_feasibility(model, problem, p.q_f, -1.0)["violation"] == "time"
+
+
+def test_the_environments_need_gymnasium_and_say_so_before_anything_runs():
+    # Without gymnasium on the path (this suite's), the import names the interpreter and the fix.
+    try:
+        import gymnasium  # noqa: F401
+    except ImportError:
+        with pytest.raises(ImportError, match=r"catchsim.envs needs gymnasium, which .* cannot import: .* -m pip install gymnasium"):
+            import catchsim.envs  # noqa: F401
+    else:
+        import catchsim.envs  # noqa: F401

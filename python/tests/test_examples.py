@@ -57,3 +57,10 @@ def test_sweep_dataframe(tmp_path):
     assert [(r[0], r[1]) for r in rows] == [("0.0", "ds"), ("0.0", "sqp"), ("0.4", "ds"), ("0.4", "sqp")]
     assert all(r[2] == "6" for r in rows)
     png(tmp_path / "python_sweep.png")
+
+
+def test_python_planner(tmp_path):
+    text = run("python_planner.py", "--throws", 4, "--out", tmp_path / "c")
+    rows = [line.split() for line in text.splitlines()]
+    assert [r[0] for r in rows] == ["py_best_of_two", "ds", "sqp"]
+    assert all(r[1] == "4" for r in rows)

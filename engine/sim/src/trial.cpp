@@ -222,6 +222,7 @@ struct Trial::State final : ControlContext {
         qd_history(static_cast<std::size_t>(window_steps + 1)) {
     if (cup_link < 0) throw InputError(d.source + ": no link named '" + c.world.cup_link + "' (world.cup_link)");
     world.set_motor_time_constants(actuation.motor_time_constants());
+    q_seen = m.q_start;  // before the first step, the start state
   }
 
   bool sense(double t, const Eigen::Vector3d& ball, std::optional<BallParabola>& fit);

@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# catchsim.envs against Gymnasium's own code (python/tests_gymnasium): the pinned gymnasium of
+# tests/gymnasium/requirements.txt (hashes checked, no other packages: NumPy is Debian's) is
+# installed from PyPI into HARNESS once, and reused while the file is unchanged (no network).
+# Exit 77 (skipped) without pip, unless CATCHSIM_REQUIRE_PYTHON_EXTRAS=1 (then 1).
+# Usage: gymnasium_test.sh PYTHON SOURCE_DIR PYTHONPATH HARNESS
+set -u
+python=$1 src=$2 pythonpath=$3 harness=$4
+requirements=$src/tests/gymnasium/requirements.txt
+if ! "$python" -m pip --version >/dev/null 2>&1; then
+  echo "gymnasium_test: $python has no pip (Debian: apt-get install python3-pip)"
+  [[ ${CATCHSIM_REQUIRE_PYTHON_EXTRAS:-0} == 1 ]] && exit 1
+  exit 77
+fi
+stamp=$harness/.catchsim-installed-requirements
+if ! [[ -f $stamp ]] || ! cmp -s "$stamp" "$requirements"; then
+  rm -rf "$harness"
+  mkdir -p "$harness" || exit 1
+  if ! "$python" -m pip install --quiet --disable-pip-version-check --no-deps --require-hashes --target "$harness" \
+    -r "$requirements" >"$harness.log" 2>&1; then
+    echo "gymnasium_test: pip install -r $requirements failed:"
+    sed 's/^/    /' "$harness.log"
+    exit 1
+  fi
+  cp "$requirements" "$stamp"
+fi
+cd "$(mktemp -d)" || exit 1
+PYTHONPATH="$harness:$pythonpath" PYTHONDONTWRITEBYTECODE=1 \
+  exec "$python" -m pytest -q -p no:cacheprovider "$src/python/tests_gymnasium"

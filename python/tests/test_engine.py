@@ -377,7 +377,7 @@ def test_bounce_is_the_cli_bounce_and_passes_the_itf_drop_test():
 
 def test_a_plugin_planner_and_controller_run_from_python(tmp_path):
     # The example plug-in (examples/plugin): its wrapped DS is DS, its controller at scale 1 is PD.
-    plugin = os.environ["CATCHSIM_EXAMPLE_PLUGIN"]
+    plugin = os.path.abspath(os.environ["CATCHSIM_EXAMPLE_PLUGIN"])
     c = catchsim.campaign(tmp_path / "c", plugin=[plugin], planner=["wrapped", "ds"], throws=4,
                           controller="scaled_pd")
     by = {}

@@ -8,28 +8,14 @@ set -u
 bin=$1 example=$2 throws=$3 nan=$4 register_throws=$5 name_taken=$6 wrong_abi=$7 no_entry=$8
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-fails=0
-
-expect() {
-  local code=$1 pattern=$2
-  shift 3
-  local out rc
-  out=$("$@" 2>&1)
-  rc=$?
-  if [[ $rc -ne $code ]] || ! grep -qE -- "$pattern" <<<"$out"; then
-    echo "FAIL: $* -> exit $rc (want $code), output lacks /$pattern/:"
-    sed 's/^/    /' <<<"$out" | head -20
-    fails=$((fails + 1))
-  fi
-}
+source "$(dirname "$0")/expect_lib.sh"
 
 # A planner's records without its name and the measured plan times.
 of() { grep "\"planner\":\"$2\"" "$1/results.jsonl" | sed 's/"planner":"[^"]*",//; s/,"mean_plan_ms".*//' | sort; }
 same() {  # LABEL A B
   if ! diff <(echo "$2") <(echo "$3") >/dev/null || [[ -z $2 ]]; then
-    echo "FAIL: $1"
+    bad "$1"
     diff <(echo "$2") <(echo "$3") | head -4
-    fails=$((fails + 1))
   fi
 }
 
@@ -50,8 +36,7 @@ expect 0 "" -- "$bin" campaign --plugin "$example" --controller scaled_pd:scale=
   --profile lab --out "$tmp/scaled05"
 same "scaled_pd at scale 1 differs from PD" "$(of "$tmp/pd" ds)" "$(of "$tmp/scaled1" ds)"
 if [[ "$(of "$tmp/pd" ds)" == "$(of "$tmp/scaled05" ds)" ]]; then
-  echo "FAIL: scaled_pd:scale=0.5 changed nothing"
-  fails=$((fails + 1))
+  bad "scaled_pd:scale=0.5 changed nothing"
 fi
 expect 0 '"spec": "scaled_pd:scale=0.5"' -- cat "$tmp/scaled05/manifest.json"
 
@@ -78,7 +63,7 @@ expect 2 "plug-in: it threw while registering its kinds: cannot register today" 
 expect 2 "plug-in: planner 'ds' \(from .*name_taken.*\) is registered already \(from built in\)" -- \
   "$bin" campaign --plugin "$name_taken" "${run[@]}" --out "$tmp/e6"
 for e in e1 e2 e3 e4 e5 e6; do
-  [[ ! -e $tmp/$e ]] || { echo "FAIL: a refused plug-in left $e behind"; fails=$((fails + 1)); }
+  [[ ! -e $tmp/$e ]] || bad "a refused plug-in left $e behind"
 done
 
 # A plug-in that fails while planning: the campaign stops with its message, the trials before kept.
@@ -87,8 +72,5 @@ expect 6 "trial 0 \(throws\): .*libcatchsim_plugin_throws.so: planner throws: th
 expect 6 "planner nan: a successful plan with a non-finite or negative q_f, t_f or cost \(t_f nan" -- \
   "$bin" campaign --plugin "$nan" --planner nan --jobs 1 "${run[@]}" --out "$tmp/nan"
 
-if ((fails > 0)); then
-  echo "$fails failed"
-  exit 1
-fi
-echo "plug-ins: all passed"
+echo "plug-ins: $pass passed, $fail failed"
+[[ $fail -eq 0 ]]

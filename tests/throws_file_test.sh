@@ -8,20 +8,7 @@ set -u
 bin=$1
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-fails=0
-
-expect() {
-  local code=$1 pattern=$2
-  shift 3
-  local out rc
-  out=$("$@" 2>&1)
-  rc=$?
-  if [[ $rc -ne $code ]] || ! grep -qE -- "$pattern" <<<"$out"; then
-    echo "FAIL: $* -> exit $rc (want $code), output lacks /$pattern/:"
-    sed 's/^/    /' <<<"$out" | head -20
-    fails=$((fails + 1))
-  fi
-}
+source "$(dirname "$0")/expect_lib.sh"
 
 # Without the plan times, which are measured wall-clock.
 outcomes() { sed 's/,"mean_plan_ms".*//' "$1/results.jsonl" | sort; }
@@ -32,9 +19,8 @@ expect 0 "campaign summary: 6 throws" -- \
 expect 0 "campaign summary: 6 throws" -- \
   "$bin" campaign --throws-file "$tmp/six.csv" --seed 3 --planner ds --out "$tmp/listed" --progress none
 if ! diff <(outcomes "$tmp/drawn") <(outcomes "$tmp/listed") >/dev/null; then
-  echo "FAIL: the listed throws' outcomes differ from the same throws drawn:"
+  bad "the listed throws' outcomes differ from the same throws drawn:"
   diff <(outcomes "$tmp/drawn") <(outcomes "$tmp/listed") | head -6
-  fails=$((fails + 1))
 fi
 expect 0 '"throws_file": \{' -- cat "$tmp/listed/manifest.json"
 expect 0 '"hash": "fnv1a64:' -- grep -A2 '"throws_file"' "$tmp/listed/manifest.json"
@@ -61,8 +47,7 @@ expect 0 "campaign summary: 6 throws" -- \
   "$bin" campaign --throws-file "$tmp/bare.csv" --seed 3 --planner ds --out "$tmp/bare" --progress none
 if ! diff <(outcomes "$tmp/drawn" | sed 's/"flight_time":[^,}]*//') \
           <(outcomes "$tmp/bare" | sed 's/"flight_time":[^,}]*//') >/dev/null; then
-  echo "FAIL: the outcomes depend on the file's aim columns"
-  fails=$((fails + 1))
+  bad "the outcomes depend on the file's aim columns"
 fi
 
 # run: the row at --index, as the campaign flew it.
@@ -87,8 +72,5 @@ expect 2 "throws_file: this command draws its throws from a distribution and can
 expect 2 "missing.csv: cannot open throws file" -- \
   "$bin" campaign --throws-file "$tmp/missing.csv" --out "$tmp/w" --progress none
 
-if ((fails > 0)); then
-  echo "$fails failed"
-  exit 1
-fi
-echo "throws files: all passed"
+echo "throws files: $pass passed, $fail failed"
+[[ $fail -eq 0 ]]

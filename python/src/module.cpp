@@ -255,6 +255,44 @@ void bind_kinematics(py::module_& m) {
      py::arg("q6") = py::none());
 }
 
+/// Planner specs, plug-ins and Python planners, and the checks of a catch a planner of one's own needs.
+void define_specs_and_checks(py::module_& m) {
+  m.def("register_python_planner", &register_python_planner, py::arg("name"), py::arg("planner"));
+  m.def(
+      "verify_catch",
+      [](const RobotModel& model, const CatchProblem& problem, const InArray& q_f, Real t_f) {
+        const CatchVerification v = verify_catch(model, problem, vector_of<kDof>(q_f, "q_f"), t_f);
+        py::dict d;
+        d["ok"] = v.ok;
+        d["position_error"] = v.position_error;
+        d["normal_error"] = v.normal_error;
+        d["failure"] = v.failure;
+        return d;
+      },
+      py::arg("model"), py::arg("problem"), py::arg("q_f"), py::arg("t_f"),
+      "An independent check of a catch (q_f at t_f from now): forward kinematics against the predicted ball, "
+      "the trapezoids solved anew, every limit. {ok, position_error (m), normal_error (rad), failure}.");
+  m.def(
+      "check_feasibility",
+      [](const RobotModel& model, const CatchProblem& problem, const InArray& q_f, Real t_f) {
+        const Feasibility f = check_feasibility(model, problem, vector_of<kDof>(q_f, "q_f"), t_f);
+        py::dict d;
+        d["ok"] = f.ok();
+        d["violation"] = std::string(to_string(f.violation));
+        d["joint"] = f.joint;
+        return d;
+      },
+      py::arg("model"), py::arg("problem"), py::arg("q_f"), py::arg("t_f"),
+      "Eqn 3's inequalities (Eqns 6 and 7) for a catch configuration: {ok, violation (none, time, position_limit, "
+      "ramp, catch_space), joint (-1 when none)}.");
+  m.def("planner_spec_help", &planner_spec_help);
+  m.def("controller_spec_help", &controller_spec_help);
+  m.def("load_plugin", &load_plugin, py::arg("path"),
+        "Loads a plug-in (a shared library built with CATCHSIM_PLUGIN): its planners and controllers are then "
+        "usable wherever a spec is. Once per file; InputError naming the file when it cannot be loaded.");
+  m.def("loaded_plugins", &loaded_plugins);
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_catchsim, m) {
@@ -321,40 +359,7 @@ PYBIND11_MODULE(_catchsim, m) {
       .def("plan", &PlannerHandle::plan, py::arg("problem"), py::call_guard<py::gil_scoped_release>())
       .def("plan_batch", &PlannerHandle::plan_batch, py::arg("states"), py::arg("q0") = py::none());
 
-  m.def("register_python_planner", &register_python_planner, py::arg("name"), py::arg("planner"));
-  m.def(
-      "verify_catch",
-      [](const RobotModel& model, const CatchProblem& problem, const InArray& q_f, Real t_f) {
-        const CatchVerification v = verify_catch(model, problem, vector_of<kDof>(q_f, "q_f"), t_f);
-        py::dict d;
-        d["ok"] = v.ok;
-        d["position_error"] = v.position_error;
-        d["normal_error"] = v.normal_error;
-        d["failure"] = v.failure;
-        return d;
-      },
-      py::arg("model"), py::arg("problem"), py::arg("q_f"), py::arg("t_f"),
-      "An independent check of a catch (q_f at t_f from now): forward kinematics against the predicted ball, "
-      "the trapezoids solved anew, every limit. {ok, position_error (m), normal_error (rad), failure}.");
-  m.def(
-      "check_feasibility",
-      [](const RobotModel& model, const CatchProblem& problem, const InArray& q_f, Real t_f) {
-        const Feasibility f = check_feasibility(model, problem, vector_of<kDof>(q_f, "q_f"), t_f);
-        py::dict d;
-        d["ok"] = f.ok();
-        d["violation"] = std::string(to_string(f.violation));
-        d["joint"] = f.joint;
-        return d;
-      },
-      py::arg("model"), py::arg("problem"), py::arg("q_f"), py::arg("t_f"),
-      "Eqn 3's inequalities (Eqns 6 and 7) for a catch configuration: {ok, violation (none, time, position_limit, "
-      "ramp, catch_space), joint (-1 when none)}.");
-  m.def("planner_spec_help", &planner_spec_help);
-  m.def("controller_spec_help", &controller_spec_help);
-  m.def("load_plugin", &load_plugin, py::arg("path"),
-        "Loads a plug-in (a shared library built with CATCHSIM_PLUGIN): its planners and controllers are then "
-        "usable wherever a spec is. Once per file; InputError naming the file when it cannot be loaded.");
-  m.def("loaded_plugins", &loaded_plugins);
+  define_specs_and_checks(m);
 
   python::register_engine(m);
 }

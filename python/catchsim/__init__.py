@@ -18,7 +18,22 @@ or controller that fails in a trial raises catchsim.PluginError (a RuntimeError)
 
 import csv
 import os
+import sys
 from pathlib import Path
+
+# What the module needs from this interpreter, said before the first call fails without it.
+try:
+    import numpy  # noqa: F401
+except ImportError:
+    raise ImportError(f"catchsim needs NumPy, which this interpreter ({sys.executable}) cannot import: "
+                      f"{sys.executable} -m pip install numpy") from None
+try:
+    from . import _catchsim  # noqa: F401
+except ImportError as e:
+    built = sorted(p.name for p in Path(__file__).parent.glob("_catchsim*"))
+    raise ImportError(f"catchsim's C++ module ({', '.join(built) or 'none found'}) does not load in this interpreter "
+                      f"({sys.executable}, Python {sys.version.split()[0]}): {e}. Build catchsim for it "
+                      f"(cmake -DPython3_EXECUTABLE={sys.executable}) or run the Python it was built for") from None
 
 from ._catchsim import (CatchProblem, InputError, IoError, Plan, Planner, PluginError, RobotModel, check_feasibility,
                         controller_spec_help, loaded_plugins, planner_spec_help, verify_catch)

@@ -486,3 +486,13 @@ def test_the_environments_need_gymnasium_and_say_so_before_anything_runs():
             import catchsim.envs  # noqa: F401
     else:
         import catchsim.envs  # noqa: F401
+
+
+def test_an_interpreter_without_numpy_is_told_at_import():
+    # -S: no site-packages, so no NumPy (Debian's lives there); the package itself on the path.
+    package = str(Path(catchsim.__file__).parents[1])
+    out = subprocess.run([sys.executable, "-S", "-c", f"import sys; sys.path.insert(0, {package!r}); import catchsim"],
+                         capture_output=True, text=True)
+    assert out.returncode != 0
+    assert f"catchsim needs NumPy, which this interpreter ({sys.executable}) cannot import: " \
+           f"{sys.executable} -m pip install numpy" in out.stderr

@@ -30,7 +30,7 @@ if(CATCHSIM_BUILD_TESTS AND NOT CATCHSIM_SANITIZE)
   add_test(NAME python_pytest
            COMMAND Python3::Interpreter -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   set_tests_properties(python_pytest PROPERTIES
-    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;CATCHSIM_BIN=$<TARGET_FILE:catchsim>;PYTHONDONTWRITEBYTECODE=1;CATCHSIM_EXAMPLE_PLUGIN=$<TARGET_FILE:catchsim_example_plugin>;CATCHSIM_THROWING_PLUGIN=$<TARGET_FILE:catchsim_plugin_throws>")
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;CATCHSIM_BIN=$<TARGET_FILE:catchsim>;PYTHONDONTWRITEBYTECODE=1;CATCHSIM_EXAMPLE_PLUGIN=$<TARGET_FILE:catchsim_example_plugin>;CATCHSIM_THROWING_PLUGIN=$<TARGET_FILE:catchsim_plugin_spoiled>")
   # Gymnasium's checker and vector environments on catchsim.envs, with the pinned gymnasium.
   add_test(NAME gymnasium_env
            COMMAND ${CMAKE_SOURCE_DIR}/tests/gymnasium_test.sh ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}

@@ -3,9 +3,10 @@
 # its controller at scale 1 gives PD's; the manifest records the plug-in, and a resume or a rerun
 # from it loads it again; and each way a plug-in can go wrong is refused or contained with a
 # message that names it.
-# Usage: plugin_test.sh CATCHSIM_BINARY EXAMPLE THROWS NAN REGISTER_THROWS NAME_TAKEN WRONG_ABI NO_ENTRY
+# Usage: plugin_test.sh CATCHSIM_BINARY EXAMPLE SPOILED REGISTER_THROWS NAME_TAKEN WRONG_ABI NO_ENTRY
+# (SPOILED registers the planners throws and nan)
 set -u
-bin=$1 example=$2 throws=$3 nan=$4 register_throws=$5 name_taken=$6 wrong_abi=$7 no_entry=$8
+bin=$1 example=$2 spoiled=$3 register_throws=$4 name_taken=$5 wrong_abi=$6 no_entry=$7
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 source "$(dirname "$0")/expect_lib.sh"
@@ -67,10 +68,10 @@ for e in e1 e2 e3 e4 e5 e6; do
 done
 
 # A plug-in that fails while planning: the campaign stops with its message, the trials before kept.
-expect 6 "trial 0 \(throws\): .*libcatchsim_plugin_throws.so: planner throws: the plug-in's own failure" -- \
-  "$bin" campaign --plugin "$throws" --planner throws --jobs 1 "${run[@]}" --out "$tmp/boom"
+expect 6 "trial 0 \(throws\): .*libcatchsim_plugin_spoiled.so: planner throws: the plug-in's own failure" -- \
+  "$bin" campaign --plugin "$spoiled" --planner throws --jobs 1 "${run[@]}" --out "$tmp/boom"
 expect 6 "planner nan: a successful plan with a non-finite or negative q_f, t_f or cost \(t_f nan" -- \
-  "$bin" campaign --plugin "$nan" --planner nan --jobs 1 "${run[@]}" --out "$tmp/nan"
+  "$bin" campaign --plugin "$spoiled" --planner nan --jobs 1 "${run[@]}" --out "$tmp/nan"
 
 echo "plug-ins: $pass passed, $fail failed"
 [[ $fail -eq 0 ]]

@@ -57,7 +57,7 @@ class JointVelocityEnv(gymnasium.Env):
         self.index = None
 
     def _observation(self):
-        return self._trial._trial.observation_vector().astype(np.float32)
+        return self._trial._trial.observation_vector()
 
     def _info(self):
         trial = self._trial._trial
@@ -73,11 +73,8 @@ class JointVelocityEnv(gymnasium.Env):
     def step(self, action):
         if self._trial is None:
             raise RuntimeError("step() before reset()")
-        command = np.clip(np.asarray(action, dtype=np.float64), -1.0, 1.0) * self._speed
-        step = self._trial._trial.step  # the binding's own, one Python call a control step
-        for _ in range(self.control_every):
-            if not step(command):
-                break
+        # One call for the control steps: the clip to [-1, 1] and the scaling by Table II in C++.
+        self._trial._trial.step_normalized(action, self.control_every)
         info = self._info()
         if not info["outcome"]:
             return self._observation(), 0.0, False, False, info

@@ -18,6 +18,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <functional>
@@ -293,13 +294,22 @@ class PyTrial {
     d["samples"] = o.samples;
     return d;
   }
-  /// The observation as one vector, for a policy: q (8), qd (8), whether the ball is estimated,
-  /// its position (3) and velocity (3), the estimate's age, and t (catchsim.envs' layout).
-  Eigen::Matrix<double, 25, 1> observation_vector() const {
+  /// The observation as one float32 vector, for a policy: q (8), qd (8), whether the ball is
+  /// estimated, its position (3) and velocity (3), the estimate's age, and t (catchsim.envs' layout).
+  Eigen::Matrix<float, 25, 1> observation_vector() const {
     const Trial::Observation o = trial_->observation();
     Eigen::Matrix<double, 25, 1> v;
     v << o.q, o.qd, o.ball_estimated ? 1.0 : 0.0, o.ball_p, o.ball_v, o.ball_estimated ? o.t - o.ball_t : 0.0, o.t;
-    return v;
+    return v.cast<float>();
+  }
+  /// Up to `steps` control steps of one action given in [-1, 1] per joint (clipped there), times
+  /// each joint's speed limit: a policy's step in one call. False once the trial has ended.
+  bool step_normalized(const InArray& action, int steps) {
+    JointVector a = vector_of<kDof>(action, "action");
+    for (int i = 0; i < kDof; ++i) a[i] = std::clamp(a[i], -1.0, 1.0) * setup_->setup.model.limits(i).qd_max;
+    for (int k = 0; k < steps; ++k)
+      if (!trial_->step(a)) return false;
+    return true;
   }
   double closest_distance() const { return trial_->result().closest_distance; }
   /// What is: the true joint state, ball and cup.
@@ -452,6 +462,7 @@ void register_engine(py::module_& m) {
       .def_property_readonly("observation", &PyTrial::observation)
       .def_property_readonly("truth", &PyTrial::truth)
       .def("observation_vector", &PyTrial::observation_vector)
+      .def("step_normalized", &PyTrial::step_normalized, py::arg("action"), py::arg("steps"))
       .def_property_readonly("closest_distance", &PyTrial::closest_distance)
       .def("run", &PyTrial::run)
       .def_property_readonly("done", &PyTrial::done)

@@ -1,5 +1,6 @@
-// Plug-ins that go wrong, one per PLUGIN_CASE, for the loader's and the trial's handling of them
+// Plug-ins that go wrong, by PLUGIN_CASE, for the loader's and the trial's handling of them
 // (tests/plugin_test.sh): each must be refused, or contained, with a message that names it.
+// 1: planners that fail in a trial; 3: registration throws; 4: a name taken; 5: another ABI.
 #include <catchsim/planners/plugin.hpp>
 
 #include <limits>
@@ -11,20 +12,18 @@ struct NoParams {
   void fields(catchsim::fields::Archive&) {}
 };
 
-/// Plans as DS does, then spoils the answer as the case says.
+/// Plans as DS does, then spoils the answer: Throw's solve throws, Nan's answers t_f = NaN.
+template <bool Throw>
 class Spoiled final : public catchsim::Planner {
  public:
   Spoiled(const catchsim::RobotModel& model, const NoParams&) : ds_(catchsim::make_planner("ds", model)) {}
-  std::string name() const override { return PLUGIN_NAME; }
+  std::string name() const override { return Throw ? "throws" : "nan"; }
 
  protected:
   catchsim::PlanResult solve(const catchsim::CatchProblem& problem) override {
     catchsim::PlanResult r = ds_->plan(problem);
-#if PLUGIN_CASE == 1
-    throw std::runtime_error("the plug-in's own failure");
-#elif PLUGIN_CASE == 2
+    if (Throw) throw std::runtime_error("the plug-in's own failure");
     r.t_f = std::numeric_limits<double>::quiet_NaN();
-#endif
     return r;
   }
 
@@ -36,9 +35,10 @@ class Spoiled final : public catchsim::Planner {
 #if PLUGIN_CASE == 3
   throw std::runtime_error("cannot register today");
 #elif PLUGIN_CASE == 4
-  host.add_planner(catchsim::planner_kind<NoParams, Spoiled>("ds", "a second ds"));
+  host.add_planner(catchsim::planner_kind<NoParams, Spoiled<true>>("ds", "a second ds"));
 #else
-  host.add_planner(catchsim::planner_kind<NoParams, Spoiled>(PLUGIN_NAME, "a spoiled DS"));
+  host.add_planner(catchsim::planner_kind<NoParams, Spoiled<true>>("throws", "DS that throws"));
+  host.add_planner(catchsim::planner_kind<NoParams, Spoiled<false>>("nan", "DS that answers t_f = NaN"));
 #endif
 }
 
@@ -51,6 +51,6 @@ extern "C" __attribute__((visibility("default"))) const catchsim::PluginInfo* ca
                                          &add_kinds};
   return &info;
 }
-#elif PLUGIN_CASE != 6
+#else
 CATCHSIM_PLUGIN(add_kinds)
 #endif

@@ -225,6 +225,50 @@ TEST(DiscreteSearch, MatchedWithTheRetentionBoundSameOptimumAsExhaustive) {
   EXPECT_GT(bounded, 0) << "the bound never bit: the test shows nothing";
 }
 
+// A catch-point policy answers with a cell of DS's grid: DS's own cell must give DS's plan exactly,
+// and the cheapest cell over the grid must be DS's optimum.
+TEST(DiscreteSearch, ItsOwnCellAloneIsItsPlanBitForBitAndTheCheapestCell) {
+  for (const bool matched : {false, true}) {
+    DiscreteSearchParams g = DiscreteSearchParams::defaults(robot());
+    if (matched) {
+      g.matching.share = 0.6;
+      g.matching.steps = 6;
+    }
+    DiscreteSearchPlanner ds(robot(), g);
+    int solved = 0;
+    for (int i = 0; i < testing::scaled(12); ++i) {
+      const CatchProblem p = table1_problem(testing::test_seed() + 11, static_cast<std::uint64_t>(i));
+      const PlanResult r = ds.plan(p);
+      double cheapest = std::numeric_limits<double>::infinity();
+      for (long ix = -ds.cells_x(); ix <= ds.cells_x(); ++ix)
+        for (long iy = -ds.cells_y(); iy <= ds.cells_y(); ++iy)
+          for (long k = 1; k <= ds.slices(); ++k) {
+            const PlanResult a = ds.plan_at_cell(p, ix, iy, k);
+            if (a.status == PlanStatus::Success) cheapest = std::min(cheapest, a.cost);
+          }
+      ASSERT_EQ(r.status == PlanStatus::Success, std::isfinite(cheapest)) << "throw " << i;
+      if (r.status != PlanStatus::Success) continue;
+      ++solved;
+      EXPECT_EQ(cheapest, r.cost) << "throw " << i;
+      const long ix = std::lround((r.q_f[kBaseX] - p.q0[kBaseX]) / g.dx);
+      const long iy = std::lround((r.q_f[kBaseY] - p.q0[kBaseY]) / g.dy);
+      const long k = std::lround(r.t_f / g.dt);
+      const PlanResult a = ds.plan_at_cell(p, ix, iy, k);
+      ASSERT_EQ(a.status, PlanStatus::Success) << "throw " << i;
+      EXPECT_TRUE((a.q_f.array() == r.q_f.array()).all()) << "throw " << i;
+      EXPECT_EQ(a.t_f, r.t_f);
+      EXPECT_EQ(a.cost, r.cost);
+      EXPECT_EQ(a.matched, matched);
+      EXPECT_EQ(a.match.share, r.match.share);
+      EXPECT_TRUE((a.match.qd_f.array() == r.match.qd_f.array()).all());
+      EXPECT_EQ(ds.plan_at_cell(p, ds.cells_x() + 1, iy, k).status, PlanStatus::NoSolution);
+      EXPECT_EQ(ds.plan_at_cell(p, ix, iy, 0).status, PlanStatus::NoSolution);
+      EXPECT_EQ(ds.plan_at_cell(p, ix, iy, ds.slices() + 1).status, PlanStatus::NoSolution);
+    }
+    EXPECT_GT(solved, testing::scaled(12) / 2) << (matched ? "matched" : "unmatched");
+  }
+}
+
 TEST(Matching, JointVelocitiesMoveTheCupAlongTheBallWithoutTurningIt) {
   const RobotModel& m = robot();
   for (int i = 0; i < 50; ++i) {

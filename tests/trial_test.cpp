@@ -1,5 +1,6 @@
 #include "catchsim/experiments/store.hpp"
 #include "catchsim/sim/trial.hpp"
+#include "catchsim/planners/discrete_search.hpp"
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
@@ -186,6 +187,45 @@ TEST(Trial, SteppedByHandEqualsRunToTheEnd) {
   EXPECT_TRUE(trial.facts().held);
   EXPECT_TRUE(trial.facts().was_inside);
   EXPECT_EQ(trial.facts().plans, r.plans);
+}
+
+/// Every field of the two summaries but the measured compute times.
+void expect_same_trial(const TrialResult& a, const TrialResult& b, const std::string& what) {
+  TrialSummary x = a, y = b;
+  x.mean_plan_ms = x.max_plan_ms = y.mean_plan_ms = y.max_plan_ms = 0.0;
+  EXPECT_EQ(fields::to_json(x), fields::to_json(y)) << what;
+}
+
+// Planning by the caller: the trial stopped at each planning call and given the planner's own
+// answer, or DS's cell answered alone, is the trial that plans for itself, bit for bit.
+TEST(Trial, PlansGivenAtItsPlanningCallsEqualItsOwn) {
+  const RobotModel& m = testing::robot();
+  const TrialConfig c = config("ds");
+  const Throw t = nominal_throw(m);
+  const TrialResult whole = run_trial(m, testing::robot_description(), c, t);
+  Trial given(m, testing::robot_description(), c, t), cells(m, testing::robot_description(), c, t);
+  int calls = 0;
+  while (const CatchProblem* p = given.step_to_plan()) {
+    EXPECT_THROW(given.step(), InputError) << "a stopped call must be resumed first";
+    given.resume(given.planner().plan(*p));
+    ++calls;
+  }
+  expect_same_trial(given.result(), whole, "the planner's answers");
+  EXPECT_EQ(calls, whole.plans + whole.plan_failures);
+  EXPECT_THROW(given.resume(PlanResult{}), InputError) << "no call is stopped";
+  auto& ds = dynamic_cast<DiscreteSearchPlanner&>(cells.planner());
+  while (const CatchProblem* p = cells.step_to_plan()) {
+    const PlanResult own = DiscreteSearchPlanner(m, ds.params()).plan(*p);
+    if (own.status != PlanStatus::Success) {
+      cells.resume(own);
+      continue;
+    }
+    const DiscreteSearchParams& g = ds.params();
+    cells.resume(ds.plan_at_cell(*p, std::lround((own.q_f[kBaseX] - p->q0[kBaseX]) / g.dx),
+                                 std::lround((own.q_f[kBaseY] - p->q0[kBaseY]) / g.dy), std::lround(own.t_f / g.dt)));
+  }
+  expect_same_trial(cells.result(), whole, "DS's cells");
+  EXPECT_EQ(whole.outcome, Outcome::Caught);
 }
 
 TEST(Trial, TheCupIsTheLinkTheConfigurationNames) {

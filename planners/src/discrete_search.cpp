@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <limits>
 
@@ -581,6 +582,43 @@ struct DiscreteSearchPlanner::Search {
     result.stats.ik_solutions += probe.ik_solutions;
   }
 };
+
+long DiscreteSearchPlanner::cells_x() const { return steps_within(window_x_, params_.dx); }
+long DiscreteSearchPlanner::cells_y() const { return steps_within(window_y_, params_.dy); }
+
+PlanResult DiscreteSearchPlanner::plan_at_cell(const CatchProblem& problem, long ix, long iy, long k) {
+  const auto start = std::chrono::steady_clock::now();
+  validate_problem(problem);
+  PlanResult result;
+  result.status = PlanStatus::NoSolution;
+  result.softness = params_.matching.softness;
+  Search search(*this, problem, result);
+  search.start_visitor();
+  const double horizon = catch_horizon(problem, params_.t_cap);
+  const long nt = std::isfinite(horizon) && horizon > 0.0 ? std::min(steps_within(horizon, params_.dt), slices()) : 0;
+  if (std::abs(ix) <= cells_x() && std::abs(iy) <= cells_y() && k >= 1 && k <= nt) {
+    // As the grid builds them: the offset, its squared distance, the slice's time.
+    const double ox = static_cast<double>(ix) * params_.dx, oy = static_cast<double>(iy) * params_.dy;
+    const double x_b = problem.q0[kBaseX] + ox, y_b = problem.q0[kBaseY] + oy;
+    BoundedVisitor& v = search.visitor;
+    v.candidate[kBaseX] = x_b;
+    v.candidate[kBaseY] = y_b;
+    v.bound = problem.weights.base * (ox * ox + oy * oy) + search.q6_cost;
+    TimeSlice& slice = probes_[0];
+    build_slice(slice, static_cast<double>(k) * params_.dt, problem);
+    search.sample(v, slice, {x_b, y_b, R_D0W_ * Eigen::Vector3d(x_b, y_b, 0.0)});
+    if (std::isfinite(v.best)) {
+      result.status = PlanStatus::Success;
+      result.q_f = v.q_best;
+      result.t_f = v.t_best;
+      result.cost = v.best;
+      result.matched = search.matching != nullptr;
+      result.match = v.match_best;
+    }
+  }
+  result.stats.compute_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
 
 PlanResult DiscreteSearchPlanner::solve(const CatchProblem& problem) {
   PlanResult result;

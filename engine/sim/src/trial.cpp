@@ -230,7 +230,22 @@ struct Trial::State final : ControlContext {
   bool sense_recorded(double t, const Eigen::Vector3d& ball);
   /// Puts the ball on the recorded path at t, until it has touched the robot.
   void fly_recorded(double t);
-  void replan(double t, const Eigen::Vector3d& ball, const std::optional<BallParabola>& fit);
+  /// A step up to its planning call: the state sensed, and whether the planner is due.
+  struct StepStart {
+    double t = 0.0;
+    JointVector q, qd;
+    Eigen::Vector3d ball;
+    std::optional<BallParabola> fit;
+    bool plan_due = false;
+  };
+  StepStart begin_step(bool acting);
+  /// The problem a plan due at t is given; false when the estimate stopped being finite.
+  bool pose_problem(double t, const Eigen::Vector3d& ball, const std::optional<BallParabola>& fit,
+                    CatchProblem& problem);
+  /// A plan (the planner's or a policy's) for that problem: the ramps built, pending its latency.
+  void take_plan(double t, const CatchProblem& problem, const PlanResult& plan);
+  /// The rest of the step: the plan taking over, control, score and physics; false when it ended.
+  bool end_step(const StepStart& begun, const JointVector* action);
   void reference(double t, JointVector& q_ref, JointVector& qd_ref) const override;
   ActuationForecast forecast() const override { return actuation.forecast(step, qd_seen); }
   void control(double t, const JointVector& q, const JointVector& qd, const Eigen::Vector3d& ball,
@@ -275,6 +290,12 @@ struct Trial::State final : ControlContext {
   std::size_t next_recorded = 0;
   bool ball_free = false;
   std::optional<ActivePlan> active, pending;
+  /// step_to_plan: the step stopped at its planning call, and the problem it poses.
+  struct Paused {
+    StepStart start;
+    CatchProblem problem;
+  };
+  std::optional<Paused> paused;
   bool inside = false;  ///< the ball inside the cup at the last score, before its physics step
   double inside_since = -1.0;
   OutcomeFacts facts;
@@ -348,13 +369,12 @@ void Trial::State::reference(double t, JointVector& q_ref, JointVector& qd_ref) 
   if (active) active->trajectory.sample(t - active->t_start, q_ref, qd_ref, qdd_ref);
 }
 
-/// Plans, at most one plan in computation at a time, from the state the references will be in
+/// At most one plan in computation at a time, posed from the state the references will be in
 /// when the plan takes over after its modelled latency, with the ball as predicted for then: the
 /// new references continue the old ones in position and velocity, so the hand-over keeps every
 /// joint within its limits.
-void Trial::State::replan(double t, const Eigen::Vector3d& ball, const std::optional<BallParabola>& fit) {
-  const double t_active = t + config.plan_latency;
-  CatchProblem problem;
+bool Trial::State::pose_problem(double t, const Eigen::Vector3d& ball, const std::optional<BallParabola>& fit,
+                                CatchProblem& problem) {
   const BallParabola now = config.oracle && path ? path->future(t)
                            : config.oracle        ? BallParabola::ballistic(ball, world.ball_velocity())
                            : fit                  ? *fit
@@ -363,15 +383,14 @@ void Trial::State::replan(double t, const Eigen::Vector3d& ball, const std::opti
   problem.impact_speed_max = impact_speed_max;
   if (!problem.ball.a0.allFinite() || !problem.ball.a1.allFinite() || !problem.ball.a2.allFinite()) {
     facts.numerical_failure = true;  // the estimate, not the input, stopped being finite
-    return;
+    return false;
   }
-  reference(t_active, problem.q0, problem.qd0);
-  PlanResult plan;
-  try {
-    plan = planner->plan(problem);
-  } catch (const InputError& e) {
-    throw InputError("trial: planner " + config.planner + " at t = " + format_value(t) + " s: " + e.what());
-  }
+  reference(t + config.plan_latency, problem.q0, problem.qd0);
+  return true;
+}
+
+void Trial::State::take_plan(double t, const CatchProblem& problem, const PlanResult& plan) {
+  const double t_active = t + config.plan_latency;
   result.plan_ms.push_back(plan.stats.compute_ms);
   bool accepted = false;
   if (plan.status == PlanStatus::Success) {
@@ -603,45 +622,90 @@ Trial::Truth Trial::truth() const {
   return t;
 }
 
-bool Trial::State::advance(const JointVector* action) {
-  State& s = *this;
-  if (s.done) return false;
-  const double t = s.world.time();
-  s.fly_recorded(t);
-  const JointVector q = s.world.joint_positions(), qd = s.world.joint_velocities();
-  const Eigen::Vector3d ball = s.world.ball_position();
+Trial::State::StepStart Trial::State::begin_step(bool acting) {
+  StepStart s;
+  s.t = world.time();
+  fly_recorded(s.t);
+  s.q = world.joint_positions();
+  s.qd = world.joint_velocities();
+  s.ball = world.ball_position();
+  const bool new_estimate = sense(s.t, s.ball, s.fit);
+  lap(mark, result.timing.estimation);
+  if (new_estimate) ++samples_taken;
+  const bool catching = !active || s.t < active->t_catch;
+  s.plan_due = !acting && new_estimate && (config.oracle || estimator.has_fit()) && catching && !pending;
+  return s;
+}
 
-  std::optional<BallParabola> fit;
-  const bool new_estimate = s.sense(t, ball, fit);
-  lap(s.mark, s.result.timing.estimation);
-
-  if (new_estimate) ++s.samples_taken;
-  const bool catching = !s.active || t < s.active->t_catch;
-  if (action == nullptr && new_estimate && (s.config.oracle || s.estimator.has_fit()) && catching && !s.pending)
-    s.replan(t, ball, fit);
-  if (s.facts.numerical_failure) {
-    s.finish();
+bool Trial::State::end_step(const StepStart& begun, const JointVector* action) {
+  if (facts.numerical_failure) {
+    finish();
     return false;
   }
-  if (s.pending && t >= s.pending->t_active - 1e-12) {
-    s.active = s.pending;
-    s.pending.reset();
-    s.result.catch_time = s.active->t_catch;
-    s.result.cost = s.active->cost;
-    s.result.match_share = s.active->match_share;
+  const double t = begun.t;
+  if (pending && t >= pending->t_active - 1e-12) {
+    active = pending;
+    pending.reset();
+    result.catch_time = active->t_catch;
+    result.cost = active->cost;
+    result.match_share = active->match_share;
   }
-  lap(s.mark, s.result.timing.planning);
+  lap(mark, result.timing.planning);
 
   JointVector q_ref;
-  s.control(t, q, qd, ball, q_ref, action);
-  const bool held = s.score(t, q, q_ref, ball);
-  lap(s.mark, s.result.timing.control);
-  if (held || !s.physics() || ++s.step > s.max_steps) {
-    s.finish();
+  control(t, begun.q, begun.qd, begun.ball, q_ref, action);
+  const bool held = score(t, begun.q, q_ref, begun.ball);
+  lap(mark, result.timing.control);
+  if (held || !physics() || ++step > max_steps) {
+    finish();
     return false;
   }
   return true;
 }
+
+bool Trial::State::advance(const JointVector* action) {
+  if (done) return false;
+  if (paused) throw InputError("trial: a planning call is pending (step_to_plan): resume() it first");
+  const StepStart begun = begin_step(action != nullptr);
+  CatchProblem problem;
+  if (begun.plan_due && pose_problem(begun.t, begun.ball, begun.fit, problem)) {
+    PlanResult plan;
+    try {
+      plan = planner->plan(problem);
+    } catch (const InputError& e) {
+      throw InputError("trial: planner " + config.planner + " at t = " + format_value(begun.t) + " s: " + e.what());
+    }
+    take_plan(begun.t, problem, plan);
+  }
+  return end_step(begun, action);
+}
+
+const CatchProblem* Trial::step_to_plan() {
+  State& s = *s_;
+  while (!s.paused && !s.done) {
+    const State::StepStart start = s.begin_step(false);
+    CatchProblem problem;
+    if (start.plan_due && s.pose_problem(start.t, start.ball, start.fit, problem)) {
+      s.paused = State::Paused{start, problem};
+      break;
+    }
+    s.end_step(start, nullptr);
+  }
+  return s.paused ? &s.paused->problem : nullptr;
+}
+
+bool Trial::resume(const PlanResult& plan) {
+  State& s = *s_;
+  if (!s.paused) throw InputError("trial: resume() without a pending planning call (step_to_plan first)");
+  const std::string problem_with = plan_result_problem(plan);
+  if (!problem_with.empty()) throw InputError("trial: the plan resumed with is no catch: " + problem_with);
+  const State::Paused p = std::move(*s.paused);
+  s.paused.reset();
+  s.take_plan(p.start.t, p.problem, plan);
+  return s.end_step(p.start, nullptr);
+}
+
+Planner& Trial::planner() { return *s_->planner; }
 
 const TrialResult& Trial::run() {
   while (step()) {

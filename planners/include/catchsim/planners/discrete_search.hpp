@@ -65,6 +65,16 @@ class DiscreteSearchPlanner final : public Planner {
   /// The base window searched: range_x and range_y, or with auto_range what the base can reach.
   double window_x() const { return window_x_; }
   double window_y() const { return window_y_; }
+  /// The grid: base offsets ix in [-cells_x(), cells_x()] (and iy), catch-time slices k in
+  /// [1, slices()] (those past a problem's horizon are not searched).
+  long cells_x() const;
+  long cells_y() const;
+  long slices() const { return static_cast<long>(slices_.size()); }
+  /// One grid sample in the search's place: the base at q0 + (ix dx, iy dy), the catch k dt from
+  /// now, its cheapest feasible IK branch (and share, matched) computed as the search computes
+  /// its samples, so the search's own cell gives its plan bit for bit; NoSolution when none, or
+  /// for a cell off the grid or past the horizon. A catch-point policy's answer in DS's terms.
+  PlanResult plan_at_cell(const CatchProblem& problem, long ix, long iy, long k);
 
  protected:
   PlanResult solve(const CatchProblem& problem) override;

@@ -254,6 +254,17 @@ class Trial {
   /// Steps to the end.
   const TrialResult& run();
 
+  /// Planning by the caller (a policy choosing the catch in the planner's place): control steps
+  /// until the trial would call its planner, stopped at that call; the problem it would have been
+  /// given, or nullptr once the trial has ended. Until resume(), step() is refused.
+  const CatchProblem* step_to_plan();
+  /// Completes the stopped call with `plan` as the planner's answer (through the same ramps,
+  /// latency and acceptance), then the rest of its step; false once the trial has ended.
+  /// InputError without a stopped call, or for a plan that is no catch (plan_result_problem).
+  bool resume(const PlanResult& plan);
+  /// The trial's own planner (config.planner), for answers in its terms.
+  Planner& planner();
+
   /// What the robot knows after the last step: the time, the joint state as the controller sees it
   /// (the base through odometry), and the estimator's ball.
   struct Observation {

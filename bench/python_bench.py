@@ -5,7 +5,8 @@ a trial run from Python against the same trial from `catchsim bench-trial`'s loo
 driven from Python costs per control step (step(), step(action)) over the C++ loop (run()), and a
 planner written in Python per call over the same planner as a spec; and, where gymnasium imports
 (build/release/gymnasium-harness, which CTest's gymnasium_env installs), the environment's steps
-per second and its overhead over Trial.step.
+per second and their overheads (JointVelocity-v0 over Trial.step, CatchPoint-v0 with DS as the
+policy over the trial that plans for itself).
 
     PYTHONPATH=build/release/python python3 bench/python_bench.py build/release/bin/catchsim
 """
@@ -178,6 +179,42 @@ def gymnasium_rates():
     finally:
         vec.close()
     print(f"gymnasium make_vec(num_envs=2, async): {rate:.0f} env steps/s ({n} steps of the vector, auto-reset)")
+    catch_point_rates(gymnasium)
+
+
+def catch_point_rates(gymnasium):
+    """catchsim/CatchPoint-v0 with DS as its policy: episodes against the same trials planning for
+    themselves (run()), and env steps (planning calls) per second, one process and a vector of two."""
+    env = gymnasium.make("catchsim/CatchPoint-v0").unwrapped
+    ds = catchsim.Planner(catchsim.load_robot(), "ds")
+    env_ms, run_ms, calls = [], [], 0
+    for k in range(11):
+        start = time.perf_counter()
+        _, info = env.reset(options={"index": k})
+        while True:
+            calls += 1
+            _, _, terminated, truncated, info = env.step(env.cell_of(ds.plan(info["problem"])))
+            if terminated or truncated:
+                break
+        env_ms.append((time.perf_counter() - start) * 1e3)
+        start = time.perf_counter()
+        catchsim.Trial(index=k, distribution="fig5", seed=1).run()
+        run_ms.append((time.perf_counter() - start) * 1e3)
+    e, r = statistics.median(env_ms), statistics.median(run_ms)
+    print(f"gymnasium CatchPoint-v0, DS as the policy: {e:.1f} ms an episode ({calls / sum(env_ms) * 1e3:.0f} steps/s, "
+          f"{calls / 11:.0f} planning calls an episode), Trial.run() {r:.1f} ms: overhead {100 * (e / r - 1):+.1f} %, "
+          "medians of 11")
+    vec = gymnasium.make_vec("catchsim/CatchPoint-v0", num_envs=2, vectorization_mode="async")
+    try:
+        vec.reset(seed=[1, 2])
+        vec.action_space.seed(0)
+        start, n = time.perf_counter(), 300
+        for _ in range(n):
+            vec.step(vec.action_space.sample())
+        rate = 2 * n / (time.perf_counter() - start)
+    finally:
+        vec.close()
+    print(f"gymnasium CatchPoint-v0 make_vec(num_envs=2, async), random cells: {rate:.0f} env steps/s ({n} steps)")
 
 
 if __name__ == "__main__":

@@ -131,6 +131,42 @@ TEST(Render, ThumbnailShowsTheBallAndTheCupWhereTheCameraProjectsThem) {
   EXPECT_EQ(img.at(1, 1), scene.background);
 }
 
+// The depth image against the geometry it was drawn from: a sphere's nearest point straight
+// ahead of the camera, the floor plane along a pixel's ray, and the far plane where nothing is.
+TEST(Render, DepthIsTheDistanceAlongTheCamerasAxis) {
+  std::string why;
+  Renderer* gl = renderer(&why);
+  ASSERT_NE(gl, nullptr) << why;
+  RenderScene scene;
+  scene.floor_grid = false;
+  scene.camera.eye = Eigen::Vector3d(0, -3, 1);
+  scene.camera.target = Eigen::Vector3d(0, 0, 1);
+  scene.spheres.push_back({Eigen::Vector3d(0, 0, 1), 0.2, Rgb{200, 200, 40}});
+  const int w = 320, h = 240;
+  std::vector<float> depth;
+  const Image img = gl->render(scene, w, h, depth);
+  ASSERT_EQ(depth.size(), static_cast<std::size_t>(w * h));
+  EXPECT_EQ(img.rgb, gl->render(scene, w, h).rgb) << "asking for depth changes the picture";
+  const auto at = [&](int x, int y) { return depth[static_cast<std::size_t>(y * w + x)]; };
+  // The sphere's front, 2.8 m ahead; tessellated into 9 rings of 16 segments, its facets lie
+  // inside it by at most r (1 - cos 10 deg cos 11.25 deg).
+  EXPECT_GE(at(w / 2, h / 2), 2.8 - 1e-4);
+  EXPECT_LE(at(w / 2, h / 2), 2.8 + 0.2 * (1.0 - std::cos(kPi / 18.0) * std::cos(kPi / 16.0)));
+  EXPECT_NEAR(at(2, 2), scene.camera.far, 1e-3 * scene.camera.far);
+  // A large floor box under the camera: depth along the axis is the ray's length times the cosine
+  // of its angle from the axis, which for a level camera is the forward distance to the hit.
+  RenderScene floor = scene;
+  floor.spheres.clear();
+  floor.floor_grid = true;
+  gl->render(floor, w, h, depth);
+  const double tan_half = std::tan(floor.camera.fov_y_deg * kPi / 360.0);
+  for (const int y : {h - 2, h - 20, h - 60}) {
+    // Pixel row y's ray falls by (y + 0.5 - h/2) / (h/2) * tan_half per metre forward.
+    const double drop = (y + 0.5 - h / 2.0) / (h / 2.0) * tan_half;
+    EXPECT_NEAR(at(w / 2, y), 1.0 / drop, 0.01 / drop) << "row " << y;
+  }
+}
+
 TEST(Render, IsByteIdenticalRunToRun) {
   std::string why;
   Renderer* gl = renderer(&why);

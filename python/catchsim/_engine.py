@@ -179,6 +179,41 @@ class Trial:
         point cup_p and normal cup_n (world)."""
         return self._trial.truth
 
+    def step_to_plan(self):
+        """Planning by you, in the planner's place: steps until the trial would call its planner and
+        stops at that call (`problem` is then what the planner would have been given). False once
+        the trial has ended instead. Until resume_cell(), step() is refused."""
+        return self._trial.step_to_plan()
+
+    @property
+    def problem(self):
+        """The stopped planning call's CatchProblem (a copy), or None."""
+        return self._trial.problem
+
+    @property
+    def grid(self):
+        """The DS planner's grid, whose cells resume_cell() takes: cells_x, cells_y (base offsets
+        ix in [-cells_x, cells_x], iy likewise), slices (catch times k in [1, slices]), dx, dy (m)
+        and dt (s). InputError for a planner that is not DS, or plans between slices."""
+        return self._trial.grid
+
+    def resume_cell(self, ix, iy, k):
+        """Answers the stopped planning call with a cell of DS's grid: the base at q0 + (ix dx,
+        iy dy), the catch k dt after the plan takes over, the cheapest feasible arm there as DS
+        computes its samples (DS's own cell gives DS's plan bit for bit); k = 0, or a cell with no
+        feasible arm, is no catch (the previous plan stays). Then the rest of that step; False once
+        the trial has ended."""
+        return self._trial.resume_cell(ix, iy, k)
+
+    def render(self, width=640, height=480, depth=False):
+        """The trial now, as `catchsim thumbnail` draws a replay (the robot's meshes, the cup, the
+        ball, its observed and predicted paths), rendered headless through EGL: an RGB image
+        (height, width, 3) uint8. With depth=True, what a depth camera sees (the robot, the cup, the
+        ball and the floor; no paths or plans), as that RGB image and the depth image (height,
+        width) float32, each pixel's distance along the camera's axis (m; the camera's far plane
+        where nothing is)."""
+        return self._trial.render(width, height, depth)
+
     def run(self):
         """Steps to the end without the GIL; returns self."""
         self._trial.run()

@@ -10,9 +10,11 @@
 #include "scenario_flags.hpp"
 
 #include "catchsim/experiments/campaign.hpp"
+#include "catchsim/planners/discrete_search.hpp"
 #include "catchsim/record/messages.hpp"
 #include "catchsim/record/recorder.hpp"
 #include "catchsim/record/replay_tools.hpp"
+#include "catchsim/viz/thumbnail.hpp"
 
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
@@ -270,8 +272,47 @@ class PyTrial {
     options.apply(keywords);
     setup_ = std::make_unique<app::RunFlags::Resolved>(flags.resolve(options));
     const app::RunFlags::Resolved& r = *setup_;
-    trial_ = r.flight ? std::make_unique<Trial>(r.setup.model, r.setup.description, r.trial, *r.flight, &series_)
-                      : std::make_unique<Trial>(r.setup.model, r.setup.description, r.trial, r.ball_throw, &series_);
+    trace_ = std::make_unique<TraceObserver>(r.trial);
+    observers_ = std::make_unique<TrialObservers>(std::vector<TrialObserver*>{&series_, trace_.get()});
+    trial_ = r.flight ? std::make_unique<Trial>(r.setup.model, r.setup.description, r.trial, *r.flight, observers_.get())
+                      : std::make_unique<Trial>(r.setup.model, r.setup.description, r.trial, r.ball_throw,
+                                                observers_.get());
+  }
+
+  /// The trial now as `catchsim thumbnail` draws a replay (the robot's meshes, the cup, the ball,
+  /// the observed and predicted paths, the plans), rendered through EGL: (height, width, 3) uint8;
+  /// with depth, what a depth camera sees (no paths or plans) and its (height, width) float32
+  /// distances along the camera's axis, m. One renderer per thread, made at its first picture.
+  py::object render(int width, int height, bool depth) const {
+    for (const auto& [name, value] : {std::pair{"width", width}, std::pair{"height", height}})
+      if (value < 16 || value > 8192)
+        throw InputError(std::string(name) + ": expected 16..8192 pixels, got " + std::to_string(value));
+    TrialTrace now = trace_->trace;
+    const Trial::Truth truth = trial_->truth();
+    StepRecord here;
+    here.t = truth.t;
+    here.ball_p = truth.ball_p;
+    here.ball_v = truth.ball_v;
+    here.q = here.q_ref = truth.q;
+    here.qd = here.qd_ref = truth.qd;
+    here.cmd = JointVector::Zero();
+    now.states.push_back(state_of(here));
+    std::vector<float> depth_m;
+    Image image;
+    {
+      py::gil_scoped_release release;
+      thread_local std::unique_ptr<Renderer> renderer;
+      if (!renderer) renderer = make_renderer();
+      const RenderScene scene = trial_scene(now, setup_->setup.model, setup_->setup.description, truth.t, width, height,
+                                            &renderer->meshes(), !depth);
+      image = depth ? renderer->render(scene, width, height, depth_m) : renderer->render(scene, width, height);
+    }
+    py::array_t<std::uint8_t> rgb({height, width, 3});
+    std::copy(image.rgb.begin(), image.rgb.end(), rgb.mutable_data());
+    if (!depth) return std::move(rgb);
+    py::array_t<float> d({height, width});
+    std::copy(depth_m.begin(), depth_m.end(), d.mutable_data());
+    return py::make_tuple(rgb, d);
   }
 
   /// One control step; with an action (8 joint velocity commands) in place of the planner and
@@ -312,6 +353,56 @@ class PyTrial {
     return true;
   }
   double closest_distance() const { return trial_->result().closest_distance; }
+
+  /// Steps to the trial's next planning call and stops there (Trial::step_to_plan); false once
+  /// the trial has ended instead.
+  bool step_to_plan() {
+    problem_ = trial_->step_to_plan();
+    return problem_ != nullptr;
+  }
+  /// The stopped call's problem (a copy), or None.
+  std::optional<CatchProblem> problem() const {
+    if (problem_ == nullptr) return std::nullopt;
+    return *problem_;
+  }
+  /// The stopped call's problem as one float32 vector (catchsim.envs' catch-point layout): the
+  /// ball's predicted position (3), velocity (3) and acceleration (3) when the plan takes over,
+  /// q0 (8), qd0 (8) there, and the time of the call.
+  Eigen::Matrix<float, 26, 1> problem_vector() const {
+    Eigen::Matrix<double, 26, 1> v = Eigen::Matrix<double, 26, 1>::Zero();
+    if (problem_ != nullptr)
+      v << problem_->ball.a2, problem_->ball.a1, problem_->ball.acceleration(), problem_->q0, problem_->qd0,
+          trial_->time();
+    return v.cast<float>();
+  }
+  /// The trial's DS planner, whose grid cells are the catch-point environment's actions.
+  DiscreteSearchPlanner& grid_planner() const {
+    auto* ds = dynamic_cast<DiscreteSearchPlanner*>(&trial_->planner());
+    if (ds == nullptr) throw InputError("planner: a catch point is a cell of DS's grid; got planner " + setup_->trial.planner);
+    if (ds->params().refine_t > 0 || ds->params().solve_t > 0)
+      throw InputError("planner: " + setup_->trial.planner +
+                       " plans between its grid's slices (refine_t, solve_t), which no grid cell holds");
+    return *ds;
+  }
+  py::dict grid() const {
+    const DiscreteSearchPlanner& ds = grid_planner();
+    py::dict d;
+    d["cells_x"] = ds.cells_x();
+    d["cells_y"] = ds.cells_y();
+    d["slices"] = ds.slices();
+    d["dx"] = ds.params().dx;
+    d["dy"] = ds.params().dy;
+    d["dt"] = ds.params().dt;
+    return d;
+  }
+  /// Completes the stopped planning call with grid cell (ix, iy, k) as its answer (k = 0: no catch,
+  /// the previous plan stays), as DS's plan_at_cell computes it; false once the trial has ended.
+  bool resume_cell(long ix, long iy, long k) {
+    if (problem_ == nullptr) throw InputError("resume_cell: no planning call is stopped (step_to_plan first)");
+    const PlanResult plan = grid_planner().plan_at_cell(*problem_, ix, iy, k);
+    problem_ = nullptr;
+    return trial_->resume(plan);
+  }
   /// What is: the true joint state, ball and cup.
   py::dict truth() const {
     const Trial::Truth t = trial_->truth();
@@ -360,7 +451,10 @@ class PyTrial {
  private:
   std::unique_ptr<app::RunFlags::Resolved> setup_;
   Series series_;
+  std::unique_ptr<TraceObserver> trace_;
+  std::unique_ptr<TrialObservers> observers_;
   std::unique_ptr<Trial> trial_;  // after what it refers to, so destroyed first
+  const CatchProblem* problem_ = nullptr;  ///< the stopped planning call's, owned by the trial
 };
 
 /// A replay file's contents: header, configuration, robot files, states and every channel's
@@ -463,6 +557,12 @@ void register_engine(py::module_& m) {
       .def_property_readonly("truth", &PyTrial::truth)
       .def("observation_vector", &PyTrial::observation_vector)
       .def("step_normalized", &PyTrial::step_normalized, py::arg("action"), py::arg("steps"))
+      .def("step_to_plan", &PyTrial::step_to_plan)
+      .def_property_readonly("problem", &PyTrial::problem)
+      .def("problem_vector", &PyTrial::problem_vector)
+      .def_property_readonly("grid", &PyTrial::grid)
+      .def("resume_cell", &PyTrial::resume_cell, py::arg("ix"), py::arg("iy"), py::arg("k"))
+      .def("render", &PyTrial::render, py::arg("width"), py::arg("height"), py::arg("depth"))
       .def_property_readonly("closest_distance", &PyTrial::closest_distance)
       .def("run", &PyTrial::run)
       .def_property_readonly("done", &PyTrial::done)

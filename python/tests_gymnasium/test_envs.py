@@ -12,6 +12,12 @@ import catchsim
 import catchsim.envs
 
 ID = "catchsim/JointVelocity-v0"
+CATCH_POINT = "catchsim/CatchPoint-v0"
+
+
+def random_actions(space, n, seed):
+    space.seed(seed)
+    return [space.sample() for _ in range(n)]
 
 
 def rollout(env, seed, steps, actions):
@@ -30,6 +36,8 @@ def test_gymnasiums_checker_passes_without_a_warning():
         warnings.simplefilter("error")
         check_env(gymnasium.make(ID).unwrapped)
         check_env(gymnasium.make(ID, profile="lab", control_every=5).unwrapped)
+        check_env(gymnasium.make(CATCH_POINT).unwrapped)
+        check_env(gymnasium.make(CATCH_POINT, profile="lab", planner="ds:dx=0.1,dy=0.1").unwrapped)
 
 
 def test_a_seed_gives_the_same_episode_bit_for_bit_and_another_seed_another():
@@ -84,3 +92,86 @@ def test_episodes_end_with_the_trials_outcome():
     assert info["outcome"] == info["result"]["outcome"] != "caught"
     with pytest.raises(ValueError, match="control_every"):
         gymnasium.make(ID, control_every=0)
+
+
+def ds_episode(env, ds, index):
+    """DS as the catch-point policy on throw `index`: the episode's last info."""
+    _, info = env.reset(options={"index": index})
+    while True:
+        _, _, terminated, truncated, info = env.step(env.cell_of(ds.plan(info["problem"])))
+        if terminated or truncated:
+            return info
+
+
+@pytest.mark.parametrize("profile", ["ideal", "lab"])
+def test_ds_as_the_catch_point_policy_flies_the_campaigns_trials_exactly(tmp_path, profile):
+    throws = 12
+    env = gymnasium.make(CATCH_POINT, profile=profile).unwrapped
+    ds = catchsim.Planner(catchsim.load_robot(), "ds")
+    records = catchsim.campaign(out=tmp_path / "c", profile=profile, throws=throws, planner="ds",
+                                thumbnails=False).records()
+    assert len(records) == throws
+    measured = {"mean_plan_ms", "max_plan_ms"}
+    for record in sorted(records, key=lambda r: r["index"]):
+        result = ds_episode(env, ds, record["index"])["result"]
+        assert {k: v for k, v in result.items() if k not in measured} == {
+            k: v for k, v in record.items() if k not in measured | {"index", "planner", "throw"}}
+
+
+def test_catch_point_seeds_and_a_vector_of_two_async_workers_give_the_episodes_of_one_env():
+    one = gymnasium.make(CATCH_POINT)
+    steps = 40
+    cells = random_actions(one.action_space, 2 * steps, 3)
+    actions = np.array(cells).reshape(steps, 2, 3)
+    a, b = rollout(one, 9, steps, actions[:, 0]), rollout(one, 9, steps, actions[:, 0])
+    assert np.array_equal(a, b) and len(a) > 5
+    vec = gymnasium.make_vec(CATCH_POINT, num_envs=2, vectorization_mode="async")
+    try:
+        obs, _ = vec.reset(seed=[9, 10])
+        vec_obs = [obs]
+        for k in range(steps):
+            obs, *_ = vec.step(actions[k])
+            vec_obs.append(obs)
+    finally:
+        vec.close()
+    vec_obs = np.array(vec_obs)
+    for i, seed in enumerate([9, 10]):
+        alone = rollout(one, seed, steps, actions[:, i])
+        assert np.array_equal(alone, vec_obs[: len(alone), i])
+
+
+def test_the_catch_point_environment_refuses_what_no_grid_cell_holds():
+    with pytest.raises(ValueError, match="planner: a catch point is a cell of DS's grid; got planner sqp"):
+        gymnasium.make(CATCH_POINT, planner="sqp")
+    with pytest.raises(ValueError, match="plans between its grid's slices"):
+        gymnasium.make(CATCH_POINT, planner="ds:solve_t=8")
+    env = gymnasium.make(CATCH_POINT)
+    with pytest.raises(ValueError, match="options\\['index'\\]"):
+        env.reset(options={"index": -1})
+
+
+@pytest.mark.parametrize("env_id", [ID, CATCH_POINT])
+def test_both_render_a_picture_and_a_depth_image_of_the_same_scene(env_id):
+    pictures = {}
+    for mode in ("rgb_array", "depth_array"):
+        env = gymnasium.make(env_id, render_mode=mode, width=160, height=120)
+        with pytest.raises(RuntimeError, match="before reset"):
+            env.unwrapped.render()
+        env.reset(seed=4)
+        for _ in range(3):
+            env.step(env.action_space.sample())
+        pictures[mode] = env.render()
+    rgb, depth = pictures["rgb_array"], pictures["depth_array"]
+    assert rgb.shape == (120, 160, 3) and rgb.dtype == np.uint8 and depth.shape == (120, 160) and depth.dtype == np.float32
+    # What a depth camera sees drawn where the picture (without its paths) is not the sky.
+    plain, same_depth = env.unwrapped._trial.render(160, 120, depth=True)
+    assert np.array_equal(same_depth, depth)
+    sky = np.all(plain == (236, 240, 245), axis=-1)
+    assert 0.05 < sky.mean() < 0.95
+    far = depth.max()  # the camera's far plane, where nothing was drawn
+    assert np.mean(sky == (depth >= far * (1 - 1e-6))) > 0.99
+    assert 0.5 < depth[~sky].min() < far / 2
+    with pytest.raises(ValueError, match="width: expected an integer 16..8192"):
+        gymnasium.make(env_id, render_mode="rgb_array", width=4)
+    with pytest.raises(ValueError, match="render_mode: expected None, 'rgb_array' or 'depth_array', got 'ansi'"):
+        type(env.unwrapped)(render_mode="ansi")

@@ -303,7 +303,16 @@ class EglRenderer final : public Renderer {
     // terminating it would pull it from under the others.
   }
 
-  Image render(const RenderScene& scene, int width, int height) override {
+  Image render(const RenderScene& scene, int width, int height) override { return draw(scene, width, height, nullptr); }
+
+  Image render(const RenderScene& scene, int width, int height, std::vector<float>& depth_m) override {
+    return draw(scene, width, height, &depth_m);
+  }
+
+  std::string description() const override { return platform_ + "; " + renderer_ + "; OpenGL " + version_; }
+
+ private:
+  Image draw(const RenderScene& scene, int width, int height, std::vector<float>* depth_m) {
     if (width < 1 || height < 1 || width > 8192 || height > 8192)
       throw InputError("render: image size must be 1..8192 pixels, got " + std::to_string(width) + "x" +
                        std::to_string(height));
@@ -330,8 +339,10 @@ class EglRenderer final : public Renderer {
 
     glBindFramebuffer(GL_READ_FRAMEBUFFER, targets.msaa_fbo);
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, targets.resolve_fbo);
-    glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    glBlitFramebuffer(0, 0, width, height, 0, 0, width, height,
+                      GL_COLOR_BUFFER_BIT | (depth_m != nullptr ? GL_DEPTH_BUFFER_BIT : 0), GL_NEAREST);
     glBindFramebuffer(GL_READ_FRAMEBUFFER, targets.resolve_fbo);
+    if (depth_m != nullptr) read_depth(scene.camera, width, height, *depth_m);
     // RGBA, the framebuffer's own layout: Mesa converts to RGB on a slower path.
     std::vector<std::uint8_t> bottom_up(static_cast<std::size_t>(width) * height * 4);
     glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, bottom_up.data());
@@ -346,17 +357,29 @@ class EglRenderer final : public Renderer {
     return image;
   }
 
-  std::string description() const override { return platform_ + "; " + renderer_ + "; OpenGL " + version_; }
+  /// The resolved depth buffer as distances along the camera's axis: the window depth d in [0, 1]
+  /// back through the perspective projection, z = 2 n f / (f + n - (2 d - 1)(f - n)).
+  static void read_depth(const Camera& camera, int width, int height, std::vector<float>& depth_m) {
+    std::vector<float> bottom_up(static_cast<std::size_t>(width) * height);
+    glReadPixels(0, 0, width, height, GL_DEPTH_COMPONENT, GL_FLOAT, bottom_up.data());
+    const double n = camera.near, f = camera.far;
+    depth_m.resize(bottom_up.size());
+    for (int y = 0; y < height; ++y)
+      for (int x = 0; x < width; ++x) {
+        const double d = bottom_up[static_cast<std::size_t>(height - 1 - y) * width + x];
+        depth_m[static_cast<std::size_t>(y) * width + x] =
+            static_cast<float>(2.0 * n * f / (f + n - (2.0 * d - 1.0) * (f - n)));
+      }
+  }
 
- private:
   EGLDisplay display_ = EGL_NO_DISPLAY;
   EGLContext context_ = EGL_NO_CONTEXT;
   std::string platform_, renderer_, version_;
   GLuint program_ = 0, vao_ = 0, vbo_ = 0;
-  /// Offscreen framebuffers of one size: multisampled colour and depth, resolved into plain colour.
+  /// Offscreen framebuffers of one size: multisampled colour and depth, resolved into plain colour and depth.
   struct Targets {
     int width = 0, height = 0;
-    GLuint msaa_fbo = 0, msaa_color = 0, msaa_depth = 0, resolve_fbo = 0, resolve_color = 0;
+    GLuint msaa_fbo = 0, msaa_color = 0, msaa_depth = 0, resolve_fbo = 0, resolve_color = 0, resolve_depth = 0;
   };
   std::vector<Targets> targets_;
 
@@ -409,8 +432,8 @@ class EglRenderer final : public Renderer {
   static void release(Targets& t) {
     if (t.msaa_fbo) glDeleteFramebuffers(1, &t.msaa_fbo);
     if (t.resolve_fbo) glDeleteFramebuffers(1, &t.resolve_fbo);
-    GLuint rbs[] = {t.msaa_color, t.msaa_depth, t.resolve_color};
-    glDeleteRenderbuffers(3, rbs);
+    GLuint rbs[] = {t.msaa_color, t.msaa_depth, t.resolve_color, t.resolve_depth};
+    glDeleteRenderbuffers(4, rbs);
     t = Targets{};
   }
 
@@ -447,9 +470,13 @@ class EglRenderer final : public Renderer {
     glGenRenderbuffers(1, &t.resolve_color);
     glBindRenderbuffer(GL_RENDERBUFFER, t.resolve_color);
     glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width, height);
+    glGenRenderbuffers(1, &t.resolve_depth);
+    glBindRenderbuffer(GL_RENDERBUFFER, t.resolve_depth);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, width, height);
     glGenFramebuffers(1, &t.resolve_fbo);
     glBindFramebuffer(GL_FRAMEBUFFER, t.resolve_fbo);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, t.resolve_color);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, t.resolve_depth);
     const bool resolve_complete = glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
     if (!msaa_complete || !resolve_complete) {
       release(t);

@@ -320,9 +320,13 @@ SceneParts scene_parts(const TrialTrace& r, const RobotModel& model, const Robot
 }  // namespace
 
 RenderScene trial_scene(const TrialTrace& r, const RobotModel& model, const RobotDescription& description, double t,
-                        int width, int height, MeshCache* meshes) {
+                        int width, int height, MeshCache* meshes, bool annotated) {
   MeshCache own;
   SceneParts parts = scene_parts(r, model, description, t, meshes != nullptr ? *meshes : own);
+  if (!annotated) {
+    parts.scene.lines.clear();
+    parts.scene.spheres.resize(1);  // the ball, scene_parts' first
+  }
   parts.scene.camera =
       Camera::framing(parts.frame_points, parts.azimuth_deg, kElevationDeg, width, height, kOverlayMargins);
   return parts.scene;

@@ -100,6 +100,9 @@ class Renderer {
   /// Renders the scene; deterministic for the same scene and size on the same GL implementation
   /// (llvmpipe with LP_NUM_THREADS=1 is byte-identical run to run).
   virtual Image render(const RenderScene& scene, int width, int height) = 0;
+  /// As render, and each pixel's depth: its distance along the camera's axis, m (the camera's far
+  /// plane where nothing was drawn), row-major from the top row, as a depth camera reports it.
+  virtual Image render(const RenderScene& scene, int width, int height, std::vector<float>& depth_m) = 0;
   /// EGL platform, GL renderer and version, e.g. "EGL surfaceless; llvmpipe (LLVM 15.0.6, 256 bits); 4.5 ...".
   virtual std::string description() const = 0;
 

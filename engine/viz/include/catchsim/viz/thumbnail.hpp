@@ -74,8 +74,9 @@ double parse_moment(const TrialTrace& trace, const RobotModel& model, const Robo
 
 /// The scene at time t (the nearest recorded state), framed on the robot and the throw for a
 /// width x height picture; its mesh files read through `meshes` (a renderer's), or for this call.
+/// Not annotated: only what a camera would see (the robot, the cup, the ball), no paths or plans.
 RenderScene trial_scene(const TrialTrace& trace, const RobotModel& model, const RobotDescription& description, double t,
-                        int width, int height, MeshCache* meshes = nullptr);
+                        int width, int height, MeshCache* meshes = nullptr, bool annotated = true);
 
 /// Draws on a rendered picture of the trace at time t: the time stamp ("t = 0.84 s"), the outcome
 /// and a legend of the scene's colours, in DejaVu Sans through cairo; the same pixels for the same

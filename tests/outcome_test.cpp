@@ -39,6 +39,19 @@ TEST(Outcome, EachFactDecidesInItsOrder) {
   EXPECT_EQ(classify_outcome(f, cup), Outcome::Caught);
 }
 
+TEST(Outcome, ATrialAnActionDroveIsNeverNoPlanNorLate) {
+  const CupShape cup;
+  OutcomeFacts f;
+  f.acted = true;
+  f.closest_distance = 0.2;
+  f.closest_to_reference = 0.01;  // the start pose held as the references, met by chance
+  EXPECT_EQ(classify_outcome(f, cup), Outcome::Missed);
+  f.hit_cup_outside = true;
+  EXPECT_EQ(classify_outcome(f, cup), Outcome::HitRim);
+  f.held = true;
+  EXPECT_EQ(classify_outcome(f, cup), Outcome::Caught);
+}
+
 TEST(Outcome, LateIsMeasuredAgainstTheCupsRadius) {
   OutcomeFacts f = planned_and_missed();
   f.closest_to_reference = 0.06;

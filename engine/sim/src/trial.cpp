@@ -194,9 +194,10 @@ const char* to_string(Outcome outcome) {
 Outcome classify_outcome(const OutcomeFacts& f, const CupShape& cup) {
   if (f.held) return Outcome::Caught;
   if (f.numerical_failure) return Outcome::NumericalFailure;
-  if (f.plans == 0) return Outcome::NoPlan;
+  if (f.plans == 0 && !f.acted) return Outcome::NoPlan;
   if (f.was_inside) return Outcome::BouncedOut;
   if (f.hit_cup_outside) return Outcome::HitRim;
+  if (f.acted) return Outcome::Missed;  // a policy's commands have no references to be late on
   // The references would have met the ball, but the robot had not got there.
   if (f.closest_to_reference < cup.inner_radius && f.closest_distance >= cup.inner_radius) return Outcome::Late;
   return Outcome::Missed;
@@ -589,6 +590,7 @@ bool Trial::step(const JointVector& action) {
     for (int i = 0; i < kDof; ++i) shown += (i ? ", " : "") + format_value(action[i]);
     throw InputError("action: every command must be finite, got [" + shown + "]");
   }
+  s_->facts.acted = true;
   return s_->advance(&action);
 }
 

@@ -114,6 +114,7 @@ struct OutcomeFacts {
   bool held = false;               ///< the ball stayed inside the cup for hold_time
   bool numerical_failure = false;  ///< a state or an estimate stopped being finite
   int plans = 0;                   ///< plans accepted
+  bool acted = false;              ///< some step ran on a caller's action (step(action)), not a plan
   bool was_inside = false;         ///< the ball was inside the cup at some step
   bool hit_cup_outside = false;    ///< it touched the cup while not inside
   double closest_distance = INFINITY;   ///< of the ball to the catch point, m
@@ -121,8 +122,9 @@ struct OutcomeFacts {
 };
 
 /// The outcome from the facts alone, the first that applies: caught (held), numerical_failure,
-/// no_plan, bounced_out (was inside), hit_rim (touched the cup from outside), late (the references
-/// met the ball within the cup's radius but the cup did not), missed.
+/// no_plan (no plan accepted, and no action given), bounced_out (was inside), hit_rim (touched the
+/// cup from outside), late (the references met the ball within the cup's radius but the cup did
+/// not; never for a trial an action drove, whose references are not what moved it), missed.
 Outcome classify_outcome(const OutcomeFacts& facts, const CupShape& cup);
 
 /// Wall-clock seconds spent in each part of the loop: measured for benchmarks, never used.

@@ -2,10 +2,12 @@
 # The bad-input corpus: every file in tests/bad_inputs/expected.tsv, replay files damaged in ten
 # ways, oversized files, and bad command lines. Each must exit 2 with a message naming the file and
 # what is wrong, within 30 s, and never crash.
-# Usage: bad_inputs_test.sh CATCHSIM_BINARY GOLDEN_REPLAY
+# Usage: bad_inputs_test.sh CATCHSIM_BINARY GOLDEN_REPLAY SPOILED REGISTER_THROWS NAME_TAKEN WRONG_ABI NO_ENTRY
+# (the test plug-ins of tests/plugins; SPOILED registers the planners throws and nan)
 set -u
 bin=$(realpath "$1")
 golden=$(realpath "$2")
+spoiled=$3 register_throws=$4 name_taken=$5 wrong_abi=$6 no_entry=$7
 here=$(cd "$(dirname "$0")" && pwd)
 corpus=$here/bad_inputs
 tmp=$(mktemp -d)
@@ -535,6 +537,30 @@ bounded 2 "huge.csv" "throws file of 21474836480 bytes exceeds the limit of 1073
   "$bin" bench-planners --throws-file "$tmp/huge.csv"
 { echo "t,x,y,z"; head -c 2000000 /dev/zero | tr '\0' '1'; echo; } >"$tmp/long_line.csv"
 bounded 2 "long_line.csv:2" "a line over 1048576 bytes" -- "$bin" recording "$tmp/long_line.csv"
+
+# Plug-ins that go wrong (issue 32): loading refused (exit 2) naming the file and why, nothing
+# left behind; a planner that throws or returns NaN while planning stops the campaign (exit 6)
+# with its message.
+pl=(--throws 6 --progress none)
+check 2 "missing.so" "plug-in: no such file" -- "$bin" campaign --plugin "$tmp/missing.so" "${pl[@]}" --out "$tmp/p1"
+echo "not a library" >"$tmp/text.so"
+check 2 "text.so" "plug-in: cannot load it: " -- "$bin" campaign --plugin "$tmp/text.so" "${pl[@]}" --out "$tmp/p2"
+check 2 "$(basename "$no_entry")" "plug-in: no catchsim_plugin_v1 entry point: not a catchsim plug-in" -- \
+  "$bin" campaign --plugin "$no_entry" "${pl[@]}" --out "$tmp/p3"
+check 2 "$(basename "$wrong_abi")" "plug-in: built for plug-in ABI 99, this catchsim has ABI 1 \(rebuild it against this catchsim\)" -- \
+  "$bin" campaign --plugin "$wrong_abi" "${pl[@]}" --out "$tmp/p4"
+check 2 "$(basename "$register_throws")" "plug-in: it threw while registering its kinds: cannot register today" -- \
+  "$bin" campaign --plugin "$register_throws" "${pl[@]}" --out "$tmp/p5"
+check 2 "$(basename "$name_taken")" "plug-in: planner 'ds' \(from .*\) is registered already \(from built in\)" -- \
+  "$bin" campaign --plugin "$name_taken" "${pl[@]}" --out "$tmp/p6"
+check 2 "missing.so" "plug-in: no such file" -- "$bin" replay "$golden" --plugin "$tmp/missing.so"
+for d in p1 p2 p3 p4 p5 p6; do
+  [[ -e $tmp/$d ]] && { echo "FAIL: a refused plug-in left $tmp/$d"; fails=$((fails + 1)); }
+done
+check 6 "$(basename "$spoiled")" "trial 0 \(throws\): .*planner throws: the plug-in's own failure" -- \
+  "$bin" campaign --plugin "$spoiled" --planner throws --jobs 1 "${pl[@]}" --out "$tmp/boom"
+check 6 "planner nan" "a successful plan with a non-finite or negative q_f, t_f or cost \(t_f nan" -- \
+  "$bin" campaign --plugin "$spoiled" --planner nan --jobs 1 "${pl[@]}" --out "$tmp/nan"
 
 echo "bad inputs: $tried tried, $((tried - fails)) rejected with the expected message, $fails wrong"
 [[ $fails -eq 0 ]]

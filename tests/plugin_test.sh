@@ -1,12 +1,11 @@
 #!/usr/bin/env bash
 # Plug-ins through the program: the example's planner that wraps DS gives DS's results bit for bit,
 # its controller at scale 1 gives PD's; the manifest records the plug-in, and a resume or a rerun
-# from it loads it again; and each way a plug-in can go wrong is refused or contained with a
-# message that names it.
-# Usage: plugin_test.sh CATCHSIM_BINARY EXAMPLE SPOILED REGISTER_THROWS NAME_TAKEN WRONG_ABI NO_ENTRY
-# (SPOILED registers the planners throws and nan)
+# from it loads it again; unknown names and keys list what is known. The ways a plug-in goes wrong
+# are in the bad-input corpus (bad_inputs_test.sh).
+# Usage: plugin_test.sh CATCHSIM_BINARY EXAMPLE
 set -u
-bin=$1 example=$2 spoiled=$3 register_throws=$4 name_taken=$5 wrong_abi=$6 no_entry=$7
+bin=$1 example=$2
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 source "$(dirname "$0")/expect_lib.sh"
@@ -50,28 +49,6 @@ expect 2 "--controller nosuch: unknown controller 'nosuch' in spec 'nosuch' \(kn
   "$bin" campaign --plugin "$example" --controller nosuch "${run[@]}" --out "$tmp/nosuch_controller"
 expect 2 "scaled_pd: unknown parameter 'gain' \(known: scale\)" -- \
   "$bin" campaign --plugin "$example" --controller scaled_pd:gain=2 "${run[@]}" --out "$tmp/badkey"
-
-# Loading refused, naming the file and why.
-expect 2 "missing.so: plug-in: no such file" -- "$bin" campaign --plugin "$tmp/missing.so" "${run[@]}" --out "$tmp/e1"
-echo "not a library" >"$tmp/text.so"
-expect 2 "text.so: plug-in: cannot load it: .*" -- "$bin" campaign --plugin "$tmp/text.so" "${run[@]}" --out "$tmp/e2"
-expect 2 "plug-in: no catchsim_plugin_v1 entry point: not a catchsim plug-in" -- \
-  "$bin" campaign --plugin "$no_entry" "${run[@]}" --out "$tmp/e3"
-expect 2 "plug-in: built for plug-in ABI 99, this catchsim has ABI 1 \(rebuild it against this catchsim\)" -- \
-  "$bin" campaign --plugin "$wrong_abi" "${run[@]}" --out "$tmp/e4"
-expect 2 "plug-in: it threw while registering its kinds: cannot register today" -- \
-  "$bin" campaign --plugin "$register_throws" "${run[@]}" --out "$tmp/e5"
-expect 2 "plug-in: planner 'ds' \(from .*name_taken.*\) is registered already \(from built in\)" -- \
-  "$bin" campaign --plugin "$name_taken" "${run[@]}" --out "$tmp/e6"
-for e in e1 e2 e3 e4 e5 e6; do
-  [[ ! -e $tmp/$e ]] || bad "a refused plug-in left $e behind"
-done
-
-# A plug-in that fails while planning: the campaign stops with its message, the trials before kept.
-expect 6 "trial 0 \(throws\): .*libcatchsim_plugin_spoiled.so: planner throws: the plug-in's own failure" -- \
-  "$bin" campaign --plugin "$spoiled" --planner throws --jobs 1 "${run[@]}" --out "$tmp/boom"
-expect 6 "planner nan: a successful plan with a non-finite or negative q_f, t_f or cost \(t_f nan" -- \
-  "$bin" campaign --plugin "$spoiled" --planner nan --jobs 1 "${run[@]}" --out "$tmp/nan"
 
 echo "plug-ins: $pass passed, $fail failed"
 [[ $fail -eq 0 ]]

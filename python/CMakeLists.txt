@@ -5,7 +5,13 @@
 if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python3_EXECUTABLE /usr/bin/python3)
 endif()
-find_package(Python3 3.9 COMPONENTS Interpreter Development.Module NumPy REQUIRED)
+# NumPy is the binding's only Python dependency at run time; pybind11 needs none of its headers, so
+# pip's isolated build (SKBUILD) does without it.
+if(SKBUILD)
+  find_package(Python3 3.9 COMPONENTS Interpreter Development.Module REQUIRED)
+else()
+  find_package(Python3 3.9 COMPONENTS Interpreter Development.Module NumPy REQUIRED)
+endif()
 find_package(pybind11 2.6 CONFIG REQUIRED)
 
 set(CATCHSIM_PYTHON_DIR ${PROJECT_BINARY_DIR}/python/catchsim)
@@ -20,11 +26,20 @@ foreach(file __init__.py _engine.py envs.py __init__.pyi)
 endforeach()
 file(TOUCH ${CATCHSIM_PYTHON_DIR}/py.typed)
 
-set(CATCHSIM_PYTHON_INSTALL_DIR
-    ${CMAKE_INSTALL_LIBDIR}/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages/catchsim)
-install(TARGETS _catchsim LIBRARY DESTINATION ${CATCHSIM_PYTHON_INSTALL_DIR})
+if(SKBUILD)
+  # pip install . (pyproject.toml): the package at the wheel's root, the assets in the environment's
+  # share/catchsim (where catchsim.assets_dir() and the program look) and the program in its bin/.
+  set(CATCHSIM_PYTHON_INSTALL_DIR catchsim)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/assets/ DESTINATION ${SKBUILD_DATA_DIR}/share/catchsim/assets
+          COMPONENT python)
+  install(TARGETS catchsim RUNTIME DESTINATION ${SKBUILD_SCRIPTS_DIR} COMPONENT python)
+else()
+  set(CATCHSIM_PYTHON_INSTALL_DIR
+      ${CMAKE_INSTALL_LIBDIR}/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages/catchsim)
+endif()
+install(TARGETS _catchsim LIBRARY DESTINATION ${CATCHSIM_PYTHON_INSTALL_DIR} COMPONENT python)
 install(FILES catchsim/__init__.py catchsim/_engine.py catchsim/envs.py catchsim/__init__.pyi ${CATCHSIM_PYTHON_DIR}/py.typed
-        DESTINATION ${CATCHSIM_PYTHON_INSTALL_DIR})
+        DESTINATION ${CATCHSIM_PYTHON_INSTALL_DIR} COMPONENT python)
 
 if(CATCHSIM_BUILD_TESTS AND NOT CATCHSIM_SANITIZE)
   add_test(NAME python_pytest

@@ -11,12 +11,13 @@ CATCHSIM_PACKAGES=(
 # What CI adds to run every test rather than skip some: a single-node Slurm for the job-array
 # test, Chromium for the report test, clang with its sanitizer and libFuzzer runtimes for the
 # asan preset (which also builds the fuzz targets), matplotlib and pandas for the Python examples,
-# jsonschema to check the scenario schema with JSON Schema's own validator, and pip to install the
-# pinned gymnasium (tests/gymnasium/requirements.txt) that the environments' test runs. The @mcap/core conformance test uses the machine's own
+# jsonschema to check the scenario schema with JSON Schema's own validator, pip to install the
+# pinned gymnasium (tests/gymnasium/requirements.txt) that the environments' test runs, and venv
+# for the `pip install .` into a fresh environment (tests/pip_install_test.sh). The @mcap/core conformance test uses the machine's own
 # Node.js and npm (these machines ship them; Debian's npm package would replace that Node.js).
 CATCHSIM_CI_PACKAGES=(
   slurmctld slurmd slurm-client chromium clang libclang-rt-14-dev
-  python3-matplotlib python3-pandas python3-jsonschema python3-pip
+  python3-matplotlib python3-pandas python3-jsonschema python3-pip python3-venv
 )
 
 # Installs whatever is missing; does nothing (and needs no network) when all are present.

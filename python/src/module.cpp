@@ -223,6 +223,46 @@ class PlannerHandle {
   std::mutex busy_;
 };
 
+/// The catch problem: made from the ball's state, compared and pickled exactly.
+void bind_problem(py::module_& m) {
+  py::class_<CatchProblem>(m, "CatchProblem")
+      .def(py::init(&make_problem), py::arg("model"), py::arg("position"), py::arg("velocity"),
+           py::arg("q0") = py::none(), py::arg("qd0") = py::none(), py::arg("weight_arm") = 1.0,
+           py::arg("weight_base") = 5.0, py::arg("floor_z") = 0.0)
+      .def_property_readonly("q0", [](const CatchProblem& p) { return Eigen::Matrix<double, kDof, 1>(p.q0); })
+      .def_property_readonly("qd0", [](const CatchProblem& p) { return Eigen::Matrix<double, kDof, 1>(p.qd0); })
+      .def("ball_position", [](const CatchProblem& p, Real t) { return Eigen::Vector3d(p.ball.position(t)); })
+      .def("ball_velocity", [](const CatchProblem& p, Real t) { return Eigen::Vector3d(p.ball.velocity(t)); })
+      .def("cost", [](const CatchProblem& p, const InArray& q) { return catch_cost(p, vector_of<kDof>(q, "q_f")); })
+      .def("__eq__",
+           [](const CatchProblem& a, const CatchProblem& b) {
+             return a.ball.a0 == b.ball.a0 && a.ball.a1 == b.ball.a1 && a.ball.a2 == b.ball.a2 && a.q0 == b.q0 &&
+                    a.qd0 == b.qd0 && a.weights.arm == b.weights.arm && a.weights.base == b.weights.base &&
+                    a.floor_z == b.floor_z && a.impact_speed_max == b.impact_speed_max;
+           })
+      // Pickled whole (a vector environment's workers send it in info), every double exact.
+      .def(py::pickle(
+          [](const CatchProblem& p) {
+            return py::make_tuple(Eigen::Vector3d(p.ball.a0), Eigen::Vector3d(p.ball.a1), Eigen::Vector3d(p.ball.a2),
+                                  Eigen::Matrix<double, kDof, 1>(p.q0), Eigen::Matrix<double, kDof, 1>(p.qd0),
+                                  p.weights.arm, p.weights.base, p.floor_z, p.impact_speed_max);
+          },
+          [](const py::tuple& t) {
+            if (t.size() != 9) throw InputError("CatchProblem: a pickled state of 9 items expected");
+            CatchProblem p;
+            p.ball.a0 = vector_of<3>(t[0].cast<InArray>(), "a0");
+            p.ball.a1 = vector_of<3>(t[1].cast<InArray>(), "a1");
+            p.ball.a2 = vector_of<3>(t[2].cast<InArray>(), "a2");
+            p.q0 = vector_of<kDof>(t[3].cast<InArray>(), "q0");
+            p.qd0 = vector_of<kDof>(t[4].cast<InArray>(), "qd0");
+            p.weights.arm = t[5].cast<double>();
+            p.weights.base = t[6].cast<double>();
+            p.floor_z = t[7].cast<double>();
+            p.impact_speed_max = t[8].cast<double>();
+            return p;
+          }));
+}
+
 /// forward_kinematics and inverse_kinematics, over arrays.
 void bind_kinematics(py::module_& m) {
   m.def("forward_kinematics", [](const RobotModel& model, const InArray& q) {
@@ -319,42 +359,7 @@ PYBIND11_MODULE(_catchsim, m) {
 
   bind_kinematics(m);
 
-  py::class_<CatchProblem>(m, "CatchProblem")
-      .def(py::init(&make_problem), py::arg("model"), py::arg("position"), py::arg("velocity"),
-           py::arg("q0") = py::none(), py::arg("qd0") = py::none(), py::arg("weight_arm") = 1.0,
-           py::arg("weight_base") = 5.0, py::arg("floor_z") = 0.0)
-      .def_property_readonly("q0", [](const CatchProblem& p) { return Eigen::Matrix<double, kDof, 1>(p.q0); })
-      .def_property_readonly("qd0", [](const CatchProblem& p) { return Eigen::Matrix<double, kDof, 1>(p.qd0); })
-      .def("ball_position", [](const CatchProblem& p, Real t) { return Eigen::Vector3d(p.ball.position(t)); })
-      .def("ball_velocity", [](const CatchProblem& p, Real t) { return Eigen::Vector3d(p.ball.velocity(t)); })
-      .def("cost", [](const CatchProblem& p, const InArray& q) { return catch_cost(p, vector_of<kDof>(q, "q_f")); })
-      .def("__eq__",
-           [](const CatchProblem& a, const CatchProblem& b) {
-             return a.ball.a0 == b.ball.a0 && a.ball.a1 == b.ball.a1 && a.ball.a2 == b.ball.a2 && a.q0 == b.q0 &&
-                    a.qd0 == b.qd0 && a.weights.arm == b.weights.arm && a.weights.base == b.weights.base &&
-                    a.floor_z == b.floor_z && a.impact_speed_max == b.impact_speed_max;
-           })
-      // Pickled whole (a vector environment's workers send it in info), every double exact.
-      .def(py::pickle(
-          [](const CatchProblem& p) {
-            return py::make_tuple(Eigen::Vector3d(p.ball.a0), Eigen::Vector3d(p.ball.a1), Eigen::Vector3d(p.ball.a2),
-                                  Eigen::Matrix<double, kDof, 1>(p.q0), Eigen::Matrix<double, kDof, 1>(p.qd0),
-                                  p.weights.arm, p.weights.base, p.floor_z, p.impact_speed_max);
-          },
-          [](const py::tuple& t) {
-            if (t.size() != 9) throw InputError("CatchProblem: a pickled state of 9 items expected");
-            CatchProblem p;
-            p.ball.a0 = vector_of<3>(t[0].cast<InArray>(), "a0");
-            p.ball.a1 = vector_of<3>(t[1].cast<InArray>(), "a1");
-            p.ball.a2 = vector_of<3>(t[2].cast<InArray>(), "a2");
-            p.q0 = vector_of<kDof>(t[3].cast<InArray>(), "q0");
-            p.qd0 = vector_of<kDof>(t[4].cast<InArray>(), "qd0");
-            p.weights.arm = t[5].cast<double>();
-            p.weights.base = t[6].cast<double>();
-            p.floor_z = t[7].cast<double>();
-            p.impact_speed_max = t[8].cast<double>();
-            return p;
-          }));
+  bind_problem(m);
 
   py::class_<Plan>(m, "Plan")
       .def(py::init([](const InArray& q_f, Real t_f, std::optional<Real> cost) {

@@ -163,11 +163,31 @@ expect 2 "--diff excludes --info|--info excludes --diff" -- "$bin" replay "$tmp/
 expect 2 "run: one --planner at a time" -- "$bin" run --planner ds --planner sqp
 expect 2 "--at: 5 s is after the end of the recording \(1\.[0-9]+ s\)" -- "$bin" thumbnail "$tmp/r.mcap" --at 5
 # check knows what it is given.
-expect 2 "a directory, and not a campaign directory" -- "$bin" check "$tmp"
+expect 2 "a directory, and neither a campaign directory \(no manifest.json\) nor a sweep's" -- "$bin" check "$tmp"
 expect 0 "ok: .*lat \(campaign directory, 4 trial records\)" -- "$bin" check "$tmp/lat"
 expect 0 "campaign results, 4 trial records" -- "$bin" check "$tmp/lat/results.jsonl"
 expect 0 "scenario \(a campaign manifest\)" -- "$bin" check "$tmp/lat/manifest.json"
-expect 2 "not a file catchsim knows \('.csv'" -- "$bin" check "$tmp/t.csv"
+expect 2 "not a file catchsim knows \('.txt'" -- "$bin" check "$tmp/lat/summary.txt"
+# Sweeps, throws files and the shipped recordings (the bag's one topic needs no --topic), each
+# read and cut as a campaign would; several files at once, every bad one said and the exit 2.
+expect 0 "ok: .*t.csv \(throws file, 20 throws\)" -- "$bin" check "$tmp/t.csv"
+recordings=$(dirname "$bin")/../share/catchsim/assets/recordings
+expect 0 "ok: .*synthetic_fig5_10throws.mcap \(recording \(ROS 2 bag topic /ball\), 1207 samples, 10 throws, 0 stretches skipped\)" -- \
+  "$bin" check "$recordings/synthetic_fig5_10throws.mcap"
+expect 0 "ok: .*synthetic_fig5_10throws.csv \(recording \(CSV\), 1207 samples, 10 throws" -- \
+  "$bin" check "$recordings/synthetic_fig5_10throws.csv"
+expect 2 "needs --topic|no topic '/nothing'" -- "$bin" check "$recordings/synthetic_fig5_10throws.mcap" --topic /nothing
+expect 0 "sweep summary: 2 rows" -- \
+  "$bin" sweep --param mocap.latency=0,0.1 --throws 2 --planner ds --out "$tmp/sw" --progress none
+expect 0 "ok: .*sw \(sweep directory over 1 parameter, 2 planner rows, 4 trial records\)" -- "$bin" check "$tmp/sw"
+printf 't,x,y\n1,2,3\n' >"$tmp/no_z.csv"
+out=$("$bin" check "$tmp/no_z.csv" "$tmp/lat" "$tmp/missing.json" 2>&1)
+rc=$?
+if [[ $rc -ne 2 ]] || ! grep -q "no_z.csv:1: expected the header naming t,x,y,z" <<<"$out" ||
+  ! grep -q "missing.json: cannot open" <<<"$out" || ! grep -q "ok: .*lat (campaign directory" <<<"$out" ||
+  ! grep -q "check: 2 of 3 files bad (each said above)" <<<"$out"; then
+  echo "FAIL: check of three files, two bad (exit $rc):"; sed 's/^/    /' <<<"$out"; fails=$((fails + 1))
+else passes=$((passes + 1)); fi
 # A links file without the wrist's effort limit: the error alone, no "ok:" before it.
 sed 's/"mass": 0.202, "effort": 56.0,/"mass": 0.202,/' "$(dirname "$bin")/../share/catchsim/assets/robot/links.json" >"$tmp/links.json"
 expect 2 "^catchsim: error: .*links.json: arm.wrist_3.effort: missing" -- "$bin" check "$tmp/links.json"

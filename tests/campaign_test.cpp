@@ -264,6 +264,36 @@ TEST(Campaign, SummaryTablesReadTheirCellsFromTheFieldListByPath) {
             "sqp         100\n");
 }
 
+// The plan-timing summary over every call, exact from the trials' records; and the calls slower
+// than the modelled plan latency counted: all of them at a latency of 0, none at 2 s.
+TEST(Campaign, PlanTimingIsOverEveryCallAndCountsThoseSlowerThanTheModelledLatency) {
+  for (const double latency : {0.0, 2.0}) {
+    CampaignConfig c = small_campaign("camp_latency", 1);
+    c.scenario.trial.plan_latency = latency;
+    const CampaignSummary s = run_campaign(testing::robot(), testing::robot_description(), fig5(), c, nullptr).get();
+    const std::vector<TrialRecord> records = read_results(c.out_dir + "/results.jsonl");
+    for (const PlannerSummary& p : s.planners) {
+      long long calls = 0, slow = 0;
+      double sum = 0.0, max = 0.0;
+      for (const TrialRecord& r : records) {
+        if (r.planner != p.planner) continue;
+        calls += r.result.plans + r.result.plan_failures;
+        slow += r.result.slow_plans;
+        sum += r.result.mean_plan_ms * (r.result.plans + r.result.plan_failures);
+        max = std::max(max, r.result.max_plan_ms);
+      }
+      ASSERT_GT(calls, 6) << p.planner;
+      EXPECT_EQ(p.plan_calls, calls);
+      EXPECT_EQ(p.slow_plans, slow);
+      EXPECT_EQ(p.slow_plans, latency == 0.0 ? calls : 0) << p.planner << " at plan_latency " << latency;
+      EXPECT_NEAR(p.plan_ms_mean, sum / static_cast<double>(calls), 1e-12 * sum);
+      EXPECT_EQ(p.plan_ms_max, max);
+    }
+    EXPECT_EQ(s.plan_latency_ms, 1e3 * latency);
+    EXPECT_THAT(plan_timing_note(s), HasSubstr(latency == 0.0 ? "plan latency of 0 ms (ds " : "of 2000 ms (ds 0 of "));
+  }
+}
+
 TEST(Campaign, ShardSpecs) {
   int i = -1, n = -1;
   parse_shard("2/5", i, n);

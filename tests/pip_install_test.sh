@@ -33,13 +33,13 @@ expect 0 "^$site/catchsim/__init__.py $site/numpy/__init__.py 2.4.6$" -- \
 
 # The same trial three ways: the venv's package, the build tree's, the venv's program.
 trial='import catchsim, json; r = catchsim.run_trial(index=3, profile="lab").result
-print(json.dumps({k: v for k, v in r.items() if not k.endswith("_plan_ms")}, sort_keys=True))'
+print(json.dumps({k: v for k, v in r.items() if not k.endswith("_plan_ms") and k != "slow_plans"}, sort_keys=True))'
 venv_result=$("$py" -c "$trial" 2>&1)
 tree_result=$(PYTHONPATH=$tree/python /usr/bin/python3 -c "$trial" 2>&1)
 program_result=$("$tmp/venv/bin/catchsim" run --index 3 --profile lab --json 2>&1 |
   /usr/bin/python3 -c 'import json, sys; r = json.load(sys.stdin)
 trial = ("planner", "oracle", "estimator", "seed", "index", "throw")  # run --json also says what ran
-print(json.dumps({k: v for k, v in r.items() if k not in trial and not k.endswith("_plan_ms")}, sort_keys=True))' 2>&1)
+print(json.dumps({k: v for k, v in r.items() if k not in trial and not k.endswith("_plan_ms") and k != "slow_plans"}, sort_keys=True))' 2>&1)
 if [[ $venv_result != "$tree_result" || $program_result != "$tree_result" || $tree_result != *'"outcome"'* ]]; then
   bad "the installed package's trial differs from the build tree's"
   printf '    venv:    %s\n    tree:    %s\n    program: %s\n' "$venv_result" "$tree_result" "$program_result"

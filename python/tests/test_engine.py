@@ -17,7 +17,7 @@ import catchsim
 
 GOLDEN = Path(__file__).resolve().parents[2] / "replays" / "golden"
 # Measured compute times differ run to run; everything else must be the same bits.
-MEASURED = {"mean_plan_ms", "max_plan_ms"}
+MEASURED = {"mean_plan_ms", "max_plan_ms", "slow_plans"}
 
 
 def cli(*args):
@@ -231,7 +231,7 @@ def test_campaign_flies_a_throws_file_and_errors_name_python_keywords(tmp_path):
     # (Without an aim column the file's flight time is its closest approach to the catch point.)
     def strip(records):
         for r in records:
-            del r["mean_plan_ms"], r["max_plan_ms"], r["throw"]["flight_time"]
+            del r["mean_plan_ms"], r["max_plan_ms"], r["slow_plans"], r["throw"]["flight_time"]
         return sorted(records, key=lambda r: (r["index"], r["planner"]))
 
     assert strip(listed.records()) == strip(drawn.records())

@@ -212,6 +212,9 @@ void PlannerSummary::fields(fields::Archive& a) {
   a.number("plan_ms_mean", plan_ms_mean, fields::non_negative());
   a.number("plan_ms_p50", plan_ms_p50, fields::non_negative());
   a.number("plan_ms_p99", plan_ms_p99, fields::non_negative());
+  a.number("plan_ms_max", plan_ms_max, fields::non_negative());
+  a.integer("plan_calls", plan_calls, 0, std::numeric_limits<long long>::max());
+  a.integer("slow_plans", slow_plans, 0, std::numeric_limits<long long>::max());
   a.number("cost_mean", cost_mean);
   a.number("max_qd_ratio", max_qd_ratio, fields::non_negative());
   a.number("max_qdd_ratio", max_qdd_ratio, fields::non_negative());
@@ -227,6 +230,8 @@ const std::vector<SummaryColumn>& campaign_summary_columns() {
       {"plan ms", S::Fixed3, {"plan_ms_mean"}},
       {"p50 ms", S::Fixed3, {"plan_ms_p50"}},
       {"p99 ms", S::Fixed3, {"plan_ms_p99"}},
+      {"max ms", S::Fixed3, {"plan_ms_max"}},
+      {"slow plans", S::Integer, {"slow_plans"}},
       {"cost", S::Fixed4, {"cost_mean"}},
       {"qd/lim", S::Fixed3, {"max_qd_ratio"}},
       {"qdd/lim", S::Fixed3, {"max_qdd_ratio"}},
@@ -342,6 +347,7 @@ void CampaignSummary::fields(fields::Archive& a) {
   constexpr long long kMaxCount = std::numeric_limits<int>::max();
   a.integer("throws", throws, 0, kMaxCount);
   a.integer("expected_trials", expected_trials, 0, kMaxCount);
+  a.number("plan_latency_ms", plan_latency_ms);
   a.nested("paired", [&](fields::Archive& p) {
     p.integer("both", both, 0, kMaxCount);
     p.integer("only_first", only_first, 0, kMaxCount);
@@ -359,7 +365,7 @@ CampaignSummary summarize_results(const std::vector<TrialRecord>& records, const
     PlannerSummary ps;
     ps.planner = p;
     std::vector<double> ms;
-    double cost_sum = 0.0;
+    double cost_sum = 0.0, ms_sum = 0.0;
     for (const TrialRecord& r : records) {
       if (r.planner != p) continue;
       ++ps.trials;
@@ -372,12 +378,18 @@ CampaignSummary summarize_results(const std::vector<TrialRecord>& records, const
       ps.max_qd_ratio = std::max(ps.max_qd_ratio, r.result.max_qd_ratio);
       ps.max_qdd_ratio = std::max(ps.max_qdd_ratio, r.result.max_qdd_ratio);
       if (r.result.plans > 0) ms.push_back(r.result.mean_plan_ms);
+      // A trial's mean is over its calls (plans and failures alike): the sum over all is exact.
+      const long long calls = r.result.plans + r.result.plan_failures;
+      ps.plan_calls += calls;
+      ms_sum += r.result.mean_plan_ms * static_cast<double>(calls);
+      ps.plan_ms_max = std::max(ps.plan_ms_max, r.result.max_plan_ms);
+      ps.slow_plans += r.result.slow_plans;
     }
     const Proportion rate = wilson_interval(ps.caught, ps.trials);
     ps.rate = rate.rate;
     ps.ci_low = rate.low;
     ps.ci_high = rate.high;
-    ps.plan_ms_mean = mean(ms);
+    ps.plan_ms_mean = ps.plan_calls > 0 ? ms_sum / static_cast<double>(ps.plan_calls) : 0.0;
     ps.plan_ms_p50 = percentile(ms, 0.5);
     ps.plan_ms_p99 = percentile(ms, 0.99);
     ps.cost_mean = ps.caught > 0 ? cost_sum / ps.caught : 0.0;
@@ -403,6 +415,7 @@ CampaignSummary summarize_results(const std::vector<TrialRecord>& records, const
   const CampaignSettings& c = scenario.campaign;
   const int in_shard = c.throws > c.shard_index ? (c.throws - c.shard_index + c.shard_count - 1) / c.shard_count : 0;
   s.expected_trials = in_shard * static_cast<int>(c.planners.size());
+  s.plan_latency_ms = 1e3 * scenario.trial.plan_latency;
   return s;
 }
 
@@ -686,6 +699,23 @@ void write_campaign_summary(const CampaignSummary& s, const std::string& dir) {
   fields::write_file((d / "summary.json").string(), fields::to_json(s, 2) + "\n");
 }
 
+std::string plan_timing_note(const CampaignSummary& s) {
+  std::string note = "plan ms: the mean compute time over every planner call; p50, p99: of the trials' means; max: the "
+                     "slowest call. slow plans: calls that took longer than the modelled plan latency";
+  if (s.plan_latency_ms >= 0) note += " of " + format_value(s.plan_latency_ms) + " ms";
+  note += " (";
+  for (std::size_t i = 0; i < s.planners.size(); ++i) {
+    const PlannerSummary& p = s.planners[i];
+    note += (i ? "; " : "") + p.planner + " " + std::to_string(p.slow_plans) + " of " + std::to_string(p.plan_calls);
+    if (p.slow_plans > 0) {
+      char share[32];
+      std::snprintf(share, sizeof share, ", %.2f %%", 100.0 * static_cast<double>(p.slow_plans) / static_cast<double>(p.plan_calls));
+      note += share;
+    }
+  }
+  return note + "): measured on this machine with its other work, never part of the simulation";
+}
+
 void print_campaign_summary(const CampaignSummary& s, std::ostream& out) {
   out << "campaign summary: " << s.throws << " throws\n";
   const std::vector<SummaryColumn>& columns = campaign_summary_columns();
@@ -695,6 +725,7 @@ void print_campaign_summary(const CampaignSummary& s, std::ostream& out) {
   for (const PlannerSummary& p : s.planners) rows.push_back(summary_cells(p, columns));
   out << text_table(head, rows, left_aligned(columns));
   out << "qd/lim, qdd/lim: the largest joint speed and 10 ms acceleration of any trial, over Table II's limit\n";
+  out << plan_timing_note(s) << "\n";
   if (s.planners.size() >= 2)
     out << "paired on the same throws: both caught " << s.both << ", only " << s.planners[0].planner << " "
         << s.only_first << ", only " << s.planners[1].planner << " " << s.only_second << "\n";

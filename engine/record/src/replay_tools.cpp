@@ -214,7 +214,7 @@ bool diff_replays(const replay::Replay& a, const replay::Replay& b, std::ostream
   const fields::Flat fa = oa ? fields::flatten(fields::of(*oa)) : fields::Flat{};
   const fields::Flat fb = ob ? fields::flatten(fields::of(*ob)) : fields::Flat{};
   for (const fields::Difference& d : fields::differences(fa, fb)) {
-    if (d.path == "mean_plan_ms" || d.path == "max_plan_ms") continue;  // measured, not simulated
+    if (d.path == "mean_plan_ms" || d.path == "max_plan_ms" || d.path == "slow_plans") continue;  // measured
     same = false;
     out << "  outcome " << d.path << ": " << d.a << " -> " << d.b << "\n";
   }

@@ -183,6 +183,7 @@ void TrialSummary::fields(fields::Archive& a) {
   a.number("match_share", match_share, fields::closed(-1.0, 1.0), fields::Need::Optional);
   a.number("mean_plan_ms", mean_plan_ms, fields::non_negative());
   a.number("max_plan_ms", max_plan_ms, fields::non_negative());
+  a.integer("slow_plans", slow_plans, 0, 1LL << 31, fields::Need::Optional);
 }
 
 const char* to_string(Outcome outcome) {
@@ -544,6 +545,7 @@ void Trial::State::finish() {
     for (double ms : result.plan_ms) {
       sum += ms;
       result.max_plan_ms = std::max(result.max_plan_ms, ms);
+      result.slow_plans += ms > 1e3 * config.plan_latency;
     }
     result.mean_plan_ms = sum / static_cast<double>(result.plan_ms.size());
   }

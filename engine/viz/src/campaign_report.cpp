@@ -392,6 +392,7 @@ struct Page {
     page.raw("<table>").row(head, true);
     for (const PlannerSummary& p : summary.planners) page.row(summary_cells(p, columns, "\xE2\x80\x93"));
     page.raw("</table>\n");
+    paragraph(plan_timing_note(summary) + ".");
     if (summary.planners.size() >= 2)
       paragraph("Paired on the same throws: both caught " + std::to_string(summary.both) + ", only " +
                 summary.planners[0].planner + " " + std::to_string(summary.only_first) + ", only " +

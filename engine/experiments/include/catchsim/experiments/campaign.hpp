@@ -106,7 +106,11 @@ struct PlannerSummary {
   /// Trials that came to each outcome, by Outcome (caught among them); written as "failures", one
   /// count per outcome that is not caught.
   std::array<int, kOutcomeCount> outcomes{};
-  double plan_ms_mean = 0, plan_ms_p50 = 0, plan_ms_p99 = 0;
+  /// Measured compute times: the mean over every planner call, the median and 99th percentile of
+  /// the trials' means, the slowest call; the calls, and those slower than the modelled
+  /// plan_latency (a trial's plan then came later than it assumed).
+  double plan_ms_mean = 0, plan_ms_p50 = 0, plan_ms_p99 = 0, plan_ms_max = 0;
+  long long plan_calls = 0, slow_plans = 0;
   double cost_mean = 0;  ///< Eqn 9 cost of the last active plan, over caught throws
   /// The largest measured joint speed and 10 ms acceleration of any trial, over its limit.
   double max_qd_ratio = 0, max_qdd_ratio = 0;
@@ -155,6 +159,7 @@ struct CampaignSummary {
   /// The trials the campaign (this shard) has, when known from its manifest; fewer finished
   /// means it was interrupted, and the summary says so.
   int expected_trials = 0;
+  double plan_latency_ms = -1;  ///< the modelled plan latency, from the manifest (-1: not known)
 
   /// summary.json.
   void fields(fields::Archive& a);
@@ -208,6 +213,9 @@ std::vector<TrialRecord> read_campaign_results(const std::string& dir, const Sce
 /// DIR's summary, from its manifest and checked results (summarize, report, check).
 CampaignSummary summarize_campaign(const std::string& dir);
 void print_campaign_summary(const CampaignSummary& s, std::ostream& out);
+/// What the summary's plan-timing columns are over, and each planner's calls slower than the
+/// modelled plan latency: "plan ms: ... slow plans: ... (ds 0 of 6813; sqp 37 of 5200, 0.71 %)".
+std::string plan_timing_note(const CampaignSummary& s);
 /// Writes DIR/summary.txt, summary.json and summary.csv.
 void write_campaign_summary(const CampaignSummary& s, const std::string& dir);
 

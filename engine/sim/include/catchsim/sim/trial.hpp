@@ -162,6 +162,9 @@ struct TrialSummary {
   /// The active plan's match share at the catch (-1: the paper's unmatched ramps).
   double match_share = -1.0;
   double mean_plan_ms = 0.0, max_plan_ms = 0.0;  ///< measured, never compared
+  /// Planner calls whose measured compute time exceeded the modelled plan_latency: the plans a
+  /// real robot would have had later than the trial assumed. Measured, never compared.
+  int slow_plans = 0;
 
   void fields(fields::Archive& a);
 };

@@ -15,6 +15,7 @@ catchsim_add_executable(catchsim_tests
   cup_test.cpp
   urdf_validation_test.cpp
   trial_test.cpp
+  explain_test.cpp
   actuation_test.cpp
   odometry_test.cpp
   recording_test.cpp

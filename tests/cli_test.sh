@@ -162,6 +162,16 @@ expect 2 "--record requires --planner" -- "$bin" replay "$tmp/r.mcap" --record "
 expect 2 "--diff excludes --info|--info excludes --diff" -- "$bin" replay "$tmp/r.mcap" --info --diff "$tmp/r.mcap"
 expect 2 "run: one --planner at a time" -- "$bin" run --planner ds --planner sqp
 expect 2 "--at: 5 s is after the end of the recording \(1\.[0-9]+ s\)" -- "$bin" thumbnail "$tmp/r.mcap" --at 5
+# explain: a campaign's trial through --config DIR, its JSON, a golden replay, and a replay with a
+# trial flag refused.
+expect 0 "estimate age .*|age ms" -- "$bin" explain --config "$tmp/lat" --index 2 --planner ds
+expect 0 "^outcome: caught; cause: none: caught$" -- "$bin" explain --config "$tmp/lat" --index 2 --planner ds
+expect 0 '^\{"outcome":"caught","cause":"none",.*"plans":\[\{"t":' -- "$bin" explain --config "$tmp/lat" --index 2 --json
+golden_dir=$(dirname "$0")/../replays/golden
+expect 0 "outcome: hit_rim; cause: estimation_error: the last plan, made at 0.940 s from an estimate 0 ms old, put the catch point 7.2 cm" -- \
+  "$bin" explain "$golden_dir/hit_rim_calibration.mcap"
+expect 2 "explain: --index with a replay file, which holds its own trial" -- \
+  "$bin" explain "$golden_dir/hit_rim_calibration.mcap" --index 3
 # check knows what it is given.
 expect 2 "a directory, and neither a campaign directory \(no manifest.json\) nor a sweep's" -- "$bin" check "$tmp"
 expect 0 "ok: .*lat \(campaign directory, 4 trial records\)" -- "$bin" check "$tmp/lat"

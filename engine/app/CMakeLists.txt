@@ -7,6 +7,7 @@ add_library(catchsim_app STATIC
   recording_flags.cpp
   commands/all.cpp
   commands/run.cpp
+  commands/explain.cpp
   commands/campaign.cpp
   commands/sweep.cpp
   commands/summarize.cpp

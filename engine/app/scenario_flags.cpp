@@ -152,8 +152,8 @@ void ScenarioFlags::define(Options& o, unsigned groups) {
   o.option("--profile", profile_, "ideal (the paper's idealised world), lab (the real set-up as published; docs/explanation/simulator.md), or "
                                   "a scenario file: the defaults, then it, then --config, then the flags")
       .group("Scenario");
-  o.option("--config", config_, "a scenario file (JSON; a campaign's manifest.json is one), or its JSON itself ({...}): the defaults, "
-                                "then it, then the flags")
+  o.option("--config", config_, "a scenario file (JSON; a campaign's manifest.json is one, or its directory), or its JSON itself "
+                                "({...}): the defaults, then it, then the flags")
       .group("Scenario");
   o.option("--urdf", urdf_, "the robot's URDF, for the physics").shown_default("ASSETS/robot/ur10_ridgeback.urdf").group("Robot");
   o.option("--links", links_, "the robot's physical data (masses, effort limits, shapes)")
@@ -224,11 +224,18 @@ void ScenarioFlags::read_config(Scenario& s) const {
   if (inline_config())
     fields::from_json(config_, "--config", s, fields::Mode::Overrides);
   else
-    read_scenario(config_, s);
-  named_inputs(inline_config() ? "--config" : config_);
+    read_scenario(config_file(), s);
+  named_inputs(inline_config() ? "--config" : config_file());
 }
 
 bool ScenarioFlags::inline_config() const { return !config_.empty() && config_.front() == '{'; }
+
+std::string ScenarioFlags::config_file() const {
+  std::error_code ec;
+  if (!inline_config() && std::filesystem::is_directory(config_, ec))
+    return (std::filesystem::path(config_) / "manifest.json").string();
+  return config_;
+}
 
 void ScenarioFlags::load_plugins(Scenario& s) const {
   // The configuration's plug-ins (a manifest's, with their hashes), then those given here.
@@ -333,7 +340,7 @@ ScenarioFlags::Setup ScenarioFlags::resolve(const Options& o) const {
   }
   load_plugins(s);
   if (!s.throws_file.path.empty() && !(groups_ & kThrowsFile))
-    throw InputError((inline_config() ? std::string("--config") : config_.empty() ? profile_ : config_) +
+    throw InputError((inline_config() ? std::string("--config") : config_.empty() ? profile_ : config_file()) +
                      ": throws_file: this command draws its throws from a distribution and cannot fly the ones " +
                      shown_path(s.throws_file.path) + " lists (campaign, converge and run can)");
   const std::vector<Given> given = given_values(o);
@@ -360,7 +367,7 @@ ThrowDistribution ScenarioFlags::distribution(Setup& setup) const {
   std::error_code ec_named, ec_source;
   if (!named.path.empty() && std::filesystem::weakly_canonical(named.path, ec_named) !=
                                  std::filesystem::weakly_canonical(d.source, ec_source))
-    throw InputError((inline_config() ? std::string("--config") : config_.empty() ? profile_ : config_) +
+    throw InputError((inline_config() ? std::string("--config") : config_.empty() ? profile_ : config_file()) +
                      ": inputs.distribution.path: " +
                      shown_path(named.path) + " is not the file campaign.distribution " +
                      fields::shown_text(setup.scenario.campaign.distribution) + " names (" + shown_path(d.source) + ")");
@@ -377,7 +384,7 @@ void ScenarioFlags::hash_inputs(Setup& setup) const {
   const InputFiles now =
       catchsim::hash_inputs(s.inputs.robot.path, s.inputs.urdf.path, s.inputs.links.path, s.inputs.ball.path,
                             s.inputs.cup.path, s.inputs.pairs.path, s.inputs.distribution.path, setup.description);
-  check_inputs_unchanged(s.inputs, now, inline_config() ? "--config" : config_);
+  check_inputs_unchanged(s.inputs, now, inline_config() ? "--config" : config_file());
   s.inputs = now;
 }
 

@@ -58,6 +58,8 @@ class ScenarioFlags {
   void read_config(Scenario& s) const;
   /// --config holds the scenario's JSON itself rather than a file's path.
   bool inline_config() const;
+  /// --config's file: a campaign directory stands for its manifest.json.
+  std::string config_file() const;
   void apply_paths(const Options& options, Scenario& s) const;
   /// Loads the configuration's plug-ins and --plugin's, recording each with its hash in s.plugins
   /// (a recorded hash must still hold).

@@ -38,11 +38,11 @@ except ImportError as e:
 from ._catchsim import (CatchProblem, InputError, IoError, Plan, Planner, PluginError, RobotModel, check_feasibility,
                         controller_spec_help, loaded_plugins, planner_spec_help, verify_catch)
 from . import _catchsim
-from ._engine import Campaign, Replay, Sweep, Trial, bounce, campaign, read_replay, run_trial, sweep, throws
+from ._engine import Campaign, Replay, Sweep, Trial, bounce, campaign, explain, read_replay, run_trial, sweep, throws
 
 __all__ = ["Campaign", "CatchProblem", "InputError", "IoError", "Plan", "Planner", "PluginError", "Replay", "RobotModel",
            "Sweep", "Trial", "assets_dir", "bounce", "campaign", "check_feasibility", "controller_spec_help",
-           "forward_kinematics",
+           "explain", "forward_kinematics",
            "inverse_kinematics", "load_plugin", "load_robot", "loaded_plugins", "plan", "plan_batch", "planner",
            "planner_spec_help", "problem", "read_replay", "read_throws_csv", "run_trial", "sweep", "throws",
            "verify_catch"]

@@ -402,6 +402,23 @@ def bounce(**options):
     return json.loads(_command("bounce", dict(options, json=True))["out"])
 
 
+def explain(replay=None, **options):
+    """Why a trial came to its outcome, as `catchsim explain` says it: the trial `run_trial` would
+    fly with these options (config="DIR" with index= and planner= for a campaign's), or a replay
+    file's, re-simulated. Returns a dict: outcome, cause (none, no_estimate, no_feasible_plan,
+    estimation_error, tracking_error, bounce_out, rim_geometry, missed, numerical_failure), reason
+    (one sentence with its numbers), mouth_tolerance (m), tracking_error (m, at the catch),
+    contact_t, contact_offset, contact_speed, retention_speed, bounces, and plans: each planner
+    call's t, estimate_age (s), accepted, t_catch, lead, planned and actual (the cup's catch point
+    against the ball's free flight then, world, m) and error (m).
+
+    Options (the command line's flags):
+"""
+    if replay is not None:
+        options = dict(options, replay=str(replay))
+    return json.loads(_command("explain", dict(options, json=True))["out"])
+
+
 class Sweep:
     """A sweep's directory: one campaign per point, and the table of every point and planner."""
 
@@ -556,3 +573,4 @@ Trial.__doc__ += "\nOptions (the command line's flags):\n" + _options_doc("run",
 campaign.__doc__ += _options_doc("campaign", skip=("out",))
 sweep.__doc__ += _options_doc("sweep", skip=("out", "param"))
 bounce.__doc__ += _options_doc("bounce", skip=("json",))
+explain.__doc__ += _options_doc("explain", skip=("json", "replay"))

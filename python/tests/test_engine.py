@@ -496,3 +496,16 @@ def test_an_interpreter_without_numpy_is_told_at_import():
     assert out.returncode != 0
     assert f"catchsim needs NumPy, which this interpreter ({sys.executable}) cannot import: " \
            f"{sys.executable} -m pip install numpy" in out.stderr
+
+
+def test_explain_says_why_a_trial_failed_from_a_replay_or_the_trial_options():
+    e = catchsim.explain(GOLDEN / "hit_rim_calibration.mcap")
+    assert (e["outcome"], e["cause"]) == ("hit_rim", "estimation_error")
+    last = [p for p in e["plans"] if p["accepted"]][-1]
+    assert abs(last["error"] - 0.07) < 0.01 and len(last["planned"]) == 3
+    assert e["reason"].startswith("the last plan, made at 0.940 s")
+    bounced = catchsim.explain(profile="lab", index=0, distribution="fig5", seed=1)
+    assert (bounced["outcome"], bounced["cause"]) == ("bounced_out", "bounce_out")
+    assert bounced["contact_speed"] > bounced["retention_speed"] > 0
+    with pytest.raises(catchsim.InputError, match="explain: --index with a replay file|index with a replay"):
+        catchsim.explain(GOLDEN / "hit_rim_calibration.mcap", index=2)

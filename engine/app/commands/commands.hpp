@@ -37,6 +37,7 @@ std::unique_ptr<Command> golden_command(const Context& context);
 std::unique_ptr<Command> thumbnail_command(const Context& context);
 std::unique_ptr<Command> plot_command(const Context& context);
 std::unique_ptr<Command> check_command(const Context& context);
+std::unique_ptr<Command> explain_command(const Context& context);
 std::unique_ptr<Command> mcap_dump_command(const Context& context);
 std::unique_ptr<Command> converge_command(const Context& context);
 std::unique_ptr<Command> bounce_command(const Context& context);

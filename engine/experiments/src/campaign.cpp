@@ -139,11 +139,13 @@ TrialRecord run_item(const RobotModel& model, const RobotDescription& descriptio
       observers.push_back(o.get());
       owned.push_back(std::move(o));
     }
+  ExplainObserver explain(model, description, tc);  // every record says why, as `catchsim explain` would
+  observers.push_back(&explain);
   TrialObservers all(observers);
-  TrialObserver* watch = observers.empty() ? nullptr : &all;
-  const TrialResult res = flight != nullptr ? run_trial(model, description, tc, *flight, watch)
-                                            : run_trial(model, description, tc, t.release, watch);
-  TrialRecord record{item.index, item.planner, t.release, t.flight_time, "", -1, static_cast<const TrialSummary&>(res)};
+  const TrialResult res = flight != nullptr ? run_trial(model, description, tc, *flight, &all)
+                                            : run_trial(model, description, tc, t.release, &all);
+  TrialRecord record{item.index,  item.planner, t.release, t.flight_time, "", -1, explain.explanation().cause,
+                     static_cast<const TrialSummary&>(res)};
   if (flight != nullptr) {
     record.recording = flight->recording;
     record.throw_id = flight->throw_id;
@@ -209,6 +211,10 @@ void PlannerSummary::fields(fields::Archive& a) {
     for (const auto& [name, o] : kOutcomeNames)
       if (o != Outcome::Caught) f.integer(name, outcomes[static_cast<std::size_t>(o)], 0, kMaxCount);
   });
+  a.nested("causes", [&](fields::Archive& f) {
+    for (const auto& [name, c] : kCauseNames)
+      if (c != FailureCause::None) f.integer(name, causes[static_cast<std::size_t>(c)], 0, kMaxCount);
+  });
   a.number("plan_ms_mean", plan_ms_mean, fields::non_negative());
   a.number("plan_ms_p50", plan_ms_p50, fields::non_negative());
   a.number("plan_ms_p99", plan_ms_p99, fields::non_negative());
@@ -236,6 +242,7 @@ const std::vector<SummaryColumn>& campaign_summary_columns() {
       {"qd/lim", S::Fixed3, {"max_qd_ratio"}},
       {"qdd/lim", S::Fixed3, {"max_qdd_ratio"}},
       {"failures", S::Counts, {"failures"}},
+      {"causes (catchsim explain)", S::Counts, {"causes"}},
   };
   return columns;
 }
@@ -374,6 +381,7 @@ CampaignSummary summarize_results(const std::vector<TrialRecord>& records, const
       ps.caught += ok;
       caught[{p, r.index}] = ok;
       ++ps.outcomes[static_cast<std::size_t>(r.result.outcome)];
+      if (r.cause) ++ps.causes[static_cast<std::size_t>(*r.cause)];
       if (ok) cost_sum += r.result.cost;
       ps.max_qd_ratio = std::max(ps.max_qd_ratio, r.result.max_qd_ratio);
       ps.max_qdd_ratio = std::max(ps.max_qdd_ratio, r.result.max_qdd_ratio);

@@ -470,11 +470,31 @@ struct Page {
            "Distribution of each trial's mean compute time per planner call, log scale; dashed: medians.");
   }
 
+  /// Every failure with its cause (the record's, from catchsim explain's rules) and the commands
+  /// that rerun and explain it.
+  void failure_table() {
+    std::vector<std::vector<std::string>> failed;
+    for (const TrialRecord& r : rows) {
+      if (r.result.outcome == Outcome::Caught) continue;
+      const std::string rerun = rerun_command(dir, r);
+      std::string explain = rerun;
+      explain.replace(0, std::string("catchsim run").size(), "catchsim explain");
+      failed.push_back({std::to_string(r.index), r.planner, to_string(r.result.outcome),
+                        r.cause ? to_string(*r.cause) : "(not recorded)", rerun, explain});
+    }
+    if (failed.empty()) return;
+    const std::vector<std::string> head = {"#", "planner", "outcome", "cause", "rerun", "why (the timeline of its plans)"};
+    page.raw("<table>").row(head, true);
+    for (const std::vector<std::string>& row : failed) page.row(row);
+    page.raw("</table>\n");
+  }
+
   void failure_thumbnails() {
     // The failures, as the campaign drew them.
     heading("Failures");
     if (!thumbnails_note.empty()) page.open("p").element("i", thumbnails_note).close("p").raw("\n");
     int failures = 0;
+    failure_table();
     for (const TrialRecord& r : rows) {
       if (r.result.outcome == Outcome::Caught) continue;
       ++failures;

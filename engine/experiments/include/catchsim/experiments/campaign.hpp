@@ -106,6 +106,9 @@ struct PlannerSummary {
   /// Trials that came to each outcome, by Outcome (caught among them); written as "failures", one
   /// count per outcome that is not caught.
   std::array<int, kOutcomeCount> outcomes{};
+  /// Trials whose record gives each cause (catchsim explain's), by FailureCause; written as
+  /// "causes", one count per cause that is not none.
+  std::array<int, std::size(kCauseNames)> causes{};
   /// Measured compute times: the mean over every planner call, the median and 99th percentile of
   /// the trials' means, the slowest call; the calls, and those slower than the modelled
   /// plan_latency (a trial's plan then came later than it assumed).

@@ -10,6 +10,7 @@
 #include "catchsim/throws/throws_csv.hpp"
 #include "catchsim/core/fields.hpp"
 #include "catchsim/sim/trial.hpp"
+#include "catchsim/experiments/explain.hpp"
 
 #include <cstdio>
 #include <optional>
@@ -124,6 +125,8 @@ struct TrialRecord {
   double flight_time = 0.0;  ///< of the throw to its aim point, s (a recorded flight's duration)
   std::string recording;     ///< a recorded throw's file ("recorded" object, absent for a drawn throw)
   std::int64_t throw_id = -1;
+  /// Why it came to its outcome (catchsim explain's rules); none in records written before it.
+  std::optional<FailureCause> cause;
   TrialSummary result;
   void fields(fields::Archive& a);
 };

@@ -115,7 +115,7 @@ def test_ds_as_the_catch_point_policy_flies_the_campaigns_trials_exactly(tmp_pat
     for record in sorted(records, key=lambda r: r["index"]):
         result = ds_episode(env, ds, record["index"])["result"]
         assert {k: v for k, v in result.items() if k not in measured} == {
-            k: v for k, v in record.items() if k not in measured | {"index", "planner", "throw"}}
+            k: v for k, v in record.items() if k not in measured | {"index", "planner", "throw", "cause"}}
 
 
 def test_catch_point_seeds_and_a_vector_of_two_async_workers_give_the_episodes_of_one_env():

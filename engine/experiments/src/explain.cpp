@@ -185,14 +185,23 @@ void print_explanation(const Explanation& e, std::ostream& out) {
   out << "plans (t since release, s; the estimate's age; the catch; where the plan put it against the ball):\n";
   out << "      t   age ms  accepted   t_catch   lead s   error cm\n";
   for (const PlanEvent& p : e.plans) {
-    std::snprintf(line, sizeof line, "%7.3f  %7.1f  %8s  %8.3f  %7.3f  %9.2f\n", p.t,
-                  p.estimate_age < 0 ? -1.0 : 1e3 * p.estimate_age, p.accepted ? "yes" : "no", p.t_catch, p.lead,
-                  p.error < 0 ? -1.0 : 100.0 * p.error);
+    std::snprintf(line, sizeof line, "%7.3f  %7.1f  %8s", p.t, p.estimate_age < 0 ? -1.0 : 1e3 * p.estimate_age,
+                  p.accepted ? "yes" : "no");
+    out << line;
+    if (p.t_catch < 0) {
+      out << "         -        -          -\n";  // no catch found
+      continue;
+    }
+    std::snprintf(line, sizeof line, "  %8.3f  %7.3f  %9.2f\n", p.t_catch, p.lead, p.error < 0 ? -1.0 : 100.0 * p.error);
     out << line;
   }
-  std::snprintf(line, sizeof line, "tracking at the catch: the cup %.2f cm from its references' cup\n",
-                e.tracking_error < 0 ? -1.0 : 100.0 * e.tracking_error);
-  out << line;
+  if (e.tracking_error >= 0) {
+    std::snprintf(line, sizeof line, "tracking at the catch: the cup %.2f cm from its references' cup\n",
+                  100.0 * e.tracking_error);
+    out << line;
+  } else {
+    out << "tracking at the catch: no plan was accepted\n";
+  }
   if (e.contact_t >= 0) {
     std::snprintf(line, sizeof line, "first contact with the cup: t = %.3f s, %.2f cm from its axis, normal speed %.2f m/s\n",
                   e.contact_t, 100.0 * e.contact_offset, e.contact_speed);

@@ -717,7 +717,7 @@ std::string plan_timing_note(const CampaignSummary& s) {
     note += (i ? "; " : "") + p.planner + " " + std::to_string(p.slow_plans) + " of " + std::to_string(p.plan_calls);
     if (p.slow_plans > 0) {
       char share[32];
-      std::snprintf(share, sizeof share, ", %.2f %%", 100.0 * static_cast<double>(p.slow_plans) / static_cast<double>(p.plan_calls));
+      std::snprintf(share, sizeof share, ", %.3g %%", 100.0 * static_cast<double>(p.slow_plans) / static_cast<double>(p.plan_calls));
       note += share;
     }
   }

@@ -544,6 +544,18 @@ struct DiscreteSearchPlanner::Search {
     result.stats.ik_solutions = visitor.ik_solutions;
   }
 
+  /// The incumbent as the plan, when there is one.
+  void take_best() {
+    const BoundedVisitor& v = visitor;
+    if (!std::isfinite(v.best)) return;
+    result.status = PlanStatus::Success;
+    result.q_f = v.q_best;
+    result.t_f = v.t_best;
+    result.cost = v.best;
+    result.matched = matching != nullptr;
+    result.match = v.match_best;
+  }
+
   /// solve_t's cost polish, past the paper: the winner's catch time moved within dt either side, at
   /// its base, by as many golden-section steps, to the cheapest feasible branch there.
   void polish_time() {
@@ -607,14 +619,7 @@ PlanResult DiscreteSearchPlanner::plan_at_cell(const CatchProblem& problem, long
     TimeSlice& slice = probes_[0];
     build_slice(slice, static_cast<double>(k) * params_.dt, problem);
     search.sample(v, slice, {x_b, y_b, R_D0W_ * Eigen::Vector3d(x_b, y_b, 0.0)});
-    if (std::isfinite(v.best)) {
-      result.status = PlanStatus::Success;
-      result.q_f = v.q_best;
-      result.t_f = v.t_best;
-      result.cost = v.best;
-      result.matched = search.matching != nullptr;
-      result.match = v.match_best;
-    }
+    search.take_best();
   }
   result.stats.compute_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return result;
@@ -629,15 +634,7 @@ PlanResult DiscreteSearchPlanner::solve(const CatchProblem& problem) {
   search.grid();
   if (params_.solve_t > 0 && std::isfinite(search.visitor.best)) search.polish_time();
   result.softness = params_.matching.softness;
-  const BoundedVisitor& v = search.visitor;
-  if (std::isfinite(v.best)) {
-    result.status = PlanStatus::Success;
-    result.q_f = v.q_best;
-    result.t_f = v.t_best;
-    result.cost = v.best;
-    result.matched = search.matching != nullptr;
-    result.match = v.match_best;
-  }
+  search.take_best();
   return result;
 }
 

@@ -31,6 +31,20 @@ def rollout(env, seed, steps, actions):
     return np.array(out)
 
 
+def vector_rollout(env_id, seeds, actions):
+    """Observations of make_vec(num_envs=len(seeds), async) stepped with actions[k] at step k."""
+    vec = gymnasium.make_vec(env_id, num_envs=len(seeds), vectorization_mode="async")
+    try:
+        obs, _ = vec.reset(seed=seeds)
+        out = [obs]
+        for step_actions in actions:
+            obs, *_ = vec.step(step_actions)
+            out.append(obs)
+    finally:
+        vec.close()
+    return np.array(out)
+
+
 def test_gymnasiums_checker_passes_without_a_warning():
     with warnings.catch_warnings():
         warnings.simplefilter("error")
@@ -65,16 +79,7 @@ def test_the_environment_is_the_trial_stepped_with_its_actions():
 def test_a_vector_of_two_async_workers_gives_the_episodes_of_one_env():
     seeds, steps = [5, 6], 30
     actions = np.random.default_rng(1).uniform(-0.5, 0.5, (steps, 2, 8)).astype(np.float32)
-    vec = gymnasium.make_vec(ID, num_envs=2, vectorization_mode="async")
-    try:
-        obs, _ = vec.reset(seed=seeds)
-        vec_obs = [obs]
-        for k in range(steps):
-            obs, *_ = vec.step(actions[k])
-            vec_obs.append(obs)
-    finally:
-        vec.close()
-    vec_obs = np.array(vec_obs)
+    vec_obs = vector_rollout(ID, seeds, actions)
     one = gymnasium.make(ID)
     for i, seed in enumerate(seeds):
         alone = rollout(one, seed, steps, actions[:, i])
@@ -125,16 +130,7 @@ def test_catch_point_seeds_and_a_vector_of_two_async_workers_give_the_episodes_o
     actions = np.array(cells).reshape(steps, 2, 3)
     a, b = rollout(one, 9, steps, actions[:, 0]), rollout(one, 9, steps, actions[:, 0])
     assert np.array_equal(a, b) and len(a) > 5
-    vec = gymnasium.make_vec(CATCH_POINT, num_envs=2, vectorization_mode="async")
-    try:
-        obs, _ = vec.reset(seed=[9, 10])
-        vec_obs = [obs]
-        for k in range(steps):
-            obs, *_ = vec.step(actions[k])
-            vec_obs.append(obs)
-    finally:
-        vec.close()
-    vec_obs = np.array(vec_obs)
+    vec_obs = vector_rollout(CATCH_POINT, [9, 10], actions)
     for i, seed in enumerate([9, 10]):
         alone = rollout(one, seed, steps, actions[:, i])
         assert np.array_equal(alone, vec_obs[: len(alone), i])

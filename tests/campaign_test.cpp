@@ -294,6 +294,30 @@ TEST(Campaign, PlanTimingIsOverEveryCallAndCountsThoseSlowerThanTheModelledLaten
   }
 }
 
+// A record from before causes were recorded reads with none and writes back as it was; one with a
+// cause keeps it (what fuzz_config's round trip checks, here in every build).
+TEST(Campaign, RecordsWithAndWithoutACauseRoundTrip) {
+  const std::string dir = ::testing::TempDir() + "camp_cause";
+  fs::remove_all(dir);
+  CampaignConfig c = small_campaign("camp_cause", 1);
+  c.scenario.campaign.throws = 1;
+  run_campaign(testing::robot(), testing::robot_description(), fig5(), c, nullptr).get();
+  const std::vector<TrialRecord> records = read_results(c.out_dir + "/results.jsonl");
+  ASSERT_FALSE(records.empty());
+  TrialRecord r = records.front();
+  ASSERT_TRUE(r.cause.has_value());
+  EXPECT_EQ(*r.cause, r.result.outcome == Outcome::Caught ? FailureCause::None : *r.cause);
+  for (const bool with_cause : {true, false}) {
+    if (!with_cause) r.cause.reset();
+    const std::string line = fields::to_json(r);
+    EXPECT_EQ(line.find("\"cause\"") != std::string::npos, with_cause) << line;
+    TrialRecord back;
+    fields::from_json(line, "round trip", back);
+    EXPECT_EQ(back.cause, r.cause);
+    EXPECT_EQ(fields::to_json(back), line);
+  }
+}
+
 TEST(Campaign, ShardSpecs) {
   int i = -1, n = -1;
   parse_shard("2/5", i, n);

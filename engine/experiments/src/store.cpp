@@ -263,11 +263,11 @@ void TrialRecord::fields(fields::Archive& a) {
     r.text("file", recording);
     r.integer("throw_id", throw_id, -(1LL << 62), 1LL << 62);
   }, fields::Need::Optional, &has_recording);
-  // Optional for the records written before it: absent, it stays unknown.
+  // Optional for the records written before it: absent, it stays unknown, and is written as absent.
   std::string cause_name = cause ? to_string(*cause) : "";
   std::vector<std::string> causes;
   for (const auto& [name, c] : kCauseNames) causes.emplace_back(name);
-  a.text("cause", cause_name, fields::Need::Optional, causes);
+  if (a.reading() || cause) a.text("cause", cause_name, fields::Need::Optional, causes);
   if (a.reading()) {
     cause.reset();
     for (const auto& [name, c] : kCauseNames)

@@ -59,6 +59,20 @@ void check_obj_faces(const std::string& bytes, const std::string& path, const Me
   }
 }
 
+/// Turns every `mtllib` statement of an OBJ into a comment, the line kept: catchsim reads geometry
+/// only, and assimp 5.2 crashed resolving a material library from memory on a fuzzed file
+/// (tests/fuzz/regressions/fuzz_mesh/obj_mtllib_after_map).
+void drop_material_libraries(std::string& bytes) {
+  for (std::size_t pos = 0; pos < bytes.size();) {
+    std::size_t i = pos;
+    while (i < bytes.size() && (bytes[i] == ' ' || bytes[i] == '\t')) ++i;
+    if (bytes.compare(i, 6, "mtllib") == 0) bytes[i] = '#';
+    const std::size_t end = bytes.find('\n', i);
+    if (end == std::string::npos) break;
+    pos = end + 1;
+  }
+}
+
 }  // namespace
 
 Mesh load_mesh(const std::string& path, const MeshLimits& limits) {
@@ -73,9 +87,12 @@ Mesh load_mesh(const std::string& path, const MeshLimits& limits) {
   if (!fs::exists(path, ec)) throw InputError(path + ": mesh file not found");
   // Read here, through the one opener (regular files only, the cap before a byte is read), and
   // handed to assimp from memory: what is checked is what is loaded.
-  const std::string bytes = fields::read_file(path, "mesh file", limits.max_file_bytes);
+  std::string bytes = fields::read_file(path, "mesh file", limits.max_file_bytes);
   if (bytes.empty()) throw InputError(path + ": cannot load mesh: the file is empty");
-  if (ext == ".obj") check_obj_faces(bytes, path, limits);
+  if (ext == ".obj") {
+    check_obj_faces(bytes, path, limits);
+    drop_material_libraries(bytes);
+  }
 
   Assimp::Importer importer;
   const aiScene* scene = importer.ReadFileFromMemory(

@@ -59,18 +59,13 @@ void check_obj_faces(const std::string& bytes, const std::string& path, const Me
   }
 }
 
-/// Turns every `mtllib` statement of an OBJ into a comment, the line kept: catchsim reads geometry
-/// only, and assimp 5.2 crashed resolving a material library from memory on a fuzzed file
-/// (tests/fuzz/regressions/fuzz_mesh/obj_mtllib_after_map).
+/// Turns every `mtllib` of an OBJ into `#tllib` (a statement at a line's start into a comment),
+/// lines and offsets kept: catchsim reads geometry only, and assimp 5.2 crashed resolving a material
+/// library from memory on fuzzed files, the keyword also after bytes its parser skips
+/// (tests/fuzz/regressions/fuzz_mesh/obj_mtllib_*).
 void drop_material_libraries(std::string& bytes) {
-  for (std::size_t pos = 0; pos < bytes.size();) {
-    std::size_t i = pos;
-    while (i < bytes.size() && (bytes[i] == ' ' || bytes[i] == '\t')) ++i;
-    if (bytes.compare(i, 6, "mtllib") == 0) bytes[i] = '#';
-    const std::size_t end = bytes.find('\n', i);
-    if (end == std::string::npos) break;
-    pos = end + 1;
-  }
+  for (std::size_t at = bytes.find("mtllib"); at != std::string::npos; at = bytes.find("mtllib", at + 1))
+    bytes[at] = '#';
 }
 
 }  // namespace

@@ -224,6 +224,31 @@ if command -v script >/dev/null; then
   expect 0 $'\r\\[#+\\] 100% 3/3 trials' -- script -qec "'$bin' campaign --throws 3 --planner ds --out '$tmp/bar'" /dev/null
 fi
 
+# Cameras by name: --camera is the camera file given under trial.cameras, and sensing by it.
+assets=$(dirname "$0")/../assets
+cam_config="{\"trial\": {\"sensing\": \"cameras\", \"cameras\": [$(cat "$assets/cameras/d435_848x100.json")]}}"
+by_flag=$("$bin" run --camera d435_848x100 --json 2>&1 | sed -E 's/"(mean|max)_plan_ms":[^,]*,//g')
+by_config=$("$bin" run --config "$cam_config" --json 2>&1 | sed -E 's/"(mean|max)_plan_ms":[^,]*,//g')
+if [[ -n "$by_flag" && "$by_flag" == "$by_config" && "$by_flag" == *'"outcome":'* ]]; then
+  passes=$((passes + 1))
+else
+  echo "FAIL: run --camera differs from the same camera under --config:"
+  echo "    $by_flag"
+  echo "    $by_config"
+  fails=$((fails + 1))
+fi
+expect 2 "--camera: unknown camera 'nosuch' .*the shipped ones: .*d435_848x480" -- "$bin" run --camera nosuch
+expect 2 "--set cameras\[1\].rate_hz: .*no \[1\]: cameras has 1 element" -- \
+  "$bin" run --camera d435_848x100 --set 'cameras[1].rate_hz=30'
+expect 2 "--camera-view: the trial sees the ball by motion capture" -- "$bin" run --camera-view "$tmp/v.png"
+expect 0 "camera view .*v.png \(d435_848x100 at t = 0.300 s, ball .* m away" -- \
+  "$bin" run --camera d435_848x100 --camera-view "$tmp/v.png" --camera-view-time 0.3
+expect 0 "^png 1704x124$" -- python3 -c 'import struct, sys; d = open(sys.argv[1], "rb").read(24)
+print("png %dx%d" % struct.unpack(">II", d[16:24]) if d[:8] == b"\x89PNG\r\n\x1a\n" else "not a PNG")' "$tmp/v.png"
+# A sweep over cameras by name and a field of theirs: one point each, named by the camera.
+expect 0 "d435_848x100 .*30 .*ds" -- "$bin" sweep --param camera=d435_848x100 --param 'cameras[0].rate_hz=30' \
+  --throws 1 --planner ds --progress none --out "$tmp/camsweep"
+
 # A campaign killed with SIGKILL mid-run and resumed ends with exactly the trials of an
 # uninterrupted run, and every line parses.
 "$bin" campaign --throws 30 --planner ds --jobs 2 --out "$tmp/whole" >/dev/null 2>&1

@@ -330,6 +330,47 @@ TEST(EstimatorTest, ReleaseDetectionOnAFreeFlightTracksAsWithoutIt) {
               ::testing::ThrowsMessage<InputError>(HasSubstr("release_window: must be 0 (a known release) or at least 4")));
 }
 
+TEST(EstimatorTest, AnObservationsReportedNoiseIsTheOneItGetsUnlessTheNoiseIsFixed) {
+  // A filter told each observation's noise is the filter that assumes that noise, bit for bit,
+  // for both models, with release detection and without; Fixed ignores what is reported.
+  const BallParabola truth = BallParabola::ballistic(Eigen::Vector3d(2.5, 2.5, 1.5), Eigen::Vector3d(-4.9, -4.9, 4.6));
+  for (const BallModel model : {BallModel::Parabola, BallModel::Drag})
+    for (const int window : {0, 8}) {
+      EstimatorParams assumes, reported, fixed;
+      assumes.model = reported.model = fixed.model = model;
+      assumes.release_window = reported.release_window = fixed.release_window = window;
+      assumes.noise_sigma = fixed.noise_sigma = 0.03;
+      fixed.observation_noise = ObservationNoise::Fixed;
+      BallEstimator a(assumes), r(reported), f(fixed);
+      Rng rng(testing::test_seed(), 12, 0);
+      for (int k = 0; k < 40; ++k) {
+        const double t = k * 0.01;
+        const Eigen::Vector3d z = truth.position(t) + 0.03 * Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal());
+        const ObserveStatus status = a.observe(t, z);
+        ASSERT_EQ(r.observe(t, z, 0.03), status) << k;
+        ASSERT_EQ(f.observe(t, z, 0.002), status) << k;
+      }
+      ASSERT_TRUE(a.has_fit());
+      for (const BallEstimator* e : {&r, &f}) {
+        EXPECT_EQ(a.state().p_W, e->state().p_W);
+        EXPECT_EQ(a.state().v_W, e->state().v_W);
+        EXPECT_EQ(a.state().var_p, e->state().var_p);
+        EXPECT_EQ(a.fit(0.4).a1, e->fit(0.4).a1);
+      }
+    }
+  // One observation reporting a metre of noise barely moves a settled track; at its own 2 mm it
+  // pulls the state a share k_p = var_p / (var_p + r) of the way.
+  BallEstimator settled;
+  for (int k = 0; k < 30; ++k) ASSERT_EQ(settled.observe(k * 0.01, truth.position(k * 0.01)), ObserveStatus::Accepted);
+  BallEstimator trusting = settled, doubting = settled;
+  const Eigen::Vector3d off = truth.position(0.30) + Eigen::Vector3d(0.1, 0, 0);
+  ASSERT_EQ(trusting.observe(0.30, off), ObserveStatus::Accepted);
+  ASSERT_EQ(doubting.observe(0.30, off, 1.0), ObserveStatus::Accepted);
+  EXPECT_GT(trusting.state().p_W.x() - truth.position(0.30).x(), 0.01);
+  EXPECT_LT(doubting.state().p_W.x() - truth.position(0.30).x(), 1e-4);
+  EXPECT_EQ(settled.observe(0.31, truth.position(0.31), kNaN), ObserveStatus::NonFinite);
+}
+
 TEST(EstimatorTest, BufferKeepsTheLastNStatesAndResetForgets) {
   BallEstimator est;
   const BallParabola truth =

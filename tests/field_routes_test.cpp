@@ -147,9 +147,11 @@ TEST(FieldRoutes, EveryTrialFieldIsReachedAlikeByAScenarioFileASweepAndSetFields
     }
     ++checked;
     EXPECT_EQ(at(trial_json(set), leaf.path), *value);
-    // What changes besides the field itself: the estimator follows a sensor noise set on its own.
+    // What changes besides the field itself: the estimator follows a sensor noise set on its own,
+    // and an assumed noise set is every observation's.
     std::set<std::string> expected{leaf.path};
     if (leaf.path == "mocap.noise_sigma") expected.insert("estimator.noise_sigma");
+    if (leaf.path == "estimator.noise_sigma") expected.insert("estimator.observation_noise");
     // A material brings its pair's coefficients, as a ball or cup file naming it does.
     const bool material = leaf.path.size() > 9 && leaf.path.compare(leaf.path.size() - 9, 9, ".material") == 0;
     if (!material) {
@@ -175,6 +177,30 @@ TEST(FieldRoutes, EveryTrialFieldIsReachedAlikeByAScenarioFileASweepAndSetFields
   }
   // A field that takes no other value (a name, a kind another field decides) is listed, not hidden.
   EXPECT_EQ(unreachable, std::vector<std::string>{}) << checked << " fields checked";
+}
+
+TEST(FieldRoutes, AnIndexedPathSetsOneElementOfAListAndNamesWhatIsNotThere) {
+  TrialConfig c;
+  c.cameras.resize(2);
+  c.cameras[1].rate_hz = 90.0;
+  c.cameras[1].name = "second";
+  c.set_fields({{"cameras[1].rate_hz", "60"}, {"cameras[0].position", "[1,2,3]"}}, "trial");
+  EXPECT_EQ(c.cameras.size(), 2u);
+  EXPECT_EQ(c.cameras[1].rate_hz, 60.0);
+  EXPECT_EQ(c.cameras[1].name, "second") << "the element's other fields stay";
+  EXPECT_EQ(c.cameras[0].position, Eigen::Vector3d(1, 2, 3));
+  for (const auto& [path, says] :
+       {std::pair{"cameras[2].rate_hz", "cameras[2].rate_hz: no [2]: cameras has 2 elements"},
+        std::pair{"cameras[x].rate_hz", "'[x].rate_hz' is not an index [N]"},
+        std::pair{"cameras[0].rat", "no field 'rat' there"}, std::pair{"camera[0].rate_hz", "no field 'camera' there"}}) {
+    try {
+      c.set_fields({{path, "30"}}, "trial");
+      ADD_FAILURE() << path << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
+      EXPECT_EQ(e.field(), path);
+    }
+  }
 }
 
 }  // namespace

@@ -241,7 +241,6 @@ TrialConfig camera_trial(const std::string& link, const Eigen::Vector3d& positio
   cam.look_at = look_at;
   c.sensing = "cameras";
   c.cameras = {cam};
-  c.estimator.noise_sigma = 0.03;  // what the detector's error is at these distances (bench-camera)
   return c;
 }
 
@@ -265,6 +264,68 @@ TEST(CameraTrial, DetectionsReachTheEstimatorThroughTheLatencyAndRepeatBitForBit
   EXPECT_LT(a.median_error(), 0.05) << "largest " << a.errors().back();
   EXPECT_GT(ra.plans, 10);
   EXPECT_THROW(run_trial(testing::robot(), testing::robot_description(), c, t), InputError) << "no renderer";
+}
+
+TEST(CameraTrial, EachDetectionWeighedByTheNoiseItReportsIsWhatLetsThePlansHold) {
+  // The effect switched off: the same camera with the estimator assuming the motion capture's
+  // 2 mm for every detection (centimetres off at 3-7 m) misses the throw the reported noise catches.
+  std::string why;
+  ASSERT_NE(renderer(&why), nullptr) << why;
+  const TrialConfig reported = camera_trial("", Eigen::Vector3d(-1, -3, 1.2), Eigen::Vector3d(0, 0, 1.4));
+  TrialConfig fixed = reported;
+  fixed.set_fields({{"estimator.noise_sigma", "0.002"}}, "trial");
+  EXPECT_EQ(fixed.estimator.observation_noise, ObservationNoise::Fixed) << "an assumed noise given is every observation's";
+  const Throw t = nominal_throw(testing::robot());
+  WorldCameras cams(*renderer(), testing::robot_description(), reported);
+  CameraTrialWatch watch;
+  const TrialResult r = run_trial(testing::robot(), testing::robot_description(), reported, t, &watch, &cams);
+  const TrialResult f = run_trial(testing::robot(), testing::robot_description(), fixed, t, nullptr, &cams);
+  EXPECT_EQ(r.outcome, Outcome::Caught) << to_string(r.outcome);
+  EXPECT_NE(f.outcome, Outcome::Caught);
+  EXPECT_GT(f.closest_distance, 2.0 * r.closest_distance);
+  // Each detection reports its noise: at 3-7 m, between the noise model's floor and 0.3 m.
+  for (const MocapObservation& o : watch.seen) {
+    EXPECT_GT(o.sigma, 0.002);
+    EXPECT_LT(o.sigma, 0.3);
+  }
+}
+
+TEST(CameraRender, TheNoiseADetectionReportsIsTheSpreadOfItsError) {
+  // 64 noisy frames of a ball at 4 m and at 6 m: the detections' reported sigma against their
+  // error along the ray (the axis it bounds), within a factor of two.
+  std::string why;
+  Renderer* gl = renderer(&why);
+  ASSERT_NE(gl, nullptr) << why;
+  CameraParams c = load_camera(testing::asset("cameras/d435_848x480.json"));
+  c.position = Eigen::Vector3d(0, 0, 1);
+  c.look_at = Eigen::Vector3d(1, 0, 1);
+  const Eigen::Isometry3d X_WC = c.mount();
+  BallColour colour;
+  colour.radius = 0.0335;
+  for (const double d : {4.0, 6.0}) {
+    RenderScene scene;
+    scene.floor_grid = false;
+    const Eigen::Vector3d ball_W(d, 0.1, 1.05);
+    scene.spheres.push_back({ball_W, colour.radius, kBallRgb});
+    const CameraFrame clean = camera_frame(*gl, scene, c, X_WC);
+    const Eigen::Vector3d p_C = X_WC.inverse() * ball_W;
+    double err2 = 0.0, sigma2 = 0.0;
+    int n = 0;
+    for (int k = 0; k < 64; ++k) {
+      CameraFrame f = clean;
+      Rng rng(testing::test_seed(), static_cast<std::uint64_t>(k), 7);
+      add_camera_noise(c, f, rng);
+      const std::optional<BallDetection> det = detect_ball(c, f, colour);
+      if (!det) continue;
+      ++n;
+      err2 += std::pow(det->p_C.z() - p_C.z(), 2);
+      sigma2 += det->sigma * det->sigma;
+    }
+    ASSERT_GT(n, 60) << d;
+    const double rms = std::sqrt(err2 / n), reported = std::sqrt(sigma2 / n);
+    EXPECT_GT(reported, 0.5 * rms) << d << " m: reported " << reported << " m, RMS " << rms << " m";
+    EXPECT_LT(reported, 2.0 * rms) << d << " m: reported " << reported << " m, RMS " << rms << " m";
+  }
 }
 
 TEST(CameraTrial, ACameraOnTheBaseMovesWithItAndStillSeesTheBallWhereItIs) {

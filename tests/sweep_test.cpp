@@ -30,6 +30,10 @@ TEST(Sweep, ParsesListsRangesAndPlannerSpecs) {
               ElementsAre("ds:match=0.5,match_steps=10", "ds", "sqp:match=1,soft=1"));
   EXPECT_THAT([] { parse_sweep_param("planner=ds:match=1,ds:match=1"); },
               ThrowsMessage<InputError>(HasSubstr("the value ds:match=1 is given twice")));
+  // A vector stays one value, and a name may index a list.
+  const SweepParam v = parse_sweep_param("cameras[0].position=[-1,-3,1.2],[4,4,1.8]");
+  EXPECT_EQ(v.name, "cameras[0].position");
+  EXPECT_THAT(v.values, ElementsAre("[-1,-3,1.2]", "[4,4,1.8]"));
   // Elsewhere, or after a spec without keys, a key=value is a value of its own (and then refused).
   EXPECT_THAT(parse_sweep_param("planner=ds,match=1").values, ElementsAre("ds", "match=1"));
   EXPECT_THAT([] { parse_sweep_param("mocap.latency"); }, ThrowsMessage<InputError>(HasSubstr("expected NAME=V1,V2")));

@@ -715,6 +715,40 @@ std::string path_patch(const std::string& path, const std::string& value_json, c
   return open + value_json + close;
 }
 
+std::string path_set(const FieldList& fields, const std::string& path, const std::string& value_json,
+                     const std::string& where) {
+  json root = parse_bounded(write_json(fields), where);
+  json* at = &root;
+  std::size_t i = 0;
+  const auto fail = [&](const std::string& what) { return InputError(where + ": " + path + ": " + what, path); };
+  while (i < path.size()) {
+    if (path[i] == '[') {
+      const std::size_t close = path.find(']', i);
+      const std::string digits = close == std::string::npos ? "" : path.substr(i + 1, close - i - 1);
+      if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 6)
+        throw fail("'" + path.substr(i) + "' is not an index [N]");
+      const std::size_t n = std::stoul(digits);
+      if (!at->is_array() || n >= at->size())
+      {
+        const std::size_t size = at->is_array() ? at->size() : 0;
+        throw fail("no [" + digits + "]: " + path.substr(0, i) + " has " + std::to_string(size) +
+                   (size == 1 ? " element" : " elements"));
+      }
+      at = &(*at)[n];
+      i = close + 1;
+      if (i < path.size() && path[i] == '.') ++i;
+      continue;
+    }
+    const std::size_t end = path.find_first_of(".[", i);
+    const std::string key = path.substr(i, end == std::string::npos ? std::string::npos : end - i);
+    if (key.empty() || !at->is_object() || !at->contains(key)) throw fail("no field '" + key + "' there");
+    at = &(*at)[key];
+    i = end == std::string::npos ? path.size() : end + (path[end] == '.' ? 1 : 0);
+  }
+  *at = parse_bounded(value_json, where);
+  return root.dump();
+}
+
 std::string value_json(const std::string& text) {
   if (text == "true" || text == "false") return text;
   if (!text.empty() && (text.front() == '[' || text.front() == '{')) return text;

@@ -2,6 +2,7 @@
 
 #include "catchsim/planners/plugin.hpp"
 #include "catchsim/robot/kinematics.hpp"
+#include "catchsim/sim/camera.hpp"
 #include "catchsim/sim/trial.hpp"
 #include "catchsim/sim/surfaces.hpp"
 
@@ -178,6 +179,10 @@ void ScenarioFlags::define(Options& o, unsigned groups) {
          "recorded throws: add the motion capture's noise, bias, dropouts, ghosts, stamp jitter and occlusion to the "
          "recorded samples (its latency applies anyway)")
       .group("Motion capture");
+  o.option("--camera", cameras_,
+           "see the ball with this camera instead of the motion capture: a name under assets/cameras/ (d435_848x480, "
+           "d435_848x100) or a file; repeatable, replaces the configuration's cameras (docs/how-to/cameras.md)")
+      .group("Cameras");
   for (const NumberFlag& f : kNumbers) {
     auto& option = o.option(f.name, numbers_[f.name], f.help + std::string(" (") + f.path + ")").group(f.heading);
     if (f.shown != nullptr) option.shown_default(f.shown);
@@ -316,6 +321,20 @@ std::vector<ScenarioFlags::Given> ScenarioFlags::given_values(const Options& o) 
     given.push_back({"--spin", {"world.ball.spin", vector3("--spin", spin_)}});
     given.push_back({"--spin", {"world.ball.magnus", "true"}});
   }
+  if (!cameras_.empty()) {
+    std::string list = "[";
+    for (const std::string& name : cameras_) {
+      CameraParams camera;
+      try {
+        camera = load_camera(find_named_asset(context_.assets, "cameras", name, "camera"));
+      } catch (const InputError& e) {
+        throw InputError(std::string("--camera: ") + e.what());
+      }
+      list += (list.size() > 1 ? "," : "") + fields::write_json(fields::of(camera));
+    }
+    given.push_back({"--camera", {"sensing", "\"cameras\""}});
+    given.push_back({"--camera", {"cameras", list + "]"}});
+  }
   for (const std::string& set : sets_) {
     const std::size_t eq = set.find('=');
     if (eq == std::string::npos || eq == 0 || eq + 1 == set.size())
@@ -362,10 +381,14 @@ ScenarioFlags::Setup ScenarioFlags::resolve(const Options& o) const {
   } catch (const InputError& e) {
     // Name the flag when a value given on the command line is the one refused: the error's field
     // is the flag's, or one inside it.
+    // The most specific such flag: --set cameras[0].rate_hz before --camera's cameras.
+    const Given* named = nullptr;
     for (const Given& g : given)
-      if (fields::within_path(e.field(), g.value.path) ||
-          (!e.field().empty() && fields::within_path(g.value.path, e.field())))
-        throw e.within(g.flag + ": ");
+      if ((fields::within_path(e.field(), g.value.path) ||
+           (!e.field().empty() && fields::within_path(g.value.path, e.field()))) &&
+          (named == nullptr || g.value.path.size() > named->value.path.size()))
+        named = &g;
+    if (named != nullptr) throw e.within(named->flag + ": ");
     throw;
   }
   return setup;

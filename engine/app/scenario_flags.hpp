@@ -85,6 +85,7 @@ class ScenarioFlags {
   std::map<std::string, double> numbers_;  ///< by flag; nodes stay put, so the options can bind to them
   std::string bias_, spin_, estimator_ = "parabola";
   std::vector<std::string> sets_;  ///< --set PATH=VALUE
+  std::vector<std::string> cameras_;  ///< --camera NAME|FILE
   std::vector<std::string> plugins_;
   std::string controller_ = "pd";
   bool drag_ = false, recorded_errors_ = false;

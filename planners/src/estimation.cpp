@@ -13,6 +13,9 @@ namespace catchsim {
 void EstimatorParams::fields(fields::Archive& a) {
   a.enumeration("model", model, {{"parabola", BallModel::Parabola}, {"drag", BallModel::Drag}});
   a.number("noise_sigma", noise_sigma, fields::above_up_to(0.0, 1.0));
+  // Optional: files from before it had only motion capture, which reports no noise of its own.
+  a.enumeration("observation_noise", observation_noise,
+                {{"fixed", ObservationNoise::Fixed}, {"reported", ObservationNoise::Reported}}, fields::Need::Optional);
   a.number("accel_sigma", accel_sigma, fields::closed(0.0, 1e3));
   a.integer("buffer_size", buffer_size, 3, 100000);
   a.integer("min_states", min_states, 3, 100000);
@@ -102,6 +105,7 @@ BallEstimator::BallEstimator(const EstimatorParams& params) : params_(params) {
   params_.validate();
   ring_.resize(static_cast<std::size_t>(params_.buffer_size));
   window_.resize(static_cast<std::size_t>(params_.release_window));
+  window_sigma_.resize(window_.size());
 }
 
 void BallEstimator::reset() {
@@ -131,31 +135,44 @@ void BallEstimator::push(const BallState& s) {
   if (count_ < params_.buffer_size) ++count_;
 }
 
-ObserveStatus BallEstimator::observe(double t, const Eigen::Vector3d& z_W) {
-  if (!std::isfinite(t) || !z_W.allFinite()) return ObserveStatus::NonFinite;
-  if (released()) return track(t, z_W);
+double BallEstimator::noise_of(double sigma) const {
+  return params_.observation_noise == ObservationNoise::Reported && sigma > 0.0 ? sigma : params_.noise_sigma;
+}
+
+ObserveStatus BallEstimator::observe(double t, const Eigen::Vector3d& z_W, double sigma) {
+  if (!std::isfinite(t) || !z_W.allFinite() || !std::isfinite(sigma)) return ObserveStatus::NonFinite;
+  if (released()) return track(t, z_W, sigma);
   const int n = params_.release_window;
   if (window_count_ > 0 && !(t > window_[static_cast<std::size_t>(window_count_ - 1)].first))
     return ObserveStatus::NotIncreasing;
-  if (window_count_ == n) std::rotate(window_.begin(), window_.begin() + 1, window_.end());
-  else ++window_count_;
+  if (window_count_ == n) {
+    std::rotate(window_.begin(), window_.begin() + 1, window_.end());
+    std::rotate(window_sigma_.begin(), window_sigma_.begin() + 1, window_sigma_.end());
+  } else {
+    ++window_count_;
+  }
   window_[static_cast<std::size_t>(window_count_ - 1)] = {t, z_W};
-  if (window_count_ < n ||
-      !free_flight_accepts(free_flight_chi2(window_.data(), n, params_.gravity, params_.noise_sigma), n))
+  window_sigma_[static_cast<std::size_t>(window_count_ - 1)] = noise_of(sigma);
+  // The window's noisiest observation bounds its test: a free flight is not refused for it.
+  const double window_sigma = *std::max_element(window_sigma_.begin(), window_sigma_.begin() + window_count_);
+  if (window_count_ < n || !free_flight_accepts(free_flight_chi2(window_.data(), n, params_.gravity, window_sigma), n))
     return ObserveStatus::AwaitingRelease;
   released_ = true;
   ObserveStatus last = ObserveStatus::Accepted;
-  for (const auto& [ti, zi] : window_) last = track(ti, zi);
+  for (int i = 0; i < n; ++i)
+    last = track(window_[static_cast<std::size_t>(i)].first, window_[static_cast<std::size_t>(i)].second,
+                 window_sigma_[static_cast<std::size_t>(i)]);
   return last;
 }
 
-ObserveStatus BallEstimator::track(double t, const Eigen::Vector3d& z_W) {
+ObserveStatus BallEstimator::track(double t, const Eigen::Vector3d& z_W, double sigma) {
   if (have_first_ && !(t > (has_state() ? x_.t : t_first_))) return ObserveStatus::NotIncreasing;
 
   const Eigen::Vector3d g_W(0.0, 0.0, -params_.gravity);
-  const double r = params_.noise_sigma * params_.noise_sigma;
+  r_ = noise_of(sigma) * noise_of(sigma);
   if (!have_first_) {
     t_first_ = t;
+    r_first_ = r_;
     p_first_W_ = z_W;
     have_first_ = true;
     return ObserveStatus::Accepted;
@@ -167,9 +184,9 @@ ObserveStatus BallEstimator::track(double t, const Eigen::Vector3d& z_W) {
     x_.t = t;
     x_.p_W = z_W;
     x_.v_W = (z_W - p_first_W_) / dt + 0.5 * g_W * dt;
-    x_.var_p = r;
-    x_.var_v = 2.0 * r / (dt * dt);
-    p01_ = r / dt;
+    x_.var_p = r_;
+    x_.var_v = (r_first_ + r_) / (dt * dt);
+    p01_ = r_ / dt;
     if (params_.model == BallModel::Drag) start_drag(dt);
     push(x_);
     return ObserveStatus::Accepted;
@@ -179,7 +196,7 @@ ObserveStatus BallEstimator::track(double t, const Eigen::Vector3d& z_W) {
   if (!inside) {
     if (++refused_ < EstimatorParams::kGateRestart) return ObserveStatus::Outlier;
     reset();
-    return observe(t, z_W);  // with release detection, free flight is detected again first
+    return observe(t, z_W, sigma);  // with release detection, free flight is detected again first
   }
   refused_ = 0;
   push(x_);
@@ -189,7 +206,7 @@ ObserveStatus BallEstimator::track(double t, const Eigen::Vector3d& z_W) {
 bool BallEstimator::update_parabola(double t, const Eigen::Vector3d& z_W) {
   // Predict with gravity; the unmodelled acceleration enters as piecewise-constant white noise.
   const Eigen::Vector3d g_W(0.0, 0.0, -params_.gravity);
-  const double r = params_.noise_sigma * params_.noise_sigma;
+  const double r = r_;
   const double dt = t - x_.t;
   const double qa = params_.accel_sigma * params_.accel_sigma;
   const double dt2 = dt * dt;
@@ -257,15 +274,14 @@ Vector7d drag_propagate(Vector7d x, double dt, double gravity) {
 }  // namespace
 
 void BallEstimator::start_drag(double dt) {
-  const double r = params_.noise_sigma * params_.noise_sigma;
   xd_.head<3>() = x_.p_W;
   xd_.segment<3>(3) = x_.v_W;
   xd_(6) = params_.drag_prior_mean;
   pd_.setZero();
-  pd_.block<3, 3>(0, 0).diagonal().setConstant(r);
-  pd_.block<3, 3>(0, 3).diagonal().setConstant(r / dt);
-  pd_.block<3, 3>(3, 0).diagonal().setConstant(r / dt);
-  pd_.block<3, 3>(3, 3).diagonal().setConstant(2.0 * r / (dt * dt));
+  pd_.block<3, 3>(0, 0).diagonal().setConstant(r_);
+  pd_.block<3, 3>(0, 3).diagonal().setConstant(r_ / dt);
+  pd_.block<3, 3>(3, 0).diagonal().setConstant(r_ / dt);
+  pd_.block<3, 3>(3, 3).diagonal().setConstant((r_first_ + r_) / (dt * dt));
   pd_(6, 6) = params_.drag_prior_sigma * params_.drag_prior_sigma;
 }
 
@@ -293,7 +309,7 @@ bool BallEstimator::update_drag(double t, const Eigen::Vector3d& z_W) {
 
   const Vector7d x_pred = drag_propagate(xd_, dt, params_.gravity);
   const Matrix7d p_pred = f * pd_ * f.transpose() + q;
-  const double r = params_.noise_sigma * params_.noise_sigma;
+  const double r = r_;
   const Eigen::Matrix3d s = p_pred.block<3, 3>(0, 0) + r * Eigen::Matrix3d::Identity();
   const Eigen::Vector3d innovation = z_W - x_pred.head<3>();
   if (params_.gate > 0.0 && innovation.dot(s.llt().solve(innovation)) > params_.gate) return false;

@@ -13,6 +13,7 @@
 #include "catchsim/viz/camera_render.hpp"
 #include "catchsim/viz/thumbnail.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <optional>
 #include <ostream>
@@ -110,6 +111,23 @@ RecordedFlight RunFlags::recorded_throw(const Options& o) const {
 
 namespace {
 
+/// Keeps the first camera's frame nearest to a time, for --camera-view.
+struct CameraViewPicker final : TrialObserver {
+  double want = 0.0;
+  std::optional<CameraFrame> frame;
+  std::optional<BallDetection> detection;
+  double t = 0.0;
+  Eigen::Vector3d truth_C = Eigen::Vector3d::Zero();
+  void camera_frame(std::size_t camera, double at, const Eigen::Isometry3d& X_WC, const CameraFrame& f,
+                    const BallDetection* d, const World& world) override {
+    if (camera != 0 || (frame && std::abs(at - want) >= std::abs(t - want))) return;
+    frame = f;
+    detection = d != nullptr ? std::optional<BallDetection>(*d) : std::nullopt;
+    t = at;
+    truth_C = X_WC.inverse() * world.ball_position();
+  }
+};
+
 class RunCommand final : public Command {
  public:
   explicit RunCommand(const Context& context) : flags_(context) {}
@@ -123,6 +141,10 @@ class RunCommand final : public Command {
     o.option("--record", record_, "write the trial's replay file (MCAP) here").group("Output");
     o.option("--thumbnail", thumbnail_, "write a 320x240 PNG of the moment that explains the outcome here")
         .group("Output");
+    o.option("--camera-view", camera_view_,
+             "write a PNG of what the first camera saw nearest --camera-view-time, with the detection over it")
+        .group("Output");
+    o.option("--camera-view-time", camera_view_time_, "s since release").range(0.0, 60.0).group("Output");
     o.flag("--json", json_, "print the result as one JSON object").group("Output");
     o.footer(planner_spec_help() + controller_spec_help());
   }
@@ -135,6 +157,13 @@ class RunCommand final : public Command {
     std::vector<TrialObserver*> observers;
     if (recorder) observers.push_back(&*recorder);
     if (!thumbnail_.empty()) observers.push_back(&trace);
+    CameraViewPicker view;
+    view.want = camera_view_time_;
+    if (!camera_view_.empty()) {
+      if (r.trial.sensing != "cameras")
+        throw InputError("--camera-view: the trial sees the ball by motion capture; give it a camera (--camera)");
+      observers.push_back(&view);
+    }
     TrialObservers all(observers);
     const std::unique_ptr<CameraRenderer> cameras =
         r.trial.sensing == "cameras" ? thread_world_cameras(r.setup.description, r.trial) : nullptr;
@@ -150,12 +179,36 @@ class RunCommand final : public Command {
                 thumbnail_);
       ctx.err << "catchsim: thumbnail " << thumbnail_ << "\n";
     }
+    if (!camera_view_.empty()) write_camera_view(ctx, r.trial, view);
     return 0;
   }
 
  private:
+  void write_camera_view(const Context& ctx, const TrialConfig& trial, const CameraViewPicker& view) const {
+    if (!view.frame)
+      throw InputError("--camera-view: the camera took no frame before the trial ended at that time");
+    const CameraParams& camera = trial.cameras.front();
+    char caption[200];
+    if (view.detection)
+      std::snprintf(caption, sizeof caption, "%s at t = %.3f s, ball %.2f m away: %.0f px, %.1f cm from its centre (reports %.1f cm)",
+                    camera.name.c_str(), view.t, view.truth_C.norm(), view.detection->pixels,
+                    1e2 * (view.detection->p_C - view.truth_C).norm(), 1e2 * view.detection->sigma);
+    else {
+      Eigen::Vector2d px;
+      const bool framed = project(camera, view.truth_C, px) && px.x() >= 0.0 && px.y() >= 0.0 && px.x() < camera.width &&
+                          px.y() < camera.height;
+      std::snprintf(caption, sizeof caption, "%s at t = %.3f s, ball %.2f m away: not detected%s", camera.name.c_str(),
+                    view.t, view.truth_C.norm(), framed ? "" : " (outside the frame)");
+    }
+    write_png(camera_view(camera, *view.frame, view.detection ? &*view.detection : nullptr, &view.truth_C,
+                          trial.world.ball.radius, caption),
+              camera_view_);
+    ctx.err << "catchsim: camera view " << camera_view_ << " (" << caption << ")\n";
+  }
+
   RunFlags flags_;
-  std::string record_, thumbnail_;
+  std::string record_, thumbnail_, camera_view_;
+  double camera_view_time_ = 0.5;
   bool json_ = false;
 };
 

@@ -29,7 +29,9 @@ class SweepCommand final : public Command {
   void define(Options& o) override {
     o.option("--param", params_, "NAME=V1,V2,... or NAME=LO:HI:N, repeat for a grid. NAME is a field of the "
                                  "scenario's trial section (mocap.latency, mocap.noise_sigma, mocap.dropout, "
-                                 "world.contact.physics_dt, cup.surface.restitution, ...), planner, or distribution.FIELD")
+                                 "world.contact.physics_dt, cup.surface.restitution, cameras[0].rate_hz, ...), planner, "
+                                 "distribution.FIELD, or camera (names under assets/cameras/ or files: the trial sees by "
+                                 "that camera alone)")
         .required()
         .group("Sweep");
     o.option("--throws", throws_, "throws per point: trial indices 0..N-1, the same at every point").group("Throws");
@@ -66,6 +68,9 @@ class SweepCommand final : public Command {
     config.on_progress = ctx.on_progress;
     config.notes = &ctx.err;
     config.cameras = [&setup](const TrialConfig& tc) { return thread_world_cameras(setup.description, tc); };
+    config.camera_named = [&ctx](const std::string& name) {
+      return load_camera(find_named_asset(ctx.assets, "cameras", name, "camera"));
+    };
     std::ostream* progress = progress_stream(ctx, progress_, config.progress_style);
     SweepSummary summary;
     try {

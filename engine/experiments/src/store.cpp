@@ -263,7 +263,21 @@ std::vector<std::string> settings_changed(const Scenario& defaults, const Scenar
   };
   std::vector<std::string> out;
   const fields::Flat a = settings(defaults), b = settings(s);
-  for (const fields::Difference& d : fields::differences(a, b)) out.push_back(d.path + " = " + (d.b.empty() ? "(none)" : d.b));
+  // An element the defaults' list has not (a camera added) is one setting, named by its name.
+  std::string element;
+  for (const fields::Difference& d : fields::differences(a, b)) {
+    const std::size_t close = d.path.find("].");
+    if (d.a == "(absent)" && close != std::string::npos) {
+      if (d.path.compare(0, close + 1, element) == 0) continue;
+      element = d.path.substr(0, close + 1);
+      std::string name;
+      for (const auto& [path, value] : b)
+        if (path == element + ".name") name = value;
+      out.push_back(element + " = " + (name.empty() ? "added (its fields in manifest.json)" : name + " (added; its fields in manifest.json)"));
+      continue;
+    }
+    out.push_back(d.path + " = " + (d.b.empty() ? "(none)" : d.b));
+  }
   return out;
 }
 

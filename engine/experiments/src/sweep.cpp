@@ -94,15 +94,15 @@ SweepParam parse_sweep_param(const std::string& text) {
     }
     return p;
   }
-  // Values split at the commas outside parentheses, so that ds(0.05,0.05,0.05) stays one; for
-  // planners, a piece that is a key=value alone continues the spec before it (ds:match=1,soft=1),
+  // Values split at the commas outside parentheses and brackets, so that ds(0.05,0.05,0.05) and
+  // a vector [1,2,3] stay one; for planners, a piece that is a key=value alone continues the spec before it (ds:match=1,soft=1),
   // since every spec starts with a name.
   std::vector<std::string> pieces;
   int depth = 0;
   std::string value;
   for (char c : rhs) {
-    if (c == '(') ++depth;
-    if (c == ')') --depth;
+    if (c == '(' || c == '[') ++depth;
+    if (c == ')' || c == ']') --depth;
     if (c == ',' && depth == 0) {
       pieces.push_back(trim(value));
       value.clear();
@@ -153,7 +153,8 @@ std::vector<std::vector<std::string>> sweep_points(const std::vector<SweepParam>
 }
 
 void apply_sweep_point(const std::vector<SweepParam>& params, const std::vector<std::string>& values,
-                       Scenario& scenario, ThrowDistribution& distribution, const PairTable* pairs) {
+                       Scenario& scenario, ThrowDistribution& distribution, const PairTable* pairs,
+                       const CameraNamed& camera_named) {
   auto where = [&](std::size_t i) { return "--param " + params[i].name + "=" + values.at(i); };
   std::vector<TrialConfig::FieldValue> trial;
   std::vector<std::size_t> trial_params;
@@ -163,6 +164,11 @@ void apply_sweep_point(const std::vector<SweepParam>& params, const std::vector<
     try {
       if (name == "planner") {
         scenario.campaign.planners = {v};
+      } else if (name == "camera") {
+        if (!camera_named) throw InputError("a camera by name needs the command's assets (catchsim sweep)", "camera");
+        // First, so that a parameter of its fields (cameras[0].rate_hz) sets them on it.
+        trial.insert(trial.begin(), {{"sensing", "\"cameras\""}, {"cameras", "[" + fields::write_json(fields::of(camera_named(v))) + "]"}});
+        trial_params.push_back(i);
       } else if (name.compare(0, std::strlen(kDistributionPrefix), kDistributionPrefix) == 0) {
         const std::string field = name.substr(std::strlen(kDistributionPrefix));
         fields::read_json(fields::path_patch(field, fields::value_json(v), where(i)), "distribution", fields::of(distribution),
@@ -203,7 +209,7 @@ SweepSummary run_sweep(const RobotModel& model, const RobotDescription& descript
   for (const std::vector<std::string>& values : points) {
     Scenario s = config.scenario;
     ThrowDistribution d = distribution;
-    apply_sweep_point(config.params, values, s, d, pairs ? &*pairs : nullptr);
+    apply_sweep_point(config.params, values, s, d, pairs ? &*pairs : nullptr, config.camera_named);
     for (std::size_t i = 0; i < config.params.size(); ++i) {
       if (config.params[i].name != "planner") continue;
       try {

@@ -195,6 +195,12 @@ void hsv(const std::uint8_t* p, double& hue, double& saturation, double& value) 
 
 }  // namespace
 
+namespace {
+/// A colour-only detection's radius is known to half a pixel (assumed, range 0.25-1: the blob's
+/// outline is classified pixel by pixel under noise).
+constexpr double kRadiusSigmaPx = 0.5;
+}  // namespace
+
 std::optional<BallDetection> detect_ball(const CameraParams& camera, const CameraFrame& frame,
                                          const BallColour& colour, int min_pixels) {
   const int w = frame.width, h = frame.height;
@@ -225,12 +231,21 @@ std::optional<BallDetection> detect_ball(const CameraParams& camera, const Camer
   // depth plus R sqrt(1/2) is the centre's.
   const double r_px = std::sqrt(n / kPi);
   double z = camera.fx * colour.radius / r_px;
+  d.sigma = z * kRadiusSigmaPx / r_px;
   double valid = 1.0;
   if (camera.depth) {
     if (depths.empty()) return std::nullopt;
-    std::nth_element(depths.begin(), depths.begin() + static_cast<std::ptrdiff_t>(depths.size() / 2), depths.end());
-    z = depths[depths.size() / 2] + colour.radius * std::sqrt(0.5);
+    const auto mid = depths.begin() + static_cast<std::ptrdiff_t>(depths.size() / 2);
+    std::nth_element(depths.begin(), mid, depths.end());
+    const double median = *mid;
+    z = median + colour.radius * std::sqrt(0.5);
     valid = static_cast<double>(depths.size()) / n;
+    // The median's standard error, 1.2533 sigma / sqrt(n) for a normal sample, with sigma the
+    // depths' own spread (1.4826 MAD, the sphere's relief in it) or the model's if larger.
+    for (float& v : depths) v = static_cast<float>(std::abs(v - median));
+    std::nth_element(depths.begin(), mid, depths.end());
+    const double spread = std::max(1.4826 * *mid, depth_rms(camera, median));
+    d.sigma = 1.2533 * spread / std::sqrt(static_cast<double>(depths.size()));
   }
   d.p_C = back_project(camera, d.centroid.x(), d.centroid.y(), z);
   const double expected = kPi * std::pow(camera.fx * colour.radius / z, 2);

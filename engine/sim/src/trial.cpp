@@ -112,13 +112,16 @@ void TrialConfig::shared_fields(fields::Archive& a) {
 }
 
 void TrialConfig::set_fields(const std::vector<FieldValue>& values, const std::string& where, const PairTable* pairs) {
-  bool sensor_noise = false, estimator_noise = false, material = false;
+  bool sensor_noise = false, estimator_noise = false, observation_noise = false, material = false;
   const auto set_all = [&] {
     for (const FieldValue& v : values) {
-      fields::read_json(fields::path_patch(v.path, v.json, where), where, [&](fields::Archive& a) { shared_fields(a); },
-                        fields::Mode::Overrides);
+      const fields::FieldList shared = [&](fields::Archive& a) { shared_fields(a); };
+      fields::read_json(v.path.find('[') != std::string::npos ? fields::path_set(shared, v.path, v.json, where)
+                                                             : fields::path_patch(v.path, v.json, where),
+                        where, shared, fields::Mode::Overrides);
       sensor_noise = sensor_noise || v.path == "mocap.noise_sigma";
       estimator_noise = estimator_noise || v.path == "estimator.noise_sigma";
+      observation_noise = observation_noise || v.path == "estimator.observation_noise";
       const std::string_view tail = ".material";
       if (v.path.size() >= tail.size() && v.path.compare(v.path.size() - tail.size(), tail.size(), tail) == 0) {
         if (pairs == nullptr)
@@ -135,6 +138,8 @@ void TrialConfig::set_fields(const std::vector<FieldValue>& values, const std::s
     set_all();  // a pair value given with the material is the one meant
   }
   if (sensor_noise && !estimator_noise) estimator_assumes_mocap_noise();
+  // An assumed noise given is the one every observation gets, a camera's detections' too.
+  if (estimator_noise && !observation_noise) estimator.observation_noise = ObservationNoise::Fixed;
 }
 
 void TrialConfig::fields(fields::Archive& a) {
@@ -377,7 +382,7 @@ bool Trial::State::sense(double t, const Eigen::Vector3d& ball, std::optional<Ba
     const MocapObservation obs = in_flight.front();
     in_flight.erase(in_flight.begin());
     fit.reset();
-    const bool accepted = estimator.observe(obs.t_measured, obs.p_W) == ObserveStatus::Accepted;
+    const bool accepted = estimator.observe(obs.t_measured, obs.p_W, obs.sigma) == ObserveStatus::Accepted;
     if (accepted && observer != nullptr && estimator.has_state()) {
       if (estimator.has_fit()) fit = estimator.fit(t);
       observer->estimate(t, estimator, fit ? &*fit : nullptr);
@@ -408,8 +413,9 @@ void Trial::State::sense_cameras(double t) {
     add_camera_noise(camera, frame, rng);
     BallColour colour;
     colour.radius = config.world.ball.radius;
-    if (const std::optional<BallDetection> d = detect_ball(camera, frame, colour))
-      enqueue(MocapObservation{t, t + camera.latency, X_WC * d->p_C});
+    const std::optional<BallDetection> d = detect_ball(camera, frame, colour);
+    if (observer != nullptr) observer->camera_frame(k, t, X_WC, frame, d ? &*d : nullptr, world);
+    if (d) enqueue(MocapObservation{t, t + camera.latency, X_WC * d->p_C, d->sigma});
   }
 }
 

@@ -191,6 +191,11 @@ std::optional<Difference> first_difference(const Flat& a, const Flat& b);
 /// struct's field list, as a scenario file would. InputError "where: ..." (with the path as its
 /// field) for a path that is not names joined by dots.
 std::string path_patch(const std::string& path, const std::string& value_json, const std::string& where);
+/// The same for a path that indexes a list ("cameras[0].rate_hz"): every field as `fields` holds
+/// it now, with the one at `path` set, so that a list's element changes and not the list.
+/// InputError "where: path: ..." for a name or index that is not there.
+std::string path_set(const FieldList& fields, const std::string& path, const std::string& value_json,
+                     const std::string& where);
 
 /// A value given as text (a flag's, a sweep parameter's) as JSON: a number, true, false, or a JSON
 /// array or object as it is; anything else a JSON string, so that a field of another type names

@@ -25,12 +25,22 @@ enum class BallModel {
 };
 
 const char* to_string(BallModel model);
+
+/// What noise the filter gives an observation.
+enum class ObservationNoise {
+  /// noise_sigma for every observation.
+  Fixed,
+  /// The observation's own when it reports one (a camera's detection, from its depth's spread),
+  /// noise_sigma when it does not (the motion capture's).
+  Reported,
+};
 /// "parabola" or "drag"; InputError naming the value otherwise.
 BallModel parse_ball_model(const std::string& name);
 
 struct EstimatorParams {
   BallModel model = BallModel::Parabola;
   double noise_sigma = 0.002;  ///< measurement noise std per axis, m
+  ObservationNoise observation_noise = ObservationNoise::Reported;
   /// Std of the unmodelled acceleration (drag, spin) per axis, m/s^2, as piecewise-constant white
   /// noise per filter step. About a tennis ball's drag at 6 m/s (0.7 m/s^2): a stiffer filter
   /// wins without drag and loses with it (mean catch-point error 0.3 s ahead, sigma 2 mm, the
@@ -114,9 +124,9 @@ class BallEstimator {
   /// Validates params (InputError) and sizes the buffer once.
   explicit BallEstimator(const EstimatorParams& params = {});
 
-  /// Adds a measured position z_W (m) taken at time t (s); refuses bad input without changing
-  /// any state.
-  [[nodiscard]] ObserveStatus observe(double t, const Eigen::Vector3d& z_W);
+  /// Adds a measured position z_W (m) taken at time t (s), with the noise std per axis it reports
+  /// (m; 0: none, noise_sigma); refuses bad input without changing any state.
+  [[nodiscard]] ObserveStatus observe(double t, const Eigen::Vector3d& z_W, double sigma = 0.0);
 
   /// Forgets everything (a new throw).
   void reset();
@@ -156,11 +166,14 @@ class BallEstimator {
   int count_ = 0;                ///< buffered states, saturating at buffer_size
   bool have_first_ = false;      ///< a held first observation awaiting the second
   double t_first_ = 0.0;
+  double r_first_ = 0.0;  ///< the held first observation's noise variance
+  double r_ = 0.0;        ///< the noise variance of the observation being filtered, m^2
   Eigen::Vector3d p_first_W_ = Eigen::Vector3d::Zero();
   BallState x_;       ///< current filtered state
   int refused_ = 0;   ///< gate refusals in a row
   bool released_ = false;
   std::vector<TimedPoint> window_;  ///< release_window slots, oldest first
+  std::vector<double> window_sigma_;  ///< their noise std
   int window_count_ = 0;
   double p01_ = 0.0;  ///< position-velocity covariance (var_p, var_v live in x_)
   Eigen::Matrix<double, 7, 1> xd_ = Eigen::Matrix<double, 7, 1>::Zero();  ///< Drag: [p, v, k]
@@ -168,7 +181,9 @@ class BallEstimator {
 
   void push(const BallState& s);
   /// observe() once the ball is in free flight.
-  ObserveStatus track(double t, const Eigen::Vector3d& z_W);
+  ObserveStatus track(double t, const Eigen::Vector3d& z_W, double sigma);
+  /// The noise std the filter gives an observation reporting `sigma`.
+  double noise_of(double sigma) const;
   void start_drag(double dt);
   /// The filter's update with z_W; false, with nothing changed, when the gate refuses it.
   bool update_drag(double t, const Eigen::Vector3d& z_W);

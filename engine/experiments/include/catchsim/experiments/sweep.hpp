@@ -5,6 +5,7 @@
 
 #include "catchsim/experiments/campaign.hpp"
 
+#include <functional>
 #include <iosfwd>
 #include <string>
 #include <vector>
@@ -30,11 +31,17 @@ SweepParam parse_sweep_param(const std::string& text);
 inline constexpr std::size_t kMaxSweepPoints = 10000;
 std::vector<std::vector<std::string>> sweep_points(const std::vector<SweepParam>& params);
 
+/// A camera by the name a `--param camera=NAME` value gives (a name under assets/cameras/ or a file).
+using CameraNamed = std::function<CameraParams(const std::string&)>;
+
 /// The base scenario and distribution with one point's values applied, the trial's through
-/// TrialConfig::set_fields (a material through `pairs`); InputError "--param NAME: ..." naming the
-/// field when it is unknown or the value does not fit it.
+/// TrialConfig::set_fields (a material through `pairs`); `camera=NAME` (through `camera_named`)
+/// makes that camera the trial's only one and its sensing, before the other values (which may
+/// then set its fields, cameras[0].rate_hz). InputError "--param NAME: ..." naming the field when
+/// it is unknown or the value does not fit it.
 void apply_sweep_point(const std::vector<SweepParam>& params, const std::vector<std::string>& values,
-                       Scenario& scenario, ThrowDistribution& distribution, const PairTable* pairs = nullptr);
+                       Scenario& scenario, ThrowDistribution& distribution, const PairTable* pairs = nullptr,
+                       const CameraNamed& camera_named = {});
 
 struct SweepConfig {
   Scenario scenario;  ///< the base every point starts from
@@ -46,6 +53,7 @@ struct SweepConfig {
   ProgressCallback on_progress;  ///< every point's campaign's, with the point set; empty: none
   std::ostream* notes = nullptr;  ///< as CampaignConfig::notes
   std::function<std::unique_ptr<CameraRenderer>(const TrialConfig&)> cameras;  ///< as CampaignConfig::cameras
+  CameraNamed camera_named;  ///< resolves --param camera=NAME; empty: that parameter is refused
 };
 
 struct SweepRow {

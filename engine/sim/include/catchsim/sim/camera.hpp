@@ -118,6 +118,11 @@ struct BallDetection {
   /// In (0, 1]: the blob's area against the disc the estimated centre and radius project to, and
   /// the share of its pixels with valid depth.
   double confidence = 0.0;
+  /// The noise std per axis it reports, m: the standard error of its distance along the ray, the
+  /// largest of its three (a depth camera: of the median of its valid depths, from their own
+  /// spread, at least the noise model's; colour only: of the distance from a radius known to half
+  /// a pixel).
+  double sigma = 0.0;
 };
 
 /// The ball in one frame: the pixels of its colour, their centroid, and (a depth camera) the

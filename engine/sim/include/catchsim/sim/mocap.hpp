@@ -48,6 +48,7 @@ struct MocapObservation {
   double t_measured = 0.0;   ///< time the position holds at, s
   double t_available = 0.0;  ///< t_measured + latency: the earliest time a consumer may use it, s
   Eigen::Vector3d p_W = Eigen::Vector3d::Zero();  ///< measured position in the world, m
+  double sigma = 0.0;  ///< the noise std per axis it reports, m; 0: none (the motion capture's)
 };
 
 /// Usage from a fixed-step simulator: each step, `if (sensor.sample_due(t)) obs = sensor.observe(

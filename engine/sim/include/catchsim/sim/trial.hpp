@@ -212,6 +212,10 @@ class TrialObserver {
   virtual void step(long /*step*/, const StepRecord& /*s*/, const World& /*world*/) {}
   /// After the physics step in which the ball bounced off something.
   virtual void contact(const BallImpact& /*impact*/) {}
+  /// Each camera frame taken at t, noise added, the camera's optical frame X_WC in the world, with
+  /// what the detector found in it (nullptr: nothing) and the world as it was drawn.
+  virtual void camera_frame(std::size_t /*camera*/, double /*t*/, const Eigen::Isometry3d& /*X_WC*/,
+                            const CameraFrame& /*frame*/, const BallDetection* /*detection*/, const World& /*world*/) {}
   virtual void finish(const TrialResult& /*result*/) {}
 };
 
@@ -233,6 +237,10 @@ class TrialObservers : public TrialObserver {
   }
   void contact(const BallImpact& impact) override {
     for (TrialObserver* o : list_) o->contact(impact);
+  }
+  void camera_frame(std::size_t camera, double t, const Eigen::Isometry3d& X_WC, const CameraFrame& frame,
+                    const BallDetection* detection, const World& world) override {
+    for (TrialObserver* o : list_) o->camera_frame(camera, t, X_WC, frame, detection, world);
   }
   void finish(const TrialResult& r) override {
     for (TrialObserver* o : list_) o->finish(r);

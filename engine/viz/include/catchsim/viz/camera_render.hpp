@@ -18,6 +18,13 @@ Camera render_camera(const CameraParams& camera, const Eigen::Isometry3d& X_WC);
 CameraFrame camera_frame(Renderer& renderer, RenderScene scene, const CameraParams& camera,
                          const Eigen::Isometry3d& X_WC);
 
+/// One camera frame for a reader: the colour image as the detector saw it (noise and all) with
+/// the detection's circle (its centroid, the radius its distance gives) and a cross where the
+/// ball's centre truly is (truth_C, in the optical frame; nullptr: not drawn), an 8x inset around
+/// the ball, the depth beside it, and a caption.
+Image camera_view(const CameraParams& camera, const CameraFrame& frame, const BallDetection* detection,
+                  const Eigen::Vector3d* truth_C, double ball_radius, const std::string& caption);
+
 /// What a trial's cameras see, drawn through a renderer: the robot with the trial's cup at the
 /// world's link frames, the ball and the floor, as they are at the frame. One per trial; the
 /// renderer (an EGL context, one per thread) is the caller's.

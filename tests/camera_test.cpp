@@ -29,6 +29,15 @@ TEST(Camera, ThePresetsReadAndTheirFocalLengthIsTheirFieldOfView) {
   const CameraParams fast = load_camera(testing::asset("cameras/d435_848x100.json"));
   EXPECT_EQ(fast.rate_hz, 300);
   EXPECT_EQ(fast.fx, c.fx);
+  // The placements are the same sensor: every value but where it is and what it is called.
+  for (const char* placed : {"cameras/d435_on_base.json", "cameras/d435_behind_thrower.json"}) {
+    const CameraParams p = load_camera(testing::asset(placed));
+    for (const fields::Difference& d : fields::differences(fields::flatten(fields::of(c)), fields::flatten(fields::of(p)))) {
+      const bool placement = d.path == "name" || d.path == "link" || d.path == "source" ||
+                             d.path.rfind("position", 0) == 0 || d.path.rfind("look_at", 0) == 0;
+      EXPECT_TRUE(placement) << placed << ": " << d.path << " is " << d.b << ", the D435's " << d.a;
+    }
+  }
 }
 
 TEST(Camera, DepthNoiseHasTheStereoModelsRmsAndNoBias) {

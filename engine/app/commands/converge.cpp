@@ -9,6 +9,7 @@
 
 #include "catchsim/experiments/campaign.hpp"
 #include "catchsim/throws/stats.hpp"
+#include "catchsim/viz/camera_render.hpp"
 #include "catchsim/planners/planner.hpp"
 #include "catchsim/planners/registry.hpp"
 
@@ -106,6 +107,7 @@ class ConvergeCommand final : public Command {
     coarse.resume = opt_.resume;
     coarse.notes = &ctx.err;
     coarse.out_dir = opt_.out + "/coarse";
+    coarse.cameras = [&setup](const TrialConfig& tc) { return thread_world_cameras(setup.description, tc); };
     std::ostream* progress = progress_stream(ctx, opt_.progress, coarse.progress_style);
     CampaignConfig fine = coarse;
     fine.out_dir = opt_.out + "/fine";

@@ -1,11 +1,11 @@
 # The published Foxglove schemas are embedded from their JSON files (replays/schemas/).
 set(schema_dir ${CMAKE_CURRENT_SOURCE_DIR}/schemas)
-file(READ ${schema_dir}/foxglove.FrameTransforms.json CATCHSIM_SCHEMA_FRAME_TRANSFORMS)
-file(READ ${schema_dir}/foxglove.SceneUpdate.json CATCHSIM_SCHEMA_SCENE_UPDATE)
-string(STRIP "${CATCHSIM_SCHEMA_FRAME_TRANSFORMS}" CATCHSIM_SCHEMA_FRAME_TRANSFORMS)
-string(STRIP "${CATCHSIM_SCHEMA_SCENE_UPDATE}" CATCHSIM_SCHEMA_SCENE_UPDATE)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
-  ${schema_dir}/foxglove.FrameTransforms.json ${schema_dir}/foxglove.SceneUpdate.json)
+foreach(schema FrameTransforms SceneUpdate RawImage CameraCalibration ImageAnnotations)
+  string(TOUPPER ${schema} upper)
+  file(READ ${schema_dir}/foxglove.${schema}.json CATCHSIM_SCHEMA_${upper})
+  string(STRIP "${CATCHSIM_SCHEMA_${upper}}" CATCHSIM_SCHEMA_${upper})
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${schema_dir}/foxglove.${schema}.json)
+endforeach()
 configure_file(src/foxglove_schemas.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/foxglove_schemas.cpp @ONLY)
 
 catchsim_add_library(catchsim_replays replays

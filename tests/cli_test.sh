@@ -241,6 +241,11 @@ expect 2 "--camera: unknown camera 'nosuch' .*the shipped ones: .*d435_848x480" 
 expect 2 "--set cameras\[1\].rate_hz: .*no \[1\]: cameras has 1 element" -- \
   "$bin" run --camera d435_848x100 --set 'cameras[1].rate_hz=30'
 expect 2 "--camera-view: the trial sees the ball by motion capture" -- "$bin" run --camera-view "$tmp/v.png"
+expect 2 "--record-camera-frames: needs --record and a trial that sees by camera" -- \
+  "$bin" run --camera d435_848x100 --record-camera-frames 3
+expect 0 "camera frames: [0-9]+ with what the detector found, 3 of them with their image and depth" -- bash -c \
+  "'$bin' run --camera d435_848x100 --record '$tmp/cam.mcap' --record-camera-frames 1 --camera-frame-budget 1.7 &&
+   '$bin' replay '$tmp/cam.mcap' --info"
 expect 0 "camera view .*v.png \(d435_848x100 at t = 0.300 s, ball .* m away" -- \
   "$bin" run --camera d435_848x100 --camera-view "$tmp/v.png" --camera-view-time 0.3
 expect 0 "^png 1704x124$" -- python3 -c 'import struct, sys; d = open(sys.argv[1], "rb").read(24)

@@ -3,6 +3,10 @@
 // explains each outcome on the golden replays, the overlay, the close-up, the framing, and the
 // report's thumbnails drawn after the campaign.
 
+#include "catchsim/record/recorder.hpp"
+#include "catchsim/record/replay_tools.hpp"
+#include "catchsim/replays/base64.hpp"
+#include "catchsim/viz/bench_camera.hpp"
 #include "catchsim/viz/camera_render.hpp"
 #include "catchsim/viz/thumbnail.hpp"
 #include "catchsim/sim/world.hpp"
@@ -10,9 +14,11 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 
 namespace catchsim {
 namespace {
@@ -351,6 +357,53 @@ TEST(CameraTrial, ACameraOnTheBaseMovesWithItAndStillSeesTheBallWhereItIs) {
     EXPECT_THAT(e.what(), ::testing::HasSubstr("cameras[0].link: "));
     EXPECT_THAT(e.what(), ::testing::HasSubstr("no link named 'no_such_link'"));
   }
+}
+
+// A camera trial's replay carries what the camera saw when asked: every frame's detection, the
+// image of every N-th within the budget, the calibration once; the replay still re-simulates.
+TEST(CameraReplay, CarriesEveryNthFrameWithinItsBudgetAndStillReSimulatesBitForBit) {
+  std::string why;
+  ASSERT_NE(renderer(&why), nullptr) << why;
+  TrialConfig c = camera_trial("", Eigen::Vector3d(-1, -3, 1.2), Eigen::Vector3d(0, 0, 1.4));
+  c.cameras[0] = scaled_camera(c.cameras[0], 212, 120);
+  struct Frames : TrialObserver {
+    std::vector<std::string> rgb;
+    void camera_frame(std::size_t, double, const Eigen::Isometry3d&, const CameraFrame& f, const BallDetection*,
+                      const World&) override {
+      rgb.emplace_back(reinterpret_cast<const char*>(f.rgb.data()), f.rgb.size());
+    }
+  } frames;
+  const std::string path = ::testing::TempDir() + "camera_replay.mcap";
+  const Throw t = nominal_throw(testing::robot());
+  const std::uint64_t frame_bytes = 5 * 212 * 120 * 4 / 3;  // rgb8 and 16UC1, as base64
+  {
+    ReplayRecorder recorder(path, testing::robot(), testing::robot_description(), c, t);
+    recorder.record_camera_frames(10, 6 * frame_bytes);
+    TrialObservers all({&recorder, &frames});
+    WorldCameras cams(*renderer(), testing::robot_description(), c);
+    run_trial(testing::robot(), testing::robot_description(), c, t, &all, &cams);
+    const int due = static_cast<int>((frames.rgb.size() + 9) / 10);
+    ASSERT_GT(due, 6) << frames.rgb.size() << " frames";
+    EXPECT_EQ(recorder.camera_frames_written(), 6);
+    EXPECT_EQ(recorder.camera_frames_over_budget(), due - 6);
+  }
+  const replay::Replay r = replay::read(path);
+  std::map<std::string, std::vector<const mcap::Message*>> on;
+  for (const mcap::Message& m : r.file.messages)
+    for (const auto& [id, channel] : r.file.channels)
+      if (id == m.channel_id && channel.topic.rfind("/camera0/", 0) == 0) on[channel.topic].push_back(&m);
+  EXPECT_EQ(on["/camera0/calibration"].size(), 1u);
+  EXPECT_EQ(on["/camera0/detections"].size(), frames.rgb.size());
+  ASSERT_EQ(on["/camera0/image"].size(), 6u);
+  EXPECT_EQ(on["/camera0/depth"].size(), 6u);
+  for (std::size_t i = 0; i < 6; ++i) {
+    const nlohmann::json image = nlohmann::json::parse(on["/camera0/image"][i]->data);
+    EXPECT_EQ(image["width"], 212);
+    EXPECT_EQ(image["encoding"], "rgb8");
+    EXPECT_EQ(image["data"], replay::base64(frames.rgb[10 * i])) << "frame " << 10 * i << ", as the detector saw it";
+  }
+  const VerifyReport v = verify_replay(r, testing::asset("robot"), &testing::robot_description(), thread_world_cameras);
+  EXPECT_TRUE(v.ok() && v.bitwise) << "the camera channels change nothing a re-simulation compares";
 }
 
 TEST(Render, IsByteIdenticalRunToRun) {

@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Replays open in Foxglove and Lichtblick: tests/viewer_conformance/check.mjs runs the viewers' own
 # channel parser (from the published @foxglove/studio-base bundle), ajv with @foxglove/schemas'
-# published schemas, and three.js's OBJ loader over every golden replay and two fresh recordings
-# (a synthetic throw and a recorded one), and must reject the version 1 replay kept in
-# replays/legacy/, whose stub schemas the viewers drop.
+# published schemas, and three.js's OBJ loader over every golden replay and three fresh recordings
+# (a synthetic throw, a recorded one, and a camera's trial with its frames), and must reject the
+# version 1 replay kept in replays/legacy/, whose stub schemas the viewers drop.
 # Usage: viewer_conformance.sh CATCHSIM_BINARY BUILD_DIR
 # The npm packages (tests/viewer_conformance/package-lock.json) and the studio-base bundle are
 # fetched into BUILD_DIR/viewer_conformance once; later runs reuse them (no network).
@@ -53,7 +53,8 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 if ! "$bin" run --record "$tmp/fresh_synthetic.mcap" >"$tmp/run.txt" 2>&1 ||
   ! "$bin" run --profile lab --recorded "$root/assets/recordings/synthetic_fig5_10throws.csv" --throw-id 4 \
-    --record "$tmp/fresh_recorded.mcap" >>"$tmp/run.txt" 2>&1; then
+    --record "$tmp/fresh_recorded.mcap" >>"$tmp/run.txt" 2>&1 ||
+  ! "$bin" run --camera d435_848x100 --record "$tmp/fresh_camera.mcap" --record-camera-frames 30 >>"$tmp/run.txt" 2>&1; then
   echo "viewer_conformance: catchsim run --record failed:" >&2
   sed 's/^/    /' "$tmp/run.txt" >&2
   exit 1

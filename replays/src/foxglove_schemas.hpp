@@ -6,5 +6,8 @@ namespace catchsim::replay {
 
 extern const char* const kFrameTransformsSchema;  ///< foxglove.FrameTransforms
 extern const char* const kSceneUpdateSchema;      ///< foxglove.SceneUpdate
+extern const char* const kRawImageSchema;         ///< foxglove.RawImage
+extern const char* const kCameraCalibrationSchema;  ///< foxglove.CameraCalibration
+extern const char* const kImageAnnotationsSchema;   ///< foxglove.ImageAnnotations
 
 }  // namespace catchsim::replay

@@ -111,6 +111,23 @@ void Writer::json(Topic topic, double t, const std::string& payload) {
   mcap_.write(json_channels_[static_cast<std::size_t>(topic)], ns, ns, payload);
 }
 
+void Writer::camera(std::size_t camera, CameraTopic topic, double t, const std::string& payload) {
+  if (camera_channels_.size() <= camera) camera_channels_.resize(camera + 1, {-1, -1, -1, -1});
+  int& channel = camera_channels_[camera][static_cast<std::size_t>(topic)];
+  if (channel < 0) {
+    static constexpr const char* kNames[] = {"image", "depth", "calibration", "detections"};
+    const std::size_t kind = topic == CameraTopic::Calibration ? 1 : topic == CameraTopic::Detections ? 2 : 0;
+    static constexpr const char* kSchemaNames[] = {"foxglove.RawImage", "foxglove.CameraCalibration",
+                                                   "foxglove.ImageAnnotations"};
+    const char* texts[] = {kRawImageSchema, kCameraCalibrationSchema, kImageAnnotationsSchema};
+    if (camera_schemas_[kind] == 0) camera_schemas_[kind] = mcap_.add_schema(kSchemaNames[kind], "jsonschema", texts[kind]);
+    channel = mcap_.add_channel(camera_schemas_[kind],
+                                "/camera" + std::to_string(camera) + "/" + kNames[static_cast<std::size_t>(topic)], "json");
+  }
+  const std::uint64_t ns = to_ns(t);
+  mcap_.write(static_cast<std::uint16_t>(channel), ns, ns, payload);
+}
+
 void Writer::close() { mcap_.close(); }
 
 Replay read(const std::string& path, const mcap::ReadOptions& options) {

@@ -243,10 +243,39 @@ async function check(file) {
     if (k > 0 && Number(t - joints[k - 1].t) !== 1e7) problems.push(`/catchsim/joints at ${t}: not 10 ms after the last`);
   });
 
+  // /cameraK/*: images whose decoded bytes fill width x height at their encoding, the calibration
+  // they share, and detections inside the image.
+  let images = 0, detections = 0;
+  const cameras = [...byTopic.keys()].filter((topic) => /^\/camera\d+\/calibration$/.test(topic));
+  for (const calibrationTopic of cameras) {
+    const camera = calibrationTopic.slice(0, -"/calibration".length);
+    const calibration = byTopic.get(calibrationTopic);
+    if (calibration.length !== 1) problems.push(`${calibrationTopic}: ${calibration.length} messages, expected one`);
+    const { width, height, frame_id: frame, K } = calibration[0].value;
+    if (K[0] <= 0 || K[4] <= 0 || K[8] !== 1) problems.push(`${calibrationTopic}: K is not a pinhole's`);
+    for (const [suffix, bytes] of [["/image", 3], ["/depth", 2]])
+      for (const { t, data, deserialize } of byTopic.get(camera + suffix) ?? []) {
+        const image = deserialize(data);
+        if (image.width !== width || image.height !== height || image.frame_id !== frame)
+          problems.push(`${camera}${suffix} at ${t}: not the calibration's ${width}x${height} in ${frame}`);
+        if (!(image.data instanceof Uint8Array) || image.data.length !== image.step * image.height || image.step !== bytes * width)
+          problems.push(`${camera}${suffix} at ${t}: ${image.data.length} bytes decoded, expected ${bytes * width * height}`);
+        if (suffix === "/image") ++images;
+      }
+    for (const { t, value } of byTopic.get(camera + "/detections") ?? []) {
+      for (const c of value.circles) {
+        ++detections;
+        if (c.position.x < 0 || c.position.y < 0 || c.position.x > width || c.position.y > height)
+          problems.push(`${camera}/detections at ${t}: a circle outside the image`);
+      }
+    }
+  }
+  const cameraSummary = cameras.length === 0 ? "" : `, ${cameras.length} camera(s): ${images} images, ${detections} detections`;
+
   return {
     problems,
     summary: `${parsed.size} JSON channels parsed, ${messages} messages valid, /tf a tree of ${frames.size} frames, ` +
-      `${meshes} meshes (${triangles} triangles) load, trail and joints complete`,
+      `${meshes} meshes (${triangles} triangles) load, trail and joints complete${cameraSummary}`,
   };
 }
 

@@ -6,6 +6,7 @@
 
 #include "catchsim/record/messages.hpp"
 #include "catchsim/record/replay_tools.hpp"
+#include "catchsim/viz/camera_render.hpp"
 
 #include <filesystem>
 #include <optional>
@@ -45,7 +46,7 @@ class ReplayCommand final : public Command {
     }
     if (!diff_.empty()) return diff_replays(r, replay::read(diff_, options), ctx.out) ? 0 : 3;
     if (!planner_.empty()) return what_if(ctx, r, mesh_dir);
-    const VerifyReport report = verify_replay(r, mesh_dir);
+    const VerifyReport report = verify_replay(r, mesh_dir, nullptr, thread_world_cameras);
     print_verify_report(r, report, ctx.out);
     return report.ok() ? 0 : 3;
   }

@@ -139,6 +139,15 @@ class RunCommand final : public Command {
   void define(Options& o) override {
     flags_.define(o);
     o.option("--record", record_, "write the trial's replay file (MCAP) here").group("Output");
+    o.option("--record-camera-frames", camera_frames_every_,
+             "with --record and cameras: the replay also carries what they saw, each camera's image and depth every "
+             "N-th frame (1: all) for Foxglove's Image panel, with every frame's detection; 0: none")
+        .range(0, 1000000)
+        .group("Output");
+    o.option("--camera-frame-budget", camera_frame_budget_mb_,
+             "the most the replay's camera images may take, MB; frames past it are left out (and counted)")
+        .range(0.0, 1e5)
+        .group("Output");
     o.option("--thumbnail", thumbnail_, "write a 320x240 PNG of the moment that explains the outcome here")
         .group("Output");
     o.option("--camera-view", camera_view_,
@@ -152,7 +161,11 @@ class RunCommand final : public Command {
     const RunFlags::Resolved r = flags_.resolve(o);
     const RecordedFlight* flight = r.flight ? &*r.flight : nullptr;
     std::optional<ReplayRecorder> recorder;
+    if (camera_frames_every_ > 0 && (record_.empty() || r.trial.sensing != "cameras"))
+      throw InputError("--record-camera-frames: needs --record and a trial that sees by camera (--camera)");
     if (!record_.empty()) recorder.emplace(record_, r.setup.model, r.setup.description, r.trial, r.ball_throw, flight);
+    if (recorder && camera_frames_every_ > 0)
+      recorder->record_camera_frames(camera_frames_every_, static_cast<std::uint64_t>(camera_frame_budget_mb_ * 1e6));
     TraceObserver trace(r.trial);
     std::vector<TrialObserver*> observers;
     if (recorder) observers.push_back(&*recorder);
@@ -171,7 +184,16 @@ class RunCommand final : public Command {
         flight ? run_trial(r.setup.model, r.setup.description, r.trial, *flight, &all, cameras.get())
                : run_trial(r.setup.model, r.setup.description, r.trial, r.ball_throw, &all, cameras.get());
     print_trial(ctx.out, result, r.ball_throw, r.trial, json_, flight);
-    if (recorder) ctx.err << "catchsim: recorded " << record_ << " (" << recorder->bytes_written() << " bytes)\n";
+    if (recorder) {
+      ctx.err << "catchsim: recorded " << record_ << " (" << recorder->bytes_written() << " bytes";
+      if (camera_frames_every_ > 0) {
+        ctx.err << "; " << recorder->camera_frames_written() << " camera frames";
+        if (recorder->camera_frames_over_budget() > 0)
+          ctx.err << ", " << recorder->camera_frames_over_budget() << " more left out past the " << camera_frame_budget_mb_
+                  << " MB budget";
+      }
+      ctx.err << ")\n";
+    }
     if (!thumbnail_.empty()) {
       const auto renderer = make_renderer();
       write_png(thumbnail(*renderer, trace.trace, r.setup.model, r.setup.description,
@@ -209,6 +231,8 @@ class RunCommand final : public Command {
   RunFlags flags_;
   std::string record_, thumbnail_, camera_view_;
   double camera_view_time_ = 0.5;
+  int camera_frames_every_ = 0;
+  double camera_frame_budget_mb_ = 100.0;
   bool json_ = false;
 };
 

@@ -401,6 +401,8 @@ ReplayRecorder::ReplayRecorder(const std::string& path, const RobotModel& model,
   if (description.urdf.empty() || model.text.empty())
     throw InputError(path + ": cannot record: the robot was not loaded from files (no URDF or model text)");
   writer_.json(replay::Topic::Robot, 0.0, robot_scene(with_cup(description, config.cup, config.world.cup_link)));
+  cameras_ = config.cameras;
+  camera_frames_seen_.assign(cameras_.size(), 0);
 }
 
 void ReplayRecorder::observation(const MocapObservation& obs) {
@@ -574,6 +576,134 @@ void ReplayRecorder::contact(const BallImpact& impact) {
   m.restitution = impact.restitution;
   m.p = impact.point;
   writer_.json(replay::Topic::Contacts, impact.t, fields::to_json(m));
+}
+
+void ReplayRecorder::record_camera_frames(int every, std::uint64_t budget_bytes) {
+  if (every < 0) throw InputError("camera frames: every " + std::to_string(every) + "-th frame: must be 0 (none) or more");
+  frames_every_ = every;
+  frames_budget_ = budget_bytes;
+}
+
+namespace {
+
+void rgba(Json& j, const char* k, double r, double g, double b, double a) {
+  j.key(k);
+  j.object([&] {
+    j.key("r"), j.num(r, kMicro);
+    j.key("g"), j.num(g, kMicro);
+    j.key("b"), j.num(b, kMicro);
+    j.key("a"), j.num(a, kMicro);
+  });
+}
+
+void raw_image(Json& j, double t, const std::string& frame_id, int width, int height, const char* encoding,
+               int bytes_per_pixel, const std::string& data) {
+  j.object([&] {
+    stamp(j, t);
+    j.key("frame_id"), j.str(frame_id);
+    j.key("width"), j.integer(width);
+    j.key("height"), j.integer(height);
+    j.key("encoding"), j.str(encoding);
+    j.key("step"), j.integer(static_cast<long long>(width) * bytes_per_pixel);
+    j.key("data"), j.str(replay::base64(data));
+  });
+}
+
+}  // namespace
+
+void ReplayRecorder::camera_frame(std::size_t k, double t, const Eigen::Isometry3d& /*X_WC*/, const CameraFrame& frame,
+                                  const BallDetection* detection, const World& /*world*/) {
+  if (frames_every_ == 0 || k >= cameras_.size()) return;
+  const CameraParams& c = cameras_[k];
+  const std::string frame_id = "camera" + std::to_string(k);
+  long& seen = camera_frames_seen_[k];
+  if (seen == 0) {
+    Json j(text_);
+    // The pinhole without distortion; P = [K | 0] for a camera that is its own rectified one.
+    j.object([&] {
+      stamp(j, t);
+      j.key("frame_id"), j.str(frame_id);
+      j.key("width"), j.integer(c.width);
+      j.key("height"), j.integer(c.height);
+      j.key("distortion_model"), j.str("plumb_bob");
+      const double d[] = {0, 0, 0, 0, 0}, kk[] = {c.fx, 0, c.cx, 0, c.fy, c.cy, 0, 0, 1},
+                   r[] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, pp[] = {c.fx, 0, c.cx, 0, 0, c.fy, c.cy, 0, 0, 0, 1, 0};
+      vec(j, "D", d, 5, kExact);
+      vec(j, "K", kk, 9, kExact);
+      vec(j, "R", r, 9, kExact);
+      vec(j, "P", pp, 12, kExact);
+    });
+    writer_.camera(k, replay::CameraTopic::Calibration, t, j.s);
+  }
+  Json j(text_);
+  j.object([&] {
+    stamp(j, t);
+    j.key("circles");
+    j.open('[');
+    if (detection != nullptr) {
+      j.object([&] {
+        stamp(j, t);
+        j.key("position");
+        j.object([&] {
+          j.key("x"), j.num(detection->centroid.x(), kMicro);
+          j.key("y"), j.num(detection->centroid.y(), kMicro);
+        });
+        j.key("diameter"), j.num(2.0 * std::sqrt(detection->pixels / kPi), kMicro);
+        j.key("thickness"), j.num(2.0, kMicro);
+        rgba(j, "fill_color", 0, 0, 0, 0);
+        rgba(j, "outline_color", 0.0, 0.8, 0.25, 1.0);
+      });
+    }
+    j.close(']');
+    j.key("points");
+    j.open('[');
+    j.close(']');
+    j.key("texts");
+    j.open('[');
+    if (detection != nullptr) {
+      j.object([&] {
+        stamp(j, t);
+        j.key("position");
+        j.object([&] {
+          j.key("x"), j.num(detection->centroid.x() + 8.0, kMicro);
+          j.key("y"), j.num(detection->centroid.y() - 8.0, kMicro);
+        });
+        char label[96];
+        std::snprintf(label, sizeof label, "%.2f m, sigma %.1f cm, confidence %.2f", detection->p_C.z(),
+                      1e2 * detection->sigma, detection->confidence);
+        j.key("text"), j.str(label);
+        j.key("font_size"), j.num(12.0, kMicro);
+        rgba(j, "text_color", 0.0, 0.8, 0.25, 1.0);
+        rgba(j, "background_color", 0, 0, 0, 0.5);
+      });
+    }
+    j.close(']');
+  });
+  writer_.camera(k, replay::CameraTopic::Detections, t, j.s);
+  if (seen++ % frames_every_ != 0) return;
+  const std::size_t pixels = static_cast<std::size_t>(frame.width) * static_cast<std::size_t>(frame.height);
+  const std::uint64_t bytes = (frame.depth.empty() ? 3 : 5) * pixels * 4 / 3;  // base64's payload
+  if (frames_bytes_ + bytes > frames_budget_) {
+    ++frames_over_budget_;
+    return;
+  }
+  frames_bytes_ += bytes;
+  ++frames_written_;
+  Json image(text_);
+  raw_image(image, t, frame_id, frame.width, frame.height, "rgb8", 3,
+            std::string(reinterpret_cast<const char*>(frame.rgb.data()), frame.rgb.size()));
+  writer_.camera(k, replay::CameraTopic::Image, t, image.s);
+  if (frame.depth.empty()) return;
+  // Millimetres in 16 bits, little-endian, 0 invalid: the RealSense's own depth format.
+  std::string mm(2 * pixels, '\0');
+  for (std::size_t i = 0; i < pixels; ++i) {
+    const auto v = static_cast<std::uint16_t>(std::clamp(std::lround(1e3 * frame.depth[i]), 0L, 65535L));
+    mm[2 * i] = static_cast<char>(v & 0xff);
+    mm[2 * i + 1] = static_cast<char>(v >> 8);
+  }
+  Json depth(text_);
+  raw_image(depth, t, frame_id, frame.width, frame.height, "16UC1", 2, mm);
+  writer_.camera(k, replay::CameraTopic::Depth, t, depth.s);
 }
 
 void ReplayRecorder::finish(const TrialResult& r) {

@@ -73,7 +73,8 @@ ReplayInputs replay_inputs(const replay::Replay& r, const std::string& mesh_dir,
   return in;
 }
 
-VerifyReport verify_replay(const replay::Replay& r, const std::string& mesh_dir, const RobotDescription* loaded) {
+VerifyReport verify_replay(const replay::Replay& r, const std::string& mesh_dir, const RobotDescription* loaded,
+                           const CameraRenderers& cameras) {
   const ReplayInputs in = replay_inputs(r, mesh_dir, loaded);
   if (in.config.measured_plan_latency)
     throw InputError(r.path + ": recorded with measured_plan_latency: its plans took over when their compute "
@@ -82,9 +83,11 @@ VerifyReport verify_replay(const replay::Replay& r, const std::string& mesh_dir,
   rep.bitwise = r.header.fingerprint == build_fingerprint();
   rep.tolerance = rep.bitwise ? 0.0 : kCrossBuildTolerance;
   StateCollector now;
+  const std::unique_ptr<CameraRenderer> renderer =
+      in.config.sensing == "cameras" && cameras ? cameras(in.description, in.config) : nullptr;
   const auto start = std::chrono::steady_clock::now();
   const TrialResult result = in.recorded ? run_trial(in.model, in.description, in.config, *in.recorded, &now)
-                                         : run_trial(in.model, in.description, in.config, in.ball_throw, &now);
+                                         : run_trial(in.model, in.description, in.config, in.ball_throw, &now, renderer.get());
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   rep.outcome = result.outcome;
   const std::optional<TrialSummary> recorded = recorded_outcome(r);
@@ -141,10 +144,34 @@ void print_replay_info(const replay::Replay& r, std::ostream& out) {
   out << "  recorded by catchsim " << r.header.catchsim_version << "; " << r.header.fingerprint << "\n";
   if (r.header.format_version < replay::kFormatVersion) out << old_format_note(r);
   out << "  planner " << r.header.planner << ", seed " << r.header.seed << ", index " << r.header.index
-      << ", estimator " << to_string(config.estimator.model) << ", noise " << format_value(config.mocap.noise_sigma)
-      << " m, drag " << (config.world.ball.drag ? "on" : "off") << ", mocap latency "
-      << format_value(config.mocap.latency) << " s at " << format_value(config.mocap.rate_hz) << " Hz, plan latency "
-      << (config.measured_plan_latency ? "measured, at least " : "") << format_value(config.plan_latency) << " s\n";
+      << ", estimator " << to_string(config.estimator.model) << ", drag " << (config.world.ball.drag ? "on" : "off");
+  if (config.sensing == "cameras") {
+    out << ", sensing by camera:";
+    for (const CameraParams& c : config.cameras)
+      out << " " << c.name << " (" << c.width << "x" << c.height << " at " << format_value(c.rate_hz) << " Hz, latency "
+          << format_value(c.latency) << " s)";
+  } else {
+    out << ", mocap noise " << format_value(config.mocap.noise_sigma) << " m, latency " << format_value(config.mocap.latency)
+        << " s at " << format_value(config.mocap.rate_hz) << " Hz";
+  }
+  out << ", plan latency " << (config.measured_plan_latency ? "measured, at least " : "") << format_value(config.plan_latency)
+      << " s\n";
+  // The cameras' optional channels, for viewers: what they hold.
+  std::size_t images = 0, detections = 0;
+  for (const auto& entry : r.file.channels) {
+    const mcap::Channel& c = entry.second;
+    if (c.topic.rfind("/camera", 0) != 0) continue;
+    const bool image = c.topic.size() > 6 && c.topic.compare(c.topic.size() - 6, 6, "/image") == 0;
+    const bool detection = c.topic.size() > 11 && c.topic.compare(c.topic.size() - 11, 11, "/detections") == 0;
+    for (const mcap::Message& m : r.file.messages) {
+      if (m.channel_id != c.id) continue;
+      if (image) ++images;
+      else if (detection) ++detections;
+    }
+  }
+  if (images + detections > 0)
+    out << "  camera frames: " << detections << " with what the detector found, " << images
+        << " of them with their image and depth\n";
   char buf[200];
   std::snprintf(buf, sizeof buf, "  throw: p = (%.3f, %.3f, %.3f) m, v = (%.3f, %.3f, %.3f) m/s\n", t.p.x(), t.p.y(),
                 t.p.z(), t.v.x(), t.v.y(), t.v.z());

@@ -16,6 +16,12 @@
 ///   message: the links' visuals, meshes embedded, locked to their /tf frames), with Foxglove's
 ///   published schemas, so a trial plays in 3D in Foxglove or Lichtblick.
 ///
+/// - Optional, when a trial's camera frames were asked for: /cameraK/image (foxglove.RawImage,
+///   rgb8), /cameraK/depth (foxglove.RawImage, 16UC1 in mm, 0 invalid, as a RealSense gives it),
+///   /cameraK/calibration (foxglove.CameraCalibration, once) and /cameraK/detections
+///   (foxglove.ImageAnnotations) for camera K of the configuration. For viewers: this reader skips
+///   them, and a replay re-simulates without them.
+///
 /// Format versions: 2 (this one); 1 had stub schemas for /tf and /scene, a flat /tf, no /robot and
 /// /catchsim/joints as arrays at 50 Hz. Version 1 files are still read and verified (their state
 /// channel and header are the same); only their viewing differs.
@@ -99,6 +105,9 @@ struct Header {
   std::uint64_t seed = 0, index = 0;
 };
 
+/// A camera's optional channels.
+enum class CameraTopic { Image, Depth, Calibration, Detections };
+
 class Writer {
  public:
   /// Creates the file and writes the header, the two robot attachments and the channels.
@@ -106,6 +115,8 @@ class Writer {
          const ChannelSchemas& schemas);
   void state(const State& s);
   void json(Topic topic, double t, const std::string& payload);
+  /// A message on camera `camera`'s channel `topic`, which its first message adds.
+  void camera(std::size_t camera, CameraTopic topic, double t, const std::string& payload);
   /// Writes the summary; InputError naming the file on a failed write.
   void close();
   std::uint64_t bytes_written() const { return mcap_.bytes_written(); }
@@ -114,6 +125,8 @@ class Writer {
   mcap::Writer mcap_;
   std::uint16_t state_channel_ = 0;
   std::array<std::uint16_t, kJsonTopics> json_channels_{};
+  std::array<std::uint16_t, 3> camera_schemas_{};  ///< RawImage, CameraCalibration, ImageAnnotations; 0: not yet added
+  std::vector<std::array<int, 4>> camera_channels_;  ///< per camera and CameraTopic; -1: not yet added
 };
 
 struct Replay {

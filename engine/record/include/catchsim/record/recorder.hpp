@@ -43,7 +43,17 @@ class ReplayRecorder : public TrialObserver {
   void plan(double t, const PlanResult& plan, bool accepted, double t_active) override;
   void step(long step, const StepRecord& s, const World& world) override;
   void contact(const BallImpact& impact) override;
+  void camera_frame(std::size_t camera, double t, const Eigen::Isometry3d& X_WC, const CameraFrame& frame,
+                    const BallDetection* detection, const World& world) override;
   void finish(const TrialResult& result) override;
+
+  /// Also writes what the cameras saw (replay.hpp's /cameraK/* channels): each camera's
+  /// calibration, every frame's detection, and the image and depth of every `every`-th frame while
+  /// the frames written stay within `budget_bytes` of payload; later frames' images are left out
+  /// and counted. 0: none (the default).
+  void record_camera_frames(int every, std::uint64_t budget_bytes);
+  int camera_frames_written() const { return frames_written_; }
+  int camera_frames_over_budget() const { return frames_over_budget_; }
 
   std::uint64_t bytes_written() const { return writer_.bytes_written(); }
 
@@ -66,6 +76,11 @@ class ReplayRecorder : public TrialObserver {
   double prediction_t_ = 0.0;
   bool have_catch_point_ = false;
   Eigen::Vector3d catch_point_ = Eigen::Vector3d::Zero();
+  std::vector<CameraParams> cameras_;
+  std::vector<long> camera_frames_seen_;  ///< per camera
+  int frames_every_ = 0;
+  std::uint64_t frames_budget_ = 0, frames_bytes_ = 0;
+  int frames_written_ = 0, frames_over_budget_ = 0;
 };
 
 /// Which trials of a campaign write a replay file to OUT/replays/.

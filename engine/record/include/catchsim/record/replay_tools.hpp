@@ -4,6 +4,7 @@
 
 #include <iosfwd>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -48,9 +49,11 @@ inline constexpr double kCrossBuildTolerance = 1e-6;
 
 /// Re-simulates and compares with the recording: the outcome exactly; the state stream bit for bit
 /// when the fingerprint matches, else within kCrossBuildTolerance. A salvaged (cut-short) file is
-/// compared over the samples it holds.
+/// compared over the samples it holds. A trial that saw by camera draws its frames through
+/// `cameras` (a renderer for its description and configuration; the layer above has one).
+using CameraRenderers = std::function<std::unique_ptr<CameraRenderer>(const RobotDescription&, const TrialConfig&)>;
 VerifyReport verify_replay(const replay::Replay& r, const std::string& mesh_dir,
-                           const RobotDescription* loaded = nullptr);
+                           const RobotDescription* loaded = nullptr, const CameraRenderers& cameras = {});
 void print_verify_report(const replay::Replay& r, const VerifyReport& report, std::ostream& out);
 
 /// `replay --info`: throw, configuration, plans, outcome and timing, without simulating.

@@ -609,46 +609,43 @@ void raw_image(Json& j, double t, const std::string& frame_id, int width, int he
   });
 }
 
-}  // namespace
+void point2(Json& j, const char* k, double x, double y) {
+  j.key(k);
+  j.object([&] {
+    j.key("x"), j.num(x, kMicro);
+    j.key("y"), j.num(y, kMicro);
+  });
+}
 
-void ReplayRecorder::camera_frame(std::size_t k, double t, const Eigen::Isometry3d& /*X_WC*/, const CameraFrame& frame,
-                                  const BallDetection* detection, const World& /*world*/) {
-  if (frames_every_ == 0 || k >= cameras_.size()) return;
-  const CameraParams& c = cameras_[k];
-  const std::string frame_id = "camera" + std::to_string(k);
-  long& seen = camera_frames_seen_[k];
-  if (seen == 0) {
-    Json j(text_);
-    // The pinhole without distortion; P = [K | 0] for a camera that is its own rectified one.
-    j.object([&] {
-      stamp(j, t);
-      j.key("frame_id"), j.str(frame_id);
-      j.key("width"), j.integer(c.width);
-      j.key("height"), j.integer(c.height);
-      j.key("distortion_model"), j.str("plumb_bob");
-      const double d[] = {0, 0, 0, 0, 0}, kk[] = {c.fx, 0, c.cx, 0, c.fy, c.cy, 0, 0, 1},
-                   r[] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, pp[] = {c.fx, 0, c.cx, 0, 0, c.fy, c.cy, 0, 0, 0, 1, 0};
-      vec(j, "D", d, 5, kExact);
-      vec(j, "K", kk, 9, kExact);
-      vec(j, "R", r, 9, kExact);
-      vec(j, "P", pp, 12, kExact);
-    });
-    writer_.camera(k, replay::CameraTopic::Calibration, t, j.s);
-  }
-  Json j(text_);
+/// foxglove.CameraCalibration of a pinhole without distortion; P = [K | 0] for a camera that is
+/// its own rectified one.
+void calibration(Json& j, double t, const std::string& frame_id, const CameraParams& c) {
+  j.object([&] {
+    stamp(j, t);
+    j.key("frame_id"), j.str(frame_id);
+    j.key("width"), j.integer(c.width);
+    j.key("height"), j.integer(c.height);
+    j.key("distortion_model"), j.str("plumb_bob");
+    const double d[] = {0, 0, 0, 0, 0}, kk[] = {c.fx, 0, c.cx, 0, c.fy, c.cy, 0, 0, 1},
+                 r[] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, pp[] = {c.fx, 0, c.cx, 0, 0, c.fy, c.cy, 0, 0, 0, 1, 0};
+    vec(j, "D", d, 5, kExact);
+    vec(j, "K", kk, 9, kExact);
+    vec(j, "R", r, 9, kExact);
+    vec(j, "P", pp, 12, kExact);
+  });
+}
+
+/// foxglove.ImageAnnotations of a frame: the detected blob's circle and a label, or nothing.
+void detections(Json& j, double t, const BallDetection* d) {
   j.object([&] {
     stamp(j, t);
     j.key("circles");
     j.open('[');
-    if (detection != nullptr) {
+    if (d != nullptr) {
       j.object([&] {
         stamp(j, t);
-        j.key("position");
-        j.object([&] {
-          j.key("x"), j.num(detection->centroid.x(), kMicro);
-          j.key("y"), j.num(detection->centroid.y(), kMicro);
-        });
-        j.key("diameter"), j.num(2.0 * std::sqrt(detection->pixels / kPi), kMicro);
+        point2(j, "position", d->centroid.x(), d->centroid.y());
+        j.key("diameter"), j.num(2.0 * std::sqrt(d->pixels / kPi), kMicro);
         j.key("thickness"), j.num(2.0, kMicro);
         rgba(j, "fill_color", 0, 0, 0, 0);
         rgba(j, "outline_color", 0.0, 0.8, 0.25, 1.0);
@@ -660,17 +657,13 @@ void ReplayRecorder::camera_frame(std::size_t k, double t, const Eigen::Isometry
     j.close(']');
     j.key("texts");
     j.open('[');
-    if (detection != nullptr) {
+    if (d != nullptr) {
       j.object([&] {
         stamp(j, t);
-        j.key("position");
-        j.object([&] {
-          j.key("x"), j.num(detection->centroid.x() + 8.0, kMicro);
-          j.key("y"), j.num(detection->centroid.y() - 8.0, kMicro);
-        });
+        point2(j, "position", d->centroid.x() + 8.0, d->centroid.y() - 8.0);
         char label[96];
-        std::snprintf(label, sizeof label, "%.2f m, sigma %.1f cm, confidence %.2f", detection->p_C.z(),
-                      1e2 * detection->sigma, detection->confidence);
+        std::snprintf(label, sizeof label, "%.2f m, sigma %.1f cm, confidence %.2f", d->p_C.z(), 1e2 * d->sigma,
+                      d->confidence);
         j.key("text"), j.str(label);
         j.key("font_size"), j.num(12.0, kMicro);
         rgba(j, "text_color", 0.0, 0.8, 0.25, 1.0);
@@ -679,7 +672,36 @@ void ReplayRecorder::camera_frame(std::size_t k, double t, const Eigen::Isometry
     }
     j.close(']');
   });
-  writer_.camera(k, replay::CameraTopic::Detections, t, j.s);
+}
+
+/// Depth in millimetres in 16 bits, little-endian, 0 invalid: the RealSense's own depth format.
+std::string depth_mm(const CameraFrame& frame) {
+  std::string mm(2 * frame.depth.size(), '\0');
+  for (std::size_t i = 0; i < frame.depth.size(); ++i) {
+    const auto v = static_cast<std::uint16_t>(std::clamp(std::lround(1e3 * frame.depth[i]), 0L, 65535L));
+    mm[2 * i] = static_cast<char>(v & 0xff);
+    mm[2 * i + 1] = static_cast<char>(v >> 8);
+  }
+  return mm;
+}
+
+}  // namespace
+
+void ReplayRecorder::camera_frame(std::size_t k, double t, const Eigen::Isometry3d& /*X_WC*/, const CameraFrame& frame,
+                                  const BallDetection* detection, const World& /*world*/) {
+  if (frames_every_ == 0 || k >= cameras_.size()) return;
+  const std::string frame_id = "camera" + std::to_string(k);
+  long& seen = camera_frames_seen_[k];
+  if (seen == 0) {
+    Json j(text_);
+    calibration(j, t, frame_id, cameras_[k]);
+    writer_.camera(k, replay::CameraTopic::Calibration, t, j.s);
+  }
+  {
+    Json j(text_);
+    detections(j, t, detection);
+    writer_.camera(k, replay::CameraTopic::Detections, t, j.s);
+  }
   if (seen++ % frames_every_ != 0) return;
   const std::size_t pixels = static_cast<std::size_t>(frame.width) * static_cast<std::size_t>(frame.height);
   const std::uint64_t bytes = (frame.depth.empty() ? 3 : 5) * pixels * 4 / 3;  // base64's payload
@@ -694,15 +716,8 @@ void ReplayRecorder::camera_frame(std::size_t k, double t, const Eigen::Isometry
             std::string(reinterpret_cast<const char*>(frame.rgb.data()), frame.rgb.size()));
   writer_.camera(k, replay::CameraTopic::Image, t, image.s);
   if (frame.depth.empty()) return;
-  // Millimetres in 16 bits, little-endian, 0 invalid: the RealSense's own depth format.
-  std::string mm(2 * pixels, '\0');
-  for (std::size_t i = 0; i < pixels; ++i) {
-    const auto v = static_cast<std::uint16_t>(std::clamp(std::lround(1e3 * frame.depth[i]), 0L, 65535L));
-    mm[2 * i] = static_cast<char>(v & 0xff);
-    mm[2 * i + 1] = static_cast<char>(v >> 8);
-  }
   Json depth(text_);
-  raw_image(depth, t, frame_id, frame.width, frame.height, "16UC1", 2, mm);
+  raw_image(depth, t, frame_id, frame.width, frame.height, "16UC1", 2, depth_mm(frame));
   writer_.camera(k, replay::CameraTopic::Depth, t, depth.s);
 }
 

@@ -137,34 +137,30 @@ void print_verify_report(const replay::Replay& r, const VerifyReport& rep, std::
       << to_string(rep.outcome) << "\n";
 }
 
-void print_replay_info(const replay::Replay& r, std::ostream& out) {
-  const TrialConfig config = trial_config_from_json(r.header.config_json, r.path + ": catchsim.header config");
-  const Throw t = throw_from_json(r.header.throw_json, r.path + ": catchsim.header throw");
-  out << "replay " << r.path << (r.complete ? "" : " (salvaged: " + r.salvage_note + ")") << "\n";
-  out << "  recorded by catchsim " << r.header.catchsim_version << "; " << r.header.fingerprint << "\n";
-  if (r.header.format_version < replay::kFormatVersion) out << old_format_note(r);
-  out << "  planner " << r.header.planner << ", seed " << r.header.seed << ", index " << r.header.index
-      << ", estimator " << to_string(config.estimator.model) << ", drag " << (config.world.ball.drag ? "on" : "off");
-  if (config.sensing == "cameras") {
-    out << ", sensing by camera:";
-    for (const CameraParams& c : config.cameras)
-      out << " " << c.name << " (" << c.width << "x" << c.height << " at " << format_value(c.rate_hz) << " Hz, latency "
-          << format_value(c.latency) << " s)";
-  } else {
-    out << ", mocap noise " << format_value(config.mocap.noise_sigma) << " m, latency " << format_value(config.mocap.latency)
-        << " s at " << format_value(config.mocap.rate_hz) << " Hz";
-  }
-  out << ", plan latency " << (config.measured_plan_latency ? "measured, at least " : "") << format_value(config.plan_latency)
-      << " s\n";
-  // The cameras' optional channels, for viewers: what they hold.
+namespace {
+
+/// How the trial saw the ball, for --info.
+std::string sensing_text(const TrialConfig& config) {
+  if (config.sensing != "cameras")
+    return "mocap noise " + format_value(config.mocap.noise_sigma) + " m, latency " + format_value(config.mocap.latency) +
+           " s at " + format_value(config.mocap.rate_hz) + " Hz";
+  std::string s = "sensing by camera:";
+  for (const CameraParams& c : config.cameras)
+    s += " " + c.name + " (" + std::to_string(c.width) + "x" + std::to_string(c.height) + " at " +
+         format_value(c.rate_hz) + " Hz, latency " + format_value(c.latency) + " s)";
+  return s;
+}
+
+/// The cameras' optional channels, for viewers: what they hold.
+void print_camera_channels(const replay::Replay& r, std::ostream& out) {
   std::size_t images = 0, detections = 0;
   for (const auto& entry : r.file.channels) {
-    const mcap::Channel& c = entry.second;
-    if (c.topic.rfind("/camera", 0) != 0) continue;
-    const bool image = c.topic.size() > 6 && c.topic.compare(c.topic.size() - 6, 6, "/image") == 0;
-    const bool detection = c.topic.size() > 11 && c.topic.compare(c.topic.size() - 11, 11, "/detections") == 0;
+    const std::string& topic = entry.second.topic;
+    if (topic.rfind("/camera", 0) != 0) continue;
+    const bool image = topic.size() > 6 && topic.compare(topic.size() - 6, 6, "/image") == 0;
+    const bool detection = topic.size() > 11 && topic.compare(topic.size() - 11, 11, "/detections") == 0;
     for (const mcap::Message& m : r.file.messages) {
-      if (m.channel_id != c.id) continue;
+      if (m.channel_id != entry.second.id) continue;
       if (image) ++images;
       else if (detection) ++detections;
     }
@@ -172,6 +168,21 @@ void print_replay_info(const replay::Replay& r, std::ostream& out) {
   if (images + detections > 0)
     out << "  camera frames: " << detections << " with what the detector found, " << images
         << " of them with their image and depth\n";
+}
+
+}  // namespace
+
+void print_replay_info(const replay::Replay& r, std::ostream& out) {
+  const TrialConfig config = trial_config_from_json(r.header.config_json, r.path + ": catchsim.header config");
+  const Throw t = throw_from_json(r.header.throw_json, r.path + ": catchsim.header throw");
+  out << "replay " << r.path << (r.complete ? "" : " (salvaged: " + r.salvage_note + ")") << "\n";
+  out << "  recorded by catchsim " << r.header.catchsim_version << "; " << r.header.fingerprint << "\n";
+  if (r.header.format_version < replay::kFormatVersion) out << old_format_note(r);
+  out << "  planner " << r.header.planner << ", seed " << r.header.seed << ", index " << r.header.index
+      << ", estimator " << to_string(config.estimator.model) << ", drag " << (config.world.ball.drag ? "on" : "off") << ", "
+      << sensing_text(config) << ", plan latency " << (config.measured_plan_latency ? "measured, at least " : "")
+      << format_value(config.plan_latency) << " s\n";
+  print_camera_channels(r, out);
   char buf[200];
   std::snprintf(buf, sizeof buf, "  throw: p = (%.3f, %.3f, %.3f) m, v = (%.3f, %.3f, %.3f) m/s\n", t.p.x(), t.p.y(),
                 t.p.z(), t.v.x(), t.v.y(), t.v.z());

@@ -148,14 +148,18 @@ void add_camera_noise(const CameraParams& camera, CameraFrame& frame, Rng& rng) 
       for (int x = 0; x < w; ++x) {
         const double z = at(x, y);
         const double noise = normal.draw(rng);  // drawn for every pixel, so that a pixel's draw does not depend on others
+        float& out = frame.depth[static_cast<std::size_t>(y) * w + x];
+        if (z < n.min_range || z > n.max_range) {  // out of range (the sky among them): no edge to look for
+          out = 0.0f;
+          continue;
+        }
         bool edge = false;
         if (n.edge_jump > 0.0) {
           const double jump = n.edge_jump * z;
           edge = (x + 1 < w && std::abs(at(x + 1, y) - z) > jump) || (x > 0 && std::abs(at(x - 1, y) - z) > jump) ||
                  (y + 1 < h && std::abs(at(x, y + 1) - z) > jump) || (y > 0 && std::abs(at(x, y - 1) - z) > jump);
         }
-        float& out = frame.depth[static_cast<std::size_t>(y) * w + x];
-        out = z < n.min_range || z > n.max_range || edge ? 0.0f : static_cast<float>(z + depth_rms(camera, z) * noise);
+        out = edge ? 0.0f : static_cast<float>(z + depth_rms(camera, z) * noise);
       }
   }
   const ColourNoise& c = camera.colour_noise;
@@ -163,8 +167,11 @@ void add_camera_noise(const CameraParams& camera, CameraFrame& frame, Rng& rng) 
     double sigma[256];
     for (int v = 0; v < 256; ++v) sigma[v] = std::sqrt(c.shot_gain * v + c.read_sigma * c.read_sigma);
     for (std::uint8_t& v : frame.rgb) {
-      const double x = v + sigma[v] * normal.draw(rng);
-      v = static_cast<std::uint8_t>(std::clamp(std::floor(x + 0.5), 0.0, 255.0));
+      // floor(x + 0.5) clamped to [0, 255], without libm's floor call (x86-64's baseline has no
+      // rounding instruction): truncation is floor for the non-negative, and below 0 it clamps.
+      const double x = v + sigma[v] * normal.draw(rng) + 0.5;
+      const double t = x < 0.0 ? 0.0 : static_cast<double>(static_cast<long long>(std::min(x, 255.0)));
+      v = static_cast<std::uint8_t>(t);
     }
   }
 }

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Cameras against the motion capture: the same THROWS (300) fig5 throws, DS and SQP, under the ideal
 # and the lab profile, sensed by the motion capture and by each CAMERAS preset (d435_848x480, the
-# tripod beside the robot), and the table of success with its 95 % interval.
-#   bash scripts/cameras.sh [OUT [FLAGS...]]     e.g. CAMERAS="d435_on_base d435_behind_thrower" bash scripts/cameras.sh
+# tripod beside the robot; A+B for cameras seen together, as the room pair room_pair_a+room_pair_b), and
+# the table of success with its 95 % interval.
+#   bash scripts/cameras.sh [OUT [FLAGS...]]     e.g. CAMERAS="d435_848x480 room_pair_a+room_pair_b" bash scripts/cameras.sh
 # Resumable: run it again to finish or reprint. Any further flags go to every campaign.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -14,7 +15,10 @@ read -r -a cameras <<<"${CAMERAS:-d435_848x480}"
 for profile in ideal lab; do
   for sensing in mocap "${cameras[@]}"; do
     flags=()
-    [[ $sensing == mocap ]] || flags=(--camera "$sensing")
+    if [[ $sensing != mocap ]]; then
+      IFS=+ read -r -a names <<<"$sensing"
+      for name in "${names[@]}"; do flags+=(--camera "$name"); done
+    fi
     "$bin" campaign --profile "$profile" --throws "$throws" --planner ds --planner sqp "${flags[@]}" \
       --progress none --resume --out "$out/$profile-$sensing" "$@" >/dev/null
   done

@@ -145,5 +145,37 @@ TEST(Camera, ADrawnDiscIsFoundAtItsCentreAndDepth) {
   EXPECT_FALSE(detect_ball(c, empty, colour)) << "no ball, no detection";
 }
 
+TEST(Camera, RaysMeetWhereTheyCrossWithTheNoiseTheirAnglesGiveAndParallelOnesDoNot) {
+  const Eigen::Vector3d ball(1.0, 2.0, 1.5);
+  const double s = 1e-3;  // rad
+  std::vector<BallRay> rays;
+  for (const Eigen::Vector3d& o : {Eigen::Vector3d(4.0, 2.0, 1.5), Eigen::Vector3d(1.0, -1.0, 1.5)})
+    rays.push_back({o, (ball - o).normalized(), s});
+  const std::optional<PointEstimate> met = triangulate(rays);
+  ASSERT_TRUE(met);
+  EXPECT_LT((met->p - ball).norm(), 1e-12);
+  // Two perpendicular rays 3 m long: each pins the point to 3 mm across itself, the other along it.
+  EXPECT_NEAR(met->sigma, 3.0 * s, 1e-12);
+  // A third ray, off by 1 mm at 3 m, moves the point less than a millimetre.
+  rays.push_back({Eigen::Vector3d(1.0, 2.0, 4.5), (ball + Eigen::Vector3d(1e-3, 0, 0) - Eigen::Vector3d(1.0, 2.0, 4.5)).normalized(), s});
+  EXPECT_LT((triangulate(rays)->p - ball).norm(), 1e-3);
+  EXPECT_LT(triangulate(rays)->sigma, 3.0 * s);
+  EXPECT_FALSE(triangulate({rays[0]})) << "one ray";
+  const BallRay near_parallel{Eigen::Vector3d(4.0, 2.1, 1.5), (ball - Eigen::Vector3d(4.0, 2.1, 1.5)).normalized(), s};
+  EXPECT_FALSE(triangulate({rays[0], near_parallel})) << "2 degrees apart";
+  const PointEstimate f = fuse({{Eigen::Vector3d(0, 0, 0), 0.02}, {Eigen::Vector3d(0.3, 0, 0), 0.01}});
+  EXPECT_NEAR(f.p.x(), 0.3 * 4.0 / 5.0, 1e-12) << "inverse variances 1 : 4";
+  EXPECT_NEAR(f.sigma, 1.0 / std::sqrt(1.0 / 4e-4 + 1.0 / 1e-4), 1e-15);
+}
+
+TEST(Camera, TheRoomPairIsTheD435sColourSensorOnEitherSideOfTheThrow) {
+  for (const char* name : {"cameras/room_pair_a.json", "cameras/room_pair_b.json"}) {
+    const CameraParams c = load_camera(testing::asset(name));
+    EXPECT_FALSE(c.depth);
+    EXPECT_EQ(c.rate_hz, 60) << "the colour sensor's rate at 848 x 480";
+    EXPECT_NEAR(2.0 * std::atan(0.5 * c.width / c.fx) * 180.0 / kPi, 69.4, 0.1) << "its 69.4 degree HFOV";
+  }
+}
+
 }  // namespace
 }  // namespace catchsim

@@ -296,6 +296,30 @@ TEST(CameraTrial, EachDetectionWeighedByTheNoiseItReportsIsWhatLetsThePlansHold)
   }
 }
 
+TEST(CameraTrial, TwoColourCamerasTriangulateTheBallThatOneSeesOnlyByItsSize) {
+  std::string why;
+  ASSERT_NE(renderer(&why), nullptr) << why;
+  TrialConfig pair;
+  testing::use_ball_and_cup(pair);
+  pair.sensing = "cameras";
+  pair.cameras = {load_camera(testing::asset("cameras/room_pair_a.json")), load_camera(testing::asset("cameras/room_pair_b.json"))};
+  TrialConfig one = pair;
+  one.cameras.resize(1);
+  const Throw t = nominal_throw(testing::robot());
+  WorldCameras cams_pair(*renderer(), testing::robot_description(), pair), cams_one(*renderer(), testing::robot_description(), one);
+  CameraTrialWatch with_pair, alone;
+  const TrialResult rp = run_trial(testing::robot(), testing::robot_description(), pair, t, &with_pair, &cams_pair);
+  run_trial(testing::robot(), testing::robot_description(), one, t, &alone, &cams_one);
+  // One observation a frame from the pair: triangulated, not two at the same time.
+  ASSERT_GT(with_pair.seen.size(), 40u);
+  for (std::size_t i = 1; i < with_pair.seen.size(); ++i)
+    EXPECT_GT(with_pair.seen[i].t_measured, with_pair.seen[i - 1].t_measured) << i;
+  EXPECT_LT(with_pair.median_error(), 0.01) << "rays crossing at about 90 degrees";
+  EXPECT_LT(2.0 * with_pair.median_error(), alone.median_error()) << "against the distance from the blob's size";
+  EXPECT_EQ(rp.outcome, Outcome::Caught) << to_string(rp.outcome);
+  EXPECT_GT(rp.plans, 10);
+}
+
 TEST(CameraRender, TheNoiseADetectionReportsIsTheSpreadOfItsError) {
   // 64 noisy frames of a ball at 4 m and at 6 m: the detections' reported sigma against their
   // error along the ray (the axis it bounds), within a factor of two.

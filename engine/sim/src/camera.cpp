@@ -1,5 +1,7 @@
 #include "catchsim/sim/camera.hpp"
 
+#include <Eigen/Eigenvalues>
+
 #include "catchsim/core/errors.hpp"
 #include "catchsim/robot/types.hpp"
 
@@ -202,12 +204,6 @@ void hsv(const std::uint8_t* p, double& hue, double& saturation, double& value) 
 
 }  // namespace
 
-namespace {
-/// A colour-only detection's radius is known to half a pixel (assumed, range 0.25-1: the blob's
-/// outline is classified pixel by pixel under noise).
-constexpr double kRadiusSigmaPx = 0.5;
-}  // namespace
-
 std::optional<BallDetection> detect_ball(const CameraParams& camera, const CameraFrame& frame,
                                          const BallColour& colour, int min_pixels) {
   const int w = frame.width, h = frame.height;
@@ -238,7 +234,7 @@ std::optional<BallDetection> detect_ball(const CameraParams& camera, const Camer
   // depth plus R sqrt(1/2) is the centre's.
   const double r_px = std::sqrt(n / kPi);
   double z = camera.fx * colour.radius / r_px;
-  d.sigma = z * kRadiusSigmaPx / r_px;
+  d.sigma = z * kCentroidSigmaPx / r_px;
   double valid = 1.0;
   if (camera.depth) {
     if (depths.empty()) return std::nullopt;
@@ -258,6 +254,55 @@ std::optional<BallDetection> detect_ball(const CameraParams& camera, const Camer
   const double expected = kPi * std::pow(camera.fx * colour.radius / z, 2);
   d.confidence = std::min(n, expected) / std::max(n, expected) * valid;
   return d;
+}
+
+BallRay ball_ray(const CameraParams& camera, const Eigen::Isometry3d& X_WC, const BallDetection& detection) {
+  BallRay ray;
+  ray.origin = X_WC.translation();
+  ray.direction = (X_WC.linear() * back_project(camera, detection.centroid.x(), detection.centroid.y(), 1.0)).normalized();
+  ray.sigma_angle = kCentroidSigmaPx / std::min(camera.fx, camera.fy);
+  return ray;
+}
+
+std::optional<PointEstimate> triangulate(const std::vector<BallRay>& rays) {
+  if (rays.size() < 2) return std::nullopt;
+  // Weighted least squares: sum_i w_i (I - d_i d_i^T) p = sum_i w_i (I - d_i d_i^T) o_i, with w_i
+  // the inverse lateral variance at the point; the weights need the point, so twice, from unit weights.
+  std::vector<double> w(rays.size(), 1.0);
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
+  for (int pass = 0; pass < 3; ++pass) {
+    a.setZero();
+    Eigen::Vector3d b = Eigen::Vector3d::Zero();
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+      const Eigen::Matrix3d off = Eigen::Matrix3d::Identity() - rays[i].direction * rays[i].direction.transpose();
+      a += w[i] * off;
+      b += w[i] * off * rays[i].origin;
+    }
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(a);
+    // Two rays an angle q apart leave the unweighted A's smallest eigenvalue sin^2(q / 2) of its
+    // largest: 1.2e-3 at 4 degrees.
+    if (pass == 0 && !(eig.eigenvalues()(0) > 1.2e-3 * eig.eigenvalues()(2))) return std::nullopt;
+    p = eig.eigenvectors() * eig.eigenvalues().cwiseInverse().asDiagonal() * eig.eigenvectors().transpose() * b;
+    if (pass == 2) break;
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+      const double range = std::max((p - rays[i].origin).dot(rays[i].direction), 1e-3);
+      w[i] = 1.0 / std::pow(range * rays[i].sigma_angle, 2);
+    }
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(a);
+  return PointEstimate{p, std::sqrt(1.0 / eig.eigenvalues()(0))};
+}
+
+PointEstimate fuse(const std::vector<PointEstimate>& estimates) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  double weight = 0.0;
+  for (const PointEstimate& e : estimates) {
+    const double w = 1.0 / (e.sigma * e.sigma);
+    sum += w * e.p;
+    weight += w;
+  }
+  return {sum / weight, std::sqrt(1.0 / weight)};
 }
 
 }  // namespace catchsim

@@ -400,6 +400,11 @@ void Trial::State::enqueue(const MocapObservation& obs) {
 }
 
 void Trial::State::sense_cameras(double t) {
+  // This step's detections: a depth camera's as it is, colour-only cameras' triangulated when two
+  // or more saw the ball (each from its apparent size otherwise), all fused into one observation.
+  std::vector<PointEstimate> seen, colour_only;
+  std::vector<BallRay> rays;
+  double latency = 0.0;
   for (std::size_t k = 0; k < config.cameras.size(); ++k) {
     const CameraParams& camera = config.cameras[k];
     long& n = camera_frames[k];
@@ -415,8 +420,16 @@ void Trial::State::sense_cameras(double t) {
     colour.radius = config.world.ball.radius;
     const std::optional<BallDetection> d = detect_ball(camera, frame, colour);
     if (observer != nullptr) observer->camera_frame(k, t, X_WC, frame, d ? &*d : nullptr, world);
-    if (d) enqueue(MocapObservation{t, t + camera.latency, X_WC * d->p_C, d->sigma});
+    if (!d) continue;
+    latency = std::max(latency, camera.latency);
+    (camera.depth ? seen : colour_only).push_back({X_WC * d->p_C, d->sigma});
+    if (!camera.depth) rays.push_back(ball_ray(camera, X_WC, *d));
   }
+  if (const std::optional<PointEstimate> met = triangulate(rays)) seen.push_back(*met);
+  else seen.insert(seen.end(), colour_only.begin(), colour_only.end());
+  if (seen.empty()) return;
+  const PointEstimate p = seen.size() == 1 ? seen.front() : fuse(seen);
+  enqueue(MocapObservation{t, t + latency, p.p, p.sigma});
 }
 
 bool Trial::State::sense_recorded(double t, const Eigen::Vector3d& ball) {

@@ -131,4 +131,29 @@ struct BallDetection {
 std::optional<BallDetection> detect_ball(const CameraParams& camera, const CameraFrame& frame,
                                          const BallColour& colour, int min_pixels = 4);
 
+/// A colour camera's detection as a ray in the world: from its optical centre through the blob's
+/// centroid, its direction's noise (rad) the centroid's, known to kCentroidSigmaPx.
+struct BallRay {
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero(), direction = Eigen::Vector3d::UnitZ();
+  double sigma_angle = 0.0;
+};
+/// A colour-only detection's centroid (and radius) is known to half a pixel (assumed, range
+/// 0.25-1: the blob's outline is classified pixel by pixel under noise).
+inline constexpr double kCentroidSigmaPx = 0.5;
+BallRay ball_ray(const CameraParams& camera, const Eigen::Isometry3d& X_WC, const BallDetection& detection);
+
+/// A position with the noise std of its largest axis, m.
+struct PointEstimate {
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  double sigma = 0.0;
+};
+/// Where two or more rays meet: the point whose distances from the rays, each weighed by its
+/// lateral noise there (distance times sigma_angle), have the least squared sum, and the largest
+/// axis of its covariance. std::nullopt for fewer than two rays, or rays within 4 degrees of
+/// parallel (the point along them is then barely known).
+std::optional<PointEstimate> triangulate(const std::vector<BallRay>& rays);
+/// Estimates of one point fused by their inverse variances; the fused noise is sqrt(1 / sum 1/s^2).
+/// Requires a non-empty list.
+PointEstimate fuse(const std::vector<PointEstimate>& estimates);
+
 }  // namespace catchsim

@@ -145,6 +145,39 @@ TEST(Camera, ADrawnDiscIsFoundAtItsCentreAndDepth) {
   EXPECT_FALSE(detect_ball(c, empty, colour)) << "no ball, no detection";
 }
 
+// Noise lends the ball's colour to a few pixels elsewhere (the cup, the arm's shading): the ball is
+// the largest connected blob, and a pixel 300 px away does not move its centroid (it moved a
+// 100-pixel blob's by 3 px when every matching pixel counted).
+TEST(Camera, StrayPixelsOfTheBallsColourDoNotMoveItsCentroid) {
+  CameraParams c = d435();
+  c.depth = false;
+  const BallColour colour;
+  CameraFrame f = flat(c, 8.0f, 60);
+  const auto paint = [&](int x, int y) {
+    const std::size_t i = static_cast<std::size_t>(y) * f.width + x;
+    f.rgb[3 * i] = 204, f.rgb[3 * i + 1] = 255, f.rgb[3 * i + 2] = 0;
+  };
+  const Eigen::Vector2d centre(600.0, 100.0);
+  const double r_px = 6.0;
+  for (int y = 90; y < 110; ++y)
+    for (int x = 590; x < 610; ++x)
+      if ((Eigen::Vector2d(x + 0.5, y + 0.5) - centre).norm() < r_px) paint(x, y);
+  const std::optional<BallDetection> alone = detect_ball(c, f, colour);
+  ASSERT_TRUE(alone);
+  paint(150, 320);
+  paint(152, 322);  // diagonal neighbours of one another would be one blob; these are two
+  const std::optional<BallDetection> d = detect_ball(c, f, colour);
+  ASSERT_TRUE(d);
+  EXPECT_EQ(d->centroid, alone->centroid);
+  EXPECT_EQ(d->pixels, alone->pixels);
+  EXPECT_LT((d->centroid - centre).norm(), 0.1);
+  for (int y = 300; y < 316; ++y)  // a larger blob elsewhere is taken for the ball
+    for (int x = 100; x < 116; ++x) paint(x, y);
+  const std::optional<BallDetection> larger = detect_ball(c, f, colour);
+  ASSERT_TRUE(larger);
+  EXPECT_LT((larger->centroid - Eigen::Vector2d(108.0, 308.0)).norm(), 1e-9);
+}
+
 TEST(Camera, RaysMeetWhereTheyCrossWithTheNoiseTheirAnglesGiveAndParallelOnesDoNot) {
   const Eigen::Vector3d ball(1.0, 2.0, 1.5);
   const double s = 1e-3;  // rad

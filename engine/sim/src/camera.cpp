@@ -207,9 +207,11 @@ void hsv(const std::uint8_t* p, double& hue, double& saturation, double& value) 
 std::optional<BallDetection> detect_ball(const CameraParams& camera, const CameraFrame& frame,
                                          const BallColour& colour, int min_pixels) {
   const int w = frame.width, h = frame.height;
-  double n = 0.0;
-  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
-  std::vector<float> depths;
+  // The pixels of the ball's colour; noise lends it to a few elsewhere (the cup's orange, the
+  // arm's shading), and one such pixel 300 px away moves a 100-pixel blob's centroid by 3 px: the
+  // ball is the largest 8-connected blob among them.
+  std::vector<std::uint8_t> mask(static_cast<std::size_t>(w) * h, 0);
+  std::vector<std::size_t> matched;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const std::size_t i = static_cast<std::size_t>(y) * w + x;
@@ -220,10 +222,35 @@ std::optional<BallDetection> detect_ball(const CameraParams& camera, const Camer
       double hue = 0, sat = 0, val = 0;
       hsv(p, hue, sat, val);
       if (hue < colour.hue_lo || hue > colour.hue_hi || sat < colour.min_saturation || val < colour.min_value) continue;
-      n += 1.0;
-      sum += Eigen::Vector2d(x + 0.5, y + 0.5);
-      if (camera.depth && !frame.depth.empty() && frame.depth[i] > 0.0f) depths.push_back(frame.depth[i]);
+      mask[i] = 1;
+      matched.push_back(i);
     }
+  std::vector<std::size_t> blob, best;
+  for (const std::size_t seed : matched) {
+    if (mask[seed] != 1) continue;
+    blob.assign(1, seed);
+    mask[seed] = 2;
+    for (std::size_t k = 0; k < blob.size(); ++k) {
+      const int x = static_cast<int>(blob[k] % w), y = static_cast<int>(blob[k] / w);
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int nx = x + dx, ny = y + dy;
+          if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
+          const std::size_t j = static_cast<std::size_t>(ny) * w + nx;
+          if (mask[j] != 1) continue;
+          mask[j] = 2;
+          blob.push_back(j);
+        }
+    }
+    if (blob.size() > best.size()) best.swap(blob);
+  }
+  const double n = static_cast<double>(best.size());
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  std::vector<float> depths;
+  for (const std::size_t i : best) {
+    sum += Eigen::Vector2d(static_cast<double>(i % w) + 0.5, static_cast<double>(i / w) + 0.5);
+    if (camera.depth && !frame.depth.empty() && frame.depth[i] > 0.0f) depths.push_back(frame.depth[i]);
+  }
   if (n < min_pixels) return std::nullopt;
   BallDetection d;
   d.pixels = n;

@@ -56,7 +56,8 @@ CameraBenchReport run_bench_camera(const RobotModel& model, const RobotDescripti
   std::vector<CameraAccuracyBin> bins;
   for (double z = 1.0; z < 7.0; z += 1.0) bins.push_back({z, z + 1.0, 0, 0, 0, 0, 0});
   std::vector<double> along(bins.size(), 0.0), along2(bins.size(), 0.0), all(bins.size(), 0.0),
-      reported(bins.size(), 0.0);
+      reported(bins.size(), 0.0), pixel2(bins.size(), 0.0);
+  std::vector<Eigen::Vector2d> pixel(bins.size(), Eigen::Vector2d::Zero());
   for (const auto& [w, h] : {std::pair{424, 240}, std::pair{848, 480}}) {
     const CameraParams c = scaled_camera(camera, w, h);
     CameraBenchSize size{w, h, 0, 0, 0, frames};
@@ -85,6 +86,11 @@ CameraBenchReport run_bench_camera(const RobotModel& model, const RobotDescripti
         along2[b] += std::pow(d->p_C.z() - truth.z(), 2);
         all[b] += (d->p_C - truth).squaredNorm();
         reported[b] += d->sigma * d->sigma;
+        Eigen::Vector2d centre;
+        if (project(c, truth, centre)) {
+          pixel[b] += d->centroid - centre;
+          pixel2[b] += (d->centroid - centre).squaredNorm();
+        }
       }
     }
     size.render_ms = median(render_ms);
@@ -100,6 +106,8 @@ CameraBenchReport run_bench_camera(const RobotModel& model, const RobotDescripti
       bin.rms = std::sqrt(all[b] / bin.detected);
       bin.rms_along = std::sqrt(along2[b] / bin.detected);
       bin.reported = std::sqrt(reported[b] / bin.detected);
+      bin.pixel_bias = pixel[b].norm() / bin.detected;
+      bin.pixel_rms = std::sqrt(pixel2[b] / bin.detected);
     }
     const double z = 0.5 * (bin.z_lo + bin.z_hi), pixels = kPi * std::pow(camera.fx * config.world.ball.radius / z, 2);
     bin.model_rms = depth_rms(camera, z);
@@ -120,11 +128,11 @@ void print_bench_camera(const CameraBenchReport& r, std::ostream& out) {
   }
   out << "detector against the truth at the camera's own size, noise on (distance along the optical axis):\n";
   out << "  z [m]  frames  detected  along z: bias, RMS [mm]  RMS 3-D [mm]  reported sigma [mm]  model: a pixel's "
-         "depth RMS, the detector's [mm]\n";
+         "depth RMS, the detector's [mm]  centroid: bias, RMS [px]\n";
   for (const CameraAccuracyBin& b : r.accuracy) {
-    std::snprintf(line, sizeof line, "  %.0f-%.0f  %6d  %8d  %13.1f %8.1f  %12.1f  %19.1f  %14.1f %8.1f\n", b.z_lo, b.z_hi,
-                  b.frames, b.detected, 1e3 * b.bias, 1e3 * b.rms_along, 1e3 * b.rms, 1e3 * b.reported, 1e3 * b.model_rms,
-                  1e3 * b.model_detector_rms);
+    std::snprintf(line, sizeof line, "  %.0f-%.0f  %6d  %8d  %13.1f %8.1f  %12.1f  %19.1f  %14.1f %8.1f  %13.2f %5.2f\n",
+                  b.z_lo, b.z_hi, b.frames, b.detected, 1e3 * b.bias, 1e3 * b.rms_along, 1e3 * b.rms, 1e3 * b.reported,
+                  1e3 * b.model_rms, 1e3 * b.model_detector_rms, b.pixel_bias, b.pixel_rms);
     out << line;
   }
 }

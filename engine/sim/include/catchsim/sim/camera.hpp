@@ -125,7 +125,7 @@ struct BallDetection {
   double sigma = 0.0;
 };
 
-/// The ball in one frame: the pixels of its colour, their centroid, and (a depth camera) the
+/// The ball in one frame: the largest 8-connected blob of its colour, its centroid, and (a depth camera) the
 /// median depth of those with valid depth plus the ball's radius along the ray; std::nullopt when
 /// fewer than `min_pixels` match or (with depth) none has valid depth.
 std::optional<BallDetection> detect_ball(const CameraParams& camera, const CameraFrame& frame,

@@ -26,6 +26,9 @@ struct CameraAccuracyBin {
   double bias = 0, rms = 0;   ///< of the detected centre along the axis and in all, m
   double rms_along = 0;       ///< of the detected centre along the axis, m
   double reported = 0;        ///< the RMS of the noise std the detections report (BallDetection::sigma), m
+  /// The blob's centroid against the true centre's projection, pixels: the length of the mean
+  /// offset and the RMS offset; what a triangulating pair's rays inherit.
+  double pixel_bias = 0, pixel_rms = 0;
   double model_rms = 0;       ///< the noise model's depth RMS at the band's middle, m (one pixel's)
   /// What the model predicts for the detector's depth there: the median of the n pixels the ball
   /// covers, 1.2533 model_rms / sqrt(n), n = pi (fx r / z)^2.

@@ -30,7 +30,8 @@ catchsim_add_executable(catchsim_tests
   plot_test.cpp
   replay_test.cpp
   render_test.cpp
-  limits_test.cpp)
+  limits_test.cpp
+  peer_scene_test.cpp)
 target_compile_definitions(catchsim_tests PRIVATE CATCHSIM_ASSETS_DIR="${CATCHSIM_ASSETS_DIR}")
 target_link_libraries(catchsim_tests PRIVATE catchsim::viz catchsim::assetgen NLopt::nlopt GTest::gtest GTest::gmock GTest::gtest_main)
 # GoogleTest, Eigen and the test helpers parsed once for the suite's files, not in each.

@@ -21,6 +21,7 @@ add_library(catchsim_app STATIC
   commands/bench_replay.cpp
   commands/bench_render.cpp
   commands/bench_camera.cpp
+  commands/bench_peers.cpp
   commands/bench_report.cpp
   commands/replay.cpp
   commands/golden.cpp

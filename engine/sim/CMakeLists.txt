@@ -10,6 +10,7 @@ catchsim_add_library(catchsim_sim sim
   src/world.cpp
   src/trial.cpp
   src/bench_trial.cpp
+  src/peer_scene.cpp
   src/bounce.cpp)
 target_link_libraries(catchsim_sim
   PUBLIC catchsim::throws

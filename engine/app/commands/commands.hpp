@@ -32,6 +32,7 @@ std::unique_ptr<Command> bench_recorded_command(const Context& context);
 std::unique_ptr<Command> bench_replay_command(const Context& context);
 std::unique_ptr<Command> bench_render_command(const Context& context);
 std::unique_ptr<Command> bench_camera_command(const Context& context);
+std::unique_ptr<Command> bench_peers_command(const Context& context);
 std::unique_ptr<Command> bench_report_command(const Context& context);
 std::unique_ptr<Command> replay_command(const Context& context);
 std::unique_ptr<Command> golden_command(const Context& context);

@@ -294,12 +294,13 @@ BallRay ball_ray(const CameraParams& camera, const Eigen::Isometry3d& X_WC, cons
 std::optional<PointEstimate> triangulate(const std::vector<BallRay>& rays) {
   if (rays.size() < 2) return std::nullopt;
   // Weighted least squares: sum_i w_i (I - d_i d_i^T) p = sum_i w_i (I - d_i d_i^T) o_i, with w_i
-  // the inverse lateral variance at the point; the weights need the point, so twice, from unit weights.
+  // the inverse lateral variance at the point; the weights need the point: three passes, the first
+  // with unit weights.
   std::vector<double> w(rays.size(), 1.0);
   Eigen::Vector3d p = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
+  double smallest = 0.0;
   for (int pass = 0; pass < 3; ++pass) {
-    a.setZero();
+    Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
     Eigen::Vector3d b = Eigen::Vector3d::Zero();
     for (std::size_t i = 0; i < rays.size(); ++i) {
       const Eigen::Matrix3d off = Eigen::Matrix3d::Identity() - rays[i].direction * rays[i].direction.transpose();
@@ -311,14 +312,14 @@ std::optional<PointEstimate> triangulate(const std::vector<BallRay>& rays) {
     // largest: 1.2e-3 at 4 degrees.
     if (pass == 0 && !(eig.eigenvalues()(0) > 1.2e-3 * eig.eigenvalues()(2))) return std::nullopt;
     p = eig.eigenvectors() * eig.eigenvalues().cwiseInverse().asDiagonal() * eig.eigenvectors().transpose() * b;
+    smallest = eig.eigenvalues()(0);
     if (pass == 2) break;
     for (std::size_t i = 0; i < rays.size(); ++i) {
       const double range = std::max((p - rays[i].origin).dot(rays[i].direction), 1e-3);
       w[i] = 1.0 / std::pow(range * rays[i].sigma_angle, 2);
     }
   }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(a);
-  return PointEstimate{p, std::sqrt(1.0 / eig.eigenvalues()(0))};
+  return PointEstimate{p, std::sqrt(1.0 / smallest)};
 }
 
 PointEstimate fuse(const std::vector<PointEstimate>& estimates) {

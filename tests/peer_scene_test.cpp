@@ -89,6 +89,11 @@ TEST(PeerScene, ItsCommandsPlayedOpenLoopMoveTheCupAsTheTrialDid) {
   CupPath path(robot_description().link_index(c.world.cup_link));
   run_trial(robot(), robot_description(), c, t, &path);
   ASSERT_EQ(scene.commands.size(), path.cup.size());
+  // The vectors are in JointVector order, and the scene names that order.
+  ASSERT_EQ(scene.joints.size(), static_cast<std::size_t>(kDof));
+  for (int k = 0; k < kDof; ++k) EXPECT_EQ(scene.joints[static_cast<std::size_t>(k)], robot().joints[static_cast<std::size_t>(k)].name);
+  EXPECT_EQ(scene.joints.front(), "shoulder_pan");
+  EXPECT_EQ(scene.joints.back(), "base_y");
   EXPECT_EQ(scene.world.contact.physics_dt, scene.world.dt);
   EXPECT_EQ(scene.world.contact.finest_physics_dt, scene.world.dt);
   EXPECT_FALSE(scene.world.ball.drag);

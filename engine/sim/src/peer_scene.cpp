@@ -88,7 +88,8 @@ std::string hull_obj(const Mesh& mesh, const Eigen::Vector3d& scale) {
   return out.str();
 }
 
-const std::string kEngine = "catchsim (Bullet " + std::to_string(BT_BULLET_VERSION) + ", btMultiBody)";
+const std::string kEngine = "catchsim (Bullet " + std::to_string(BT_BULLET_VERSION / 100) + "." +
+                            std::to_string(BT_BULLET_VERSION % 100) + ", btMultiBody)";
 
 nlohmann::json json_of(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 nlohmann::json json_of(const JointVector& v) {
@@ -114,6 +115,7 @@ PeerScene record_peer_scene(const RobotModel& model, const RobotDescription& des
   PeerScene s;
   s.description = with_cup(description, config.cup, config.world.cup_link);
   s.cup_link = config.world.cup_link;
+  for (const auto& j : model.joints) s.joints.push_back(j.name);
   s.world = config.world;
   s.world.contact.physics_dt = s.world.contact.finest_physics_dt = s.world.dt;
   s.world.ball.drag = s.world.ball.magnus = false;
@@ -199,12 +201,9 @@ std::string peer_urdf(const RobotDescription& d, const std::string& dir) {
 void write_peer_scene(const PeerScene& scene, const PeerRun& reference, double us_per_step, const std::string& dir) {
   std::filesystem::create_directories(dir + "/meshes");
   fields::write_file(dir + "/robot.urdf", peer_urdf(scene.description, dir));
-  nlohmann::json joints = nlohmann::json::array(), effort = nlohmann::json::array();
-  for (const JointDescription& j : scene.description.joints)
-    if (j.kind != JointKind::Fixed) {
-      joints.push_back(j.name);
-      effort.push_back(j.effort);
-    }
+  nlohmann::json effort = nlohmann::json::array();
+  for (const std::string& name : scene.joints)
+    effort.push_back(scene.description.joints[static_cast<std::size_t>(scene.description.joint_index(name))].effort);
   nlohmann::json commands = nlohmann::json::array();
   for (const JointVector& c : scene.commands) commands.push_back(json_of(c));
   const WorldParams& w = scene.world;
@@ -216,7 +215,7 @@ void write_peer_scene(const PeerScene& scene, const PeerRun& reference, double u
       {"steps", scene.commands.size()},
       {"gravity", {0.0, 0.0, -kGravity}},
       {"solver_iterations", w.contact.solver_iterations},
-      {"joints", joints},
+      {"joints", scene.joints},
       {"effort", effort},
       {"q0", json_of(scene.q0)},
       {"qd0", json_of(scene.qd0)},

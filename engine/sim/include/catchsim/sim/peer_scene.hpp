@@ -15,6 +15,7 @@ struct PeerScene {
   RobotDescription description;  ///< with the cup on its link
   WorldParams world;             ///< one physics step per command, no air drag or spin
   std::string cup_link;
+  std::vector<std::string> joints;  ///< the joints in JointVector order (the model's: the arm's, then the base's)
   JointVector q0 = JointVector::Zero(), qd0 = JointVector::Zero();
   Eigen::Vector3d ball_p0 = Eigen::Vector3d::Zero(), ball_v0 = Eigen::Vector3d::Zero();
   std::vector<JointVector> commands;  ///< each held through one physics step

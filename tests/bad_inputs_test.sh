@@ -303,7 +303,7 @@ check 2 "ball_path.json" "ball: must be a plain name .*got \"/etc/passwd\"" -- "
 check 2 "twice.json" "the name is cases\\[0\\]'s too" -- "$bin" check "$tmp/gold/twice.json"
 check 2 "measured.json" "measured_plan_latency: true: a golden replay must reproduce" -- "$bin" check "$tmp/gold/measured.json"
 # Cameras a trial cannot have: faster than the control step, on a link the URDF lacks, sensing by
-# camera with none, motion blur (not modelled).
+# camera with none, motion blur on a depth camera (modelled for colour only) or shorter than a step.
 python3 - "$here/../assets/cameras/d435_848x480.json" "$tmp" <<'PY'
 import json, sys
 cam = json.load(open(sys.argv[1]))
@@ -313,11 +313,13 @@ put("cam_rate", {"sensing": "cameras", "cameras": [dict(cam, rate_hz=2000)]})
 put("cam_link", {"sensing": "cameras", "cameras": [dict(cam, link="no_such_link")]})
 put("cam_none", {"sensing": "cameras"})
 put("cam_blur", {"sensing": "cameras", "cameras": [dict(cam, exposure=0.005)]})
+put("cam_blink", {"sensing": "cameras", "cameras": [dict(cam, depth=False, exposure=0.0005)]})
 PY
 check 2 "cam_rate.json" "cameras\[0\].rate_hz: 2000 Hz is above the control rate" -- "$bin" check "$tmp/cam_rate.json"
 check 2 "no_such_link" "cameras\[0\].link: .* has no link named 'no_such_link'" -- "$bin" run --config "$tmp/cam_link.json"
 check 2 "cam_none.json" "sensing: \"cameras\" with no cameras" -- "$bin" check "$tmp/cam_none.json"
-check 2 "cam_blur.json" "cameras\[0\].exposure: motion blur is not modelled yet" -- "$bin" check "$tmp/cam_blur.json"
+check 2 "cam_blur.json" "cameras\[0\].exposure: motion blur is modelled for colour cameras" -- "$bin" check "$tmp/cam_blur.json"
+check 2 "cam_blink.json" "cameras\[0\].exposure: .* at least world.dt = 0.001 s, got 5e-04" -- "$bin" check "$tmp/cam_blink.json"
 "$bin" run --set measured_plan_latency=true --record "$tmp/measured.mcap" >/dev/null 2>&1
 check 2 "measured.mcap" "recorded with measured_plan_latency: .* nothing to verify" -- "$bin" replay "$tmp/measured.mcap"
 [[ -e $tmp/escaped.mcap || -e $tmp/gold/escaped.mcap ]] && { echo "FAIL: a golden case wrote outside --dir"; fails=$((fails + 1)); }

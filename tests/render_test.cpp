@@ -320,6 +320,55 @@ TEST(CameraTrial, TwoColourCamerasTriangulateTheBallThatOneSeesOnlyByItsSize) {
   EXPECT_GT(rp.plans, 10);
 }
 
+// Motion blur: a colour camera exposing 8 ms averages the control steps from 8 ms before its
+// frame's tick to the step that takes it; the ball's smear is centred on its position at mid-exposure, where the frame
+// is stamped (as a RealSense stamps its frames), and against the tick itself it is a few
+// centimetres off (the ball flies at about 5 m/s).
+TEST(CameraTrial, AnExposureSmearsTheBallAboutItsPositionAtMidExposureWhereTheFrameIsStamped) {
+  std::string why;
+  ASSERT_NE(renderer(&why), nullptr) << why;
+  TrialConfig sharp;
+  testing::use_ball_and_cup(sharp);
+  sharp.sensing = "cameras";
+  sharp.cameras = {load_camera(testing::asset("cameras/room_pair_a.json")), load_camera(testing::asset("cameras/room_pair_b.json"))};
+  TrialConfig blurred = sharp;
+  for (CameraParams& c : blurred.cameras) c.exposure = 0.008;
+  blurred.validate();
+  struct Blobs : CameraTrialWatch {
+    double pixels = 0.0;
+    int frames = 0;
+    void camera_frame(std::size_t, double, const Eigen::Isometry3d&, const CameraFrame&, const BallDetection* d,
+                      const World&) override {
+      if (d == nullptr) return;
+      pixels += d->pixels;
+      ++frames;
+    }
+  };
+  const Throw t = nominal_throw(testing::robot());
+  WorldCameras cams_sharp(*renderer(), testing::robot_description(), sharp),
+      cams_blurred(*renderer(), testing::robot_description(), blurred);
+  Blobs a, b;
+  run_trial(testing::robot(), testing::robot_description(), sharp, t, &a, &cams_sharp);
+  const TrialResult r = run_trial(testing::robot(), testing::robot_description(), blurred, t, &b, &cams_blurred);
+  ASSERT_GT(b.seen.size(), 40u);
+  for (const MocapObservation& o : b.seen) {
+    // Frame k's tick is k / 60 s, taken at the first control step at or after it; its sub-frames
+    // are the steps from 8 ms before the tick to then, and its stamp their middle.
+    const double k = std::round((o.t_measured + 0.004) * 60.0);
+    const double taken = std::ceil(k / 60.0 * 1000.0 - 1e-6) / 1000.0;
+    const double first = std::max(0.0, std::ceil((k / 60.0 - 0.008) * 1000.0 - 1e-6) / 1000.0);
+    EXPECT_NEAR(o.t_measured, 0.5 * (first + taken), 1e-9) << "frame " << k;
+    EXPECT_NEAR(o.t_available - o.t_measured, 0.03, 1e-12) << "the latency counts from mid-exposure";
+  }
+  EXPECT_LT(b.median_error(), 0.01) << "the smear's centre against the ball at mid-exposure";
+  EXPECT_LT(b.median_error(), 2.0 * a.median_error() + 0.002);
+  CameraTrialWatch at_tick = b;
+  for (MocapObservation& o : at_tick.seen) o.t_measured += 0.004;
+  EXPECT_GT(at_tick.median_error(), 0.015) << "against the ball at the end of the exposure";
+  EXPECT_NE(a.pixels / a.frames, b.pixels / b.frames) << "the smear is not the sharp blob";
+  EXPECT_EQ(r.outcome, Outcome::Caught) << to_string(r.outcome);
+}
+
 TEST(CameraRender, TheNoiseADetectionReportsIsTheSpreadOfItsError) {
   // 64 noisy frames of a ball at 4 m and at 6 m: the detections' reported sigma against their
   // error along the ray (the axis it bounds), within a factor of two.

@@ -118,13 +118,22 @@ struct CameraViewPicker final : TrialObserver {
   std::optional<BallDetection> detection;
   double t = 0.0;
   Eigen::Vector3d truth_C = Eigen::Vector3d::Zero();
+  /// The ball at each step so far: an exposed frame is stamped at its middle, steps ago.
+  std::vector<std::pair<double, Eigen::Vector3d>> ball;
+  void step(long /*step*/, const StepRecord& s, const World& /*world*/) override { ball.emplace_back(s.t, s.ball_p); }
   void camera_frame(std::size_t camera, double at, const Eigen::Isometry3d& X_WC, const CameraFrame& f,
                     const BallDetection* d, const World& world) override {
     if (camera != 0 || (frame && std::abs(at - want) >= std::abs(t - want))) return;
     frame = f;
     detection = d != nullptr ? std::optional<BallDetection>(*d) : std::nullopt;
     t = at;
-    truth_C = X_WC.inverse() * world.ball_position();
+    Eigen::Vector3d p = world.ball_position();
+    for (std::size_t i = ball.size(); i-- > 0 && ball[i].first + 1e-9 >= at;) {  // between the steps around it
+      const auto& [t1, p1] = ball[i];
+      const auto& [t0, p0] = i > 0 ? ball[i - 1] : ball[i];
+      p = t1 - t0 > 0.0 && at > t0 ? p0 + (p1 - p0) * ((at - t0) / (t1 - t0)) : p1;
+    }
+    truth_C = X_WC.inverse() * p;
   }
 };
 

@@ -161,8 +161,13 @@ void TrialConfig::validate() const {
       throw InputError(at + ".rate_hz: " + format_value(cameras[k].rate_hz) + " Hz is above the control rate 1/world.dt = " +
                            format_value(1.0 / world.dt) + " Hz; the loop takes at most one frame a step",
                        at + ".rate_hz");
-    if (cameras[k].exposure > 0.0)
-      throw InputError(at + ".exposure: motion blur is not modelled yet: a frame is taken at an instant (0), got " +
+    if (cameras[k].exposure > 0.0 && cameras[k].depth)
+      throw InputError(at + ".exposure: motion blur is modelled for colour cameras (depth false); a depth camera's "
+                           "frame is taken at an instant (0), got " + format_value(cameras[k].exposure),
+                       at + ".exposure");
+    if (cameras[k].exposure > 0.0 && cameras[k].exposure + 1e-12 < world.dt)
+      throw InputError(at + ".exposure: the exposure averages a sub-frame at each control step within it, so it is 0 "
+                           "or at least world.dt = " + format_value(world.dt) + " s, got " +
                            format_value(cameras[k].exposure),
                        at + ".exposure");
   }
@@ -264,6 +269,7 @@ struct Trial::State final : ControlContext {
       camera_links.push_back(index);
     }
     camera_frames.assign(c.cameras.size(), 0);
+    exposures.resize(c.cameras.size());
     camera_renderer = r;
     if (c.sensing == "cameras" && r == nullptr)
       throw InputError("trial: sensing \"cameras\" needs a renderer to draw the cameras' frames (catchsim's run, "
@@ -340,6 +346,13 @@ struct Trial::State final : ControlContext {
   CameraRenderer* camera_renderer = nullptr;
   std::vector<int> camera_links;   ///< per camera: its link's index, -1 in the world
   std::vector<long> camera_frames; ///< per camera: frames taken
+  /// A frame being exposed: its sub-frames' summed colour, their times and the camera's poses.
+  struct Exposure {
+    std::vector<std::uint32_t> sum;
+    std::vector<double> times;
+    std::vector<Eigen::Isometry3d, Eigen::aligned_allocator<Eigen::Isometry3d>> poses;
+  };
+  std::vector<Exposure> exposures;  ///< per camera
   // A trial from a recording: its samples, the path the ball flies, and whether it flies free.
   std::optional<RecordedFlight> recorded;
   std::optional<FlightPath> path;
@@ -404,24 +417,46 @@ void Trial::State::sense_cameras(double t) {
   // or more saw the ball (each from its apparent size otherwise), all fused into one observation.
   std::vector<PointEstimate> seen, colour_only;
   std::vector<BallRay> rays;
-  double latency = 0.0;
+  double stamp = t, available = t;
   for (std::size_t k = 0; k < config.cameras.size(); ++k) {
     const CameraParams& camera = config.cameras[k];
     long& n = camera_frames[k];
-    if (t + 1e-9 < static_cast<double>(n) / camera.rate_hz) continue;
-    n = static_cast<long>(std::floor(t * camera.rate_hz + 1e-9)) + 1;  // frames skipped are not taken
+    const double tick = static_cast<double>(n) / camera.rate_hz;
+    // An exposure integrates the control steps from `exposure` before the frame's tick to it.
+    if (t + 1e-9 < tick - camera.exposure) continue;
     const Eigen::Isometry3d X_WP = camera_links[k] < 0 ? Eigen::Isometry3d::Identity() : world.link_frame(camera_links[k]);
-    const Eigen::Isometry3d X_WC = X_WP * camera.mount();
+    Eigen::Isometry3d X_WC = X_WP * camera.mount();
     CameraFrame frame = camera_renderer->render(camera, X_WC, world);
+    double frame_t = t;
+    if (camera.exposure > 0.0) {
+      Exposure& e = exposures[k];
+      if (e.sum.empty()) e.sum.assign(frame.rgb.size(), 0);
+      for (std::size_t i = 0; i < frame.rgb.size(); ++i) e.sum[i] += frame.rgb[i];
+      e.times.push_back(t);
+      e.poses.push_back(X_WC);
+      if (t + 1e-9 < tick) continue;
+      // The average of the sub-frames, stamped at their middle as a RealSense stamps a frame at
+      // the middle of its exposure; the camera where it was then.
+      const auto m = static_cast<std::uint32_t>(e.times.size());
+      for (std::size_t i = 0; i < frame.rgb.size(); ++i) frame.rgb[i] = static_cast<std::uint8_t>((e.sum[i] + m / 2) / m);
+      frame_t = 0.0;
+      for (const double ti : e.times) frame_t += ti / m;
+      X_WC = e.poses[m / 2];
+      e.sum.clear();
+      e.times.clear();
+      e.poses.clear();
+    }
+    n = static_cast<long>(std::floor(t * camera.rate_hz + 1e-9)) + 1;  // frames skipped are not taken
     // Frame n of camera k draws its own stream: its noise does not depend on the other cameras.
     Rng rng(config.seed, config.index, kCameraStreams + (static_cast<std::uint64_t>(k) << 40) + static_cast<std::uint64_t>(n));
     add_camera_noise(camera, frame, rng);
     BallColour colour;
     colour.radius = config.world.ball.radius;
     const std::optional<BallDetection> d = detect_ball(camera, frame, colour);
-    if (observer != nullptr) observer->camera_frame(k, t, X_WC, frame, d ? &*d : nullptr, world);
+    if (observer != nullptr) observer->camera_frame(k, frame_t, X_WC, frame, d ? &*d : nullptr, world);
     if (!d) continue;
-    latency = std::max(latency, camera.latency);
+    available = std::max(available, frame_t + camera.latency);  // the latency counts from mid-exposure
+    stamp = std::min(stamp, frame_t);
     (camera.depth ? seen : colour_only).push_back({X_WC * d->p_C, d->sigma});
     if (!camera.depth) rays.push_back(ball_ray(camera, X_WC, *d));
   }
@@ -429,7 +464,7 @@ void Trial::State::sense_cameras(double t) {
   else seen.insert(seen.end(), colour_only.begin(), colour_only.end());
   if (seen.empty()) return;
   const PointEstimate p = seen.size() == 1 ? seen.front() : fuse(seen);
-  enqueue(MocapObservation{t, t + latency, p.p, p.sigma});
+  enqueue(MocapObservation{stamp, available, p.p, p.sigma});
 }
 
 bool Trial::State::sense_recorded(double t, const Eigen::Vector3d& ball) {

@@ -142,6 +142,10 @@ PeerRun run_peer_scene(const PeerScene& scene, const RobotModel& model) {
   for (const JointVector& cmd : scene.commands) {
     world.command_velocities(cmd);
     world.step();
+    if (r.first_contact < 0) {
+      const BallContacts c = world.ball_contacts();
+      if (c.floor || c.robot || c.robot_impulse) r.first_contact = static_cast<long>(r.ball.size()) - 1;
+    }
     r.ball.push_back(world.ball_position());
     r.cup.push_back(world.link_frame(cup).translation());
   }
@@ -215,6 +219,11 @@ void write_peer_scene(const PeerScene& scene, const PeerRun& reference, double u
       {"steps", scene.commands.size()},
       {"gravity", {0.0, 0.0, -kGravity}},
       {"solver_iterations", w.contact.solver_iterations},
+      {"contact",
+       {{"erp2", w.contact.erp2},
+        {"processing_threshold", w.contact.processing_threshold},
+        {"solver_residual", w.contact.solver_residual},
+        {"warm_start", w.contact.warm_start}}},
       {"joints", scene.joints},
       {"effort", effort},
       {"q0", json_of(scene.q0)},
@@ -235,6 +244,7 @@ void write_peer_scene(const PeerScene& scene, const PeerRun& reference, double u
        {{"engine", kEngine},
         {"ball", json_of(reference.ball)},
         {"cup", json_of(reference.cup)},
+        {"first_contact_step", reference.first_contact},
         {"us_per_step_median", us_per_step}}}};
   if (cup_link.surface) j["cup"].update(json_of(*cup_link.surface));
   fields::write_file(dir + "/scene.json", j.dump() + "\n");

@@ -30,6 +30,9 @@ PeerScene record_peer_scene(const RobotModel& model, const RobotDescription& des
 struct PeerRun {
   std::vector<Eigen::Vector3d> ball, cup;  ///< after each step, the initial state first
   double seconds = 0.0;                    ///< of stepping alone
+  /// The first step in which the ball touched something (ball[first_contact + 1] is after it);
+  /// -1 if it never did.
+  long first_contact = -1;
 };
 
 /// The commands played open loop in a fresh world: positions after each step, and the wall time of

@@ -12,18 +12,8 @@ if ! "$python" -m pip --version >/dev/null 2>&1; then
   [[ ${CATCHSIM_REQUIRE_PYTHON_EXTRAS:-0} == 1 ]] && exit 1
   exit 77
 fi
-stamp=$harness/.catchsim-installed-requirements
-if ! [[ -f $stamp ]] || ! cmp -s "$stamp" "$requirements"; then
-  rm -rf "$harness"
-  mkdir -p "$harness" || exit 1
-  if ! "$python" -m pip install --quiet --disable-pip-version-check --no-deps --require-hashes --target "$harness" \
-    -r "$requirements" >"$harness.log" 2>&1; then
-    echo "gymnasium_test: pip install -r $requirements failed:"
-    sed 's/^/    /' "$harness.log"
-    exit 1
-  fi
-  cp "$requirements" "$stamp"
-fi
+source "$src/scripts/pip_target.sh"
+catchsim_pip_target "$python" "$requirements" "$harness" || exit 1
 cd "$(mktemp -d)" || exit 1
 PYTHONPATH="$harness:$pythonpath" PYTHONDONTWRITEBYTECODE=1 \
   exec "$python" -m pytest -q -p no:cacheprovider "$src/python/tests_gymnasium"

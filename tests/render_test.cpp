@@ -250,6 +250,14 @@ TrialConfig camera_trial(const std::string& link, const Eigen::Vector3d& positio
   return c;
 }
 
+TrialConfig room_pair_trial() {
+  TrialConfig c;
+  testing::use_ball_and_cup(c);
+  c.sensing = "cameras";
+  c.cameras = {load_camera(testing::asset("cameras/room_pair_a.json")), load_camera(testing::asset("cameras/room_pair_b.json"))};
+  return c;
+}
+
 TEST(CameraTrial, DetectionsReachTheEstimatorThroughTheLatencyAndRepeatBitForBit) {
   std::string why;
   ASSERT_NE(renderer(&why), nullptr) << why;
@@ -299,10 +307,7 @@ TEST(CameraTrial, EachDetectionWeighedByTheNoiseItReportsIsWhatLetsThePlansHold)
 TEST(CameraTrial, TwoColourCamerasTriangulateTheBallThatOneSeesOnlyByItsSize) {
   std::string why;
   ASSERT_NE(renderer(&why), nullptr) << why;
-  TrialConfig pair;
-  testing::use_ball_and_cup(pair);
-  pair.sensing = "cameras";
-  pair.cameras = {load_camera(testing::asset("cameras/room_pair_a.json")), load_camera(testing::asset("cameras/room_pair_b.json"))};
+  const TrialConfig pair = room_pair_trial();
   TrialConfig one = pair;
   one.cameras.resize(1);
   const Throw t = nominal_throw(testing::robot());
@@ -327,10 +332,7 @@ TEST(CameraTrial, TwoColourCamerasTriangulateTheBallThatOneSeesOnlyByItsSize) {
 TEST(CameraTrial, AnExposureSmearsTheBallAboutItsPositionAtMidExposureWhereTheFrameIsStamped) {
   std::string why;
   ASSERT_NE(renderer(&why), nullptr) << why;
-  TrialConfig sharp;
-  testing::use_ball_and_cup(sharp);
-  sharp.sensing = "cameras";
-  sharp.cameras = {load_camera(testing::asset("cameras/room_pair_a.json")), load_camera(testing::asset("cameras/room_pair_b.json"))};
+  const TrialConfig sharp = room_pair_trial();
   TrialConfig blurred = sharp;
   for (CameraParams& c : blurred.cameras) c.exposure = 0.008;
   blurred.validate();

@@ -17,18 +17,8 @@ echo "date: $(date -u '+%Y-%m-%d %H:%M:%S UTC')"
 echo "nproc: $(nproc)"
 echo "cpu: $(sed -n 's/^model name[[:space:]]*: //p' /proc/cpuinfo | head -n 1)"
 
-stamp=$harness/.catchsim-installed-requirements
-if ! [[ -f $stamp ]] || ! cmp -s "$stamp" "$requirements"; then
-  rm -rf "$harness"
-  mkdir -p "$harness"
-  if ! "$python" -m pip install --quiet --disable-pip-version-check --no-deps --require-hashes --target "$harness" \
-    -r "$requirements" >"$harness.log" 2>&1; then
-    echo "run.sh: pip install -r $requirements failed:"
-    sed 's/^/    /' "$harness.log"
-    exit 1
-  fi
-  cp "$requirements" "$stamp"
-fi
+source scripts/pip_target.sh
+catchsim_pip_target "$python" "$requirements" "$harness"
 export PYTHONPATH=$harness PYTHONDONTWRITEBYTECODE=1
 
 mkdir -p "$scene"

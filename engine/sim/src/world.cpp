@@ -333,6 +333,11 @@ struct World::Impl {
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
   std::vector<std::unique_ptr<btMultiBodyConstraint>> constraints;
   std::array<JointVelocityMotor*, kDof> motors{};
+  /// Each joint's limit, in the world only while the joint is at or past it: Bullet's limit makes
+  /// a row only then, and a constraint without rows still costs its island sort and bookkeeping.
+  std::array<btMultiBodyJointLimitConstraint*, kDof> limits{};
+  std::array<bool, kDof> limit_in_world{};
+  void update_limits();
   JointVector peak_effort = JointVector::Zero();
   std::array<double, kDof> effort{};          ///< each motor's force or torque bound
   std::array<double, kDof> motor_tau{};       ///< each motor's velocity-loop time constant, s
@@ -513,7 +518,7 @@ void World::Impl::add_motors_and_limits(const RobotDescription& d, const RobotMo
     auto motor = std::make_unique<JointVelocityMotor>(robot.get(), link, j.effort * physics_dt());
     effort[static_cast<std::size_t>(k)] = j.effort;
     motors[static_cast<std::size_t>(k)] = motor.get();
-    world.addMultiBodyConstraint(limit.get());
+    limits[static_cast<std::size_t>(k)] = limit.get();
     world.addMultiBodyConstraint(motor.get());
     constraints.push_back(std::move(limit));
     constraints.push_back(std::move(motor));
@@ -685,6 +690,19 @@ void World::set_motor_time_constants(const JointVector& tau) {
 /// physics step, from the velocity the joint has now (however an impulse left it). The motor then
 /// holds that step's target within its torque limit, so the free dynamics (gravity) do not sag
 /// it: the loop's feedforward.
+void World::Impl::update_limits() {
+  for (std::size_t k = 0; k < kDof; ++k) {
+    btMultiBodyJointLimitConstraint& c = *limits[k];
+    // The same tests as Bullet's rows: a row at each bound the joint has reached or passed.
+    const double q = robot->getJointPos(dof_link[k]);
+    const bool at = q - c.getLowerBound() <= 0 || c.getUpperBound() - q <= 0;
+    if (at == limit_in_world[k]) continue;
+    if (at) world.addMultiBodyConstraint(&c);
+    else world.removeMultiBodyConstraint(&c);
+    limit_in_world[k] = at;
+  }
+}
+
 void World::Impl::lag_motor_targets() {
   const double h = physics_dt();
   for (std::size_t k = 0; k < kDof; ++k) {
@@ -864,6 +882,7 @@ void World::step() {
       const double c = b.lift_slope * 0.5 * b.air_density * kPi * b.radius * b.radius * b.radius;
       w.ball->applyCentralForce(c * w.ball->getAngularVelocity().cross(bt(ball_velocity())));
     }
+    w.update_limits();
     w.world.stepSimulation(h, 0, h);
     const BallContacts c = w.physics_step_contacts(static_cast<double>(w.steps) * w.params.dt + (i + 1) * h);
     w.contacts.floor = w.contacts.floor || c.floor;

@@ -49,7 +49,8 @@ def main():
         cup = [dist(a, b) for a, b in zip(first["cup"], ref["cup"])]
         diffs = [1e3 * max(ball), 1e3 * ball[-1], 1e3 * max(ball[:flight]), 1e3 * max(cup),
                  1e3 * math.sqrt(sum(x * x for x in cup) / len(cup))]
-        overhead = statistics.median(r["python_overhead_us_per_step"] for _, r in rs)
+        overheads = [r["python_overhead_us_per_step"] for _, r in rs if "python_overhead_us_per_step" in r]
+        overhead = statistics.median(overheads) if overheads else None
         rows.append([engine, statistics.median(r["us_per_step_median"] for _, r in rs),
                      min(r["us_per_step_best"] for _, r in rs), overhead] + diffs)
         if "python_loop_us_per_step_median" in first:

@@ -257,7 +257,6 @@ void write_peer_result(const PeerScene& scene, const PeerRun& run, double us_med
                             {"dt", scene.world.dt},
                             {"us_per_step_median", us_median},
                             {"us_per_step_best", us_best},
-                            {"python_overhead_us_per_step", 0.0},
                             {"ball", json_of(run.ball)},
                             {"cup", json_of(run.cup)},
                             {"notes", {"the world a trial steps (World::step), at one physics step per command"}}};

@@ -74,6 +74,35 @@ TEST(World, UrdfJointStopsHoldTheConfiguredLimits) {
   }
 }
 
+// A joint's stop joins Bullet's world only while the joint is at or past it (World::update_limits):
+// the base driven at full speed into its stop is held there, and driven back it leaves it freely.
+TEST(World, AJointDrivenIntoItsStopIsHeldThereAndLeavesItFreely) {
+  const RobotModel& m = testing::robot();
+  const RobotDescription& d = testing::robot_description();
+  World world(d, m, WorldParams{});
+  const double upper = d.joints[static_cast<std::size_t>(d.joint_index("base_x"))].upper;
+  JointVector q = m.q_start, qd = JointVector::Zero();
+  q[kArmDof] = upper - 0.05;
+  world.set_robot_state(q, qd);
+  world.set_ball_state(Eigen::Vector3d(0, 0, -10), Eigen::Vector3d::Zero());
+  qd[kArmDof] = m.limits(kArmDof).qd_max;
+  double furthest = -INFINITY;
+  for (int i = 0; i < 300; ++i) {
+    world.command_velocities(qd);
+    world.step();
+    furthest = std::max(furthest, world.joint_positions()[kArmDof]);
+  }
+  EXPECT_GT(world.joint_positions()[kArmDof], upper - 0.002) << "it reached the stop";
+  EXPECT_LT(furthest, upper + 0.005) << "and went no further";
+  const double held = world.joint_positions()[kArmDof];
+  qd[kArmDof] = -qd[kArmDof];
+  for (int i = 0; i < 200; ++i) {
+    world.command_velocities(qd);
+    world.step();
+  }
+  EXPECT_LT(world.joint_positions()[kArmDof], held - 0.1) << "back off the stop at the commanded speed";
+}
+
 TEST(World, FreeBallFlightMatchesTheClosedForm) {
   WorldParams params;
   World world(testing::robot_description(), testing::robot(), params);

@@ -686,10 +686,6 @@ void World::set_motor_time_constants(const JointVector& tau) {
   }
 }
 
-/// A motor with a velocity loop closes 1 - exp(-h / tau) of the joint's velocity error in this
-/// physics step, from the velocity the joint has now (however an impulse left it). The motor then
-/// holds that step's target within its torque limit, so the free dynamics (gravity) do not sag
-/// it: the loop's feedforward.
 void World::Impl::update_limits() {
   for (std::size_t k = 0; k < kDof; ++k) {
     btMultiBodyJointLimitConstraint& c = *limits[k];
@@ -703,6 +699,10 @@ void World::Impl::update_limits() {
   }
 }
 
+/// A motor with a velocity loop closes 1 - exp(-h / tau) of the joint's velocity error in this
+/// physics step, from the velocity the joint has now (however an impulse left it). The motor then
+/// holds that step's target within its torque limit, so the free dynamics (gravity) do not sag
+/// it: the loop's feedforward.
 void World::Impl::lag_motor_targets() {
   const double h = physics_dt();
   for (std::size_t k = 0; k < kDof; ++k) {

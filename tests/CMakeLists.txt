@@ -11,6 +11,7 @@ catchsim_add_executable(catchsim_tests
   estimation_test.cpp
   assets_test.cpp
   world_test.cpp
+  inverse_dynamics_test.cpp
   bounce_test.cpp
   cup_test.cpp
   urdf_validation_test.cpp
@@ -33,7 +34,10 @@ catchsim_add_executable(catchsim_tests
   limits_test.cpp
   peer_scene_test.cpp)
 target_compile_definitions(catchsim_tests PRIVATE CATCHSIM_ASSETS_DIR="${CATCHSIM_ASSETS_DIR}")
-target_link_libraries(catchsim_tests PRIVATE catchsim::viz catchsim::assetgen NLopt::nlopt GTest::gtest GTest::gmock GTest::gtest_main)
+target_link_libraries(catchsim_tests PRIVATE catchsim::viz catchsim::assetgen NLopt::nlopt GTest::gtest GTest::gmock GTest::gtest_main
+                      PkgConfig::BULLET)
+# The direct motor solve's inverse dynamics is internal to the physics; its test checks it against Bullet.
+target_include_directories(catchsim_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/sim/src)
 # GoogleTest, Eigen and the test helpers parsed once for the suite's files, not in each.
 target_precompile_headers(catchsim_tests PRIVATE
   <gtest/gtest.h> <gmock/gmock.h> <Eigen/Core> <Eigen/Geometry> <cmath> <filesystem> <fstream> <sstream> <string>

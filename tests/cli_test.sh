@@ -227,8 +227,10 @@ fi
 # Cameras by name: --camera is the camera file given under trial.cameras, and sensing by it.
 assets=$(dirname "$0")/../assets
 cam_config="{\"trial\": {\"sensing\": \"cameras\", \"cameras\": [$(cat "$assets/cameras/d435_848x100.json")]}}"
-by_flag=$("$bin" run --camera d435_848x100 --json 2>&1 | sed -E 's/"(mean|max)_plan_ms":[^,]*,//g')
-by_config=$("$bin" run --config "$cam_config" --json 2>&1 | sed -E 's/"(mean|max)_plan_ms":[^,]*,//g')
+# The plans' measured times (and so how many were slow) are the machine's, not the trial's.
+untimed='s/"(mean|max)_plan_ms":[^,]*,//g; s/,"slow_plans":[0-9]+//g'
+by_flag=$("$bin" run --camera d435_848x100 --json 2>&1 | sed -E "$untimed")
+by_config=$("$bin" run --config "$cam_config" --json 2>&1 | sed -E "$untimed")
 if [[ -n "$by_flag" && "$by_flag" == "$by_config" && "$by_flag" == *'"outcome":'* ]]; then
   passes=$((passes + 1))
 else

@@ -189,10 +189,11 @@ TEST(Trial, SteppedByHandEqualsRunToTheEnd) {
   EXPECT_EQ(trial.facts().plans, r.plans);
 }
 
-/// Every field of the two summaries but the measured compute times.
+/// Every field of the two summaries but the measured compute times (and so which plans were slow).
 void expect_same_trial(const TrialResult& a, const TrialResult& b, const std::string& what) {
   TrialSummary x = a, y = b;
   x.mean_plan_ms = x.max_plan_ms = y.mean_plan_ms = y.max_plan_ms = 0.0;
+  x.slow_plans = y.slow_plans = 0;
   EXPECT_EQ(fields::to_json(x), fields::to_json(y)) << what;
 }
 
@@ -338,26 +339,32 @@ TEST(Trial, ClosingTheLoopOnTheForecastHalvesTheLabsTrackingError) {
   EXPECT_LT(with, 0.7 * without);
 }
 
-// The solver's convergence decides the measured accelerations: at Bullet's 10 iterations the
-// motors fall short where the arm reverses and overshoot Table II catching up; the default (up to
-// 30, stopping once converged) agrees with 50.
+// The solver's convergence decides the measured accelerations when the motors are its rows: at
+// Bullet's 10 iterations they fall short where the arm reverses and overshoot Table II catching
+// up; the default (up to 30, stopping once converged) agrees with 50. The direct motors (the
+// default) reach their targets whatever the iterations, and measure what the converged rows do.
 TEST(Trial, MeasuredAccelerationsConvergeInTheSolversIterations) {
   const Throw t = fig5_throw(76);  // the default campaign's worst at 10 iterations
-  auto ratio = [&](int iterations, double residual) {
+  auto ratio = [&](bool direct, int iterations, double residual) {
     TrialConfig c = config("ds");
     c.index = 76;
+    c.world.contact.direct_motors = direct;
     c.world.contact.solver_iterations = iterations;
     c.world.contact.solver_residual = residual;
     return run_trial(testing::robot(), testing::robot_description(), c, t).max_qdd_ratio;
   };
   const ContactParams defaults;
-  const double r10 = ratio(10, 0.0), r = ratio(defaults.solver_iterations, defaults.solver_residual),
-               r50 = ratio(50, 0.0);
-  std::printf("fig5 throw 76, ds: largest acceleration / Table II at 10 iterations %.4f, the default %.4f, 50 %.4f\n",
-              r10, r, r50);
+  const double r10 = ratio(false, 10, 0.0), r = ratio(false, defaults.solver_iterations, defaults.solver_residual),
+               r50 = ratio(false, 50, 0.0), d10 = ratio(true, 10, 0.0),
+               d = ratio(true, defaults.solver_iterations, defaults.solver_residual);
+  std::printf("fig5 throw 76, ds: largest acceleration / Table II, motors as rows: at 10 iterations %.4f, the "
+              "default %.4f, 50 %.4f; direct: at 10 %.4f, the default %.4f\n",
+              r10, r, r50, d10, d);
   EXPECT_GT(r10, 1.08);
   EXPECT_NEAR(r, r50, 0.01);
   EXPECT_LE(r, 1.1);
+  EXPECT_NEAR(d10, d, 1e-3) << "the direct motors do not iterate";
+  EXPECT_NEAR(d, r50, 0.01) << "and do what the converged rows do";
 }
 
 }  // namespace

@@ -103,6 +103,67 @@ TEST(World, AJointDrivenIntoItsStopIsHeldThereAndLeavesItFreely) {
   EXPECT_LT(world.joint_positions()[kArmDof], held - 0.1) << "back off the stop at the commanded speed";
 }
 
+/// One physics step of the robot alone from (q, qd) towards `command`; its joint velocities after.
+JointVector one_step(bool direct, const JointVector& q, const JointVector& qd, const JointVector& command,
+                     JointVector* efforts = nullptr) {
+  WorldParams p;
+  p.contact.direct_motors = direct;
+  World world(testing::robot_description(), testing::robot(), p);
+  world.set_robot_state(q, qd);
+  world.command_velocities(command);
+  world.step();
+  if (efforts != nullptr) *efforts = world.last_peak_efforts();
+  return world.joint_velocities();
+}
+
+// With nothing touching the arm and no joint at its stop, each motor's torque is the arm's inverse
+// dynamics for the acceleration that reaches its target in the step, and the joints land on their
+// targets (InverseDynamics.* checks that Bullet's forward pass would too), where the solver's
+// rows, from a cold start, stop short by their iterations' shortfall (mrad/s); both need much the
+// same torques. A step that would need more than a joint's effort solves the rows.
+TEST(World, DirectMotorsReachTheirTargetsAndFallBackToRowsPastTheirEffort) {
+  const RobotModel& m = testing::robot();
+  const RobotDescription& d = testing::robot_description();
+  const double h = WorldParams{}.contact.physics_dt;
+  Rng rng(testing::test_seed(), 0, 11);
+  double worst_direct = 0.0, worst_rows = 0.0, worst_effort_share = 0.0;
+  for (int trial = 0; trial < testing::scaled(50); ++trial) {
+    JointVector q, qd, command;
+    for (int k = 0; k < kDof; ++k) {
+      const JointLimits& L = m.limits(k);
+      const double margin = 0.1 * (L.q_max - L.q_min);
+      q[k] = rng.uniform(L.q_min + margin, L.q_max - margin);
+      qd[k] = rng.uniform(-0.5, 0.5) * L.qd_max;
+      command[k] = qd[k] + rng.uniform(-1.0, 1.0) * L.qdd_max * h;
+    }
+    JointVector direct_efforts, rows_efforts;
+    const JointVector direct = one_step(true, q, qd, command, &direct_efforts);
+    const JointVector rows = one_step(false, q, qd, command, &rows_efforts);
+    worst_direct = std::max(worst_direct, (direct - command).cwiseAbs().maxCoeff());
+    worst_rows = std::max(worst_rows, (rows - command).cwiseAbs().maxCoeff());
+    for (int k = 0; k < kDof; ++k) {
+      const std::string& name = m.joints[static_cast<std::size_t>(k)].name;
+      const double effort = d.joints[static_cast<std::size_t>(d.joint_index(name))].effort;
+      ASSERT_LE(direct_efforts[k], effort) << name;
+      worst_effort_share = std::max(worst_effort_share, std::abs(direct_efforts[k] - rows_efforts[k]) / effort);
+    }
+  }
+  std::printf("largest velocity error after one step: direct %.3g, rows %.3g rad/s or m/s; largest effort "
+              "difference %.3g of the joint's effort\n",
+              worst_direct, worst_rows, worst_effort_share);
+  EXPECT_LT(worst_direct, 1e-12) << "on the targets";
+  EXPECT_LT(worst_rows, 1e-2) << "the rows approach the same targets";
+  EXPECT_LT(worst_effort_share, 0.05) << "with much the same torques";
+
+  // The shoulder commanded from rest to its top speed in one step needs far more than its effort.
+  const JointVector q = m.q_start, qd = JointVector::Zero();
+  JointVector command = JointVector::Zero();
+  command[1] = m.limits(1).qd_max;
+  const JointVector direct = one_step(true, q, qd, command), rows = one_step(false, q, qd, command);
+  EXPECT_LT(direct[1], 0.5 * command[1]) << "bounded by the effort";
+  for (int k = 0; k < kDof; ++k) EXPECT_EQ(direct[k], rows[k]) << "the rows, bit for bit, joint " << k;
+}
+
 TEST(World, FreeBallFlightMatchesTheClosedForm) {
   WorldParams params;
   World world(testing::robot_description(), testing::robot(), params);

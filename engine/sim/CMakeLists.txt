@@ -8,6 +8,7 @@ catchsim_add_library(catchsim_sim sim
   src/surfaces.cpp
   src/cup.cpp
   src/world.cpp
+  src/inverse_dynamics.cpp
   src/trial.cpp
   src/bench_trial.cpp
   src/peer_scene.cpp

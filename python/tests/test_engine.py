@@ -389,7 +389,7 @@ def test_a_plugin_planner_and_controller_run_from_python(tmp_path):
                           controller="scaled_pd")
     by = {}
     for r in c.records():
-        by.setdefault(r.pop("planner"), []).append({k: v for k, v in r.items() if not k.endswith("plan_ms")})
+        by.setdefault(r.pop("planner"), []).append({k: v for k, v in r.items() if k not in MEASURED})
     assert sorted(by["wrapped"], key=lambda r: r["index"]) == sorted(by["ds"], key=lambda r: r["index"])
     assert json.loads((tmp_path / "c" / "manifest.json").read_text())["plugins"]["files"][0]["path"] == plugin
     catchsim.load_plugin(plugin)

@@ -324,7 +324,8 @@ GoldenDefaults golden_defaults(const std::string& assets_dir) {
       c.cup.shape.kind = CupKind::Urdf;
       c.cup.shape.rim = c.cup.shape.bottom + 0.1;  // the former links.json cup: its bottom and inner depth
       ContactParams& contact = c.world.contact;
-      contact.step_near_floor = contact.warm_start = contact.shape_tree = contact.merge_fixed_links = false;
+      contact.step_near_floor = contact.warm_start = contact.shape_tree = contact.merge_fixed_links =
+      contact.direct_motors = false;
       contact.penetration_budget = 0.0002;  // the budget and margin before the bottle
       contact.reach_margin = 0.005;
       c.actuation.arm.lag_in_motor = c.actuation.base.lag_in_motor = false;

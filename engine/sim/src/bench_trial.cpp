@@ -19,7 +19,8 @@ TrialConfig contact_before_pairs(TrialConfig c) {
   c.cup = CupDescription{};  // the lined cup, the former links.json's
   c.cup.surface = product_rule(L::kBallRestitution, L::kBallFriction, L::kLiningRestitution, L::kLiningFriction);
   ContactParams& contact = c.world.contact;
-  contact.step_near_floor = contact.warm_start = contact.shape_tree = contact.merge_fixed_links = false;
+  contact.step_near_floor = contact.warm_start = contact.shape_tree = contact.merge_fixed_links =
+      contact.direct_motors = false;
   contact.penetration_budget = 0.0002;  // the budget and margin before the bottle
   contact.reach_margin = 0.005;
   c.actuation.arm.lag_in_motor = c.actuation.base.lag_in_motor = false;

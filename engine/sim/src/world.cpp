@@ -1,5 +1,7 @@
 #include "catchsim/sim/world.hpp"
 
+#include "inverse_dynamics.hpp"
+
 #include "catchsim/sim/mesh.hpp"
 #include "catchsim/planners/ball.hpp"
 #include "catchsim/robot/types.hpp"
@@ -126,18 +128,28 @@ bool within(const btVector3& p, btScalar r, const btVector3& lo, const btVector3
   return (nearest - p).length2() <= r * r;
 }
 
-/// Bullet's multibody world with one hook: the ball's contact points take their pair's
-/// restitution and friction after collision detection and before the solver (Bullet would have
-/// multiplied the two bodies' values).
+/// Bullet's multibody world with one hook after collision detection and before the solver: there
+/// the ball's contact points take their pair's restitution and friction (Bullet would have
+/// multiplied the two bodies' values), and the robot's motors are set up. When the hook has
+/// stepped the robot's velocities itself (it returns true), the robot sits the solve out: Bullet's
+/// articulated-body pass would only find the velocities it was given.
 class PairedWorld final : public btMultiBodyDynamicsWorld {
  public:
   using btMultiBodyDynamicsWorld::btMultiBodyDynamicsWorld;
-  std::function<void()> before_solve;
+  std::function<bool()> before_solve;
+  btMultiBody* robot = nullptr;
 
  protected:
   void solveConstraints(btContactSolverInfo& info) override {
-    before_solve();
+    if (!before_solve()) {
+      btMultiBodyDynamicsWorld::solveConstraints(info);
+      return;
+    }
+    // Bullet's world keeps its multibodies in a list and nothing else of them: out of it for
+    // the solve, the robot keeps its colliders, constraints and place in every other pass.
+    removeMultiBody(robot);
     btMultiBodyDynamicsWorld::solveConstraints(info);
+    addMultiBody(robot);
   }
 };
 
@@ -152,6 +164,9 @@ class JointVelocityMotor final : public btMultiBodyConstraint {
     m_maxAppliedImpulse = max_impulse;
   }
   void setVelocityTarget(double v) { target_ = v; }
+  double velocityTarget() const { return target_; }
+  /// Whether the motor is a row of this step's solve (else its torque is applied directly).
+  bool as_rows = true;
 
   void finalizeMultiDof() override {
     allocateJacobiansMultiDof();
@@ -168,7 +183,7 @@ class JointVelocityMotor final : public btMultiBodyConstraint {
   void createConstraintRows(btMultiBodyConstraintArray& rows, btMultiBodyJacobianData& data,
                             const btContactSolverInfo& info) override {
     if (m_numDofsFinalized != m_jacSizeBoth) finalizeMultiDof();
-    if (m_maxAppliedImpulse == 0.0) return;
+    if (m_maxAppliedImpulse == 0.0 || !as_rows) return;
     btMultiBodySolverConstraint& row = rows.expandNonInitializing();
     // The other side of the row is the fixed world: it takes no impulse.
     row.m_solverBodyIdA = row.m_solverBodyIdB = data.m_fixedBodyId;
@@ -252,11 +267,12 @@ void ContactParams::fields(fields::Archive& a) {
   a.integer("solver_iterations", solver_iterations, 1, 1000, fields::Need::Optional);
   a.number("solver_residual", solver_residual, fields::closed(0.0, 1.0), fields::Need::Optional);
   // Recordings made before it ended their trials at the floor, with no finer step there.
-  if (a.reading_whole()) step_near_floor = warm_start = shape_tree = merge_fixed_links = false;
+  if (a.reading_whole()) step_near_floor = warm_start = shape_tree = merge_fixed_links = direct_motors = false;
   a.boolean("step_near_floor", step_near_floor, fields::Need::Optional);
   a.boolean("warm_start", warm_start, fields::Need::Optional);
   a.boolean("shape_tree", shape_tree, fields::Need::Optional);
   a.boolean("merge_fixed_links", merge_fixed_links, fields::Need::Optional);
+  a.boolean("direct_motors", direct_motors, fields::Need::Optional);
 }
 
 ContactParams ContactParams::refined(int factor) const {
@@ -338,6 +354,13 @@ struct World::Impl {
   std::array<btMultiBodyJointLimitConstraint*, kDof> limits{};
   std::array<bool, kDof> limit_in_world{};
   void update_limits();
+  /// Scratch of the direct motor solve: joint accelerations and torques in Bullet's dof order.
+  InverseDynamicsScratch id_scratch;
+  btAlignedObjectArray<double> id_qdd, id_tau;
+  /// This physics step's motors: with nothing solved with them (direct_motors), the torques that
+  /// reach their targets, if within their efforts; else rows. `touched`: the ball has contact
+  /// points on a link. Whether the robot's velocities have been stepped here.
+  bool choose_motor_solve(bool touched);
   JointVector peak_effort = JointVector::Zero();
   std::array<double, kDof> effort{};          ///< each motor's force or torque bound
   std::array<double, kDof> motor_tau{};       ///< each motor's velocity-loop time constant, s
@@ -380,7 +403,7 @@ struct World::Impl {
   void use_substeps(int n);
   /// What the ball touched in the physics step that ended at t, and its bounces.
   BallContacts physics_step_contacts(double t);
-  void apply_surfaces();
+  bool apply_surfaces();
   void lag_motor_targets();
 
   void update_transforms() {
@@ -516,6 +539,8 @@ void World::Impl::add_motors_and_limits(const RobotDescription& d, const RobotMo
     dof_link[static_cast<std::size_t>(k)] = link;
     auto limit = std::make_unique<btMultiBodyJointLimitConstraint>(robot.get(), link, j.lower, j.upper);
     auto motor = std::make_unique<JointVelocityMotor>(robot.get(), link, j.effort * physics_dt());
+    // Its impulse's storage, which a step that applies its torque directly writes.
+    motor->finalizeMultiDof();
     effort[static_cast<std::size_t>(k)] = j.effort;
     motors[static_cast<std::size_t>(k)] = motor.get();
     limits[static_cast<std::size_t>(k)] = limit.get();
@@ -619,7 +644,7 @@ World::World(const RobotDescription& d, const RobotModel& model, const WorldPara
   w.world.getSolverInfo().m_erp2 = params.contact.erp2;
   w.world.getSolverInfo().m_numIterations = params.contact.solver_iterations;
   w.world.getSolverInfo().m_leastSquaresResidualThreshold = params.contact.solver_residual;
-  w.world.before_solve = [&w] { w.apply_surfaces(); };
+  w.world.before_solve = [&w] { return w.choose_motor_solve(w.apply_surfaces()); };
   if (params.contact.warm_start) {
     // Each step's solve starts from the last step's impulses (the motors hold much the same
     // torques from one step to the next), and stops as before at solver_residual.
@@ -629,9 +654,12 @@ World::World(const RobotDescription& d, const RobotModel& model, const WorldPara
   w.surfaces = {params.floor, params.links};
   // Bullet's results depend on the order in which objects join the world.
   w.build_multibody(d);
+  w.world.robot = w.robot.get();
   w.link_omega.resize(w.robot->getNumLinks() + 1);
   w.link_vel.resize(w.robot->getNumLinks() + 1);
   w.add_motors_and_limits(d, model);
+  w.id_qdd.resize(w.robot->getNumDofs());
+  w.id_tau.resize(w.robot->getNumDofs());
   w.add_link_colliders(d);
   w.add_ball();
   w.add_floor();
@@ -782,7 +810,8 @@ void World::Impl::use_substeps(int n) {
 
 /// Each contact point of the ball takes its surface's pair: the restitution at the point's normal
 /// approach speed, and the friction. Links' velocities are found only when the ball touches one.
-void World::Impl::apply_surfaces() {
+/// Whether it has contact points on a link.
+bool World::Impl::apply_surfaces() {
   const btVector3 v_ball = ball->getLinearVelocity();
   closing.clear();
   bool have_link_velocities = false;
@@ -812,6 +841,32 @@ void World::Impl::apply_surfaces() {
       pt.m_combinedSpinningFriction = 0.0;
     }
   }
+  return have_link_velocities;
+}
+
+bool World::Impl::choose_motor_solve(bool touched) {
+  bool direct = params.contact.direct_motors && !touched &&
+                std::none_of(limit_in_world.begin(), limit_in_world.end(), [](bool at) { return at; });
+  const double h = physics_dt();
+  if (direct) {
+    for (std::size_t k = 0; k < kDof; ++k) {
+      const int dof = robot->getLink(dof_link[k]).m_dofOffset;
+      id_qdd[dof] = (motors[k]->velocityTarget() - robot->getJointVel(dof_link[k])) / h;
+    }
+    joint_torques(*robot, &id_qdd[0], &id_tau[0], id_scratch);
+    for (std::size_t k = 0; k < kDof && direct; ++k)
+      direct = std::abs(id_tau[robot->getLink(dof_link[k]).m_dofOffset]) * h <= motors[k]->getMaxAppliedImpulse();
+  }
+  for (std::size_t k = 0; k < kDof; ++k) {
+    motors[k]->as_rows = !direct;
+    if (!direct) continue;
+    // What the step's articulated-body pass would do with these torques: the link frames at the
+    // joints' positions, and the joints at their targets (a test checks the pass lands there).
+    robot->setJointVel(dof_link[k], motors[k]->velocityTarget());
+    motors[k]->internalSetAppliedImpulse(0, id_tau[robot->getLink(dof_link[k]).m_dofOffset] * h);
+  }
+  if (direct) robot->forwardKinematics(scratch_q, scratch_m);
+  return direct;
 }
 
 BallContacts World::Impl::physics_step_contacts(double t) {

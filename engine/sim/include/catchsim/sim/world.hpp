@@ -102,6 +102,12 @@ struct ContactParams {
   /// constraint row's response cost a pass over the bodies. Recordings from before had a body
   /// for every link.
   bool merge_fixed_links = true;
+  /// A physics step in which the ball touches no link and no joint is at its stop gives each
+  /// motor the torque that reaches its velocity target exactly (the arm's inverse dynamics, one
+  /// pass over the chain), when every such torque is within its joint's effort; otherwise, and
+  /// always when off, the motors are constraint rows that the sequential-impulse solver takes
+  /// towards their targets with the contacts. Recordings from before solved every step's rows.
+  bool direct_motors = true;
 
   /// Bullet's own solver settings: what a recording without them was made with.
   static constexpr int kBulletIterations = 10;
@@ -109,7 +115,7 @@ struct ContactParams {
   /// What catchsim had before this contact model (Bullet's defaults, one physics step per
   /// control step of `dt`): what a recording without a "contact" object was made with.
   static ContactParams bullet_defaults(double dt) {
-    return {0.2, 0.1, dt, dt, 0.0008, 0.005, kBulletIterations, kBulletResidual, false, false, false, false};
+    return {0.2, 0.1, dt, dt, 0.0008, 0.005, kBulletIterations, kBulletResidual, false, false, false, false, false};
   }
   /// The same physics with every step `factor` times finer: for convergence checks.
   ContactParams refined(int factor) const;

@@ -1,0 +1,22 @@
+#pragma once
+
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+
+namespace catchsim {
+
+/// Scratch of joint_torques, kept so that a physics step allocates nothing.
+struct InverseDynamicsScratch {
+  btAlignedObjectArray<btSpatialMotionVector> velocity, acceleration;
+  btAlignedObjectArray<btSpatialForceVector> force;
+  btAlignedObjectArray<btMatrix3x3> rot_from_world;
+};
+
+/// The joint forces and torques that give a fixed-base multibody the joint accelerations qdd
+/// (one per degree of freedom, in Bullet's dof order) under the forces applied to its links
+/// (gravity among them: Bullet applies it before the step's solve) and its velocity-product
+/// terms: the recursive Newton-Euler algorithm in Bullet's own link frames, the inverse of the
+/// articulated-body pass of a Bullet step (with no damping, as catchsim's robot has none). tau
+/// gets one value per degree of freedom.
+void joint_torques(const btMultiBody& body, const double* qdd, double* tau, InverseDynamicsScratch& scratch);
+
+}  // namespace catchsim

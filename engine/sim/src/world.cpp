@@ -145,12 +145,19 @@ class PairedWorld final : public btMultiBodyDynamicsWorld {
       btMultiBodyDynamicsWorld::solveConstraints(info);
       return;
     }
-    // Bullet's world keeps its multibodies in a list and nothing else of them: out of it for
-    // the solve, the robot keeps its colliders, constraints and place in every other pass.
+    // Bullet's world keeps its multibodies and their constraints in lists and nothing else of
+    // them: out of them for the solve, the robot keeps its colliders and place in every other
+    // pass, and its motors, which make no rows in such a step, cost no island sorting.
     removeMultiBody(robot);
+    stashed.copyFromArray(m_multiBodyConstraints);
+    m_multiBodyConstraints.resize(0);
     btMultiBodyDynamicsWorld::solveConstraints(info);
+    m_multiBodyConstraints.copyFromArray(stashed);
     addMultiBody(robot);
   }
+
+ private:
+  btAlignedObjectArray<btMultiBodyConstraint*> stashed;
 };
 
 /// A joint's velocity motor: one constraint row on the joint's own velocity, bounded by the drive's
@@ -336,9 +343,23 @@ void WorldParams::validate() const {
 int WorldParams::min_substeps() const { return static_cast<int>(std::round(dt / contact.physics_dt)); }
 int WorldParams::max_substeps() const { return static_cast<int>(std::round(dt / contact.finest_physics_dt)); }
 
+namespace {
+
+/// Bullet's pools of contact manifolds and pair algorithms, sized for the ball's pairs: its
+/// defaults (4096 of each) cost a world about 7 M instructions to clear, a tenth of a trial's
+/// physics. Past a pool's size Bullet allocates from the heap, with the same results.
+btDefaultCollisionConstructionInfo collision_pools() {
+  btDefaultCollisionConstructionInfo info;
+  info.m_defaultMaxPersistentManifoldPoolSize = 64;
+  info.m_defaultMaxCollisionAlgorithmPoolSize = 256;
+  return info;
+}
+
+}  // namespace
+
 struct World::Impl {
   WorldParams params;
-  btDefaultCollisionConfiguration config;
+  btDefaultCollisionConfiguration config{collision_pools()};
   btCollisionDispatcher dispatcher{&config};
   btDbvtBroadphase broadphase;
   btMultiBodyConstraintSolver solver;
@@ -406,8 +427,14 @@ struct World::Impl {
   bool apply_surfaces();
   void lag_motor_targets();
 
-  void update_transforms() {
+  /// Whether the links' cached frames (forwardKinematics) are those of the joints' positions now.
+  bool kinematics_current = false;
+  void forward_kinematics() {
     robot->forwardKinematics(scratch_q, scratch_m);
+    kinematics_current = true;
+  }
+  void update_transforms() {
+    forward_kinematics();
     robot->updateCollisionObjectWorldTransforms(scratch_q, scratch_m);
   }
 
@@ -865,7 +892,7 @@ bool World::Impl::choose_motor_solve(bool touched) {
     robot->setJointVel(dof_link[k], motors[k]->velocityTarget());
     motors[k]->internalSetAppliedImpulse(0, id_tau[robot->getLink(dof_link[k]).m_dofOffset] * h);
   }
-  if (direct) robot->forwardKinematics(scratch_q, scratch_m);
+  if (direct && !kinematics_current) forward_kinematics();
   return direct;
 }
 
@@ -939,6 +966,7 @@ void World::step() {
     }
     w.update_limits();
     w.world.stepSimulation(h, 0, h);
+    w.kinematics_current = false;
     const BallContacts c = w.physics_step_contacts(static_cast<double>(w.steps) * w.params.dt + (i + 1) * h);
     w.contacts.floor = w.contacts.floor || c.floor;
     w.contacts.robot_impulse = w.contacts.robot_impulse || c.robot_impulse;
@@ -955,7 +983,7 @@ void World::step() {
           std::max(i == 0 ? 0.0 : w.peak_effort[static_cast<int>(k)], std::abs(w.motors[k]->getAppliedImpulse(0)) / h);
   }
   ++w.steps;
-  w.robot->forwardKinematics(w.scratch_q, w.scratch_m);
+  w.forward_kinematics();
 }
 
 int World::last_substeps() const { return impl_->substeps; }

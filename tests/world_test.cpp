@@ -164,6 +164,47 @@ TEST(World, DirectMotorsReachTheirTargetsAndFallBackToRowsPastTheirEffort) {
   for (int k = 0; k < kDof; ++k) EXPECT_EQ(direct[k], rows[k]) << "the rows, bit for bit, joint " << k;
 }
 
+/// The ball set down at rest on the cup's bottom, the arm held by PD at its start for 300 steps:
+/// the arm's joints at the end, and how many physics steps solved the motors directly.
+std::pair<JointVector, long> hold_a_resting_ball(bool direct, bool ball = true) {
+  const RobotModel& m = testing::robot();
+  TrialConfig c;
+  testing::use_ball_and_cup(c);
+  c.world.contact.direct_motors = direct;
+  const RobotDescription d = testing::robot_with_cup(c);
+  World world(d, m, c.world);
+  const int cup = d.link_index("cup");
+  const Eigen::Isometry3d X_WC = world.link_frame(cup);
+  const Eigen::Vector3d axis = X_WC.linear().col(2);
+  world.set_ball_state(ball ? Eigen::Vector3d(X_WC * Eigen::Vector3d(0, 0, c.cup.shape.bottom) + axis * c.world.ball.radius)
+                            : Eigen::Vector3d(0, 0, -10),
+                       Eigen::Vector3d::Zero());
+  for (int k = 0; k < 300; ++k) {
+    world.command_velocities(
+        pd_velocity_command(m, PdGains{}, m.q_start, JointVector::Zero(), world.joint_positions(), world.joint_velocities()));
+    world.step();
+    EXPECT_TRUE(!ball || world.ball_contacts().robot) << "the ball stays on the cup, step " << k;
+  }
+  return {world.joint_positions(), world.direct_motor_steps()};
+}
+
+// A ball at rest on a link closes on it no faster than Bullet's restitution threshold, and its
+// weight needs a small part of any joint's effort: the motors keep their direct torques and the
+// ball's contact is solved against the arm they drive. The arm then feels the ball's weight a
+// step before its motors answer it, where rows answer within the step: it sags by a fraction of a
+// milliradian under PD (the rows and the direct motors hold it alike to 1e-8 without the ball).
+TEST(World, ARestingBallKeepsTheMotorsDirectAndTheArmWhereRowsHoldIt) {
+  const auto [direct, direct_steps] = hold_a_resting_ball(true);
+  const auto [rows, rows_steps] = hold_a_resting_ball(false);
+  const JointVector free_direct = hold_a_resting_ball(true, false).first, free_rows = hold_a_resting_ball(false, false).first;
+  std::printf("a resting ball held 300 steps: %ld of them direct; joints %.3g rad from the rows' hold (%.3g without the ball)\n",
+              direct_steps, (direct - rows).cwiseAbs().maxCoeff(), (free_direct - free_rows).cwiseAbs().maxCoeff());
+  EXPECT_GT(direct_steps, 290) << "all but the settling steps";
+  EXPECT_EQ(rows_steps, 0);
+  EXPECT_LT((direct - rows).cwiseAbs().maxCoeff(), 5e-4);
+  EXPECT_LT((free_direct - free_rows).cwiseAbs().maxCoeff(), 1e-8);
+}
+
 TEST(World, FreeBallFlightMatchesTheClosedForm) {
   WorldParams params;
   World world(testing::robot_description(), testing::robot(), params);

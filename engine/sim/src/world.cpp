@@ -378,10 +378,11 @@ struct World::Impl {
   /// Scratch of the direct motor solve: joint accelerations and torques in Bullet's dof order.
   InverseDynamicsScratch id_scratch;
   btAlignedObjectArray<double> id_qdd, id_tau;
-  /// This physics step's motors: with nothing solved with them (direct_motors), the torques that
-  /// reach their targets, if within their efforts; else rows. `touched`: the ball has contact
-  /// points on a link. Whether the robot's velocities have been stepped here.
-  bool choose_motor_solve(bool touched);
+  /// This physics step's motors (direct_motors): the torques that reach their targets, if within
+  /// their efforts and the ball touches no link or rests on it (`approach`, apply_surfaces');
+  /// else rows. Whether the robot's velocities have been stepped here (it touches nothing).
+  bool choose_motor_solve(double approach);
+  long direct_steps = 0;
   JointVector peak_effort = JointVector::Zero();
   std::array<double, kDof> effort{};          ///< each motor's force or torque bound
   std::array<double, kDof> motor_tau{};       ///< each motor's velocity-loop time constant, s
@@ -424,7 +425,7 @@ struct World::Impl {
   void use_substeps(int n);
   /// What the ball touched in the physics step that ended at t, and its bounces.
   BallContacts physics_step_contacts(double t);
-  bool apply_surfaces();
+  double apply_surfaces();
   void lag_motor_targets();
 
   /// Whether the links' cached frames (forwardKinematics) are those of the joints' positions now.
@@ -837,11 +838,12 @@ void World::Impl::use_substeps(int n) {
 
 /// Each contact point of the ball takes its surface's pair: the restitution at the point's normal
 /// approach speed, and the friction. Links' velocities are found only when the ball touches one.
-/// Whether it has contact points on a link.
-bool World::Impl::apply_surfaces() {
+/// The fastest approach of the ball's contact points on a link (-inf: it has none).
+double World::Impl::apply_surfaces() {
   const btVector3 v_ball = ball->getLinearVelocity();
   closing.clear();
   bool have_link_velocities = false;
+  double fastest_on_link = -INFINITY;
   const int n = dispatcher.getNumManifolds();
   for (int m = 0; m < n; ++m) {
     btPersistentManifold* man = dispatcher.getManifoldByIndexInternal(m);
@@ -862,17 +864,22 @@ bool World::Impl::apply_surfaces() {
       // The normal points from body 1 to body 0.
       const double approach = (ball_first ? -1.0 : 1.0) * (v_ball - v_other).dot(pt.m_normalWorldOnB);
       closing.emplace_back(&pt, approach);
+      if (link != nullptr) fastest_on_link = std::max(fastest_on_link, approach);
       pt.m_combinedRestitution = s.restitution_at(std::max(approach, 0.0));
       pt.m_combinedFriction = s.friction;
       pt.m_combinedRollingFriction = 0.0;
       pt.m_combinedSpinningFriction = 0.0;
     }
   }
-  return have_link_velocities;
+  return fastest_on_link;
 }
 
-bool World::Impl::choose_motor_solve(bool touched) {
-  bool direct = params.contact.direct_motors && !touched &&
+bool World::Impl::choose_motor_solve(double approach) {
+  const bool touched = approach > -INFINITY;
+  // At rest on a link (closing no faster than Bullet's restitution threshold, below which it
+  // bounces not at all) the ball's contact needs a small part of any joint's effort.
+  const bool resting = approach <= world.getSolverInfo().m_restitutionVelocityThreshold;
+  bool direct = params.contact.direct_motors && resting &&
                 std::none_of(limit_in_world.begin(), limit_in_world.end(), [](bool at) { return at; });
   const double h = physics_dt();
   if (direct) {
@@ -887,13 +894,17 @@ bool World::Impl::choose_motor_solve(bool touched) {
   for (std::size_t k = 0; k < kDof; ++k) {
     motors[k]->as_rows = !direct;
     if (!direct) continue;
-    // What the step's articulated-body pass would do with these torques: the link frames at the
-    // joints' positions, and the joints at their targets (a test checks the pass lands there).
-    robot->setJointVel(dof_link[k], motors[k]->velocityTarget());
-    motors[k]->internalSetAppliedImpulse(0, id_tau[robot->getLink(dof_link[k]).m_dofOffset] * h);
+    const double tau = id_tau[robot->getLink(dof_link[k]).m_dofOffset];
+    motors[k]->internalSetAppliedImpulse(0, tau * h);
+    // Touched, the robot takes its contacts in the solve, its joints driven by these torques.
+    if (touched) robot->addJointTorque(dof_link[k], tau);
+    // Else what the step's articulated-body pass would do with them: the joints at their
+    // targets (a test checks the pass lands there), the link frames at the joints' positions.
+    else robot->setJointVel(dof_link[k], motors[k]->velocityTarget());
   }
-  if (direct && !kinematics_current) forward_kinematics();
-  return direct;
+  direct_steps += direct;
+  if (direct && !touched && !kinematics_current) forward_kinematics();
+  return direct && !touched;
 }
 
 BallContacts World::Impl::physics_step_contacts(double t) {
@@ -987,6 +998,8 @@ void World::step() {
 }
 
 int World::last_substeps() const { return impl_->substeps; }
+
+long World::direct_motor_steps() const { return impl_->direct_steps; }
 
 JointVector World::last_peak_efforts() const { return impl_->peak_effort; }
 

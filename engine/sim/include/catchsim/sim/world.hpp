@@ -102,11 +102,12 @@ struct ContactParams {
   /// constraint row's response cost a pass over the bodies. Recordings from before had a body
   /// for every link.
   bool merge_fixed_links = true;
-  /// A physics step in which the ball touches no link and no joint is at its stop gives each
-  /// motor the torque that reaches its velocity target exactly (the arm's inverse dynamics, one
-  /// pass over the chain), when every such torque is within its joint's effort; otherwise, and
-  /// always when off, the motors are constraint rows that the sequential-impulse solver takes
-  /// towards their targets with the contacts. Recordings from before solved every step's rows.
+  /// A physics step in which no joint is at its stop and the ball touches no link, or rests on one
+  /// (closing no faster than Bullet's restitution threshold), gives each motor the torque that
+  /// reaches its velocity target (the arm's inverse dynamics, one pass over the chain), when every
+  /// such torque is within its joint's effort; otherwise, and always when off, the motors are
+  /// constraint rows that the sequential-impulse solver takes towards their targets with the
+  /// contacts. Recordings from before solved every step's rows.
   bool direct_motors = true;
 
   /// Bullet's own solver settings: what a recording without them was made with.
@@ -206,6 +207,8 @@ class World {
   Eigen::Vector3d link_point_velocity(int link, const Eigen::Vector3d& p_W) const;
   /// Physics steps in the last control step.
   int last_substeps() const;
+  /// Physics steps so far whose motors were solved directly (ContactParams::direct_motors).
+  long direct_motor_steps() const;
   /// The largest torque (or force, for the base) each joint's motor applied in one physics step of
   /// the last step: |impulse| / h.
   JointVector last_peak_efforts() const;

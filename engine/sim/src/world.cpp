@@ -346,7 +346,7 @@ int WorldParams::max_substeps() const { return static_cast<int>(std::round(dt / 
 namespace {
 
 /// Bullet's pools of contact manifolds and pair algorithms, sized for the ball's pairs: its
-/// defaults (4096 of each) cost a world about 7 M instructions to clear, a tenth of a trial's
+/// defaults (4096 of each) cost a world about 7 M instructions to clear, some 6 % of a trial's
 /// physics. Past a pool's size Bullet allocates from the heap, with the same results.
 btDefaultCollisionConstructionInfo collision_pools() {
   btDefaultCollisionConstructionInfo info;

@@ -191,8 +191,8 @@ std::pair<JointVector, long> hold_a_resting_ball(bool direct, bool ball = true) 
 // A ball at rest on a link closes on it no faster than Bullet's restitution threshold, and its
 // weight needs a small part of any joint's effort: the motors keep their direct torques and the
 // ball's contact is solved against the arm they drive. The arm then feels the ball's weight a
-// step before its motors answer it, where rows answer within the step: it sags by a fraction of a
-// milliradian under PD (the rows and the direct motors hold it alike to 1e-8 without the ball).
+// step before its motors answer it, where rows answer within the step: under PD its joints settle
+// a fraction of a milliradian from the rows' hold (without the ball the two hold alike to 1e-8).
 TEST(World, ARestingBallKeepsTheMotorsDirectAndTheArmWhereRowsHoldIt) {
   const auto [direct, direct_steps] = hold_a_resting_ball(true);
   const auto [rows, rows_steps] = hold_a_resting_ball(false);

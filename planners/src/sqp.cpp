@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <new>
 
 namespace catchsim {
 
@@ -219,6 +220,12 @@ struct OptDeleter {
   void operator()(nlopt_opt o) const { nlopt_destroy(o); }
 };
 
+/// NLopt reports running out of memory as a result; the trial's callers expect std::bad_alloc,
+/// and a plan that failed for want of memory instead would make a trial's record depend on it.
+void memory_checked(nlopt_result r) {
+  if (r == NLOPT_OUT_OF_MEMORY) throw std::bad_alloc();
+}
+
 /// The variables' bounds: joint limits, and t_f in [kMinCatchTime, horizon]. Returns false when no
 /// catch time is left before the ball is lost.
 bool catch_bounds(const RobotModel& model, const SqpParams& params, const CatchProblem& problem, double* lb,
@@ -272,6 +279,7 @@ PlanResult slsqp_catch(const RobotModel& model, const SqpParams& params, const C
   const CostWeights& w = problem.weights;
   const double base_scale = w.arm > 0.0 && w.base > 0.0 ? std::sqrt(w.base / w.arm) : 1.0;
   std::unique_ptr<nlopt_opt_s, OptDeleter> opt(nlopt_create(NLOPT_LD_SLSQP, kVars));
+  if (!opt) throw std::bad_alloc();
   for (int i = 0; i < kDof; ++i) {
     ev.scale[i] = i < kArmDof ? 1.0 : base_scale;
     x[i] = std::clamp(q_init[i], lb[i], ub[i]);
@@ -290,14 +298,14 @@ PlanResult slsqp_catch(const RobotModel& model, const SqpParams& params, const C
   nlopt_set_lower_bounds(opt.get(), lb);
   nlopt_set_upper_bounds(opt.get(), ub);
   nlopt_set_min_objective(opt.get(), scaled_objective, &ev);
-  nlopt_add_equality_mconstraint(opt.get(), n_eq, scaled_equalities, &ev, eq_tol);
-  nlopt_add_inequality_mconstraint(opt.get(), kIneq, scaled_inequalities, &ev, ineq_tol);
+  memory_checked(nlopt_add_equality_mconstraint(opt.get(), n_eq, scaled_equalities, &ev, eq_tol));
+  memory_checked(nlopt_add_inequality_mconstraint(opt.get(), kIneq, scaled_inequalities, &ev, ineq_tol));
   nlopt_set_xtol_rel(opt.get(), params.xtol_rel);
   nlopt_set_ftol_rel(opt.get(), params.ftol_rel);
   nlopt_set_maxeval(opt.get(), max_evals);
   if (params.max_time_ms > 0.0) nlopt_set_maxtime(opt.get(), params.max_time_ms * 1e-3);
   double f = 0.0;
-  nlopt_optimize(opt.get(), x, &f);
+  memory_checked(nlopt_optimize(opt.get(), x, &f));
   unscale(ev, x, x);
   return finish(model, params, problem, x, ev.evaluations);
 }

@@ -140,6 +140,11 @@ class PairedWorld final : public btMultiBodyDynamicsWorld {
   btMultiBody* robot = nullptr;
 
  protected:
+  // Bullet's multibody world also predicts every link's pose at the step's end (its colliders'
+  // interpolation transforms). Only continuous collision reads them, and only for rigid bodies:
+  // the ball sweeps against the links' present poses. So the rigid bodies' prediction alone.
+  void predictUnconstraintMotion(btScalar dt) override { btDiscreteDynamicsWorld::predictUnconstraintMotion(dt); }
+
   void solveConstraints(btContactSolverInfo& info) override {
     if (!before_solve()) {
       btMultiBodyDynamicsWorld::solveConstraints(info);

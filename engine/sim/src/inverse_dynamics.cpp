@@ -11,6 +11,7 @@ void joint_torques(const btMultiBody& body, const double* qdd, double* tau, Inve
   s.acceleration.resize(n + 1);
   s.force.resize(n + 1);
   s.rot_from_world.resize(n + 1);
+  s.rot_from_parent.resize(n);
   s.velocity[0].setZero();
   s.acceleration[0].setZero();
   s.force[0].setZero();
@@ -21,7 +22,8 @@ void joint_torques(const btMultiBody& body, const double* qdd, double* tau, Inve
   for (int i = 0; i < n; ++i) {
     const btMultibodyLink& L = body.getLink(i);
     const int p = L.m_parent + 1;
-    from_parent.m_rotMat = btMatrix3x3(L.m_cachedRotParentToThis);
+    s.rot_from_parent[i] = btMatrix3x3(L.m_cachedRotParentToThis);
+    from_parent.m_rotMat = s.rot_from_parent[i];
     from_parent.m_trnVec = L.m_cachedRVector;
     s.rot_from_world[i + 1] = from_parent.m_rotMat * s.rot_from_world[p];
     btSpatialMotionVector& v = s.velocity[i + 1];
@@ -49,7 +51,7 @@ void joint_torques(const btMultiBody& body, const double* qdd, double* tau, Inve
   for (int i = n - 1; i >= 0; --i) {
     const btMultibodyLink& L = body.getLink(i);
     for (int d = 0; d < L.m_dofCount; ++d) tau[L.m_dofOffset + d] = L.m_axes[d].dot(s.force[i + 1]);
-    from_parent.m_rotMat = btMatrix3x3(L.m_cachedRotParentToThis);
+    from_parent.m_rotMat = s.rot_from_parent[i];
     from_parent.m_trnVec = L.m_cachedRVector;
     btSpatialForceVector to_parent;
     from_parent.transformInverse(s.force[i + 1], to_parent);

@@ -9,6 +9,7 @@ struct InverseDynamicsScratch {
   btAlignedObjectArray<btSpatialMotionVector> velocity, acceleration;
   btAlignedObjectArray<btSpatialForceVector> force;
   btAlignedObjectArray<btMatrix3x3> rot_from_world;
+  btAlignedObjectArray<btMatrix3x3> rot_from_parent;  ///< per link: built on the way out, reused in
 };
 
 /// The joint forces and torques that give a fixed-base multibody the joint accelerations qdd

@@ -1,7 +1,8 @@
 // The inverse dynamics the direct motor solve uses, against Bullet's own forward dynamics: on
 // random chains of revolute, prismatic and fixed links, with random inertias, states and
 // accelerations, the torques it finds, applied as joint torques in a Bullet world with gravity
-// and nothing else, give back the accelerations to round-off.
+// and nothing else, give back the accelerations to round-off. And the joint loads of a force at
+// a point of a link, against Bullet's own contact Jacobian.
 #include "inverse_dynamics.hpp"
 
 #include "catchsim/throws/random.hpp"
@@ -27,17 +28,8 @@ btQuaternion random_rotation(Rng& rng) {
   return q.normalized();
 }
 
-/// The largest difference between the accelerations asked for and those Bullet's step gives.
-double round_trip_error(Rng& rng, int links) {
-  btDefaultCollisionConfiguration config;
-  btCollisionDispatcher dispatcher(&config);
-  btDbvtBroadphase broadphase;
-  btMultiBodyConstraintSolver solver;
-  btMultiBodyDynamicsWorld world(&dispatcher, &broadphase, &solver, &config);
-  world.setGravity(btVector3(0, 0, -9.81));
-  btMultiBody body(links, 0.0, btVector3(0, 0, 0), true, false);
-  body.setLinearDamping(0.0);
-  body.setAngularDamping(0.0);
+/// A random fixed-base chain of revolute, prismatic and fixed links (the first revolute).
+void build_chain(Rng& rng, btMultiBody& body, int links) {
   for (int i = 0; i < links; ++i) {
     const double mass = rng.uniform(0.5, 20.0);
     const btVector3 inertia(rng.uniform(0.01, 1.0), rng.uniform(0.01, 1.0), rng.uniform(0.01, 1.0));
@@ -53,6 +45,20 @@ double round_trip_error(Rng& rng, int links) {
       body.setupFixed(i, mass, inertia, i - 1, rot, pivot, to_com);
   }
   body.finalizeMultiDof();
+}
+
+/// The largest difference between the accelerations asked for and those Bullet's step gives.
+double round_trip_error(Rng& rng, int links) {
+  btDefaultCollisionConfiguration config;
+  btCollisionDispatcher dispatcher(&config);
+  btDbvtBroadphase broadphase;
+  btMultiBodyConstraintSolver solver;
+  btMultiBodyDynamicsWorld world(&dispatcher, &broadphase, &solver, &config);
+  world.setGravity(btVector3(0, 0, -9.81));
+  btMultiBody body(links, 0.0, btVector3(0, 0, 0), true, false);
+  build_chain(rng, body, links);
+  body.setLinearDamping(0.0);
+  body.setAngularDamping(0.0);
   world.addMultiBody(&body);
   for (int i = 0; i < links; ++i)
     if (body.getLink(i).m_dofCount == 1) {
@@ -97,6 +103,41 @@ TEST(InverseDynamics, BulletsForwardPassGivesBackTheAccelerations) {
     worst = std::max(worst, round_trip_error(rng, 1 + trial % 9));
   std::printf("largest relative acceleration error: %.3g\n", worst);
   EXPECT_LT(worst, 1e-8);
+}
+
+/// The largest difference, relative to the force's size, between add_point_force's joint loads
+/// and the force's size times Bullet's Jacobian along it (fillContactJacobianMultiDof).
+double point_force_error(Rng& rng, int links) {
+  btMultiBody body(links, 0.0, btVector3(0, 0, 0), true, false);
+  build_chain(rng, body, links);
+  for (int i = 0; i < links; ++i)
+    if (body.getLink(i).m_dofCount == 1) body.setJointPos(i, rng.uniform(-2.0, 2.0));
+  btAlignedObjectArray<btQuaternion> world_to_local;
+  btAlignedObjectArray<btVector3> local_origin;
+  body.forwardKinematics(world_to_local, local_origin);
+  const int n = body.getNumDofs();
+  const int link = static_cast<int>(rng.uniform(0.0, links - 1e-9));
+  const btVector3 p = body.getLink(link).m_cachedWorldTransform.getOrigin() + random_vector(rng, 0.2);
+  const btVector3 F = random_vector(rng, 5.0);
+  btAlignedObjectArray<double> tau, jac;
+  tau.resize(n, 0.0);
+  jac.resize(6 + n, 0.0);
+  add_point_force(body, link, p, F, n > 0 ? &tau[0] : nullptr);
+  btAlignedObjectArray<btScalar> scratch_r;
+  btAlignedObjectArray<btVector3> scratch_v;
+  btAlignedObjectArray<btMatrix3x3> scratch_m;
+  body.fillContactJacobianMultiDof(link, p, F.normalized(), &jac[0], scratch_r, scratch_v, scratch_m);
+  double worst = 0.0;
+  for (int d = 0; d < n; ++d) worst = std::max(worst, std::abs(tau[d] - F.length() * jac[6 + d]) / F.length());
+  return worst;
+}
+
+TEST(InverseDynamics, APointForcesJointLoadsAreBulletsJacobianTransposed) {
+  Rng rng(testing::test_seed(), 0, 14);
+  double worst = 0.0;
+  for (int trial = 0; trial < testing::scaled(200); ++trial) worst = std::max(worst, point_force_error(rng, 1 + trial % 9));
+  std::printf("largest joint load error per newton: %.3g\n", worst);
+  EXPECT_LT(worst, 1e-12);
 }
 
 }  // namespace

@@ -164,9 +164,17 @@ TEST(World, DirectMotorsReachTheirTargetsAndFallBackToRowsPastTheirEffort) {
   for (int k = 0; k < kDof; ++k) EXPECT_EQ(direct[k], rows[k]) << "the rows, bit for bit, joint " << k;
 }
 
-/// The ball set down at rest on the cup's bottom, the arm held by PD at its start for 300 steps:
-/// the arm's joints at the end, and how many physics steps solved the motors directly.
-std::pair<JointVector, long> hold_a_resting_ball(bool direct, bool ball = true) {
+/// What holding a resting ball leaves: the joints, the motors' last efforts and how many physics
+/// steps solved the motors directly.
+struct Hold {
+  JointVector q, efforts;
+  long direct_steps;
+  JointVector weight;  ///< the ball's weight on each joint at the end, were it at rest in the cup
+};
+
+/// The ball set down at rest on the cup's bottom (or none), the arm held by PD at its start for
+/// 1.5 s.
+Hold hold_a_resting_ball(bool direct, bool ball = true) {
   const RobotModel& m = testing::robot();
   TrialConfig c;
   testing::use_ball_and_cup(c);
@@ -179,30 +187,102 @@ std::pair<JointVector, long> hold_a_resting_ball(bool direct, bool ball = true) 
   world.set_ball_state(ball ? Eigen::Vector3d(X_WC * Eigen::Vector3d(0, 0, c.cup.shape.bottom) + axis * c.world.ball.radius)
                             : Eigen::Vector3d(0, 0, -10),
                        Eigen::Vector3d::Zero());
-  for (int k = 0; k < 300; ++k) {
+  for (int k = 0; k < 1500; ++k) {
     world.command_velocities(
         pd_velocity_command(m, PdGains{}, m.q_start, JointVector::Zero(), world.joint_positions(), world.joint_velocities()));
     world.step();
     EXPECT_TRUE(!ball || world.ball_contacts().robot) << "the ball stays on the cup, step " << k;
   }
-  return {world.joint_positions(), world.direct_motor_steps()};
+  Hold hold{world.joint_positions(), world.last_peak_efforts(), world.direct_motor_steps(), JointVector::Zero()};
+  // m g dz/dq of the ball's centre carried by the cup, by central differences.
+  const Eigen::Vector3d p_C = world.link_frame(cup).inverse() * world.ball_position();
+  for (int k = 0; k < kDof; ++k) {
+    const double e = 1e-6;
+    double z[2];
+    for (int side = 0; side < 2; ++side) {
+      JointVector q = hold.q;
+      q[k] += side == 0 ? e : -e;
+      world.set_robot_state(q, JointVector::Zero());
+      z[side] = (world.link_frame(cup) * p_C).z();
+    }
+    hold.weight[k] = c.world.ball.mass * kGravity * (z[0] - z[1]) / (2 * e);
+  }
+  return hold;
 }
 
 // A ball at rest on a link closes on it no faster than Bullet's restitution threshold, and its
-// weight needs a small part of any joint's effort: the motors keep their direct torques and the
-// ball's contact is solved against the arm they drive. The arm then feels the ball's weight a
-// step before its motors answer it, where rows answer within the step: under PD its joints settle
-// a fraction of a milliradian from the rows' hold (without the ball the two hold alike to 1e-8).
+// weight needs a small part of any joint's effort: the motors hold the arm at their targets, and
+// the ball's contact is solved against links that move so and take no impulse. Settled (1.5 s),
+// the motors then carry the ball's weight as statics says (m g dz/dq of its centre), where rows,
+// whose iterations do not converge on the coupled problem, are off by several per cent. The joints
+// hold within microradians of the rows' hold (without the ball the two hold alike to 1e-8).
 TEST(World, ARestingBallKeepsTheMotorsDirectAndTheArmWhereRowsHoldIt) {
-  const auto [direct, direct_steps] = hold_a_resting_ball(true);
-  const auto [rows, rows_steps] = hold_a_resting_ball(false);
-  const JointVector free_direct = hold_a_resting_ball(true, false).first, free_rows = hold_a_resting_ball(false, false).first;
-  std::printf("a resting ball held 300 steps: %ld of them direct; joints %.3g rad from the rows' hold (%.3g without the ball)\n",
-              direct_steps, (direct - rows).cwiseAbs().maxCoeff(), (free_direct - free_rows).cwiseAbs().maxCoeff());
-  EXPECT_GT(direct_steps, 290) << "all but the settling steps";
-  EXPECT_EQ(rows_steps, 0);
-  EXPECT_LT((direct - rows).cwiseAbs().maxCoeff(), 5e-4);
-  EXPECT_LT((free_direct - free_rows).cwiseAbs().maxCoeff(), 1e-8);
+  const Hold direct = hold_a_resting_ball(true), rows = hold_a_resting_ball(false);
+  const Hold free_direct = hold_a_resting_ball(true, false), free_rows = hold_a_resting_ball(false, false);
+  const JointVector statics = direct.weight.cwiseAbs();
+  const double held_error = ((direct.efforts - free_direct.efforts).cwiseAbs() - statics).cwiseAbs().maxCoeff();
+  const double rows_error = ((rows.efforts - free_rows.efforts).cwiseAbs() - statics).cwiseAbs().maxCoeff();
+  std::printf("a resting ball held 1500 steps: %ld physics steps direct; joints %.3g rad from the rows' hold (%.3g "
+              "without the ball); the ball's weight on the joints off statics by %.3g N m held, %.3g by rows "
+              "(largest %.4g)\n",
+              direct.direct_steps, (direct.q - rows.q).cwiseAbs().maxCoeff(),
+              (free_direct.q - free_rows.q).cwiseAbs().maxCoeff(), held_error, rows_error, statics.maxCoeff());
+  EXPECT_GT(direct.direct_steps, 1490) << "all but the settling steps";
+  EXPECT_EQ(rows.direct_steps, 0);
+  EXPECT_LT((direct.q - rows.q).cwiseAbs().maxCoeff(), 2e-5);
+  EXPECT_LT((free_direct.q - free_rows.q).cwiseAbs().maxCoeff(), 1e-8);
+  // The ball's 0.57 N some 0.7 m from the elbow.
+  EXPECT_GT(statics.maxCoeff(), 0.3);
+  EXPECT_LT(held_error, 1e-4 * statics.maxCoeff());
+}
+
+// A joint whose effort holds the arm but not the arm and the ball: the held step is solved again
+// as rows, and is the rows' own step bit for bit, for as long as the arm's motion needs more.
+TEST(World, AHeldBallPastAnEffortIsSolvedAgainAsRows) {
+  const Hold free = hold_a_resting_ball(true, false), ball = hold_a_resting_ball(true);
+  int loaded = 0;
+  for (int k = 0; k < kDof; ++k) loaded = std::abs(ball.weight[k]) > std::abs(ball.weight[loaded]) ? k : loaded;
+  const RobotModel& m = testing::robot();
+  TrialConfig c;
+  testing::use_ball_and_cup(c);
+  RobotDescription d = testing::robot_with_cup(c);
+  const std::string joint = m.joints[static_cast<std::size_t>(loaded)].name;
+  d.joints[static_cast<std::size_t>(d.joint_index(joint))].effort =
+      std::abs(free.efforts[loaded]) + 0.5 * std::abs(ball.weight[loaded]);
+  // With the solver's warm start too, since the step set back includes the contacts' last impulses.
+  for (const bool warm_start : {false, true}) {
+    c.world.contact.warm_start = warm_start;
+    std::vector<std::unique_ptr<World>> worlds;
+    for (const bool direct : {true, false}) {
+      c.world.contact.direct_motors = direct;
+      worlds.push_back(std::make_unique<World>(d, m, c.world));
+    }
+    const int cup = d.link_index("cup");
+    const Eigen::Isometry3d X_WC = worlds[0]->link_frame(cup);
+    for (auto& w : worlds)
+      // Set down at 0.1 m/s, below the restitution threshold: from the first step the ball presses
+      // on the cup with more than its weight.
+      w->set_ball_state(X_WC * Eigen::Vector3d(0, 0, c.cup.shape.bottom) + X_WC.linear().col(2) * c.world.ball.radius,
+                        -0.1 * X_WC.linear().col(2));
+    int same = 0;
+    for (; same < 300; ++same) {
+      for (auto& w : worlds) {
+        w->command_velocities(pd_velocity_command(m, PdGains{}, m.q_start, JointVector::Zero(), w->joint_positions(),
+                                                  w->joint_velocities()));
+        w->step();
+      }
+      if (worlds[0]->direct_motor_steps() > 0) break;
+      ASSERT_EQ(worlds[0]->joint_positions(), worlds[1]->joint_positions()) << "step " << same;
+      ASSERT_EQ(worlds[0]->joint_velocities(), worlds[1]->joint_velocities()) << "step " << same;
+      ASSERT_EQ(worlds[0]->ball_position(), worlds[1]->ball_position()) << "step " << same;
+      ASSERT_EQ(worlds[0]->ball_velocity(), worlds[1]->ball_velocity()) << "step " << same;
+      ASSERT_EQ(worlds[0]->last_peak_efforts(), worlds[1]->last_peak_efforts()) << "step " << same;
+    }
+    std::printf("%s's effort at the arm's need and half the ball's weight, warm start %d: %d steps solved again as "
+                "rows, each the rows' own\n",
+                joint.c_str(), warm_start, same);
+    EXPECT_GE(same, 20);
+  }
 }
 
 TEST(World, FreeBallFlightMatchesTheClosedForm) {

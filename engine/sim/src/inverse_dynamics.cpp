@@ -59,4 +59,17 @@ void joint_torques(const btMultiBody& body, const double* qdd, double* tau, Inve
   }
 }
 
+// A joint's spatial axis, in its link's frame at the centre of mass c, is (a, a x d) for a revolute
+// joint (d from the joint's pivot to c) and (0, a) for a prismatic one; against the wrench
+// ((p - c) x F, F) at c it gives a . ((p - pivot) x F) and a . F.
+void add_point_force(const btMultiBody& body, int link, const btVector3& p, const btVector3& F, double* tau) {
+  for (int i = link; i >= 0; i = body.getLink(i).m_parent) {
+    const btMultibodyLink& L = body.getLink(i);
+    const btQuaternion R = L.m_cachedWorldTransform.getRotation();
+    const btVector3 moment = (p - L.m_cachedWorldTransform.getOrigin()).cross(F);
+    for (int d = 0; d < L.m_dofCount; ++d)
+      tau[L.m_dofOffset + d] += quatRotate(R, L.m_axes[d].m_topVec).dot(moment) + quatRotate(R, L.m_axes[d].m_bottomVec).dot(F);
+  }
+}
+
 }  // namespace catchsim

@@ -20,4 +20,9 @@ struct InverseDynamicsScratch {
 /// gets one value per degree of freedom.
 void joint_torques(const btMultiBody& body, const double* qdd, double* tau, InverseDynamicsScratch& scratch);
 
+/// Adds to tau the joint forces and torques by which a force F (world frame) applied at the world
+/// point p of link `link` loads each joint from that link to the base: J(p)^T F, in Bullet's dof
+/// order, with the links' frames as forwardKinematics last cached them.
+void add_point_force(const btMultiBody& body, int link, const btVector3& p, const btVector3& F, double* tau);
+
 }  // namespace catchsim

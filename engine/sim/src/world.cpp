@@ -128,15 +128,24 @@ bool within(const btVector3& p, btScalar r, const btVector3& lo, const btVector3
   return (nearest - p).length2() <= r * r;
 }
 
-/// Bullet's multibody world with one hook after collision detection and before the solver: there
+/// How a physics step solves the robot's motors (direct_motors).
+enum class MotorSolve {
+  Rows,    ///< as constraint rows beside the contacts'
+  Direct,  ///< the joints already at their targets, nothing touching the robot
+  Held,    ///< as Direct, with the ball resting on links that stand in for themselves at no dof
+};
+
+/// Bullet's multibody world with hooks after collision detection and around the solver: before it,
 /// the ball's contact points take their pair's restitution and friction (Bullet would have
-/// multiplied the two bodies' values), and the robot's motors are set up. When the hook has
-/// stepped the robot's velocities itself (it returns true), the robot sits the solve out: Bullet's
-/// articulated-body pass would only find the velocities it was given.
+/// multiplied the two bodies' values), and the robot's motors are set up. When the robot's
+/// velocities have been stepped there, the robot sits the solve out: Bullet's articulated-body
+/// pass would only find the velocities it was given. A held step's hook after the solve says
+/// whether the motors held the arm within their efforts; if not, the step is solved again, as rows.
 class PairedWorld final : public btMultiBodyDynamicsWorld {
  public:
   using btMultiBodyDynamicsWorld::btMultiBodyDynamicsWorld;
-  std::function<bool()> before_solve;
+  std::function<MotorSolve()> before_solve;
+  std::function<bool()> after_held_solve;
   btMultiBody* robot = nullptr;
 
  protected:
@@ -146,23 +155,34 @@ class PairedWorld final : public btMultiBodyDynamicsWorld {
   void predictUnconstraintMotion(btScalar dt) override { btDiscreteDynamicsWorld::predictUnconstraintMotion(dt); }
 
   void solveConstraints(btContactSolverInfo& info) override {
-    if (!before_solve()) {
+    const MotorSolve how = before_solve();
+    if (how == MotorSolve::Rows) {
       btMultiBodyDynamicsWorld::solveConstraints(info);
       return;
     }
-    // Bullet's world keeps its multibodies and their constraints in lists and nothing else of
-    // them: out of them for the solve, the robot keeps its colliders and place in every other
-    // pass, and its motors, which make no rows in such a step, cost no island sorting.
-    removeMultiBody(robot);
-    stashed.copyFromArray(m_multiBodyConstraints);
-    m_multiBodyConstraints.resize(0);
-    btMultiBodyDynamicsWorld::solveConstraints(info);
-    m_multiBodyConstraints.copyFromArray(stashed);
-    addMultiBody(robot);
+    solve_without_robot(info);
+    if (how == MotorSolve::Held && !after_held_solve()) btMultiBodyDynamicsWorld::solveConstraints(info);
   }
 
  private:
   btAlignedObjectArray<btMultiBodyConstraint*> stashed;
+
+  // Bullet's world keeps its multibodies and their constraints in lists and nothing else of them:
+  // out of them for the solve, the robot keeps its colliders and place in every other pass, and its
+  // motors, which make no rows in such a step, cost no island sorting.
+  void solve_without_robot(btContactSolverInfo& info) {
+    removeMultiBody(robot);
+    stashed.copyFromArray(m_multiBodyConstraints);
+    m_multiBodyConstraints.resize(0);
+    struct Restore {
+      PairedWorld& w;
+      ~Restore() {
+        w.m_multiBodyConstraints.copyFromArray(w.stashed);
+        w.addMultiBody(w.robot);
+      }
+    } restore{*this};
+    btMultiBodyDynamicsWorld::solveConstraints(info);
+  }
 };
 
 /// A joint's velocity motor: one constraint row on the joint's own velocity, bounded by the drive's
@@ -385,9 +405,32 @@ struct World::Impl {
   btAlignedObjectArray<double> id_qdd, id_tau;
   /// This physics step's motors (direct_motors): the torques that reach their targets, if within
   /// their efforts and the ball touches no link or rests on it (`approach`, apply_surfaces');
-  /// else rows. Whether the robot's velocities have been stepped here (it touches nothing).
-  bool choose_motor_solve(double approach);
+  /// else rows.
+  MotorSolve choose_motor_solve(double approach);
   long direct_steps = 0;
+  /// Per collider, its stand-in while the ball rests on it and the motors hold the arm at its
+  /// targets: a fixed-base multibody without links at the link's pose, moving with the link's
+  /// velocity. The solver sets up the ball's rows against it as against the link, with the same
+  /// contact model, and finds that it takes no impulse: a joint a motor holds at its target velocity
+  /// gives way to no contact, so long as the motor's effort suffices (after_held_solve checks).
+  std::vector<std::unique_ptr<btMultiBody>> stand_ins;
+  /// The colliders whose stand-ins this step's solve uses, and their Bullet links.
+  std::vector<std::pair<btMultiBodyLinkCollider*, int>> standing_in;
+  /// What a held step's solve changes, kept to solve it again as rows.
+  struct PointState {
+    btManifoldPoint* pt;
+    btScalar impulse, lateral1, lateral2, prev_rhs;
+    btVector3 dir1, dir2;
+    int flags;
+  };
+  std::vector<PointState> held_points;
+  std::array<double, kDof> held_qd{};
+  btVector3 held_v, held_w;
+  btTransform held_X;
+  void hold_ball();
+  /// Whether the motors held the arm within their efforts, the ball's push on the links included.
+  /// If so, each motor's impulse is its torque's; else the step is set back for a solve as rows.
+  bool after_held_solve();
   JointVector peak_effort = JointVector::Zero();
   std::array<double, kDof> effort{};          ///< each motor's force or torque bound
   std::array<double, kDof> motor_tau{};       ///< each motor's velocity-loop time constant, s
@@ -614,6 +657,14 @@ void World::Impl::add_link_colliders(const RobotDescription& d) {
     col->setUserIndex(static_cast<int>(colliders.size()));
     world.addCollisionObject(col.get(), kGroupRobot, links.empty() ? 0 : kGroupBall);
     robot->getLink(i).m_collider = col.get();
+    auto stand_in = std::make_unique<btMultiBody>(0, 0.0, btVector3(0, 0, 0), /*fixedBase=*/true, /*canSleep=*/false);
+    stand_in->finalizeMultiDof();
+    // Bullet's response to a row reads the base's rotation as its articulated-body pass cached it.
+    btAlignedObjectArray<btScalar> aba_r;
+    btAlignedObjectArray<btVector3> aba_v;
+    btAlignedObjectArray<btMatrix3x3> aba_m;
+    stand_in->computeAccelerationsArticulatedBodyAlgorithmMultiDof(params.dt, aba_r, aba_v, aba_m, false, false, false);
+    stand_ins.push_back(std::move(stand_in));
     child_link.push_back(std::move(links));
     child_surface.push_back(std::move(link_surfaces));
     shapes.push_back(std::move(compound));
@@ -678,6 +729,7 @@ World::World(const RobotDescription& d, const RobotModel& model, const WorldPara
   w.world.getSolverInfo().m_numIterations = params.contact.solver_iterations;
   w.world.getSolverInfo().m_leastSquaresResidualThreshold = params.contact.solver_residual;
   w.world.before_solve = [&w] { return w.choose_motor_solve(w.apply_surfaces()); };
+  w.world.after_held_solve = [&w] { return w.after_held_solve(); };
   if (params.contact.warm_start) {
     // Each step's solve starts from the last step's impulses (the motors hold much the same
     // torques from one step to the next), and stops as before at solver_residual.
@@ -879,7 +931,7 @@ double World::Impl::apply_surfaces() {
   return fastest_on_link;
 }
 
-bool World::Impl::choose_motor_solve(double approach) {
+MotorSolve World::Impl::choose_motor_solve(double approach) {
   const bool touched = approach > -INFINITY;
   // At rest on a link (closing no faster than Bullet's restitution threshold, below which it
   // bounces not at all) the ball's contact needs a small part of any joint's effort.
@@ -896,20 +948,110 @@ bool World::Impl::choose_motor_solve(double approach) {
     for (std::size_t k = 0; k < kDof && direct; ++k)
       direct = std::abs(id_tau[robot->getLink(dof_link[k]).m_dofOffset]) * h <= motors[k]->getMaxAppliedImpulse();
   }
-  for (std::size_t k = 0; k < kDof; ++k) {
-    motors[k]->as_rows = !direct;
-    if (!direct) continue;
-    const double tau = id_tau[robot->getLink(dof_link[k]).m_dofOffset];
-    motors[k]->internalSetAppliedImpulse(0, tau * h);
-    // Touched, the robot takes its contacts in the solve, its joints driven by these torques.
-    if (touched) robot->addJointTorque(dof_link[k], tau);
-    // Else what the step's articulated-body pass would do with them: the joints at their
-    // targets (a test checks the pass lands there), the link frames at the joints' positions.
-    else robot->setJointVel(dof_link[k], motors[k]->velocityTarget());
+  for (JointVelocityMotor* m : motors) m->as_rows = !direct;
+  if (!direct) return MotorSolve::Rows;
+  if (touched) {
+    hold_ball();
+    return MotorSolve::Held;
   }
-  direct_steps += direct;
-  if (direct && !touched && !kinematics_current) forward_kinematics();
-  return direct && !touched;
+  // What the step's articulated-body pass would do with these torques: the joints at their
+  // targets (a test checks the pass lands there), the link frames at the joints' positions.
+  for (std::size_t k = 0; k < kDof; ++k) {
+    motors[k]->internalSetAppliedImpulse(0, id_tau[robot->getLink(dof_link[k]).m_dofOffset] * h);
+    robot->setJointVel(dof_link[k], motors[k]->velocityTarget());
+  }
+  ++direct_steps;
+  if (!kinematics_current) forward_kinematics();
+  return MotorSolve::Direct;
+}
+
+void World::Impl::hold_ball() {
+  held_v = ball->getLinearVelocity();
+  held_w = ball->getAngularVelocity();
+  held_X = ball->getWorldTransform();
+  for (std::size_t k = 0; k < kDof; ++k) {
+    held_qd[k] = robot->getJointVel(dof_link[k]);
+    robot->setJointVel(dof_link[k], motors[k]->velocityTarget());
+  }
+  if (!kinematics_current) forward_kinematics();
+  robot->compTreeLinkVelocities(&link_omega[0], &link_vel[0]);
+  held_points.clear();
+  standing_in.clear();
+  const int n = dispatcher.getNumManifolds();
+  for (int m = 0; m < n; ++m) {
+    btPersistentManifold* man = dispatcher.getManifoldByIndexInternal(m);
+    if (man->getBody0() != ball.get() && man->getBody1() != ball.get()) continue;
+    for (int p = 0; p < man->getNumContacts(); ++p) {
+      btManifoldPoint& pt = man->getContactPoint(p);
+      held_points.push_back({&pt, pt.m_appliedImpulse, pt.m_appliedImpulseLateral1, pt.m_appliedImpulseLateral2,
+                             pt.m_prevRHS, pt.m_lateralFrictionDir1, pt.m_lateralFrictionDir2, pt.m_contactPointFlags});
+    }
+    auto* col = const_cast<btMultiBodyLinkCollider*>(
+        btMultiBodyLinkCollider::upcast(man->getBody0() == ball.get() ? man->getBody1() : man->getBody0()));
+    if (col == nullptr || col->m_multiBody != robot.get()) continue;
+    const int i = col->m_link;
+    btMultiBody& stand_in = *stand_ins[static_cast<std::size_t>(col->getUserIndex())];
+    stand_in.setBaseWorldTransform(robot->getLink(i).m_cachedWorldTransform);
+    stand_in.setBaseVel(robot->localDirToWorld(i, link_vel[i + 1]));
+    stand_in.setBaseOmega(robot->localDirToWorld(i, link_omega[i + 1]));
+    col->m_multiBody = &stand_in;
+    col->m_link = -1;
+    standing_in.emplace_back(col, i);
+  }
+}
+
+bool World::Impl::after_held_solve() {
+  for (const auto& [col, link] : standing_in) {
+    col->m_multiBody = robot.get();
+    col->m_link = link;
+  }
+  // The motors' torques: the arm's own (joint_torques, before the solve) less the loads of the
+  // ball's push on the links, from its contact points' normal and friction impulses.
+  const double h = physics_dt();
+  const int n = dispatcher.getNumManifolds();
+  for (int m = 0; m < n; ++m) {
+    const btPersistentManifold* man = dispatcher.getManifoldByIndexInternal(m);
+    const bool link_first = man->getBody1() == ball.get();
+    if (!link_first && man->getBody0() != ball.get()) continue;
+    const auto* col = btMultiBodyLinkCollider::upcast(link_first ? man->getBody0() : man->getBody1());
+    if (col == nullptr) continue;
+    for (int p = 0; p < man->getNumContacts(); ++p) {
+      const btManifoldPoint& pt = man->getContactPoint(p);
+      // The normal points from body 1 to body 0, and each impulse pushes body 0 along its direction.
+      const btVector3 push = (link_first ? 1.0 : -1.0) / h *
+                             (pt.m_normalWorldOnB * pt.m_appliedImpulse + pt.m_lateralFrictionDir1 * pt.m_appliedImpulseLateral1 +
+                              pt.m_lateralFrictionDir2 * pt.m_appliedImpulseLateral2);
+      add_point_force(*robot, col->m_link, link_first ? pt.getPositionWorldOnA() : pt.getPositionWorldOnB(), -push,
+                      &id_tau[0]);
+    }
+  }
+  bool held = true;
+  for (std::size_t k = 0; k < kDof && held; ++k)
+    held = std::abs(id_tau[robot->getLink(dof_link[k]).m_dofOffset]) * h <= motors[k]->getMaxAppliedImpulse();
+  if (held) {
+    for (std::size_t k = 0; k < kDof; ++k)
+      motors[k]->internalSetAppliedImpulse(0, id_tau[robot->getLink(dof_link[k]).m_dofOffset] * h);
+    ++direct_steps;
+    return true;
+  }
+  // Past an effort: the step as it was before the solve, for rows.
+  ball->setLinearVelocity(held_v);
+  ball->setAngularVelocity(held_w);
+  ball->setWorldTransform(held_X);
+  for (const PointState& s : held_points) {
+    s.pt->m_appliedImpulse = s.impulse;
+    s.pt->m_appliedImpulseLateral1 = s.lateral1;
+    s.pt->m_appliedImpulseLateral2 = s.lateral2;
+    s.pt->m_prevRHS = s.prev_rhs;
+    s.pt->m_lateralFrictionDir1 = s.dir1;
+    s.pt->m_lateralFrictionDir2 = s.dir2;
+    s.pt->m_contactPointFlags = s.flags;
+  }
+  for (std::size_t k = 0; k < kDof; ++k) {
+    robot->setJointVel(dof_link[k], held_qd[k]);
+    motors[k]->as_rows = true;
+  }
+  return false;
 }
 
 BallContacts World::Impl::physics_step_contacts(double t) {

@@ -105,9 +105,11 @@ struct ContactParams {
   /// A physics step in which no joint is at its stop and the ball touches no link, or rests on one
   /// (closing no faster than Bullet's restitution threshold), gives each motor the torque that
   /// reaches its velocity target (the arm's inverse dynamics, one pass over the chain), when every
-  /// such torque is within its joint's effort; otherwise, and always when off, the motors are
-  /// constraint rows that the sequential-impulse solver takes towards their targets with the
-  /// contacts. Recordings from before solved every step's rows.
+  /// such torque is within its joint's effort; the joints then take their targets. A resting
+  /// ball's contact is solved against its links so moving, which take no impulse, and the motors'
+  /// torques add its push on them; past an effort that step is solved again as rows. Otherwise,
+  /// and always when off, the motors are constraint rows that the sequential-impulse solver takes
+  /// towards their targets with the contacts. Recordings from before solved every step's rows.
   bool direct_motors = true;
 
   /// Bullet's own solver settings: what a recording without them was made with.

@@ -11,6 +11,7 @@ catchsim_add_executable(catchsim_tests
   estimation_test.cpp
   assets_test.cpp
   world_test.cpp
+  world_memory_test.cpp
   inverse_dynamics_test.cpp
   bounce_test.cpp
   cup_test.cpp

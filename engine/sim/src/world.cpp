@@ -383,7 +383,9 @@ btDefaultCollisionConstructionInfo collision_pools() {
 }  // namespace
 
 struct World::Impl {
+  ~Impl();
   WorldParams params;
+  bool out_of_memory = false;  ///< an allocation failed in a step: see keep_out_of_memory
   btDefaultCollisionConfiguration config{collision_pools()};
   btCollisionDispatcher dispatcher{&config};
   btDbvtBroadphase broadphase;
@@ -716,49 +718,74 @@ void World::Impl::add_floor() {
   world.addCollisionObject(floor.get(), kGroupFloor, kGroupBall);
 }
 
+namespace {
+
+/// Worlds in which an allocation failed part way through building them or through a step, kept as
+/// they are: Bullet's structures are not exception-safe (its pair cache, grown half way, faults
+/// when its world is torn down). Their memory stays reachable; a campaign ends at its first
+/// failure, so there are few.
+template <class Impl>
+void keep_out_of_memory(std::unique_ptr<Impl> impl) {
+  static auto* kept = new std::vector<const void*>;
+  kept->push_back(impl.get());
+  (void)impl.release();
+}
+
+}  // namespace
+
 World::World(const RobotDescription& d, const RobotModel& model, const WorldParams& params)
     : impl_((install_bullet_allocator(), std::make_unique<Impl>())) {
-  Impl& w = *impl_;
-  params.validate();
-  w.params = params;
-  w.substeps = w.min_substeps = params.min_substeps();
-  w.max_substeps = params.max_substeps();
-  w.world.setGravity(btVector3(0, 0, -kGravity));
-  w.world.getDispatchInfo().m_deterministicOverlappingPairs = true;
-  w.world.getSolverInfo().m_erp2 = params.contact.erp2;
-  w.world.getSolverInfo().m_numIterations = params.contact.solver_iterations;
-  w.world.getSolverInfo().m_leastSquaresResidualThreshold = params.contact.solver_residual;
-  w.world.before_solve = [&w] { return w.choose_motor_solve(w.apply_surfaces()); };
-  w.world.after_held_solve = [&w] { return w.after_held_solve(); };
-  if (params.contact.warm_start) {
-    // Each step's solve starts from the last step's impulses (the motors hold much the same
-    // torques from one step to the next), and stops as before at solver_residual.
-    w.world.getSolverInfo().m_solverMode |= SOLVER_USE_ARTICULATED_WARMSTARTING;
-    w.world.getSolverInfo().m_articulatedWarmstartingFactor = 1.0;
+  try {
+    Impl& w = *impl_;
+    params.validate();
+    w.params = params;
+    w.substeps = w.min_substeps = params.min_substeps();
+    w.max_substeps = params.max_substeps();
+    w.world.setGravity(btVector3(0, 0, -kGravity));
+    w.world.getDispatchInfo().m_deterministicOverlappingPairs = true;
+    w.world.getSolverInfo().m_erp2 = params.contact.erp2;
+    w.world.getSolverInfo().m_numIterations = params.contact.solver_iterations;
+    w.world.getSolverInfo().m_leastSquaresResidualThreshold = params.contact.solver_residual;
+    w.world.before_solve = [&w] { return w.choose_motor_solve(w.apply_surfaces()); };
+    w.world.after_held_solve = [&w] { return w.after_held_solve(); };
+    if (params.contact.warm_start) {
+      // Each step's solve starts from the last step's impulses (the motors hold much the same
+      // torques from one step to the next), and stops as before at solver_residual.
+      w.world.getSolverInfo().m_solverMode |= SOLVER_USE_ARTICULATED_WARMSTARTING;
+      w.world.getSolverInfo().m_articulatedWarmstartingFactor = 1.0;
+    }
+    w.surfaces = {params.floor, params.links};
+    // Bullet's results depend on the order in which objects join the world.
+    w.build_multibody(d);
+    w.world.robot = w.robot.get();
+    w.link_omega.resize(w.robot->getNumLinks() + 1);
+    w.link_vel.resize(w.robot->getNumLinks() + 1);
+    w.add_motors_and_limits(d, model);
+    w.id_qdd.resize(w.robot->getNumDofs());
+    w.id_tau.resize(w.robot->getNumDofs());
+    w.add_link_colliders(d);
+    w.add_ball();
+    w.add_floor();
+    set_robot_state(model.q_start, JointVector::Zero());
+    set_ball_state(Eigen::Vector3d(0, 0, -10), Eigen::Vector3d::Zero());
+  } catch (const std::bad_alloc&) {
+    keep_out_of_memory(std::move(impl_));
+    throw;
   }
-  w.surfaces = {params.floor, params.links};
-  // Bullet's results depend on the order in which objects join the world.
-  w.build_multibody(d);
-  w.world.robot = w.robot.get();
-  w.link_omega.resize(w.robot->getNumLinks() + 1);
-  w.link_vel.resize(w.robot->getNumLinks() + 1);
-  w.add_motors_and_limits(d, model);
-  w.id_qdd.resize(w.robot->getNumDofs());
-  w.id_tau.resize(w.robot->getNumDofs());
-  w.add_link_colliders(d);
-  w.add_ball();
-  w.add_floor();
-  set_robot_state(model.q_start, JointVector::Zero());
-  set_ball_state(Eigen::Vector3d(0, 0, -10), Eigen::Vector3d::Zero());
+}
+
+// Bullet's world, destroyed, cleans up after the objects still in it, and they are Impl's members
+// destroyed before it. So they leave it first.
+World::Impl::~Impl() {
+  if (floor) world.removeCollisionObject(floor.get());
+  if (ball) world.removeRigidBody(ball.get());
+  for (auto& c : colliders) world.removeCollisionObject(c.get());
+  for (auto& c : constraints) world.removeMultiBodyConstraint(c.get());
+  if (robot) world.removeMultiBody(robot.get());
 }
 
 World::~World() {
-  Impl& w = *impl_;
-  w.world.removeCollisionObject(w.floor.get());
-  w.world.removeRigidBody(w.ball.get());
-  for (auto& c : w.colliders) w.world.removeCollisionObject(c.get());
-  for (auto& c : w.constraints) w.world.removeMultiBodyConstraint(c.get());
-  w.world.removeMultiBody(w.robot.get());
+  if (impl_ && impl_->out_of_memory) keep_out_of_memory(std::move(impl_));
 }
 
 void World::set_robot_state(const JointVector& q, const JointVector& qd) {
@@ -1123,7 +1150,12 @@ void World::step() {
       w.ball->applyCentralForce(c * w.ball->getAngularVelocity().cross(bt(ball_velocity())));
     }
     w.update_limits();
-    w.world.stepSimulation(h, 0, h);
+    try {
+      w.world.stepSimulation(h, 0, h);
+    } catch (const std::bad_alloc&) {
+      w.out_of_memory = true;
+      throw;
+    }
     w.kinematics_current = false;
     const BallContacts c = w.physics_step_contacts(static_cast<double>(w.steps) * w.params.dt + (i + 1) * h);
     w.contacts.floor = w.contacts.floor || c.floor;

@@ -11,6 +11,18 @@
 
 #include <gtest/gtest.h>
 
+// GCC says so with a macro, clang with __has_feature.
+#if defined(__SANITIZE_ADDRESS__)
+#define CATCHSIM_TEST_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define CATCHSIM_TEST_ASAN 1
+#endif
+#endif
+#if defined(CATCHSIM_TEST_ASAN)
+#include <sanitizer/lsan_interface.h>
+#endif
+
 #include <cstdlib>
 #include <new>
 
@@ -50,6 +62,11 @@ struct Landing {
 
 TEST(WorldMemory, AnAllocationFailingAnywhereIsBadAllocAndTheWorldGoesCleanly) {
   const Landing landing;
+#if defined(CATCHSIM_TEST_ASAN)
+  // Bullet strands what it had allocated when a later allocation of the same operation fails (a
+  // manifold made but not yet listed, say): its leaks, which LeakSanitizer would report here.
+  const __lsan::ScopedDisabler bullets_own;
+#endif
   // The World installs its allocator once; this one replaces it.
   { World first(landing.d, testing::robot(), landing.c.world); }
   btAlignedAllocSetCustom(failing_alloc, std::free);

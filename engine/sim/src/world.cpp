@@ -725,10 +725,15 @@ namespace {
 /// when its world is torn down). Their memory stays reachable; a campaign ends at its first
 /// failure, so there are few.
 template <class Impl>
-void keep_out_of_memory(std::unique_ptr<Impl> impl) {
-  static auto* kept = new std::vector<const void*>;
-  kept->push_back(impl.get());
-  (void)impl.release();
+void keep_out_of_memory(std::unique_ptr<Impl> impl) noexcept {
+  Impl* const held = impl.release();
+  try {
+    static auto* kept = new std::vector<const void*>;
+    kept->push_back(held);
+  } catch (const std::bad_alloc&) {
+    // No room to list it either (World's destructor calls this, so nothing may escape): it is
+    // still not torn down, only no longer reachable.
+  }
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "catchsim/experiments/store.hpp"
 #include "catchsim/sim/trial.hpp"
+#include "catchsim/sim/world.hpp"
 #include "catchsim/planners/discrete_search.hpp"
 #include "test_support.hpp"
 
@@ -293,10 +294,12 @@ Throw fig5_throw(std::uint64_t index) {
   return resolve_throw(d, 1, index).release;
 }
 
-/// `config(planner)` under a profile of assets/profiles/.
-TrialConfig profiled(const std::string& planner, const std::string& profile) {
+/// `config(planner)` under a profile of assets/profiles/, with the cup given (a profile's own
+/// inputs are the command line's to read).
+TrialConfig profiled(const std::string& planner, const std::string& profile, const std::string& cup = "lined_cup") {
   Scenario s;
   s.trial = config(planner);
+  testing::use_ball_and_cup(s.trial, "tennis", cup);
   read_scenario(testing::asset("profiles/" + profile + ".json"), s);
   s.trial.planner = planner;
   return s.trial;
@@ -318,6 +321,36 @@ TEST(Trial, JointLimitsHoldInClosedLoopUnderBothProfiles) {
         EXPECT_LE(r.max_qdd_ratio, 1.1) << profile << " " << planner << " " << i;
         EXPECT_GT(r.max_qdd_ratio, 0.9) << "the ramps run at the limits: " << profile << " " << planner << " " << i;
       }
+}
+
+/// Steps at which some motor was at its effort limit, counted from the ball's first push on a link.
+struct EffortLimitSteps : TrialObserver {
+  void step(long, const StepRecord&, const World& world) override {
+    // step() comes before the physics step: the world's answer is the last physics step's.
+    if (struck) saturated += world.last_step_at_effort_limit() ? 1 : 0;
+  }
+  void contact(const BallImpact& impact) override { struck = struck || impact.link >= 0; }
+  bool struck = false;
+  int saturated = 0;
+};
+
+// The ball's knock and the motors' recovery from it are the ball's doing, not the robot's motion.
+// Under lab, fig5 throw 45's matched catch bounces out of the bottle: the knock holds a motor at
+// its effort limit for more steps after the impact's than the one the acceleration windows used to
+// leave out, and the first window counted then measured the recovery's tail, 1.43x Table II.
+TEST(Trial, AKnocksRecoveryAtTheMotorsEffortLimitIsLeftOutOfTheAccelerations) {
+  TrialConfig c = profiled("ds:match=1,match_steps=10,impact_bound=false", "lab", "bottle_top");
+  c.index = 45;
+  EffortLimitSteps limits;
+  const TrialResult r = run_trial(testing::robot(), testing::robot_description(), c, fig5_throw(45), &limits);
+  std::printf("fig5 throw 45, lab, matched DS: %s, %d steps with a motor at its effort limit after the knock, "
+              "largest acceleration %.4f of Table II\n",
+              to_string(r.outcome), limits.saturated, r.max_qdd_ratio);
+  EXPECT_EQ(r.outcome, Outcome::BouncedOut);
+  EXPECT_GE(limits.saturated, 2) << "a recovery longer than the step after the impact's";
+  EXPECT_LE(r.max_qd_ratio, 1.01);
+  EXPECT_LE(r.max_qdd_ratio, 1.1);
+  EXPECT_GT(r.max_qdd_ratio, 0.9) << "the ramps run at the limits";
 }
 
 // Why lab closes PD on the forecast: on the measured state the loop sees the joints 16-23 ms

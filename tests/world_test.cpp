@@ -105,7 +105,7 @@ TEST(World, AJointDrivenIntoItsStopIsHeldThereAndLeavesItFreely) {
 
 /// One physics step of the robot alone from (q, qd) towards `command`; its joint velocities after.
 JointVector one_step(bool direct, const JointVector& q, const JointVector& qd, const JointVector& command,
-                     JointVector* efforts = nullptr) {
+                     JointVector* efforts = nullptr, bool* at_effort_limit = nullptr) {
   WorldParams p;
   p.contact.direct_motors = direct;
   World world(testing::robot_description(), testing::robot(), p);
@@ -113,6 +113,7 @@ JointVector one_step(bool direct, const JointVector& q, const JointVector& qd, c
   world.command_velocities(command);
   world.step();
   if (efforts != nullptr) *efforts = world.last_peak_efforts();
+  if (at_effort_limit != nullptr) *at_effort_limit = world.last_step_at_effort_limit();
   return world.joint_velocities();
 }
 
@@ -120,7 +121,8 @@ JointVector one_step(bool direct, const JointVector& q, const JointVector& qd, c
 // dynamics for the acceleration that reaches its target in the step, and the joints land on their
 // targets (InverseDynamics.* checks that Bullet's forward pass would too), where the solver's
 // rows, from a cold start, stop short by their iterations' shortfall (mrad/s); both need much the
-// same torques. A step that would need more than a joint's effort solves the rows.
+// same torques. A step that would need more than a joint's effort solves the rows, and the world
+// reports its motor at the limit.
 TEST(World, DirectMotorsReachTheirTargetsAndFallBackToRowsPastTheirEffort) {
   const RobotModel& m = testing::robot();
   const RobotDescription& d = testing::robot_description();
@@ -137,8 +139,11 @@ TEST(World, DirectMotorsReachTheirTargetsAndFallBackToRowsPastTheirEffort) {
       command[k] = qd[k] + rng.uniform(-1.0, 1.0) * L.qdd_max * h;
     }
     JointVector direct_efforts, rows_efforts;
-    const JointVector direct = one_step(true, q, qd, command, &direct_efforts);
-    const JointVector rows = one_step(false, q, qd, command, &rows_efforts);
+    bool direct_at_limit = true, rows_at_limit = true;
+    const JointVector direct = one_step(true, q, qd, command, &direct_efforts, &direct_at_limit);
+    const JointVector rows = one_step(false, q, qd, command, &rows_efforts, &rows_at_limit);
+    EXPECT_FALSE(direct_at_limit) << "a step within Table II's acceleration needs less than any effort";
+    EXPECT_FALSE(rows_at_limit);
     worst_direct = std::max(worst_direct, (direct - command).cwiseAbs().maxCoeff());
     worst_rows = std::max(worst_rows, (rows - command).cwiseAbs().maxCoeff());
     for (int k = 0; k < kDof; ++k) {
@@ -159,8 +164,10 @@ TEST(World, DirectMotorsReachTheirTargetsAndFallBackToRowsPastTheirEffort) {
   const JointVector q = m.q_start, qd = JointVector::Zero();
   JointVector command = JointVector::Zero();
   command[1] = m.limits(1).qd_max;
-  const JointVector direct = one_step(true, q, qd, command), rows = one_step(false, q, qd, command);
+  bool at_limit = false;
+  const JointVector direct = one_step(true, q, qd, command, nullptr, &at_limit), rows = one_step(false, q, qd, command);
   EXPECT_LT(direct[1], 0.5 * command[1]) << "bounded by the effort";
+  EXPECT_TRUE(at_limit) << "and the world says its motor was at its limit";
   for (int k = 0; k < kDof; ++k) EXPECT_EQ(direct[k], rows[k]) << "the rows, bit for bit, joint " << k;
 }
 

@@ -339,6 +339,9 @@ struct Trial::State final : ControlContext {
   long window_steps;
   std::vector<JointVector> qd_history;  ///< the last window_steps + 1 measured velocities, by step
   long last_ball_contact = -1;          ///< the last step whose physics step had the ball push on the robot
+  /// After the ball's push, the motors recover the joints' speeds at their effort limit: the
+  /// first step since then in which none was at it, or -1 while one still is.
+  long motors_recovered = -1;
 
   long step = 0;
   bool done = false;
@@ -586,11 +589,15 @@ void Trial::State::control(double t, const JointVector& q, const JointVector& qd
 /// window in which the ball struck the robot is left out: the impact's impulse is the ball's
 /// doing, not the robot's motion (a 57 g ball at 6 m/s changes the elbow's speed by ~0.03 rad/s
 /// in one step, 0.4 of its acceleration limit over 10 ms, and 4 % of its speed limit when the
-/// joint was already at it).
+/// joint was already at it). So is the motors' recovery from it, while a motor is at its effort
+/// limit (a lab catch's knock: three steps), but for no longer than a window.
 void Trial::State::measure_limits(const JointVector& qd) {
   const std::size_t n = qd_history.size();
-  // The window's first velocity too must come after the impact, and the motors' step to recover.
-  const bool struck = last_ball_contact >= 0 && last_ball_contact >= step - window_steps - 2;
+  // The window's first velocity too must come after the impact and the motors' recovery: at
+  // least the step after the impact's, as before the recovery was measured.
+  const long recovered = last_ball_contact + (motors_recovered < 0 ? window_steps
+                                                                    : std::min(motors_recovered - last_ball_contact, window_steps));
+  const bool struck = last_ball_contact >= 0 && step - window_steps <= std::max(last_ball_contact + 2, recovered);
   const JointVector* past =
       step >= window_steps && !struck ? &qd_history[static_cast<std::size_t>(step - window_steps) % n] : nullptr;
   for (int i = 0; i < kDof; ++i) {
@@ -642,8 +649,10 @@ bool Trial::State::physics() {
     for (const BallImpact& impact : contacts.impacts) observer->contact(impact);
   if (contacts.robot || contacts.robot_impulse) {
     last_ball_contact = step;
+    motors_recovered = -1;
     ball_free = true;
   }
+  if (last_ball_contact >= 0 && motors_recovered < 0 && !world.last_step_at_effort_limit()) motors_recovered = step;
   if (contacts.robot && contacts.robot_link == cup_link && !inside) facts.hit_cup_outside = true;
   bool struck_cup = false;
   for (const BallImpact& impact : contacts.impacts) {

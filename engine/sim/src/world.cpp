@@ -1187,6 +1187,15 @@ long World::direct_motor_steps() const { return impl_->direct_steps; }
 
 JointVector World::last_peak_efforts() const { return impl_->peak_effort; }
 
+bool World::last_step_at_effort_limit() const {
+  const Impl& w = *impl_;
+  // A row's impulse is clamped at its bound, and a direct step keeps within it, so a motor at its
+  // limit applied the bound itself, up to the rounding of impulse / h.
+  for (std::size_t k = 0; k < w.motors.size(); ++k)
+    if (w.effort[k] > 0.0 && w.peak_effort[static_cast<int>(k)] >= w.effort[k] * (1.0 - 1e-9)) return true;
+  return false;
+}
+
 void World::set_physics_step_observer(std::function<void(const BallContacts&)> observer) {
   impl_->physics_step_observer = std::move(observer);
 }

@@ -165,7 +165,8 @@ struct TrialSummary {
   double max_tracking_error = 0.0;  ///< largest |q - q_ref| over the arm joints, rad
   /// The largest measured joint speed, and acceleration over a 10 ms window, over every joint and
   /// the whole trial, each divided by that joint's limit (Table II): above 1 breaks the limit.
-  /// Windows in which the ball struck the robot do not count for the acceleration. Absent from
+  /// Windows in which the ball struck the robot, or the motors were still recovering from it at
+  /// their effort limit (for at most a window), do not count for the acceleration. Absent from
   /// recordings made before they were, as the impact fields are.
   double max_qd_ratio = 0.0, max_qdd_ratio = 0.0;
   /// The catch as the physics met it (-1 when the ball never struck the cup): the normal approach

@@ -214,6 +214,9 @@ class World {
   /// The largest torque (or force, for the base) each joint's motor applied in one physics step of
   /// the last step: |impulse| / h.
   JointVector last_peak_efforts() const;
+  /// True when some motor applied its joint's whole effort in a physics step of the last step: it
+  /// could not hold its target, as after a knock from the ball until it has recovered the speed.
+  bool last_step_at_effort_limit() const;
   /// Called after every physics step with what the ball touched in it (for measurements finer
   /// than a control step, such as a rebound's speed right after the impact).
   void set_physics_step_observer(std::function<void(const BallContacts&)> observer);

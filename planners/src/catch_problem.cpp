@@ -62,7 +62,8 @@ JointVector cup_velocity_from_jacobian(const RobotModel& model, const EndEffecto
   Eigen::Matrix<double, kDof, 1> scale;
   for (int i = 0; i < kDof; ++i) scale[i] = model.limits(i).qd_max;
   const Eigen::Matrix<double, 6, kDof> AS = A * scale.asDiagonal();
-  Eigen::Matrix<double, 6, 6> G = AS * AS.transpose();
+  // Coefficient by coefficient: at 6 x 8 Eigen's general product would pack blocks for its kernel.
+  Eigen::Matrix<double, 6, 6> G = AS.lazyProduct(AS.transpose());
   // A relative ridge for the axis's missing rank: it takes nothing from the rows that have one.
   G.diagonal().array() += 1e-12 * G.trace();
   Eigen::Matrix<double, 6, 1> y;
@@ -81,10 +82,15 @@ JointVector cup_velocity_to_joints(const RobotModel& model, const JointVector& q
 
 MatchedCatch match_catch(const RobotModel& model, const CatchProblem& problem, const JointVector& q_f, double t_f,
                          const CatchMatching& matching) {
-  MatchedCatch out;
-  const Eigen::Vector3d b_v = problem.ball.velocity(t_f);
   EndEffectorJacobian J;
   forward_kinematics(model, q_f, &J);
+  return match_catch(model, problem, q_f, t_f, matching, J);
+}
+
+MatchedCatch match_catch(const RobotModel& model, const CatchProblem& problem, const JointVector& q_f, double t_f,
+                         const CatchMatching& matching, const EndEffectorJacobian& J) {
+  MatchedCatch out;
+  const Eigen::Vector3d b_v = problem.ball.velocity(t_f);
   const JointVector unit = cup_velocity_from_jacobian(model, J, b_v);
   const Eigen::Vector3d v_unit = J.J_p * unit;
   for (int k = matching.steps; k >= 0; --k) {
@@ -132,8 +138,10 @@ const char* to_string(Violation v) {
   return "unknown";
 }
 
-Feasibility check_feasibility(const RobotModel& model, const CatchProblem& problem,
-                              const JointVector& q_f, double t_f) {
+namespace {
+
+/// Eqn 6's end-point limits and t_f's sign, before the catch point is computed.
+Feasibility joint_feasibility(const RobotModel& model, const CatchProblem& problem, const JointVector& q_f, double t_f) {
   Feasibility f;
   if (!std::isfinite(t_f) || !(t_f > 0.0)) {
     f.violation = Violation::Time;
@@ -152,8 +160,23 @@ Feasibility check_feasibility(const RobotModel& model, const CatchProblem& probl
       return f;
     }
   }
-  const EndEffector ee = forward_kinematics(model, q_f);
-  if (!in_catch_space(model, ee.p_WE, q_f[kBaseX], q_f[kBaseY])) f.violation = Violation::CatchSpace;
+  return f;
+}
+
+}  // namespace
+
+Feasibility check_feasibility(const RobotModel& model, const CatchProblem& problem,
+                              const JointVector& q_f, double t_f) {
+  Feasibility f = joint_feasibility(model, problem, q_f, t_f);
+  if (f.ok() && !in_catch_space(model, forward_kinematics(model, q_f).p_WE, q_f[kBaseX], q_f[kBaseY]))
+    f.violation = Violation::CatchSpace;
+  return f;
+}
+
+Feasibility check_feasibility(const RobotModel& model, const CatchProblem& problem, const JointVector& q_f,
+                              double t_f, const EndEffector& ee) {
+  Feasibility f = joint_feasibility(model, problem, q_f, t_f);
+  if (f.ok() && !in_catch_space(model, ee.p_WE, q_f[kBaseX], q_f[kBaseY])) f.violation = Violation::CatchSpace;
   return f;
 }
 

@@ -219,8 +219,11 @@ struct BoundedVisitor {
         sample_feasible = true;
         return;
       }
-      if (!check_feasibility(model, problem, candidate, t).ok()) return;
-      const MatchedCatch m = match_catch(model, problem, candidate, t, *matching);
+      // One forward kinematics for both: the catch point's space, then its Jacobian for the match.
+      EndEffectorJacobian J;
+      const EndEffector ee = forward_kinematics(model, candidate, &J);
+      if (!check_feasibility(model, problem, candidate, t, ee).ok()) return;
+      const MatchedCatch m = match_catch(model, problem, candidate, t, *matching, J);
       if (!m.ok) return;
       sample_feasible = true;
       if (!(c + m.cost < best)) return;

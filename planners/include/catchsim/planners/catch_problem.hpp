@@ -3,6 +3,7 @@
 /// feasibility (Eqn 6 end-point limits, Eqn 7 catch space) and an independent verification.
 
 #include "catchsim/planners/ball.hpp"
+#include "catchsim/robot/kinematics.hpp"
 #include "catchsim/robot/robot_model.hpp"
 #include "catchsim/robot/trapezoid.hpp"
 
@@ -61,6 +62,9 @@ inline bool joint_end_feasible(const ReachInterval& reach, const JointLimits& li
 /// The inequality constraints of Eqn 3 (simplified to Eqns 6 and 7) for a catch configuration.
 Feasibility check_feasibility(const RobotModel& model, const CatchProblem& problem,
                               const JointVector& q_f, double t_f);
+/// The same, given ee = forward_kinematics(model, q_f) (a matched catch computes it with the Jacobian).
+Feasibility check_feasibility(const RobotModel& model, const CatchProblem& problem, const JointVector& q_f,
+                              double t_f, const EndEffector& ee);
 
 /// An independent check of a planner's answer: FK against the predicted ball, the trapezoids
 /// solved with plan_ramp (not the planner's reach tables), every limit.
@@ -110,6 +114,9 @@ JointVector cup_velocity_to_joints(const RobotModel& model, const JointVector& q
 /// q_f must already pass check_feasibility.
 MatchedCatch match_catch(const RobotModel& model, const CatchProblem& problem, const JointVector& q_f, double t_f,
                          const CatchMatching& matching);
+/// The same, given J, the Jacobian at q_f.
+MatchedCatch match_catch(const RobotModel& model, const CatchProblem& problem, const JointVector& q_f, double t_f,
+                         const CatchMatching& matching, const EndEffectorJacobian& J);
 
 /// The largest relative speed at which a ball that rebounds from the bottom of a cup with
 /// restitution e does not climb the depth h back out under gravity: sqrt(2 g h) / e.

@@ -293,6 +293,32 @@ TEST(Matching, JointVelocitiesMoveTheCupAlongTheBallWithoutTurningIt) {
   }
 }
 
+TEST(Matching, AMatchCutAtACostTriesNoShareThatCostsMore) {
+  // DS passes the most a branch's impact may cost and still win: the shares past it are not tried.
+  CatchMatching matching;
+  matching.share = 1.0;
+  matching.steps = 10;
+  int cut = 0;
+  for (int i = 0; i < 20; ++i) {
+    const CatchProblem p = table1_problem(testing::test_seed() + 17, static_cast<std::uint64_t>(i));
+    const PlanResult r = make_planner("ds:match=1,match_steps=10", robot())->plan(p);
+    if (r.status != PlanStatus::Success) continue;
+    EndEffectorJacobian J;
+    forward_kinematics(robot(), r.q_f, &J);
+    const MatchedCatch full = match_catch(robot(), p, r.q_f, r.t_f, matching);
+    ASSERT_TRUE(full.ok) << "throw " << i;
+    const MatchedCatch at = match_catch(robot(), p, r.q_f, r.t_f, matching, J, full.cost);
+    EXPECT_TRUE(at.ok && !at.beaten) << "throw " << i;
+    EXPECT_EQ(at.share, full.share) << "throw " << i;
+    EXPECT_EQ(at.qd_f, full.qd_f) << "throw " << i;
+    const MatchedCatch below = match_catch(robot(), p, r.q_f, r.t_f, matching, J, std::nextafter(full.cost, 0.0));
+    EXPECT_FALSE(below.ok) << "throw " << i;
+    EXPECT_TRUE(below.beaten) << "throw " << i;
+    ++cut;
+  }
+  EXPECT_GT(cut, 10);
+}
+
 TEST(Matching, AShareWhoseStopPassesAPositionLimitIsRefused) {
   // A cup that arrives moving must stop after the catch: each matched catch is moved next to a
   // limit in the direction of its fastest joint, so that the stop from the chosen share passes it.

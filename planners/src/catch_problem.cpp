@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace catchsim {
 namespace {
@@ -84,23 +85,31 @@ MatchedCatch match_catch(const RobotModel& model, const CatchProblem& problem, c
                          const CatchMatching& matching) {
   EndEffectorJacobian J;
   forward_kinematics(model, q_f, &J);
-  return match_catch(model, problem, q_f, t_f, matching, J);
+  return match_catch(model, problem, q_f, t_f, matching, J, std::numeric_limits<double>::infinity());
 }
 
 MatchedCatch match_catch(const RobotModel& model, const CatchProblem& problem, const JointVector& q_f, double t_f,
-                         const CatchMatching& matching, const EndEffectorJacobian& J) {
+                         const CatchMatching& matching, const EndEffectorJacobian& J, double cost_above) {
   MatchedCatch out;
   const Eigen::Vector3d b_v = problem.ball.velocity(t_f);
   const JointVector unit = cup_velocity_from_jacobian(model, J, b_v);
   const Eigen::Vector3d v_unit = J.J_p * unit;
+  int failed = 0;  // the joint that refused the last share, tried first at the next (lower) one
   for (int k = matching.steps; k >= 0; --k) {
     const double share = matching.share * static_cast<double>(k) / static_cast<double>(matching.steps);
     const double speed = (b_v - share * v_unit).norm();
     if (matching.bound && speed > problem.impact_speed_max) return out;  // lower shares only go faster
+    if (matching.weight * speed * speed > cost_above) {
+      out.beaten = true;  // and so is every lower share's
+      return out;
+    }
     bool feasible = true;
-    for (int i = 0; i < kDof && feasible; ++i)
+    for (int n = 0; n < kDof && feasible; ++n) {
+      const int i = n == 0 ? failed : (n <= failed ? n - 1 : n);
       feasible = matched_reach_interval(problem.q0[i], problem.qd0[i], share * unit[i], t_f, model.limits(i))
                      .contains(q_f[i]);
+      if (!feasible) failed = i;
+    }
     // The cup stops after the catch: from the matched velocity, past a position limit is a crash.
     if (!feasible || !stops_within_limits(model, plan_stops(model, q_f, share * unit, matching.softness))) continue;
     out.ok = true;

@@ -101,6 +101,7 @@ struct MatchedCatch {
   double share = 0.0;
   double impact_speed = 0.0;  ///< |b_v(t_f) - the cup's velocity|, m/s
   double cost = 0.0;          ///< weight * impact_speed^2, added to Eqn 9's
+  bool beaten = false;        ///< not ok because every share left costs more than cost_above
   JointVector qd_f = JointVector::Zero();
 };
 
@@ -114,9 +115,10 @@ JointVector cup_velocity_to_joints(const RobotModel& model, const JointVector& q
 /// q_f must already pass check_feasibility.
 MatchedCatch match_catch(const RobotModel& model, const CatchProblem& problem, const JointVector& q_f, double t_f,
                          const CatchMatching& matching);
-/// The same, given J, the Jacobian at q_f.
+/// The same, given J, the Jacobian at q_f; shares whose cost exceeds cost_above are not tried (a
+/// search's branch that cannot win there): the result is then not ok, and beaten.
 MatchedCatch match_catch(const RobotModel& model, const CatchProblem& problem, const JointVector& q_f, double t_f,
-                         const CatchMatching& matching, const EndEffectorJacobian& J);
+                         const CatchMatching& matching, const EndEffectorJacobian& J, double cost_above);
 
 /// The largest relative speed at which a ball that rebounds from the bottom of a cup with
 /// restitution e does not climb the depth h back out under gravity: sqrt(2 g h) / e.

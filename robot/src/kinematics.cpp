@@ -7,10 +7,27 @@ namespace {
 
 constexpr double kAlpha[6] = {kPi / 2, 0.0, 0.0, kPi / 2, -kPi / 2, 0.0};
 
-/// Standard DH link transform Rz(theta) Tz(d) Tx(a) Rx(alpha).
-Eigen::Isometry3d dh_link(double theta, double d, double a, double alpha) {
+/// The twists' cosines and sines, and DH frame 0's half turn about z, worked out once: every FK
+/// computed them again, 7 of its 14 sine-cosine pairs.
+struct DhConstants {
+  double cos_alpha[6], sin_alpha[6];
+  Eigen::Matrix3d half_turn;
+  DhConstants() : half_turn(Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitZ()).toRotationMatrix()) {
+    for (int i = 0; i < 6; ++i) {
+      cos_alpha[i] = std::cos(kAlpha[i]);
+      sin_alpha[i] = std::sin(kAlpha[i]);
+    }
+  }
+};
+
+const DhConstants& dh_constants() {
+  static const DhConstants c;
+  return c;
+}
+
+/// Standard DH link transform Rz(theta) Tz(d) Tx(a) Rx(alpha), alpha given by its cosine and sine.
+Eigen::Isometry3d dh_link(double theta, double d, double a, double ca, double sa) {
   const double ct = std::cos(theta), st = std::sin(theta);
-  const double ca = std::cos(alpha), sa = std::sin(alpha);
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.linear() << ct, -st * ca, st * sa,
                 st, ct * ca, -ct * sa,
@@ -30,7 +47,7 @@ Eigen::Isometry3d arm_in_world(const RobotModel& model, double x_b, double y_b) 
 
 Eigen::Isometry3d dh0_in_world(const RobotModel& model, double x_b, double y_b) {
   Eigen::Isometry3d X_WD0 = arm_in_world(model, x_b, y_b);
-  X_WD0.linear() = X_WD0.linear() * Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  X_WD0.linear() = X_WD0.linear() * dh_constants().half_turn;
   return X_WD0;
 }
 
@@ -39,7 +56,8 @@ std::array<Eigen::Isometry3d, 7> dh_frames_in_world(const RobotModel& model, con
   const double a[6] = {0.0, model.dh.a2, model.dh.a3, 0.0, 0.0, 0.0};
   std::array<Eigen::Isometry3d, 7> X;
   X[0] = dh0_in_world(model, q[kBaseX], q[kBaseY]);
-  for (int i = 0; i < 6; ++i) X[i + 1] = X[i] * dh_link(q[i], d[i], a[i], kAlpha[i]);
+  const DhConstants& c = dh_constants();
+  for (int i = 0; i < 6; ++i) X[i + 1] = X[i] * dh_link(q[i], d[i], a[i], c.cos_alpha[i], c.sin_alpha[i]);
   return X;
 }
 

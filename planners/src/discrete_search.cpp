@@ -181,16 +181,15 @@ struct BoundedVisitor {
   bool sample_feasible = false;
 
   static constexpr int kDepth[kArmDof] = {0, 3, 2, 4, 1, 0};  // visiting order q1, q5, q3, q2, q4
-  const AngularWindow* window_q1 = nullptr;
-  const AngularWindow* window_q5 = nullptr;
+  const std::array<AngularWindow, kArmDof - 1>* window = nullptr;
   const ArmVector *cos_q0 = nullptr, *sin_q0 = nullptr;  ///< of the start configuration
 
   /// Cuts from sin and cos alone what joint() would cut, with slack on the safe side of rounding:
-  /// q1 and q5 outside their reach window (cos(q - mid) < cos(half)); and any joint whose cost
-  /// alone overruns the remaining budget, since (q - q0)^2 <= b implies cos(q - q0) >= 1 - b/2.
+  /// a joint outside its reach window (cos(q - mid) < cos(half)); and any joint whose cost alone
+  /// overruns the remaining budget, since (q - q0)^2 <= b implies cos(q - q0) >= 1 - b/2.
   bool precheck(int i, double s, double c) const {
     if (i == 0 || i == 4) {
-      const AngularWindow& w = *(i == 0 ? window_q1 : window_q5);
+      const AngularWindow& w = (*window)[static_cast<std::size_t>(i)];
       if (c * w.cos_mid + s * w.sin_mid < w.cos_half - 1e-9) return false;
     }
     if (!(best < kInf) || problem.weights.arm <= 0.0) return true;
@@ -241,6 +240,22 @@ struct BoundedVisitor {
     q_best = candidate;
     t_best = t;
   }
+};
+
+/// With matching on, the cost budget cuts almost nothing, and most branches that end do so at q2's,
+/// q3's or q4's reach: these are then cut from their windows too, before their atan2. A wrapper, so
+/// that without matching (where it would only slow the cost's cuts) the visitor is as before.
+struct ElbowWindowedVisitor {
+  BoundedVisitor& v;
+  bool precheck(int i, double s, double c) const {
+    if (i >= 1 && i <= 3) {
+      const AngularWindow& w = (*v.window)[static_cast<std::size_t>(i)];
+      if (c * w.cos_mid + s * w.sin_mid < w.cos_half - 1e-9) return false;
+    }
+    return v.precheck(i, s, c);
+  }
+  bool joint(int i, double angle) { return v.joint(i, angle); }
+  void solution(const ArmVector& q) { v.solution(q); }
 };
 
 /// IK visitor for a sample's feasibility margin: each joint's slack to its limits and its ramp's
@@ -339,8 +354,8 @@ double DiscreteSearchPlanner::catch_margin(const TimeSlice& s, const CatchProble
   visitor.budget = budget;
   visitor.cos_q0 = &cos_q0_;
   visitor.sin_q0 = &sin_q0_;
-  visitor.windows[0] = &s.window_q1;
-  visitor.windows[1] = &s.window_q5;
+  visitor.windows[0] = &s.window[0];
+  visitor.windows[1] = &s.window[4];
   visitor.set_best(floor);
   detail::enumerate_ik(geometry_, p_D0, s.n_D0, params_.q6, visitor);
   if (visitor.best > floor) return visitor.best;
@@ -371,8 +386,11 @@ bool DiscreteSearchPlanner::build_slice(TimeSlice& s, double t, const CatchProbl
   const double max_offset = std::hypot(std::min(window_x_, std::max(rx.hi - q0[kBaseX], q0[kBaseX] - rx.lo)),
                                        std::min(window_y_, std::max(ry.hi - q0[kBaseY], q0[kBaseY] - ry.lo))) *
                             (1.0 + 1e-9);
-  s.window_q1 = angular_window(s.reach[0], model_.limits(0));
-  s.window_q5 = angular_window(s.reach[4], model_.limits(4));
+  s.window[0] = angular_window(s.reach[0], model_.limits(0));
+  s.window[4] = angular_window(s.reach[4], model_.limits(4));
+  if (params_.matching.on())
+    for (int i = 1; i < 4; ++i)
+      s.window[static_cast<std::size_t>(i)] = angular_window(s.reach[static_cast<std::size_t>(i)], model_.limits(i));
   s.c_D0 = R_D0W_ * (problem.ball.position(t) - model_.p_BA);
   const CatchSpace& space = model_.catch_space;
   const Eigen::Vector3d d_base = R_D0W_ * Eigen::Vector3d(q0[kBaseX], q0[kBaseY], 0.0);
@@ -454,11 +472,15 @@ struct DiscreteSearchPlanner::Search {
     }
     ++result.stats.evaluated_samples;
     v.reach = &s.reach;
-    v.window_q1 = &s.window_q1;
-    v.window_q5 = &s.window_q5;
+    v.window = &s.window;
     v.t = s.t;
     v.sample_feasible = false;
-    detail::enumerate_ik(ds.geometry_, p_D0, s.n_D0, ds.params_.q6, v);
+    if (v.matching != nullptr) {
+      ElbowWindowedVisitor windowed{v};
+      detail::enumerate_ik(ds.geometry_, p_D0, s.n_D0, ds.params_.q6, windowed);
+    } else {
+      detail::enumerate_ik(ds.geometry_, p_D0, s.n_D0, ds.params_.q6, v);
+    }
     if (!v.sample_feasible) return 1;
     ++result.stats.feasible_samples;
     return 2;

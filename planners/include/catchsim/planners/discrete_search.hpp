@@ -90,9 +90,10 @@ class DiscreteSearchPlanner final : public Planner {
     Eigen::Vector3d n_D0;  ///< approach normal in DH frame 0
     double speed;          ///< the ball's speed at t
     std::array<ReachInterval, kDof> reach;
-    /// Angular windows of q1 and q5 (reach within limits), so that a root can be rejected from
-    /// its sine and cosine without an atan2.
-    AngularWindow window_q1, window_q5;
+    /// Angular windows of q1 to q5 (reach within limits), so that a root can be rejected from
+    /// its sine and cosine without an atan2. q2's to q4's only with matching on: without it the
+    /// cost budget cuts first, and building them would cost more than they save.
+    std::array<AngularWindow, kArmDof - 1> window;
   };
 
   RobotModel model_;

@@ -304,14 +304,14 @@ TEST(Matching, AMatchCutAtACostTriesNoShareThatCostsMore) {
     const PlanResult r = make_planner("ds:match=1,match_steps=10", robot())->plan(p);
     if (r.status != PlanStatus::Success) continue;
     EndEffectorJacobian J;
-    forward_kinematics(robot(), r.q_f, &J);
+    const EndEffector ee = forward_kinematics(robot(), r.q_f, &J);
     const MatchedCatch full = match_catch(robot(), p, r.q_f, r.t_f, matching);
     ASSERT_TRUE(full.ok) << "throw " << i;
-    const MatchedCatch at = match_catch(robot(), p, r.q_f, r.t_f, matching, J, full.cost);
+    const MatchedCatch at = match_catch(robot(), p, r.q_f, r.t_f, matching, ee, J, full.cost);
     EXPECT_TRUE(at.ok && !at.beaten) << "throw " << i;
     EXPECT_EQ(at.share, full.share) << "throw " << i;
     EXPECT_EQ(at.qd_f, full.qd_f) << "throw " << i;
-    const MatchedCatch below = match_catch(robot(), p, r.q_f, r.t_f, matching, J, std::nextafter(full.cost, 0.0));
+    const MatchedCatch below = match_catch(robot(), p, r.q_f, r.t_f, matching, ee, J, std::nextafter(full.cost, 0.0));
     EXPECT_FALSE(below.ok) << "throw " << i;
     EXPECT_TRUE(below.beaten) << "throw " << i;
     ++cut;

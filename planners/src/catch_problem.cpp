@@ -3,6 +3,8 @@
 #include "catchsim/core/fields.hpp"
 #include "catchsim/robot/kinematics.hpp"
 
+#include <Eigen/Cholesky>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -54,22 +56,27 @@ void CatchMatching::fields(fields::Archive& a) {
 
 namespace {
 
-/// cup_velocity_to_joints at a configuration whose Jacobian is J.
-JointVector cup_velocity_from_jacobian(const RobotModel& model, const EndEffectorJacobian& J, const Eigen::Vector3d& v_W) {
-  // Rows: the catch point's velocity, then the approach axis's rate (rank 2: n stays a unit vector).
-  Eigen::Matrix<double, 6, kDof> A;
-  A.topRows<3>() = J.J_p;
-  A.bottomRows<3>() = J.J_n;
+/// cup_velocity_to_joints at a configuration whose approach axis is n and Jacobian J.
+JointVector cup_velocity_from_jacobian(const RobotModel& model, const EndEffectorJacobian& J, const Eigen::Vector3d& n,
+                                       const Eigen::Vector3d& v_W) {
+  // Rows: the catch point's velocity, then the approach axis's rate along two directions normal to
+  // it (the rate along n is 0 for any motion, n staying a unit vector): 5 independent rows.
+  const Eigen::Vector3d e1 = n.unitOrthogonal(), e2 = n.cross(e1);
+  Eigen::Matrix<double, 5, kDof> AS;
+  AS.topRows<3>() = J.J_p;
+  AS.row(3) = e1.transpose() * J.J_n;
+  AS.row(4) = e2.transpose() * J.J_n;
   Eigen::Matrix<double, kDof, 1> scale;
   for (int i = 0; i < kDof; ++i) scale[i] = model.limits(i).qd_max;
-  const Eigen::Matrix<double, 6, kDof> AS = A * scale.asDiagonal();
-  // Coefficient by coefficient: at 6 x 8 Eigen's general product would pack blocks for its kernel.
-  Eigen::Matrix<double, 6, 6> G = AS.lazyProduct(AS.transpose());
-  // A relative ridge for the axis's missing rank: it takes nothing from the rows that have one.
+  AS = AS * scale.asDiagonal();
+  // Coefficient by coefficient: at 5 x 8 Eigen's general product would pack blocks for its kernel.
+  Eigen::Matrix<double, 5, 5> G = AS.lazyProduct(AS.transpose());
+  // A relative ridge, so that a singular configuration still solves (its velocities then refuse
+  // every share but 0); a regular one it leaves to rounding.
   G.diagonal().array() += 1e-12 * G.trace();
-  Eigen::Matrix<double, 6, 1> y;
-  y << v_W, Eigen::Vector3d::Zero();
-  const Eigen::Matrix<double, 6, 1> w = G.ldlt().solve(y);
+  Eigen::Matrix<double, 5, 1> y;
+  y << v_W, 0.0, 0.0;
+  const Eigen::Matrix<double, 5, 1> w = G.llt().solve(y);
   return scale.asDiagonal() * (AS.transpose() * w);
 }
 
@@ -77,22 +84,23 @@ JointVector cup_velocity_from_jacobian(const RobotModel& model, const EndEffecto
 
 JointVector cup_velocity_to_joints(const RobotModel& model, const JointVector& q, const Eigen::Vector3d& v_W) {
   EndEffectorJacobian J;
-  forward_kinematics(model, q, &J);
-  return cup_velocity_from_jacobian(model, J, v_W);
+  const EndEffector ee = forward_kinematics(model, q, &J);
+  return cup_velocity_from_jacobian(model, J, ee.n_W, v_W);
 }
 
 MatchedCatch match_catch(const RobotModel& model, const CatchProblem& problem, const JointVector& q_f, double t_f,
                          const CatchMatching& matching) {
   EndEffectorJacobian J;
-  forward_kinematics(model, q_f, &J);
-  return match_catch(model, problem, q_f, t_f, matching, J, std::numeric_limits<double>::infinity());
+  const EndEffector ee = forward_kinematics(model, q_f, &J);
+  return match_catch(model, problem, q_f, t_f, matching, ee, J, std::numeric_limits<double>::infinity());
 }
 
 MatchedCatch match_catch(const RobotModel& model, const CatchProblem& problem, const JointVector& q_f, double t_f,
-                         const CatchMatching& matching, const EndEffectorJacobian& J, double cost_above) {
+                         const CatchMatching& matching, const EndEffector& ee, const EndEffectorJacobian& J,
+                         double cost_above) {
   MatchedCatch out;
   const Eigen::Vector3d b_v = problem.ball.velocity(t_f);
-  const JointVector unit = cup_velocity_from_jacobian(model, J, b_v);
+  const JointVector unit = cup_velocity_from_jacobian(model, J, ee.n_W, b_v);
   const Eigen::Vector3d v_unit = J.J_p * unit;
   int failed = 0;  // the joint that refused the last share, tried first at the next (lower) one
   for (int k = matching.steps; k >= 0; --k) {

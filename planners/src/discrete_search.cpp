@@ -223,7 +223,7 @@ struct BoundedVisitor {
       const EndEffector ee = forward_kinematics(model, candidate, &J);
       if (!check_feasibility(model, problem, candidate, t, ee).ok()) return;
       // Rounding's margin: the share that wins is decided by c + m.cost < best below.
-      const MatchedCatch m = match_catch(model, problem, candidate, t, *matching, J, best - c + 1e-12 * best);
+      const MatchedCatch m = match_catch(model, problem, candidate, t, *matching, ee, J, best - c + 1e-12 * best);
       if (m.beaten) sample_feasible = true;  // as the bound above: it passed every bound
       if (!m.ok) return;
       sample_feasible = true;

@@ -115,10 +115,12 @@ JointVector cup_velocity_to_joints(const RobotModel& model, const JointVector& q
 /// q_f must already pass check_feasibility.
 MatchedCatch match_catch(const RobotModel& model, const CatchProblem& problem, const JointVector& q_f, double t_f,
                          const CatchMatching& matching);
-/// The same, given J, the Jacobian at q_f; shares whose cost exceeds cost_above are not tried (a
-/// search's branch that cannot win there): the result is then not ok, and beaten.
+/// The same, given ee and J, the end effector and Jacobian at q_f; shares whose cost exceeds
+/// cost_above are not tried (a search's branch that cannot win there): the result is then not ok,
+/// and beaten.
 MatchedCatch match_catch(const RobotModel& model, const CatchProblem& problem, const JointVector& q_f, double t_f,
-                         const CatchMatching& matching, const EndEffectorJacobian& J, double cost_above);
+                         const CatchMatching& matching, const EndEffector& ee, const EndEffectorJacobian& J,
+                         double cost_above);
 
 /// The largest relative speed at which a ball that rebounds from the bottom of a cup with
 /// restitution e does not climb the depth h back out under gravity: sqrt(2 g h) / e.

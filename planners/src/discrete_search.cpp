@@ -171,6 +171,7 @@ struct BoundedVisitor {
   const CatchMatching* matching = nullptr;
   double impact_floor = 0.0;
   MatchedCatch match_best;
+  ArmSinCos arm;  ///< the branch's sines and cosines, q6's set by the search (ElbowWindowedVisitor)
   double t = 0.0;
   JointVector candidate;  ///< the branch being built, angles wrapped into the limits
   double partial[kArmDof + 1] = {};
@@ -220,7 +221,7 @@ struct BoundedVisitor {
       }
       // One forward kinematics for both: the catch point's space, then its Jacobian for the match.
       EndEffectorJacobian J;
-      const EndEffector ee = forward_kinematics(model, candidate, &J);
+      const EndEffector ee = forward_kinematics(model, candidate[kBaseX], candidate[kBaseY], arm, &J);
       if (!check_feasibility(model, problem, candidate, t, ee).ok()) return;
       // Rounding's margin: the share that wins is decided by c + m.cost < best below.
       const MatchedCatch m = match_catch(model, problem, candidate, t, *matching, ee, J, best - c + 1e-12 * best);
@@ -247,11 +248,15 @@ struct BoundedVisitor {
 /// that without matching (where it would only slow the cost's cuts) the visitor is as before.
 struct ElbowWindowedVisitor {
   BoundedVisitor& v;
-  bool precheck(int i, double s, double c) const {
+  /// Each joint's precheck comes just before its joint() in the same branch, so that a solution
+  /// finds here its own sines and cosines: its forward kinematics needs no sin or cos of its own.
+  bool precheck(int i, double s, double c) {
     if (i >= 1 && i <= 3) {
       const AngularWindow& w = (*v.window)[static_cast<std::size_t>(i)];
       if (c * w.cos_mid + s * w.sin_mid < w.cos_half - 1e-9) return false;
     }
+    v.arm.sin[i] = s;
+    v.arm.cos[i] = c;
     return v.precheck(i, s, c);
   }
   bool joint(int i, double angle) { return v.joint(i, angle); }
@@ -449,6 +454,8 @@ struct DiscreteSearchPlanner::Search {
     visitor.cos_q0 = &ds.cos_q0_;
     visitor.sin_q0 = &ds.sin_q0_;
     visitor.candidate[5] = ds.params_.q6;
+    visitor.arm.sin[5] = std::sin(ds.params_.q6);
+    visitor.arm.cos[5] = std::cos(ds.params_.q6);
     matching = ds.params_.matching.on() ? &ds.params_.matching : nullptr;
     visitor.matching = matching;
   }
@@ -592,6 +599,7 @@ struct DiscreteSearchPlanner::Search {
     BoundedVisitor probe(ds.model_, problem);
     probe.matching = matching;
     probe.candidate = visitor.q_best;
+    probe.arm = visitor.arm;
     probe.cos_q0 = &ds.cos_q0_;
     probe.sin_q0 = &ds.sin_q0_;
     const double ox = x_b - q0[kBaseX], oy = y_b - q0[kBaseY];

@@ -25,9 +25,9 @@ const DhConstants& dh_constants() {
   return c;
 }
 
-/// Standard DH link transform Rz(theta) Tz(d) Tx(a) Rx(alpha), alpha given by its cosine and sine.
-Eigen::Isometry3d dh_link(double theta, double d, double a, double ca, double sa) {
-  const double ct = std::cos(theta), st = std::sin(theta);
+/// Standard DH link transform Rz(theta) Tz(d) Tx(a) Rx(alpha), theta and alpha given by their
+/// cosines and sines.
+Eigen::Isometry3d dh_link(double ct, double st, double d, double a, double ca, double sa) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.linear() << ct, -st * ca, st * sa,
                 st, ct * ca, -ct * sa,
@@ -51,19 +51,42 @@ Eigen::Isometry3d dh0_in_world(const RobotModel& model, double x_b, double y_b) 
   return X_WD0;
 }
 
+namespace {
+
+ArmSinCos arm_sin_cos(const JointVector& q) {
+  ArmSinCos arm;
+  for (int i = 0; i < kArmDof; ++i) {
+    arm.sin[i] = std::sin(q[i]);
+    arm.cos[i] = std::cos(q[i]);
+  }
+  return arm;
+}
+
+}  // namespace
+
 std::array<Eigen::Isometry3d, 7> dh_frames_in_world(const RobotModel& model, const JointVector& q) {
+  return dh_frames_in_world(model, q[kBaseX], q[kBaseY], arm_sin_cos(q));
+}
+
+std::array<Eigen::Isometry3d, 7> dh_frames_in_world(const RobotModel& model, double x_b, double y_b,
+                                                    const ArmSinCos& arm) {
   const double d[6] = {model.dh.d1, 0.0, 0.0, model.dh.d4, model.dh.d5, model.dh.d6};
   const double a[6] = {0.0, model.dh.a2, model.dh.a3, 0.0, 0.0, 0.0};
   std::array<Eigen::Isometry3d, 7> X;
-  X[0] = dh0_in_world(model, q[kBaseX], q[kBaseY]);
+  X[0] = dh0_in_world(model, x_b, y_b);
   const DhConstants& c = dh_constants();
-  for (int i = 0; i < 6; ++i) X[i + 1] = X[i] * dh_link(q[i], d[i], a[i], c.cos_alpha[i], c.sin_alpha[i]);
+  for (int i = 0; i < 6; ++i)
+    X[i + 1] = X[i] * dh_link(arm.cos[i], arm.sin[i], d[i], a[i], c.cos_alpha[i], c.sin_alpha[i]);
   return X;
 }
 
-EndEffector forward_kinematics(const RobotModel& model, const JointVector& q,
+EndEffector forward_kinematics(const RobotModel& model, const JointVector& q, EndEffectorJacobian* J) {
+  return forward_kinematics(model, q[kBaseX], q[kBaseY], arm_sin_cos(q), J);
+}
+
+EndEffector forward_kinematics(const RobotModel& model, double x_b, double y_b, const ArmSinCos& arm,
                                EndEffectorJacobian* J) {
-  const auto X = dh_frames_in_world(model, q);
+  const auto X = dh_frames_in_world(model, x_b, y_b, arm);
   EndEffector ee;
   ee.n_W = X[6].linear().col(2);
   ee.p_WE = X[6].translation() + model.tool_offset * ee.n_W;

@@ -28,11 +28,22 @@ Eigen::Isometry3d dh0_in_world(const RobotModel& model, double x_b, double y_b);
 /// Pose of the arm frame A in the world: X_WA.
 Eigen::Isometry3d arm_in_world(const RobotModel& model, double x_b, double y_b);
 
+/// The arm joints' sines and cosines: what the kinematics needs of their angles.
+struct ArmSinCos {
+  ArmVector sin, cos;
+};
+
 /// World poses of DH frames 0..6 (6 is the tool flange).
 std::array<Eigen::Isometry3d, 7> dh_frames_in_world(const RobotModel& model, const JointVector& q);
+/// The same from the base's position and the arm joints' sines and cosines (an IK has them).
+std::array<Eigen::Isometry3d, 7> dh_frames_in_world(const RobotModel& model, double x_b, double y_b,
+                                                    const ArmSinCos& arm);
 
 /// Catch point and approach normal; fills the Jacobian when J is not null.
 EndEffector forward_kinematics(const RobotModel& model, const JointVector& q,
+                               EndEffectorJacobian* J = nullptr);
+/// The same from the base's position and the arm joints' sines and cosines.
+EndEffector forward_kinematics(const RobotModel& model, double x_b, double y_b, const ArmSinCos& arm,
                                EndEffectorJacobian* J = nullptr);
 
 /// The catch point expressed in the arm frame A, as Eqn 7 needs it.

@@ -1,6 +1,7 @@
 #include "catchsim/throws/random.hpp"
 #include "catchsim/robot/ik.hpp"
 #include "catchsim/robot/kinematics.hpp"
+#include "catchsim/robot/ur_ik_core.hpp"
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
@@ -62,6 +63,74 @@ TEST(ForwardKinematics, JacobianMatchesFiniteDifferences) {
       EXPECT_LT((J.J_n.col(j) - (ep.n_W - em.n_W) / (2 * h)).norm(), 1e-7) << "joint " << j;
     }
   }
+}
+
+TEST(ForwardKinematics, FromSinesAndCosinesAsFromTheAngles) {
+  // The angle form computes the sines and cosines and calls the other: bit for bit the same.
+  const RobotModel& m = robot();
+  Rng rng(testing::test_seed(), 0, 3);
+  for (int trial = 0; trial < 200; ++trial) {
+    const JointVector q = random_configuration(rng);
+    ArmSinCos arm;
+    for (int i = 0; i < kArmDof; ++i) {
+      arm.sin[i] = std::sin(q[i]);
+      arm.cos[i] = std::cos(q[i]);
+    }
+    EndEffectorJacobian Ja, Jb;
+    const EndEffector a = forward_kinematics(m, q, &Ja);
+    const EndEffector b = forward_kinematics(m, q[kBaseX], q[kBaseY], arm, &Jb);
+    EXPECT_EQ(a.p_WE, b.p_WE) << "trial " << trial;
+    EXPECT_EQ(a.n_W, b.n_W) << "trial " << trial;
+    EXPECT_EQ(Ja.J_p, Jb.J_p) << "trial " << trial;
+    EXPECT_EQ(Ja.J_n, Jb.J_n) << "trial " << trial;
+  }
+}
+
+/// Records each joint's sine and cosine as the IK offers them to precheck, and checks at every
+/// solution that they are the solution's own: matched DS's forward kinematics takes them so.
+struct SinCosRecorder {
+  const RobotModel& m;
+  double x, y;
+  ArmSinCos arm;
+  int solutions = 0;
+  double worst = 0.0;
+  bool precheck(int i, double s, double c) {
+    arm.sin[i] = s;
+    arm.cos[i] = c;
+    return true;
+  }
+  bool joint(int, double) { return true; }
+  void solution(const ArmVector& q_arm) {
+    JointVector q;
+    q << q_arm, x, y;
+    EndEffectorJacobian Ja, Jb;
+    const EndEffector a = forward_kinematics(m, q, &Ja);
+    const EndEffector b = forward_kinematics(m, x, y, arm, &Jb);
+    worst = std::max({worst, (a.p_WE - b.p_WE).norm(), (a.n_W - b.n_W).norm(), (Ja.J_p - Jb.J_p).norm(),
+                      (Ja.J_n - Jb.J_n).norm()});
+    ++solutions;
+  }
+};
+
+TEST(ForwardKinematics, FromTheSinesAndCosinesTheIkOffersAsFromItsAngles) {
+  const RobotModel& m = robot();
+  const detail::UrIkGeometry g = detail::make_ik_geometry(m);
+  Rng rng(testing::test_seed(), 0, 4);
+  int solutions = 0;
+  double worst = 0.0;
+  for (int trial = 0; trial < 500; ++trial) {
+    const JointVector q = random_configuration(rng);
+    const EndEffector ee = forward_kinematics(m, q);
+    const Eigen::Isometry3d X_D0W = dh0_in_world(m, q[kBaseX], q[kBaseY]).inverse();
+    SinCosRecorder r{m, q[kBaseX], q[kBaseY], {}, 0, 0.0};
+    r.arm.sin[5] = std::sin(q[5]);
+    r.arm.cos[5] = std::cos(q[5]);
+    detail::enumerate_ik(g, X_D0W * ee.p_WE, X_D0W.linear() * ee.n_W, q[5], r);
+    solutions += r.solutions;
+    worst = std::max(worst, r.worst);
+  }
+  EXPECT_GT(solutions, 500 * 4);
+  EXPECT_LT(worst, 1e-9);  // 1.2e-12 seen near singularities; the other elbow's sine of q3 gives 4.0
 }
 
 // Every branch reproduces the target, and the configuration that made the target is among them.

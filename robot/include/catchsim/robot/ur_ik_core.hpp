@@ -70,7 +70,8 @@ void enumerate_elbows(const UrIkGeometry& g, double u, double v, double rho_sq, 
 /// Enumerates the arm solutions for a catch point p and unit normal n, both in DH frame 0.
 /// Angles come wrapped into [-pi, pi]; joint limits are the visitor's business.
 /// Visitor, called in the order q1, q5, q3, q2, q4: bool precheck(int index, double sin_q, double
-/// cos_q) may cut a joint before its atan2 (it must only cut what joint() would cut); bool
+/// cos_q) may cut a joint before its atan2 (it must only cut what joint() would cut; it comes just
+/// before that joint's joint() on the same branch, so its sine and cosine are the branch's); bool
 /// joint(int index, double q) -> false cuts the branch; void solution(const ArmVector&).
 template <class Visitor>
 IkEnumeration enumerate_ik(const UrIkGeometry& g, const Eigen::Vector3d& p, const Eigen::Vector3d& n,

@@ -193,6 +193,37 @@ TEST(MatchedRamp, AFinalVelocityAboveTheLimitIsRefused) {
   EXPECT_EQ(plan_matched_ramp(0, 0, 0.1, 0.5, std::nan(""), kArm).status, RampStatus::InvalidInput);
 }
 
+TEST(MatchedRamp, TheVelocityCapIsExactlyWhenNoRampArrives) {
+  // match_catch refuses a share on matched_velocity_capped before it asks for the reach, so the cap
+  // must be exact both ways: capped only when physics forbids it (|v_f| over the limit, or more
+  // change than qdd_max t_f allows), and otherwise a ramp within the limits arrives at v_f.
+  Rng rng(testing::test_seed(), 0, 13);
+  const int count = testing::scaled(20000);
+  int capped = 0;
+  for (int i = 0; i < count; ++i) {
+    const JointLimits lim{-10, 10, rng.uniform(0.2, 2.0), rng.uniform(0.5, 10.0)};
+    const double q0 = rng.uniform(-1, 1), v0 = rng.uniform(-lim.qd_max, lim.qd_max), tf = rng.uniform(0.02, 1.5);
+    const double vf = rng.uniform(-1.5 * lim.qd_max, 1.5 * lim.qd_max);
+    const ReachInterval reach = matched_reach_interval(q0, v0, vf, tf, lim);
+    if (matched_velocity_capped(v0, vf, tf, lim)) {
+      ++capped;
+      EXPECT_TRUE(std::abs(vf) > lim.qd_max || std::abs(vf - v0) > lim.qdd_max * tf * (1 - 1e-12))
+          << "v0=" << v0 << " vf=" << vf << " tf=" << tf;
+      EXPECT_GT(reach.lo, reach.hi);
+      continue;
+    }
+    ASSERT_LE(reach.lo, reach.hi) << "v0=" << v0 << " vf=" << vf << " tf=" << tf;
+    const RampResult r = plan_matched_ramp(q0, v0, 0.5 * (reach.lo + reach.hi), vf, tf, lim);
+    ASSERT_EQ(r.status, RampStatus::Ok);
+    EXPECT_NEAR(r.ramp.velocity(tf), vf, 1e-9);
+    EXPECT_LE(std::abs(r.ramp.accel), lim.qdd_max);
+    EXPECT_LE(std::abs(r.ramp.accel_match), lim.qdd_max);
+    EXPECT_LE(std::abs(r.ramp.v_cruise), lim.qd_max * (1 + 1e-12));
+  }
+  EXPECT_GT(capped, count / 10);
+  EXPECT_LT(capped, count * 9 / 10);
+}
+
 TEST(MatchedRamp, WithTheCruisesOwnVelocityItIsThePapersRamp) {
   // Asked to arrive at the velocity the paper's ramp cruises at, the matched ramp is that ramp.
   Rng rng(testing::test_seed(), 0, 12);

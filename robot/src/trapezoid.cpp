@@ -124,7 +124,7 @@ void matched_cruise_bounds(double v0, double v_f, double t_f, const JointLimits&
   const double aT = limits.qdd_max * t_f;
   lo = std::max(-limits.qd_max, 0.5 * (v0 + v_f - aT));
   hi = std::min(limits.qd_max, 0.5 * (v0 + v_f + aT));
-  if (std::abs(v_f) > limits.qd_max || std::abs(v_f - v0) > aT) hi = lo - 1.0;
+  if (matched_velocity_capped(v0, v_f, t_f, limits)) hi = lo - 1.0;
 }
 
 }  // namespace

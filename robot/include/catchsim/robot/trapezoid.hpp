@@ -7,6 +7,7 @@
 #include "catchsim/robot/robot_model.hpp"
 
 #include <array>
+#include <cmath>
 #include <limits>
 
 namespace catchsim {
@@ -67,6 +68,12 @@ ReachInterval reach_interval(double q0, double v0, double t_f, const JointLimits
 /// velocities' ends: |c - v0| + |v_f - c| <= a t_f and |c| <= qd_max. Empty when |v_f| > qd_max
 /// or |v_f - v0| > a t_f. Contained in reach_interval's (which leaves the final velocity free).
 ReachInterval matched_reach_interval(double q0, double v0, double v_f, double t_f, const JointLimits& limits);
+
+/// True when no matched ramp can arrive at v_f by t_f from v0 (|v_f| > qd_max or |v_f - v0| >
+/// qdd_max t_f), whatever q_f: matched_reach_interval is then empty. Inline, as a cheap first test.
+inline bool matched_velocity_capped(double v0, double v_f, double t_f, const JointLimits& limits) {
+  return std::abs(v_f) > limits.qd_max || std::abs(v_f - v0) > limits.qdd_max * t_f;
+}
 
 /// A matched ramp that arrives at q_f with velocity v_f at t_f (q_f within
 /// matched_reach_interval, up to rounding).

@@ -222,7 +222,9 @@ struct BoundedVisitor {
       // One forward kinematics for both: the catch point's space, then its Jacobian for the match.
       EndEffectorJacobian J;
       const EndEffector ee = forward_kinematics(model, candidate[kBaseX], candidate[kBaseY], arm, &J);
-      if (!check_feasibility(model, problem, candidate, t, ee).ok()) return;
+      // Of check_feasibility only Eqn 7 is left to test: every joint has passed its limits and its
+      // slice's reach_interval (the arm's in joint(), the base's in sample(), q6's in build_slice).
+      if (!in_catch_space(model, ee.p_WE, candidate[kBaseX], candidate[kBaseY])) return;
       // Rounding's margin: the share that wins is decided by c + m.cost < best below.
       const MatchedCatch m = match_catch(model, problem, candidate, t, *matching, ee, J, best - c + 1e-12 * best);
       if (m.beaten) sample_feasible = true;  // as the bound above: it passed every bound

@@ -46,6 +46,26 @@ TEST(ForwardKinematics, BaseTranslatesTheEndEffector) {
   EXPECT_NEAR((b.n_W - a.n_W).norm(), 0.0, 1e-15);
 }
 
+TEST(ForwardKinematics, EachModelsArmYawInTurn) {
+  // The arm frame's rotation is kept for the last yaw asked: two models asked in turn must each
+  // get their own, a quarter turn of the arm mount turning the zero pose's catch point about z.
+  RobotModel turned = robot();
+  turned.yaw_BA = robot().yaw_BA + 0.5 * kPi;
+  const JointVector q = JointVector::Zero();
+  for (int round = 0; round < 2; ++round) {
+    const Eigen::Vector3d a = forward_kinematics(robot(), q).p_WE - robot().p_BA;
+    const Eigen::Vector3d b = forward_kinematics(turned, q).p_WE - turned.p_BA;
+    EXPECT_NEAR(b.x(), -a.y(), 1e-12) << "round " << round;
+    EXPECT_NEAR(b.y(), a.x(), 1e-12) << "round " << round;
+    EXPECT_NEAR(b.z(), a.z(), 1e-12) << "round " << round;
+    EXPECT_TRUE(in_catch_space(turned, forward_kinematics(turned, q).p_WE, 0.0, 0.0) ==
+                in_catch_space(robot(), forward_kinematics(robot(), q).p_WE, 0.0, 0.0));
+    EXPECT_NEAR((catch_point_in_arm(turned, forward_kinematics(turned, q).p_WE, 0.0, 0.0) -
+                 catch_point_in_arm(robot(), forward_kinematics(robot(), q).p_WE, 0.0, 0.0))
+                    .norm(),
+                0.0, 1e-12);
+  }
+}
 TEST(ForwardKinematics, JacobianMatchesFiniteDifferences) {
   const RobotModel& m = robot();
   Rng rng(testing::test_seed(), 0, 1);

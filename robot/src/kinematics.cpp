@@ -1,6 +1,7 @@
 #include "catchsim/robot/kinematics.hpp"
 
 #include <cmath>
+#include <limits>
 
 namespace catchsim {
 namespace {
@@ -36,18 +37,36 @@ Eigen::Isometry3d dh_link(double ct, double st, double d, double a, double ca, d
   return X;
 }
 
+/// The arm frame's and DH frame 0's rotations in the world for the last yaw_BA asked, per thread:
+/// the base only translates, so every FK and catch-space test built the same two from an angle-axis.
+struct YawRotations {
+  double yaw = std::numeric_limits<double>::quiet_NaN();
+  Eigen::Matrix3d R_WA, R_WD0;
+};
+
+const YawRotations& yaw_rotations(double yaw) {
+  thread_local YawRotations r;
+  if (!(r.yaw == yaw)) {
+    r.R_WA = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    r.R_WD0 = r.R_WA * dh_constants().half_turn;
+    r.yaw = yaw;
+  }
+  return r;
+}
+
 }  // namespace
 
 Eigen::Isometry3d arm_in_world(const RobotModel& model, double x_b, double y_b) {
   Eigen::Isometry3d X_WA = Eigen::Isometry3d::Identity();
   X_WA.translation() = Eigen::Vector3d(x_b, y_b, 0.0) + model.p_BA;
-  X_WA.linear() = Eigen::AngleAxisd(model.yaw_BA, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  X_WA.linear() = yaw_rotations(model.yaw_BA).R_WA;
   return X_WA;
 }
 
 Eigen::Isometry3d dh0_in_world(const RobotModel& model, double x_b, double y_b) {
-  Eigen::Isometry3d X_WD0 = arm_in_world(model, x_b, y_b);
-  X_WD0.linear() = X_WD0.linear() * dh_constants().half_turn;
+  Eigen::Isometry3d X_WD0 = Eigen::Isometry3d::Identity();
+  X_WD0.translation() = Eigen::Vector3d(x_b, y_b, 0.0) + model.p_BA;
+  X_WD0.linear() = yaw_rotations(model.yaw_BA).R_WD0;
   return X_WD0;
 }
 

@@ -3,8 +3,6 @@
 #include "catchsim/core/fields.hpp"
 #include "catchsim/robot/kinematics.hpp"
 
-#include <Eigen/Cholesky>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -60,24 +58,61 @@ namespace {
 JointVector cup_velocity_from_jacobian(const RobotModel& model, const EndEffectorJacobian& J, const Eigen::Vector3d& n,
                                        const Eigen::Vector3d& v_W) {
   // Rows: the catch point's velocity, then the approach axis's rate along two directions normal to
-  // it (the rate along n is 0 for any motion, n staying a unit vector): 5 independent rows.
+  // it (the rate along n is 0 for any motion, n staying a unit vector): 5 independent rows. Each
+  // column scaled by its joint's qd_max; the least-norm solve is u = D A^T (A D^2 A^T)^-1 y.
   const Eigen::Vector3d e1 = n.unitOrthogonal(), e2 = n.cross(e1);
-  Eigen::Matrix<double, 5, kDof> AS;
-  AS.topRows<3>() = J.J_p;
-  AS.row(3) = e1.transpose() * J.J_n;
-  AS.row(4) = e2.transpose() * J.J_n;
-  Eigen::Matrix<double, kDof, 1> scale;
-  for (int i = 0; i < kDof; ++i) scale[i] = model.limits(i).qd_max;
-  AS = AS * scale.asDiagonal();
-  // Coefficient by coefficient: at 5 x 8 Eigen's general product would pack blocks for its kernel.
-  Eigen::Matrix<double, 5, 5> G = AS.lazyProduct(AS.transpose());
+  double a[kArmDof][5];
+  for (int k = 0; k < kArmDof; ++k) {
+    const double s = model.limits(k).qd_max;
+    for (int r = 0; r < 3; ++r) a[k][r] = s * J.J_p(r, k);
+    a[k][3] = s * e1.dot(J.J_n.col(k));
+    a[k][4] = s * e2.dot(J.J_n.col(k));
+  }
+  // By hand, the lower triangle only, at 5 x 5: Eigen's LLT and product cost three times as much.
+  // The base's columns move the catch point along x or y alone, so they add to G(0,0) and G(1,1).
+  const double sx = model.limits(kBaseX).qd_max, sy = model.limits(kBaseY).qd_max;
+  double L[5][5];
+  for (int i = 0; i < 5; ++i)
+    for (int j = 0; j <= i; ++j) {
+      double g = 0.0;
+      for (int k = 0; k < kArmDof; ++k) g += a[k][i] * a[k][j];
+      L[i][j] = g;
+    }
+  L[0][0] += sx * sx;
+  L[1][1] += sy * sy;
   // A relative ridge, so that a singular configuration still solves (its velocities then refuse
   // every share but 0); a regular one it leaves to rounding.
-  G.diagonal().array() += 1e-12 * G.trace();
-  Eigen::Matrix<double, 5, 1> y;
-  y << v_W, 0.0, 0.0;
-  const Eigen::Matrix<double, 5, 1> w = G.llt().solve(y);
-  return scale.asDiagonal() * (AS.transpose() * w);
+  const double ridge = 1e-12 * (L[0][0] + L[1][1] + L[2][2] + L[3][3] + L[4][4]);
+  for (int i = 0; i < 5; ++i) L[i][i] += ridge;
+  for (int j = 0; j < 5; ++j) {
+    double d = L[j][j];
+    for (int k = 0; k < j; ++k) d -= L[j][k] * L[j][k];
+    if (!(d > 0.0)) return JointVector::Constant(std::numeric_limits<double>::quiet_NaN());  // refused by every share
+    L[j][j] = std::sqrt(d);
+    for (int i = j + 1; i < 5; ++i) {
+      double x = L[i][j];
+      for (int k = 0; k < j; ++k) x -= L[i][k] * L[j][k];
+      L[i][j] = x / L[j][j];
+    }
+  }
+  double w[5] = {v_W.x(), v_W.y(), v_W.z(), 0.0, 0.0};
+  for (int i = 0; i < 5; ++i) {
+    for (int k = 0; k < i; ++k) w[i] -= L[i][k] * w[k];
+    w[i] /= L[i][i];
+  }
+  for (int i = 4; i >= 0; --i) {
+    for (int k = i + 1; k < 5; ++k) w[i] -= L[k][i] * w[k];
+    w[i] /= L[i][i];
+  }
+  JointVector u;
+  for (int k = 0; k < kArmDof; ++k) {
+    double x = 0.0;
+    for (int r = 0; r < 5; ++r) x += a[k][r] * w[r];
+    u[k] = model.limits(k).qd_max * x;
+  }
+  u[kBaseX] = sx * sx * w[0];
+  u[kBaseY] = sy * sy * w[1];
+  return u;
 }
 
 }  // namespace

@@ -358,7 +358,9 @@ double violation(const Point& p) {
 bool qp_step(const Point& p, const Eigen::LLT<Mat>& B, Vec& d, RowVec& lambda, std::array<bool, kIneqRows>& working,
              int& rows) {
   for (int j = 0; j < kIneqRows; ++j) working[static_cast<std::size_t>(j)] = p.g[j] > -1e-9;
-  const Vec Binv_g = B.solve(p.grad_f);
+  // With B = L L', Z = L^-1 A' gives A B^-1 A' = Z'Z and B^-1 (g + A' lambda) = L'^-1 (L^-1 g + Z lambda):
+  // one triangular solve of A' per move rather than B's two.
+  const Vec zg = B.matrixL().solve(p.grad_f);
   for (int move = 0; move < 12; ++move) {
     RowMat A(kMaxRows, kVars);
     RowVec r(kMaxRows);
@@ -378,13 +380,13 @@ bool qp_step(const Point& p, const Eigen::LLT<Mat>& B, Vec& d, RowVec& lambda, s
       }
     A.conservativeResize(k, kVars);
     r.conservativeResize(k);
-    const Eigen::Matrix<double, kVars, Eigen::Dynamic, 0, kVars, kMaxRows> Y = B.solve(A.transpose());
-    const SquareMat S = A * Y;
+    const Eigen::Matrix<double, kVars, Eigen::Dynamic, 0, kVars, kMaxRows> Z = B.matrixL().solve(A.transpose());
+    const SquareMat S = Z.transpose() * Z;
     const Eigen::LDLT<SquareMat> ldlt(S);
     if (ldlt.info() != Eigen::Success) return false;
-    lambda = ldlt.solve(r - A * Binv_g);
+    lambda = ldlt.solve(r - Z.transpose() * zg);
     if (!lambda.allFinite()) return false;
-    d = -(Binv_g + Y * lambda);
+    d = -B.matrixU().solve(zg + Z * lambda);
     rows = k;
     // A working inequality that pulls the wrong way leaves; else the most violated one joins.
     int worst = -1;
@@ -434,10 +436,11 @@ bool second_order_correction(const Point& at, const Point& trial, const Eigen::L
     }
   A.conservativeResize(k, kVars);
   c.conservativeResize(k);
-  const Eigen::Matrix<double, kVars, Eigen::Dynamic, 0, kVars, kMaxRows> Y = B.solve(A.transpose());
-  const Eigen::LDLT<SquareMat> ldlt(SquareMat(A * Y));
+  // As in qp_step: Z = L^-1 A', so A B^-1 A' = Z'Z and the correction is -L'^-1 Z (Z'Z)^-1 c.
+  const Eigen::Matrix<double, kVars, Eigen::Dynamic, 0, kVars, kMaxRows> Z = B.matrixL().solve(A.transpose());
+  const Eigen::LDLT<SquareMat> ldlt(SquareMat(Z.transpose() * Z));
   if (ldlt.info() != Eigen::Success) return false;
-  correction = -Y * ldlt.solve(c);
+  correction = -B.matrixU().solve(Z * ldlt.solve(c));
   return correction.allFinite();
 }
 

@@ -38,6 +38,9 @@ expect 2 "none.json: cannot open robot description" -- "$bin" bench-planners --r
 expect 0 "DS\(0.05,0.05,0.05\) .*99.49 %" -- "$bin" bench-planners --throws 100 --json "$tmp/b.json"
 expect 0 "\"planner\": \"SQP\"" -- cat "$tmp/b.json"
 expect 0 "\"throws\": 100" -- cat "$tmp/b.json"
+# Matching's plan-time target, printed beside plain DS's median.
+expect 0 "median plan against DS\(0.05,0.05,0.05\)'s: DS\(0.05,0.05,0.05 match=1\) +[0-9]+\.[0-9]+x \(matching's target: at most 2x\)" -- \
+  "$bin" bench-planners --throws 20 --planner ds --planner ds:match=1
 
 # The user's own throws; bad lines are reported by number and nothing is run.
 printf 'px,py,pz,vx,vy,vz\n2.0,2.2,1.4,-2.2,-2.4,3.3\n' >"$tmp/good.csv"

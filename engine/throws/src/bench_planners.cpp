@@ -161,6 +161,17 @@ void print_bench_table(const BenchReport& report, std::ostream& out) {
                   paper_text(r.planner));
     out << buf;
   }
+  // Velocity matching's plan-time target is set against the paper's DS(0.05): printed when both ran.
+  const BenchRow* ds = nullptr;
+  for (const BenchRow& r : report.rows)
+    if (r.planner == "DS(0.05,0.05,0.05)") ds = &r;
+  if (ds != nullptr && ds->median_ms > 0.0)
+    for (const BenchRow& r : report.rows)
+      if (r.planner.find("match=") != std::string::npos) {
+        std::snprintf(buf, sizeof buf, "median plan against %s's: %-*s %6.2fx (matching's target: at most 2x)\n",
+                      ds->planner.c_str(), width, r.planner.c_str(), r.median_ms / ds->median_ms);
+        out << buf;
+      }
   // Every row paired with SQP on the same throws (the JSON has every pair).
   const BenchRow* sqp = nullptr;
   for (const BenchRow& r : report.rows)

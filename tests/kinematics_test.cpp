@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 namespace catchsim {
 namespace {
@@ -107,8 +108,11 @@ TEST(ForwardKinematics, FromSinesAndCosinesAsFromTheAngles) {
 }
 
 /// Records each joint's sine and cosine as the IK offers them to precheck, and checks at every
-/// solution that they are the solution's own: matched DS's forward kinematics takes them so.
+/// solution that they are the solution's own: matched DS's forward kinematics takes them so (with
+/// the angles worked out at the solution, Late).
+template <bool Late>
 struct SinCosRecorder {
+  static constexpr bool kAnglesAtSolution = Late;
   const RobotModel& m;
   double x, y;
   ArmSinCos arm;
@@ -136,21 +140,65 @@ TEST(ForwardKinematics, FromTheSinesAndCosinesTheIkOffersAsFromItsAngles) {
   const RobotModel& m = robot();
   const detail::UrIkGeometry g = detail::make_ik_geometry(m);
   Rng rng(testing::test_seed(), 0, 4);
-  int solutions = 0;
+  int solutions = 0, late_solutions = 0;
   double worst = 0.0;
   for (int trial = 0; trial < 500; ++trial) {
     const JointVector q = random_configuration(rng);
     const EndEffector ee = forward_kinematics(m, q);
     const Eigen::Isometry3d X_D0W = dh0_in_world(m, q[kBaseX], q[kBaseY]).inverse();
-    SinCosRecorder r{m, q[kBaseX], q[kBaseY], {}, 0, 0.0};
-    r.arm.sin[5] = std::sin(q[5]);
-    r.arm.cos[5] = std::cos(q[5]);
+    SinCosRecorder<false> r{m, q[kBaseX], q[kBaseY], {}, 0, 0.0};
+    SinCosRecorder<true> late{m, q[kBaseX], q[kBaseY], {}, 0, 0.0};
+    r.arm.sin[5] = late.arm.sin[5] = std::sin(q[5]);
+    r.arm.cos[5] = late.arm.cos[5] = std::cos(q[5]);
     detail::enumerate_ik(g, X_D0W * ee.p_WE, X_D0W.linear() * ee.n_W, q[5], r);
+    detail::enumerate_ik(g, X_D0W * ee.p_WE, X_D0W.linear() * ee.n_W, q[5], late);
     solutions += r.solutions;
-    worst = std::max(worst, r.worst);
+    late_solutions += late.solutions;
+    worst = std::max({worst, r.worst, late.worst});
   }
   EXPECT_GT(solutions, 500 * 4);
+  EXPECT_EQ(late_solutions, solutions);
   EXPECT_LT(worst, 1e-9);  // 1.2e-12 seen near singularities; the other elbow's sine of q3 gives 4.0
+}
+
+/// Cuts branches in both ways, by fixed rules, and keeps every solution it is given.
+template <bool Late>
+struct CuttingRecorder {
+  static constexpr bool kAnglesAtSolution = Late;
+  std::vector<ArmVector> found;
+  int joints = 0;
+  bool precheck(int i, double s, double) const { return !(i == 3 && s > 0.9); }
+  bool joint(int i, double q) {
+    ++joints;
+    return !(i == 2 && q > 2.0) && !(i == 0 && q < -2.5) && !(i == 1 && q > 1.0);
+  }
+  void solution(const ArmVector& q) { found.push_back(q); }
+};
+
+TEST(InverseKinematics, AnglesWorkedOutAtTheSolutionGiveTheSameSolutions) {
+  // Matched DS asks for the angles only once a branch passed every precheck: the same solutions,
+  // bit for bit, in the same order, whatever joint() and precheck cut.
+  const RobotModel& m = robot();
+  const detail::UrIkGeometry g = detail::make_ik_geometry(m);
+  Rng rng(testing::test_seed(), 0, 5);
+  std::size_t solutions = 0;
+  int eager_joints = 0, late_joints = 0;
+  for (int trial = 0; trial < testing::scaled(2000); ++trial) {
+    const JointVector q = random_configuration(rng);
+    const EndEffector ee = forward_kinematics(m, q);
+    const Eigen::Isometry3d X_D0W = dh0_in_world(m, q[kBaseX], q[kBaseY]).inverse();
+    CuttingRecorder<false> eager;
+    CuttingRecorder<true> late;
+    detail::enumerate_ik(g, X_D0W * ee.p_WE, X_D0W.linear() * ee.n_W, q[5], eager);
+    detail::enumerate_ik(g, X_D0W * ee.p_WE, X_D0W.linear() * ee.n_W, q[5], late);
+    ASSERT_EQ(late.found.size(), eager.found.size()) << "trial " << trial;
+    for (std::size_t k = 0; k < eager.found.size(); ++k) EXPECT_EQ(late.found[k], eager.found[k]) << "trial " << trial;
+    solutions += eager.found.size();
+    eager_joints += eager.joints;
+    late_joints += late.joints;
+  }
+  EXPECT_GT(solutions, static_cast<std::size_t>(testing::scaled(2000)));
+  EXPECT_NE(late_joints, eager_joints);  // the two orders did differ
 }
 
 // Every branch reproduces the target, and the configuration that made the target is among them.

@@ -246,12 +246,15 @@ struct BoundedVisitor {
 };
 
 /// With matching on, the cost budget cuts almost nothing, and most branches that end do so at q2's,
-/// q3's or q4's reach: these are then cut from their windows too, before their atan2. A wrapper, so
-/// that without matching (where it would only slow the cost's cuts) the visitor is as before.
+/// q3's or q4's reach: these are then cut from their windows too, before their atan2, and the
+/// angles are worked out only for a branch that passed every window (on Table I throws 11 atan2
+/// per solution were, against the 5 it needs). A wrapper, so that without matching (where it would
+/// only slow the cost's cuts) the visitor is as before.
 struct ElbowWindowedVisitor {
+  static constexpr bool kAnglesAtSolution = true;
   BoundedVisitor& v;
-  /// Each joint's precheck comes just before its joint() in the same branch, so that a solution
-  /// finds here its own sines and cosines: its forward kinematics needs no sin or cos of its own.
+  /// A branch's prechecks all come before its solution, on that branch, so that a solution finds
+  /// here its own sines and cosines: its forward kinematics needs no sin or cos of its own.
   bool precheck(int i, double s, double c) {
     if (i >= 1 && i <= 3) {
       const AngularWindow& w = (*v.window)[static_cast<std::size_t>(i)];
@@ -259,6 +262,8 @@ struct ElbowWindowedVisitor {
     }
     v.arm.sin[i] = s;
     v.arm.cos[i] = c;
+    // The joints before it are costed only at the solution: their share of the budget counts 0 here.
+    v.partial[BoundedVisitor::kDepth[i]] = 0.0;
     return v.precheck(i, s, c);
   }
   bool joint(int i, double angle) { return v.joint(i, angle); }

@@ -146,16 +146,18 @@ MatchedCatch match_catch(const RobotModel& model, const CatchProblem& problem, c
       out.beaten = true;  // and so is every lower share's
       return out;
     }
+    // Every joint's velocity cap first, then their reaches: most shares fail a cap (84 % of the
+    // refusals on Table I throws), which costs no ramp.
     bool feasible = true;
-    for (int n = 0; n < kDof && feasible; ++n) {
-      const int i = n == 0 ? failed : (n <= failed ? n - 1 : n);
-      const JointLimits& lim = model.limits(i);
-      const double v_f = share * unit[i];
-      // Most shares fail here (84 % of the failures on Table I throws), before the reach's ramps.
-      feasible = !matched_velocity_capped(problem.qd0[i], v_f, t_f, lim) &&
-                 matched_reach_interval(problem.q0[i], problem.qd0[i], v_f, t_f, lim).contains(q_f[i]);
-      if (!feasible) failed = i;
-    }
+    for (int pass = 0; pass < 2 && feasible; ++pass)
+      for (int n = 0; n < kDof && feasible; ++n) {
+        const int i = n == 0 ? failed : (n <= failed ? n - 1 : n);
+        const JointLimits& lim = model.limits(i);
+        const double v_f = share * unit[i];
+        feasible = pass == 0 ? !matched_velocity_capped(problem.qd0[i], v_f, t_f, lim)
+                             : matched_reach_interval(problem.q0[i], problem.qd0[i], v_f, t_f, lim).contains(q_f[i]);
+        if (!feasible) failed = i;
+      }
     // The cup stops after the catch: from the matched velocity, past a position limit is a crash.
     if (!feasible || !stops_within_limits(model, plan_stops(model, q_f, share * unit, matching.softness))) continue;
     out.ok = true;

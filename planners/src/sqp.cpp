@@ -345,6 +345,55 @@ void evaluate(Evaluation& ev, const double* lb, const double* ub, Point& p) {
   }
 }
 
+/// B = L L' for the BFGS matrix, by hand: at 9 x 9 Eigen's LLT took 2,000 instructions, and its
+/// triangular solves of A' went through its general blocked kernel.
+struct Cholesky {
+  double L[kVars][kVars];
+
+  /// False unless B is positive definite to rounding (a pivot not above 0, or NaN).
+  bool compute(const Mat& B) {
+    for (int j = 0; j < static_cast<int>(kVars); ++j) {
+      double d = B(j, j);
+      for (int k = 0; k < j; ++k) d -= L[j][k] * L[j][k];
+      if (!(d > 0.0)) return false;
+      L[j][j] = std::sqrt(d);
+      for (int i = j + 1; i < static_cast<int>(kVars); ++i) {
+        double x = B(i, j);
+        for (int k = 0; k < j; ++k) x -= L[i][k] * L[j][k];
+        L[i][j] = x / L[j][j];
+      }
+    }
+    return true;
+  }
+  /// x <- L^-1 x
+  template <class V>
+  void solve_lower(V&& x) const {
+    for (int i = 0; i < static_cast<int>(kVars); ++i) {
+      double v = x[i];
+      for (int k = 0; k < i; ++k) v -= L[i][k] * x[k];
+      x[i] = v / L[i][i];
+    }
+  }
+  /// x <- L'^-1 x
+  template <class V>
+  void solve_upper(V&& x) const {
+    for (int i = static_cast<int>(kVars) - 1; i >= 0; --i) {
+      double v = x[i];
+      for (int k = i + 1; k < static_cast<int>(kVars); ++k) v -= L[k][i] * x[k];
+      x[i] = v / L[i][i];
+    }
+  }
+};
+
+using ColMat = Eigen::Matrix<double, kVars, Eigen::Dynamic, 0, kVars, kMaxRows>;
+
+/// Z = L^-1 A', column by column.
+ColMat lower_solve_transposed(const Cholesky& B, const RowMat& A) {
+  ColMat Z = A.transpose();
+  for (Eigen::Index c = 0; c < Z.cols(); ++c) B.solve_lower(Z.col(c));
+  return Z;
+}
+
 double violation(const Point& p) {
   double v = 0.0;
   for (double h : p.h) v += std::abs(h);
@@ -355,12 +404,13 @@ double violation(const Point& p) {
 /// The step of the QP min 1/2 d'Bd + grad_f'd subject to the linearised equalities and the
 /// inequalities of a working set, found by a few primal active-set moves from the constraints
 /// active or violated at x. Returns false when the working set is degenerate.
-bool qp_step(const Point& p, const Eigen::LLT<Mat>& B, Vec& d, RowVec& lambda, std::array<bool, kIneqRows>& working,
+bool qp_step(const Point& p, const Cholesky& B, Vec& d, RowVec& lambda, std::array<bool, kIneqRows>& working,
              int& rows) {
   for (int j = 0; j < kIneqRows; ++j) working[static_cast<std::size_t>(j)] = p.g[j] > -1e-9;
   // With B = L L', Z = L^-1 A' gives A B^-1 A' = Z'Z and B^-1 (g + A' lambda) = L'^-1 (L^-1 g + Z lambda):
   // one triangular solve of A' per move rather than B's two.
-  const Vec zg = B.matrixL().solve(p.grad_f);
+  Vec zg = p.grad_f;
+  B.solve_lower(zg);
   for (int move = 0; move < 12; ++move) {
     RowMat A(kMaxRows, kVars);
     RowVec r(kMaxRows);
@@ -380,13 +430,15 @@ bool qp_step(const Point& p, const Eigen::LLT<Mat>& B, Vec& d, RowVec& lambda, s
       }
     A.conservativeResize(k, kVars);
     r.conservativeResize(k);
-    const Eigen::Matrix<double, kVars, Eigen::Dynamic, 0, kVars, kMaxRows> Z = B.matrixL().solve(A.transpose());
+    const ColMat Z = lower_solve_transposed(B, A);
     const SquareMat S = Z.transpose() * Z;
     const Eigen::LDLT<SquareMat> ldlt(S);
     if (ldlt.info() != Eigen::Success) return false;
     lambda = ldlt.solve(r - Z.transpose() * zg);
     if (!lambda.allFinite()) return false;
-    d = -B.matrixU().solve(zg + Z * lambda);
+    d = zg + Z * lambda;
+    B.solve_upper(d);
+    d = -d;
     rows = k;
     // A working inequality that pulls the wrong way leaves; else the most violated one joins.
     int worst = -1;
@@ -419,7 +471,7 @@ bool qp_step(const Point& p, const Eigen::LLT<Mat>& B, Vec& d, RowVec& lambda, s
 /// The least-B-norm correction that brings the equalities and working inequalities, as evaluated
 /// at `trial`, back to zero to first order (a second-order correction against the Maratos effect:
 /// near the solution the merit function refuses full steps that are in fact good).
-bool second_order_correction(const Point& at, const Point& trial, const Eigen::LLT<Mat>& B,
+bool second_order_correction(const Point& at, const Point& trial, const Cholesky& B,
                              const std::array<bool, kIneqRows>& working, Vec& correction) {
   RowMat A(kMaxRows, kVars);
   RowVec c(kMaxRows);
@@ -437,10 +489,12 @@ bool second_order_correction(const Point& at, const Point& trial, const Eigen::L
   A.conservativeResize(k, kVars);
   c.conservativeResize(k);
   // As in qp_step: Z = L^-1 A', so A B^-1 A' = Z'Z and the correction is -L'^-1 Z (Z'Z)^-1 c.
-  const Eigen::Matrix<double, kVars, Eigen::Dynamic, 0, kVars, kMaxRows> Z = B.matrixL().solve(A.transpose());
+  const ColMat Z = lower_solve_transposed(B, A);
   const Eigen::LDLT<SquareMat> ldlt(SquareMat(Z.transpose() * Z));
   if (ldlt.info() != Eigen::Success) return false;
-  correction = -B.matrixU().solve(Z * ldlt.solve(c));
+  correction = Z * ldlt.solve(c);
+  B.solve_upper(correction);
+  correction = -correction;
   return correction.allFinite();
 }
 
@@ -474,8 +528,8 @@ PlanResult polish_catch(const RobotModel& model, const SqpParams& params, const 
   B(kDof, kDof) = 2.0;
   std::array<bool, kIneqRows> working{};
   for (int it = 0; it < max_iterations; ++it) {
-    const Eigen::LLT<Mat> llt(B);
-    if (llt.info() != Eigen::Success) break;
+    Cholesky llt;
+    if (!llt.compute(B)) break;
     Vec d;
     RowVec lambda;
     int rows = 0;

@@ -67,6 +67,7 @@ TEST(ForwardKinematics, EachModelsArmYawInTurn) {
                 0.0, 1e-12);
   }
 }
+
 TEST(ForwardKinematics, JacobianMatchesFiniteDifferences) {
   const RobotModel& m = robot();
   Rng rng(testing::test_seed(), 0, 1);

@@ -54,20 +54,22 @@ const YawRotations& yaw_rotations(double yaw) {
   return r;
 }
 
+/// A frame at the arm mount of a base at (x_b, y_b), turned by R in the world.
+Eigen::Isometry3d at_arm_mount(const RobotModel& model, double x_b, double y_b, const Eigen::Matrix3d& R) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(x_b, y_b, 0.0) + model.p_BA;
+  X.linear() = R;
+  return X;
+}
+
 }  // namespace
 
 Eigen::Isometry3d arm_in_world(const RobotModel& model, double x_b, double y_b) {
-  Eigen::Isometry3d X_WA = Eigen::Isometry3d::Identity();
-  X_WA.translation() = Eigen::Vector3d(x_b, y_b, 0.0) + model.p_BA;
-  X_WA.linear() = yaw_rotations(model.yaw_BA).R_WA;
-  return X_WA;
+  return at_arm_mount(model, x_b, y_b, yaw_rotations(model.yaw_BA).R_WA);
 }
 
 Eigen::Isometry3d dh0_in_world(const RobotModel& model, double x_b, double y_b) {
-  Eigen::Isometry3d X_WD0 = Eigen::Isometry3d::Identity();
-  X_WD0.translation() = Eigen::Vector3d(x_b, y_b, 0.0) + model.p_BA;
-  X_WD0.linear() = yaw_rotations(model.yaw_BA).R_WD0;
-  return X_WD0;
+  return at_arm_mount(model, x_b, y_b, yaw_rotations(model.yaw_BA).R_WD0);
 }
 
 namespace {

@@ -161,10 +161,11 @@ void print_bench_table(const BenchReport& report, std::ostream& out) {
                   paper_text(r.planner));
     out << buf;
   }
-  // Velocity matching's plan-time target is set against the paper's DS(0.05): printed when both ran.
+  // Velocity matching's plan-time target is set against the paper's DS(0.05) (Table I's first row):
+  // printed when both ran.
   const BenchRow* ds = nullptr;
   for (const BenchRow& r : report.rows)
-    if (r.planner == "DS(0.05,0.05,0.05)") ds = &r;
+    if (r.planner == kPaper[0].planner) ds = &r;
   if (ds != nullptr && ds->median_ms > 0.0)
     for (const BenchRow& r : report.rows)
       if (r.planner.find("match=") != std::string::npos) {
